@@ -1,0 +1,9 @@
+add_executable(mogra
+  main.cpp
+  output.cpp
+  cmd_takes.cpp
+  cmd_import.cpp
+  cmd_export.cpp
+  cmd_check.cpp
+)
+target_link_libraries(mogra PRIVATE mogra_db mogra_importers CLI11::CLI11 nlohmann_json::nlohmann_json)

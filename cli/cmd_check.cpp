@@ -1,0 +1,70 @@
+// check [--repair]
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/context.h"
+#include "cli/output.h"
+#include "db/check.h"
+
+namespace mogra::cli {
+namespace {
+
+const char* KindName(CheckIssue::Kind kind) {
+  switch (kind) {
+    case CheckIssue::Kind::kCatalog: return "catalog";
+    case CheckIssue::Kind::kMissingFile: return "missing-file";
+    case CheckIssue::Kind::kMismatch: return "mismatch";
+    case CheckIssue::Kind::kOrphanFile: return "orphan-file";
+    case CheckIssue::Kind::kInProgress: return "in-progress";
+  }
+  return "?";
+}
+
+int RunCheck(const Context& context, bool repair, bool json) {
+  auto library = context.OpenLibrary();
+  if (!library) return ReportError(library.error());
+  Progress progress("checking");
+  auto report = CheckLibrary(*library, repair, [&progress](size_t done, size_t total) { progress.Update(done, total); });
+  if (!report) return ReportError(report.error());
+  if (json) {
+    nlohmann::json issues = nlohmann::json::array();
+    for (const CheckIssue& issue : report->issues) {
+      issues.push_back({{"kind", KindName(issue.kind)}, {"subject", issue.subject},
+                        {"message", issue.message}, {"repaired", issue.repaired}});
+    }
+    std::printf("%s\n", nlohmann::json{{"takes_checked", report->takes_checked},
+                                       {"consistent", report->consistent()},
+                                       {"issues", issues}}.dump(2).c_str());
+  } else {
+    for (const CheckIssue& issue : report->issues) {
+      std::printf("%s: %s: %s%s\n", KindName(issue.kind), issue.subject.c_str(), issue.message.c_str(),
+                  issue.repaired ? " (removed)" : "");
+    }
+    const size_t orphans = static_cast<size_t>(std::count_if(report->issues.begin(), report->issues.end(), [](const CheckIssue& i) {
+      return i.kind == CheckIssue::Kind::kOrphanFile && !i.repaired;
+    }));
+    std::printf("checked %zu take(s): %s\n", report->takes_checked,
+                report->consistent() ? "consistent"
+                : orphans == report->issues.size() ? "orphan files found (run 'mogra check --repair' to remove them)"
+                                                   : "PROBLEMS FOUND");
+  }
+  return report->consistent() ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+void RegisterCheckCommand(CLI::App& app, Context& context) {
+  struct Args {
+    bool repair = false, json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* command = app.add_subcommand("check", "Verify every take file against the catalog and look for orphans");
+  command->add_flag("--repair", args->repair, "Remove orphan files left by interrupted imports");
+  command->add_flag("--json", args->json, "Print the report as JSON");
+  command->callback([&context, args] { context.run = [&context, args] { return RunCheck(context, args->repair, args->json); }; });
+}
+
+}  // namespace mogra::cli

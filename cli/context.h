@@ -1,0 +1,27 @@
+// State shared by the mogra subcommands: global options, and the database they resolve to.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "core/result.h"
+#include "db/library.h"
+
+namespace mogra::cli {
+
+struct Context {
+  std::string db_option;  // --db; empty means $MOGRA_DB or ./motion.mogra
+  std::function<int()> run;  // the chosen subcommand's body
+
+  std::string DatabasePath() const;
+  Result<Library> OpenLibrary() const;
+};
+
+// Each file registers its subcommands; the callback stores what to run in `context.run`.
+void RegisterTakeCommands(CLI::App& app, Context& context);    // init, takes, info
+void RegisterImportCommand(CLI::App& app, Context& context);   // import
+void RegisterExportCommand(CLI::App& app, Context& context);   // export
+void RegisterCheckCommand(CLI::App& app, Context& context);    // check
+
+}  // namespace mogra::cli

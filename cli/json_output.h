@@ -1,0 +1,14 @@
+// JSON forms of catalog records, shared by every command that takes --json.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "core/skeleton.h"
+#include "db/library.h"
+
+namespace mogra::cli {
+
+nlohmann::json TakeToJson(const TakeRecord& take);
+nlohmann::json SkeletonJointsToJson(const Skeleton& skeleton);
+
+}  // namespace mogra::cli

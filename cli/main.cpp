@@ -1,0 +1,46 @@
+// mogra: the command-line front end. Argument parsing and output only; behaviour lives in the
+// modules.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
+
+#include "cli/context.h"
+#include "cli/output.h"
+
+namespace mogra::cli {
+
+std::string Context::DatabasePath() const {
+  if (!db_option.empty()) return db_option;
+  if (const char* env = std::getenv("MOGRA_DB"); env && *env) return env;
+  return "motion.mogra";
+}
+
+Result<Library> Context::OpenLibrary() const { return Library::Open(DatabasePath()); }
+
+}  // namespace mogra::cli
+
+int main(int argc, char** argv) {
+  using namespace mogra::cli;
+  CLI::App app{"mogra: motion-capture database, annotation and synthesis (Motion Grammars, EG 2016)", "mogra"};
+  app.set_version_flag("--version", "mogra 0.1.0");
+  app.require_subcommand(1);
+  Context context;
+  app.add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)");
+  RegisterTakeCommands(app, context);
+  RegisterImportCommand(app, context);
+  RegisterExportCommand(app, context);
+  RegisterCheckCommand(app, context);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  return context.run ? context.run() : kExitUsage;
+}

@@ -1,0 +1,74 @@
+#include "cli/output.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+
+namespace mogra::cli {
+
+std::string Table::Render(const std::vector<size_t>& right_aligned) const {
+  std::vector<size_t> widths(headers_.size(), 0);
+  for (size_t c = 0; c < headers_.size(); ++c) widths[c] = headers_[c].size();
+  for (const auto& row : rows_) {
+    for (size_t c = 0; c < row.size() && c < widths.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  auto render_row = [&](const std::vector<std::string>& cells) {
+    std::string line;
+    for (size_t c = 0; c < widths.size(); ++c) {
+      const std::string& cell = c < cells.size() ? cells[c] : std::string();
+      const bool right = std::find(right_aligned.begin(), right_aligned.end(), c) != right_aligned.end();
+      const std::string pad(widths[c] - std::min(widths[c], cell.size()), ' ');
+      if (c > 0) line += "  ";
+      line += right ? pad + cell : (c + 1 == widths.size() ? cell : cell + pad);
+    }
+    return line + "\n";
+  };
+  std::string out = render_row(headers_);
+  for (const auto& row : rows_) out += render_row(row);
+  return out;
+}
+
+Progress::Progress(std::string label) : label_(std::move(label)), interactive_(::isatty(STDERR_FILENO) != 0) {}
+
+Progress::~Progress() {
+  if (drawn_) std::fputc('\n', stderr);
+}
+
+void Progress::Update(uint64_t done, uint64_t total, const std::string& detail) {
+  if (!interactive_ || total == 0) return;
+  constexpr int kWidth = 30;
+  const double fraction = std::min(1.0, static_cast<double>(done) / static_cast<double>(total));
+  const int filled = static_cast<int>(fraction * kWidth);
+  std::string bar(static_cast<size_t>(filled), '#');
+  bar.append(static_cast<size_t>(kWidth - filled), '.');
+  std::fprintf(stderr, "\r%s [%s] %3d%% %s\x1b[K", label_.c_str(), bar.c_str(), static_cast<int>(fraction * 100),
+               detail.c_str());
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+int ReportError(const Error& error) {
+  std::fprintf(stderr, "mogra: error: %s\n", error.message.c_str());
+  return error.code == ErrorCode::kInvalidInput && error.message.find("usage") == 0 ? kExitUsage : kExitFailure;
+}
+
+std::string FormatBytes(uint64_t bytes) {
+  char buffer[32];
+  if (bytes < 1024) {
+    std::snprintf(buffer, sizeof buffer, "%llu B", static_cast<unsigned long long>(bytes));
+  } else if (bytes < 1024 * 1024) {
+    std::snprintf(buffer, sizeof buffer, "%.1f KiB", bytes / 1024.0);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.1f MiB", bytes / (1024.0 * 1024.0));
+  }
+  return buffer;
+}
+
+std::string FormatFixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+}  // namespace mogra::cli

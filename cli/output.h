@@ -1,0 +1,50 @@
+// Output helpers for the mogra command: aligned tables, JSON, progress on stderr.
+// Formatting only; no behaviour lives here.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+
+namespace mogra::cli {
+
+// Exit codes shared by every command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // the command ran and something failed
+inline constexpr int kExitUsage = 2;    // bad arguments
+
+class Table {
+ public:
+  explicit Table(std::vector<std::string> headers) : headers_(std::move(headers)) {}
+  void AddRow(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
+  // Columns listed in `right_aligned` (numbers) are padded on the left.
+  std::string Render(const std::vector<size_t>& right_aligned = {}) const;
+
+ private:
+  std::vector<std::string> headers_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+// A progress bar on stderr, drawn only when stderr is a terminal.
+class Progress {
+ public:
+  explicit Progress(std::string label);
+  ~Progress();
+  void Update(uint64_t done, uint64_t total, const std::string& detail = {});
+  bool interactive() const { return interactive_; }
+
+ private:
+  std::string label_;
+  bool interactive_;
+  bool drawn_ = false;
+};
+
+// Prints "mogra: error: <message>" to stderr and returns the exit code for it.
+int ReportError(const Error& error);
+
+std::string FormatBytes(uint64_t bytes);
+std::string FormatFixed(double value, int decimals);
+
+}  // namespace mogra::cli

@@ -1,0 +1,7 @@
+add_library(mogra_core
+  skeleton.cpp
+  fk.cpp
+  units.cpp
+  file_io.cpp
+)
+target_link_libraries(mogra_core PUBLIC mogra_options glm::glm)

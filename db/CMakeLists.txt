@@ -1,0 +1,13 @@
+add_library(mogra_db
+  sqlite.cpp
+  schema.cpp
+  sha256.cpp
+  skeleton_json.cpp
+  take_store.cpp
+  library.cpp
+  import.cpp
+  check.cpp
+)
+target_link_libraries(mogra_db
+  PUBLIC mogra_core mogra_importers
+  PRIVATE SQLite::SQLite3 OpenEXR::OpenEXR OpenSSL::Crypto nlohmann_json::nlohmann_json Threads::Threads)

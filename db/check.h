@@ -1,0 +1,33 @@
+// Verifying a Library: every take file against its catalog row, and nothing left over.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "db/library.h"
+
+namespace mogra {
+
+struct CheckIssue {
+  enum class Kind { kCatalog, kMissingFile, kMismatch, kOrphanFile, kInProgress } kind;
+  std::string subject;  // "take:3", a file path, …
+  std::string message;
+  bool repaired = false;
+};
+
+struct CheckReport {
+  size_t takes_checked = 0;
+  std::vector<CheckIssue> issues;
+  // Consistent: no issue other than in-progress files (and orphans that were repaired).
+  bool consistent() const;
+};
+
+// Checks SQLite integrity and foreign keys, then reads every take file in full and compares its
+// channels, frame count and data hash with the catalog, then looks for orphan files. With
+// `repair`, orphan files are deleted (nothing else is ever changed).
+Result<CheckReport> CheckLibrary(Library& library, bool repair,
+                                 const std::function<void(size_t, size_t)>& progress = {});
+
+}  // namespace mogra

@@ -1,0 +1,76 @@
+// Importing BVH files into a Library.
+//
+// Files are read, hashed, parsed and encoded to EXR by a pool of worker threads; the calling
+// thread commits them to the catalog in input order (so take ids do not depend on thread
+// timing), in batches that share one fsync of the takes directory and one transaction.
+//
+// Crash safety, in order, for every take:
+//   1. the EXR is written to takes/.import-*.exr, fsynced, and held under flock;
+//   2. inside BEGIN IMMEDIATE, the rows are inserted and the file renamed to takes/<id>.exr;
+//   3. the directory is fsynced, then the transaction commits; then the lock is released.
+// A crash at any point leaves at most an orphan file (a temp file, or a renamed file whose row
+// never committed), which `mogra check` reports and `check --repair` removes; never a row
+// without its file. A locked file belongs to a running import and is left alone.
+//
+// Re-importing a file whose SHA-256 is already in the catalog does nothing and says so.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "db/library.h"
+
+namespace mogra {
+
+struct ImportProgress {
+  size_t files_done = 0;
+  size_t files_total = 0;
+  uint64_t bytes_done = 0;
+  uint64_t bytes_total = 0;
+};
+
+struct ImportOptions {
+  std::vector<std::string> inputs;          // files, or directories searched for *.bvh
+  std::optional<double> metres_per_unit;    // --scale; detected per take otherwise
+  std::optional<std::string> performer;
+  std::optional<std::string> session;
+  unsigned jobs = 0;                        // worker threads; 0 = all cores
+  bool all_or_nothing = false;              // any failure → nothing is committed
+  int zip_level = 4;                        // EXR ZIP level (zlib 1–9)
+  std::function<void(const ImportProgress&)> progress;  // called on the calling thread
+};
+
+enum class ImportOutcome { kImported, kUnchanged, kFailed, kSkipped };
+
+struct ImportedFile {
+  std::string path;
+  ImportOutcome outcome = ImportOutcome::kFailed;
+  std::vector<int64_t> take_ids;   // new takes, or the existing ones for kUnchanged
+  std::string message;             // the error for kFailed
+  uint64_t bytes = 0;
+  uint64_t frames = 0;
+};
+
+struct ImportReport {
+  std::vector<ImportedFile> files;
+  size_t imported = 0, unchanged = 0, failed = 0, skipped = 0;
+  uint64_t bytes = 0;       // BVH bytes read
+  uint64_t frames = 0;      // frames imported
+  uint64_t exr_bytes = 0;   // bytes written to the take store
+  double seconds = 0.0;
+};
+
+// Expands directories (recursively, *.bvh in any case, sorted) and keeps files as given.
+Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::string>& inputs);
+
+// Fails as a whole only when the database cannot be used; per-file failures are in the report.
+Result<ImportReport> ImportFiles(Library& library, const ImportOptions& options);
+
+// Test hook: when $MOGRA_CRASH_AT names `point`, the process kills itself (SIGKILL) there.
+void CrashPoint(const char* point);
+
+}  // namespace mogra

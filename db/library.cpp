@@ -1,0 +1,178 @@
+#include "db/library.h"
+
+#include <charconv>
+#include <filesystem>
+#include <random>
+
+#include "core/file_io.h"
+#include "db/schema.h"
+#include "db/skeleton_json.h"
+#include "db/take_store.h"
+
+namespace mogra {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kTakeColumns =
+    "t.id, t.name, t.source_path, t.source_root, t.sha256, t.source_bytes, t.skeleton_id, "
+    "s.joint_count, s.channel_count, t.frames, t.frame_time, t.unit, t.unit_scale, t.unit_method, "
+    "t.performer, t.session, t.data_sha256, t.exr_bytes, t.imported_at";
+
+TakeRecord ReadTakeRow(const sql::Statement& row) {
+  TakeRecord take;
+  take.id = row.Int(0);
+  take.name = row.Text(1);
+  take.source_path = row.Text(2);
+  take.source_root = static_cast<uint32_t>(row.Int(3));
+  take.sha256 = row.Text(4);
+  take.source_bytes = row.Int(5);
+  take.skeleton_id = row.Int(6);
+  take.joint_count = static_cast<uint32_t>(row.Int(7));
+  take.channel_count = static_cast<uint32_t>(row.Int(8));
+  take.frames = static_cast<uint32_t>(row.Int(9));
+  take.frame_time = row.Real(10);
+  take.unit = row.Text(11);
+  take.unit_scale = row.Real(12);
+  take.unit_method = row.Text(13);
+  take.performer = row.OptionalText(14);
+  take.session = row.OptionalText(15);
+  take.data_sha256 = row.Text(16);
+  take.exr_bytes = row.Int(17);
+  take.imported_at = row.Text(18);
+  return take;
+}
+
+std::string RandomSuffix() {
+  std::random_device device;
+  return std::to_string(device()) + std::to_string(device());
+}
+
+}  // namespace
+
+Result<Library> Library::Create(const std::string& path) {
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    if (fs::exists(fs::path(path) / "catalog.sqlite", ec)) {
+      return MakeError(ErrorCode::kAlreadyExists, "'" + path + "' already holds a mogra database");
+    }
+    if (!fs::is_directory(path, ec) || !fs::is_empty(path, ec)) {
+      return MakeError(ErrorCode::kAlreadyExists, "'" + path + "' exists and is not an empty directory");
+    }
+    fs::remove(path, ec);
+  }
+  // Build the database beside its final place and rename it in, so a crash never leaves a
+  // half-made database at `path`.
+  const fs::path target = fs::absolute(path).lexically_normal();
+  const fs::path staging = target.parent_path() / ("." + target.filename().string() + ".init-" + RandomSuffix());
+  if (!fs::create_directories(staging / "takes", ec)) {
+    return MakeError(ErrorCode::kIo, "cannot create '" + staging.string() + "': " + ec.message());
+  }
+  {
+    auto connection = sql::Connection::Open((staging / "catalog.sqlite").string(), true);
+    if (!connection) {
+      fs::remove_all(staging, ec);
+      return connection.error();
+    }
+    if (Status migrated = Migrate(*connection); !migrated) {
+      fs::remove_all(staging, ec);
+      return migrated.error();
+    }
+  }
+  fs::rename(staging, target, ec);
+  if (ec) {
+    fs::remove_all(staging);
+    return MakeError(ErrorCode::kIo, "cannot create '" + path + "': " + ec.message());
+  }
+  MOGRA_TRY(SyncDirectory(target.parent_path().string()));
+  return Open(path);
+}
+
+Result<Library> Library::Open(const std::string& path) {
+  std::error_code ec;
+  const std::string catalog = path + "/catalog.sqlite";
+  if (!fs::is_regular_file(catalog, ec)) {
+    return MakeError(ErrorCode::kNotFound, "no mogra database at '" + path + "' (run 'mogra init " + path + "')");
+  }
+  auto connection = sql::Connection::Open(catalog, false);
+  if (!connection) return connection.error();
+  MOGRA_TRY(Migrate(*connection));
+  fs::create_directories(fs::path(path) / "takes", ec);
+  return Library(path, std::move(*connection));
+}
+
+std::string Library::TakeFilePath(int64_t take_id) const {
+  return TakesDirectory() + "/" + std::to_string(take_id) + ".exr";
+}
+
+Result<std::vector<TakeRecord>> Library::ListTakes() {
+  auto query = connection_.Prepare(std::string("SELECT ") + kTakeColumns +
+                                   " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id ORDER BY t.id");
+  if (!query) return query.error();
+  std::vector<TakeRecord> takes;
+  for (;;) {
+    auto row = query->Step();
+    if (!row) return row.error();
+    if (!*row) break;
+    takes.push_back(ReadTakeRow(*query));
+  }
+  return takes;
+}
+
+Result<TakeRecord> Library::GetTake(int64_t take_id) {
+  auto query = connection_.Prepare(std::string("SELECT ") + kTakeColumns +
+                                   " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id WHERE t.id = ?");
+  if (!query) return query.error();
+  query->Bind(1, take_id);
+  auto row = query->Step();
+  if (!row) return row.error();
+  if (!*row) return MakeError(ErrorCode::kNotFound, "no take:" + std::to_string(take_id) + " in '" + path_ + "'");
+  return ReadTakeRow(*query);
+}
+
+Result<Skeleton> Library::LoadSkeleton(int64_t skeleton_id) {
+  auto query = connection_.Prepare("SELECT definition FROM skeletons WHERE id = ?");
+  if (!query) return query.error();
+  query->Bind(1, skeleton_id);
+  auto row = query->Step();
+  if (!row) return row.error();
+  if (!*row) return MakeError(ErrorCode::kCorrupt, "missing skeleton " + std::to_string(skeleton_id));
+  return SkeletonFromJson(query->Text(0));
+}
+
+Result<Take> Library::LoadTake(int64_t take_id, uint32_t first, uint32_t end) {
+  auto record = GetTake(take_id);
+  if (!record) return record.error();
+  auto skeleton = LoadSkeleton(record->skeleton_id);
+  if (!skeleton) return skeleton.error();
+  if (end == 0) end = record->frames;
+  std::vector<float> values;
+  MOGRA_TRY(ReadTakeExrFrames(TakeFilePath(take_id), *skeleton, first, end, values));
+  Take take;
+  take.name = record->name;
+  take.source_root = record->source_root;
+  take.root_name = skeleton->name(0);
+  take.units = UnitDetection{record->unit_scale, record->unit, record->unit_method, 0.0};
+  take.motion = Motion(end - first, skeleton->channel_count(), record->frame_time, std::move(values));
+  take.skeleton = std::move(*skeleton);
+  return take;
+}
+
+Result<int64_t> Library::CatalogRevision() {
+  auto query = connection_.Prepare("SELECT value FROM catalog_state WHERE key = 'revision'");
+  if (!query) return query.error();
+  auto row = query->Step();
+  if (!row) return row.error();
+  return *row ? query->Int(0) : 0;
+}
+
+std::optional<int64_t> ParseTakeRef(const std::string& text) {
+  std::string_view digits = text;
+  if (digits.rfind("take:", 0) == 0) digits.remove_prefix(5);
+  int64_t id = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
+  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() || id <= 0) return std::nullopt;
+  return id;
+}
+
+}  // namespace mogra

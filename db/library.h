@@ -1,0 +1,77 @@
+// Library: a motion database directory.
+//
+//   lib.mogra/
+//     catalog.sqlite      SQLite catalog (WAL, foreign keys on, schema_version + migrations)
+//     takes/<id>.exr      one OpenEXR file per take, never modified after import
+//
+// A Library owns one SQLite connection and is used from one thread at a time; open one per
+// thread (or per process) for concurrency. Every write is a transaction.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/motion.h"
+#include "core/result.h"
+#include "core/skeleton.h"
+#include "core/take.h"
+#include "db/sqlite.h"
+
+namespace mogra {
+
+struct TakeRecord {
+  int64_t id = 0;
+  std::string name;
+  std::string source_path;
+  uint32_t source_root = 0;
+  std::string sha256;
+  int64_t source_bytes = 0;
+  int64_t skeleton_id = 0;
+  uint32_t joint_count = 0;
+  uint32_t channel_count = 0;
+  uint32_t frames = 0;
+  double frame_time = 0.0;
+  std::string unit;
+  double unit_scale = 1.0;  // metres per file unit
+  std::string unit_method;
+  std::optional<std::string> performer;
+  std::optional<std::string> session;
+  std::string data_sha256;
+  int64_t exr_bytes = 0;
+  std::string imported_at;
+};
+
+class Library {
+ public:
+  // Creates a new, empty database directory; fails if `path` already holds one.
+  static Result<Library> Create(const std::string& path);
+  // Opens an existing database, applying pending schema migrations.
+  static Result<Library> Open(const std::string& path);
+
+  const std::string& path() const { return path_; }
+  std::string CatalogPath() const { return path_ + "/catalog.sqlite"; }
+  std::string TakesDirectory() const { return path_ + "/takes"; }
+  std::string TakeFilePath(int64_t take_id) const;
+  sql::Connection& connection() { return connection_; }
+
+  Result<std::vector<TakeRecord>> ListTakes();
+  Result<TakeRecord> GetTake(int64_t take_id);
+  Result<Skeleton> LoadSkeleton(int64_t skeleton_id);
+  // The whole take, or frames [first, end) of it (end = 0 means the last frame).
+  Result<Take> LoadTake(int64_t take_id, uint32_t first = 0, uint32_t end = 0);
+  // Bumped by every change to takes or clips.
+  Result<int64_t> CatalogRevision();
+
+ private:
+  Library(std::string path, sql::Connection connection)
+      : path_(std::move(path)), connection_(std::move(connection)) {}
+  std::string path_;
+  sql::Connection connection_;
+};
+
+// "take:12" or "12" → 12.
+std::optional<int64_t> ParseTakeRef(const std::string& text);
+
+}  // namespace mogra

@@ -1,0 +1,148 @@
+#include "db/schema.h"
+
+#include <string>
+#include <vector>
+
+namespace mogra {
+namespace {
+
+// Timestamps are ISO 8601 UTC with milliseconds.
+#define MOGRA_NOW "strftime('%Y-%m-%dT%H:%M:%fZ','now')"
+
+// Each entry upgrades version N to N+1. Never edit a shipped entry: add a new one.
+const std::vector<const char*>& Migrations() {
+  static const std::vector<const char*> migrations = {
+      // 1: skeletons and takes.
+      R"sql(
+      CREATE TABLE skeletons (
+        id            INTEGER PRIMARY KEY,
+        hash          TEXT NOT NULL UNIQUE,      -- SHA-256 of `definition`
+        root_name     TEXT NOT NULL,
+        joint_count   INTEGER NOT NULL CHECK (joint_count > 0),
+        channel_count INTEGER NOT NULL CHECK (channel_count > 0),
+        definition    TEXT NOT NULL,             -- JSON, offsets in metres
+        created_at    TEXT NOT NULL DEFAULT ()sql" MOGRA_NOW R"sql()
+      );
+      CREATE TABLE takes (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        name          TEXT NOT NULL,
+        source_path   TEXT NOT NULL,
+        source_root   INTEGER NOT NULL DEFAULT 0,  -- which ROOT of a multi-root file
+        sha256        TEXT NOT NULL,               -- of the source file's bytes
+        source_bytes  INTEGER NOT NULL,
+        skeleton_id   INTEGER NOT NULL REFERENCES skeletons(id),
+        frames        INTEGER NOT NULL CHECK (frames > 0),
+        frame_time    REAL NOT NULL CHECK (frame_time > 0),
+        unit          TEXT NOT NULL,
+        unit_scale    REAL NOT NULL CHECK (unit_scale > 0),  -- metres per file unit
+        unit_method   TEXT NOT NULL,               -- how the unit was decided
+        performer     TEXT,
+        session       TEXT,
+        data_sha256   TEXT NOT NULL,               -- of the stored float channels
+        exr_bytes     INTEGER NOT NULL,
+        imported_at   TEXT NOT NULL DEFAULT ()sql" MOGRA_NOW R"sql(),
+        UNIQUE (sha256, source_root)
+      );
+      CREATE INDEX takes_by_name ON takes(name);
+      CREATE INDEX takes_by_session ON takes(session, performer);
+      )sql",
+
+      // 2: clips, the unit of labelling. Frames are [first_frame, end_frame) of the take.
+      R"sql(
+      CREATE TABLE clips (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        take_id       INTEGER NOT NULL REFERENCES takes(id) ON DELETE CASCADE,
+        first_frame   INTEGER NOT NULL CHECK (first_frame >= 0),
+        end_frame     INTEGER NOT NULL,
+        symbol        TEXT NOT NULL CHECK (length(symbol) > 0),
+        status        TEXT NOT NULL DEFAULT 'proposed' CHECK (status IN ('proposed', 'confirmed')),
+        confidence    REAL CHECK (confidence IS NULL OR (confidence >= 0 AND confidence <= 1)),
+        performer     TEXT,
+        tags          TEXT NOT NULL DEFAULT '[]',  -- JSON array of strings
+        origin        TEXT,                        -- segmenter or person that made it
+        row_version   INTEGER NOT NULL DEFAULT 1,  -- optimistic concurrency
+        created_at    TEXT NOT NULL DEFAULT ()sql" MOGRA_NOW R"sql(),
+        updated_at    TEXT NOT NULL DEFAULT ()sql" MOGRA_NOW R"sql(),
+        CHECK (end_frame > first_frame)
+      );
+      CREATE INDEX clips_by_take ON clips(take_id, first_frame);
+      CREATE INDEX clips_by_symbol ON clips(symbol, status);
+      CREATE TRIGGER clips_within_take_insert BEFORE INSERT ON clips
+        WHEN NEW.end_frame > (SELECT frames FROM takes WHERE id = NEW.take_id)
+        BEGIN SELECT RAISE(ABORT, 'clip ends after the last frame of its take'); END;
+      CREATE TRIGGER clips_within_take_update BEFORE UPDATE OF end_frame, take_id ON clips
+        WHEN NEW.end_frame > (SELECT frames FROM takes WHERE id = NEW.take_id)
+        BEGIN SELECT RAISE(ABORT, 'clip ends after the last frame of its take'); END;
+      )sql",
+
+      // 3: a catalog revision that every change of takes or clips bumps, so that derived data
+      // (the transition index) can tell whether it is stale.
+      R"sql(
+      CREATE TABLE catalog_state (
+        key   TEXT PRIMARY KEY,
+        value INTEGER NOT NULL
+      );
+      INSERT INTO catalog_state VALUES ('revision', 0);
+      CREATE TRIGGER takes_revision_insert AFTER INSERT ON takes
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      CREATE TRIGGER takes_revision_delete AFTER DELETE ON takes
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      CREATE TRIGGER clips_revision_insert AFTER INSERT ON clips
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      CREATE TRIGGER clips_revision_update AFTER UPDATE ON clips
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      CREATE TRIGGER clips_revision_delete AFTER DELETE ON clips
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      )sql",
+  };
+  return migrations;
+}
+
+}  // namespace
+
+int LatestSchemaVersion() { return static_cast<int>(Migrations().size()); }
+
+Result<int> ReadSchemaVersion(sql::Connection& connection) {
+  auto exists = connection.Prepare(
+      "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'schema_version'");
+  if (!exists) return exists.error();
+  auto row = exists->Step();
+  if (!row) return row.error();
+  if (exists->Int(0) == 0) return 0;
+  auto query = connection.Prepare("SELECT max(version) FROM schema_version");
+  if (!query) return query.error();
+  row = query->Step();
+  if (!row) return row.error();
+  return static_cast<int>(query->Int(0));
+}
+
+Status Migrate(sql::Connection& connection, int target) {
+  const int latest = LatestSchemaVersion();
+  if (target < 0) target = latest;
+  for (;;) {
+    auto transaction = sql::Transaction::Begin(connection);
+    if (!transaction) return transaction.error();
+    // Read inside the write transaction: another process may have migrated meanwhile.
+    auto version = ReadSchemaVersion(connection);
+    if (!version) return version.error();
+    if (*version > latest) {
+      return MakeError(ErrorCode::kUnsupported,
+                       "catalog schema version " + std::to_string(*version) +
+                           " is newer than this mogra supports (" + std::to_string(latest) +
+                           "): upgrade mogra");
+    }
+    if (*version >= target) return Status::Ok();
+    if (*version == 0) {
+      MOGRA_TRY(connection.Exec(
+          "CREATE TABLE schema_version (version INTEGER NOT NULL, applied_at TEXT NOT NULL "
+          "DEFAULT (" MOGRA_NOW "))"));
+    }
+    MOGRA_TRY(connection.Exec(Migrations()[*version]));
+    auto record = connection.Prepare("INSERT INTO schema_version (version) VALUES (?)");
+    if (!record) return record.error();
+    MOGRA_TRY(record->Bind(1, static_cast<int64_t>(*version + 1)).Run());
+    MOGRA_TRY(transaction->Commit());
+  }
+}
+
+}  // namespace mogra

@@ -1,0 +1,160 @@
+#include "db/sqlite.h"
+
+#include <sqlite3.h>
+
+#include <utility>
+
+namespace mogra::sql {
+namespace {
+
+Error SqlError(sqlite3* db, std::string_view what) {
+  return MakeError(ErrorCode::kDatabase, std::string(what) + ": " + (db ? sqlite3_errmsg(db) : "no connection"));
+}
+
+// Ten minutes: a long import in another process commits in short batches, so waiting is fine.
+constexpr int kBusyTimeoutMs = 600000;
+
+}  // namespace
+
+Statement::~Statement() {
+  if (stmt_) sqlite3_finalize(stmt_);
+}
+Statement::Statement(Statement&& other) noexcept
+    : db_(other.db_), stmt_(std::exchange(other.stmt_, nullptr)), first_bind_error_(other.first_bind_error_) {}
+Statement& Statement::operator=(Statement&& other) noexcept {
+  if (this != &other) {
+    if (stmt_) sqlite3_finalize(stmt_);
+    db_ = other.db_;
+    stmt_ = std::exchange(other.stmt_, nullptr);
+    first_bind_error_ = other.first_bind_error_;
+  }
+  return *this;
+}
+
+Statement& Statement::Bind(int index, int64_t value) {
+  if (sqlite3_bind_int64(stmt_, index, value) != SQLITE_OK && first_bind_error_.ok()) {
+    first_bind_error_ = SqlError(db_, "bind");
+  }
+  return *this;
+}
+Statement& Statement::Bind(int index, double value) {
+  if (sqlite3_bind_double(stmt_, index, value) != SQLITE_OK && first_bind_error_.ok()) {
+    first_bind_error_ = SqlError(db_, "bind");
+  }
+  return *this;
+}
+Statement& Statement::Bind(int index, std::string_view value) {
+  if (sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT, SQLITE_UTF8) != SQLITE_OK &&
+      first_bind_error_.ok()) {
+    first_bind_error_ = SqlError(db_, "bind");
+  }
+  return *this;
+}
+Statement& Statement::Bind(int index, const std::optional<std::string>& value) {
+  return value ? Bind(index, std::string_view(*value)) : BindNull(index);
+}
+Statement& Statement::BindNull(int index) {
+  if (sqlite3_bind_null(stmt_, index) != SQLITE_OK && first_bind_error_.ok()) {
+    first_bind_error_ = SqlError(db_, "bind");
+  }
+  return *this;
+}
+
+Result<bool> Statement::Step() {
+  if (!first_bind_error_.ok()) return first_bind_error_.error();
+  const int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  return SqlError(db_, "query failed");
+}
+
+Status Statement::Run() {
+  for (;;) {
+    auto row = Step();
+    if (!row) return row.error();
+    if (!*row) return Status::Ok();
+  }
+}
+
+void Statement::Reset() {
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+  first_bind_error_ = Status::Ok();
+}
+
+int64_t Statement::Int(int column) const { return sqlite3_column_int64(stmt_, column); }
+double Statement::Real(int column) const { return sqlite3_column_double(stmt_, column); }
+bool Statement::IsNull(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_NULL; }
+std::string Statement::Text(int column) const {
+  const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
+  return text ? std::string(text, static_cast<size_t>(sqlite3_column_bytes(stmt_, column))) : std::string();
+}
+std::optional<std::string> Statement::OptionalText(int column) const {
+  if (IsNull(column)) return std::nullopt;
+  return Text(column);
+}
+
+Connection::~Connection() {
+  if (db_) sqlite3_close_v2(db_);
+}
+Connection::Connection(Connection&& other) noexcept : db_(std::exchange(other.db_, nullptr)) {}
+Connection& Connection::operator=(Connection&& other) noexcept {
+  if (this != &other) {
+    if (db_) sqlite3_close_v2(db_);
+    db_ = std::exchange(other.db_, nullptr);
+  }
+  return *this;
+}
+
+Result<Connection> Connection::Open(const std::string& path, bool create) {
+  Connection connection;
+  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX | (create ? SQLITE_OPEN_CREATE : 0);
+  if (sqlite3_open_v2(path.c_str(), &connection.db_, flags, nullptr) != SQLITE_OK) {
+    return SqlError(connection.db_, "cannot open catalog '" + path + "'");
+  }
+  sqlite3_busy_timeout(connection.db_, kBusyTimeoutMs);
+  sqlite3_extended_result_codes(connection.db_, 1);
+  MOGRA_TRY(connection.Exec("PRAGMA journal_mode=WAL"));
+  MOGRA_TRY(connection.Exec("PRAGMA synchronous=FULL"));
+  MOGRA_TRY(connection.Exec("PRAGMA foreign_keys=ON"));
+  return connection;
+}
+
+Status Connection::Exec(std::string_view sql) {
+  char* message = nullptr;
+  const std::string text(sql);
+  if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    std::string what = message ? message : sqlite3_errmsg(db_);
+    sqlite3_free(message);
+    return MakeError(ErrorCode::kDatabase, "SQL failed: " + what);
+  }
+  return Status::Ok();
+}
+
+Result<Statement> Connection::Prepare(std::string_view sql) {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) != SQLITE_OK) {
+    return SqlError(db_, "cannot prepare '" + std::string(sql.substr(0, 60)) + "'");
+  }
+  return Statement(db_, stmt);
+}
+
+int64_t Connection::LastInsertId() const { return sqlite3_last_insert_rowid(db_); }
+std::string Connection::ErrorMessage() const { return sqlite3_errmsg(db_); }
+
+Result<Transaction> Transaction::Begin(Connection& connection) {
+  MOGRA_TRY(connection.Exec("BEGIN IMMEDIATE"));
+  return Transaction(&connection);
+}
+
+Transaction::~Transaction() {
+  if (connection_) (void)connection_->Exec("ROLLBACK");
+}
+
+Status Transaction::Commit() {
+  Status status = connection_->Exec("COMMIT");
+  if (status.ok()) connection_ = nullptr;
+  return status;
+}
+
+}  // namespace mogra::sql

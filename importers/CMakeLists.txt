@@ -1,0 +1,8 @@
+add_library(mogra_importers
+  bvh_reader.cpp
+  bvh_import.cpp
+  bvh_writer.cpp
+  gltf_writer.cpp
+  csv_writer.cpp
+)
+target_link_libraries(mogra_importers PUBLIC mogra_core PRIVATE TinyGLTF::TinyGLTF)

@@ -1,0 +1,448 @@
+#include "importers/gltf_writer.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <span>
+#include <sstream>
+#include <string_view>
+
+#include <glm/geometric.hpp>
+
+#include "core/file_io.h"
+#include "core/fk.h"
+
+namespace mogra {
+namespace {
+
+// Bone boxes: thick enough to see on a 1.8 m figure, thin enough not to swallow the hands.
+constexpr float kThicknessPerLength = 0.12f;
+constexpr float kMinThickness = 0.01f;  // metres
+constexpr float kMaxThickness = 0.06f;  // metres
+constexpr float kTipTaper = 0.5f;       // tip width / base width: shows which way a bone points
+constexpr float kMinBoneLength = 1e-6f;  // metres; coincident joints get no box
+constexpr float kLoneBoxSize = 0.02f;    // metres; the box of a skeleton without bones
+
+// Every accessor gets its own tightly packed buffer view in the one GLB buffer.
+struct AccessorSpec {
+  int component_type = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  int type = TINYGLTF_TYPE_SCALAR;
+  size_t count = 0;
+  int target = 0;  // 0 (animation, skin data) or ARRAY_BUFFER / ELEMENT_ARRAY_BUFFER
+  std::vector<double> min, max;
+};
+
+int AddAccessor(tinygltf::Model& model, std::span<const unsigned char> bytes, AccessorSpec spec) {
+  std::vector<unsigned char>& data = model.buffers[0].data;
+  data.resize((data.size() + 3) & ~size_t{3}, 0);  // views start 4-byte aligned
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = data.size();
+  view.byteLength = bytes.size();
+  view.target = spec.target;
+  data.insert(data.end(), bytes.begin(), bytes.end());
+  model.bufferViews.push_back(std::move(view));
+
+  tinygltf::Accessor accessor;
+  accessor.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+  accessor.componentType = spec.component_type;
+  accessor.type = spec.type;
+  accessor.count = spec.count;
+  accessor.minValues = std::move(spec.min);
+  accessor.maxValues = std::move(spec.max);
+  model.accessors.push_back(std::move(accessor));
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+template <class T>
+std::span<const unsigned char> Bytes(const std::vector<T>& values) {
+  return {reinterpret_cast<const unsigned char*>(values.data()), values.size() * sizeof(T)};
+}
+
+// nlohmann::json refuses to serialise invalid UTF-8, and BVH names are often Latin-1.
+std::string ValidUtf8(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    const size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3
+                                        : (lead >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (size_t k = 1; valid && k < length; ++k) {
+      valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    }
+    if (valid) {
+      out.append(text.substr(i, length));
+      i += length;
+    } else {
+      out += "\xEF\xBF\xBD";  // U+FFFD REPLACEMENT CHARACTER
+      ++i;
+    }
+  }
+  return out;
+}
+
+// Rest pose = offsets only, so a joint's global rest transform is a pure translation.
+std::vector<glm::vec3> RestPositions(const Skeleton& skeleton) {
+  std::vector<glm::vec3> rest(skeleton.joint_count());
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+    const int32_t p = skeleton.parent(j);
+    rest[j] = (p < 0 ? glm::vec3(0.0f) : rest[p]) + skeleton.offset(j);
+  }
+  return rest;
+}
+
+void AddJointNodes(tinygltf::Model& model, const Skeleton& skeleton) {
+  const uint32_t n = skeleton.joint_count();
+  model.nodes.resize(n);
+  for (uint32_t j = 0; j < n; ++j) {
+    tinygltf::Node& node = model.nodes[j];
+    node.name = ValidUtf8(skeleton.name(j));
+    const glm::vec3& t = skeleton.offset(j);
+    if (t != glm::vec3(0.0f)) node.translation = {t.x, t.y, t.z};
+    const int32_t p = skeleton.parent(j);
+    if (p >= 0) model.nodes[p].children.push_back(static_cast<int>(j));
+  }
+}
+
+struct MeshData {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<uint16_t> joints;  // four per vertex
+  std::vector<float> weights;    // four per vertex
+  std::vector<uint32_t> indices;
+};
+
+// One flat-shaded quad, wound counter-clockwise seen from outside the convex box.
+void AppendFace(MeshData& mesh, const glm::vec3 (&c)[4], const glm::vec3& box_centre,
+                uint16_t joint) {
+  glm::vec3 normal = glm::normalize(glm::cross(c[1] - c[0], c[2] - c[0]));
+  const glm::vec3 face_centre = 0.25f * (c[0] + c[1] + c[2] + c[3]);
+  const bool flip = glm::dot(normal, face_centre - box_centre) < 0.0f;
+  if (flip) normal = -normal;
+  const auto base = static_cast<uint32_t>(mesh.positions.size());
+  for (int k = 0; k < 4; ++k) {
+    mesh.positions.push_back(c[flip ? 3 - k : k]);
+    mesh.normals.push_back(normal);
+    mesh.joints.insert(mesh.joints.end(), {joint, 0, 0, 0});
+    mesh.weights.insert(mesh.weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+  }
+  mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+}
+
+// A box from `a` to `b` whose square cross-section shrinks from 2·half_a to 2·half_b.
+void AppendTaperedBox(MeshData& mesh, const glm::vec3& a, const glm::vec3& b, float half_a,
+                      float half_b, uint16_t joint) {
+  const glm::vec3 axis = glm::normalize(b - a);
+  const glm::vec3 reference = std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  const glm::vec3 u = glm::normalize(glm::cross(axis, reference));
+  const glm::vec3 v = glm::cross(axis, u);
+  const float su[4] = {1, -1, -1, 1};
+  const float sv[4] = {1, 1, -1, -1};
+  glm::vec3 base[4], tip[4];
+  for (int k = 0; k < 4; ++k) {
+    base[k] = a + half_a * (su[k] * u + sv[k] * v);
+    tip[k] = b + half_b * (su[k] * u + sv[k] * v);
+  }
+  const glm::vec3 centre = 0.5f * (a + b);
+  AppendFace(mesh, base, centre, joint);
+  AppendFace(mesh, tip, centre, joint);
+  for (int k = 0; k < 4; ++k) {
+    const int next = (k + 1) % 4;
+    const glm::vec3 side[4] = {base[k], base[next], tip[next], tip[k]};
+    AppendFace(mesh, side, centre, joint);
+  }
+}
+
+void AppendBone(MeshData& mesh, const glm::vec3& a, const glm::vec3& b, uint16_t joint) {
+  const float length = glm::length(b - a);
+  if (!(length >= kMinBoneLength)) return;
+  const float thickness = std::clamp(kThicknessPerLength * length, kMinThickness, kMaxThickness);
+  AppendTaperedBox(mesh, a, b, 0.5f * thickness, 0.5f * thickness * kTipTaper, joint);
+}
+
+MeshData BuildBoneMesh(const Skeleton& skeleton, std::span<const glm::vec3> rest) {
+  MeshData mesh;
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+    const int32_t p = skeleton.parent(j);
+    if (p >= 0) AppendBone(mesh, rest[p], rest[j], static_cast<uint16_t>(p));
+  }
+  for (const EndSite& site : skeleton.end_sites()) {
+    AppendBone(mesh, rest[site.parent], rest[site.parent] + site.offset,
+               static_cast<uint16_t>(site.parent));
+  }
+  if (mesh.positions.empty()) {
+    const glm::vec3 half_up(0.0f, 0.5f * kLoneBoxSize, 0.0f);
+    const float half = 0.5f * kLoneBoxSize;
+    AppendTaperedBox(mesh, rest[0] - half_up, rest[0] + half_up, half, half, 0);
+  }
+  return mesh;
+}
+
+std::pair<std::vector<double>, std::vector<double>> Bounds(std::span<const glm::vec3> points) {
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+  for (const glm::vec3& p : points) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return {{lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z}};
+}
+
+int AddIndices(tinygltf::Model& model, const std::vector<uint32_t>& indices, size_t vertices) {
+  AccessorSpec spec{.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                    .count = indices.size(),
+                    .target = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER};
+  if (vertices > std::numeric_limits<uint16_t>::max()) return AddAccessor(model, Bytes(indices), spec);
+  const std::vector<uint16_t> narrow(indices.begin(), indices.end());
+  spec.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  return AddAccessor(model, Bytes(narrow), spec);
+}
+
+tinygltf::Primitive AddPrimitive(tinygltf::Model& model, const MeshData& mesh) {
+  const size_t n = mesh.positions.size();
+  auto [lo, hi] = Bounds(mesh.positions);
+  const int vertex = TINYGLTF_TARGET_ARRAY_BUFFER;
+  tinygltf::Primitive primitive;
+  primitive.mode = TINYGLTF_MODE_TRIANGLES;
+  primitive.attributes["POSITION"] = AddAccessor(
+      model, Bytes(mesh.positions),
+      {.type = TINYGLTF_TYPE_VEC3, .count = n, .target = vertex, .min = lo, .max = hi});
+  primitive.attributes["NORMAL"] = AddAccessor(
+      model, Bytes(mesh.normals), {.type = TINYGLTF_TYPE_VEC3, .count = n, .target = vertex});
+  primitive.attributes["JOINTS_0"] =
+      AddAccessor(model, Bytes(mesh.joints),
+                  {.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                   .type = TINYGLTF_TYPE_VEC4,
+                   .count = n,
+                   .target = vertex});
+  primitive.attributes["WEIGHTS_0"] = AddAccessor(
+      model, Bytes(mesh.weights), {.type = TINYGLTF_TYPE_VEC4, .count = n, .target = vertex});
+  primitive.indices = AddIndices(model, mesh.indices, n);
+  primitive.material = 0;
+  return primitive;
+}
+
+// A neutral matte grey: the mesh is a stand-in, it should not look like a finished asset.
+void AddMaterial(tinygltf::Model& model) {
+  tinygltf::Material material;
+  material.name = "bones";
+  material.pbrMetallicRoughness.baseColorFactor = {0.72, 0.72, 0.75, 1.0};
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 0.8;
+  model.materials.push_back(std::move(material));
+}
+
+// Inverse bind matrices: the inverse of a pure translation, exactly representable.
+int AddInverseBindMatrices(tinygltf::Model& model, std::span<const glm::vec3> rest) {
+  std::vector<float> matrices;
+  matrices.reserve(rest.size() * 16);
+  for (const glm::vec3& g : rest) {
+    // Column-major, as glTF stores MAT4.
+    matrices.insert(matrices.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -g.x, -g.y, -g.z, 1});
+  }
+  return AddAccessor(model, Bytes(matrices), {.type = TINYGLTF_TYPE_MAT4, .count = rest.size()});
+}
+
+void AddSkinnedMeshAndScene(tinygltf::Model& model, const Skeleton& skeleton,
+                            const std::string& name) {
+  const std::vector<glm::vec3> rest = RestPositions(skeleton);
+  AddMaterial(model);
+  tinygltf::Mesh mesh;
+  mesh.name = "bones";
+  mesh.primitives.push_back(AddPrimitive(model, BuildBoneMesh(skeleton, rest)));
+  model.meshes.push_back(std::move(mesh));
+
+  tinygltf::Skin skin;
+  skin.name = "skeleton";
+  skin.skeleton = 0;
+  skin.inverseBindMatrices = AddInverseBindMatrices(model, rest);
+  skin.joints.resize(skeleton.joint_count());
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) skin.joints[j] = static_cast<int>(j);
+  model.skins.push_back(std::move(skin));
+
+  // Not a child of a joint: a skinned mesh ignores its parents' transforms.
+  tinygltf::Node mesh_node;
+  mesh_node.name = "bones";
+  mesh_node.mesh = 0;
+  mesh_node.skin = 0;
+  model.nodes.push_back(std::move(mesh_node));
+
+  tinygltf::Node root;
+  root.name = name;
+  root.children = {0, static_cast<int>(model.nodes.size() - 1)};
+  model.nodes.push_back(std::move(root));
+  tinygltf::Scene scene;
+  scene.name = name;
+  scene.nodes = {static_cast<int>(model.nodes.size() - 1)};
+  model.scenes.push_back(std::move(scene));
+  model.defaultScene = 0;
+}
+
+Result<int> AddTimes(tinygltf::Model& model, const Motion& motion) {
+  const uint32_t frames = motion.frame_count();
+  if (frames > 1 && !(motion.frame_time() > 0.0 && std::isfinite(motion.frame_time()))) {
+    return MakeError(ErrorCode::kInvalidInput, "glTF export needs a positive frame time");
+  }
+  std::vector<float> times(frames);
+  for (uint32_t f = 0; f < frames; ++f) {
+    times[f] = static_cast<float>(f * motion.frame_time());
+    // glTF key times must strictly increase; float32 runs out of resolution on very long takes.
+    if (f > 0 && !(times[f] > times[f - 1])) {
+      return MakeError(ErrorCode::kUnsupported,
+                       "glTF export: frame " + std::to_string(f) +
+                           " has the same 32-bit float time as the previous frame");
+    }
+  }
+  return AddAccessor(model, Bytes(times),
+                     {.count = frames, .min = {times.front()}, .max = {times.back()}});
+}
+
+void AddChannel(tinygltf::Animation& animation, int input, int output, int node,
+                const char* path) {
+  tinygltf::AnimationSampler sampler;
+  sampler.input = input;
+  sampler.output = output;
+  sampler.interpolation = "LINEAR";
+  animation.samplers.push_back(std::move(sampler));
+  tinygltf::AnimationChannel channel;
+  channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+  channel.target_node = node;
+  channel.target_path = path;
+  animation.channels.push_back(std::move(channel));
+}
+
+// Unit quaternions whose sign follows the previous frame, so LINEAR interpolation (which does
+// not take the short way by itself in every viewer) never swings the long way round.
+Result<int> AddRotations(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
+                         uint32_t joint) {
+  std::vector<float> values;
+  values.reserve(static_cast<size_t>(motion.frame_count()) * 4);
+  glm::quat previous(1.0f, 0.0f, 0.0f, 0.0f);
+  for (uint32_t f = 0; f < motion.frame_count(); ++f) {
+    glm::quat q = LocalRotation(skeleton, joint, motion.frame(f));
+    const float length = glm::length(q);
+    if (!(length > 0.0f) || !std::isfinite(length)) {
+      return MakeError(ErrorCode::kInvalidInput, "glTF export: joint '" + skeleton.name(joint) +
+                                                     "' has a non-finite rotation at frame " +
+                                                     std::to_string(f));
+    }
+    q /= length;
+    if (f > 0 && glm::dot(q, previous) < 0.0f) q = -q;
+    previous = q;
+    values.insert(values.end(), {q.x, q.y, q.z, q.w});
+  }
+  return AddAccessor(model, Bytes(values),
+                     {.type = TINYGLTF_TYPE_VEC4, .count = motion.frame_count()});
+}
+
+Result<int> AddTranslations(tinygltf::Model& model, const Skeleton& skeleton,
+                            const Motion& motion, uint32_t joint) {
+  std::vector<float> values;
+  values.reserve(static_cast<size_t>(motion.frame_count()) * 3);
+  for (uint32_t f = 0; f < motion.frame_count(); ++f) {
+    const glm::vec3 t = LocalTranslation(skeleton, joint, motion.frame(f));
+    if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z)) {
+      return MakeError(ErrorCode::kInvalidInput, "glTF export: joint '" + skeleton.name(joint) +
+                                                     "' has a non-finite position at frame " +
+                                                     std::to_string(f));
+    }
+    values.insert(values.end(), {t.x, t.y, t.z});
+  }
+  return AddAccessor(model, Bytes(values),
+                     {.type = TINYGLTF_TYPE_VEC3, .count = motion.frame_count()});
+}
+
+Status AddAnimation(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
+                    const std::string& name) {
+  if (motion.frame_count() == 0) return Status::Ok();  // an accessor cannot be empty
+  Result<int> times = AddTimes(model, motion);
+  MOGRA_TRY(times);
+  tinygltf::Animation animation;
+  animation.name = name;
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+    Result<int> rotations = AddRotations(model, skeleton, motion, j);
+    MOGRA_TRY(rotations);
+    AddChannel(animation, *times, *rotations, static_cast<int>(j), "rotation");
+    if (!skeleton.channels(j).has_position()) continue;
+    Result<int> translations = AddTranslations(model, skeleton, motion, j);
+    MOGRA_TRY(translations);
+    AddChannel(animation, *times, *translations, static_cast<int>(j), "translation");
+  }
+  model.animations.push_back(std::move(animation));
+  return Status::Ok();
+}
+
+Status CheckInputs(const Skeleton& skeleton, const Motion& motion) {
+  if (skeleton.joint_count() == 0) {
+    return MakeError(ErrorCode::kInvalidInput, "glTF export: the skeleton has no joints");
+  }
+  if (motion.channel_count() != skeleton.channel_count()) {
+    return MakeError(ErrorCode::kInvalidInput,
+                     "glTF export: the motion has " + std::to_string(motion.channel_count()) +
+                         " channels but the skeleton " + std::to_string(skeleton.channel_count()));
+  }
+  // JOINTS_0 is written as UNSIGNED_SHORT.
+  if (skeleton.joint_count() > std::numeric_limits<uint16_t>::max()) {
+    return MakeError(ErrorCode::kUnsupported, "glTF export supports at most 65535 joints");
+  }
+  return Status::Ok();
+}
+
+Result<std::string> SerializeGlb(tinygltf::Model& model) {
+  std::vector<unsigned char>& data = model.buffers[0].data;
+  data.resize((data.size() + 3) & ~size_t{3}, 0);
+  // GLB chunk lengths are 32-bit; leave room for the JSON chunk and headers.
+  if (data.size() > std::numeric_limits<uint32_t>::max() / 2) {
+    return MakeError(ErrorCode::kUnsupported, "glTF export: the take is too large for a .glb");
+  }
+  // tinygltf reports failures through nlohmann::json exceptions; none may leave this module.
+  try {
+    std::ostringstream stream(std::ios::out | std::ios::binary);
+    tinygltf::TinyGLTF writer;
+    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/false,
+                                       /*writeBinary=*/true) ||
+        !stream) {
+      return MakeError(ErrorCode::kInternal, "glTF export: tinygltf could not write the model");
+    }
+    return std::move(stream).str();
+  } catch (const std::exception& e) {
+    return MakeError(ErrorCode::kInternal, std::string("glTF export: ") + e.what());
+  }
+}
+
+Result<std::string> BuildGlb(const Skeleton& skeleton, const Motion& motion,
+                             const GltfOptions& options) {
+  MOGRA_TRY(CheckInputs(skeleton, motion));
+  tinygltf::Model model;
+  model.asset.generator = "mogra";
+  model.asset.version = "2.0";
+  model.buffers.emplace_back();
+  const std::string name = ValidUtf8(options.name);
+  AddJointNodes(model, skeleton);
+  AddSkinnedMeshAndScene(model, skeleton, name);
+  MOGRA_TRY(AddAnimation(model, skeleton, motion, name));
+  return SerializeGlb(model);
+}
+
+}  // namespace
+
+Result<std::vector<unsigned char>> WriteGlb(const Skeleton& skeleton, const Motion& motion,
+                                            const GltfOptions& options) {
+  Result<std::string> glb = BuildGlb(skeleton, motion, options);
+  if (!glb) return glb.error();
+  return std::vector<unsigned char>(glb->begin(), glb->end());
+}
+
+Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Motion& motion,
+                     const GltfOptions& options) {
+  Result<std::string> glb = BuildGlb(skeleton, motion, options);
+  if (!glb) return glb.error();
+  return WriteFileAtomically(path, *glb);
+}
+
+}  // namespace mogra

@@ -1,0 +1,131 @@
+#include "tests/support/test_support.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace mogra::test {
+
+std::filesystem::path SamplesDir() {
+  if (const char* env = std::getenv("MOGRA_SAMPLES"); env && *env) return env;
+  return std::filesystem::path(__FILE__).parent_path() / "../../../shared/mocap";
+}
+
+std::vector<std::filesystem::path> SampleBvhFiles() {
+  std::vector<std::filesystem::path> files;
+  const auto root = SamplesDir();
+  if (!std::filesystem::is_directory(root)) return files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".bvh") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string MograBinary() {
+  if (const char* env = std::getenv("MOGRA_BIN"); env && *env) return env;
+  return "mogra";
+}
+
+TempDir::TempDir() {
+  std::random_device device;
+  const auto base = std::filesystem::temp_directory_path();
+  for (;;) {
+    path_ = base / ("mogra-test-" + std::to_string(::getpid()) + "-" + std::to_string(device()));
+    if (std::filesystem::create_directory(path_)) break;
+  }
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::string ReadTextFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+std::string TinyBvh(int frames) {
+  std::string text =
+      "HIERARCHY\n"
+      "ROOT Hips\n"
+      "{\n"
+      "\tOFFSET 0 0 0\n"
+      "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "\tJOINT Chest\n"
+      "\t{\n"
+      "\t\tOFFSET 0 20 0\n"
+      "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\tJOINT Head\n"
+      "\t\t{\n"
+      "\t\t\tOFFSET 0 30 0\n"
+      "\t\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\t\tEnd Site\n"
+      "\t\t\t{\n"
+      "\t\t\t\tOFFSET 0 15 0\n"
+      "\t\t\t}\n"
+      "\t\t}\n"
+      "\t}\n"
+      "\tJOINT LeftUpLeg\n"
+      "\t{\n"
+      "\t\tOFFSET 10 0 0\n"
+      "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\tJOINT LeftLeg\n"
+      "\t\t{\n"
+      "\t\t\tOFFSET 0 -45 0\n"
+      "\t\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\t\tJOINT LeftFoot\n"
+      "\t\t\t{\n"
+      "\t\t\t\tOFFSET 0 -45 0\n"
+      "\t\t\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\t\t\tEnd Site\n"
+      "\t\t\t\t{\n"
+      "\t\t\t\t\tOFFSET 0 -5 12\n"
+      "\t\t\t\t}\n"
+      "\t\t\t}\n"
+      "\t\t}\n"
+      "\t}\n"
+      "\tJOINT RightUpLeg\n"
+      "\t{\n"
+      "\t\tOFFSET -10 0 0\n"
+      "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\tJOINT RightLeg\n"
+      "\t\t{\n"
+      "\t\t\tOFFSET 0 -45 0\n"
+      "\t\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\t\tJOINT RightFoot\n"
+      "\t\t\t{\n"
+      "\t\t\t\tOFFSET 0 -45 0\n"
+      "\t\t\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\t\t\tEnd Site\n"
+      "\t\t\t\t{\n"
+      "\t\t\t\t\tOFFSET 0 -5 12\n"
+      "\t\t\t\t}\n"
+      "\t\t\t}\n"
+      "\t\t}\n"
+      "\t}\n"
+      "}\n"
+      "MOTION\n";
+  text += "Frames: " + std::to_string(frames) + "\nFrame Time: 0.0333333\n";
+  // 6 + 7 × 3 = 27 channels.
+  for (int f = 0; f < frames; ++f) {
+    text += std::to_string(f * 2) + " 100 " + std::to_string(f * 5);
+    for (int c = 3; c < 27; ++c) text += " " + std::to_string((c * 7 + f * 3) % 40 - 20) + ".5";
+    text += "\n";
+  }
+  return text;
+}
+
+}  // namespace mogra::test

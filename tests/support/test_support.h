@@ -1,0 +1,37 @@
+// Helpers shared by the test suites: the sample corpus, temporary directories, small BVH files.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace mogra::test {
+
+// $MOGRA_SAMPLES (set by CTest), or ../shared/mocap next to the source tree.
+std::filesystem::path SamplesDir();
+// Every *.bvh under the sample corpus, sorted; empty when the corpus is missing.
+std::vector<std::filesystem::path> SampleBvhFiles();
+// The `mogra` executable ($MOGRA_BIN, set by CTest).
+std::string MograBinary();
+
+// A fresh directory under the system temp dir, removed when the object dies.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void WriteTextFile(const std::filesystem::path& path, const std::string& text);
+std::string ReadTextFile(const std::filesystem::path& path);
+
+// A small valid BVH: Hips (6 channels) → Chest → Head, LeftLeg → LeftFoot, in centimetres.
+std::string TinyBvh(int frames = 3);
+
+}  // namespace mogra::test
