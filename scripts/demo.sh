@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The main flow on the sample corpus: create demo.mogra, import every BVH, list the takes,
+# export one take to BVH and glTF, verify the database.
+set -euo pipefail
+
+mogra=${MOGRA:-build/release/bin/mogra}
+samples=${MOGRA_SAMPLES:-../shared/mocap}
+db=${DEMO_DB:-demo.mogra}
+out=${DEMO_OUT:-demo-out}
+
+if [[ ! -d "$samples" ]]; then
+  echo "demo: no sample corpus at '$samples' (set MOGRA_SAMPLES)" >&2
+  exit 1
+fi
+
+step() { printf '\n== %s\n' "$*"; }
+
+rm -rf "$db" "$out"
+mkdir -p "$out"
+
+step "mogra init $db"
+"$mogra" init "$db"
+
+step "mogra --db $db import $samples"
+"$mogra" --db "$db" import "$samples"
+
+step "mogra --db $db takes"
+"$mogra" --db "$db" takes
+
+# The first CMU take: a basketball dribble.
+take=$("$mogra" --db "$db" takes --json | python3 -c '
+import json, sys
+takes = json.load(sys.stdin)
+cmu = [t for t in takes if t["unit"] == "cmu"]
+print((cmu or takes)[0]["ref"])')
+
+step "mogra --db $db info $take"
+"$mogra" --db "$db" info "$take" | head -n 12
+
+step "mogra --db $db export $take --format bvh --units original -o $out/take.bvh"
+"$mogra" --db "$db" export "$take" --format bvh --units original -o "$out/take.bvh"
+
+step "mogra --db $db export $take --format gltf -o $out/take.glb"
+"$mogra" --db "$db" export "$take" --format gltf -o "$out/take.glb"
+
+step "mogra --db $db check"
+"$mogra" --db "$db" check
+
+ls -l "$out"

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Installs the Debian packages mogra needs, only those that are missing.
+#   scripts/install-deps.sh          build and run (make demo)
+#   scripts/install-deps.sh --test   also what the test suite uses (make test)
+set -euo pipefail
+
+build_packages=(
+  build-essential cmake pkg-config
+  libglm-dev libflann-dev libopenexr-dev libtinygltf-dev libstb-dev libsqlite3-dev
+  nlohmann-json3-dev libcli11-dev libgtest-dev
+  libssl-dev   # SHA-256 of source files and stored data (OpenSSL's libcrypto)
+)
+test_packages=(
+  nodejs        # runs the Khronos glTF validator (npm gltf-validator)
+  blender       # imports our .glb and .bvh exports headless: the independent check
+  sqlite3       # CLI tests inspect the catalog with it
+)
+
+packages=("${build_packages[@]}")
+if [[ "${1:-}" == "--test" ]]; then packages+=("${test_packages[@]}"); fi
+command -v npm >/dev/null 2>&1 || { [[ "${1:-}" == "--test" ]] && packages+=(npm); }
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$package")
+  fi
+done
+
+if ((${#missing[@]} > 0)); then
+  echo "install-deps: installing ${missing[*]}" >&2
+  if [[ $(id -u) -ne 0 ]]; then
+    if command -v sudo >/dev/null 2>&1; then SUDO=sudo; else
+      echo "install-deps: need root to install: ${missing[*]}" >&2
+      exit 1
+    fi
+  else
+    SUDO=
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+if [[ "${1:-}" == "--test" ]]; then
+  "$(dirname "$0")/install-node-tools.sh"
+fi
