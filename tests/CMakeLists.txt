@@ -8,13 +8,20 @@ else()
 endif()
 set(MOGRA_SAMPLES "${MOGRA_SAMPLES_DEFAULT}" CACHE PATH "Sample motion-capture corpus")
 
-# mogra_test(NAME SOURCES... LIBS ...): one GoogleTest executable, tests discovered by CTest.
+# mogra_test(NAME SOURCES... LIBS ... [LABELS ...]): one GoogleTest executable whose tests CTest
+# discovers. LABELS defaults to "unit" (the set the sanitizer build runs); slow end-to-end suites
+# say "integration".
 function(mogra_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE mogra_test_support ${ARG_LIBS} GTest::gtest_main)
+  add_dependencies(${name} mogra)
   gtest_discover_tests(${name}
     PROPERTIES ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES};MOGRA_BIN=$<TARGET_FILE:mogra>"
+               LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -118,12 +118,20 @@ std::string TinyBvh(int frames) {
       "\t}\n"
       "}\n"
       "MOTION\n";
-  text += "Frames: " + std::to_string(frames) + "\nFrame Time: 0.0333333\n";
-  // 6 + 7 × 3 = 27 channels.
+  text += "Frames: ";
+  text += std::to_string(frames);
+  text += "\nFrame Time: 0.0333333\n";
+  // 6 + 8 × 3 = 30 channels.
   for (int f = 0; f < frames; ++f) {
-    text += std::to_string(f * 2) + " 100 " + std::to_string(f * 5);
-    for (int c = 3; c < 27; ++c) text += " " + std::to_string((c * 7 + f * 3) % 40 - 20) + ".5";
-    text += "\n";
+    text += std::to_string(f * 2);
+    text += " 100 ";
+    text += std::to_string(f * 5);
+    for (int c = 3; c < 30; ++c) {
+      text += ' ';
+      text += std::to_string((c * 7 + f * 3) % 40 - 20);
+      text += ".5";
+    }
+    text += '\n';
   }
   return text;
 }

@@ -31,7 +31,8 @@ class TempDir {
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);
 std::string ReadTextFile(const std::filesystem::path& path);
 
-// A small valid BVH: Hips (6 channels) → Chest → Head, LeftLeg → LeftFoot, in centimetres.
+// A small valid BVH in centimetres: Hips (6 channels) → Chest → Head, and two legs
+// (UpLeg → Leg → Foot); 9 joints, 30 channels, 3 end sites.
 std::string TinyBvh(int frames = 3);
 
 }  // namespace mogra::test

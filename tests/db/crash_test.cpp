@@ -1,0 +1,172 @@
+// Crash consistency and concurrency, with real `mogra` processes.
+//
+// An import is killed (SIGKILL) at each named step of the commit protocol and at random moments;
+// afterwards `mogra check` must find nothing but orphan files, `check --repair` must clean them,
+// and a new import must complete. Two imports into one database at once must both succeed.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "tests/support/test_support.h"
+
+extern char** environ;
+
+namespace mogra {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  bool killed = false;  // ended by SIGKILL
+  int exit_code = -1;
+  std::string out;
+};
+
+// Runs `args` with extra environment entries; kills it after `kill_after` when given.
+Outcome RunProcess(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
+            std::optional<std::chrono::microseconds> kill_after = std::nullopt) {
+  const fs::path out_file = fs::temp_directory_path() / ("mogra-crash-out-" + std::to_string(::getpid()));
+  std::vector<std::string> environment;
+  for (char** e = environ; *e; ++e) environment.emplace_back(*e);
+  environment.insert(environment.end(), env.begin(), env.end());
+  std::vector<char*> argv, envp;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  for (const auto& e : environment) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  EXPECT_EQ(spawned, 0) << args[0];
+  if (kill_after) {
+    std::this_thread::sleep_for(*kill_after);
+    ::kill(pid, SIGKILL);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  Outcome outcome;
+  outcome.killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  outcome.out = test::ReadTextFile(out_file);
+  fs::remove(out_file);
+  return outcome;
+}
+
+class CrashTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // The real corpus when present (realistic sizes and counts), else generated files.
+    inputs_ = test::SamplesDir().string();
+    if (!fs::is_directory(inputs_)) {
+      fs::create_directories(dir_ / "gen");
+      for (int i = 0; i < 40; ++i) test::WriteTextFile(dir_ / "gen" / (std::to_string(i) + ".bvh"), test::TinyBvh(200 + i));
+      inputs_ = (dir_ / "gen").string();
+    }
+  }
+  std::string NewDatabase(const std::string& name) {
+    const std::string db = (dir_ / name).string();
+    EXPECT_EQ(RunProcess({test::MograBinary(), "init", db}).exit_code, 0);
+    return db;
+  }
+  Outcome Import(const std::string& db, const std::vector<std::string>& env = {},
+                 std::optional<std::chrono::microseconds> kill_after = std::nullopt) {
+    return RunProcess({test::MograBinary(), "--db", db, "import", inputs_, "--jobs", "2"}, env, kill_after);
+  }
+  // After a crash: only orphan files may be wrong, repair removes them, the catalog stays usable.
+  void ExpectConsistentAfterCrash(const std::string& db, const std::string& what) {
+    const Outcome check = RunProcess({test::MograBinary(), "--db", db, "check", "--json"});
+    ASSERT_TRUE(check.exit_code == 0 || check.exit_code == 1) << what << "\n" << check.out;
+    const auto report = nlohmann::json::parse(check.out.substr(check.out.find('{')));
+    for (const auto& issue : report["issues"]) {
+      EXPECT_EQ(issue["kind"], "orphan-file") << what << ": " << issue.dump();
+    }
+    const Outcome repair = RunProcess({test::MograBinary(), "--db", db, "check", "--repair"});
+    EXPECT_EQ(repair.exit_code, 0) << what << "\n" << repair.out;
+    const Outcome clean = RunProcess({test::MograBinary(), "--db", db, "check"});
+    EXPECT_EQ(clean.exit_code, 0) << what << "\n" << clean.out;
+    EXPECT_NE(clean.out.find("consistent"), std::string::npos) << clean.out;
+  }
+  size_t TakeCount(const std::string& db) {
+    const Outcome takes = RunProcess({test::MograBinary(), "--db", db, "takes", "--json"});
+    return nlohmann::json::parse(takes.out).size();
+  }
+
+  test::TempDir dir_;
+  std::string inputs_;
+};
+
+TEST_F(CrashTest, KillAtEveryStepOfTheCommitProtocol) {
+  size_t expected_takes = 0;
+  {
+    const std::string db = NewDatabase("reference.mogra");
+    ASSERT_EQ(Import(db).exit_code, 0);
+    expected_takes = TakeCount(db);
+    ASSERT_GT(expected_takes, 0u);
+  }
+  for (const char* point : {"exr-written", "renamed", "before-commit", "after-commit"}) {
+    const std::string db = NewDatabase(std::string("at-") + point + ".mogra");
+    const Outcome crashed = Import(db, {std::string("MOGRA_CRASH_AT=") + point});
+    ASSERT_TRUE(crashed.killed) << point << ": the crash point was not reached\n" << crashed.out;
+    ExpectConsistentAfterCrash(db, point);
+    // The interrupted import resumes: what committed stays, the rest is imported now.
+    const Outcome resumed = Import(db);
+    EXPECT_EQ(resumed.exit_code, 0) << point << "\n" << resumed.out;
+    EXPECT_EQ(TakeCount(db), expected_takes) << point;
+    ExpectConsistentAfterCrash(db, std::string(point) + " then resumed");
+  }
+}
+
+TEST_F(CrashTest, KillAtRandomMoments) {
+  // How long a whole import takes here, to spread the kills over it.
+  const std::string timing_db = NewDatabase("timing.mogra");
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(Import(timing_db).exit_code, 0);
+  const auto full = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
+  const size_t expected_takes = TakeCount(timing_db);
+
+  std::mt19937 random(20261213);
+  std::uniform_int_distribution<int64_t> delay(0, full.count());
+  int killed = 0;
+  for (int run = 0; run < 24; ++run) {
+    const std::string db = NewDatabase("random-" + std::to_string(run) + ".mogra");
+    const auto kill_after = std::chrono::microseconds(delay(random));
+    const Outcome outcome = Import(db, {}, kill_after);
+    killed += outcome.killed;
+    ExpectConsistentAfterCrash(db, "run " + std::to_string(run) + " killed after " +
+                                       std::to_string(kill_after.count()) + " us");
+    EXPECT_EQ(Import(db).exit_code, 0);
+    EXPECT_EQ(TakeCount(db), expected_takes);
+  }
+  EXPECT_GE(killed, 20) << "most runs must be killed mid-import for the test to mean anything";
+}
+
+TEST_F(CrashTest, TwoProcessesImportIntoOneDatabaseAtOnce) {
+  const std::string db = NewDatabase("shared.mogra");
+  Outcome first, second;
+  std::thread a([&] { first = Import(db); });
+  std::thread b([&] { second = Import(db); });
+  a.join();
+  b.join();
+  EXPECT_EQ(first.exit_code, 0) << first.out;
+  EXPECT_EQ(second.exit_code, 0) << second.out;
+  const std::string reference = NewDatabase("single.mogra");
+  ASSERT_EQ(Import(reference).exit_code, 0);
+  EXPECT_EQ(TakeCount(db), TakeCount(reference));  // each file once, whoever got there first
+  const Outcome check = RunProcess({test::MograBinary(), "--db", db, "check"});
+  EXPECT_EQ(check.exit_code, 0) << check.out;
+}
+
+}  // namespace
+}  // namespace mogra

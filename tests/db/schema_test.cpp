@@ -1,0 +1,110 @@
+// Catalog migrations: an old catalog upgrades with its data, a newer one is refused.
+#include <gtest/gtest.h>
+
+#include "db/library.h"
+#include "db/schema.h"
+#include "db/sqlite.h"
+#include "tests/support/test_support.h"
+
+namespace mogra {
+namespace {
+
+std::string CatalogAtVersion(const test::TempDir& dir, int version) {
+  const std::string db = (dir / "old.mogra").string();
+  std::filesystem::create_directories(db + "/takes");
+  auto connection = sql::Connection::Open(db + "/catalog.sqlite", true);
+  EXPECT_TRUE(connection.ok());
+  EXPECT_TRUE(Migrate(*connection, version).ok());
+  return db;
+}
+
+int64_t Count(sql::Connection& connection, const std::string& query) {
+  auto statement = connection.Prepare(query);
+  EXPECT_TRUE(statement.ok()) << query;
+  EXPECT_TRUE(statement->Step().ok());
+  return statement->Int(0);
+}
+
+TEST(Schema, FreshCatalogIsAtTheLatestVersion) {
+  test::TempDir dir;
+  auto library = Library::Create((dir / "a.mogra").string());
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  auto version = ReadSchemaVersion(library->connection());
+  ASSERT_TRUE(version.ok());
+  EXPECT_EQ(*version, LatestSchemaVersion());
+  EXPECT_GE(LatestSchemaVersion(), 3);
+  EXPECT_EQ(Count(library->connection(), "SELECT count(*) FROM schema_version"), LatestSchemaVersion());
+}
+
+TEST(Schema, VersionOneCatalogMigratesKeepingItsRows) {
+  test::TempDir dir;
+  const std::string db = CatalogAtVersion(dir, 1);
+  {
+    auto connection = sql::Connection::Open(db + "/catalog.sqlite", false);
+    ASSERT_TRUE(connection.ok());
+    EXPECT_EQ(*ReadSchemaVersion(*connection), 1);
+    ASSERT_TRUE(connection->Exec(
+        "INSERT INTO skeletons (id, hash, root_name, joint_count, channel_count, definition) "
+        "VALUES (1, 'h', 'Hips', 1, 6, '{}');"
+        "INSERT INTO takes (name, source_path, sha256, source_bytes, skeleton_id, frames, frame_time, unit, "
+        "unit_scale, unit_method, data_sha256, exr_bytes) "
+        "VALUES ('old', '/x.bvh', 's', 10, 1, 120, 0.01, 'cm', 0.01, 'test', 'd', 0)").ok());
+    // Version 1 has no clips table yet.
+    EXPECT_FALSE(connection->Exec("SELECT * FROM clips").ok());
+  }
+  auto library = Library::Open(db);
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  EXPECT_EQ(*ReadSchemaVersion(library->connection()), LatestSchemaVersion());
+  auto takes = library->ListTakes();
+  ASSERT_TRUE(takes.ok());
+  ASSERT_EQ(takes->size(), 1u);
+  EXPECT_EQ(takes->front().name, "old");
+  EXPECT_EQ(takes->front().frames, 120u);
+
+  // Migration 2's clips table and its range trigger, migration 3's revision counter.
+  auto& connection = library->connection();
+  const int64_t revision = *library->CatalogRevision();
+  ASSERT_TRUE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, 0, 60, 'walk')").ok());
+  EXPECT_EQ(*library->CatalogRevision(), revision + 1);
+  const Status past_end = connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, 100, 121, 'walk')");
+  ASSERT_FALSE(past_end.ok());
+  EXPECT_NE(past_end.error().message.find("clip ends after the last frame"), std::string::npos);
+  EXPECT_FALSE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, 10, 10, 'walk')").ok());
+  EXPECT_FALSE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol, status) VALUES (1, 0, 5, 'walk', 'maybe')").ok());
+  // Foreign keys are enforced.
+  EXPECT_FALSE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (99, 0, 5, 'walk')").ok());
+  EXPECT_EQ(Count(connection, "SELECT count(*) FROM clips"), 1);
+}
+
+TEST(Schema, NewerCatalogIsRefused) {
+  test::TempDir dir;
+  const std::string db = CatalogAtVersion(dir, LatestSchemaVersion());
+  {
+    auto connection = sql::Connection::Open(db + "/catalog.sqlite", false);
+    ASSERT_TRUE(connection->Exec("INSERT INTO schema_version (version) VALUES (999)").ok());
+  }
+  auto library = Library::Open(db);
+  ASSERT_FALSE(library.ok());
+  EXPECT_NE(library.error().message.find("schema version 999 is newer"), std::string::npos) << library.error().message;
+}
+
+TEST(Schema, MigratingTwiceIsANoOp) {
+  test::TempDir dir;
+  const std::string db = CatalogAtVersion(dir, LatestSchemaVersion());
+  auto connection = sql::Connection::Open(db + "/catalog.sqlite", false);
+  ASSERT_TRUE(Migrate(*connection).ok());
+  EXPECT_EQ(Count(*connection, "SELECT count(*) FROM schema_version"), LatestSchemaVersion());
+}
+
+TEST(Schema, CatalogUsesWalAndForeignKeys) {
+  test::TempDir dir;
+  auto library = Library::Create((dir / "a.mogra").string());
+  ASSERT_TRUE(library.ok());
+  auto mode = library->connection().Prepare("PRAGMA journal_mode");
+  ASSERT_TRUE(mode->Step().ok());
+  EXPECT_EQ(mode->Text(0), "wal");
+  EXPECT_EQ(Count(library->connection(), "PRAGMA foreign_keys"), 1);
+}
+
+}  // namespace
+}  // namespace mogra
