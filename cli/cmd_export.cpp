@@ -1,5 +1,6 @@
 // export take:<id> --format bvh|gltf|csv -o FILE
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "cli/context.h"
@@ -60,6 +61,11 @@ int RunExport(const Context& context, const ExportArgs& args) {
   }
   auto take = library->LoadTake(*id, first, end);
   if (!take) return ReportError(take.error());
+  // Like most exporters, create the output's folder when it is missing.
+  if (const auto parent = std::filesystem::path(args.output).parent_path(); !parent.empty()) {
+    std::error_code ignored;  // a failure shows up as the write's own error, with the path
+    std::filesystem::create_directories(parent, ignored);
+  }
   Status written;
   if (args.format == "bvh") {
     written = WriteBvhFile(args.output, take->skeleton, take->motion, metres_per_unit);

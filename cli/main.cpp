@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   using namespace mogra::cli;
   CLI::App app{"mogra: motion-capture database, annotation and synthesis (Motion Grammars, EG 2016)", "mogra"};
   app.set_version_flag("--version", "mogra 0.1.0");
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   Context context;
   app.add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)");
   RegisterTakeCommands(app, context);
@@ -42,5 +42,10 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitUsage;
   }
-  return context.run ? context.run() : kExitUsage;
+  if (!context.run) {
+    std::fprintf(stderr, "mogra: error: a command is required: init, import, takes, info, export, check "
+                         "(mogra --help)\n");
+    return kExitUsage;
+  }
+  return context.run();
 }

@@ -73,7 +73,7 @@ Status WriteFileAtomically(const std::string& path, std::string_view contents) {
   const std::string temp = directory + "/." + target.filename().string() + TempSuffix();
   {
     FileDescriptor file{::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644)};
-    if (file.fd < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot create", temp));
+    if (file.fd < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot write", path));
     size_t done = 0;
     while (done < contents.size()) {
       const ssize_t put = ::write(file.fd, contents.data() + done, contents.size() - done);
