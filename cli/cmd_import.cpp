@@ -16,7 +16,7 @@ struct ImportArgs {
   std::vector<std::string> inputs;
   std::string scale, performer, session;
   unsigned jobs = 0;
-  int zip_level = 4;
+  int zip_level = 1;
   bool all_or_nothing = false;
   bool json = false;
 };
@@ -112,7 +112,7 @@ void RegisterImportCommand(CLI::App& app, Context& context) {
   import->add_option("--scale", args->scale,
                      "File unit: m, cm, mm, in, ft, cmu (CMU ASF unit) or metres per unit; detected when absent");
   import->add_option("--jobs,-j", args->jobs, "Parallel workers (default: all cores)");
-  import->add_option("--zip-level", args->zip_level, "OpenEXR ZIP compression level, 1 (fast) to 9 (small)")
+  import->add_option("--zip-level", args->zip_level, "OpenEXR ZIP compression level, 1 (fast, the default) to 9 (smallest)")
       ->check(CLI::Range(1, 9));
   import->add_flag("--all-or-nothing", args->all_or_nothing, "Import nothing if any file fails");
   import->add_flag("--json", args->json, "Print the per-file report as JSON");

@@ -66,6 +66,13 @@ Status SyncDirectory(const std::string& directory) {
   return Status::Ok();
 }
 
+Status SyncFilesystem(const std::string& path) {
+  FileDescriptor any{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (any.fd < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot open", path));
+  if (::syncfs(any.fd) != 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot syncfs", path));
+  return Status::Ok();
+}
+
 Status WriteFileAtomically(const std::string& path, std::string_view contents) {
   const std::filesystem::path target(path);
   const std::string directory =

@@ -20,6 +20,10 @@ Status WriteFileAtomically(const std::string& path, std::string_view contents);
 // fsync of a directory, so that a rename inside it is durable.
 Status SyncDirectory(const std::string& directory);
 
+// syncfs(2) of the filesystem holding `path`: one wait for many freshly written files, where an
+// fsync per file would wait for each in turn.
+Status SyncFilesystem(const std::string& path);
+
 // "strerror(errno)" with the path, for error messages.
 std::string SystemErrorMessage(std::string_view what, const std::string& path);
 

@@ -28,6 +28,11 @@ class Motion {
   double duration() const { return frames_ * frame_time_; }
 
   std::span<const float> values() const { return values_; }
+  // Moves the channel array out, leaving an empty motion.
+  std::vector<float> ReleaseValues() && {
+    frames_ = 0;
+    return std::move(values_);
+  }
   std::span<float> values() { return values_; }
   std::span<const float> frame(uint32_t f) const {
     return {values_.data() + static_cast<size_t>(f) * channels_, channels_};

@@ -29,8 +29,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Files per commit batch: bounds the work a crash can lose and the time the write lock is held.
+// A commit batch closes at this many files or after this long, whichever comes first: one
+// directory fsync and one catalog commit per batch instead of per file, while bounding what a
+// crash can lose and how long another process waits for the write lock.
 constexpr size_t kMaxBatchFiles = 64;
+constexpr auto kMaxBatchTime = std::chrono::milliseconds(250);
 
 // A take encoded and written to a locked temp file, waiting for its catalog rows.
 struct PreparedTake {
@@ -85,7 +88,7 @@ Status WriteLockedTemp(const std::string& directory, const std::string& bytes, P
     if (put < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot write", take.temp_path));
     done += static_cast<size_t>(put);
   }
-  if (::fsync(take.fd) != 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot fsync", take.temp_path));
+  // Made durable by the batch's syncfs, before any rename (see CommitBatch).
   take.exr_bytes = static_cast<int64_t>(bytes.size());
   return Status::Ok();
 }
@@ -135,7 +138,7 @@ void PrepareFile(const std::string& path, const ImportOptions& options, const st
   text->shrink_to_fit();
   BvhImportOptions build_options;
   build_options.metres_per_unit = options.metres_per_unit;
-  auto takes = BuildTakes(*raw, fs::path(path).stem().string(), build_options);
+  auto takes = BuildTakes(std::move(*raw), fs::path(path).stem().string(), build_options);
   if (!takes) {
     out.error = path + ": " + takes.error().message;
     return;
@@ -174,10 +177,6 @@ class PreparePool {
     cv_.wait(lock, [&] { return ready_[i] != 0; });
     taken_[i] = true;
     return results_[i];
-  }
-  bool IsReady(size_t i) {
-    std::lock_guard lock(mutex_);
-    return ready_[i] != 0;
   }
 
  private:
@@ -312,6 +311,8 @@ Status CommitBatch(Library& library, std::vector<PreparedFile*>& files, std::vec
     }
     return Status(error);
   };
+  // Every temp file of the batch reaches the disk before any of them gets its final name.
+  if (Status synced = SyncFilesystem(library.TakesDirectory()); !synced) return fail(synced.error());
   auto transaction = sql::Transaction::Begin(library.connection());
   if (!transaction) return fail(transaction.error());
   for (size_t i = 0; i < files.size(); ++i) {
@@ -403,6 +404,7 @@ Result<ImportReport> ImportFiles(Library& library, const ImportOptions& options)
   };
 
   bool any_failed = false;
+  auto batch_started = std::chrono::steady_clock::now();
   for (size_t i = 0; i < paths->size(); ++i) {
     PreparedFile& file = pool.Wait(i);
     ImportedFile& entry = report.files[i];
@@ -424,11 +426,12 @@ Result<ImportReport> ImportFiles(Library& library, const ImportOptions& options)
       }
       continue;
     }
+    if (batch_files.empty()) batch_started = std::chrono::steady_clock::now();
     batch_files.push_back(&file);
     batch_reports.push_back(&entry);
-    // Commit when the next file is not ready yet (keep the workers busy) or the batch is full.
-    const bool more_ready = i + 1 < paths->size() && pool.IsReady(i + 1);
-    if (!options.all_or_nothing && (!more_ready || batch_files.size() >= kMaxBatchFiles)) flush();
+    const bool batch_done = batch_files.size() >= kMaxBatchFiles ||
+                            std::chrono::steady_clock::now() - batch_started >= kMaxBatchTime;
+    if (!options.all_or_nothing && batch_done) flush();
   }
   if (options.all_or_nothing) {
     if (any_failed) {

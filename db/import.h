@@ -5,9 +5,10 @@
 // timing), in batches that share one fsync of the takes directory and one transaction.
 //
 // Crash safety, in order, for every take:
-//   1. the EXR is written to takes/.import-*.exr, fsynced, and held under flock;
-//   2. inside BEGIN IMMEDIATE, the rows are inserted and the file renamed to takes/<id>.exr;
-//   3. the directory is fsynced, then the transaction commits; then the lock is released.
+//   1. the EXR is written to takes/.import-*.exr and held under flock;
+//   2. once per batch, syncfs makes every temp file of the batch durable;
+//   3. inside BEGIN IMMEDIATE, the rows are inserted and the file renamed to takes/<id>.exr;
+//   4. the directory is fsynced, then the transaction commits; then the lock is released.
 // A crash at any point leaves at most an orphan file (a temp file, or a renamed file whose row
 // never committed), which `mogra check` reports and `check --repair` removes; never a row
 // without its file. A locked file belongs to a running import and is left alone.
@@ -40,7 +41,9 @@ struct ImportOptions {
   std::optional<std::string> session;
   unsigned jobs = 0;                        // worker threads; 0 = all cores
   bool all_or_nothing = false;              // any failure → nothing is committed
-  int zip_level = 4;                        // EXR ZIP level (zlib 1–9)
+  // EXR ZIP level (zlib 1–9). Level 1: with one scanline per frame, neighbouring values belong to
+  // different channels, so higher levels shrink the corpus by 0.2% at 1.3× the time.
+  int zip_level = 1;
   std::function<void(const ImportProgress&)> progress;  // called on the calling thread
 };
 

@@ -34,7 +34,7 @@ struct TakeFileInfo {
 
 // Encodes the whole motion as an EXR file in memory (callers decide where and how it is written).
 Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion,
-                                  const TakeFileHeader& header, int zip_level = 4);
+                                  const TakeFileHeader& header, int zip_level = 1);
 
 // Reads the header and channel list only.
 Result<TakeFileInfo> ReadTakeExrInfo(const std::string& path);

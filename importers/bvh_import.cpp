@@ -39,6 +39,12 @@ std::string OverrideMethod(double metres_per_unit) {
 
 Result<std::vector<Take>> BuildTakes(const RawBvh& raw, std::string_view stem,
                                      const BvhImportOptions& options) {
+  RawBvh copy = raw;
+  return BuildTakes(std::move(copy), stem, options);
+}
+
+Result<std::vector<Take>> BuildTakes(RawBvh&& raw, std::string_view stem,
+                                     const BvhImportOptions& options) {
   std::vector<Take> takes;
   takes.reserve(raw.skeletons.size());
   for (size_t i = 0; i < raw.skeletons.size(); ++i) {
@@ -46,7 +52,9 @@ Result<std::vector<Take>> BuildTakes(const RawBvh& raw, std::string_view stem,
     auto in_file_units = Skeleton::Build(raw_skeleton, 1.0);
     if (!in_file_units) return in_file_units.error();
     const uint32_t channels = in_file_units->channel_count();
-    std::vector<float> values = SliceColumns(raw, raw.first_column[i], channels);
+    // A single-root file owns every column: take its array as it is.
+    std::vector<float> values = raw.skeletons.size() == 1 ? std::move(raw.values)
+                                                          : SliceColumns(raw, raw.first_column[i], channels);
 
     UnitDetection units;
     if (options.metres_per_unit) {
@@ -54,8 +62,9 @@ Result<std::vector<Take>> BuildTakes(const RawBvh& raw, std::string_view stem,
       units.unit = std::string(LengthUnitName(units.metres_per_unit));
       units.method = OverrideMethod(units.metres_per_unit);
     } else {
-      const Motion raw_motion(raw.frame_count, channels, raw.frame_time, values);
+      Motion raw_motion(raw.frame_count, channels, raw.frame_time, std::move(values));
       units = DetectUnit(*in_file_units, raw_motion);
+      values = std::move(raw_motion).ReleaseValues();
     }
 
     auto skeleton = Skeleton::Build(raw_skeleton, units.metres_per_unit);
@@ -65,7 +74,11 @@ Result<std::vector<Take>> BuildTakes(const RawBvh& raw, std::string_view stem,
     Take take;
     take.root_name = raw_skeleton.joints.front().name;
     take.source_root = static_cast<uint32_t>(i);
-    take.name = raw.skeletons.size() == 1 ? std::string(stem) : std::string(stem) + "#" + take.root_name;
+    take.name = std::string(stem);
+    if (raw.skeletons.size() > 1) {  // one take per performer: "stem#Root"
+      take.name += '#';
+      take.name += take.root_name;
+    }
     take.skeleton = std::move(*skeleton);
     take.motion = Motion(raw.frame_count, channels, raw.frame_time, std::move(values));
     take.units = std::move(units);

@@ -19,5 +19,8 @@ struct BvhImportOptions {
 // `stem` names the takes: "walk" for a single root, "walk#Performer2" for the second ROOT.
 Result<std::vector<Take>> BuildTakes(const RawBvh& raw, std::string_view stem,
                                      const BvhImportOptions& options = {});
+// The same, taking the frame values from `raw` instead of copying them (raw.values is left empty).
+Result<std::vector<Take>> BuildTakes(RawBvh&& raw, std::string_view stem,
+                                     const BvhImportOptions& options = {});
 
 }  // namespace mogra
