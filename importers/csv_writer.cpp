@@ -80,7 +80,8 @@ std::string WritePositionsCsv(const Skeleton& skeleton, const Motion& motion) {
 Status WritePositionsCsvFile(const std::string& path, const Skeleton& skeleton,
                              const Motion& motion) {
   if (motion.channel_count() != skeleton.channel_count()) {
-    return MakeError(ErrorCode::kInvalidInput, "CSV export: the motion does not match the skeleton");
+    return MakeError(ErrorCode::kInvalidInput,
+                     "CSV export: the motion does not match the skeleton");
   }
   return WriteFileAtomically(path, WritePositionsCsv(skeleton, motion));
 }

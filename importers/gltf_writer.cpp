@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string_view>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "core/file_io.h"
@@ -21,22 +22,27 @@ namespace {
 
 // Bone boxes: thick enough to see on a 1.8 m figure, thin enough not to swallow the hands.
 constexpr float kThicknessPerLength = 0.12f;
-constexpr float kMinThickness = 0.01f;  // metres
-constexpr float kMaxThickness = 0.06f;  // metres
-constexpr float kTipTaper = 0.5f;       // tip width / base width: shows which way a bone points
+constexpr float kMinThickness = 0.01f;   // metres
+constexpr float kMaxThickness = 0.06f;   // metres
+constexpr float kTipTaper = 0.5f;        // tip width / base width: shows which way a bone points
 constexpr float kMinBoneLength = 1e-6f;  // metres; coincident joints get no box
 constexpr float kLoneBoxSize = 0.02f;    // metres; the box of a skeleton without bones
 
 // Every accessor gets its own tightly packed buffer view in the one GLB buffer.
 struct AccessorSpec {
-  int component_type = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  int type = TINYGLTF_TYPE_SCALAR;
-  size_t count = 0;
-  int target = 0;  // 0 (animation, skin data) or ARRAY_BUFFER / ELEMENT_ARRAY_BUFFER
-  std::vector<double> min, max;
+  int component_type;
+  int type;
+  size_t count;
+  int target;  // 0 (animation, skin data) or ARRAY_BUFFER / ELEMENT_ARRAY_BUFFER
 };
 
-int AddAccessor(tinygltf::Model& model, std::span<const unsigned char> bytes, AccessorSpec spec) {
+AccessorSpec Floats(int type, size_t count, int target = 0) {
+  return {TINYGLTF_COMPONENT_TYPE_FLOAT, type, count, target};
+}
+
+int AddAccessor(tinygltf::Model& model, std::span<const unsigned char> bytes,
+                const AccessorSpec& spec, std::vector<double> min = {},
+                std::vector<double> max = {}) {
   std::vector<unsigned char>& data = model.buffers[0].data;
   data.resize((data.size() + 3) & ~size_t{3}, 0);  // views start 4-byte aligned
   tinygltf::BufferView view;
@@ -52,11 +58,14 @@ int AddAccessor(tinygltf::Model& model, std::span<const unsigned char> bytes, Ac
   accessor.componentType = spec.component_type;
   accessor.type = spec.type;
   accessor.count = spec.count;
-  accessor.minValues = std::move(spec.min);
-  accessor.maxValues = std::move(spec.max);
+  accessor.minValues = std::move(min);
+  accessor.maxValues = std::move(max);
   model.accessors.push_back(std::move(accessor));
   return static_cast<int>(model.accessors.size() - 1);
 }
+
+// Vertex data is copied as raw bytes, so the vectors must be packed floats.
+static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
 
 template <class T>
 std::span<const unsigned char> Bytes(const std::vector<T>& values) {
@@ -70,8 +79,11 @@ std::string ValidUtf8(std::string_view text) {
   size_t i = 0;
   while (i < text.size()) {
     const auto lead = static_cast<unsigned char>(text[i]);
-    const size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3
-                                        : (lead >> 3) == 0x1E ? 4 : 0;
+    const size_t length = lead < 0x80           ? 1
+                          : (lead >> 5) == 0x6  ? 2
+                          : (lead >> 4) == 0xE  ? 3
+                          : (lead >> 3) == 0x1E ? 4
+                                                : 0;
     bool valid = length > 0 && i + length <= text.size();
     for (size_t k = 1; valid && k < length; ++k) {
       valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
@@ -194,10 +206,11 @@ std::pair<std::vector<double>, std::vector<double>> Bounds(std::span<const glm::
 }
 
 int AddIndices(tinygltf::Model& model, const std::vector<uint32_t>& indices, size_t vertices) {
-  AccessorSpec spec{.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                    .count = indices.size(),
-                    .target = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER};
-  if (vertices > std::numeric_limits<uint16_t>::max()) return AddAccessor(model, Bytes(indices), spec);
+  AccessorSpec spec{TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size(),
+                    TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER};
+  if (vertices > std::numeric_limits<uint16_t>::max()) {
+    return AddAccessor(model, Bytes(indices), spec);
+  }
   const std::vector<uint16_t> narrow(indices.begin(), indices.end());
   spec.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
   return AddAccessor(model, Bytes(narrow), spec);
@@ -209,19 +222,16 @@ tinygltf::Primitive AddPrimitive(tinygltf::Model& model, const MeshData& mesh) {
   const int vertex = TINYGLTF_TARGET_ARRAY_BUFFER;
   tinygltf::Primitive primitive;
   primitive.mode = TINYGLTF_MODE_TRIANGLES;
-  primitive.attributes["POSITION"] = AddAccessor(
-      model, Bytes(mesh.positions),
-      {.type = TINYGLTF_TYPE_VEC3, .count = n, .target = vertex, .min = lo, .max = hi});
-  primitive.attributes["NORMAL"] = AddAccessor(
-      model, Bytes(mesh.normals), {.type = TINYGLTF_TYPE_VEC3, .count = n, .target = vertex});
+  primitive.attributes["POSITION"] =
+      AddAccessor(model, Bytes(mesh.positions), Floats(TINYGLTF_TYPE_VEC3, n, vertex),
+                  std::move(lo), std::move(hi));
+  primitive.attributes["NORMAL"] =
+      AddAccessor(model, Bytes(mesh.normals), Floats(TINYGLTF_TYPE_VEC3, n, vertex));
   primitive.attributes["JOINTS_0"] =
       AddAccessor(model, Bytes(mesh.joints),
-                  {.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                   .type = TINYGLTF_TYPE_VEC4,
-                   .count = n,
-                   .target = vertex});
-  primitive.attributes["WEIGHTS_0"] = AddAccessor(
-      model, Bytes(mesh.weights), {.type = TINYGLTF_TYPE_VEC4, .count = n, .target = vertex});
+                  {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n, vertex});
+  primitive.attributes["WEIGHTS_0"] =
+      AddAccessor(model, Bytes(mesh.weights), Floats(TINYGLTF_TYPE_VEC4, n, vertex));
   primitive.indices = AddIndices(model, mesh.indices, n);
   primitive.material = 0;
   return primitive;
@@ -245,7 +255,7 @@ int AddInverseBindMatrices(tinygltf::Model& model, std::span<const glm::vec3> re
     // Column-major, as glTF stores MAT4.
     matrices.insert(matrices.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -g.x, -g.y, -g.z, 1});
   }
-  return AddAccessor(model, Bytes(matrices), {.type = TINYGLTF_TYPE_MAT4, .count = rest.size()});
+  return AddAccessor(model, Bytes(matrices), Floats(TINYGLTF_TYPE_MAT4, rest.size()));
 }
 
 void AddSkinnedMeshAndScene(tinygltf::Model& model, const Skeleton& skeleton,
@@ -265,20 +275,22 @@ void AddSkinnedMeshAndScene(tinygltf::Model& model, const Skeleton& skeleton,
   for (uint32_t j = 0; j < skeleton.joint_count(); ++j) skin.joints[j] = static_cast<int>(j);
   model.skins.push_back(std::move(skin));
 
-  // Not a child of a joint: a skinned mesh ignores its parents' transforms.
+  // A scene root of its own: a skinned mesh ignores its parents' transforms, so the validator
+  // warns (NODE_SKINNED_MESH_NON_ROOT) when it has any, even an identity.
   tinygltf::Node mesh_node;
   mesh_node.name = "bones";
   mesh_node.mesh = 0;
   mesh_node.skin = 0;
   model.nodes.push_back(std::move(mesh_node));
+  const int mesh_index = static_cast<int>(model.nodes.size() - 1);
 
   tinygltf::Node root;
   root.name = name;
-  root.children = {0, static_cast<int>(model.nodes.size() - 1)};
+  root.children = {0};
   model.nodes.push_back(std::move(root));
   tinygltf::Scene scene;
   scene.name = name;
-  scene.nodes = {static_cast<int>(model.nodes.size() - 1)};
+  scene.nodes = {static_cast<int>(model.nodes.size() - 1), mesh_index};
   model.scenes.push_back(std::move(scene));
   model.defaultScene = 0;
 }
@@ -298,12 +310,11 @@ Result<int> AddTimes(tinygltf::Model& model, const Motion& motion) {
                            " has the same 32-bit float time as the previous frame");
     }
   }
-  return AddAccessor(model, Bytes(times),
-                     {.count = frames, .min = {times.front()}, .max = {times.back()}});
+  return AddAccessor(model, Bytes(times), Floats(TINYGLTF_TYPE_SCALAR, frames), {times.front()},
+                     {times.back()});
 }
 
-void AddChannel(tinygltf::Animation& animation, int input, int output, int node,
-                const char* path) {
+void AddChannel(tinygltf::Animation& animation, int input, int output, int node, const char* path) {
   tinygltf::AnimationSampler sampler;
   sampler.input = input;
   sampler.output = output;
@@ -336,12 +347,11 @@ Result<int> AddRotations(tinygltf::Model& model, const Skeleton& skeleton, const
     previous = q;
     values.insert(values.end(), {q.x, q.y, q.z, q.w});
   }
-  return AddAccessor(model, Bytes(values),
-                     {.type = TINYGLTF_TYPE_VEC4, .count = motion.frame_count()});
+  return AddAccessor(model, Bytes(values), Floats(TINYGLTF_TYPE_VEC4, motion.frame_count()));
 }
 
-Result<int> AddTranslations(tinygltf::Model& model, const Skeleton& skeleton,
-                            const Motion& motion, uint32_t joint) {
+Result<int> AddTranslations(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
+                            uint32_t joint) {
   std::vector<float> values;
   values.reserve(static_cast<size_t>(motion.frame_count()) * 3);
   for (uint32_t f = 0; f < motion.frame_count(); ++f) {
@@ -353,8 +363,7 @@ Result<int> AddTranslations(tinygltf::Model& model, const Skeleton& skeleton,
     }
     values.insert(values.end(), {t.x, t.y, t.z});
   }
-  return AddAccessor(model, Bytes(values),
-                     {.type = TINYGLTF_TYPE_VEC3, .count = motion.frame_count()});
+  return AddAccessor(model, Bytes(values), Floats(TINYGLTF_TYPE_VEC3, motion.frame_count()));
 }
 
 Status AddAnimation(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,

@@ -4,8 +4,10 @@
 //   nodes [0, joint_count)   one node per joint, node i = joint i, named as the joint, rest
 //                            translation = Skeleton::offset, rest rotation identity;
 //   node  joint_count        the skinned mesh node (no transform);
-//   node  joint_count + 1    the scene root, named GltfOptions::name, parent of joint 0 and of
-//                            the mesh node.
+//   node  joint_count + 1    the skeleton's root node, named GltfOptions::name, parent of
+//                            joint 0 (no transform).
+// The scene's roots are node joint_count + 1, then the mesh node: a skinned mesh node sits at
+// the top level because glTF ignores its parents' transforms (the validator warns otherwise).
 // One skin lists every joint node; its inverse bind matrices undo the rest pose (offsets only,
 // no rotation). The mesh is one tapered box per bone (parent → child, and joint → end site),
 // rigidly skinned to the bone's parent joint, so any viewer shows a moving stick figure. A

@@ -14,6 +14,7 @@ test_packages=(
   nodejs        # runs the Khronos glTF validator (npm gltf-validator)
   blender       # imports our .glb and .bvh exports headless: the independent check
   sqlite3       # CLI tests inspect the catalog with it
+  python3-numpy # Blender's glTF importer needs it (not pulled in without recommends)
 )
 
 packages=("${build_packages[@]}")

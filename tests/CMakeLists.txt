@@ -20,7 +20,7 @@ function(mogra_test name)
   target_link_libraries(${name} PRIVATE mogra_test_support ${ARG_LIBS} GTest::gtest_main)
   add_dependencies(${name} mogra)
   gtest_discover_tests(${name}
-    PROPERTIES ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES};MOGRA_BIN=$<TARGET_FILE:mogra>"
+    PROPERTIES ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}"  # one entry: CMake 3.25 splits lists here
                LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -64,8 +64,9 @@ function printReport(file, report) {
     console.log(`  … ${issues.messages.length - kPrintedIssues} more`);
   }
   const info = report.info ?? {};
-  console.log(`  generator=${info.generator ?? '?'} nodes=${info.nodeCount ?? '?'} ` +
-              `animations=${info.animationCount ?? '?'} skins=${info.skinCount ?? '?'}`);
+  console.log(`  generator=${info.generator ?? '?'} animations=${info.animationCount ?? '?'} ` +
+              `skins=${info.hasSkins ?? '?'} vertices=${info.totalVertexCount ?? '?'} ` +
+              `triangles=${info.totalTriangleCount ?? '?'}`);
 }
 
 const options = parseArguments(process.argv.slice(2));
@@ -73,6 +74,13 @@ if (!options) {
   console.error('usage: node tools/validate_gltf.mjs [--max-warnings N] FILE...');
   process.exit(2);
 }
+// The validator walks node hierarchies recursively; a very deep one overflows Node's stack from
+// inside its own async code, where the try/catch below cannot see it.
+process.on('uncaughtException', (error) => {
+  console.error(`validate_gltf: the validator crashed: ${error.message ?? error}\n` +
+                'For very deep hierarchies, run node with a larger --stack-size.');
+  process.exit(1);
+});
 const validator = await loadValidator();
 let failed = false;
 for (const file of options.files) {

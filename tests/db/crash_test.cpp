@@ -136,10 +136,12 @@ TEST_F(CrashTest, KillAtRandomMoments) {
   const auto full = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
   const size_t expected_takes = TakeCount(timing_db);
 
+  // Kill times spread over the import. A run that finishes before its kill does not count;
+  // keep going until 20 runs were killed mid-import (timing varies with machine load).
   std::mt19937 random(20261213);
-  std::uniform_int_distribution<int64_t> delay(0, full.count());
+  std::uniform_int_distribution<int64_t> delay(0, full.count() * 9 / 10);
   int killed = 0;
-  for (int run = 0; run < 24; ++run) {
+  for (int run = 0; run < 60 && killed < 20; ++run) {
     const std::string db = NewDatabase("random-" + std::to_string(run) + ".mogra");
     const auto kill_after = std::chrono::microseconds(delay(random));
     const Outcome outcome = Import(db, {}, kill_after);
@@ -148,8 +150,9 @@ TEST_F(CrashTest, KillAtRandomMoments) {
                                        std::to_string(kill_after.count()) + " us");
     EXPECT_EQ(Import(db).exit_code, 0);
     EXPECT_EQ(TakeCount(db), expected_takes);
+    fs::remove_all(db);
   }
-  EXPECT_GE(killed, 20) << "most runs must be killed mid-import for the test to mean anything";
+  EXPECT_EQ(killed, 20) << "20 imports must be killed mid-way for the test to mean anything";
 }
 
 TEST_F(CrashTest, TwoProcessesImportIntoOneDatabaseAtOnce) {

@@ -11,18 +11,13 @@
 #include "core/take.h"
 #include "importers/bvh_import.h"
 #include "importers/bvh_reader.h"
+#include "tests/importers/tiny_take.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
 namespace {
 
-Take TinyTake(int frames) {
-  auto raw = ParseBvh(test::TinyBvh(frames), "tiny.bvh");
-  EXPECT_TRUE(raw.ok()) << raw.error().message;
-  auto takes = BuildTakes(*raw, "tiny");
-  EXPECT_TRUE(takes.ok()) << takes.error().message;
-  return takes->front();
-}
+using test::TinyTake;
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;

@@ -4,7 +4,7 @@
 //
 //   export_glb_tool INPUT.bvh [--glb OUT.glb] [--csv OUT.csv] [--bvh OUT.bvh]
 //
-// Prints "joints=N frames=F frame_time=T" on success; exits 1 with a message otherwise.
+// Prints "joints=N frames=F frame_time=T fps=R" on success; exits 1 with a message otherwise.
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -68,17 +68,17 @@ int main(int argc, char** argv) {
     if (!status) return Fail(args.glb, status.error());
   }
   if (!args.csv.empty()) {
-    const mogra::Status status =
-        mogra::WritePositionsCsvFile(args.csv, take.skeleton, take.motion);
+    const mogra::Status status = mogra::WritePositionsCsvFile(args.csv, take.skeleton, take.motion);
     if (!status) return Fail(args.csv, status.error());
   }
   if (!args.bvh.empty()) {
     // The file's own unit, so the round trip looks like the source to Blender.
-    const mogra::Status status = mogra::WriteBvhFile(args.bvh, take.skeleton, take.motion,
-                                                     take.units.metres_per_unit);
+    const mogra::Status status =
+        mogra::WriteBvhFile(args.bvh, take.skeleton, take.motion, take.units.metres_per_unit);
     if (!status) return Fail(args.bvh, status.error());
   }
-  std::printf("joints=%u frames=%u frame_time=%.17g\n", take.skeleton.joint_count(),
-              take.motion.frame_count(), take.motion.frame_time());
+  const double fps = take.motion.frame_time() > 0.0 ? 1.0 / take.motion.frame_time() : 0.0;
+  std::printf("joints=%u frames=%u frame_time=%.17g fps=%.17g\n", take.skeleton.joint_count(),
+              take.motion.frame_count(), take.motion.frame_time(), fps);
   return 0;
 }

@@ -15,18 +15,13 @@
 #include "core/take.h"
 #include "importers/bvh_import.h"
 #include "importers/bvh_reader.h"
+#include "tests/importers/tiny_take.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
 namespace {
 
-Take TinyTake(int frames = 3) {
-  auto raw = ParseBvh(test::TinyBvh(frames), "tiny.bvh");
-  EXPECT_TRUE(raw.ok()) << raw.error().message;
-  auto takes = BuildTakes(*raw, "tiny");
-  EXPECT_TRUE(takes.ok()) << takes.error().message;
-  return takes->front();
-}
+using test::TinyTake;
 
 Skeleton BuildSkeleton(const RawSkeleton& raw) {
   auto skeleton = Skeleton::Build(raw);
@@ -35,9 +30,8 @@ Skeleton BuildSkeleton(const RawSkeleton& raw) {
 }
 
 RawJoint Joint(std::string name, int32_t parent, glm::dvec3 offset,
-               std::vector<ChannelType> channels = {ChannelType::kZrotation,
-                                                    ChannelType::kXrotation,
-                                                    ChannelType::kYrotation}) {
+               std::vector<ChannelType> channels = {
+                   ChannelType::kZrotation, ChannelType::kXrotation, ChannelType::kYrotation}) {
   return RawJoint{std::move(name), parent, offset, std::move(channels), {}};
 }
 
@@ -144,9 +138,10 @@ TEST(GltfWriterTest, NodesSkinAndSceneFollowTheSkeleton) {
   EXPECT_TRUE(mesh_node.translation.empty() && mesh_node.rotation.empty());
   const tinygltf::Node& root = model.nodes[n + 1];
   EXPECT_EQ(root.name, "tiny");
-  EXPECT_EQ(root.children, (std::vector<int>{0, static_cast<int>(n)}));
+  EXPECT_EQ(root.children, (std::vector<int>{0}));
   ASSERT_EQ(model.scenes.size(), 1u);
-  EXPECT_EQ(model.scenes[0].nodes, (std::vector<int>{static_cast<int>(n + 1)}));
+  EXPECT_EQ(model.scenes[0].nodes,
+            (std::vector<int>{static_cast<int>(n + 1), static_cast<int>(n)}));
 
   ASSERT_EQ(model.skins.size(), 1u);
   ASSERT_EQ(model.skins[0].joints.size(), n);
@@ -252,7 +247,8 @@ TEST(GltfWriterTest, MeshIsOneSkinnedTaperedBoxPerBone) {
   const size_t vertices = positions.size() / 3;
   EXPECT_EQ(vertices, 11u * 24u);
   EXPECT_EQ(indices.size(), 11u * 36u);
-  const tinygltf::Accessor& position_accessor = model.accessors[primitive.attributes.at("POSITION")];
+  const tinygltf::Accessor& position_accessor =
+      model.accessors[primitive.attributes.at("POSITION")];
   for (size_t v = 0; v < vertices; ++v) {
     const glm::vec3 normal(normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]);
     EXPECT_NEAR(glm::length(normal), 1.0f, 1e-6f);
@@ -280,8 +276,8 @@ TEST(GltfWriterTest, BufferViewsAreAlignedAndTargeted) {
   }
   EXPECT_EQ(model.bufferViews[model.accessors[primitive.indices].bufferView].target,
             TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-  EXPECT_EQ(model.bufferViews[model.accessors[model.skins[0].inverseBindMatrices].bufferView].target,
-            0);
+  EXPECT_EQ(
+      model.bufferViews[model.accessors[model.skins[0].inverseBindMatrices].bufferView].target, 0);
   for (const auto& sampler : OnlyAnimation(model).samplers) {
     EXPECT_EQ(model.bufferViews[model.accessors[sampler.input].bufferView].target, 0);
     EXPECT_EQ(model.bufferViews[model.accessors[sampler.output].bufferView].target, 0);
@@ -329,7 +325,8 @@ TEST(GltfWriterTest, DeepChainIsWrittenWithoutRecursion) {
   RawSkeleton raw;
   raw.joints.push_back(Joint("J0", -1, {0, 0, 0}));
   for (uint32_t j = 1; j < kJoints; ++j) {
-    raw.joints.push_back(Joint("J" + std::to_string(j), static_cast<int32_t>(j - 1), {0, 0.01, 0}));
+    raw.joints.push_back(Joint(std::string("J").append(std::to_string(j)),
+                               static_cast<int32_t>(j - 1), {0, 0.01, 0}));
   }
   const Skeleton skeleton = BuildSkeleton(raw);
   const Motion motion(2, skeleton.channel_count(), 0.1,
@@ -366,7 +363,8 @@ TEST(GltfWriterTest, FileMatchesBytesAndBadPathFails) {
   auto glb = WriteGlb(take.skeleton, take.motion);
   ASSERT_TRUE(glb.ok());
   EXPECT_EQ(test::ReadTextFile(path), std::string(glb->begin(), glb->end()));
-  const Status bad = WriteGltfFile((dir / "missing" / "x.glb").string(), take.skeleton, take.motion);
+  const Status bad =
+      WriteGltfFile((dir / "missing" / "x.glb").string(), take.skeleton, take.motion);
   EXPECT_FALSE(bad.ok());
 }
 

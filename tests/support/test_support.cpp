@@ -28,7 +28,10 @@ std::vector<std::filesystem::path> SampleBvhFiles() {
 
 std::string MograBinary() {
   if (const char* env = std::getenv("MOGRA_BIN"); env && *env) return env;
-  return "mogra";
+  // Every executable lands in the build's bin/ (CMAKE_RUNTIME_OUTPUT_DIRECTORY).
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("mogra") : (self.parent_path() / "mogra").string();
 }
 
 TempDir::TempDir() {

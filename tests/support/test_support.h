@@ -11,7 +11,7 @@ namespace mogra::test {
 std::filesystem::path SamplesDir();
 // Every *.bvh under the sample corpus, sorted; empty when the corpus is missing.
 std::vector<std::filesystem::path> SampleBvhFiles();
-// The `mogra` executable ($MOGRA_BIN, set by CTest).
+// The `mogra` executable: $MOGRA_BIN, else the one beside the test executable.
 std::string MograBinary();
 
 // A fresh directory under the system temp dir, removed when the object dies.

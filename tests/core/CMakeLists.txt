@@ -1,0 +1,4 @@
+# tests for core
+mogra_test(core_skeleton_test SOURCES skeleton_test.cpp LIBS mogra_core)
+mogra_test(core_fk_test SOURCES fk_test.cpp LIBS mogra_core)
+mogra_test(core_units_test SOURCES units_test.cpp LIBS mogra_core mogra_importers)
