@@ -1,0 +1,27 @@
+# Benchmarks on the real sample corpus. See docs/benchmarks.md.
+add_executable(mogra_bench_import import_bench.cpp)
+target_link_libraries(mogra_bench_import PRIVATE mogra_db mogra_importers Threads::Threads
+                                                 CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(mogra_bench_import PRIVATE
+  MOGRA_BENCH_BUILD_TYPE="$<IF:$<BOOL:$<CONFIG>>,$<CONFIG>,none>"
+  MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Smoke test so the benchmark cannot rot: one repetition on the corpus, no timing asserts (it
+# passes when it runs and prints numbers; exit 77 = corpus missing = skipped). CTest's
+# BUILD_TESTING decides; this project does not include(CTest), so MOGRA_BUILD_TESTS stands in
+# when BUILD_TESTING is not defined.
+if(DEFINED BUILD_TESTING)
+  set(_mogra_bench_smoke ${BUILD_TESTING})
+else()
+  set(_mogra_bench_smoke ${MOGRA_BUILD_TESTS})
+endif()
+if(_mogra_bench_smoke)
+  add_test(NAME bench_import_smoke COMMAND mogra_bench_import --reps 1)
+  set_tests_properties(bench_import_smoke PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "parse only +[0-9]+ +[0-9.]+")
+  if(DEFINED MOGRA_SAMPLES)
+    set_property(TEST bench_import_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
+  endif()
+endif()

@@ -102,6 +102,13 @@ Result<Skeleton> Skeleton::Build(const RawSkeleton& raw, double metres_per_unit)
   s.offsets_.reserve(n);
   s.channels_.reserve(n);
   for (const RawJoint& joint : raw.joints) {
+    // Offsets are stored as float metres: the scaled value must fit one.
+    const glm::dvec3 scaled = joint.offset * metres_per_unit;
+    bool fits = IsFinite(glm::dvec3(glm::vec3(scaled)));
+    for (const glm::dvec3& site : joint.end_sites) fits = fits && IsFinite(glm::dvec3(glm::vec3(site * metres_per_unit)));
+    if (!fits) {
+      return JointError(joint, s.names_.size(), "offset out of range for a 32-bit float once scaled to metres");
+    }
     s.names_.push_back(joint.name);
     s.parents_.push_back(joint.parent);
     s.offsets_.push_back(glm::vec3(joint.offset * metres_per_unit));

@@ -128,18 +128,23 @@ class BvhParser {
     return Status::Ok();
   }
 
-  Result<double> ParseNumberWord(std::string_view what) {
+  // `limit`: the largest magnitude allowed (values stored as float must fit one).
+  Result<double> ParseNumberWord(std::string_view what, double limit = std::numeric_limits<double>::max()) {
     const std::string_view word = NextWord();
     const char* first = word.data();
     const char* last = word.data() + word.size();
     if (first < last && *first == '+') ++first;
     double value = 0.0;
     const auto [stop, ec] = std::from_chars(first, last, value);
-    if (word.empty() || ec == std::errc::invalid_argument || stop != last) {
+    const bool second_sign = first > word.data() && first < last && (*first == '-' || *first == '+');
+    if (word.empty() || second_sign || ec == std::errc::invalid_argument || stop != last) {
       return Expected(word.data(), std::string(what), word);
     }
     if (ec == std::errc::result_out_of_range || !std::isfinite(value)) {
       return ErrorAt(word.data(), std::string(what) + " must be a finite number, found " + Describe(word));
+    }
+    if (std::abs(value) > limit) {
+      return ErrorAt(word.data(), std::string(what) + " is out of range for a 32-bit float, found " + Describe(word));
     }
     return value;
   }
@@ -170,7 +175,12 @@ class BvhParser {
       name.remove_suffix(1);
       while (!name.empty() && IsBlank(name.back())) name.remove_suffix(1);
     }
-    if (name.empty() || name == "{") return Expected(name.data(), "a joint name", name);
+    if (name.empty() || name == "{") {
+      return ErrorAt(name.data(), "expected a joint name, found " + (name.empty() ? std::string("end of line") : Describe(name)));
+    }
+    if (name.find_first_of("{}") != std::string_view::npos) {
+      return ErrorAt(name.data(), "joint name " + Describe(name) + " contains a brace, which BVH cannot write back");
+    }
     const auto [it, inserted] = names_.emplace(std::string(name), name.data());
     if (!inserted) {
       return ErrorAt(name.data(), "duplicate joint name " + Describe(name) + " (first defined at line " +
@@ -207,10 +217,8 @@ class BvhParser {
       const std::string_view word = NextWord();
       OpenBlock& block = stack.back();
       if (word.empty()) {
-        const char* opened = block.opened_at;
-        const std::string what = block.joint < 0 ? "End Site" : "joint " + Describe(CurrentJoint(block).name);
-        return ErrorAt(p_, "unexpected end of file: expected '}' to close " + what + " opened at line " +
-                               std::to_string(LineOf(opened)));
+        return ErrorAt(p_, "unexpected end of file: expected '}' to close " + BlockName(block) + " opened at line " +
+                               std::to_string(LineOf(block.opened_at)));
       }
       if (word == "}") {
         if (!block.has_offset) {
@@ -222,7 +230,7 @@ class BvhParser {
         if (block.has_offset) return ErrorAt(word.data(), "second OFFSET in the same block");
         glm::dvec3 offset;
         for (int axis = 0; axis < 3; ++axis) {
-          auto value = ParseNumberWord("an OFFSET value");
+          auto value = ParseNumberWord("an OFFSET value", std::numeric_limits<float>::max());
           if (!value) return value.error();
           offset[axis] = *value;
         }
@@ -251,9 +259,9 @@ class BvhParser {
         end_site_owner_ = block.joint;
         stack.push_back({-1, word.data()});
       } else if (EqualsIgnoreCase(word, "ROOT") || EqualsIgnoreCase(word, "MOTION")) {
-        return ErrorAt(word.data(), "expected '}' to close joint " + Describe(OpenJointName(stack)) +
-                                        " opened at line " + std::to_string(LineOf(block.opened_at)) +
-                                        ", found " + Describe(word) + " (unbalanced braces)");
+        return ErrorAt(word.data(), "expected '}' to close " + BlockName(block) + " opened at line " +
+                                        std::to_string(LineOf(block.opened_at)) + ", found " + Describe(word) +
+                                        " (unbalanced braces)");
       } else {
         return Expected(word.data(), block.joint < 0 ? "OFFSET or '}'" : "OFFSET, CHANNELS, JOINT, End Site or '}'",
                         word);
@@ -265,11 +273,8 @@ class BvhParser {
     return Status::Ok();
   }
 
-  std::string OpenJointName(const std::vector<OpenBlock>& stack) {
-    for (auto it = stack.rbegin(); it != stack.rend(); ++it) {
-      if (it->joint >= 0) return CurrentSkeleton().joints[it->joint].name;
-    }
-    return {};
+  std::string BlockName(const OpenBlock& block) {
+    return block.joint < 0 ? std::string("End Site") : "joint " + Describe(CurrentJoint(block).name);
   }
 
   Status ParseChannels(RawJoint& joint) {
@@ -351,7 +356,9 @@ class BvhParser {
     // The frame data starts on the next line.
     while (p_ < end_ && IsBlank(*p_)) ++p_;
     if (p_ < end_ && !IsNewline(*p_)) {
-      return Expected(p_, "end of line after the frame time", RestOfLine());
+      const char* at = p_;
+      const std::string_view rest = RestOfLine();
+      return Expected(at, "end of line after the frame time", rest);
     }
     return Status::Ok();
   }
@@ -396,17 +403,21 @@ class BvhParser {
 
   Status ParseValue(float* out) {
     const char* first = p_;
-    if (*first == '+') ++first;
+    if (*first == '+') {
+      ++first;
+      if (first < end_ && (*first == '-' || *first == '+')) return BadValue("expected a number");
+    }
     const auto [stop, ec] = std::from_chars(first, end_, *out);
     const bool delimited = stop == end_ || IsSpace(*stop);
     if (ec == std::errc::invalid_argument || !delimited) return BadValue("expected a number");
     if (ec == std::errc::result_out_of_range) {
       // Subnormal values (1e-40) underflow float: keep them as the nearest float.
       double wide = 0.0;
-      std::from_chars(first, stop, wide);
-      if (!std::isfinite(wide) || std::abs(wide) > std::numeric_limits<float>::max()) {
+      const auto [wide_stop, wide_ec] = std::from_chars(first, stop, wide);
+      if (wide_ec != std::errc() || !std::isfinite(wide) || std::abs(wide) > std::numeric_limits<float>::max()) {
         return BadValue("value out of range for a 32-bit float");
       }
+      (void)wide_stop;
       *out = static_cast<float>(wide);
     } else if (!std::isfinite(*out)) {
       return BadValue("expected a finite number (NaN and infinity are not motion)");
