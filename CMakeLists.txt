@@ -21,6 +21,11 @@ target_compile_options(mogra_options INTERFACE -Wall -Wextra -Wshadow -Wnon-virt
 if(MOGRA_WERROR)
   target_compile_options(mogra_options INTERFACE -Werror)
 endif()
+# GCC 12 reports -Wrestrict falsely inside std::string's operator+ at -O2 (GCC bug 105651,
+# fixed in GCC 13); with -Werror it would fail any "literal" + std::string expression.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(mogra_options INTERFACE -Wno-restrict)
+endif()
 if(MOGRA_SANITIZE)
   target_compile_options(mogra_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                  -fno-sanitize-recover=undefined)

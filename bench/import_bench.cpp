@@ -59,6 +59,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kMega = 1e6;
 constexpr int kExitSkip = 77;
+#ifdef __clang__
+constexpr const char* kCompiler = "clang " __clang_version__;
+#else
+constexpr const char* kCompiler = "GCC " __VERSION__;
+#endif
 
 // ---------------------------------------------------------------------------------------------
 // Options, machine, corpus
@@ -107,7 +112,7 @@ struct Machine {
   unsigned cores = 1;
   std::string build_type = MOGRA_BENCH_BUILD_TYPE;
   bool asserts = true;
-  std::string compiler = __VERSION__;
+  std::string compiler = kCompiler;
   std::string date;
   std::string load_before, load_after;  // /proc/loadavg: other work on the machine skews results
 };
@@ -358,14 +363,18 @@ Measurement MeasureShares(const std::string& name, const Workload& work, unsigne
 // Stage breakdown (single thread): each stage over the whole corpus, fed by the previous one
 
 struct StageData {
-  std::vector<std::string> texts, source_sha;
-  std::vector<RawBvh> raws;
-  std::vector<Take> takes;        // all takes of all files, in file order
-  std::vector<size_t> take_file;  // index of each take's file
+  std::vector<std::string> source_sha;
+  std::vector<RawBvh> raws;           // until the takes are built
+  std::vector<RawBvh> raws_to_build;  // a fresh copy for each timed "build takes"
+  std::vector<Take> takes;            // all takes of all files, in file order
+  std::vector<size_t> take_file;      // index of each take's file
   std::vector<TakeFileHeader> headers;
   std::vector<std::string> exrs;  // encoded at the default level
 };
 
+// Every stage is timed the way a worker runs it: file by file, each output dropped before the
+// next file (holding the whole corpus' outputs would mostly measure page faults on fresh
+// memory). After the timed repetitions, one untimed pass keeps the outputs for the next stage.
 class StageRunner {
  public:
   StageRunner(const Corpus& corpus, const Options& options) : corpus_(corpus), options_(options) {}
@@ -393,34 +402,38 @@ class StageRunner {
 
  private:
   enum class Sync { kNone, kFsyncEach, kSyncfsPerBatch };
+  using Body = std::function<void(bool keep)>;  // keep: store the output for the next stage
+  using Setup = std::function<void()>;          // untimed, before each timed repetition
 
-  // A stage the import runs; Compare() adds one that is shown but not summed.
-  void Add(const std::string& name, const std::function<void()>& stage,
-           const std::function<void()>& setup = {}, bool in_import = true) {
+  // A stage the import runs: timed `reps` times, then run once more to keep its output.
+  void Measure(const std::string& name, const Setup& setup, const Body& body,
+               bool in_import = true) {
     Measurement m{"stage", name, 1, false, corpus_.bytes, corpus_.frames, {}};
-    m.Set(Time(options_.reps, stage, setup));
+    m.Set(Time(
+        options_.reps, [&] { body(false); }, setup));
     m.in_import = in_import;
     results_.push_back(m);
+    body(true);
   }
-  void Compare(const std::string& name, const std::function<void()>& stage,
-               const std::function<void()>& setup = {}) {
-    Add(name, stage, setup, false);
+  // A stage shown for comparison, not part of the import's sum.
+  void Compare(const std::string& name, const Setup& setup, const Body& body) {
+    Measure(name, setup, body, false);
   }
+  std::function<void(bool)> Call(void (StageRunner::*step)(bool)) {
+    return [this, step](bool keep) { (this->*step)(keep); };
+  }
+
   void RunCpuStages();
   void RunEncodeStages();
   void RunWriteStages();
-  static uint64_t TotalBytes(const std::vector<std::string>& blobs) {
-    uint64_t total = 0;
-    for (const std::string& blob : blobs) total += blob.size();
-    return total;
-  }
-  void ReadAll();
-  void HashSources();
-  void ParseAll();
-  void BuildAll(std::vector<RawBvh>& raws);
-  void DescribeAll();
-  void HashData();
-  void EncodeAll(int level);
+  void ReadAll(bool keep);
+  void HashSources(bool keep);
+  void ParseAll(bool keep);
+  void CopyRaws() { data_.raws_to_build = data_.raws; }
+  void BuildAll(bool keep);
+  void DescribeAll(bool keep);
+  void HashData(bool keep);
+  void EncodeAll(int level, bool keep);
   void WriteAll(Sync sync);
 
   const Corpus& corpus_;
@@ -430,118 +443,114 @@ class StageRunner {
   uint64_t exr_bytes_[10] = {};
   fs::path write_root_;
   int write_round_ = 0;
-  std::string sink_;  // keeps hashes alive so no stage is optimised away
+  uint64_t sink_ = 0;  // every dropped output leaves a trace here, so nothing is optimised away
 };
 
-// Each stage's previous output is freed in the (untimed) setup, so no stage pays for freeing.
 void StageRunner::RunCpuStages() {
-  Add(
-      "read file", [&] { ReadAll(); }, [&] { data_.texts.clear(); });
-  Add("sha256 source", [&] { HashSources(); });
-  Add(
-      "parse", [&] { ParseAll(); }, [&] { data_.raws.clear(); });
-  // The importer hands the parsed values over (BuildTakes(RawBvh&&)), so each repetition gets
-  // its own copy of the parse output.
-  std::vector<RawBvh> raws;
-  const auto fresh_raws = [&] {
-    data_.takes.clear();
-    raws = data_.raws;
-  };
-  Add(
-      "build takes", [&] { BuildAll(raws); }, fresh_raws);
-  Add(
-      "skeleton json + hash", [&] { DescribeAll(); }, [&] { data_.headers.clear(); });
-  Add("sha256 data", [&] { HashData(); });
+  Measure("read file", {}, Call(&StageRunner::ReadAll));
+  Measure("sha256 source", {}, Call(&StageRunner::HashSources));
+  Measure("parse", {}, Call(&StageRunner::ParseAll));
+  // The importer hands the parsed values over (BuildTakes(RawBvh&&)), so each timed repetition
+  // builds from its own copy of the parse output.
+  const Setup copy_raws = [this] { CopyRaws(); };
+  Measure("build takes", copy_raws, Call(&StageRunner::BuildAll));
+  Measure("skeleton json + hash", {}, Call(&StageRunner::DescribeAll));
+  Measure("sha256 data", {}, Call(&StageRunner::HashData));
 }
 
-// The default level first (its output feeds the write stages), then 1, 4 and 6 for comparison.
+// The default level feeds the write stages; 1, 4 and 6 are shown for comparison.
 void StageRunner::RunEncodeStages() {
   const int level = ImportOptions{}.zip_level;
-  Add(
-      "exr encode zip " + std::to_string(level) + " (default)", [&] { EncodeAll(level); },
-      [&] { data_.exrs.clear(); });
-  exr_bytes_[level] = TotalBytes(data_.exrs);
-  const std::vector<std::string> encoded = data_.exrs;
+  Measure("exr encode zip " + std::to_string(level) + " (default)", {},
+          [this, level](bool keep) { EncodeAll(level, keep); });
   for (int other : {1, 4, 6}) {
     if (other == level) continue;
-    Compare(
-        "exr encode zip " + std::to_string(other), [&] { EncodeAll(other); },
-        [&] { data_.exrs.clear(); });
-    exr_bytes_[other] = TotalBytes(data_.exrs);
+    Compare("exr encode zip " + std::to_string(other), {},
+            [this, other](bool) { EncodeAll(other, false); });
   }
-  data_.exrs = encoded;
 }
 
 // Writing the default-level EXRs, three ways: page cache only; what ImportFiles does (a syncfs
-// and a directory fsync per batch of 64); and one fsync per file (the earlier scheme).
+// and a directory fsync per batch of 64); and one fsync per file (the earlier scheme). Every
+// repetition starts with nothing dirty in the page cache (a sync first, untimed).
 void StageRunner::RunWriteStages() {
   write_root_ = fs::path(options_.temp) / ("mogra-bench-write-" + std::to_string(::getpid()));
-  // Every repetition starts with nothing dirty in the page cache (the previous one's files).
   const auto flush = [] { ::sync(); };
-  Compare(
-      "write exr, no sync", [&] { WriteAll(Sync::kNone); }, flush);
-  Add(
-      "write exr + syncfs per 64 files (import)", [&] { WriteAll(Sync::kSyncfsPerBatch); }, flush);
-  Compare(
-      "write exr + fsync per file", [&] { WriteAll(Sync::kFsyncEach); }, flush);
+  Compare("write exr, no sync", flush, [this](bool) { WriteAll(Sync::kNone); });
+  Measure("write exr + syncfs per 64 files (import)", flush,
+          [this](bool) { WriteAll(Sync::kSyncfsPerBatch); });
+  Compare("write exr + fsync per file", flush, [this](bool) { WriteAll(Sync::kFsyncEach); });
   std::error_code ignored;
   fs::remove_all(write_root_, ignored);
 }
 
-void StageRunner::ReadAll() {
-  data_.texts.resize(corpus_.files.size());  // emptied by the setup
-  for (size_t i = 0; i < corpus_.files.size(); ++i) {
-    auto text = ReadWholeFile(corpus_.files[i].path);
-    if (text) data_.texts[i] = std::move(*text);
+void StageRunner::ReadAll(bool) {
+  uint64_t bytes = 0;
+  for (const SourceFile& file : corpus_.files) {
+    auto text = ReadWholeFile(file.path);
+    if (text) bytes += text->size();
+  }
+  if (bytes != corpus_.bytes) std::cerr << "warning: read " << bytes << " bytes\n";
+}
+
+void StageRunner::HashSources(bool keep) {
+  for (const SourceFile& file : corpus_.files) {
+    std::string sha = Sha256Hex(file.text);
+    sink_ += sha[0];
+    if (keep) data_.source_sha.push_back(std::move(sha));
   }
 }
 
-void StageRunner::HashSources() {
-  data_.source_sha.resize(data_.texts.size());
-  for (size_t i = 0; i < data_.texts.size(); ++i) data_.source_sha[i] = Sha256Hex(data_.texts[i]);
-}
-
-void StageRunner::ParseAll() {
-  for (size_t i = 0; i < data_.texts.size(); ++i) {
-    auto raw = ParseBvh(data_.texts[i], corpus_.files[i].path);
-    data_.raws.push_back(raw ? std::move(*raw) : RawBvh{});
+void StageRunner::ParseAll(bool keep) {
+  for (const SourceFile& file : corpus_.files) {
+    auto raw = ParseBvh(file.text, file.path);
+    if (!raw) continue;
+    sink_ += raw->frame_count;
+    if (keep) data_.raws.push_back(std::move(*raw));
   }
 }
 
-void StageRunner::BuildAll(std::vector<RawBvh>& raws) {
-  data_.take_file.clear();
+void StageRunner::BuildAll(bool keep) {
+  std::vector<RawBvh>& raws = keep ? data_.raws : data_.raws_to_build;
   for (size_t i = 0; i < raws.size(); ++i) {
     auto takes = BuildTakes(std::move(raws[i]), fs::path(corpus_.files[i].path).stem().string());
     if (!takes) continue;
+    sink_ += takes->size();
+    if (!keep) continue;
     for (Take& take : *takes) {
       data_.takes.push_back(std::move(take));
       data_.take_file.push_back(i);
     }
   }
+  raws.clear();
 }
 
 // What the importer derives from the skeleton: its JSON (catalog + EXR header) and its hash.
-void StageRunner::DescribeAll() {
+void StageRunner::DescribeAll(bool keep) {
   for (size_t t = 0; t < data_.takes.size(); ++t) {
     const Take& take = data_.takes[t];
     std::string json = SkeletonToJson(take.skeleton);
-    sink_ = Sha256Hex(json);
+    sink_ += Sha256Hex(json)[0];
+    if (!keep) continue;
     data_.headers.push_back({take.motion.frame_time(), take.units.metres_per_unit,
                              data_.source_sha[data_.take_file[t]], std::move(json)});
   }
 }
 
-void StageRunner::HashData() {
-  for (const Take& take : data_.takes) sink_ = Sha256Hex(take.motion.values());
+void StageRunner::HashData(bool) {
+  for (const Take& take : data_.takes) sink_ += Sha256Hex(take.motion.values())[0];
 }
 
-void StageRunner::EncodeAll(int level) {
-  data_.exrs.resize(data_.takes.size());  // emptied by the setup
+void StageRunner::EncodeAll(int level, bool keep) {
+  uint64_t bytes = 0;
   for (size_t t = 0; t < data_.takes.size(); ++t) {
-    auto exr =
-        EncodeTakeExr(data_.takes[t].skeleton, data_.takes[t].motion, data_.headers[t], level);
-    if (exr) data_.exrs[t] = std::move(*exr);
+    const Take& take = data_.takes[t];
+    auto exr = EncodeTakeExr(take.skeleton, take.motion, data_.headers[t], level);
+    if (!exr) continue;
+    bytes += exr->size();
+    if (keep) data_.exrs.push_back(std::move(*exr));
   }
+  exr_bytes_[level] = bytes;
 }
 
 bool WriteFile(const std::string& path, const std::string& bytes, bool sync) {
@@ -727,23 +736,31 @@ void PrintThroughput(const Report& r) {
   }
 }
 
+void PrintStageRow(const Measurement& m, double pipeline) {
+  std::printf("%-40s %10.1f %9.1f   [%7.1f - %7.1f] %6.1f%% %8.1f%s\n", m.name.c_str(),
+              m.seconds.median * 1e3, m.Mbps(), m.MbpsLow(), m.MbpsHigh(),
+              100.0 * m.seconds.median / pipeline, m.cpu_seconds * 1e3, m.in_import ? "" : " *");
+}
+
+// Shares are of the sum of the stages an import runs (rows marked * are not in that sum).
 void PrintStages(const Report& r) {
   std::printf("\n%-40s %10s %9s %21s %7s %8s\n", "Stage breakdown (1 thread)", "ms", "MB/s",
               "[min - max]", "share", "cpu ms");
-  double pipeline = 0.0;
-  for (const Measurement& m : r.results) pipeline += m.in_import ? m.seconds.median : 0.0;
+  double pipeline = 0.0, pipeline_cpu = 0.0;
   for (const Measurement& m : r.results) {
-    if (m.section != "stage") continue;
-    std::printf("%-40s %10.1f %9.1f   [%7.1f - %7.1f] %6.1f%% %8.1f%s\n", m.name.c_str(),
-                m.seconds.median * 1e3, m.Mbps(), m.MbpsLow(), m.MbpsHigh(),
-                100.0 * m.seconds.median / pipeline, m.cpu_seconds * 1e3, m.in_import ? "" : " *");
+    if (m.section != "stage" || !m.in_import) continue;
+    pipeline += m.seconds.median;
+    pipeline_cpu += m.cpu_seconds;
   }
-  std::printf("%-40s %10.1f %9.1f   (* = not in the sum)\n", "sum of the import's stages",
-              pipeline * 1e3, Mb(r.bytes) / pipeline);
+  for (const Measurement& m : r.results) {
+    if (m.section == "stage") PrintStageRow(m, pipeline);
+  }
+  std::printf("%-40s %10.1f %9.1f %31s %8.1f\n", "sum of the import's stages", pipeline * 1e3,
+              Mb(r.bytes) / pipeline, "", pipeline_cpu * 1e3);
   if (const Measurement* e2e = Find(r, "import", "import end-to-end (jobs=1)")) {
-    std::printf("%-40s %10.1f %9.1f   (the stages are %.0f%% of it)\n",
-                "import end-to-end (jobs=1), measured", e2e->seconds.median * 1e3, e2e->Mbps(),
-                100.0 * pipeline / e2e->seconds.median);
+    std::printf("%-40s %10.1f %9.1f %31s %8.1f   (stages: %.0f%% of its CPU)\n",
+                "import end-to-end (jobs=1), measured", e2e->seconds.median * 1e3, e2e->Mbps(), "",
+                e2e->cpu_seconds * 1e3, 100.0 * pipeline_cpu / e2e->cpu_seconds);
   }
 }
 
@@ -786,17 +803,25 @@ nlohmann::json MeasurementJson(const Measurement& m) {
           {"in_import", m.in_import}};
 }
 
+nlohmann::json MachineJson(const Machine& m) {
+  return {{"cpu_model", m.cpu_model},     {"cores", m.cores},
+          {"build_type", m.build_type},   {"asserts", m.asserts},
+          {"compiler", m.compiler},       {"loadavg_before", m.load_before},
+          {"loadavg_after", m.load_after}};
+}
+
+nlohmann::json DatabaseJson(const DatabaseSize& d, uint64_t bvh_bytes) {
+  return {{"jobs", d.jobs},
+          {"catalog_bytes", d.catalog_bytes},
+          {"takes_bytes", d.takes_bytes},
+          {"take_files", d.take_files},
+          {"bvh_bytes", bvh_bytes},
+          {"ratio", static_cast<double>(d.catalog_bytes + d.takes_bytes) / bvh_bytes}};
+}
+
 nlohmann::json ReportJson(const Report& r) {
-  const Machine& m = r.machine;
-  nlohmann::json json = {{"date", m.date},
-                         {"machine",
-                          {{"cpu_model", m.cpu_model},
-                           {"cores", m.cores},
-                           {"build_type", m.build_type},
-                           {"asserts", m.asserts},
-                           {"compiler", m.compiler},
-                           {"loadavg_before", m.load_before},
-                           {"loadavg_after", m.load_after}}},
+  nlohmann::json json = {{"date", r.machine.date},
+                         {"machine", MachineJson(r.machine)},
                          {"corpus",
                           {{"root", r.corpus_root},
                            {"files", r.files},
@@ -804,22 +829,13 @@ nlohmann::json ReportJson(const Report& r) {
                            {"frames", r.frames},
                            {"rejected", r.rejected}}},
                          {"reps", r.options.reps},
-                         {"scale_copies", r.options.scale_copies}};
-  for (const Measurement& measurement : r.results)
-    json["results"].push_back(MeasurementJson(measurement));
-  for (const DatabaseSize& d : r.databases) {
-    json["database"].push_back(
-        {{"jobs", d.jobs},
-         {"catalog_bytes", d.catalog_bytes},
-         {"takes_bytes", d.takes_bytes},
-         {"take_files", d.take_files},
-         {"bvh_bytes", r.bytes},
-         {"ratio", static_cast<double>(d.catalog_bytes + d.takes_bytes) / r.bytes}});
-  }
+                         {"scale_copies", r.options.scale_copies},
+                         {"motion_float_bytes", r.float_bytes}};
+  for (const Measurement& m : r.results) json["results"].push_back(MeasurementJson(m));
+  for (const DatabaseSize& d : r.databases) json["database"].push_back(DatabaseJson(d, r.bytes));
   for (const auto& [level, bytes] : r.exr_sizes) {
     json["exr_files"].push_back({{"zip_level", level}, {"bytes", bytes}});
   }
-  json["motion_float_bytes"] = r.float_bytes;
   return json;
 }
 
@@ -874,6 +890,30 @@ bool MeasuredSomething(const Report& report) {
   return true;
 }
 
+Status MeasureAll(const Corpus& corpus, const Options& options, Report& report) {
+  const unsigned threads =
+      std::min<unsigned>(options.jobs ? options.jobs : Cores(), corpus.files.size());
+  Progress(options, "parse throughput");
+  RunThroughput(corpus, options, threads, report);
+  Progress(options, "stage breakdown");
+  StageRunner stages(corpus, options);
+  for (Measurement& m : stages.Run()) report.results.push_back(std::move(m));
+  report.exr_sizes = stages.ExrSizes();
+  report.float_bytes = stages.FloatBytes();
+  return RunImports(corpus, options, threads, report);
+}
+
+void PrintReport(const Report& report) {
+  if (report.options.json) {
+    std::cout << ReportJson(report).dump(2) << "\n";
+    return;
+  }
+  PrintHeader(report);
+  PrintThroughput(report);
+  PrintStages(report);
+  PrintSizes(report);
+}
+
 int Run(const Options& options) {
   Report report;
   report.machine = DescribeMachine();
@@ -891,17 +931,8 @@ int Run(const Options& options) {
   report.bytes = corpus.bytes;
   report.frames = corpus.frames;
   report.rejected = corpus.rejected;
-  const unsigned threads =
-      std::min<unsigned>(options.jobs ? options.jobs : Cores(), corpus.files.size());
-  Progress(options, "parse throughput");
-  RunThroughput(corpus, options, threads, report);
-  Progress(options, "stage breakdown");
-  StageRunner stages(corpus, options);
-  for (Measurement& m : stages.Run()) report.results.push_back(std::move(m));
-  report.exr_sizes = stages.ExrSizes();
-  report.float_bytes = stages.FloatBytes();
-  if (Status imported = RunImports(corpus, options, threads, report); !imported) {
-    std::cerr << "import failed: " << imported.error().message << "\n";
+  if (Status measured = MeasureAll(corpus, options, report); !measured) {
+    std::cerr << "import failed: " << measured.error().message << "\n";
     return 1;
   }
   report.machine.load_after = LoadAverage();
@@ -909,14 +940,7 @@ int Run(const Options& options) {
     std::cerr << "error: a configuration measured nothing\n";
     return 1;
   }
-  if (options.json) {
-    std::cout << ReportJson(report).dump(2) << "\n";
-  } else {
-    PrintHeader(report);
-    PrintThroughput(report);
-    PrintStages(report);
-    PrintSizes(report);
-  }
+  PrintReport(report);
   return 0;
 }
 

@@ -313,14 +313,20 @@ class BvhParser {
   Status ExpectLabel(std::string_view label) {
     std::string_view word = NextWord();
     const char* at = word.data();
-    if (EqualsIgnoreCase(word, std::string(label) + ":")) return Status::Ok();
+    std::string with_colon(label);
+    with_colon += ':';
+    if (EqualsIgnoreCase(word, with_colon)) return Status::Ok();
     if (EqualsIgnoreCase(word, label)) {
       const char* save = p_;
       word = NextWord();
       if (word == ":") return Status::Ok();
       p_ = save;
     }
-    return Expected(at, "'" + std::string(label) + ":'", word);
+    // Built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string(…).
+    std::string quoted = "'";
+    quoted += with_colon;
+    quoted += '\'';
+    return Expected(at, quoted, word);
   }
 
   Status ParseMotionHeader() {

@@ -1,20 +1,16 @@
 mogra_test(gltf_writer_test SOURCES gltf_writer_test.cpp LIBS mogra_importers TinyGLTF::TinyGLTF)
 mogra_test(csv_writer_test SOURCES csv_writer_test.cpp LIBS mogra_importers)
 
-# Stand-in for `mogra export` in the script checks below: BVH → .glb / .csv / .bvh.
-add_executable(export_glb_tool export_glb_tool.cpp)
-target_link_libraries(export_glb_tool PRIVATE mogra_importers mogra_options)
-
 # Real captures the export checks run on: a CMU conversion (120 fps, 31 joints, a zero-length
 # hip joint) and a Bandai Namco take (30 fps, position channels on every joint).
 set(MOGRA_EXPORT_SAMPLES "cmu/06_03.bvh,bandai1/dataset-1_walk_normal_001.bvh")
 
-# mogra_script_test(NAME DRIVER -DVAR=VALUE...): a CTest test running a cmake -P driver over the
-# export samples. Missing samples skip (like the C++ tests); missing tools fail.
+# mogra_script_test(NAME DRIVER -DVAR=VALUE...): a CTest test running a cmake -P driver that takes
+# the export samples through `mogra init/import/export`. Missing samples skip (like the C++ tests); missing tools fail.
 function(mogra_script_test name driver)
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND}
-      -DTOOL=$<TARGET_FILE:export_glb_tool>
+      -DTOOL=$<TARGET_FILE:mogra>
       -DSAMPLES=${MOGRA_SAMPLES}
       -DINPUTS=${MOGRA_EXPORT_SAMPLES}
       -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}

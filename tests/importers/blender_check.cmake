@@ -2,7 +2,7 @@
 # Blender with a checking script. Blender missing is a failure, not a skip: these tests exist
 # to prove the exports open in a real DCC tool.
 #
-#   cmake -DTOOL=export_glb_tool -DSAMPLES=dir -DINPUTS=a.bvh,b.bvh -DOUT_DIR=dir
+#   cmake -DTOOL=mogra -DSAMPLES=dir -DINPUTS=a.bvh,b.bvh -DOUT_DIR=dir
 #         -DFORMAT=glb|bvh -DSCRIPT=blender_import_gltf.py -P blender_check.cmake
 cmake_minimum_required(VERSION 3.20)
 include("${CMAKE_CURRENT_LIST_DIR}/export_sample.cmake")
@@ -20,7 +20,7 @@ file(MAKE_DIRECTORY "${OUT_DIR}")
 foreach(relative IN LISTS inputs)
   get_filename_component(stem "${relative}" NAME_WE)
   set(output "${OUT_DIR}/${stem}.${FORMAT}")
-  export_sample("${TOOL}" "${SAMPLES}/${relative}" --${FORMAT} "${output}" take)
+  export_sample("${TOOL}" "${SAMPLES}/${relative}" ${FORMAT} "${output}" take)
   execute_process(
     COMMAND "${BLENDER}" -b --factory-startup --python "${SCRIPT}" --
             "${output}" ${take_JOINTS} ${take_FRAMES} ${take_FPS}

@@ -1,21 +1,38 @@
-# Shared by the CTest script drivers (gltf_validate.cmake, blender_check.cmake): exports one
-# sample BVH with export_glb_tool and reads back the take's shape.
+# Shared by the CTest script drivers (gltf_validate.cmake, blender_check.cmake): runs one sample
+# BVH through the real flow — `mogra init`, `mogra import`, `mogra export` — and reads back the
+# take's shape from `mogra takes --json`.
 #
-# export_sample(<tool> <input.bvh> <flag> <output> <prefix>) runs `tool input flag output` and
-# sets <prefix>_JOINTS, <prefix>_FRAMES, <prefix>_FPS in the caller's scope.
-function(export_sample tool input flag output prefix)
-  execute_process(COMMAND "${tool}" "${input}" ${flag} "${output}"
-                  RESULT_VARIABLE status OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+# export_sample(<mogra> <input.bvh> <format> <output> <prefix>) sets <prefix>_JOINTS,
+# <prefix>_FRAMES and <prefix>_FPS in the caller's scope.
+function(mogra_step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
   if(NOT status EQUAL 0)
-    message(FATAL_ERROR "export_glb_tool failed on ${input} (${status}):\n${stdout}${stderr}")
+    list(JOIN ARGN " " command)
+    message(FATAL_ERROR "${command} failed (${status}):\n${stdout}${stderr}")
   endif()
-  if(NOT stdout MATCHES "joints=([0-9]+) frames=([0-9]+) frame_time=[^ ]+ fps=([0-9.eE+-]+)")
-    message(FATAL_ERROR "export_glb_tool printed something unexpected: ${stdout}")
+  set(step_output "${stdout}" PARENT_SCOPE)
+endfunction()
+
+function(export_sample mogra input format output prefix)
+  get_filename_component(stem "${input}" NAME_WE)
+  get_filename_component(out_dir "${output}" DIRECTORY)
+  set(db "${out_dir}/${stem}.mogra")
+  file(REMOVE_RECURSE "${db}")
+  mogra_step("${mogra}" init "${db}")
+  mogra_step("${mogra}" --db "${db}" import "${input}")
+  mogra_step("${mogra}" --db "${db}" takes --json)
+  string(JSON joints GET "${step_output}" 0 joints)
+  string(JSON frames GET "${step_output}" 0 frames)
+  string(JSON fps GET "${step_output}" 0 fps)
+  if(format STREQUAL "bvh")
+    mogra_step("${mogra}" --db "${db}" export take:1 --format bvh --units original -o "${output}")
+  else()
+    mogra_step("${mogra}" --db "${db}" export take:1 --format "${format}" -o "${output}")
   endif()
-  set(${prefix}_JOINTS "${CMAKE_MATCH_1}" PARENT_SCOPE)
-  set(${prefix}_FRAMES "${CMAKE_MATCH_2}" PARENT_SCOPE)
-  set(${prefix}_FPS "${CMAKE_MATCH_3}" PARENT_SCOPE)
-  message(STATUS "exported ${input} -> ${output}: ${stdout}")
+  set(${prefix}_JOINTS "${joints}" PARENT_SCOPE)
+  set(${prefix}_FRAMES "${frames}" PARENT_SCOPE)
+  set(${prefix}_FPS "${fps}" PARENT_SCOPE)
+  message(STATUS "exported ${input} -> ${output}: joints=${joints} frames=${frames} fps=${fps}")
 endfunction()
 
 # Fails when a required argument of the driver script is missing.

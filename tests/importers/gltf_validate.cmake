@@ -1,7 +1,7 @@
 # CTest driver: exports sample BVH files as .glb and runs the Khronos glTF validator on them.
 # Fails on any validator error; warnings and infos are printed but allowed.
 #
-#   cmake -DTOOL=export_glb_tool -DSAMPLES=dir -DINPUTS=a.bvh,b.bvh -DOUT_DIR=dir
+#   cmake -DTOOL=mogra -DSAMPLES=dir -DINPUTS=a.bvh,b.bvh -DOUT_DIR=dir
 #         -DVALIDATOR=tools/validate_gltf.mjs -P gltf_validate.cmake
 cmake_minimum_required(VERSION 3.20)
 include("${CMAKE_CURRENT_LIST_DIR}/export_sample.cmake")
@@ -24,7 +24,7 @@ set(glbs)
 foreach(relative IN LISTS inputs)
   get_filename_component(stem "${relative}" NAME_WE)
   set(glb "${OUT_DIR}/${stem}.glb")
-  export_sample("${TOOL}" "${SAMPLES}/${relative}" --glb "${glb}" take)
+  export_sample("${TOOL}" "${SAMPLES}/${relative}" gltf "${glb}" take)
   list(APPEND glbs "${glb}")
 endforeach()
 
