@@ -28,6 +28,7 @@ int RunCheck(const Context& context, bool repair, bool json) {
   if (!library) return ReportError(library.error());
   Progress progress("checking");
   auto report = CheckLibrary(*library, repair, [&progress](size_t done, size_t total) { progress.Update(done, total); });
+  progress.Finish();
   if (!report) return ReportError(report.error());
   if (json) {
     nlohmann::json issues = nlohmann::json::array();

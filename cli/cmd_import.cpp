@@ -89,6 +89,7 @@ int RunImport(const Context& context, const ImportArgs& args) {
                     std::to_string(p.files_done) + "/" + std::to_string(p.files_total) + " files");
   };
   auto report = ImportFiles(*library, options);
+  progress.Finish();
   if (!report) return ReportError(report.error());
   for (const ImportedFile& file : report->files) {
     if (file.outcome == ImportOutcome::kFailed) std::fprintf(stderr, "mogra: error: %s\n", file.message.c_str());

@@ -31,8 +31,11 @@ std::string Table::Render(const std::vector<size_t>& right_aligned) const {
 
 Progress::Progress(std::string label) : label_(std::move(label)), interactive_(::isatty(STDERR_FILENO) != 0) {}
 
-Progress::~Progress() {
+Progress::~Progress() { Finish(); }
+
+void Progress::Finish() {
   if (drawn_) std::fputc('\n', stderr);
+  drawn_ = false;
 }
 
 void Progress::Update(uint64_t done, uint64_t total, const std::string& detail) {

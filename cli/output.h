@@ -33,6 +33,8 @@ class Progress {
   explicit Progress(std::string label);
   ~Progress();
   void Update(uint64_t done, uint64_t total, const std::string& detail = {});
+  // Ends the bar's line, so that what is printed next starts on its own line.
+  void Finish();
   bool interactive() const { return interactive_; }
 
  private:
