@@ -114,7 +114,7 @@ void RegisterImportCommand(CLI::App& app, Context& context) {
                      "File unit: m, cm, mm, in, ft, cmu (CMU ASF unit) or metres per unit; detected when absent");
   import->add_option("--jobs,-j", args->jobs, "Parallel workers (default: all cores)");
   import->add_option("--zip-level", args->zip_level, "OpenEXR ZIP compression level, 1 (fast, the default) to 9 (smallest)")
-      ->check(CLI::Range(1, 9));
+      ->check(CLI::Range(0, 9));
   import->add_flag("--all-or-nothing", args->all_or_nothing, "Import nothing if any file fails");
   import->add_flag("--json", args->json, "Print the per-file report as JSON");
   import->callback([&context, args] { context.run = [&context, args] { return RunImport(context, *args); }; });

@@ -79,6 +79,8 @@ Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion
     return MakeError(ErrorCode::kInternal, "motion does not match its skeleton");
   }
   std::string encoded;
+  // Float data barely compresses in this layout: the raw size plus the header is a tight bound.
+  encoded.reserve(motion.values().size_bytes() + header.skeleton_json.size() + 64 * 1024);
   try {
     MemoryOStream stream(encoded);
     Imf::OutputFile file(stream, MakeHeader(skeleton, motion, header, zip_level));
