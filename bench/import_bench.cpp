@@ -458,15 +458,18 @@ void StageRunner::RunCpuStages() {
   Measure("sha256 data", {}, Call(&StageRunner::HashData));
 }
 
-// The default level feeds the write stages; 1, 4 and 6 are shown for comparison.
+// The default level feeds the write stages; 1, 4 and 6 are shown for comparison, and 0 (zlib's
+// stored mode: OpenEXR then keeps the data uncompressed) shows what the encoder costs without
+// deflate. A level the encoder refuses produces no output and no row.
 void StageRunner::RunEncodeStages() {
   const int level = ImportOptions{}.zip_level;
   Measure("exr encode zip " + std::to_string(level) + " (default)", {},
           [this, level](bool keep) { EncodeAll(level, keep); });
-  for (int other : {1, 4, 6}) {
+  for (int other : {0, 1, 4, 6}) {
     if (other == level) continue;
-    Compare("exr encode zip " + std::to_string(other), {},
-            [this, other](bool) { EncodeAll(other, false); });
+    const std::string name = "exr encode zip " + std::to_string(other) + (other ? "" : " (stored)");
+    Compare(name, {}, [this, other](bool) { EncodeAll(other, false); });
+    if (exr_bytes_[other] == 0) results_.pop_back();
   }
 }
 
