@@ -123,7 +123,7 @@ class BvhParser {
     }
     if (const void* nul = std::memchr(p_, '\0', static_cast<size_t>(end_ - p_))) {
       return ErrorAt(static_cast<const char*>(nul),
-                     "NUL byte: this is a binary file, not BVH text");
+                     "expected BVH text, found a NUL byte: this is a binary file, not BVH text");
     }
     return Status::Ok();
   }
