@@ -7,6 +7,8 @@ add_library(mogra_db
   library.cpp
   import.cpp
   check.cpp
+  annotation_log.cpp
+  clips.cpp
 )
 target_link_libraries(mogra_db
   PUBLIC mogra_core mogra_importers

@@ -94,6 +94,82 @@ const std::vector<const char*>& Migrations() {
       CREATE TRIGGER clips_revision_delete AFTER DELETE ON clips
         BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
       )sql",
+
+      // 4: keyframe events, reciprocal relations, and the append-only annotation log.
+      // Events belong to a take frame, so they survive clip splits, merges and trims; a clip's
+      // events are those inside its range.
+      R"sql(
+      CREATE TABLE events (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        take_id       INTEGER NOT NULL REFERENCES takes(id) ON DELETE CASCADE,
+        frame         INTEGER NOT NULL CHECK (frame >= 0),
+        kind          TEXT NOT NULL CHECK (length(kind) > 0),
+        origin        TEXT,
+        row_version   INTEGER NOT NULL DEFAULT 1,
+        created_at    TEXT NOT NULL DEFAULT ()sql" MOGRA_NOW R"sql()
+      );
+      CREATE INDEX events_by_take ON events(take_id, frame);
+      CREATE INDEX events_by_kind ON events(kind);
+      CREATE TRIGGER events_within_take BEFORE INSERT ON events
+        WHEN NEW.frame >= (SELECT frames FROM takes WHERE id = NEW.take_id)
+        BEGIN SELECT RAISE(ABORT, 'event frame is past the last frame of its take'); END;
+
+      -- B relative to A: dt = t(B's event) - t(A's event) in seconds; (rel_x, rel_z, rel_heading)
+      -- is B's root position (metres) and facing (radians) in A's root frame at A's event.
+      CREATE TABLE relations (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        kind          TEXT NOT NULL CHECK (length(kind) > 0),
+        clip_a        INTEGER NOT NULL REFERENCES clips(id) ON DELETE CASCADE,
+        clip_b        INTEGER NOT NULL REFERENCES clips(id) ON DELETE CASCADE,
+        event_a       INTEGER REFERENCES events(id) ON DELETE SET NULL,
+        event_b       INTEGER REFERENCES events(id) ON DELETE SET NULL,
+        dt            REAL NOT NULL,
+        rel_x         REAL NOT NULL,
+        rel_z         REAL NOT NULL,
+        rel_heading   REAL NOT NULL,
+        row_version   INTEGER NOT NULL DEFAULT 1,
+        created_at    TEXT NOT NULL DEFAULT ()sql" MOGRA_NOW R"sql(),
+        CHECK (clip_a != clip_b)
+      );
+      CREATE INDEX relations_by_clip_a ON relations(clip_a);
+      CREATE INDEX relations_by_clip_b ON relations(clip_b);
+
+      -- One command of a labeller is one batch; `mogra undo` appends a batch that reverts one.
+      CREATE TABLE annotation_batches (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        at            TEXT NOT NULL DEFAULT ()sql" MOGRA_NOW R"sql(),
+        who           TEXT NOT NULL,
+        command       TEXT NOT NULL,
+        reverts       INTEGER REFERENCES annotation_batches(id)
+      );
+      CREATE TABLE annotation_log (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        batch         INTEGER NOT NULL REFERENCES annotation_batches(id),
+        entity        TEXT NOT NULL CHECK (entity IN ('clip', 'event', 'relation')),
+        entity_id     INTEGER NOT NULL,
+        action        TEXT NOT NULL CHECK (action IN ('insert', 'update', 'delete')),
+        old_value     TEXT,   -- the row as JSON before (NULL for insert)
+        new_value     TEXT    -- the row as JSON after (NULL for delete)
+      );
+      CREATE INDEX annotation_log_by_batch ON annotation_log(batch);
+      CREATE INDEX annotation_log_by_entity ON annotation_log(entity, entity_id);
+      CREATE TRIGGER annotation_log_append_only_update BEFORE UPDATE ON annotation_log
+        BEGIN SELECT RAISE(ABORT, 'annotation_log is append-only'); END;
+      CREATE TRIGGER annotation_log_append_only_delete BEFORE DELETE ON annotation_log
+        BEGIN SELECT RAISE(ABORT, 'annotation_log is append-only'); END;
+      CREATE TRIGGER annotation_batches_append_only_update BEFORE UPDATE ON annotation_batches
+        BEGIN SELECT RAISE(ABORT, 'annotation_batches is append-only'); END;
+      CREATE TRIGGER annotation_batches_append_only_delete BEFORE DELETE ON annotation_batches
+        BEGIN SELECT RAISE(ABORT, 'annotation_batches is append-only'); END;
+      CREATE TRIGGER events_revision_insert AFTER INSERT ON events
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      CREATE TRIGGER events_revision_delete AFTER DELETE ON events
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      CREATE TRIGGER relations_revision_change AFTER INSERT ON relations
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      CREATE TRIGGER relations_revision_delete AFTER DELETE ON relations
+        BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
+      )sql",
   };
   return migrations;
 }

@@ -1,0 +1,71 @@
+// The annotation log: every change to clips, events and relations, append-only, with undo.
+//
+// One labeller command is one batch (annotation_batches: who, when, which command). Each row
+// it touches is logged with its full state before and after, as JSON (annotation_log). The log
+// is never edited: SQLite triggers refuse UPDATE and DELETE. `UndoLastBatch` appends a batch
+// that reverts the most recent batch not yet reverted, restoring every row exactly (row
+// versions included), after checking that nobody changed those rows since.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "db/sqlite.h"
+
+namespace mogra {
+
+enum class Entity { kClip, kEvent, kRelation };
+const char* EntityName(Entity entity);  // "clip", "event", "relation"
+
+// Records the changes of one command. Use inside an open sql::Transaction.
+class EditBatch {
+ public:
+  static Result<EditBatch> Begin(sql::Connection& db, const std::string& who, const std::string& command,
+                                 std::optional<int64_t> reverts = std::nullopt);
+  int64_t id() const { return id_; }
+
+  // The row as JSON, or kNotFound.
+  Result<std::string> Snapshot(Entity entity, int64_t row_id);
+  Status LogInsert(Entity entity, int64_t row_id);
+  Status LogUpdate(Entity entity, int64_t row_id, const std::string& before);
+  Status LogDelete(Entity entity, int64_t row_id, const std::string& before);
+
+ private:
+  EditBatch(sql::Connection& db, int64_t id) : db_(&db), id_(id) {}
+  Status Append(Entity entity, int64_t row_id, const char* action, const std::optional<std::string>& before,
+                const std::optional<std::string>& after);
+  sql::Connection* db_;
+  int64_t id_;
+};
+
+// Deletes a row with its log entry (the snapshot is taken first).
+Status LoggedDelete(EditBatch& batch, sql::Connection& db, Entity entity, int64_t row_id);
+
+struct UndoReport {
+  int64_t undone_batch = 0;
+  std::string command;     // what was undone
+  std::string who;         // who did it
+  std::string at;
+  size_t rows = 0;         // rows restored
+};
+
+// Reverts the latest batch that has not been reverted. kNotFound when there is nothing to undo;
+// kConflict when a row it touched has changed since (nothing is reverted then).
+Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who);
+
+struct LogEntry {
+  int64_t batch = 0;
+  std::string at, who, command;
+  std::optional<int64_t> reverts;
+  std::string entity, action;
+  int64_t entity_id = 0;
+  std::optional<std::string> old_value, new_value;
+};
+
+// The last `limit` entries, newest first.
+Result<std::vector<LogEntry>> ReadAnnotationLog(sql::Connection& db, size_t limit);
+
+}  // namespace mogra
