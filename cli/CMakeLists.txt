@@ -5,5 +5,6 @@ add_executable(mogra
   cmd_import.cpp
   cmd_export.cpp
   cmd_check.cpp
+  cmd_clips.cpp
 )
 target_link_libraries(mogra PRIVATE mogra_db mogra_importers CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -2,10 +2,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "cli/context.h"
 #include "cli/output.h"
 #include "core/units.h"
+#include "db/clips.h"
 #include "importers/bvh_writer.h"
 #include "importers/csv_writer.h"
 #include "importers/gltf_writer.h"
@@ -34,14 +36,30 @@ bool ParseFrameRange(const std::string& text, uint32_t frames, uint32_t& first, 
 }
 
 int RunExport(const Context& context, const ExportArgs& args) {
-  const auto id = ParseTakeRef(args.ref);
-  if (!id) return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: expected take:<id>, found '" + args.ref + "'"));
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
+  // A clip exports as its take restricted to the clip's frames.
+  std::optional<Clip> clip;
+  std::optional<int64_t> id = ParseTakeRef(args.ref);
+  if (!id && args.ref.rfind("clip:", 0) == 0) {
+    if (auto clip_id = ParseClipRef(args.ref)) {
+      auto found = ClipStore(*library, context.Author()).Get(*clip_id);
+      if (!found) return ReportError(found.error());
+      clip = *found;
+      id = clip->take_id;
+    }
+  }
+  if (!id) {
+    return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: expected take:<id> or clip:<id>, found '" + args.ref + "'"));
+  }
   auto record = library->GetTake(*id);
   if (!record) return ReportError(record.error());
   uint32_t first = 0, end = 0;
-  if (!ParseFrameRange(args.frames, record->frames, first, end)) {
+  if (clip) {
+    if (!args.frames.empty()) return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: --frames applies to takes, not clips"));
+    first = clip->first;
+    end = clip->end;
+  } else if (!ParseFrameRange(args.frames, record->frames, first, end)) {
     return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: --frames expects FIRST:END within [0, " +
                                                                std::to_string(record->frames) + "], found '" +
                                                                args.frames + "'"));
@@ -75,8 +93,8 @@ int RunExport(const Context& context, const ExportArgs& args) {
     written = WritePositionsCsvFile(args.output, take->skeleton, take->motion);
   }
   if (!written) return ReportError(written.error());
-  std::printf("wrote %s (take:%lld, frames %u..%u, %s)\n", args.output.c_str(), static_cast<long long>(*id), first,
-              end, args.format.c_str());
+  std::printf("wrote %s (%s%stake:%lld, frames %u..%u, %s)\n", args.output.c_str(), clip ? args.ref.c_str() : "",
+              clip ? " of " : "", static_cast<long long>(*id), first, end, args.format.c_str());
   return kExitOk;
 }
 
@@ -84,8 +102,8 @@ int RunExport(const Context& context, const ExportArgs& args) {
 
 void RegisterExportCommand(CLI::App& app, Context& context) {
   auto args = std::make_shared<ExportArgs>();
-  auto* command = app.add_subcommand("export", "Write a take as BVH, glTF (.glb) or CSV of joint positions");
-  command->add_option("take", args->ref, "take:<id>")->required();
+  auto* command = app.add_subcommand("export", "Write a take or clip as BVH, glTF (.glb) or CSV of joint positions");
+  command->add_option("take", args->ref, "take:<id>, or clip:<id> for the clip's frames")->required();
   command->add_option("--format,-f", args->format, "bvh, gltf (binary .glb) or csv (global joint positions, metres)")
       ->required()
       ->check(CLI::IsMember({"bvh", "gltf", "glb", "csv"}));

@@ -14,8 +14,12 @@ struct Context {
   std::string db_option;  // --db; empty means $MOGRA_DB or ./motion.mogra
   std::function<int()> run;  // the chosen subcommand's body
 
+  std::string who_option;  // --who; empty means $MOGRA_USER, $USER, then "unknown"
+
   std::string DatabasePath() const;
   Result<Library> OpenLibrary() const;
+  // The author recorded in the annotation log.
+  std::string Author() const;
 };
 
 // Each file registers its subcommands; the callback stores what to run in `context.run`.
@@ -23,5 +27,6 @@ void RegisterTakeCommands(CLI::App& app, Context& context);    // init, takes, i
 void RegisterImportCommand(CLI::App& app, Context& context);   // import
 void RegisterExportCommand(CLI::App& app, Context& context);   // export
 void RegisterCheckCommand(CLI::App& app, Context& context);    // check
+void RegisterClipCommands(CLI::App& app, Context& context);    // clip, label, confirm, undo, query, stats, log, event
 
 }  // namespace mogra::cli

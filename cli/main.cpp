@@ -19,6 +19,14 @@ std::string Context::DatabasePath() const {
 
 Result<Library> Context::OpenLibrary() const { return Library::Open(DatabasePath()); }
 
+std::string Context::Author() const {
+  if (!who_option.empty()) return who_option;
+  for (const char* name : {"MOGRA_USER", "USER"}) {
+    if (const char* env = std::getenv(name); env && *env) return env;
+  }
+  return "unknown";
+}
+
 }  // namespace mogra::cli
 
 int main(int argc, char** argv) {
@@ -32,10 +40,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   Context context;
   app.add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)");
+  app.add_option("--who", context.who_option, "Author of edits, for the annotation log (default: $MOGRA_USER or $USER)");
   RegisterTakeCommands(app, context);
   RegisterImportCommand(app, context);
   RegisterExportCommand(app, context);
   RegisterCheckCommand(app, context);
+  RegisterClipCommands(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -49,8 +59,8 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!context.run) {
-    std::fprintf(stderr, "mogra: error: a command is required: init, import, takes, info, export, check "
-                         "(mogra --help)\n");
+    std::fprintf(stderr, "mogra: error: a command is required: init, import, takes, info, export, check, "
+                         "clip, label, confirm, undo, query, stats, log, event (mogra --help)\n");
     return kExitUsage;
   }
   return context.run();

@@ -1,0 +1,379 @@
+// clip add|split|merge|trim|rm|show, label, confirm, undo, query, stats, log, event add.
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli/context.h"
+#include "cli/output.h"
+#include "db/annotation_log.h"
+#include "db/clips.h"
+
+namespace mogra::cli {
+namespace {
+
+struct ClipArgs {
+  std::string take, clip, clip_b, symbol, performer, status, has_event, related, take_filter;
+  std::vector<std::string> clips, tags;
+  uint32_t first = 0, end = 0, frame = 0, min_frames = 0, max_frames = 0;
+  int64_t expect_version = 0;
+  double above = -1.0;
+  size_t limit = 20;
+  bool confirm = false, json = false;
+};
+
+Error Usage(const std::string& message) { return MakeError(ErrorCode::kInvalidInput, "usage: " + message); }
+
+Result<int64_t> ClipId(const std::string& ref) {
+  if (auto id = ParseClipRef(ref)) return *id;
+  return Usage("expected clip:<id>, found '" + ref + "'");
+}
+
+Result<int64_t> TakeId(const std::string& ref) {
+  if (auto id = ParseTakeRef(ref)) return *id;
+  return Usage("expected take:<id>, found '" + ref + "'");
+}
+
+std::optional<int64_t> Expected(const ClipArgs& args) {
+  return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
+}
+
+nlohmann::json ClipToJson(const Clip& clip) {
+  return {{"id", clip.id},
+          {"ref", "clip:" + std::to_string(clip.id)},
+          {"take", clip.take_id},
+          {"first", clip.first},
+          {"end", clip.end},
+          {"frames", clip.frames()},
+          {"symbol", clip.symbol},
+          {"status", clip.status},
+          {"confidence", clip.confidence ? nlohmann::json(*clip.confidence) : nlohmann::json()},
+          {"performer", clip.performer ? nlohmann::json(*clip.performer) : nlohmann::json()},
+          {"tags", clip.tags},
+          {"origin", clip.origin ? nlohmann::json(*clip.origin) : nlohmann::json()},
+          {"row_version", clip.row_version},
+          {"created_at", clip.created_at},
+          {"updated_at", clip.updated_at}};
+}
+
+void PrintClips(const std::vector<Clip>& clips, bool json) {
+  if (json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const Clip& clip : clips) out.push_back(ClipToJson(clip));
+    std::printf("%s\n", out.dump(2).c_str());
+    return;
+  }
+  Table table({"CLIP", "TAKE", "FIRST", "END", "FRAMES", "SYMBOL", "STATUS", "CONF", "VERSION", "ORIGIN"});
+  for (const Clip& clip : clips) {
+    table.AddRow({"clip:" + std::to_string(clip.id), "take:" + std::to_string(clip.take_id), std::to_string(clip.first),
+                  std::to_string(clip.end), std::to_string(clip.frames()), clip.symbol, clip.status,
+                  clip.confidence ? FormatFixed(*clip.confidence, 2) : "-", std::to_string(clip.row_version),
+                  clip.origin.value_or("-")});
+  }
+  std::fputs(table.Render({2, 3, 4, 7, 8}).c_str(), stdout);
+  std::printf("%zu clip(s)\n", clips.size());
+}
+
+int Report(const Result<Clip>& clip, const char* what) {
+  if (!clip) return ReportError(clip.error());
+  std::printf("%s clip:%lld  take:%lld [%u, %u) %s %s (version %lld)\n", what, static_cast<long long>(clip->id),
+              static_cast<long long>(clip->take_id), clip->first, clip->end, clip->symbol.c_str(),
+              clip->status.c_str(), static_cast<long long>(clip->row_version));
+  return kExitOk;
+}
+
+int RunAdd(Library& library, const Context& context, const ClipArgs& args) {
+  auto take = TakeId(args.take);
+  if (!take) return ReportError(take.error());
+  NewClip clip;
+  clip.take_id = *take;
+  clip.first = args.first;
+  clip.end = args.end;
+  clip.symbol = args.symbol;
+  clip.status = args.confirm ? kConfirmed : kProposed;
+  clip.tags = args.tags;
+  clip.origin = "manual";
+  if (!args.performer.empty()) clip.performer = args.performer;
+  return Report(ClipStore(library, context.Author()).Add(clip), "added");
+}
+
+int RunSplit(Library& library, const Context& context, const ClipArgs& args) {
+  auto id = ClipId(args.clip);
+  if (!id) return ReportError(id.error());
+  auto halves = ClipStore(library, context.Author()).Split(*id, args.frame, Expected(args));
+  if (!halves) return ReportError(halves.error());
+  Report(halves->first, "kept");
+  return Report(halves->second, "added");
+}
+
+int RunMerge(Library& library, const Context& context, const ClipArgs& args) {
+  auto a = ClipId(args.clip);
+  auto b = ClipId(args.clip_b);
+  if (!a) return ReportError(a.error());
+  if (!b) return ReportError(b.error());
+  return Report(ClipStore(library, context.Author()).Merge(*a, *b), "merged into");
+}
+
+int RunTrim(Library& library, const Context& context, const ClipArgs& args) {
+  auto id = ClipId(args.clip);
+  if (!id) return ReportError(id.error());
+  return Report(ClipStore(library, context.Author()).Trim(*id, args.first, args.end, Expected(args)), "trimmed");
+}
+
+int RunRemove(Library& library, const Context& context, const ClipArgs& args) {
+  auto id = ClipId(args.clip);
+  if (!id) return ReportError(id.error());
+  if (Status removed = ClipStore(library, context.Author()).Remove(*id, Expected(args)); !removed) {
+    return ReportError(removed.error());
+  }
+  std::printf("removed clip:%lld (mogra undo brings it back)\n", static_cast<long long>(*id));
+  return kExitOk;
+}
+
+int RunShow(Library& library, const Context& context, const ClipArgs& args) {
+  auto id = ClipId(args.clip);
+  if (!id) return ReportError(id.error());
+  ClipStore store(library, context.Author());
+  auto clip = store.Get(*id);
+  if (!clip) return ReportError(clip.error());
+  auto events = store.EventsOf(clip->take_id, clip->first, clip->end);
+  auto relations = store.RelationsOf(*id);
+  if (!events) return ReportError(events.error());
+  if (!relations) return ReportError(relations.error());
+  nlohmann::json out = ClipToJson(*clip);
+  out["events"] = nlohmann::json::array();
+  for (const Event& e : *events) out["events"].push_back({{"id", e.id}, {"frame", e.frame}, {"kind", e.kind}});
+  out["relations"] = nlohmann::json::array();
+  for (const Relation& r : *relations) {
+    out["relations"].push_back({{"id", r.id}, {"kind", r.kind}, {"clip_a", r.clip_a}, {"clip_b", r.clip_b},
+                                {"dt", r.dt}, {"rel_x", r.rel_x}, {"rel_z", r.rel_z}, {"rel_heading", r.rel_heading}});
+  }
+  std::printf("%s\n", out.dump(2).c_str());
+  return kExitOk;
+}
+
+int RunLabel(Library& library, const Context& context, const ClipArgs& args) {
+  auto id = ClipId(args.clip);
+  if (!id) return ReportError(id.error());
+  return Report(ClipStore(library, context.Author()).Label(*id, args.symbol, args.confirm, Expected(args)), "labelled");
+}
+
+int RunConfirm(Library& library, const Context& context, const ClipArgs& args) {
+  ClipStore store(library, context.Author());
+  Result<std::vector<Clip>> confirmed = std::vector<Clip>{};
+  if (args.above >= 0.0) {
+    if (!args.clips.empty()) return ReportError(Usage("give clip:<id>… or --above, not both"));
+    confirmed = store.ConfirmAbove(args.above);
+  } else {
+    std::vector<int64_t> ids;
+    for (const std::string& ref : args.clips) {
+      auto id = ClipId(ref);
+      if (!id) return ReportError(id.error());
+      ids.push_back(*id);
+    }
+    if (ids.empty()) return ReportError(Usage("confirm expects clip:<id>… or --above CONFIDENCE"));
+    confirmed = store.Confirm(ids);
+  }
+  if (!confirmed) return ReportError(confirmed.error());
+  std::printf("confirmed %zu clip(s)\n", confirmed->size());
+  return kExitOk;
+}
+
+int RunUndo(Library& library, const Context& context) {
+  auto undone = UndoLastBatch(library.connection(), context.Author());
+  if (!undone) return ReportError(undone.error());
+  std::printf("undid '%s' by %s at %s (%zu row(s) restored)\n", undone->command.c_str(), undone->who.c_str(),
+              undone->at.c_str(), undone->rows);
+  return kExitOk;
+}
+
+int RunQuery(Library& library, const Context& context, const ClipArgs& args) {
+  ClipQuery query;
+  if (!args.symbol.empty()) query.symbol = args.symbol;
+  if (!args.status.empty()) query.status = args.status;
+  if (!args.performer.empty()) query.performer = args.performer;
+  if (!args.has_event.empty()) query.has_event = args.has_event;
+  if (!args.related.empty()) query.related = args.related;
+  if (args.min_frames) query.min_frames = args.min_frames;
+  if (args.max_frames) query.max_frames = args.max_frames;
+  if (!args.take_filter.empty()) {
+    auto take = TakeId(args.take_filter);
+    if (!take) return ReportError(take.error());
+    query.take_id = *take;
+  }
+  auto clips = ClipStore(library, context.Author()).Find(query);
+  if (!clips) return ReportError(clips.error());
+  PrintClips(*clips, args.json);
+  return kExitOk;
+}
+
+int RunStats(Library& library, const Context& context, bool json) {
+  auto clips = ClipStore(library, context.Author()).Find({});
+  if (!clips) return ReportError(clips.error());
+  auto takes = library.ListTakes();
+  if (!takes) return ReportError(takes.error());
+  std::map<int64_t, double> frame_time;
+  for (const TakeRecord& take : *takes) frame_time[take.id] = take.frame_time;
+  struct Row {
+    size_t clips = 0, confirmed = 0;
+    double seconds = 0.0;
+  };
+  std::map<std::string, Row> rows;
+  Row total;
+  for (const Clip& clip : *clips) {
+    for (Row* row : {&rows[clip.symbol], &total}) {
+      ++row->clips;
+      row->confirmed += clip.status == kConfirmed;
+      row->seconds += clip.frames() * frame_time[clip.take_id];
+    }
+  }
+  if (json) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [symbol, row] : rows) {
+      out[symbol] = {{"clips", row.clips}, {"confirmed", row.confirmed}, {"seconds", row.seconds}};
+    }
+    std::printf("%s\n", nlohmann::json{{"symbols", out}, {"clips", total.clips}, {"confirmed", total.confirmed},
+                                       {"seconds", total.seconds}}.dump(2).c_str());
+    return kExitOk;
+  }
+  Table table({"SYMBOL", "CLIPS", "CONFIRMED", "SECONDS"});
+  for (const auto& [symbol, row] : rows) {
+    table.AddRow({symbol, std::to_string(row.clips), std::to_string(row.confirmed), FormatFixed(row.seconds, 1)});
+  }
+  table.AddRow({"total", std::to_string(total.clips), std::to_string(total.confirmed), FormatFixed(total.seconds, 1)});
+  std::fputs(table.Render({1, 2, 3}).c_str(), stdout);
+  std::printf("confirmed fraction: %.1f%% of %zu clip(s)\n",
+              total.clips ? 100.0 * total.confirmed / total.clips : 0.0, total.clips);
+  return kExitOk;
+}
+
+int RunLog(Library& library, const ClipArgs& args) {
+  auto entries = ReadAnnotationLog(library.connection(), args.limit);
+  if (!entries) return ReportError(entries.error());
+  if (args.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const LogEntry& e : *entries) {
+      out.push_back({{"batch", e.batch}, {"at", e.at}, {"who", e.who}, {"command", e.command},
+                     {"entity", e.entity}, {"entity_id", e.entity_id}, {"action", e.action},
+                     {"old", e.old_value ? nlohmann::json::parse(*e.old_value) : nlohmann::json()},
+                     {"new", e.new_value ? nlohmann::json::parse(*e.new_value) : nlohmann::json()}});
+    }
+    std::printf("%s\n", out.dump(2).c_str());
+    return kExitOk;
+  }
+  Table table({"BATCH", "AT", "WHO", "COMMAND", "CHANGE"});
+  for (const LogEntry& e : *entries) {
+    table.AddRow({std::to_string(e.batch), e.at, e.who, e.command, e.action + " " + e.entity + ":" + std::to_string(e.entity_id)});
+  }
+  std::fputs(table.Render({0}).c_str(), stdout);
+  return kExitOk;
+}
+
+int RunEventAdd(Library& library, const Context& context, const ClipArgs& args) {
+  auto take = TakeId(args.take);
+  if (!take) return ReportError(take.error());
+  auto event = ClipStore(library, context.Author()).AddEvent(*take, args.frame, args.symbol, "manual");
+  if (!event) return ReportError(event.error());
+  std::printf("added event:%lld %s at take:%lld frame %u\n", static_cast<long long>(event->id), event->kind.c_str(),
+              static_cast<long long>(*take), event->frame);
+  return kExitOk;
+}
+
+// Registers `name` whose body needs the open database.
+CLI::App* AddCommand(CLI::App& parent, Context& context, const std::string& name, const std::string& help,
+                     std::function<int(Library&)> body) {
+  auto* command = parent.add_subcommand(name, help);
+  command->callback([&context, body] {
+    context.run = [&context, body] {
+      auto library = context.OpenLibrary();
+      if (!library) return ReportError(library.error());
+      return body(*library);
+    };
+  });
+  return command;
+}
+
+void AddVersionOption(CLI::App* command, ClipArgs& args) {
+  command->add_option("--expect-version", args.expect_version,
+                      "Fail with a conflict unless the clip is still at this row version");
+}
+
+}  // namespace
+
+void RegisterClipCommands(CLI::App& app, Context& context) {
+  auto args = std::make_shared<ClipArgs>();
+  const Context& c = context;
+  auto* clip = app.add_subcommand("clip", "Add, split, merge, trim, remove or show clips");
+  clip->require_subcommand(1);
+  auto* add = AddCommand(*clip, context, "add", "Add a clip: frames [FIRST, END) of a take, with a symbol",
+                         [args, &c](Library& l) { return RunAdd(l, c, *args); });
+  add->add_option("take", args->take, "take:<id>")->required();
+  add->add_option("first", args->first, "First frame")->required();
+  add->add_option("end", args->end, "End frame (exclusive)")->required();
+  add->add_option("symbol", args->symbol, "Terminal symbol, e.g. walk")->required();
+  add->add_flag("--confirm", args->confirm, "Add it as confirmed (default: proposed)");
+  add->add_option("--tag", args->tags, "Free tag (repeatable)");
+  add->add_option("--performer", args->performer, "Performer");
+  auto* split = AddCommand(*clip, context, "split", "Split a clip at FRAME into [first, FRAME) and [FRAME, end)",
+                           [args, &c](Library& l) { return RunSplit(l, c, *args); });
+  split->add_option("clip", args->clip, "clip:<id>")->required();
+  split->add_option("frame", args->frame, "Take frame inside the clip")->required();
+  AddVersionOption(split, *args);
+  auto* merge = AddCommand(*clip, context, "merge", "Merge two adjacent clips of one take and one symbol",
+                           [args, &c](Library& l) { return RunMerge(l, c, *args); });
+  merge->add_option("clip", args->clip, "clip:<id> (kept)")->required();
+  merge->add_option("other", args->clip_b, "clip:<id> (absorbed)")->required();
+  auto* trim = AddCommand(*clip, context, "trim", "Set a clip's range to [FIRST, END)",
+                          [args, &c](Library& l) { return RunTrim(l, c, *args); });
+  trim->add_option("clip", args->clip, "clip:<id>")->required();
+  trim->add_option("first", args->first, "First frame")->required();
+  trim->add_option("end", args->end, "End frame (exclusive)")->required();
+  AddVersionOption(trim, *args);
+  auto* rm = AddCommand(*clip, context, "rm", "Remove a clip (and its relations)",
+                        [args, &c](Library& l) { return RunRemove(l, c, *args); });
+  rm->add_option("clip", args->clip, "clip:<id>")->required();
+  AddVersionOption(rm, *args);
+  auto* show = AddCommand(*clip, context, "show", "Show a clip with its events and relations (JSON)",
+                          [args, &c](Library& l) { return RunShow(l, c, *args); });
+  show->add_option("clip", args->clip, "clip:<id>")->required();
+
+  auto* label = AddCommand(app, context, "label", "Set a clip's symbol",
+                           [args, &c](Library& l) { return RunLabel(l, c, *args); });
+  label->add_option("clip", args->clip, "clip:<id>")->required();
+  label->add_option("symbol", args->symbol, "Terminal symbol")->required();
+  label->add_flag("--confirm", args->confirm, "Also confirm it");
+  AddVersionOption(label, *args);
+  auto* confirm = AddCommand(app, context, "confirm", "Confirm clips, or every proposal at or above a confidence",
+                             [args, &c](Library& l) { return RunConfirm(l, c, *args); });
+  confirm->add_option("clips", args->clips, "clip:<id>…");
+  confirm->add_option("--above", args->above, "Confirm proposed clips with confidence >= this")->check(CLI::Range(0.0, 1.0));
+  AddCommand(app, context, "undo", "Revert the last change to clips, events or relations",
+             [&c](Library& l) { return RunUndo(l, c); });
+  auto* query = AddCommand(app, context, "query", "List clips matching every filter given",
+                           [args, &c](Library& l) { return RunQuery(l, c, *args); });
+  query->add_option("--symbol", args->symbol, "Symbol");
+  query->add_option("--status", args->status, "proposed or confirmed")->check(CLI::IsMember({"proposed", "confirmed"}));
+  query->add_option("--take", args->take_filter, "take:<id>");
+  query->add_option("--performer", args->performer, "Performer");
+  query->add_option("--has-event", args->has_event, "Only clips with an event of this kind inside");
+  query->add_option("--related", args->related, "Only clips in a relation of this kind");
+  query->add_option("--min-frames", args->min_frames, "At least this many frames");
+  query->add_option("--max-frames", args->max_frames, "At most this many frames");
+  query->add_flag("--json", args->json, "Print JSON");
+  auto* stats = AddCommand(app, context, "stats", "Clips per symbol with total duration (the paper's Table 1)",
+                           [args, &c](Library& l) { return RunStats(l, c, args->json); });
+  stats->add_flag("--json", args->json, "Print JSON");
+  auto* log = AddCommand(app, context, "log", "The annotation log, newest first",
+                         [args](Library& l) { return RunLog(l, *args); });
+  log->add_option("--limit", args->limit, "How many entries")->capture_default_str();
+  log->add_flag("--json", args->json, "Print JSON, with the rows before and after");
+  auto* event = app.add_subcommand("event", "Keyframe events");
+  event->require_subcommand(1);
+  auto* event_add = AddCommand(*event, context, "add", "Add an event (release, catch, impact, …) at a take frame",
+                               [args, &c](Library& l) { return RunEventAdd(l, c, *args); });
+  event_add->add_option("take", args->take, "take:<id>")->required();
+  event_add->add_option("frame", args->frame, "Take frame")->required();
+  event_add->add_option("kind", args->symbol, "Event kind")->required();
+}
+
+}  // namespace mogra::cli
