@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "core/file_io.h"
@@ -31,17 +30,29 @@ struct FileFacts {
   size_t frame_lines = 0;   // non-empty lines after "Frame Time:"
 };
 
+// "ROOT name" or "JOINT name" after any indentation.
+bool IsJointLine(const std::string& line) {
+  const size_t start = line.find_first_not_of(" \t");
+  if (start == std::string::npos) return false;
+  for (const std::string keyword : {"ROOT", "JOINT"}) {
+    if (line.compare(start, keyword.size(), keyword) == 0 && start + keyword.size() < line.size() &&
+        (line[start + keyword.size()] == ' ' || line[start + keyword.size()] == '\t')) {
+      return true;
+    }
+  }
+  return false;
+}
+
 FileFacts CountFileFacts(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   FileFacts facts;
   bool in_motion = false;
-  const std::regex joint(R"(^\s*(ROOT|JOINT)\s+\S)");
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (in_motion) {
       if (line.find_first_not_of(" \t") != std::string::npos) ++facts.frame_lines;
-    } else if (std::regex_search(line, joint)) {
+    } else if (IsJointLine(line)) {
       ++facts.joints;
     } else if (line.rfind("Frames:", 0) == 0) {
       facts.frames_header = std::stoul(line.substr(7));
