@@ -45,9 +45,7 @@ find_package(OpenSSL REQUIRED)
 add_subdirectory(core)
 add_subdirectory(importers)
 add_subdirectory(db)
-if(EXISTS ${PROJECT_SOURCE_DIR}/annotate/CMakeLists.txt)  # arriving with issue 3
-  add_subdirectory(annotate)
-endif()
+add_subdirectory(annotate)
 add_subdirectory(cli)
 
 if(MOGRA_BUILD_TESTS)

@@ -6,5 +6,6 @@ add_executable(mogra
   cmd_export.cpp
   cmd_check.cpp
   cmd_clips.cpp
+  cmd_segment.cpp
 )
-target_link_libraries(mogra PRIVATE mogra_db mogra_importers CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(mogra PRIVATE mogra_db mogra_importers mogra_annotate CLI11::CLI11 nlohmann_json::nlohmann_json)

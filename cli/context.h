@@ -27,6 +27,7 @@ void RegisterTakeCommands(CLI::App& app, Context& context);    // init, takes, i
 void RegisterImportCommand(CLI::App& app, Context& context);   // import
 void RegisterExportCommand(CLI::App& app, Context& context);   // export
 void RegisterCheckCommand(CLI::App& app, Context& context);    // check
-void RegisterClipCommands(CLI::App& app, Context& context);    // clip, label, confirm, undo, query, stats, log, event
+void RegisterClipCommands(CLI::App& app, Context& context);
+void RegisterSegmentCommands(CLI::App& app, Context& context);  // segment, labels export    // clip, label, confirm, undo, query, stats, log, event
 
 }  // namespace mogra::cli

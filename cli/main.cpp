@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   RegisterExportCommand(app, context);
   RegisterCheckCommand(app, context);
   RegisterClipCommands(app, context);
+  RegisterSegmentCommands(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
   }
   if (!context.run) {
     std::fprintf(stderr, "mogra: error: a command is required: init, import, takes, info, export, check, "
-                         "clip, label, confirm, undo, query, stats, log, event (mogra --help)\n");
+                         "segment, labels, clip, label, confirm, undo, query, stats, log, event (mogra --help)\n");
     return kExitUsage;
   }
   return context.run();

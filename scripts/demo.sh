@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main flow on the sample corpus: create demo.mogra, import every BVH, list the takes,
-# export one take to BVH and glTF, verify the database.
+# export one take to BVH and glTF, segment the takes and propose labels, print the clip
+# statistics, verify the database.
 set -euo pipefail
 
 mogra=${MOGRA:-build/release/bin/mogra}
@@ -42,6 +43,12 @@ step "mogra --db $db export $take --format bvh --units original -o $out/take.bvh
 
 step "mogra --db $db export $take --format gltf -o $out/take.glb"
 "$mogra" --db "$db" export "$take" --format gltf -o "$out/take.glb"
+
+step "mogra --db $db segment --all --method contacts   (locomotion half cycles, rule labels)"
+"$mogra" --db "$db" segment --all --method contacts || true   # takes without legs are reported, not fatal
+
+step "mogra --db $db stats"
+"$mogra" --db "$db" stats
 
 step "mogra --db $db check"
 "$mogra" --db "$db" check

@@ -122,3 +122,16 @@ mogra_clip_step(merge CODE 0 MATCH "merged into clip:1  take:1 .0, 2\\)" ARGS cl
 mogra_clip_step(rm CODE 0 MATCH "removed clip:1" ARGS clip rm clip:1)
 mogra_clip_step(undo_rm CODE 0 MATCH "undid 'clip rm clip:1'" ARGS undo)
 mogra_clip_step(confirm_none CODE 2 MATCH "confirm expects clip:<id>" ARGS confirm)
+# Segmentation and label tracks on the same database (tiny.bvh is 3 frames: too short to cut).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/labels_bad.csv "take,first,end,symbol\ntake:1,0,99,walk\nnope,0,2,walk\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/labels_good.csv "take,first,end,symbol\ntiny,0,1,idle\ntake:1,1,3,walk\n")
+mogra_clip_step(labels_bad CODE 1
+                MATCH "labels_bad.csv:2:10: expected end <= 3.*labels_bad.csv:3:1: unknown take 'nope'.*2 problem\\(s\\) in 2 row\\(s\\); no row was applied"
+                ARGS segment --method labels --file ${CMAKE_CURRENT_BINARY_DIR}/labels_bad.csv)
+mogra_clip_step(labels_good CODE 0 MATCH "applied 2 label row\\(s\\).*0 skipped: overlap a confirmed clip"
+                ARGS segment --method labels --file ${CMAKE_CURRENT_BINARY_DIR}/labels_good.csv)
+mogra_clip_step(labels_export CODE 0 MATCH "wrote 2 label row\\(s\\)" ARGS labels export ${cli_out}/labels.csv)
+# tiny.bvh's legs end in End Sites under LeftLeg: no foot joint, and the message says so.
+mogra_clip_step(segment_contacts CODE 1 MATCH "1 take\\(s\\) failed.*take:1 \\(tiny\\): no legs found" ARGS segment --all)
+mogra_clip_step(segment_bad_method CODE 2 MATCH "--method: .*not in" ARGS segment --all --method magic)
+mogra_clip_step(segment_needs_takes CODE 2 MATCH "give take:<id>… or --all" ARGS segment)

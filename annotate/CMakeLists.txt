@@ -1,0 +1,12 @@
+# annotate: Take → foot joints, contacts, clip boundaries and label proposals (issue 3).
+add_library(mogra_annotate
+  foot_joints.cpp
+  pose_stream.cpp
+  contacts.cpp
+  segment.cpp
+  rules.cpp
+  label_track.cpp
+)
+target_link_libraries(mogra_annotate PUBLIC mogra_core)
+# label_track.cpp reads JSON label tracks; nlohmann stays out of the public headers.
+target_link_libraries(mogra_annotate PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,1 @@
+mogra_test(annotate_label_track_test SOURCES label_track_test.cpp LIBS mogra_annotate nlohmann_json::nlohmann_json)
