@@ -6,6 +6,7 @@ add_library(mogra_annotate
   segment.cpp
   rules.cpp
   label_track.cpp
+  partner_pose.cpp
 )
 target_link_libraries(mogra_annotate PUBLIC mogra_core)
 # label_track.cpp reads JSON label tracks; nlohmann stays out of the public headers.

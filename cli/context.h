@@ -28,6 +28,7 @@ void RegisterImportCommand(CLI::App& app, Context& context);   // import
 void RegisterExportCommand(CLI::App& app, Context& context);   // export
 void RegisterCheckCommand(CLI::App& app, Context& context);    // check
 void RegisterClipCommands(CLI::App& app, Context& context);
-void RegisterSegmentCommands(CLI::App& app, Context& context);  // segment, labels export    // clip, label, confirm, undo, query, stats, log, event
+void RegisterSegmentCommands(CLI::App& app, Context& context);  // segment, labels export
+void RegisterRelateCommand(CLI::App& app, Context& context);    // relate    // clip, label, confirm, undo, query, stats, log, event
 
 }  // namespace mogra::cli

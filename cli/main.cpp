@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   RegisterCheckCommand(app, context);
   RegisterClipCommands(app, context);
   RegisterSegmentCommands(app, context);
+  RegisterRelateCommand(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
