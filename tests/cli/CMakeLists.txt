@@ -136,4 +136,4 @@ mogra_clip_step(segment_contacts CODE 1 MATCH "1 take\\(s\\) failed.*take:1 \\(t
 mogra_clip_step(segment_bad_method CODE 2 MATCH "--method: .*not in" ARGS segment --all --method magic)
 mogra_clip_step(segment_needs_takes CODE 2 MATCH "give take:<id>… or --all" ARGS segment)
 mogra_clip_step(relate_bad CODE 2 MATCH "expected clip:<id> clip:<id>" ARGS relate take:1 clip:1 pass->catch)
-mogra_clip_step(relate_no_legs CODE 1 MATCH "no legs found" ARGS relate clip:1 clip:3 pass->catch)
+mogra_clip_step(relate_no_legs CODE 1 MATCH "no legs found" ARGS relate clip:3 clip:4 pass->catch)
