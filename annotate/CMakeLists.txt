@@ -7,7 +7,11 @@ add_library(mogra_annotate
   rules.cpp
   label_track.cpp
   partner_pose.cpp
+  knn_labels.cpp
 )
 target_link_libraries(mogra_annotate PUBLIC mogra_core)
 # label_track.cpp reads JSON label tracks; nlohmann stays out of the public headers.
 target_link_libraries(mogra_annotate PRIVATE nlohmann_json::nlohmann_json)
+# knn_labels.cpp indexes clip features with FLANN (header-based C++ API; libflann-dev).
+find_package(flann REQUIRED)
+target_link_libraries(mogra_annotate PRIVATE flann::flann_cpp)

@@ -10,3 +10,4 @@ mogra_test(annotate_segment_test SOURCES segment_test.cpp LIBS mogra_annotate_te
 mogra_test(annotate_rules_test SOURCES rules_test.cpp LIBS mogra_annotate_test_support)
 include(label_track.cmake)
 mogra_test(annotate_partner_pose_test SOURCES partner_pose_test.cpp LIBS mogra_annotate_test_support)
+include(knn_labels.cmake)
