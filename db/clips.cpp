@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "db/annotation_log.h"
@@ -256,6 +257,25 @@ Result<std::vector<Clip>> ClipStore::Confirm(const std::vector<int64_t>& clip_id
     clips.push_back(std::move(*clip));
   }
   return clips;
+}
+
+Result<size_t> ClipStore::ApplyProposals(const std::vector<Proposal>& proposals, const std::string& command) {
+  for (const Proposal& p : proposals) MOGRA_TRY(ValidateSymbol(p.symbol));
+  auto edit = ClipEdit::Begin(*this, library_, who_, command);
+  if (!edit) return edit.error();
+  size_t changed = 0;
+  for (const Proposal& p : proposals) {
+    auto clip = edit->Current(p.clip_id, std::nullopt);
+    if (!clip) return clip.error();
+    if (clip->status == kConfirmed) continue;
+    if (clip->symbol == p.symbol && clip->confidence && std::abs(*clip->confidence - p.confidence) < 1e-9) continue;
+    MOGRA_TRY(edit->Update(p.clip_id, "symbol = ?2, confidence = ?3", [&](sql::Statement& s) {
+      s.Bind(2, p.symbol).Bind(3, std::clamp(p.confidence, 0.0, 1.0));
+    }));
+    ++changed;
+  }
+  MOGRA_TRY(edit->Commit());
+  return changed;
 }
 
 Result<std::vector<Clip>> ClipStore::ConfirmAbove(double confidence) {

@@ -94,6 +94,14 @@ class ClipStore {
   Result<Clip> Label(int64_t clip_id, const std::string& symbol, bool confirm,
                      std::optional<int64_t> expected_version = std::nullopt);
   Result<std::vector<Clip>> Confirm(const std::vector<int64_t>& clip_ids);
+  // Machine proposals (label propagation): symbol and confidence of proposed clips, in one batch.
+  // Confirmed clips are left alone; returns how many clips changed.
+  struct Proposal {
+    int64_t clip_id = 0;
+    std::string symbol;
+    double confidence = 0.0;
+  };
+  Result<size_t> ApplyProposals(const std::vector<Proposal>& proposals, const std::string& command);
   Result<std::vector<Clip>> ConfirmAbove(double confidence);
   // [first, frame) keeps the id; [frame, end) is a new clip with the same labels.
   Result<std::pair<Clip, Clip>> Split(int64_t clip_id, uint32_t frame,

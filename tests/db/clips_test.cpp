@@ -263,6 +263,20 @@ TEST_F(ClipsTest, ContactEventsAreReplacedPerKind) {
   EXPECT_FALSE(store_->AddEvent(take_, 100, "release").ok());  // past the last frame
 }
 
+TEST_F(ClipsTest, ProposalsChangeOnlyProposedClips) {
+  auto proposed = store_->Add(Walk(0, 10));
+  auto confirmed = store_->Add(Walk(10, 20, kConfirmed));
+  auto changed = store_->ApplyProposals({{proposed->id, "run", 0.8}, {confirmed->id, "run", 0.9}}, "label --propagate");
+  ASSERT_TRUE(changed.ok()) << changed.error().message;
+  EXPECT_EQ(*changed, 1u);
+  EXPECT_EQ(store_->Get(proposed->id)->symbol, "run");
+  EXPECT_DOUBLE_EQ(*store_->Get(proposed->id)->confidence, 0.8);
+  EXPECT_EQ(store_->Get(proposed->id)->status, "proposed");
+  EXPECT_EQ(store_->Get(confirmed->id)->symbol, "walk");
+  ASSERT_TRUE(UndoLastBatch(library_->connection(), "ana").ok());
+  EXPECT_EQ(store_->Get(proposed->id)->symbol, "walk");
+}
+
 TEST(ClipRef, Parses) {
   EXPECT_EQ(ParseClipRef("clip:4"), 4);
   EXPECT_EQ(ParseClipRef("4"), 4);
