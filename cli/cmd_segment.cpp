@@ -21,6 +21,7 @@ struct SegmentArgs {
   bool all = false, json = false, allow_overlaps = false;
   std::string method = "contacts", file, reference = "facing", format, status;
   double min_seconds = 0.5, max_seconds = 4.0;
+  RuleOptions rules;  // thresholds of the rule labels, overridable from the command line
 };
 
 Result<std::vector<TakeRecord>> SelectTakes(Library& library, const SegmentArgs& args) {
@@ -76,7 +77,7 @@ Result<TakeSegmentation> SegmentTake(const Take& take, int64_t take_id, const Se
   }
   auto track = ComputeBodyTrack(take, *feet);
   if (!track) return track.error();
-  RuleOptions rules;
+  RuleOptions rules = args.rules;
   rules.reference = args.reference == "capture-z" ? DirectionReference::kCaptureZ : DirectionReference::kFacing;
   TakeSegmentation out;
   for (const LabelProposal& proposal : ProposeLabels(*track, *contacts, ranges, rules)) {
@@ -231,6 +232,18 @@ void RegisterSegmentCommands(CLI::App& app, Context& context) {
   segment->add_option("--min-seconds", args->min_seconds, "speed: shortest clip")->capture_default_str();
   segment->add_option("--max-seconds", args->max_seconds, "speed: longest clip")->capture_default_str();
   segment->add_flag("--allow-overlaps", args->allow_overlaps, "labels: rows of one take may overlap");
+  segment->add_option("--idle-speed", args->rules.idle_speed, "Rule labels: idle below this pelvis speed, m/s")
+      ->capture_default_str();
+  segment->add_option("--run-speed", args->rules.run_speed, "Rule labels: a run at this speed even without flight, m/s")
+      ->capture_default_str();
+  segment->add_option("--dash-speed", args->rules.dash_speed, "Rule labels: dash instead of run from this speed, m/s")
+      ->capture_default_str();
+  segment->add_option("--min-flight", args->rules.min_flight_fraction,
+                      "Rule labels: share of a half cycle with no foot down that makes a run")
+      ->capture_default_str();
+  segment->add_option("--forward-degrees", args->rules.forward_degrees,
+                      "Rule labels: a walk within this angle of the reference is forward")
+      ->capture_default_str();
   segment->callback([&context, args] {
     context.run = [&context, args] {
       auto library = context.OpenLibrary();
