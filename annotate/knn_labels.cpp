@@ -1,0 +1,456 @@
+#include "annotate/knn_labels.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <exception>
+#include <string>
+#include <utility>
+
+#include <flann/flann.hpp>
+#include <glm/geometric.hpp>
+
+#include "core/fk.h"
+
+namespace mogra {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Key joints
+
+// Lower case, without a namespace prefix ("mixamorig:") and without separators.
+std::string NameCore(std::string_view raw) {
+  const size_t colon = raw.find_last_of(":|");
+  if (colon != std::string_view::npos) raw = raw.substr(colon + 1);
+  std::string out;
+  for (char c : raw) {
+    if (c == '_' || c == '.' || c == '-' || c == ' ') continue;
+    out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return out;
+}
+
+enum class Side { kNone, kLeft, kRight };
+
+// The side of a name made only of a side affix and `part` ("lefthand", "handl", "lwrist"), or
+// kNone: anything else in the name (a finger's "index1") means it is not that part.
+Side SideOf(const std::string& core, std::string_view part) {
+  const size_t at = core.find(part);
+  if (at == std::string::npos) return Side::kNone;
+  const std::string rest = core.substr(0, at) + core.substr(at + part.size());
+  if (rest == "left" || rest == "l") return Side::kLeft;
+  if (rest == "right" || rest == "r") return Side::kRight;
+  return Side::kNone;
+}
+
+bool IsBelow(const Skeleton& skeleton, int32_t joint, int32_t ancestor) {
+  for (int32_t j = joint; j >= 0; j = skeleton.parent(static_cast<uint32_t>(j))) {
+    if (j == ancestor) return true;
+  }
+  return false;
+}
+
+// Rest-pose positions: offsets accumulated down the hierarchy (parents precede children).
+std::vector<glm::vec3> RestPositions(const Skeleton& skeleton) {
+  std::vector<glm::vec3> rest(skeleton.joint_count());
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+    const int32_t parent = skeleton.parent(j);
+    rest[j] = skeleton.offset(j) + (parent >= 0 ? rest[static_cast<size_t>(parent)] : glm::vec3(0));
+  }
+  return rest;
+}
+
+// Joints of the upper body: neither a leg joint (below a hip) nor the pelvis or its ancestors.
+std::vector<int32_t> UpperBody(const Skeleton& skeleton, const FootJoints& feet) {
+  std::vector<int32_t> upper;
+  for (uint32_t u = 0; u < skeleton.joint_count(); ++u) {
+    const auto j = static_cast<int32_t>(u);
+    if (IsBelow(skeleton, feet.pelvis, j)) continue;  // the pelvis or above it
+    if (IsBelow(skeleton, j, feet.left.hip) || IsBelow(skeleton, j, feet.right.hip)) continue;
+    upper.push_back(j);
+  }
+  return upper;
+}
+
+void FindByNames(const Skeleton& skeleton, const std::vector<int32_t>& upper, KeyJoints& key) {
+  for (int32_t j : upper) {
+    const std::string core = NameCore(skeleton.name(static_cast<uint32_t>(j)));
+    if (key.head < 0 && core == "head") key.head = j;
+    for (std::string_view part : {"hand", "wrist"}) {
+      const Side side = SideOf(core, part);
+      // The first match in index order is the one nearest the body ("LeftHand" before a Vicon
+      // "LWrist" child, parents first).
+      if (side == Side::kLeft && key.left_hand < 0) key.left_hand = j;
+      if (side == Side::kRight && key.right_hand < 0) key.right_hand = j;
+    }
+  }
+}
+
+// The fallbacks: lateral extremes (+X is the rest pose's left) and the highest joint.
+void FindByRestPose(const Skeleton& skeleton, const std::vector<int32_t>& upper,
+                    const FootJoints& feet, KeyJoints& key) {
+  const std::vector<glm::vec3> rest = RestPositions(skeleton);
+  const glm::vec3 pelvis = rest[static_cast<size_t>(feet.pelvis)];
+  const auto at = [&](int32_t j) { return rest[static_cast<size_t>(j)] - pelvis; };
+  if (key.left_hand < 0 || key.right_hand < 0) {
+    key.hands_from_names = false;
+    key.left_hand = key.right_hand = upper.front();
+    for (int32_t j : upper) {
+      if (at(j).x > at(key.left_hand).x) key.left_hand = j;
+      if (at(j).x < at(key.right_hand).x) key.right_hand = j;
+    }
+  }
+  if (key.head < 0) {
+    key.head_from_name = false;
+    key.head = upper.front();
+    for (int32_t j : upper) {
+      if (at(j).y > at(key.head).y) key.head = j;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Features
+
+constexpr uint32_t kPoseJoints = 5;  // left foot, right foot, left hand, right hand, head
+
+// Lateral (positive to the left), up and forward components of `v` for a body facing `facing`
+// (x, z). Facing +Z, the left is +X (the BVH rest pose).
+glm::vec3 InFacingFrame(glm::vec3 v, glm::vec2 facing) {
+  return {v.x * facing.y - v.z * facing.x, v.y, v.x * facing.x + v.z * facing.y};
+}
+
+// Global positions of the frames [first, last] of one clip, frame-major.
+struct ClipPoses {
+  std::span<const glm::vec3> positions;
+  uint32_t joints = 0;
+  uint32_t frames = 0;  // last - first + 1
+
+  // Joint `j` at fractional frame `s` in [0, frames - 1] (relative to first).
+  glm::vec3 At(int32_t j, double s) const {
+    const auto i0 = static_cast<uint32_t>(std::floor(s));
+    const uint32_t i1 = std::min(i0 + 1, frames - 1);
+    const auto t = static_cast<float>(s - i0);
+    const auto row = [&](uint32_t i) { return positions[size_t{i} * joints + size_t(j)]; };
+    return row(i0) + (row(i1) - row(i0)) * t;
+  }
+  std::span<const glm::vec3> Frame(uint32_t i) const {
+    return positions.subspan(size_t{i} * joints, joints);
+  }
+};
+
+// Mean facing over the clip's frames; +Z when the hip line gives none.
+glm::vec2 MeanFacing(const ClipPoses& poses, const FootJoints& feet) {
+  glm::vec2 sum(0.0f);
+  for (uint32_t i = 0; i < poses.frames; ++i) sum += FacingDirection(poses.Frame(i), feet);
+  const float length = glm::length(sum);
+  return length > 1e-6f ? sum / length : glm::vec2(0.0f, 1.0f);
+}
+
+// Writes one clip's feature (KnnFeatureDimension values) to `out`.
+void WriteFeature(const ClipPoses& poses, const KeyJoints& key, const FootJoints& feet,
+                  double frame_time, ClipRange range, const KnnFeatureOptions& options,
+                  float* out) {
+  const uint32_t n = options.samples;
+  const glm::vec2 facing = MeanFacing(poses, feet);
+  const double span = poses.frames - 1;  // in frames
+  *out++ = static_cast<float>(range.frames() * frame_time);
+  for (uint32_t i = 0; i < n; ++i) {
+    const double a = span * i / n, b = span * (i + 1) / n;
+    glm::vec3 v(0.0f);
+    if (b > a)
+      v = (poses.At(key.pelvis, b) - poses.At(key.pelvis, a)) /
+          static_cast<float>((b - a) * frame_time);
+    const glm::vec3 local = InFacingFrame(v, facing);
+    for (int c = 0; c < 3; ++c) *out++ = local[c];
+  }
+  const int32_t joints[kPoseJoints] = {key.left_foot, key.right_foot, key.left_hand, key.right_hand,
+                                       key.head};
+  for (uint32_t i = 0; i < n; ++i) {
+    const double s = span * i / (n - 1);
+    const glm::vec3 pelvis = poses.At(key.pelvis, s);
+    for (int32_t j : joints) {
+      const glm::vec3 local = InFacingFrame(poses.At(j, s) - pelvis, facing);
+      for (int c = 0; c < 3; ++c) *out++ = local[c];
+    }
+  }
+  if (options.reference == DirectionReference::kCaptureZ) {
+    *out++ = facing.x;
+    *out++ = facing.y;
+  }
+}
+
+Status CheckRange(ClipRange range, uint32_t frames) {
+  if (range.first < range.end && range.end <= frames) return Status::Ok();
+  return MakeError(ErrorCode::kInvalidInput,
+                   "clip [" + std::to_string(range.first) + ", " + std::to_string(range.end) +
+                       ") is empty or outside the take's " + std::to_string(frames) + " frames");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Propagator helpers
+
+Error Invalid(std::string message) {
+  return MakeError(ErrorCode::kInvalidInput, std::move(message));
+}
+
+}  // namespace
+
+Result<KeyJoints> FindKeyJoints(const Skeleton& skeleton, const FootJoints& feet) {
+  const auto valid = [&](int32_t j) { return j >= 0 && uint32_t(j) < skeleton.joint_count(); };
+  if (!valid(feet.pelvis) || !valid(feet.left.hip) || !valid(feet.right.hip) ||
+      !valid(feet.left.foot) || !valid(feet.right.foot)) {
+    return Invalid("pelvis, hip and foot joints do not belong to the skeleton");
+  }
+  const std::vector<int32_t> upper = UpperBody(skeleton, feet);
+  if (upper.empty()) {
+    return MakeError(ErrorCode::kUnsupported,
+                     "the skeleton has no joints above the pelvis (no hands or head to track)");
+  }
+  KeyJoints key;
+  key.pelvis = feet.pelvis;
+  key.left_foot = feet.left.foot;
+  key.right_foot = feet.right.foot;
+  FindByNames(skeleton, upper, key);
+  FindByRestPose(skeleton, upper, feet, key);
+  return key;
+}
+
+std::vector<FeatureBlock> KnnFeatureBlocks(const KnnFeatureOptions& options) {
+  const uint32_t n = options.samples;
+  std::vector<FeatureBlock> blocks = {
+      {"duration", 0, 1, options.duration_weight},
+      {"velocity", 1, 3 * n, options.velocity_weight},
+      {"pose", 1 + 3 * n, 3 * kPoseJoints * n, options.pose_weight},
+  };
+  if (options.reference == DirectionReference::kCaptureZ) {
+    blocks.push_back({"heading", 1 + 3 * n + 3 * kPoseJoints * n, 2, options.heading_weight});
+  }
+  return blocks;
+}
+
+uint32_t KnnFeatureDimension(const KnnFeatureOptions& options) {
+  const FeatureBlock last = KnnFeatureBlocks(options).back();
+  return last.offset + last.size;
+}
+
+Result<std::vector<float>> ClipFeatures(const Take& take, const FootJoints& feet,
+                                        std::span<const ClipRange> ranges,
+                                        const KnnFeatureOptions& options) {
+  if (options.samples < 2) return Invalid("KnnFeatureOptions::samples must be at least 2");
+  auto key = FindKeyJoints(take.skeleton, feet);
+  if (!key) return key.error();
+  const uint32_t frames = take.motion.frame_count();
+  uint32_t longest = 0;
+  for (const ClipRange& range : ranges) {
+    MOGRA_TRY(CheckRange(range, frames));
+    longest = std::max(longest, range.frames() + 1);
+  }
+  const uint32_t joints = take.skeleton.joint_count();
+  const uint32_t dim = KnnFeatureDimension(options);
+  std::vector<glm::vec3> buffer(size_t{longest} * joints);
+  std::vector<float> features(ranges.size() * dim);
+  for (size_t r = 0; r < ranges.size(); ++r) {
+    const ClipRange range = ranges[r];
+    // The closing strike (frame `end`) when the take has it: a half cycle's travel ends there.
+    const uint32_t last = std::min(range.end, frames - 1);
+    ClipPoses poses{std::span(buffer).first(size_t{last - range.first + 1} * joints), joints,
+                    last - range.first + 1};
+    ComputeGlobalPoses(take.skeleton, take.motion, range.first, last + 1,
+                       std::span(buffer).first(poses.positions.size()), {});
+    WriteFeature(poses, *key, feet, take.motion.frame_time(), range, options,
+                 features.data() + r * dim);
+  }
+  return features;
+}
+
+Result<std::vector<float>> ClipFeature(const Take& take, const FootJoints& feet, ClipRange range,
+                                       const KnnFeatureOptions& options) {
+  return ClipFeatures(take, feet, std::span(&range, 1), options);
+}
+
+// ---------------------------------------------------------------------------------------------
+// LabelPropagator
+
+struct LabelPropagator::Impl {
+  uint32_t dim = 0;
+  std::vector<float> mean, scale;  // per dimension: normalised = (x - mean) * scale
+  std::vector<float> data;         // normalised features, rows × dim (FLANN points into it)
+  std::vector<uint32_t> labels;    // per row, an index into vocabulary
+  std::vector<std::string> vocabulary;
+  std::unique_ptr<flann::Index<flann::L2<float>>> index;
+  bool exact = true;
+  PropagatorOptions options;
+
+  void Normalise(const float* in, float* out) const {
+    for (uint32_t d = 0; d < dim; ++d) out[d] = (in[d] - mean[d]) * scale[d];
+  }
+  void FitScale(std::span<const float> features, const std::vector<FeatureBlock>& blocks);
+  Status BuildIndex(size_t rows);
+  void Vote(const size_t* neighbours, const float* squared, size_t k, std::vector<float>& votes,
+            std::vector<uint32_t>& order, LabelPrediction& out) const;
+};
+
+// Mean and standard deviation per dimension over the confirmed set, then the block weights. A
+// dimension that is constant over the set cannot tell its symbols apart, so it gets weight 0.
+void LabelPropagator::Impl::FitScale(std::span<const float> features,
+                                     const std::vector<FeatureBlock>& blocks) {
+  const size_t rows = features.size() / dim;
+  std::vector<double> sum(dim, 0.0), sum2(dim, 0.0);
+  for (size_t r = 0; r < rows; ++r) {
+    for (uint32_t d = 0; d < dim; ++d) sum[d] += features[r * dim + d];
+  }
+  mean.assign(dim, 0.0f);
+  for (uint32_t d = 0; d < dim; ++d) mean[d] = static_cast<float>(sum[d] / rows);
+  for (size_t r = 0; r < rows; ++r) {
+    for (uint32_t d = 0; d < dim; ++d) {
+      const double x = features[r * dim + d] - mean[d];
+      sum2[d] += x * x;
+    }
+  }
+  scale.assign(dim, 0.0f);
+  for (const FeatureBlock& block : blocks) {
+    const double block_scale = block.weight / std::sqrt(static_cast<double>(block.size));
+    for (uint32_t d = block.offset; d < block.offset + block.size; ++d) {
+      const double sd = std::sqrt(sum2[d] / rows);
+      scale[d] = sd > 1e-9 ? static_cast<float>(block_scale / sd) : 0.0f;
+    }
+  }
+}
+
+void LabelPropagator::Impl::Vote(const size_t* neighbours, const float* squared, size_t k,
+                                 std::vector<float>& votes, std::vector<uint32_t>& order,
+                                 LabelPrediction& out) const {
+  order.clear();
+  float total = 0.0f;
+  for (size_t i = 0; i < k; ++i) {
+    const uint32_t label = labels[neighbours[i]];
+    const float weight = 1.0f / (std::sqrt(std::max(squared[i], 0.0f)) + options.distance_epsilon);
+    if (votes[label] == 0.0f) order.push_back(label);
+    votes[label] += weight;
+    total += weight;
+  }
+  uint32_t best = order.front();
+  for (uint32_t label : order) {
+    if (votes[label] > votes[best]) best = label;
+  }
+  out.symbol = vocabulary[best];
+  out.confidence = votes[best] / total;
+  out.nearest_distance = std::sqrt(std::max(squared[0], 0.0f));
+  for (uint32_t label : order) votes[label] = 0.0f;
+}
+
+// Linear (exact) up to options.max_linear rows, else a randomized KD-tree forest. FLANN reports
+// errors as exceptions, which must not leave this module.
+Status LabelPropagator::Impl::BuildIndex(size_t rows) {
+  exact = rows <= options.max_linear;
+  try {
+    const flann::Matrix<float> points(data.data(), rows, dim);
+    flann::IndexParams params = flann::LinearIndexParams();
+    if (!exact) {
+      params = flann::KDTreeIndexParams(options.trees);
+      flann::seed_random(options.seed);  // FLANN draws its splits from the C rand() state
+    }
+    index = std::make_unique<flann::Index<flann::L2<float>>>(points, params);
+    index->buildIndex();
+  } catch (const std::exception& e) {
+    return MakeError(ErrorCode::kInternal, std::string("FLANN index build failed: ") + e.what());
+  }
+  return Status::Ok();
+}
+
+LabelPropagator::LabelPropagator() : impl_(std::make_unique<Impl>()) {}
+LabelPropagator::~LabelPropagator() = default;
+LabelPropagator::LabelPropagator(LabelPropagator&&) noexcept = default;
+LabelPropagator& LabelPropagator::operator=(LabelPropagator&&) noexcept = default;
+
+Status LabelPropagator::Build(std::span<const float> features, std::span<const std::string> symbols,
+                              const KnnFeatureOptions& feature_options,
+                              const PropagatorOptions& options) {
+  const uint32_t dim = KnnFeatureDimension(feature_options);
+  if (symbols.empty()) return Invalid("no confirmed clips to propagate labels from");
+  if (features.size() != symbols.size() * dim) {
+    return Invalid("expected " + std::to_string(symbols.size()) + " features of " +
+                   std::to_string(dim) + " values, found " + std::to_string(features.size()) +
+                   " values");
+  }
+  for (float x : features) {
+    if (!std::isfinite(x)) return Invalid("a clip feature is not finite");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->dim = dim;
+  impl->options = options;
+  for (const std::string& symbol : symbols) {
+    if (symbol.empty()) return Invalid("a confirmed clip has an empty symbol");
+    auto it = std::find(impl->vocabulary.begin(), impl->vocabulary.end(), symbol);
+    impl->labels.push_back(static_cast<uint32_t>(it - impl->vocabulary.begin()));
+    if (it == impl->vocabulary.end()) impl->vocabulary.push_back(symbol);
+  }
+  impl->FitScale(features, KnnFeatureBlocks(feature_options));
+  impl->data.resize(features.size());
+  for (size_t r = 0; r < symbols.size(); ++r) {
+    impl->Normalise(features.data() + r * dim, impl->data.data() + r * dim);
+  }
+  MOGRA_TRY(impl->BuildIndex(symbols.size()));
+  impl_ = std::move(impl);
+  return Status::Ok();
+}
+
+Result<std::vector<LabelPrediction>> LabelPropagator::PredictAll(std::span<const float> features,
+                                                                 uint32_t k) const {
+  if (!impl_ || !impl_->index)
+    return Invalid("the label propagator has no index (call Build first)");
+  const Impl& impl = *impl_;
+  if (k == 0) return Invalid("k must be at least 1");
+  if (features.size() % impl.dim != 0) {
+    return Invalid("feature values (" + std::to_string(features.size()) +
+                   ") are not a multiple of the dimension " + std::to_string(impl.dim));
+  }
+  const size_t rows = features.size() / impl.dim;
+  const size_t knn = std::min<size_t>(k, impl.labels.size());
+  std::vector<LabelPrediction> predictions(rows);
+  if (rows == 0) return predictions;
+  std::vector<float> queries(features.size());
+  for (size_t r = 0; r < rows; ++r) {
+    impl.Normalise(features.data() + r * impl.dim, queries.data() + r * impl.dim);
+  }
+  std::vector<size_t> neighbours(rows * knn);
+  std::vector<float> squared(rows * knn);
+  try {
+    flann::Matrix<size_t> indices(neighbours.data(), rows, knn);
+    flann::Matrix<float> dists(squared.data(), rows, knn);
+    impl.index->knnSearch(flann::Matrix<float>(queries.data(), rows, impl.dim), indices, dists, knn,
+                          flann::SearchParams(impl.options.checks));
+  } catch (const std::exception& e) {
+    return MakeError(ErrorCode::kInternal, std::string("FLANN search failed: ") + e.what());
+  }
+  std::vector<float> votes(impl.vocabulary.size(), 0.0f);
+  std::vector<uint32_t> order;
+  order.reserve(knn);
+  for (size_t r = 0; r < rows; ++r) {
+    impl.Vote(&neighbours[r * knn], &squared[r * knn], knn, votes, order, predictions[r]);
+  }
+  return predictions;
+}
+
+Result<LabelPrediction> LabelPropagator::Predict(std::span<const float> feature, uint32_t k) const {
+  if (impl_ && impl_->index && feature.size() != impl_->dim) {
+    return Invalid("feature has " + std::to_string(feature.size()) + " values, the index " +
+                   std::to_string(impl_->dim));
+  }
+  auto all = PredictAll(feature, k);
+  if (!all) return all.error();
+  return std::move(all->front());
+}
+
+size_t LabelPropagator::size() const {
+  return impl_->labels.size();
+}
+uint32_t LabelPropagator::dimension() const {
+  return impl_->dim;
+}
+bool LabelPropagator::exact() const {
+  return impl_->exact;
+}
+
+}  // namespace mogra

@@ -1,0 +1,1 @@
+mogra_test(annotate_knn_labels_test SOURCES knn_labels_test.cpp LIBS mogra_annotate)
