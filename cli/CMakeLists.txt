@@ -8,5 +8,6 @@ add_executable(mogra
   cmd_clips.cpp
   cmd_segment.cpp
   cmd_relate.cpp
+  cmd_propagate.cpp
 )
 target_link_libraries(mogra PRIVATE mogra_db mogra_importers mogra_annotate CLI11::CLI11 nlohmann_json::nlohmann_json)

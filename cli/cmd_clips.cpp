@@ -19,10 +19,18 @@ struct ClipArgs {
   int64_t expect_version = 0;
   double above = -1.0;
   size_t limit = 20;
-  bool confirm = false, json = false;
+  bool confirm = false, json = false, propagate = false;
+  uint32_t k = 5;
+  std::string reference = "facing";
 };
 
 Error Usage(const std::string& message) { return MakeError(ErrorCode::kInvalidInput, "usage: " + message); }
+
+}  // namespace
+
+int RunPropagate(Library& library, const std::string& who, uint32_t k, const std::string& reference);
+
+namespace {
 
 Result<int64_t> ClipId(const std::string& ref) {
   if (auto id = ParseClipRef(ref)) return *id;
@@ -153,6 +161,11 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
 }
 
 int RunLabel(Library& library, const Context& context, const ClipArgs& args) {
+  if (args.propagate) {
+    if (!args.clip.empty()) return ReportError(Usage("give clip:<id> SYMBOL or --propagate, not both"));
+    return RunPropagate(library, context.Author(), args.k, args.reference);
+  }
+  if (args.clip.empty() || args.symbol.empty()) return ReportError(Usage("label expects clip:<id> SYMBOL, or --propagate"));
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
   return Report(ClipStore(library, context.Author()).Label(*id, args.symbol, args.confirm, Expected(args)), "labelled");
@@ -337,10 +350,17 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
                           [args, &c](Library& l) { return RunShow(l, c, *args); });
   show->add_option("clip", args->clip, "clip:<id>")->required();
 
-  auto* label = AddCommand(app, context, "label", "Set a clip's symbol",
+  auto* label = AddCommand(app, context, "label", "Set a clip's symbol, or propagate labels to proposed clips",
                            [args, &c](Library& l) { return RunLabel(l, c, *args); });
-  label->add_option("clip", args->clip, "clip:<id>")->required();
-  label->add_option("symbol", args->symbol, "Terminal symbol")->required();
+  label->add_option("clip", args->clip, "clip:<id>");
+  label->add_option("symbol", args->symbol, "Terminal symbol");
+  label->add_flag("--propagate", args->propagate,
+                  "Relabel every proposed clip with the majority of its k nearest confirmed clips (kNN)");
+  label->add_option("--k", args->k, "Neighbours for --propagate")->capture_default_str()->check(CLI::Range(1, 100));
+  label->add_option("--reference", args->reference,
+                    "--propagate: directions relative to the body (facing) or the capture's +Z (capture-z)")
+      ->check(CLI::IsMember({"facing", "capture-z"}))
+      ->capture_default_str();
   label->add_flag("--confirm", args->confirm, "Also confirm it");
   AddVersionOption(label, *args);
   auto* confirm = AddCommand(app, context, "confirm", "Confirm clips, or every proposal at or above a confidence",

@@ -28,7 +28,7 @@ step "mogra --db $db import $samples"
 step "mogra --db $db takes"
 "$mogra" --db "$db" takes
 
-# The first CMU take: a basketball dribble.
+# The first CMU-unit take (the CMU-3dsMax walk when the whole corpus is there).
 take=$("$mogra" --db "$db" takes --json | python3 -c '
 import json, sys
 takes = json.load(sys.stdin)

@@ -137,3 +137,5 @@ mogra_clip_step(segment_bad_method CODE 2 MATCH "--method: .*not in" ARGS segmen
 mogra_clip_step(segment_needs_takes CODE 2 MATCH "give take:<id>… or --all" ARGS segment)
 mogra_clip_step(relate_bad CODE 2 MATCH "expected clip:<id> clip:<id>" ARGS relate take:1 clip:1 pass->catch)
 mogra_clip_step(relate_no_legs CODE 1 MATCH "no legs found" ARGS relate clip:3 clip:4 pass->catch)
+mogra_clip_step(label_usage CODE 2 MATCH "label expects clip:<id> SYMBOL, or --propagate" ARGS label clip:3)
+mogra_clip_step(propagate_needs_confirmed CODE 1 MATCH "no confirmed clips to learn from" ARGS label --propagate)
