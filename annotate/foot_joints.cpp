@@ -1,5 +1,7 @@
 #include "annotate/foot_joints.h"
 
+#include "core/text.h"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -17,12 +19,6 @@ enum class Side { kNone, kLeft, kRight };
 // kAnkle and kFootName are told apart because Kinect names both: its "AnkleLeft" is the ankle
 // and its "FootLeft" the toe tip.
 enum class Part { kNone, kHip, kAnkle, kFootName, kToe };
-
-std::string Lower(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 bool IsSeparator(char c) {
   return c == '_' || c == '.' || c == '-' || c == ' ';
@@ -57,7 +53,7 @@ struct NamedPart {
 NamedPart ParseName(std::string_view raw_name) {
   const size_t colon = raw_name.find_last_of(":|");
   const std::string name =
-      Lower(colon == std::string_view::npos ? raw_name : raw_name.substr(colon + 1));
+      AsciiLower(colon == std::string_view::npos ? raw_name : raw_name.substr(colon + 1));
   const std::string_view s = name;
   struct Affix {
     std::string_view text;

@@ -1,5 +1,7 @@
 #include "annotate/knn_labels.h"
 
+#include "core/text.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -25,7 +27,7 @@ std::string NameCore(std::string_view raw) {
   std::string out;
   for (char c : raw) {
     if (c == '_' || c == '.' || c == '-' || c == ' ') continue;
-    out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    out += AsciiLower(c);
   }
   return out;
 }

@@ -1,5 +1,7 @@
 #include "annotate/label_track.h"
 
+#include "core/text.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -30,11 +32,6 @@ bool IsLineEnd(char c) {
 }
 bool IsDigits(std::string_view s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-}
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
 }
 size_t SkipBom(std::string_view t) {
   return t.starts_with("\xEF\xBB\xBF") ? 3 : 0;
@@ -351,7 +348,7 @@ Result<CsvColumns> ReadCsvHeader(const Context& ctx, const std::vector<CsvField>
   std::vector<bool> seen(4, false);
   std::unordered_set<std::string> extra_names;
   for (size_t i = 0; i < header.size(); ++i) {
-    const std::string name = Lower(header[i].value);
+    const std::string name = AsciiLower(header[i].value);
     const auto known = std::find(std::begin(kNames), std::end(kNames), name) - std::begin(kNames);
     const bool duplicate = known < 4 ? seen[known] : !extra_names.insert(header[i].value).second;
     if (duplicate && !name.empty()) {
@@ -924,7 +921,7 @@ std::string JsonString(const std::string& s) {
 // CSV column names match case-insensitively, JSON member names exactly.
 bool IsRowField(const std::string& name, bool fold_case) {
   static constexpr std::string_view kOwn[] = {"take", "first", "end", "symbol"};
-  const std::string key = fold_case ? Lower(name) : name;
+  const std::string key = fold_case ? AsciiLower(name) : name;
   return std::find(std::begin(kOwn), std::end(kOwn), key) != std::end(kOwn);
 }
 
@@ -1024,14 +1021,14 @@ std::string_view LabelFormatName(LabelFormat format) {
 
 std::optional<LabelFormat> LabelFormatFromName(std::string_view name) {
   for (const LabelFormat f : {LabelFormat::kCsv, LabelFormat::kJson, LabelFormat::kBabel}) {
-    if (Lower(name) == LabelFormatName(f)) return f;
+    if (AsciiLower(name) == LabelFormatName(f)) return f;
   }
   return std::nullopt;
 }
 
 Result<LabelFormat> DetectLabelFormat(std::string_view file_name, std::string_view text) {
   const size_t dot = file_name.find_last_of('.');
-  const std::string extension = dot == std::string_view::npos ? "" : Lower(file_name.substr(dot));
+  const std::string extension = dot == std::string_view::npos ? "" : AsciiLower(file_name.substr(dot));
   if (extension == ".csv") return LabelFormat::kCsv;
   size_t i = SkipBom(text);
   while (i < text.size() && IsSpace(text[i])) ++i;

@@ -18,6 +18,7 @@
 #include <unordered_map>
 
 #include "core/file_io.h"
+#include "core/text.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
 #include "db/take_store.h"
@@ -358,9 +359,8 @@ Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::strin
     std::vector<std::string> found;
     for (auto it = fs::recursive_directory_iterator(input, fs::directory_options::skip_permission_denied, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-      std::string extension = it->path().extension().string();
-      std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
-      if (extension == ".bvh" && it->is_regular_file(ec)) found.push_back(it->path().string());
+      const std::string extension = it->path().extension().string();
+      if (EqualsIgnoreCase(extension, ".bvh") && it->is_regular_file(ec)) found.push_back(it->path().string());
     }
     if (ec) return MakeError(ErrorCode::kIo, "cannot list '" + input + "': " + ec.message());
     std::sort(found.begin(), found.end());

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "core/file_io.h"
+#include "core/text.h"
 
 namespace mogra {
 namespace {
@@ -15,15 +16,6 @@ namespace {
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
 bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
 bool IsNewline(char c) { return c == '\n' || c == '\r'; }
-
-bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    const unsigned char x = static_cast<unsigned char>(a[i]), y = static_cast<unsigned char>(b[i]);
-    if (std::tolower(x) != std::tolower(y)) return false;
-  }
-  return true;
-}
 
 // A token quoted for a message: printable ASCII as is, anything else as \xNN, at most 32 bytes.
 std::string Describe(std::string_view token) {
