@@ -26,3 +26,23 @@ if(_mogra_bench_smoke)
   endif()
 endif()
 include(label_accuracy.cmake)
+
+# Transition index (issue 5): recall@10, latency and speed-up of FLANN against brute force,
+# per-symbol against global indexes, consecutive-clip sanity, synthetic 10×/100× scaling.
+add_executable(mogra_bench_transitions transition_bench.cpp)
+target_link_libraries(mogra_bench_transitions PRIVATE mogra_synth CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(mogra_bench_transitions mogra)
+target_compile_definitions(mogra_bench_transitions PRIVATE
+  MOGRA_BENCH_BUILD_TYPE="$<IF:$<BOOL:$<CONFIG>>,$<CONFIG>,none>"
+  MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(_mogra_bench_smoke)
+  add_test(NAME bench_transitions_smoke COMMAND mogra_bench_transitions --quick)
+  set_tests_properties(bench_transitions_smoke PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT 600
+    LABELS integration
+    PASS_REGULAR_EXPRESSION "SYNTHETIC scale test")
+  if(DEFINED MOGRA_SAMPLES)
+    set_property(TEST bench_transitions_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
+  endif()
+endif()

@@ -8,6 +8,7 @@
 #include "cli/context.h"
 #include "cli/output.h"
 #include "db/check.h"
+#include "synth/index_store.h"
 
 namespace mogra::cli {
 namespace {
@@ -30,6 +31,10 @@ int RunCheck(const Context& context, bool repair, bool json) {
   auto report = CheckLibrary(*library, repair, [&progress](size_t done, size_t total) { progress.Update(done, total); });
   progress.Finish();
   if (!report) return ReportError(report.error());
+  // The transition index is derived data (mogra index rebuilds it): reported, never a failure.
+  auto index = CheckTransitionIndex(*library);
+  if (!index) return ReportError(index.error());
+  const bool index_note = index->state != IndexState::kFresh && (index->expected || index->state != IndexState::kMissing);
   if (json) {
     nlohmann::json issues = nlohmann::json::array();
     for (const CheckIssue& issue : report->issues) {
@@ -38,6 +43,7 @@ int RunCheck(const Context& context, bool repair, bool json) {
     }
     std::printf("%s\n", nlohmann::json{{"takes_checked", report->takes_checked},
                                        {"consistent", report->consistent()},
+                                       {"index", {{"state", IndexStateName(index->state)}, {"expected", index->expected}, {"message", index->message}}},
                                        {"issues", issues}}.dump(2).c_str());
   } else {
     for (const CheckIssue& issue : report->issues) {
@@ -51,6 +57,7 @@ int RunCheck(const Context& context, bool repair, bool json) {
                 report->consistent() ? "consistent"
                 : orphans == report->issues.size() ? "orphan files found (run 'mogra check --repair' to remove them)"
                                                    : "PROBLEMS FOUND");
+    if (index_note) std::printf("index-%s: %s\n", IndexStateName(index->state), index->message.c_str());
   }
   return report->consistent() ? kExitOk : kExitFailure;
 }

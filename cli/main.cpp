@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   RegisterClipCommands(app, context);
   RegisterSegmentCommands(app, context);
   RegisterRelateCommand(app, context);
+  RegisterIndexCommands(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,12 @@
+# synth: boundary features, the transition cost (g_smooth) and the boundary-pose index (issue 5);
+# synthesis itself (issue 6) will live here too.
+add_library(mogra_synth
+  boundary_features.cpp
+  transition_cost.cpp
+  transition_index.cpp
+  index_store.cpp
+  cost_matrix.cpp
+)
+target_link_libraries(mogra_synth PUBLIC mogra_db mogra_annotate)
+find_package(flann REQUIRED)
+target_link_libraries(mogra_synth PRIVATE flann::flann_cpp OpenEXR::OpenEXR nlohmann_json::nlohmann_json)

@@ -1,0 +1,171 @@
+// The boundary-pose index: which clips of symbol S can follow (or precede) a clip smoothly?
+//
+// Synthesis asks this millions of times, so the index answers from memory with FLANN and
+// allocates nothing in mogra code per query once its caller-owned buffers have grown
+// (TransitionScratch; FLANN's own KD-tree search still allocates its branch heap inside).
+//
+// Contents: every clip with a non-empty symbol (proposed and confirmed; the status is kept so
+// that a query can ask for confirmed clips only). Rows are sorted by (symbol, clip id), so the
+// clips of one symbol are one contiguous range of rows, and of the normalised feature matrices.
+//
+// Symbol filter: one FLANN index per symbol (plus one over all rows for "any symbol"), for
+// starts and for ends. The alternative, one global index with post-filtering, has to over-fetch
+// (k / share of the symbol) neighbours and re-query when too few survive; on the sample corpus
+// per-symbol indexes are both faster and have higher recall at the same FLANN parameters (see
+// docs/transitions.md and bench/transition_bench.cpp, which measures both; the global strategy
+// stays available as SymbolFilter::kGlobalPostFilter for that measurement).
+//
+// Costs are TransitionCost (transition_cost.h) of the stored normalised features: FLANN only
+// proposes candidates, their cost is recomputed, and results are sorted by (cost, clip id), so
+// the FLANN path and the brute-force path give identical costs for the clips they both return.
+//
+// Thread safety: a built TransitionIndex is immutable; queries are const and may run from many
+// threads at once, each with its own TransitionScratch.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/result.h"
+#include "db/library.h"
+#include "synth/boundary_features.h"
+#include "synth/transition_cost.h"
+
+namespace mogra {
+
+struct BoundaryClip {
+  int64_t clip_id = 0;
+  int64_t take_id = 0;
+  uint32_t first = 0, end = 0;  // take frames, end exclusive
+  uint32_t symbol = 0;          // index into BoundarySet::symbols
+  bool confirmed = false;
+};
+
+// Raw boundary features of a set of clips: the index's input, and what a saved index stores.
+struct BoundarySet {
+  BoundaryFeatureOptions feature_options;
+  std::vector<std::string> symbols;  // every symbol some clip has
+  std::vector<BoundaryClip> clips;
+  std::vector<float> starts, ends;  // raw, clips.size() × kBoundaryDimension, row i = clips[i]
+  int64_t catalog_revision = 0;     // Library::CatalogRevision read before the clips were
+  // Labelled clips left out, with the reason (their take has no legs or no upper body).
+  std::vector<std::pair<int64_t, std::string>> skipped;
+};
+
+// Reads every clip with a symbol from `library` and computes its boundary features, loading each
+// take once. The catalog revision is read first, so a change made meanwhile makes the result
+// stale rather than silently newer. `progress(done, total)` counts takes.
+Result<BoundarySet> CollectBoundaries(Library& library, const BoundaryFeatureOptions& options = {},
+                                      const std::function<void(size_t, size_t)>& progress = {});
+
+struct TransitionIndexOptions {
+  TransitionWeights weights;
+  // FLANN randomized KD-tree forest. 4 trees and 256 checks give recall@10 >= 0.95 on the
+  // sample corpus (bench/transition_bench.cpp sweeps them).
+  int trees = 4;
+  int checks = 256;
+  uint32_t seed = 1;           // FLANN draws its random splits from rand(): reproducible forests
+  bool exact = false;          // FLANN linear (exact) indexes instead of KD-trees: for tests
+  uint32_t max_linear = 8192;  // SearchMode::kAuto's threshold, candidate rows
+};
+
+inline constexpr int32_t kAnySymbol = -1;
+
+enum class SearchMode : uint8_t {
+  // Brute force when the candidate rows number at most TransitionIndexOptions::max_linear, FLANN
+  // beyond: on the corpus FLANN only overtakes a linear scan of 34-float rows past ~10,000
+  // candidates (bench/transition_bench.cpp: 5.5 us brute force against 47 us FLANN at 1,110
+  // clips; 385 us against 133 us at 111,000).
+  kAuto,
+  kIndex,       // FLANN
+  kBruteForce,  // every candidate row, exact: for tests and small databases
+};
+enum class SymbolFilter : uint8_t {
+  kPerSymbolIndex,    // the symbol's own FLANN index (the default)
+  kGlobalPostFilter,  // the all-rows index, over-fetched and filtered (measured in the bench)
+};
+
+struct QueryOptions {
+  SearchMode mode = SearchMode::kAuto;
+  SymbolFilter filter = SymbolFilter::kPerSymbolIndex;
+  bool confirmed_only = false;  // candidates with status "confirmed" only
+  bool exclude_self = false;    // a clip may follow itself (a loop) unless this is set
+};
+
+struct Transition {
+  uint32_t row = 0;  // the candidate's row
+  int64_t clip_id = 0;
+  float cost = 0.0f;  // TransitionCost
+};
+
+// Per-thread query buffers, grown on demand and never shrunk.
+struct TransitionScratch {
+  std::vector<size_t> indices;
+  std::vector<float> distances;
+};
+
+class TransitionIndex {
+ public:
+  TransitionIndex();
+  ~TransitionIndex();
+  TransitionIndex(TransitionIndex&&) noexcept;
+  TransitionIndex& operator=(TransitionIndex&&) noexcept;
+
+  // Normalises the features (σ over all of them), sorts the rows and builds the FLANN indexes.
+  // Fails (kInvalidInput) on no clips, ragged or non-finite features, a clip whose symbol index is
+  // out of range; kInternal if FLANN fails.
+  static Result<TransitionIndex> Build(BoundarySet set, const TransitionIndexOptions& options = {});
+
+  // The k best clips of `symbol` (an index into symbols(), or kAnySymbol) to follow row `row`
+  // (Next: cost(row → candidate)) or to precede it (Prev: cost(candidate → row)), best first,
+  // written to out[0 .. n) with n = min(k, out.size(), candidates); returns n. Fails
+  // (kInvalidInput) for a row or symbol out of range.
+  Result<size_t> NextOfRow(uint32_t row, int32_t symbol, std::span<Transition> out,
+                           TransitionScratch& scratch, const QueryOptions& query = {}) const;
+  Result<size_t> PrevOfRow(uint32_t row, int32_t symbol, std::span<Transition> out,
+                           TransitionScratch& scratch, const QueryOptions& query = {}) const;
+  // The same by clip id and symbol name (empty: any symbol). Fails (kNotFound) for a clip that
+  // is not in the index or a symbol no indexed clip has.
+  Result<size_t> Next(int64_t clip_id, std::string_view symbol, std::span<Transition> out,
+                      TransitionScratch& scratch, const QueryOptions& query = {}) const;
+  Result<size_t> Prev(int64_t clip_id, std::string_view symbol, std::span<Transition> out,
+                      TransitionScratch& scratch, const QueryOptions& query = {}) const;
+
+  // cost(from → to) of two rows: TransitionCost(end(from), start(to)).
+  float Cost(uint32_t from_row, uint32_t to_row) const;
+
+  size_t size() const;  // rows (clips)
+  std::optional<uint32_t> RowOf(int64_t clip_id) const;
+  std::optional<uint32_t> SymbolId(std::string_view symbol) const;
+  // Rows [first, end) of one symbol.
+  std::pair<uint32_t, uint32_t> SymbolRows(uint32_t symbol) const;
+  const std::vector<std::string>& symbols() const;
+  const BoundaryClip& clip(uint32_t row) const;
+  // Normalised features of a row (kBoundaryDimension floats).
+  std::span<const float> start(uint32_t row) const;
+  std::span<const float> end(uint32_t row) const;
+  // The raw features, clips, revision and skipped clips it was built from (rows in index order).
+  const BoundarySet& boundaries() const;
+  const TransitionNormaliser& normaliser() const;
+  const TransitionIndexOptions& options() const;
+
+  // FLANN's saved form of every sub-index, for index_store.cpp; Restore is its inverse over the
+  // same (already sorted) set and scales, and does not recompute any feature.
+  Result<std::string> SerialiseFlann() const;
+  static Result<TransitionIndex> Restore(BoundarySet set, const TransitionNormaliser& normaliser,
+                                         const TransitionIndexOptions& options,
+                                         std::string_view flann_blob);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mogra
