@@ -46,6 +46,7 @@ add_subdirectory(core)
 add_subdirectory(importers)
 add_subdirectory(db)
 add_subdirectory(annotate)
+add_subdirectory(grammars)
 add_subdirectory(synth)
 add_subdirectory(cli)
 

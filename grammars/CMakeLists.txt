@@ -1,0 +1,12 @@
+# grammars: the motion-grammar engine (issue 4) — .mg reader, Earley parser, determinism
+# analysis, random derivation — and the shipped grammar files (*.mg).
+add_library(mogra_grammars
+  grammar.cpp
+  mg_reader.cpp
+  semantic_rules.cpp
+  earley.cpp
+  parse_tree.cpp
+  determinism.cpp
+  derivation.cpp
+)
+target_link_libraries(mogra_grammars PUBLIC mogra_core)

@@ -1,0 +1,255 @@
+#include "grammars/derivation.h"
+
+#include <cmath>
+#include <limits>
+
+namespace mogra {
+namespace {
+
+constexpr uint32_t kNoParent = 0xffffffffu;
+// A derivation deeper than this is a unit or ε cycle that keeps choosing itself.
+constexpr uint32_t kMaxDepth = 100000;
+
+uint32_t Uniform(std::mt19937_64& rng, uint32_t count) {
+  return static_cast<uint32_t>(std::uniform_int_distribution<uint64_t>(0, count - 1)(rng));
+}
+
+}  // namespace
+
+RandomDeriver::RandomDeriver(const Grammar& grammar, uint32_t max_length)
+    : grammar_(grammar), max_length_(max_length) {
+  const uint32_t width = max_length + 1;
+  auto productions = grammar.productions();
+  for (uint32_t p = 0; p < productions.size(); ++p) {
+    dotted_base_.push_back(static_cast<uint32_t>(suffix_.size() / width));
+    suffix_.resize(suffix_.size() + static_cast<size_t>(productions[p].rhs_size + 1) * width, 0);
+    suffix_[(static_cast<size_t>(dotted_base_[p]) + productions[p].rhs_size) * width + 0] = 1;
+  }
+  feasible_.assign(static_cast<size_t>(grammar.symbol_count()) * width, 0);
+  for (SymbolId t = 0; t < grammar.terminal_count() && max_length >= 1; ++t) {
+    feasible_[static_cast<size_t>(t) * width + 1] = 1;
+  }
+  // For each length, iterate to a fixpoint: at a fixed L, a symbol's feasibility can depend on
+  // others' at the same L through nullable siblings and unit productions.
+  for (uint32_t length = 0; length <= max_length; ++length) {
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (uint32_t p = 0; p < productions.size(); ++p) {
+        auto rhs = grammar.rhs(p);
+        for (uint32_t d = static_cast<uint32_t>(rhs.size()); d-- > 0;) {
+          uint8_t& cell = suffix_[(static_cast<size_t>(dotted_base_[p]) + d) * width + length];
+          if (cell) continue;
+          for (uint32_t l = 0; l <= length; ++l) {
+            if (feasible_[static_cast<size_t>(rhs[d]) * width + l] &&
+                suffix_[(static_cast<size_t>(dotted_base_[p]) + d + 1) * width + length - l]) {
+              cell = 1;
+              changed = true;
+              break;
+            }
+          }
+        }
+        uint8_t& symbol = feasible_[static_cast<size_t>(productions[p].lhs) * width + length];
+        if (!symbol && suffix_[static_cast<size_t>(dotted_base_[p]) * width + length]) {
+          symbol = 1;
+          changed = true;
+        }
+      }
+    }
+  }
+}
+
+bool RandomDeriver::Feasible(SymbolId symbol, uint32_t length) const {
+  return length <= max_length_ &&
+         feasible_[static_cast<size_t>(symbol) * (max_length_ + 1) + length];
+}
+
+bool RandomDeriver::SuffixFeasible(uint32_t production, uint32_t position, uint32_t length) const {
+  return length <= max_length_ &&
+         suffix_[(static_cast<size_t>(dotted_base_[production]) + position) * (max_length_ + 1) +
+                 length];
+}
+
+uint32_t RandomDeriver::CountLengths(SymbolId symbol, LengthBounds bounds) const {
+  uint32_t count = 0;
+  for (uint32_t l = bounds.min; l <= std::min(bounds.max, max_length_); ++l)
+    count += Feasible(symbol, l);
+  return count;
+}
+
+void RandomDeriver::Expand(SymbolId symbol, uint32_t length, std::mt19937_64& rng, ParseTree& tree,
+                           uint32_t parent, uint32_t rhs_index, uint32_t begin, double& log_p,
+                           uint32_t depth) const {
+  const uint32_t node = static_cast<uint32_t>(tree.nodes.size());
+  tree.nodes.push_back(ParseNode{symbol, -1, parent, 0, 0, begin, begin + length, rhs_index});
+  if (grammar_.is_terminal(symbol)) return;
+  if (depth > kMaxDepth) return;  // caught by the caller's CheckTree
+  // Production: uniform over those that derive exactly `length`.
+  uint32_t options = 0;
+  for (uint32_t p : grammar_.productions_of(symbol)) options += SuffixFeasible(p, 0, length);
+  uint32_t pick = Uniform(rng, options);
+  uint32_t production = 0;
+  for (uint32_t p : grammar_.productions_of(symbol)) {
+    if (SuffixFeasible(p, 0, length) && pick-- == 0) {
+      production = p;
+      break;
+    }
+  }
+  log_p -= std::log(static_cast<double>(options));
+  auto rhs = grammar_.rhs(production);
+  tree.nodes[node].production = static_cast<int32_t>(production);
+  tree.nodes[node].children_begin = static_cast<uint32_t>(tree.children.size());
+  tree.nodes[node].children_size = static_cast<uint32_t>(rhs.size());
+  tree.children.resize(tree.children.size() + rhs.size());
+  // Split the length left to right.
+  uint32_t remaining = length, position = begin;
+  for (uint32_t d = 0; d < rhs.size(); ++d) {
+    uint32_t choices = 0;
+    for (uint32_t l = 0; l <= remaining; ++l)
+      choices += Feasible(rhs[d], l) && SuffixFeasible(production, d + 1, remaining - l);
+    uint32_t choice = Uniform(rng, choices), part = 0;
+    for (uint32_t l = 0; l <= remaining; ++l) {
+      if (Feasible(rhs[d], l) && SuffixFeasible(production, d + 1, remaining - l) &&
+          choice-- == 0) {
+        part = l;
+        break;
+      }
+    }
+    log_p -= std::log(static_cast<double>(choices));
+    tree.children[tree.nodes[node].children_begin + d] = static_cast<uint32_t>(tree.nodes.size());
+    Expand(rhs[d], part, rng, tree, node, d, position, log_p, depth + 1);
+    position += part;
+    remaining -= part;
+  }
+}
+
+Result<ParseTree> RandomDeriver::Derive(SymbolId symbol, LengthBounds bounds, std::mt19937_64& rng,
+                                        double* log_probability) const {
+  if (symbol == kNoSymbol) symbol = grammar_.starts()[0];
+  if (symbol >= grammar_.symbol_count() || grammar_.is_terminal(symbol)) {
+    return MakeError(ErrorCode::kInvalidInput, "random derivation needs a nonterminal");
+  }
+  const uint32_t lengths = CountLengths(symbol, bounds);
+  if (lengths == 0) {
+    return MakeError(ErrorCode::kInvalidInput,
+                     "'" + grammar_.symbol_name(symbol) + "' derives no string of length " +
+                         std::to_string(bounds.min) + ".." + std::to_string(bounds.max) +
+                         " (tabulated up to " + std::to_string(max_length_) + ")");
+  }
+  uint32_t pick = Uniform(rng, lengths), length = 0;
+  for (uint32_t l = bounds.min; l <= std::min(bounds.max, max_length_); ++l) {
+    if (Feasible(symbol, l) && pick-- == 0) {
+      length = l;
+      break;
+    }
+  }
+  double log_p = -std::log(static_cast<double>(lengths));
+  ParseTree tree;
+  Expand(symbol, length, rng, tree, kNoParent, 0, 0, log_p, 0);
+  if (Status status = CheckTree(grammar_, tree); !status.ok()) {
+    return MakeError(ErrorCode::kInternal, "random derivation did not terminate (a unit cycle?)");
+  }
+  if (log_probability) *log_probability = log_p;
+  return tree;
+}
+
+namespace {
+
+// Appends the subtree at `node` of `from` to `to` in preorder, replacing the node `replaced` of
+// `from` by the root of `replacement`. Spans are left for AssignSpans.
+void CopyReplacing(const ParseTree& from, uint32_t node, uint32_t replaced,
+                   const ParseTree& replacement, ParseTree& to, uint32_t parent) {
+  const bool swap = node == replaced;
+  const ParseTree& source_tree = swap ? replacement : from;
+  const uint32_t source_node = swap ? 0 : node;
+  const ParseNode& source = source_tree.nodes[source_node];
+  const uint32_t copy = static_cast<uint32_t>(to.nodes.size());
+  ParseNode n = source;
+  n.parent = parent;
+  n.rhs_index = from.nodes[node].rhs_index;
+  n.children_begin = static_cast<uint32_t>(to.children.size());
+  to.nodes.push_back(n);
+  to.children.resize(to.children.size() + source.children_size);
+  for (uint32_t i = 0; i < source.children_size; ++i) {
+    to.children[to.nodes[copy].children_begin + i] = static_cast<uint32_t>(to.nodes.size());
+    const uint32_t child = source_tree.children[source.children_begin + i];
+    if (swap) {
+      CopyReplacing(replacement, child, kNoParent, replacement, to, copy);
+    } else {
+      CopyReplacing(from, child, replaced, replacement, to, copy);
+    }
+  }
+}
+
+uint32_t AssignSpans(ParseTree& tree, uint32_t node, uint32_t position) {
+  ParseNode& n = tree.nodes[node];
+  n.begin = position;
+  if (n.production < 0) {
+    n.end = position + 1;
+    return n.end;
+  }
+  for (uint32_t i = 0; i < n.children_size; ++i) {
+    position = AssignSpans(tree, tree.children[tree.nodes[node].children_begin + i], position);
+  }
+  tree.nodes[node].end = position;
+  return position;
+}
+
+}  // namespace
+
+Result<ParseTree> RandomDeriver::Regenerate(const ParseTree& tree, uint32_t node,
+                                            LengthBounds bounds, std::mt19937_64& rng,
+                                            double* log_probability) const {
+  if (node >= tree.nodes.size() || tree.nodes[node].production < 0) {
+    return MakeError(ErrorCode::kInvalidInput, "regeneration needs a nonterminal node of the tree");
+  }
+  double log_p = 0.0;
+  auto fresh = Derive(tree.nodes[node].symbol, bounds, rng, &log_p);
+  if (!fresh.ok()) return fresh.error();
+  ParseTree out;
+  out.nodes.reserve(tree.nodes.size() + fresh->nodes.size());
+  CopyReplacing(tree, 0, node, fresh.value(), out, kNoParent);
+  AssignSpans(out, 0, 0);
+  if (Status status = CheckTree(grammar_, out); !status.ok()) {
+    return MakeError(ErrorCode::kInternal,
+                     "regeneration produced an inconsistent tree: " + status.error().message);
+  }
+  if (log_probability) *log_probability = log_p;
+  return out;
+}
+
+double RandomDeriver::SubtreeLogProbability(const ParseTree& tree, uint32_t node) const {
+  const ParseNode& n = tree.nodes[node];
+  if (n.production < 0) return 0.0;
+  const uint32_t length = n.end - n.begin, production = static_cast<uint32_t>(n.production);
+  uint32_t options = 0;
+  for (uint32_t p : grammar_.productions_of(n.symbol)) options += SuffixFeasible(p, 0, length);
+  if (!SuffixFeasible(production, 0, length)) return -std::numeric_limits<double>::infinity();
+  double log_p = -std::log(static_cast<double>(options));
+  auto rhs = grammar_.rhs(production);
+  auto children = tree.children_of(node);
+  uint32_t remaining = length;
+  for (uint32_t d = 0; d < rhs.size(); ++d) {
+    uint32_t choices = 0;
+    for (uint32_t l = 0; l <= remaining; ++l)
+      choices += Feasible(rhs[d], l) && SuffixFeasible(production, d + 1, remaining - l);
+    log_p -= std::log(static_cast<double>(choices));
+    const ParseNode& child = tree.nodes[children[d]];
+    log_p += SubtreeLogProbability(tree, children[d]);
+    remaining -= child.end - child.begin;
+  }
+  return log_p;
+}
+
+double RandomDeriver::LogProbability(const ParseTree& tree, uint32_t node,
+                                     LengthBounds bounds) const {
+  const ParseNode& n = tree.nodes[node];
+  const uint32_t length = n.end - n.begin;
+  if (n.production < 0 || length < bounds.min || length > bounds.max ||
+      !Feasible(n.symbol, length)) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  return -std::log(static_cast<double>(CountLengths(n.symbol, bounds))) +
+         SubtreeLogProbability(tree, node);
+}
+
+}  // namespace mogra

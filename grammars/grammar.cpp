@@ -1,0 +1,355 @@
+#include "grammars/grammar.h"
+
+#include <algorithm>
+#include <cctype>
+#include <limits>
+#include <unordered_map>
+
+namespace mogra {
+
+std::string FormatLocation(const std::string& file, SourceLocation location) {
+  if (location.line == 0) return file;
+  return file + ":" + std::to_string(location.line) + ":" + std::to_string(location.column);
+}
+
+SymbolId Grammar::find_symbol(std::string_view name) const {
+  for (SymbolId s = 0; s < user_symbol_count_; ++s) {
+    if (names_[s] == name) return s;
+  }
+  return kNoSymbol;
+}
+
+std::span<const uint32_t> Grammar::productions_of(SymbolId nonterminal) const {
+  uint32_t index = nonterminal - terminal_count_;
+  return {productions_by_lhs_.data() + lhs_offsets_[index],
+          lhs_offsets_[index + 1] - lhs_offsets_[index]};
+}
+
+SymbolId Grammar::augmented_start(SymbolId start) const {
+  if (start == kNoSymbol) return augmented_starts_.back();
+  for (size_t i = 0; i < starts_.size(); ++i) {
+    if (starts_[i] == start) return augmented_starts_[i];
+  }
+  return kNoSymbol;
+}
+
+std::string ProductionText(const Grammar& grammar, uint32_t production) {
+  const Production& p = grammar.productions()[production];
+  std::string text = grammar.symbol_name(p.lhs) + " ->";
+  if (p.rhs_size == 0) return text + " ε";
+  for (uint32_t i = 0; i < p.rhs_size; ++i) {
+    text += " " + grammar.symbol_name(grammar.rhs(p)[i]);
+    const std::string& mark = grammar.mark(production, i);
+    if (mark == "dagger") {
+      text += "†";
+    } else if (mark == "ddagger") {
+      text += "‡";
+    } else if (!mark.empty()) {
+      text += "@" + mark;
+    }
+  }
+  return text;
+}
+
+// Builds a Grammar from a RawGrammar in the order of the checks in Grammar::Build's contract.
+class GrammarCompiler {
+ public:
+  explicit GrammarCompiler(const RawGrammar& raw) : raw_(raw) {}
+
+  Result<Grammar> Run() {
+    out_.file_ = raw_.file;
+    out_.name_ = raw_.name;
+    for (auto step : {&GrammarCompiler::AssignSymbols, &GrammarCompiler::CompileProductions,
+                      &GrammarCompiler::CheckProductive, &GrammarCompiler::CheckReachable,
+                      &GrammarCompiler::CompileAnnotations}) {
+      if (Status status = (this->*step)(); !status.ok()) return status.error();
+    }
+    Augment();
+    ComputeTables();
+    return std::move(out_);
+  }
+
+ private:
+  Error ErrorAt(SourceLocation location, const std::string& message) const {
+    return MakeError(ErrorCode::kInvalidInput,
+                     FormatLocation(raw_.file, location) + ": " + message);
+  }
+
+  SymbolId Id(const std::string& name) const {
+    auto it = ids_.find(name);
+    return it == ids_.end() ? kNoSymbol : it->second;
+  }
+
+  Status AssignSymbols() {
+    if (raw_.productions.empty()) {
+      return ErrorAt({}, "the grammar has no productions (expected lines like 'S -> a S | ε')");
+    }
+    std::vector<std::string> nonterminals;
+    std::unordered_map<std::string, SourceLocation> lhs_location;
+    for (const RawProduction& p : raw_.productions) {
+      if (lhs_location.emplace(p.lhs, p.location).second) nonterminals.push_back(p.lhs);
+    }
+    std::vector<std::string> terminals;
+    std::unordered_map<std::string, bool> is_terminal;
+    for (size_t i = 0; i < raw_.declared_terminals.size(); ++i) {
+      const std::string& name = raw_.declared_terminals[i];
+      if (lhs_location.count(name)) {
+        return ErrorAt(raw_.declared_locations[i],
+                       "'" + name + "' is declared a terminal but has productions (line " +
+                           std::to_string(lhs_location[name].line) + ")");
+      }
+      if (is_terminal.emplace(name, true).second) terminals.push_back(name);
+    }
+    const bool strict = !raw_.declared_terminals.empty();
+    for (const RawProduction& p : raw_.productions) {
+      for (const RawSymbolRef& ref : p.rhs) {
+        if (lhs_location.count(ref.name) || is_terminal.count(ref.name)) continue;
+        if (strict) {
+          return ErrorAt(ref.location, "undefined symbol '" + ref.name +
+                                           "': not a declared terminal and no productions");
+        }
+        if (std::isupper(static_cast<unsigned char>(ref.name[0]))) {
+          return ErrorAt(ref.location, "undefined nonterminal '" + ref.name +
+                                           "' (no production has it on the left-hand side)");
+        }
+        is_terminal.emplace(ref.name, true);
+        terminals.push_back(ref.name);
+      }
+    }
+    out_.terminal_count_ = static_cast<uint32_t>(terminals.size());
+    for (const std::string& name : terminals) AddSymbol(name);
+    for (const std::string& name : nonterminals) AddSymbol(name);
+    out_.user_symbol_count_ = out_.symbol_count();
+    lhs_location_ = std::move(lhs_location);
+    return Status::Ok();
+  }
+
+  void AddSymbol(const std::string& name) {
+    ids_.emplace(name, static_cast<SymbolId>(out_.names_.size()));
+    out_.names_.push_back(name);
+  }
+
+  Status CompileProductions() {
+    for (const RawProduction& raw : raw_.productions) {
+      Production p{Id(raw.lhs), static_cast<uint32_t>(out_.rhs_symbols_.size()),
+                   static_cast<uint32_t>(raw.rhs.size()), false, raw.location};
+      for (const RawSymbolRef& ref : raw.rhs) {
+        SymbolId s = Id(ref.name);
+        if (!ref.mark.empty() && !out_.is_terminal(s)) {
+          return ErrorAt(ref.location, "marks (†, @name) apply to terminals; '" + ref.name +
+                                           "' is a nonterminal");
+        }
+        out_.rhs_symbols_.push_back(s);
+        out_.rhs_marks_.push_back(ref.mark);
+      }
+      out_.productions_.push_back(p);
+    }
+    out_.user_production_count_ = static_cast<uint32_t>(out_.productions_.size());
+    if (raw_.starts.empty()) {
+      out_.starts_.push_back(out_.productions_.front().lhs);
+      return Status::Ok();
+    }
+    for (size_t i = 0; i < raw_.starts.size(); ++i) {
+      SymbolId s = Id(raw_.starts[i]);
+      if (s == kNoSymbol || out_.is_terminal(s)) {
+        return ErrorAt(raw_.start_locations[i],
+                       "start symbol '" + raw_.starts[i] + "' has no productions");
+      }
+      out_.starts_.push_back(s);
+    }
+    return Status::Ok();
+  }
+
+  Status CheckProductive() {
+    std::vector<uint8_t> productive(out_.symbol_count(), 0);
+    for (SymbolId t = 0; t < out_.terminal_count_; ++t) productive[t] = 1;
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const Production& p : out_.productions_) {
+        if (productive[p.lhs]) continue;
+        auto rhs = out_.rhs(p);
+        if (std::all_of(rhs.begin(), rhs.end(), [&](SymbolId s) { return productive[s] != 0; })) {
+          productive[p.lhs] = 1;
+          changed = true;
+        }
+      }
+    }
+    // Name the nonterminal that causes it: one whose every alternative refers to itself (S -> a B
+    // is unproductive only because B -> carry B is).
+    SymbolId culprit = kNoSymbol;
+    bool culprit_self_recursive = false;
+    for (SymbolId s = out_.terminal_count_; s < out_.symbol_count(); ++s) {
+      if (productive[s]) continue;
+      bool self_recursive = true;
+      for (const Production& p : out_.productions_) {
+        auto rhs = out_.rhs(p);
+        if (p.lhs == s && std::find(rhs.begin(), rhs.end(), s) == rhs.end()) self_recursive = false;
+      }
+      if (culprit == kNoSymbol || (self_recursive && !culprit_self_recursive)) {
+        culprit = s;
+        culprit_self_recursive = self_recursive;
+      }
+    }
+    if (culprit != kNoSymbol) {
+      return ErrorAt(lhs_location_[out_.names_[culprit]],
+                     "nonterminal '" + out_.names_[culprit] +
+                         "' derives no terminal string (every alternative leads back to it; "
+                         "add a terminating alternative such as '| ε')");
+    }
+    return Status::Ok();
+  }
+
+  Status CheckReachable() {
+    std::vector<uint8_t> reached(out_.symbol_count(), 0);
+    std::vector<SymbolId> stack(out_.starts_.begin(), out_.starts_.end());
+    for (SymbolId s : stack) reached[s] = 1;
+    while (!stack.empty()) {
+      SymbolId s = stack.back();
+      stack.pop_back();
+      for (const Production& p : out_.productions_) {
+        if (p.lhs != s) continue;
+        for (SymbolId child : out_.rhs(p)) {
+          if (!reached[child]) {
+            reached[child] = 1;
+            stack.push_back(child);
+          }
+        }
+      }
+    }
+    std::string starts;
+    for (SymbolId s : out_.starts_) starts += (starts.empty() ? "" : ", ") + out_.names_[s];
+    // Nonterminals first: an unreachable nonterminal makes its terminals unreachable too, and
+    // naming it is the useful message.
+    for (uint32_t k = 0; k < out_.symbol_count(); ++k) {
+      const SymbolId s = (k + out_.terminal_count_) % out_.symbol_count();
+      if (reached[s]) continue;
+      SourceLocation location =
+          out_.is_terminal(s) ? DeclaredLocation(out_.names_[s]) : lhs_location_[out_.names_[s]];
+      return ErrorAt(location, std::string(out_.is_terminal(s) ? "terminal '" : "nonterminal '") +
+                                   out_.names_[s] + "' is unreachable from the start symbol(s) " +
+                                   starts);
+    }
+    return Status::Ok();
+  }
+
+  SourceLocation DeclaredLocation(const std::string& name) const {
+    for (size_t i = 0; i < raw_.declared_terminals.size(); ++i) {
+      if (raw_.declared_terminals[i] == name) return raw_.declared_locations[i];
+    }
+    for (const RawProduction& p : raw_.productions) {
+      for (const RawSymbolRef& ref : p.rhs) {
+        if (ref.name == name) return ref.location;
+      }
+    }
+    return {};
+  }
+
+  bool HasMarkedOccurrence(SymbolId terminal, const std::string& mark) const {
+    for (size_t i = 0; i < out_.rhs_symbols_.size(); ++i) {
+      if (out_.rhs_symbols_[i] == terminal && out_.rhs_marks_[i] == mark) return true;
+    }
+    return false;
+  }
+
+  Status CompileAnnotations() {
+    out_.terminal_info_.resize(out_.terminal_count_);
+    for (const RawAnnotation& a : raw_.annotations) {
+      SymbolId s = Id(a.target.name);
+      if (s == kNoSymbol) {
+        return ErrorAt(a.target.location, "annotation of unknown symbol '" + a.target.name + "'");
+      }
+      if (!out_.is_terminal(s)) {
+        return ErrorAt(a.target.location, "rules and requirements attach to terminals; '" +
+                                              a.target.name + "' is a nonterminal");
+      }
+      if (!a.target.mark.empty() && !HasMarkedOccurrence(s, a.target.mark)) {
+        return ErrorAt(a.target.location,
+                       "no production has an occurrence of '" + a.target.name + "' with this mark");
+      }
+      TerminalInfo& info = out_.terminal_info_[s];
+      for (const SemanticRule& rule : a.rules) {
+        info.rules.push_back(rule);
+        info.rule_marks.push_back(a.target.mark);
+      }
+      for (const std::string& e : a.required_events) AddUnique(info.required_events, e);
+      for (const std::string& r : a.required_relations) AddUnique(info.required_relations, r);
+    }
+    return Status::Ok();
+  }
+
+  static void AddUnique(std::vector<std::string>& list, const std::string& value) {
+    if (std::find(list.begin(), list.end(), value) == list.end()) list.push_back(value);
+  }
+
+  void AddAugmented(const std::string& name, std::span<const SymbolId> alternatives) {
+    SymbolId lhs = static_cast<SymbolId>(out_.names_.size());
+    out_.names_.push_back(name);
+    out_.augmented_starts_.push_back(lhs);
+    for (SymbolId s : alternatives) {
+      out_.productions_.push_back(
+          Production{lhs, static_cast<uint32_t>(out_.rhs_symbols_.size()), 1, true, {}});
+      out_.rhs_symbols_.push_back(s);
+      out_.rhs_marks_.emplace_back();
+    }
+  }
+
+  void Augment() {
+    for (SymbolId s : out_.starts_) AddAugmented("<start:" + out_.names_[s] + ">", {&s, 1});
+    AddAugmented("<any start>", out_.starts_);
+    // CSR of productions by left-hand side.
+    uint32_t nonterminals = out_.nonterminal_count();
+    out_.lhs_offsets_.assign(nonterminals + 1, 0);
+    for (const Production& p : out_.productions_)
+      ++out_.lhs_offsets_[p.lhs - out_.terminal_count_ + 1];
+    for (uint32_t i = 0; i < nonterminals; ++i) out_.lhs_offsets_[i + 1] += out_.lhs_offsets_[i];
+    out_.productions_by_lhs_.resize(out_.productions_.size());
+    std::vector<uint32_t> fill(out_.lhs_offsets_.begin(), out_.lhs_offsets_.end() - 1);
+    for (uint32_t i = 0; i < out_.productions_.size(); ++i) {
+      out_.productions_by_lhs_[fill[out_.productions_[i].lhs - out_.terminal_count_]++] = i;
+    }
+  }
+
+  void ComputeTables() {
+    const uint32_t n = out_.symbol_count(), t = out_.terminal_count_;
+    out_.nullable_.assign(n, 0);
+    out_.first_.assign(static_cast<size_t>(n) * t, 0);
+    out_.min_length_.assign(n, std::numeric_limits<uint32_t>::max());
+    for (SymbolId s = 0; s < t; ++s) {
+      out_.first_[static_cast<size_t>(s) * t + s] = 1;
+      out_.min_length_[s] = 1;
+    }
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const Production& p : out_.productions_) {
+        uint64_t length = 0;
+        bool all_nullable = true;
+        for (SymbolId s : out_.rhs(p)) {
+          length += out_.min_length_[s];
+          if (all_nullable) {
+            for (SymbolId a = 0; a < t; ++a) {
+              uint8_t& bit = out_.first_[static_cast<size_t>(p.lhs) * t + a];
+              if (!bit && out_.first_[static_cast<size_t>(s) * t + a]) bit = 1, changed = true;
+            }
+          }
+          all_nullable = all_nullable && out_.nullable_[s];
+        }
+        if (all_nullable && !out_.nullable_[p.lhs]) out_.nullable_[p.lhs] = 1, changed = true;
+        if (length < out_.min_length_[p.lhs]) {
+          out_.min_length_[p.lhs] = static_cast<uint32_t>(length);
+          changed = true;
+        }
+      }
+    }
+  }
+
+  const RawGrammar& raw_;
+  Grammar out_;
+  std::unordered_map<std::string, SymbolId> ids_;
+  std::unordered_map<std::string, SourceLocation> lhs_location_;
+};
+
+Result<Grammar> Grammar::Build(const RawGrammar& raw) {
+  return GrammarCompiler(raw).Run();
+}
+
+}  // namespace mogra
