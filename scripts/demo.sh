@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main flow on the sample corpus: create demo.mogra, import every BVH, list the takes,
 # export one take to BVH and glTF, segment the takes and propose labels, print the clip
-# statistics, verify the database.
+# statistics, build the transition index and print one clip's best successors, verify the database.
 set -euo pipefail
 
 mogra=${MOGRA:-build/release/bin/mogra}
@@ -49,6 +49,19 @@ step "mogra --db $db segment --all --method contacts   (locomotion half cycles, 
 
 step "mogra --db $db stats"
 "$mogra" --db "$db" stats
+
+step "mogra --db $db index   (boundary-pose transition index)"
+"$mogra" --db "$db" index
+
+# The first walk clip (any clip when there is none).
+clip=$("$mogra" --db "$db" query --json | python3 -c '
+import json, sys
+clips = json.load(sys.stdin)
+walks = [c for c in clips if c.get("symbol") == "walk"]
+print((walks or clips)[0]["ref"])')
+
+step "mogra --db $db transitions $clip --k 5"
+"$mogra" --db "$db" transitions "$clip" --k 5
 
 step "mogra --db $db check"
 "$mogra" --db "$db" check
