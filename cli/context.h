@@ -30,6 +30,7 @@ void RegisterCheckCommand(CLI::App& app, Context& context);    // check
 void RegisterClipCommands(CLI::App& app, Context& context);
 void RegisterSegmentCommands(CLI::App& app, Context& context);  // segment, labels export
 void RegisterRelateCommand(CLI::App& app, Context& context);    // relate    // clip, label, confirm, undo, query, stats, log, event
+void RegisterGrammarCommands(CLI::App& app, Context& context);  // grammar check, validate, suggest
 void RegisterIndexCommands(CLI::App& app, Context& context);    // index, transitions
 
 }  // namespace mogra::cli

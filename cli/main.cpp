@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   RegisterSegmentCommands(app, context);
   RegisterRelateCommand(app, context);
   RegisterIndexCommands(app, context);
+  RegisterGrammarCommands(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -63,7 +64,8 @@ int main(int argc, char** argv) {
   }
   if (!context.run) {
     std::fprintf(stderr, "mogra: error: a command is required: init, import, takes, info, export, check, "
-                         "segment, labels, clip, label, confirm, undo, query, stats, log, event (mogra --help)\n");
+                         "segment, labels, clip, label, confirm, undo, query, stats, log, event, relate, index, transitions, "
+                         "grammar, validate, suggest (mogra --help)\n");
     return kExitUsage;
   }
   return context.run();

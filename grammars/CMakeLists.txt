@@ -8,5 +8,6 @@ add_library(mogra_grammars
   parse_tree.cpp
   determinism.cpp
   derivation.cpp
+  take_validation.cpp
 )
 target_link_libraries(mogra_grammars PUBLIC mogra_core)

@@ -21,6 +21,12 @@ bool IsIdentifierPart(unsigned char c) {
   return std::isalnum(c) || c == '_' || c >= 0x80;
 }
 
+// A '-' inside a name ("walk-back", as the segmenter labels clips) unless it starts an arrow.
+bool IsInnerHyphen(std::string_view text, size_t i) {
+  return text[i] == '-' && i + 1 < text.size() && text[i + 1] != '>' &&
+         IsIdentifierPart(static_cast<unsigned char>(text[i + 1]));
+}
+
 // Code points before byte `offset`: columns count characters, as editors do.
 uint32_t ColumnOf(std::string_view text, size_t offset) {
   uint32_t column = 1;
@@ -86,7 +92,8 @@ Result<std::vector<Token>> TokenizeLine(std::string_view text, uint32_t line,
       }
       push(TokenKind::kNumber, begin, i);
     } else if (IsIdentifierStart(c)) {
-      while (i < text.size() && IsIdentifierPart(static_cast<unsigned char>(text[i])) &&
+      while (i < text.size() &&
+             (IsIdentifierPart(static_cast<unsigned char>(text[i])) || IsInnerHyphen(text, i)) &&
              !StartsWithAt(text, i, kDagger) && !StartsWithAt(text, i, kDDagger) &&
              !StartsWithAt(text, i, kRightArrow)) {
         ++i;
