@@ -185,3 +185,4 @@ mogra_index_step(matrix CODE 0 MATCH "wrote .*index-costs.exr \\(3 x 3 transitio
 mogra_index_step(relabel CODE 0 MATCH "labelled clip:3" ARGS label clip:3 walk)
 mogra_index_step(check_stale CODE 0 MATCH "index-stale: transition index is stale: built from catalog revision" ARGS check)
 mogra_index_step(auto_rebuild CODE 0 MATCH "the transition index was stale; built it \\(3 clips\\).*clip:3 +walk" ARGS transitions clip:2 --symbol walk)
+include(grammar.cmake)

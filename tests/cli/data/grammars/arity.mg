@@ -1,0 +1,3 @@
+start S
+S -> pass
+rule pass: synch(receiver, catch)

@@ -1,0 +1,2 @@
+start S
+S -> a Missing

@@ -1,0 +1,3 @@
+start S
+S -> layup
+rule layup: dist(rim, 2.5 s)

@@ -1,0 +1,4 @@
+start S
+S -> walk P
+P -> pickup B putdown
+B -> carry B

@@ -1,0 +1,3 @@
+start S
+S -> a
+T -> b
