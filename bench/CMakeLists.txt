@@ -46,3 +46,13 @@ if(_mogra_bench_smoke)
     set_property(TEST bench_transitions_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
   endif()
 endif()
+
+# Grammar engine (issue 4): suggestion latency, validation throughput, Leo's memo on long takes.
+add_executable(mogra_bench_grammar grammar_bench.cpp)
+target_link_libraries(mogra_bench_grammar PRIVATE mogra_grammars CLI11::CLI11)
+target_compile_definitions(mogra_bench_grammar PRIVATE MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(_mogra_bench_smoke)
+  add_test(NAME bench_grammar_smoke COMMAND mogra_bench_grammar --symbols 20000 --reps 1)
+  set_tests_properties(bench_grammar_smoke PROPERTIES TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "validate \\(20-200 symbols\\) +[0-9.]+ M symbols/s")
+endif()
