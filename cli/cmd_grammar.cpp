@@ -167,8 +167,9 @@ int ValidateString(const Grammar& g, SymbolId start, const std::vector<std::stri
   EarleyParser parser(g);
   const std::vector<SymbolId> ids = ActionIds(g, actions);
   ParseResult result = tree || json_output ? ParseWithTree(parser, ids, start) : ParseResult{};
+  if (!result.valid && (tree || json_output)) result.diagnostic = parser.Diagnose(ids, start, actions);
   if (!tree && !json_output) {
-    result.diagnostic = parser.Diagnose(ids, start);
+    result.diagnostic = parser.Diagnose(ids, start, actions);
     result.valid = result.diagnostic.valid;
   }
   const Diagnostic& d = result.diagnostic;
@@ -227,7 +228,7 @@ int RunSuggest(const std::string& path, const std::string& start_name,
   const std::vector<SymbolId> ids = ActionIds(grammar.value(), actions);
   Suggestion s = parser.Suggest(ids, start.value());
   if (!s.prefix_valid) {
-    Diagnostic d = parser.Diagnose(ids, start.value());
+    Diagnostic d = parser.Diagnose(ids, start.value(), actions);
     if (json_output) {
       std::printf("%s\n",
                   json{{"prefix_valid", false}, {"position", s.failed_at}, {"message", d.message}}

@@ -306,7 +306,8 @@ Suggestion EarleyParser::Suggest(std::span<const SymbolId> prefix, SymbolId star
   return suggestion;
 }
 
-Diagnostic EarleyParser::Diagnose(std::span<const SymbolId> input, SymbolId start) {
+Diagnostic EarleyParser::Diagnose(std::span<const SymbolId> input, SymbolId start,
+                                  std::span<const std::string> names) {
   Diagnostic diagnostic;
   const uint32_t consumed = BuildChart(input, start, true);
   if (consumed == input.size() && Accepts(consumed, start)) {
@@ -332,8 +333,9 @@ Diagnostic EarleyParser::Diagnose(std::span<const SymbolId> input, SymbolId star
   diagnostic.unknown_symbol = input[consumed] == kNoSymbol;
   const std::string position = "action " + std::to_string(consumed + 1);
   if (diagnostic.unknown_symbol) {
+    const std::string name = consumed < names.size() ? " '" + names[consumed] + "'" : "";
     diagnostic.message =
-        position + " is not a terminal of the grammar; expected one of: " + expected;
+        position + name + " is not a terminal of the grammar; expected one of: " + expected;
   } else {
     diagnostic.message =
         position + " '" + grammar_.symbol_name(input[consumed]) + "' cannot follow " + before +

@@ -52,8 +52,10 @@ class EarleyParser {
   // Whether `input` derives from `start` (kNoSymbol: any of the grammar's start symbols).
   bool Recognize(std::span<const SymbolId> input, SymbolId start = kNoSymbol);
 
-  // Recognize, and on failure explain where and why.
-  Diagnostic Diagnose(std::span<const SymbolId> input, SymbolId start = kNoSymbol);
+  // Recognize, and on failure explain where and why. `names`, when given, are the actions as
+  // written (parallel to `input`), so that an unknown one can be named in the message.
+  Diagnostic Diagnose(std::span<const SymbolId> input, SymbolId start = kNoSymbol,
+                      std::span<const std::string> names = {});
 
   // The actions that may follow `prefix`.
   Suggestion Suggest(std::span<const SymbolId> prefix, SymbolId start = kNoSymbol);

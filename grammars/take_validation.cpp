@@ -42,13 +42,15 @@ TakeValidation ValidateClips(EarleyParser& parser, std::span<const ActionClip> c
                              SymbolId start) {
   const Grammar& grammar = parser.grammar();
   std::vector<SymbolId> actions;
+  std::vector<std::string> names;
   actions.reserve(clips.size());
   for (const ActionClip& clip : clips) {
+    names.push_back(clip.symbol);
     const SymbolId s = grammar.find_symbol(clip.symbol);
     actions.push_back(s != kNoSymbol && grammar.is_terminal(s) ? s : kNoSymbol);
   }
   TakeValidation out;
-  out.diagnostic = parser.Diagnose(actions, start);
+  out.diagnostic = parser.Diagnose(actions, start, names);
   out.parses = out.diagnostic.valid;
   CheckRequirements(grammar, clips, out);
   if (out.parses) {
@@ -58,7 +60,7 @@ TakeValidation ValidateClips(EarleyParser& parser, std::span<const ActionClip> c
   out.violating_clip = out.diagnostic.position;
   if (out.violating_clip < clips.size()) {
     const ActionClip& clip = clips[out.violating_clip];
-    out.message = ClipName(clip) + ", " + out.diagnostic.message;
+    out.message = ClipName(clip) + ": " + out.diagnostic.message;
   } else {
     out.message = clips.empty() ? "no confirmed clips: " + out.diagnostic.message
                                 : "after " + ClipName(clips.back()) + ": " + out.diagnostic.message;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main flow on the sample corpus: create demo.mogra, import every BVH, list the takes,
 # export one take to BVH and glTF, segment the takes and propose labels, print the clip
-# statistics, build the transition index and print one clip's best successors, verify the database.
+# statistics, check the basketball grammar and validate the takes against it, build the
+# transition index and print one clip's best successors, verify the database.
 set -euo pipefail
 
 mogra=${MOGRA:-build/release/bin/mogra}
@@ -49,6 +50,30 @@ step "mogra --db $db segment --all --method contacts   (locomotion half cycles, 
 
 step "mogra --db $db stats"
 "$mogra" --db "$db" stats
+
+step "mogra grammar check grammars/basketball.mg   (the paper's Appendix grammar)"
+"$mogra" grammar check grammars/basketball.mg
+
+step "mogra validate --grammar grammars/basketball.mg --tree catch dribble dribble shoot"
+"$mogra" validate --grammar grammars/basketball.mg --tree catch dribble dribble shoot
+
+step "mogra validate --grammar grammars/basketball.mg --start SA catch dribble hold dribble   (double dribble)"
+"$mogra" validate --grammar grammars/basketball.mg --start SA catch dribble hold dribble || true
+
+step "mogra suggest --grammar grammars/basketball.mg --start SA catch dribble"
+"$mogra" suggest --grammar grammars/basketball.mg --start SA catch dribble
+
+step "mogra --db $db confirm --above 0.9   (accept the confident proposals)"
+"$mogra" --db "$db" confirm --above 0.9 | tail -n 1
+
+# Each take's confirmed clips are its performer's action string. The corpus is locomotion, so
+# takes of walk/run/idle clips are valid attacker strings (SA -> Moves) and the segmenter's
+# walk-left/walk-back/dash are not basketball terminals: those takes are reported invalid.
+step "mogra --db $db validate --grammar grammars/basketball.mg --all   (first lines and summary)"
+"$mogra" --db "$db" validate --grammar grammars/basketball.mg --all > "$out/validate.txt" || true
+head -n 8 "$out/validate.txt"
+echo "…"
+tail -n 1 "$out/validate.txt"
 
 step "mogra --db $db index   (boundary-pose transition index)"
 "$mogra" --db "$db" index

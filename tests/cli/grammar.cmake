@@ -39,7 +39,7 @@ mogra_cli_test(validate_tree STANDALONE CODE 0
 mogra_cli_test(validate_json STANDALONE CODE 1
   MATCH "\"end_expected\": false.*\"expected\": .*\"pass\",.*\"position\": 2.*\"valid\": false"
   ARGS validate --grammar ${bb} --json catch dribble hold dribble)
-mogra_cli_test(validate_unknown_action STANDALONE CODE 1 MATCH "action 2 is not a terminal of the grammar"
+mogra_cli_test(validate_unknown_action STANDALONE CODE 1 MATCH "action 2 'moonwalk' is not a terminal of the grammar"
   ARGS validate --grammar ${bb} catch moonwalk)
 mogra_cli_test(validate_incomplete STANDALONE CODE 1 MATCH "incomplete: after 'catch dribble' the string must go on with one of"
   ARGS validate --grammar ${bb} --start SA catch dribble)
@@ -84,7 +84,7 @@ mogra_grammar_step(event_release CODE 0 MATCH "added event" ARGS event add take:
 mogra_grammar_step(valid CODE 0 MATCH "take:1 tiny: valid, 3 clip\\(s\\).*1 take\\(s\\) valid, 0 invalid" ARGS validate --grammar ${bb} --all)
 mogra_grammar_step(relabel CODE 0 MATCH "labelled clip:2" ARGS label clip:2 hold --confirm)
 mogra_grammar_step(violation CODE 1
-  MATCH "take:1 tiny: INVALID, 3 clip\\(s\\): clip:2 \\(frames 1-2\\) 'hold', action 2 'hold' cannot follow 'catch'. expected one of: pass, pivot_left, pivot_right, dribble, layup, shoot"
+  MATCH "take:1 tiny: INVALID, 3 clip\\(s\\): clip:2 \\(frames 1-2\\) 'hold': action 2 'hold' cannot follow 'catch'. expected one of: pass, pivot_left, pivot_right, dribble, layup, shoot"
   ARGS validate --grammar ${bb} take:1)
 mogra_grammar_step(violation_json CODE 1 MATCH "\"violation\": {.*\"clip\": \"clip:2\",.*\"first\": 1,.*\"position\": 1"
   ARGS validate --grammar ${bb} --all --json)
