@@ -10,6 +10,7 @@ add_executable(mogra
   cmd_relate.cpp
   cmd_propagate.cpp
   cmd_grammar.cpp
+  cmd_diagram.cpp
   cmd_index.cpp
 )
 target_link_libraries(mogra PRIVATE mogra_grammars mogra_db mogra_importers mogra_annotate mogra_synth CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -31,6 +31,7 @@ void RegisterClipCommands(CLI::App& app, Context& context);
 void RegisterSegmentCommands(CLI::App& app, Context& context);  // segment, labels export
 void RegisterRelateCommand(CLI::App& app, Context& context);    // relate    // clip, label, confirm, undo, query, stats, log, event
 void RegisterGrammarCommands(CLI::App& app, Context& context);  // grammar check, validate, suggest
+void RegisterDiagramCommands(CLI::App& app, Context& context);  // diagram check
 void RegisterIndexCommands(CLI::App& app, Context& context);    // index, transitions
 
 }  // namespace mogra::cli

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   RegisterRelateCommand(app, context);
   RegisterIndexCommands(app, context);
   RegisterGrammarCommands(app, context);
+  RegisterDiagramCommands(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

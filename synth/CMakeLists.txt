@@ -6,7 +6,10 @@ add_library(mogra_synth
   transition_index.cpp
   index_store.cpp
   cost_matrix.cpp
+  diagram_reader.cpp
+  diagram_compile.cpp
+  diagram_roles.cpp
 )
-target_link_libraries(mogra_synth PUBLIC mogra_db mogra_annotate)
+target_link_libraries(mogra_synth PUBLIC mogra_db mogra_annotate mogra_grammars)
 find_package(flann REQUIRED)
 target_link_libraries(mogra_synth PRIVATE flann::flann_cpp OpenEXR::OpenEXR nlohmann_json::nlohmann_json)
