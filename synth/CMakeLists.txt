@@ -6,6 +6,10 @@ add_library(mogra_synth
   transition_index.cpp
   index_store.cpp
   cost_matrix.cpp
+  clip_tracks.cpp
+  scene.cpp
+  sampler.cpp
+  sampler_run.cpp
   diagram_reader.cpp
   diagram_compile.cpp
   diagram_roles.cpp

@@ -5,3 +5,4 @@ mogra_test(synth_index_test SOURCES transition_index_test.cpp index_store_test.c
 # Builds a database of the whole corpus with the mogra binary: slow-ish, integration.
 mogra_test(synth_realdata_test SOURCES realdata_transitions_test.cpp LIBS mogra_synth
            LABELS integration)
+mogra_test(synth_sampler_test SOURCES sampler_test.cpp LIBS mogra_synth mogra_importers)

@@ -1,0 +1,49 @@
+// Root tracks of library clips: what splicing needs from each clip, precomputed once.
+//
+// For clip c and frame f in [0, frames] (frame `frames` is one past the clip, extrapolated from
+// its last two frames, so that the next clip starts where this one would have continued):
+//   position(c, f)  the pelvis projected on the ground, metres, in the clip's own capture frame
+//   heading(c, f)   the body's facing (radians, 0 = +z, positive towards +x), unwrapped
+// and the key frame of the clip: its first event when it has one (release, catch), else its
+// middle frame; semantic rules are evaluated there.
+//
+// Splicing (paper §2) places clip k with a planar rigid transform G_k (yaw θ_k, translation τ_k)
+// chosen so that its frame 0 lands on the previous clip's frame `frames` in position and facing.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "core/result.h"
+#include "synth/clip_library.h"
+
+namespace mogra {
+
+struct ClipTracks {
+  std::vector<uint32_t> offset;  // per clip, into position/heading (frames + 1 entries each)
+  std::vector<glm::vec2> position;
+  std::vector<float> heading;
+  std::vector<uint32_t> key_frame;  // per clip
+};
+
+// Fails (kUnsupported) when the character skeleton has no legs (no pelvis, no facing).
+Result<ClipTracks> ComputeClipTracks(const ClipLibrary& library);
+
+// A planar rigid transform: p' = R(yaw) p + translation, with R(θ) mapping +z to (sin θ, cos θ).
+struct PlanarTransform {
+  float yaw = 0.0f;
+  glm::vec2 translation{0.0f};
+  glm::vec2 Apply(glm::vec2 p) const;
+  float ApplyHeading(float heading) const { return heading + yaw; }
+};
+
+glm::vec2 RotatePlanar(glm::vec2 p, float yaw);
+
+// The transform that puts `clip`'s frame 0 at `position` facing `heading`.
+PlanarTransform PlaceClip(const ClipTracks& tracks, uint32_t clip, glm::vec2 position,
+                          float heading);
+
+}  // namespace mogra

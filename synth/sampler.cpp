@@ -1,0 +1,361 @@
+#include "synth/sampler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mogra {
+namespace {
+
+constexpr double kErrorFloor = 0.05;  // every clip and node keeps a chance to be picked
+
+double Uniform01(std::mt19937_64& rng) {
+  return std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+}
+
+uint32_t UniformIndex(std::mt19937_64& rng, size_t n) {
+  return static_cast<uint32_t>(std::uniform_int_distribution<uint64_t>(0, n - 1)(rng));
+}
+
+bool Accept(double log_ratio, std::mt19937_64& rng) {
+  return log_ratio >= 0.0 || std::log(Uniform01(rng)) < log_ratio;
+}
+
+LengthBounds Slack(uint32_t length, uint32_t slack, uint32_t max_length) {
+  return {length > slack ? length - slack : 0, std::min(length + slack, max_length)};
+}
+
+// Whether every action of the tree has at least one clip to instantiate it with.
+bool Instantiable(const ParseTree& tree, const ClipLibrary& library) {
+  for (const ParseNode& node : tree.nodes) {
+    if (node.production < 0 && library.clips_of_symbol[node.symbol].empty()) return false;
+  }
+  return true;
+}
+
+uint32_t LeafCount(const ParseTree& tree) {
+  uint32_t n = 0;
+  for (const ParseNode& node : tree.nodes) n += node.production < 0;
+  return n;
+}
+
+}  // namespace
+
+Chain::Chain(const SynthesisProblem& problem, const Grammar& grammar, const ClipLibrary& library,
+             const ClipTracks& tracks, const TransitionIndex* index,
+             const SynthesisWeights& weights, const SamplerOptions& options, uint64_t seed,
+             double temperature)
+    : problem_(problem),
+      grammar_(grammar),
+      library_(library),
+      index_(index),
+      options_(options),
+      evaluator_(problem, grammar, library, tracks, index, weights),
+      deriver_(grammar, options.max_actions),
+      rng_(seed),
+      temperature_(temperature) {
+  index_symbol_.assign(grammar.terminal_count(), -1);
+  for (SymbolId t = 0; t < grammar.terminal_count() && index; ++t) {
+    if (auto id = index->SymbolId(grammar.symbol_name(t)))
+      index_symbol_[t] = static_cast<int32_t>(*id);
+  }
+  transitions_.resize(options.candidates);
+}
+
+void Chain::Reset(const Scene& scene) {
+  scene_ = scene;
+  for (uint32_t c = 0; c < scene_.characters.size(); ++c) evaluator_.Instantiate(scene_, c);
+  energy_ = evaluator_.Evaluate(scene_, &errors_).total();
+}
+
+double Chain::PickWeight(double error) const {
+  return error + kErrorFloor;
+}
+
+// The index's candidates for action a of character c: the k best clips of the same terminal to
+// follow the previous clip and the k best to precede the next one, as library clip indices.
+// They depend only on the neighbours, not on the clip being replaced, so the forward and the
+// reverse Q_I move see the same set N.
+void Chain::CandidatesFor(uint32_t c, uint32_t a, std::vector<uint32_t>& out) {
+  out.clear();
+  const CharacterState& s = scene_.characters[c];
+  const int32_t symbol = index_symbol_[s.actions[a]];
+  if (!index_ || symbol < 0) return;
+  QueryOptions query;
+  query.confirmed_only = true;
+  auto collect = [&](bool next, uint32_t neighbour) {
+    const int32_t row = evaluator_.Row(neighbour);
+    if (row < 0) return;
+    auto n =
+        next ? index_->NextOfRow(static_cast<uint32_t>(row), symbol, transitions_, scratch_, query)
+             : index_->PrevOfRow(static_cast<uint32_t>(row), symbol, transitions_, scratch_, query);
+    if (!n.ok()) return;
+    for (size_t i = 0; i < n.value(); ++i) {
+      for (uint32_t clip : library_.clips_of_symbol[s.actions[a]]) {
+        if (evaluator_.Row(clip) == static_cast<int32_t>(transitions_[i].row) &&
+            std::find(out.begin(), out.end(), clip) == out.end()) {
+          out.push_back(clip);
+        }
+      }
+    }
+  };
+  if (a > 0) collect(true, s.clips[a - 1]);
+  if (a + 1 < s.clips.size()) collect(false, s.clips[a + 1]);
+}
+
+// Q_I. Forward: pick (c, a) with p = w(e_ca) / W, then y' with
+//   q(y' | y) = α·[y' ∈ N] / |N| + (1 − α) / |S|        (α = 0 when N is empty),
+// S the terminal's clips, N the index candidates (independent of y). The reverse move picks the
+// same (c, a) in the new state with p' = w(e'_ca) / W' and proposes y with q(y | y') by the same
+// formula. Hastings: log r = −(E' − E)/T + log p' − log p + log q(y | y') − log q(y' | y).
+bool Chain::ClipStep() {
+  double total = 0.0;
+  for (const auto& row : errors_) {
+    for (double e : row) total += PickWeight(e);
+  }
+  if (total <= 0.0) return false;
+  double pick = Uniform01(rng_) * total;
+  uint32_t c = 0, a = 0;
+  bool found = false;
+  for (c = 0; c < errors_.size() && !found; ++c) {
+    for (a = 0; a < errors_[c].size(); ++a) {
+      pick -= PickWeight(errors_[c][a]);
+      if (pick <= 0.0) {
+        found = true;
+        break;
+      }
+    }
+    if (found) break;
+  }
+  if (!found) {  // rounding: the last clip
+    for (c = static_cast<uint32_t>(errors_.size()); c-- > 0;) {
+      if (!errors_[c].empty()) break;
+    }
+    a = static_cast<uint32_t>(errors_[c].size()) - 1;
+  }
+  CharacterState& s = scene_.characters[c];
+  const std::vector<uint32_t>& pool = library_.clips_of_symbol[s.actions[a]];
+  ++stats_.clip.proposed;
+  if (pool.size() < 2) return false;
+  CandidatesFor(c, a, candidates_);
+  const double alpha = candidates_.empty() ? 0.0 : options_.neighbour_mix;
+  const uint32_t old_clip = s.clips[a];
+  const uint32_t new_clip = Uniform01(rng_) < alpha
+                                ? candidates_[UniformIndex(rng_, candidates_.size())]
+                                : pool[UniformIndex(rng_, pool.size())];
+  auto q = [&](uint32_t clip) {
+    const bool in_n = std::find(candidates_.begin(), candidates_.end(), clip) != candidates_.end();
+    return (in_n ? alpha / candidates_.size() : 0.0) + (1.0 - alpha) / pool.size();
+  };
+  const double log_pick = std::log(PickWeight(errors_[c][a]) / total);
+  s.clips[a] = new_clip;
+  evaluator_.Instantiate(scene_, c, false);
+  const double proposed = evaluator_.Evaluate(scene_, &proposal_errors_).total();
+  double new_total = 0.0;
+  for (const auto& row : proposal_errors_) {
+    for (double e : row) new_total += PickWeight(e);
+  }
+  const double log_reverse_pick = std::log(PickWeight(proposal_errors_[c][a]) / new_total);
+  const double log_ratio = -(proposed - energy_) / temperature_ + log_reverse_pick - log_pick +
+                           std::log(q(old_clip)) - std::log(q(new_clip));
+  if (Accept(log_ratio, rng_)) {
+    energy_ = proposed;
+    std::swap(errors_, proposal_errors_);
+    ++stats_.clip.accepted;
+    return true;
+  }
+  s.clips[a] = old_clip;
+  evaluator_.Instantiate(scene_, c, false);
+  return false;
+}
+
+void Chain::NodeErrors(const CharacterState& s, const std::vector<double>& clip_errors,
+                       std::vector<double>& out) const {
+  // log E(node) = Σ log E(child) / (n + 1), leaves: log(clip error + floor). Preorder: children
+  // come after their parent, so a reverse sweep sees children first.
+  const ParseTree& tree = s.tree;
+  out.assign(tree.nodes.size(), 0.0);
+  uint32_t leaf = LeafCount(tree);
+  for (size_t n = tree.nodes.size(); n-- > 0;) {
+    const ParseNode& node = tree.nodes[n];
+    if (node.production < 0) {
+      --leaf;
+      out[n] = std::log(PickWeight(leaf < clip_errors.size() ? clip_errors[leaf] : 0.0));
+      continue;
+    }
+    double sum = 0.0;
+    for (uint32_t child : tree.children_of(static_cast<uint32_t>(n))) sum += out[child];
+    out[n] = sum / (node.children_size + 1);
+  }
+}
+
+// Q_S. Forward: pick a nonterminal node v of character c with p = E(v) / Σ E over every
+// character's nonterminal nodes; regenerate its subtree with a length in B(L) = [L − s, L + s]
+// (probability P_D(new | B(L)), derivation.h) and give each new action a uniform clip of its
+// terminal (Π 1/|S_x|). The reverse move picks v in the new tree (regeneration keeps v's preorder
+// index) with p', regenerates the old subtree with probability P_D(old | B(L')) — |L − L'| <= s, so
+// L ∈ B(L') — and re-draws the old clips. Hastings:
+//   log r = −(E' − E)/T + log p' + log P_D(old | B(L')) + Σ_old log(1/|S|)
+//                      − log p  − log P_D(new | B(L))  − Σ_new log(1/|S|).
+bool Chain::SubtreeStep() {
+  // Node weights over all characters.
+  double total = 0.0;
+  std::vector<std::vector<double>> node_weights(scene_.characters.size());
+  for (uint32_t c = 0; c < scene_.characters.size(); ++c) {
+    NodeErrors(scene_.characters[c], errors_[c], node_weights[c]);
+    for (size_t n = 0; n < node_weights[c].size(); ++n) {
+      const bool inner = scene_.characters[c].tree.nodes[n].production >= 0;
+      node_weights[c][n] = inner ? std::exp(node_weights[c][n]) : 0.0;
+      total += node_weights[c][n];
+    }
+  }
+  if (total <= 0.0) return false;
+  double pick = Uniform01(rng_) * total;
+  uint32_t c = 0, node = 0;
+  for (c = 0; c < node_weights.size(); ++c) {
+    for (node = 0; node < node_weights[c].size(); ++node) {
+      pick -= node_weights[c][node];
+      if (pick <= 0.0 && node_weights[c][node] > 0.0) goto picked;
+    }
+  }
+  return false;
+picked:
+  ++stats_.subtree.proposed;
+  const CharacterState& s = scene_.characters[c];
+  const ParseNode& old_node = s.tree.nodes[node];
+  const uint32_t length = old_node.end - old_node.begin;
+  const uint32_t max_length =
+      options_.max_actions - (static_cast<uint32_t>(s.actions.size()) - length);
+  const LengthBounds forward = Slack(length, options_.length_slack, max_length);
+  double log_new = 0.0;
+  auto tree = deriver_.Regenerate(s.tree, node, forward, rng_, &log_new);
+  if (!tree.ok()) return false;
+  proposal_ = scene_;
+  CharacterState& p = proposal_.characters[c];
+  p.tree = std::move(tree.value());
+  p.actions = p.tree.Leaves();
+  const ParseNode& new_node = p.tree.nodes[node];
+  const uint32_t new_length = new_node.end - new_node.begin;
+  p.clips.clear();
+  double log_inst_new = 0.0, log_inst_old = 0.0;
+  for (uint32_t i = 0; i < p.actions.size(); ++i) {
+    if (i < new_node.begin) {
+      p.clips.push_back(s.clips[i]);
+    } else if (i >= new_node.end) {
+      p.clips.push_back(s.clips[i - new_length + length]);
+    } else {
+      const std::vector<uint32_t>& pool = library_.clips_of_symbol[p.actions[i]];
+      if (pool.empty()) return false;  // a terminal without clips cannot be instantiated
+      p.clips.push_back(pool[UniformIndex(rng_, pool.size())]);
+      log_inst_new -= std::log(static_cast<double>(pool.size()));
+    }
+  }
+  for (uint32_t i = old_node.begin; i < old_node.end; ++i) {
+    log_inst_old -= std::log(static_cast<double>(library_.clips_of_symbol[s.actions[i]].size()));
+  }
+  evaluator_.Instantiate(proposal_, c);
+  const double proposed = evaluator_.Evaluate(proposal_, &proposal_errors_).total();
+  double new_total = 0.0, new_weight = 0.0;
+  for (uint32_t k = 0; k < proposal_.characters.size(); ++k) {
+    NodeErrors(proposal_.characters[k], proposal_errors_[k], proposal_node_errors_);
+    for (size_t n = 0; n < proposal_node_errors_.size(); ++n) {
+      if (proposal_.characters[k].tree.nodes[n].production < 0) continue;
+      const double w = std::exp(proposal_node_errors_[n]);
+      new_total += w;
+      if (k == c && n == node) new_weight = w;
+    }
+  }
+  const LengthBounds reverse = Slack(new_length, options_.length_slack, max_length);
+  const double log_old = deriver_.LogProbability(s.tree, node, reverse);
+  const double log_ratio = -(proposed - energy_) / temperature_ + std::log(new_weight / new_total) +
+                           log_old + log_inst_old - std::log(node_weights[c][node] / total) -
+                           log_new - log_inst_new;
+  if (Accept(log_ratio, rng_)) {
+    std::swap(scene_, proposal_);
+    std::swap(errors_, proposal_errors_);
+    energy_ = proposed;
+    ++stats_.subtree.accepted;
+    return true;
+  }
+  return false;
+}
+
+Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& grammar,
+                           const ClipLibrary& library, const SceneEvaluator& evaluator,
+                           const SamplerOptions& options) {
+  Scene scene;
+  RandomDeriver deriver(grammar, options.max_actions);
+  std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
+  for (uint32_t c = 0; c < problem.characters.size(); ++c) {
+    const CharacterProblem& p = problem.characters[c];
+    const SymbolId start = grammar.find_symbol(p.start_symbol);
+    if (start == kNoSymbol || grammar.augmented_start(start) == kNoSymbol) {
+      return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": '" + p.start_symbol +
+                                                     "' is not a start symbol of the grammar");
+    }
+    for (const std::string& symbol : p.role) {
+      const SymbolId t = grammar.find_symbol(symbol);
+      if (t == kNoSymbol || !grammar.is_terminal(t) || library.clips_of_symbol[t].empty()) {
+        return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": the role needs '" +
+                                                       symbol +
+                                                       "', which has no clip in the library");
+      }
+    }
+    // Bootstrapping: Metropolis–Hastings on P(X) ∝ exp(−g_user / w1) with uniformly chosen
+    // subtree regenerations, until X contains X̂ as a subsequence.
+    const uint32_t role = static_cast<uint32_t>(p.role.size());
+    auto tree = deriver.Derive(start, {role, std::min(role + 6, options.max_actions)}, rng);
+    for (int attempt = 0; attempt < 1000 && tree.ok() && !Instantiable(tree.value(), library);
+         ++attempt) {
+      tree = deriver.Derive(start, {role, std::min(role + 6, options.max_actions)}, rng);
+    }
+    if (!tree.ok())
+      return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": " + tree.error().message);
+    std::vector<int32_t> match;
+    uint32_t lcs = MatchRole(grammar, tree->Leaves(), p.role, match);
+    for (uint32_t it = 0; it < options.bootstrap_iterations && lcs < role; ++it) {
+      std::vector<uint32_t> inner;
+      for (uint32_t n = 0; n < tree->nodes.size(); ++n) {
+        if (tree->nodes[n].production >= 0) inner.push_back(n);
+      }
+      const uint32_t node = inner[UniformIndex(rng, inner.size())];
+      const uint32_t length = tree->nodes[node].end - tree->nodes[node].begin;
+      const uint32_t leaves = LeafCount(tree.value());
+      const uint32_t max_length = options.max_actions - (leaves - length);
+      const LengthBounds forward = Slack(length, options.length_slack, max_length);
+      double log_new = 0.0;
+      auto next = deriver.Regenerate(tree.value(), node, forward, rng, &log_new);
+      if (!next.ok() || !Instantiable(next.value(), library)) continue;  // P(X') = 0: rejected
+      const uint32_t next_lcs = MatchRole(grammar, next->Leaves(), p.role, match);
+      uint32_t next_inner = 0;
+      for (const ParseNode& n : next->nodes) next_inner += n.production >= 0;
+      const ParseNode& v = next->nodes[node];
+      const double log_old = deriver.LogProbability(
+          tree.value(), node, Slack(v.end - v.begin, options.length_slack, max_length));
+      const double log_ratio = (static_cast<double>(next_lcs) - lcs) / evaluator.weights().w_user +
+                               std::log(static_cast<double>(inner.size()) / next_inner) + log_old -
+                               log_new;
+      if (Accept(log_ratio, rng)) {
+        tree = std::move(next);
+        lcs = next_lcs;
+      }
+    }
+    CharacterState state;
+    state.tree = std::move(tree.value());
+    state.actions = state.tree.Leaves();
+    for (SymbolId a : state.actions) {
+      const std::vector<uint32_t>& pool = library.clips_of_symbol[a];
+      if (pool.empty()) {
+        return MakeError(ErrorCode::kInvalidInput,
+                         "character " + p.id + ": the grammar derived '" + grammar.symbol_name(a) +
+                             "', which has no clip in the library (every terminal needs one)");
+      }
+      state.clips.push_back(pool[UniformIndex(rng, pool.size())]);
+    }
+    scene.characters.push_back(std::move(state));
+  }
+  for (uint32_t c = 0; c < scene.characters.size(); ++c) evaluator.Instantiate(scene, c);
+  return scene;
+}
+
+}  // namespace mogra

@@ -1,0 +1,130 @@
+// The multi-level MCMC sampler (paper §5, Algorithm 1) with parallel tempering.
+//
+// Moves, each a Metropolis–Hastings step with its exact proposal ratio (sampler.cpp derives
+// both in its comments):
+//   Q_I  clip substitution: pick (character, action) with probability ∝ its clip error, replace
+//        its clip by another of the same terminal: with probability α one of the candidates N
+//        the transition index proposes (the k best to follow the previous clip and the k best to
+//        precede the next one), else uniformly among the terminal's clips (ergodicity).
+//   Q_S  subtree replacement: pick a nonterminal node with probability ∝ E(T) (eq. 10, the
+//        geometric mean of its children's errors; a leaf's error is its clip's), regenerate its
+//        subtree by random derivation with a length within ±3 of the old one, and give each new
+//        action a uniformly chosen clip of its terminal.
+// Outer loop: one Q_S step; inner loop: M Q_I steps. Both are P-invariant kernels, so their
+// composition targets P exactly. (Algorithm 1 runs the inner loop before accepting the outer
+// move; that combined proposal has no tractable density, so the outer move is accepted on its
+// own first.) Bootstrapping runs Q_S on P(X) alone per character until g_user = 0.
+//
+// Parallel tempering: chain n targets P(Z)^(1/T_n), T_n = ratio^n; after every outer iteration
+// all chains meet at a barrier and neighbouring pairs (alternating even/odd) swap states with the
+// probability of eq. 11. Each chain has its own RNG seeded from (seed, n); swaps draw from a
+// master RNG: the result is deterministic for a seed and chain count unless the time limit
+// stops the run at a different iteration.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "grammars/derivation.h"
+#include "synth/scene.h"
+
+namespace mogra {
+
+struct SamplerOptions {
+  uint64_t seed = 1;
+  uint32_t chains = 1;
+  uint32_t outer_iterations = 400;
+  uint32_t inner_iterations = 40;  // M
+  double time_limit_s = 0;         // 0: none
+  double temperature_ratio = 1.6;  // T_n = ratio^n
+  float neighbour_mix = 0.7f;      // α: share of Q_I proposals drawn from the index candidates
+  uint32_t candidates = 8;         // k per neighbour query
+  uint32_t length_slack = 3;       // Q_S: new subtree length within ±slack of the old
+  uint32_t max_actions = 48;       // per character
+  uint32_t bootstrap_iterations = 20000;
+  // Stop early once the best scene meets these (the benchmark's "plausible"); 0 disables.
+  double plausible_position_m = 0.0, plausible_synch_frames = 0.0;
+  // Called from the coordinating thread after each outer iteration.
+  std::function<void(uint32_t iteration, double best_energy)> progress;
+};
+
+struct MoveStats {
+  uint64_t proposed = 0, accepted = 0;
+};
+
+struct ChainStats {
+  double temperature = 1;
+  MoveStats clip, subtree, swap;
+};
+
+struct SamplerResult {
+  Scene best;
+  EnergyTerms initial, final_terms;
+  std::vector<ChainStats> chains;
+  uint32_t iterations = 0;
+  double outer_seconds = 0, inner_seconds = 0, bootstrap_seconds = 0, total_seconds = 0;
+  double plausible_seconds = -1;  // when the best scene first met the plausibility thresholds
+  std::vector<std::pair<double, double>> curve;  // (seconds, best energy) after each iteration
+};
+
+// The initial structure (bootstrapped to g_user = 0 when reachable) and a random instantiation.
+// Fails (kInvalidInput) when a character's start symbol is not in the grammar or a terminal of
+// its role has no clip in the library.
+Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& grammar,
+                           const ClipLibrary& library, const SceneEvaluator& evaluator,
+                           const SamplerOptions& options);
+
+Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar& grammar,
+                                 const ClipLibrary& library, const ClipTracks& tracks,
+                                 const TransitionIndex* index, const SynthesisWeights& weights,
+                                 const SamplerOptions& options, const Scene* from = nullptr);
+
+// One chain, exposed for tests (the stationary-distribution test runs it directly).
+class Chain {
+ public:
+  Chain(const SynthesisProblem& problem, const Grammar& grammar, const ClipLibrary& library,
+        const ClipTracks& tracks, const TransitionIndex* index, const SynthesisWeights& weights,
+        const SamplerOptions& options, uint64_t seed, double temperature);
+  void Reset(const Scene& scene);
+  // One Q_I / Q_S Metropolis–Hastings step; returns whether it was accepted.
+  bool ClipStep();
+  bool SubtreeStep();
+  const Scene& scene() const { return scene_; }
+  double energy() const { return energy_; }
+  EnergyTerms terms() { return evaluator_.Evaluate(scene_); }
+  double temperature() const { return temperature_; }
+  void set_temperature(double t) { temperature_ = t; }
+  ChainStats& stats() { return stats_; }
+  SceneEvaluator& evaluator() { return evaluator_; }
+
+ private:
+  double PickWeight(double error) const;
+  void CandidatesFor(uint32_t c, uint32_t a, std::vector<uint32_t>& out);
+  // Node errors E(T) of character c's tree (preorder), from its clip errors.
+  void NodeErrors(const CharacterState& s, const std::vector<double>& clip_errors,
+                  std::vector<double>& out) const;
+
+  const SynthesisProblem& problem_;
+  const Grammar& grammar_;
+  const ClipLibrary& library_;
+  const TransitionIndex* index_;
+  SamplerOptions options_;
+  SceneEvaluator evaluator_;
+  RandomDeriver deriver_;
+  std::mt19937_64 rng_;
+  double temperature_;
+  Scene scene_, proposal_;
+  double energy_ = 0;
+  std::vector<std::vector<double>> errors_, proposal_errors_;
+  std::vector<int32_t> index_symbol_;  // grammar terminal → index symbol id (-1: none)
+  std::vector<uint32_t> candidates_;
+  std::vector<Transition> transitions_;
+  TransitionScratch scratch_;
+  std::vector<double> node_errors_, proposal_node_errors_;
+  ChainStats stats_;
+};
+
+}  // namespace mogra

@@ -1,0 +1,150 @@
+// Synthesize: bootstrapping, the nested loops on K tempered chains, swaps, the best scene.
+#include <algorithm>
+#include <atomic>
+#include <barrier>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <thread>
+
+#include "synth/sampler.h"
+
+namespace mogra {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+bool Plausible(const ConstraintErrors& e, const SamplerOptions& o) {
+  if (o.plausible_position_m <= 0.0) return false;
+  if (e.missing_role_symbols > 0 || e.collision_frames > 0) return false;
+  for (double d : e.position_m) {
+    if (d > o.plausible_position_m) return false;
+  }
+  for (double d : e.synch_frames) {
+    if (d > o.plausible_synch_frames) return false;
+  }
+  return true;
+}
+
+struct ChainTimes {
+  double outer = 0, inner = 0;
+};
+
+}  // namespace
+
+Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar& grammar,
+                                 const ClipLibrary& library, const ClipTracks& tracks,
+                                 const TransitionIndex* index, const SynthesisWeights& weights,
+                                 const SamplerOptions& options, const Scene* from) {
+  const auto start_time = Clock::now();
+  SamplerResult result;
+  const uint32_t k = std::max<uint32_t>(1, options.chains);
+  std::vector<std::unique_ptr<Chain>> chains;
+  for (uint32_t n = 0; n < k; ++n) {
+    chains.push_back(std::make_unique<Chain>(problem, grammar, library, tracks, index, weights,
+                                             options, options.seed * 1000003ULL + n,
+                                             std::pow(options.temperature_ratio, n)));
+  }
+  Scene initial;
+  if (from) {
+    initial = *from;
+  } else {
+    auto scene = InitialScene(problem, grammar, library, chains[0]->evaluator(), options);
+    if (!scene.ok()) return scene.error();
+    initial = std::move(scene.value());
+  }
+  result.bootstrap_seconds = Seconds(start_time);
+  for (auto& chain : chains) chain->Reset(initial);
+  result.initial = chains[0]->terms();
+  result.best = chains[0]->scene();
+  double best = chains[0]->energy();
+  const auto loop_start = Clock::now();
+  result.curve.emplace_back(Seconds(start_time), best);
+  if (Plausible(chains[0]->evaluator().Errors(result.best), options))
+    result.plausible_seconds = Seconds(start_time);
+
+  std::vector<ChainTimes> times(k);
+  std::mt19937_64 swap_rng(options.seed ^ 0x5bd1e995ULL);
+  std::vector<MoveStats> swaps(k);
+  std::atomic<bool> stop{false};
+  uint32_t iteration = 0;
+  // Runs on one thread while the others wait: swaps, best scene, stopping rules, progress.
+  auto coordinate = [&]() noexcept {
+    ++iteration;
+    for (uint32_t n = iteration % 2; n + 1 < k; n += 2) {
+      Chain& a = *chains[n];
+      Chain& b = *chains[n + 1];
+      const double log_ratio =
+          (a.energy() - b.energy()) * (1.0 / a.temperature() - 1.0 / b.temperature());
+      ++swaps[n].proposed;
+      if (log_ratio >= 0.0 ||
+          std::log(std::uniform_real_distribution<double>(0.0, 1.0)(swap_rng)) < log_ratio) {
+        // Swap the states by swapping the temperatures and then the chains' slots, so that no
+        // scene is copied: chain objects keep their RNGs, slot n always holds temperature T_n.
+        const double ta = a.temperature();
+        a.set_temperature(b.temperature());
+        b.set_temperature(ta);
+        std::swap(chains[n], chains[n + 1]);
+        ++swaps[n].accepted;
+      }
+    }
+    for (auto& chain : chains) {
+      if (chain->energy() < best) {
+        best = chain->energy();
+        result.best = chain->scene();
+        if (result.plausible_seconds < 0 &&
+            Plausible(chain->evaluator().Errors(result.best), options)) {
+          result.plausible_seconds = Seconds(start_time);
+        }
+      }
+    }
+    result.curve.emplace_back(Seconds(start_time), best);
+    if (options.progress) options.progress(iteration, best);
+    if (iteration >= options.outer_iterations) stop = true;
+    if (options.time_limit_s > 0 && Seconds(start_time) >= options.time_limit_s) stop = true;
+    if (result.plausible_seconds >= 0 && options.plausible_position_m > 0) stop = true;
+  };
+  std::barrier sync(static_cast<std::ptrdiff_t>(k), coordinate);
+  auto work = [&](uint32_t slot_hint) {
+    (void)slot_hint;
+    while (!stop.load()) {
+      // Each thread advances the chain in its slot; slots are only permuted at the barrier.
+      Chain& chain = *chains[slot_hint];
+      auto t0 = Clock::now();
+      chain.SubtreeStep();
+      auto t1 = Clock::now();
+      for (uint32_t j = 0; j < options.inner_iterations; ++j) chain.ClipStep();
+      times[slot_hint].outer += std::chrono::duration<double>(t1 - t0).count();
+      times[slot_hint].inner += Seconds(t1);
+      sync.arrive_and_wait();
+    }
+  };
+  if (options.outer_iterations == 0) stop = true;
+  std::vector<std::thread> threads;
+  for (uint32_t n = 1; n < k; ++n) threads.emplace_back(work, n);
+  work(0);
+  for (std::thread& t : threads) t.join();
+
+  result.iterations = iteration;
+  for (uint32_t n = 0; n < k; ++n) {
+    ChainStats stats = chains[n]->stats();
+    stats.temperature = chains[n]->temperature();
+    stats.swap = swaps[n];
+    result.chains.push_back(stats);
+    result.outer_seconds = std::max(result.outer_seconds, times[n].outer);
+    result.inner_seconds = std::max(result.inner_seconds, times[n].inner);
+  }
+  (void)loop_start;
+  Chain scorer(problem, grammar, library, tracks, index, weights, options, 0, 1.0);
+  scorer.Reset(result.best);
+  result.final_terms = scorer.terms();
+  result.best = scorer.scene();
+  result.total_seconds = Seconds(start_time);
+  return result;
+}
+
+}  // namespace mogra

@@ -1,0 +1,385 @@
+#include "synth/scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mogra {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double AngleBetween(float heading, glm::vec2 direction) {
+  if (direction.x == 0.0f && direction.y == 0.0f) return 0.0;
+  double d = std::atan2(direction.x, direction.y) - heading;
+  d = std::fmod(d + kPi, 2 * kPi);
+  if (d < 0) d += 2 * kPi;
+  return std::abs(d - kPi);
+}
+
+double DistanceToSegment(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
+  const glm::vec2 ab = b - a;
+  const float length2 = ab.x * ab.x + ab.y * ab.y;
+  float t = length2 > 0 ? ((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / length2 : 0.0f;
+  t = std::clamp(t, 0.0f, 1.0f);
+  const glm::vec2 q = a + t * ab;
+  return std::hypot(p.x - q.x, p.y - q.y);
+}
+
+double OutsideBand(double d, double near, double far) {
+  if (d < near) return near - d;
+  if (d > far) return d - far;
+  return 0.0;
+}
+
+uint32_t Lcs(std::span<const SymbolId> actions, std::span<const SymbolId> role,
+             std::vector<int32_t>& match) {
+  const size_t n = actions.size(), m = role.size();
+  std::vector<uint16_t> table((n + 1) * (m + 1), 0);
+  auto at = [&](size_t i, size_t j) -> uint16_t& { return table[i * (m + 1) + j]; };
+  for (size_t i = n; i-- > 0;) {
+    for (size_t j = m; j-- > 0;) {
+      at(i, j) =
+          actions[i] == role[j] ? at(i + 1, j + 1) + 1 : std::max(at(i + 1, j), at(i, j + 1));
+    }
+  }
+  match.assign(m, -1);
+  for (size_t i = 0, j = 0; i < n && j < m;) {
+    if (actions[i] == role[j] && at(i, j) == at(i + 1, j + 1) + 1) {
+      match[j++] = static_cast<int32_t>(i++);
+    } else if (at(i + 1, j) >= at(i, j + 1)) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+  return at(0, 0);
+}
+
+std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::string> role) {
+  std::vector<SymbolId> ids;
+  for (const std::string& name : role) ids.push_back(grammar.find_symbol(name));
+  return ids;
+}
+
+}  // namespace
+
+uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
+                   std::span<const std::string> role, std::vector<int32_t>& match) {
+  return Lcs(actions, RoleIds(grammar, role), match);
+}
+
+SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& grammar,
+                               const ClipLibrary& library, const ClipTracks& tracks,
+                               const TransitionIndex* index, const SynthesisWeights& weights)
+    : problem_(problem),
+      grammar_(grammar),
+      library_(library),
+      tracks_(tracks),
+      index_(index),
+      weights_(weights) {
+  rows_.assign(library.clips.size(), -1);
+  for (size_t i = 0; i < library.clips.size(); ++i) {
+    if (library.clips[i].index_row >= 0) {
+      rows_[i] = library.clips[i].index_row;
+    } else if (index) {
+      if (auto row = index->RowOf(library.clips[i].clip_id)) rows_[i] = static_cast<int32_t>(*row);
+    }
+  }
+}
+
+double SceneEvaluator::SeamCost(uint32_t clip_a, uint32_t clip_b) const {
+  if (!index_ || rows_[clip_a] < 0 || rows_[clip_b] < 0) return 0.0;
+  return index_->Cost(static_cast<uint32_t>(rows_[clip_a]), static_cast<uint32_t>(rows_[clip_b]));
+}
+
+void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) const {
+  CharacterState& s = scene.characters[c];
+  const CharacterProblem& p = problem_.characters[c];
+  const size_t n = s.clips.size();
+  s.placement.resize(n);
+  s.start_frame.resize(n);
+  glm::vec2 position = p.start_position;
+  float heading = p.start_heading;
+  uint32_t frame = 0;
+  for (size_t a = 0; a < n; ++a) {
+    const uint32_t clip = s.clips[a];
+    s.placement[a] = PlaceClip(tracks_, clip, position, heading);
+    s.start_frame[a] = frame;
+    const uint32_t frames = library_.clips[clip].frames;
+    const uint32_t end = tracks_.offset[clip] + frames;
+    position = s.placement[a].Apply(tracks_.position[end]);
+    heading = s.placement[a].ApplyHeading(tracks_.heading[end]);
+    frame += frames;
+  }
+  s.total_frames = frame;
+  if (match_role) s.lcs = Lcs(s.actions, RoleIds(grammar_, p.role), s.role_match);
+}
+
+glm::vec2 SceneEvaluator::PositionAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
+  if (s.clips.empty()) return problem_.characters[c].start_position;
+  auto it = std::upper_bound(s.start_frame.begin(), s.start_frame.end(), frame);
+  const size_t a =
+      it == s.start_frame.begin() ? 0 : static_cast<size_t>(it - s.start_frame.begin()) - 1;
+  const uint32_t clip = s.clips[a];
+  const uint32_t f = std::min(frame - s.start_frame[a], library_.clips[clip].frames);
+  return s.placement[a].Apply(tracks_.position[tracks_.offset[clip] + f]);
+}
+
+float SceneEvaluator::HeadingAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
+  if (s.clips.empty()) return problem_.characters[c].start_heading;
+  auto it = std::upper_bound(s.start_frame.begin(), s.start_frame.end(), frame);
+  const size_t a =
+      it == s.start_frame.begin() ? 0 : static_cast<size_t>(it - s.start_frame.begin()) - 1;
+  const uint32_t clip = s.clips[a];
+  const uint32_t f = std::min(frame - s.start_frame[a], library_.clips[clip].frames);
+  return s.placement[a].ApplyHeading(tracks_.heading[tracks_.offset[clip] + f]);
+}
+
+uint32_t SceneEvaluator::EventFrame(const CharacterState& s, uint32_t a, const std::string& event,
+                                    bool at_end) const {
+  const LibraryClip& clip = library_.clips[s.clips[a]];
+  if (!event.empty()) {
+    for (const LibraryEvent& e : clip.events) {
+      if (e.kind == event) return s.start_frame[a] + e.frame;
+    }
+  }
+  return s.start_frame[a] + (at_end ? clip.frames : 0);
+}
+
+double SceneEvaluator::ConstraintError(const Scene& scene, uint32_t c,
+                                       const ActionConstraint& k) const {
+  const CharacterState& s = scene.characters[c];
+  if (k.role_index >= s.role_match.size() || s.role_match[k.role_index] < 0)
+    return 0.0;  // g_user counts it
+  const uint32_t a = static_cast<uint32_t>(s.role_match[k.role_index]);
+  const uint32_t clip = s.clips[a];
+  const uint32_t local = k.kind == ActionConstraint::Kind::kPosition
+                             ? (k.at_start ? 0 : library_.clips[clip].frames)
+                             : tracks_.key_frame[clip];
+  const uint32_t frame = s.start_frame[a] + local;
+  const glm::vec2 p = s.placement[a].Apply(tracks_.position[tracks_.offset[clip] + local]);
+  const glm::vec2 target =
+      k.target != kNoCharacter ? PositionAt(scene.characters[k.target], k.target, frame) : k.point;
+  switch (k.kind) {
+    case ActionConstraint::Kind::kPosition:
+      return weights_.position * std::hypot(p.x - k.point.x, p.y - k.point.y);
+    case ActionConstraint::Kind::kDirection: {
+      const float heading =
+          s.placement[a].ApplyHeading(tracks_.heading[tracks_.offset[clip] + local]);
+      return weights_.direction * AngleBetween(heading, target - p);
+    }
+    case ActionConstraint::Kind::kDistance:
+      return weights_.distance *
+             OutsideBand(std::hypot(p.x - target.x, p.y - target.y), k.near_m, k.far_m);
+    case ActionConstraint::Kind::kLine: {
+      const glm::vec2 b = k.target != kNoCharacter ? target : k.line_b;
+      return weights_.line * DistanceToSegment(p, k.line_a, b);
+    }
+  }
+  return 0.0;
+}
+
+uint32_t SceneEvaluator::OpponentOf(const Scene& scene, uint32_t c, uint32_t frame) const {
+  const CharacterProblem& p = problem_.characters[c];
+  if (p.marks != kNoCharacter) return p.marks;
+  // Otherwise the nearest player of the other team at that frame.
+  const glm::vec2 here = PositionAt(scene.characters[c], c, frame);
+  uint32_t best = kNoCharacter;
+  double best_d = 1e30;
+  for (uint32_t o = 0; o < problem_.characters.size(); ++o) {
+    if (problem_.characters[o].team == p.team) continue;
+    const glm::vec2 there = PositionAt(scene.characters[o], o, frame);
+    const double d = std::hypot(here.x - there.x, here.y - there.y);
+    if (d < best_d) best_d = d, best = o;
+  }
+  return best;
+}
+
+uint32_t SceneEvaluator::ReceiverOf(uint32_t c, uint32_t action, const Scene& scene) const {
+  for (const SynchConstraint& sy : problem_.synchs) {
+    if (sy.character_a != c) continue;
+    const CharacterState& s = scene.characters[c];
+    if (sy.role_index_a < s.role_match.size() &&
+        s.role_match[sy.role_index_a] == static_cast<int32_t>(action)) {
+      return sy.character_b;
+    }
+  }
+  return kNoCharacter;
+}
+
+double SceneEvaluator::RuleErrors(const Scene& scene, uint32_t c, uint32_t a) const {
+  const CharacterState& s = scene.characters[c];
+  const TerminalInfo& info = grammar_.terminal_info(s.actions[a]);
+  if (info.rules.empty()) return 0.0;
+  const uint32_t clip = s.clips[a];
+  const uint32_t local = tracks_.key_frame[clip];
+  const uint32_t frame = s.start_frame[a] + local;
+  const glm::vec2 p = s.placement[a].Apply(tracks_.position[tracks_.offset[clip] + local]);
+  const float heading = s.placement[a].ApplyHeading(tracks_.heading[tracks_.offset[clip] + local]);
+  // The leaf of this action, for marked-occurrence rules.
+  uint32_t leaf = 0;
+  for (uint32_t n = 0, seen = 0; n < s.tree.nodes.size(); ++n) {
+    if (s.tree.nodes[n].production < 0 && seen++ == a) {
+      leaf = n;
+      break;
+    }
+  }
+  const std::string& mark =
+      s.tree.nodes.empty() ? info.rule_marks.front() : s.tree.LeafMark(grammar_, leaf);
+  double error = 0.0;
+  for (size_t r = 0; r < info.rules.size(); ++r) {
+    if (!info.rule_marks[r].empty() && info.rule_marks[r] != mark) continue;
+    const SemanticRule& rule = info.rules[r];
+    auto resolve = [&](const std::string& name, glm::vec2& out) {
+      if (name == "rim") return out = problem_.rim, true;
+      uint32_t other = kNoCharacter;
+      if (name == "opponent") other = OpponentOf(scene, c, frame);
+      if (name == "receiver") other = ReceiverOf(c, a, scene);
+      if (other == kNoCharacter) return false;
+      out = PositionAt(scene.characters[other], other, frame);
+      return true;
+    };
+    glm::vec2 target, second;
+    switch (rule.function) {
+      case RuleFunction::kDir:
+        if (resolve(rule.target, target))
+          error += weights_.direction * AngleBetween(heading, target - p);
+        break;
+      case RuleFunction::kDist:
+        if (resolve(rule.target, target)) {
+          error += weights_.distance * OutsideBand(std::hypot(p.x - target.x, p.y - target.y),
+                                                   rule.band.near_m.value_or(0.0),
+                                                   rule.band.far_m.value_or(1e9));
+        }
+        break;
+      case RuleFunction::kLine:
+        if (resolve(rule.target, target) && resolve(rule.second_target, second)) {
+          error += weights_.line * DistanceToSegment(p, target, second);
+        }
+        break;
+      case RuleFunction::kPos:    // diagram points come as ActionConstraints
+      case RuleFunction::kSynch:  // diagram synchs name the partner action precisely
+        break;
+    }
+  }
+  return error;
+}
+
+EnergyTerms SceneEvaluator::Evaluate(const Scene& scene,
+                                     std::vector<std::vector<double>>* clip_errors) {
+  std::vector<std::vector<double>>& errors = clip_errors ? *clip_errors : scratch_errors_;
+  errors.resize(scene.characters.size());
+  EnergyTerms terms;
+  uint32_t longest = 0;
+  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
+    const CharacterState& s = scene.characters[c];
+    const CharacterProblem& p = problem_.characters[c];
+    errors[c].assign(s.clips.size(), 0.0);
+    terms.user += (p.role.size() - s.lcs) / weights_.w_user;
+    for (uint32_t a = 0; a < s.clips.size(); ++a) {
+      const double rules = RuleErrors(scene, c, a);
+      terms.rules += rules;
+      errors[c][a] += rules;
+      if (a + 1 < s.clips.size()) {
+        const double seam = SeamCost(s.clips[a], s.clips[a + 1]) / weights_.w_smooth;
+        terms.smooth += seam;
+        errors[c][a] += 0.5 * seam;
+        errors[c][a + 1] += 0.5 * seam;
+      }
+    }
+    for (const ActionConstraint& k : p.constraints) {
+      const double e = k.weight * ConstraintError(scene, c, k);
+      terms.rules += e;
+      if (k.role_index < s.role_match.size() && s.role_match[k.role_index] >= 0)
+        errors[c][s.role_match[k.role_index]] += e;
+    }
+    terms.effort += s.total_frames * library_.frame_time / weights_.w_effort;
+    longest = std::max(longest, s.total_frames);
+  }
+  for (const SynchConstraint& sy : problem_.synchs) {
+    const CharacterState& sa = scene.characters[sy.character_a];
+    const CharacterState& sb = scene.characters[sy.character_b];
+    if (sy.role_index_a >= sa.role_match.size() || sy.role_index_b >= sb.role_match.size())
+      continue;
+    const int32_t a = sa.role_match[sy.role_index_a], b = sb.role_match[sy.role_index_b];
+    if (a < 0 || b < 0) continue;
+    const uint32_t ta = EventFrame(sa, static_cast<uint32_t>(a), sy.event_a, true);
+    const uint32_t tb = EventFrame(sb, static_cast<uint32_t>(b), sy.event_b, false);
+    double offset = sy.offset_s;
+    if (sy.flight_time) {
+      const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
+                      pb = PositionAt(sb, sy.character_b, tb);
+      offset = std::hypot(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
+    }
+    const double frames = std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
+                          library_.frame_time;
+    const double e = sy.weight * weights_.synch * frames;
+    terms.synch += e;
+    errors[sy.character_a][a] += 0.5 * e;
+    errors[sy.character_b][b] += 0.5 * e;
+  }
+  const float reach = 2.0f * weights_.collision_radius;
+  for (uint32_t f = 0; f <= longest; f += weights_.collision_step) {
+    for (uint32_t i = 0; i < scene.characters.size(); ++i) {
+      const glm::vec2 pi = PositionAt(scene.characters[i], i, f);
+      for (uint32_t j = i + 1; j < scene.characters.size(); ++j) {
+        const glm::vec2 pj = PositionAt(scene.characters[j], j, f);
+        const double d = std::hypot(pi.x - pj.x, pi.y - pj.y);
+        if (d < reach) terms.collision += (reach - d) / weights_.w_collision;
+      }
+    }
+  }
+  return terms;
+}
+
+ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
+  ConstraintErrors out;
+  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
+    const CharacterState& s = scene.characters[c];
+    out.missing_role_symbols += static_cast<uint32_t>(problem_.characters[c].role.size() - s.lcs);
+    for (const ActionConstraint& k : problem_.characters[c].constraints) {
+      if (k.kind != ActionConstraint::Kind::kPosition) continue;
+      out.position_m.push_back(
+          weights_.position > 0 ? ConstraintError(scene, c, k) / weights_.position : 0.0);
+    }
+  }
+  for (const SynchConstraint& sy : problem_.synchs) {
+    const CharacterState& sa = scene.characters[sy.character_a];
+    const CharacterState& sb = scene.characters[sy.character_b];
+    const int32_t a = sy.role_index_a < sa.role_match.size() ? sa.role_match[sy.role_index_a] : -1;
+    const int32_t b = sy.role_index_b < sb.role_match.size() ? sb.role_match[sy.role_index_b] : -1;
+    if (a < 0 || b < 0) {
+      out.synch_frames.push_back(1e9);
+      continue;
+    }
+    const uint32_t ta = EventFrame(sa, static_cast<uint32_t>(a), sy.event_a, true);
+    const uint32_t tb = EventFrame(sb, static_cast<uint32_t>(b), sy.event_b, false);
+    double offset = sy.offset_s;
+    if (sy.flight_time) {
+      const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
+                      pb = PositionAt(sb, sy.character_b, tb);
+      offset = std::hypot(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
+    }
+    out.synch_frames.push_back(
+        std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
+        library_.frame_time);
+  }
+  uint32_t longest = 0;
+  for (const CharacterState& s : scene.characters) longest = std::max(longest, s.total_frames);
+  const float reach = 2.0f * weights_.collision_radius;
+  for (uint32_t f = 0; f <= longest; ++f) {
+    bool colliding = false;
+    for (uint32_t i = 0; i < scene.characters.size(); ++i) {
+      for (uint32_t j = i + 1; j < scene.characters.size(); ++j) {
+        const glm::vec2 pi = PositionAt(scene.characters[i], i, f),
+                        pj = PositionAt(scene.characters[j], j, f);
+        const double d = std::hypot(pi.x - pj.x, pi.y - pj.y);
+        if (d < reach) out.collision_overlap += reach - d, colliding = true;
+      }
+    }
+    out.collision_frames += colliding;
+  }
+  return out;
+}
+
+}  // namespace mogra

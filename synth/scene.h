@@ -1,0 +1,137 @@
+// Scene state and plausibility (paper §2, §4) for the multi-level sampler (sampler.h).
+//
+// Per character: the parse tree T, the action string X (T's leaves) and the instantiated clip
+// sequence Y (one library clip per action). Instantiate() splices Y: each clip's frame 0 is
+// placed, by a planar rigid transform, where the previous clip's extrapolated end lies, facing
+// the same way (the first clip at the character's start circle and heading); clips follow each
+// other in time without overlap, so the scene frame of an action is the sum of the frames before
+// it. Pose seams are blended at export (scene_output.h); the root path is what the rules see.
+//
+// −log P(Z) = g_user/w1 + Σ_k c_k f_k + g_smooth/w2 + g_collision/w3 + g_effort/w4, with g_parse
+// always 1 because every proposal is a derivation of the grammar. The terms:
+//   g_user       |X̂| − LCS(X, X̂)
+//   f_pos        metres between the root and the point (diagram circles and path ends)
+//   f_dir        radians between the facing and the direction to the target (key frame)
+//   f_dist       metres outside the band (continuous instead of the paper's 0/1, so that the
+//                chain feels the way in; a 0/1 step gives no gradient to random proposals)
+//   f_line       metres from the root to the segment
+//   f_synch      frames of |(t_b − t_a) − Δt|, Δt the ball's flight time at `ball_speed`
+//   g_smooth     Σ transition cost (synth/transition_cost.h) over consecutive clips
+//   g_collision  Σ over sampled frames and character pairs of the overlap of their cylinders, m
+//   g_effort     total seconds of motion
+// Grammar rules come from the terminals' annotations (rules on a marked occurrence only where
+// the tree used that occurrence); the grammar's synch rules are not evaluated here because the
+// diagram's synchs (SynthesisProblem::synchs) name the partner and the action precisely.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "grammars/grammar.h"
+#include "grammars/parse_tree.h"
+#include "synth/clip_library.h"
+#include "synth/clip_tracks.h"
+#include "synth/problem.h"
+#include "synth/transition_index.h"
+
+namespace mogra {
+
+// Every weight of −log P in one place (docs/synthesis.md explains how to tune them).
+struct SynthesisWeights {
+  float w_user = 0.1f;            // w1: g_user / w1, per missing role symbol
+  float w_smooth = 2.0f;          // w2: transition cost units
+  float w_collision = 0.02f;      // w3: metres of overlap summed over sampled frames
+  float w_effort = 20.0f;         // w4: seconds
+  float position = 4.0f;          // c_k of f_pos, per metre
+  float direction = 1.0f;         // c_k of f_dir, per radian
+  float distance = 2.0f;          // c_k of f_dist, per metre outside the band
+  float line = 2.0f;              // c_k of f_line, per metre
+  float synch = 0.5f;             // c_k of f_synch, per frame
+  float ball_speed = 7.0f;        // m/s along the ground, for pass flight times
+  float collision_radius = 0.3f;  // m, per character cylinder
+  uint32_t collision_step = 2;    // frames between collision samples
+};
+
+struct CharacterState {
+  ParseTree tree;
+  std::vector<SymbolId> actions;  // X
+  std::vector<uint32_t> clips;    // Y: library clip per action
+  // Filled by Instantiate:
+  std::vector<PlanarTransform> placement;  // per action
+  std::vector<uint32_t> start_frame;       // per action, scene frame of its frame 0
+  uint32_t total_frames = 0;
+  std::vector<int32_t> role_match;  // per X̂ element: the matched action, or -1
+  uint32_t lcs = 0;
+};
+
+struct Scene {
+  std::vector<CharacterState> characters;
+};
+
+struct EnergyTerms {
+  double user = 0, rules = 0, synch = 0, smooth = 0, collision = 0, effort = 0;
+  double total() const { return user + rules + synch + smooth + collision + effort; }
+};
+
+// Raw constraint errors, for reports and the "plausible" test (issue 6's benchmark).
+struct ConstraintErrors {
+  std::vector<double> position_m;  // every positional constraint
+  std::vector<double> synch_frames;
+  double collision_overlap = 0;  // summed metres (0: no collision)
+  uint32_t collision_frames = 0;
+  uint32_t missing_role_symbols = 0;
+};
+
+class SceneEvaluator {
+ public:
+  // All references must outlive the evaluator. `index` may be null (g_smooth is then 0).
+  SceneEvaluator(const SynthesisProblem& problem, const Grammar& grammar,
+                 const ClipLibrary& library, const ClipTracks& tracks, const TransitionIndex* index,
+                 const SynthesisWeights& weights);
+
+  // Splices character `c`'s clips and, when `match_role`, matches its role string (LCS; needed
+  // after X changed — clip substitutions keep X and skip it, and then allocate nothing).
+  void Instantiate(Scene& scene, uint32_t c, bool match_role = true) const;
+  // −log P(Z) by term. `clip_errors`, when given, receives per character per action the error
+  // attributed to that clip (its rules, half of each adjacent seam, its synchs and collisions),
+  // the weights Q_I picks clips by. Allocation-free after the first call with a scene shape.
+  EnergyTerms Evaluate(const Scene& scene, std::vector<std::vector<double>>* clip_errors = nullptr);
+  ConstraintErrors Errors(const Scene& scene);
+
+  // Where character `c` is (pelvis on the ground) and faces at scene frame t; before its first
+  // frame at its start, after its last frame where its motion ended.
+  glm::vec2 PositionAt(const CharacterState& state, uint32_t c, uint32_t frame) const;
+  float HeadingAt(const CharacterState& state, uint32_t c, uint32_t frame) const;
+  // The scene frame of `event` in action `a` (its first event of that kind; the clip's end when
+  // the kind is empty or absent and `at_end`, else its start).
+  uint32_t EventFrame(const CharacterState& state, uint32_t a, const std::string& event,
+                      bool at_end) const;
+
+  const SynthesisWeights& weights() const { return weights_; }
+  // Index row of a library clip, or -1.
+  int32_t Row(uint32_t clip) const { return rows_[clip]; }
+  double SeamCost(uint32_t clip_a, uint32_t clip_b) const;
+
+ private:
+  double ConstraintError(const Scene& scene, uint32_t c, const ActionConstraint& k) const;
+  double RuleErrors(const Scene& scene, uint32_t c, uint32_t a) const;
+  uint32_t OpponentOf(const Scene& scene, uint32_t c, uint32_t frame) const;
+  uint32_t ReceiverOf(uint32_t c, uint32_t role_action, const Scene& scene) const;
+
+  const SynthesisProblem& problem_;
+  const Grammar& grammar_;
+  const ClipLibrary& library_;
+  const ClipTracks& tracks_;
+  const TransitionIndex* index_;
+  SynthesisWeights weights_;
+  std::vector<int32_t> rows_;
+  std::vector<std::vector<double>> scratch_errors_;
+};
+
+// LCS of `actions` with `role` (terminal names resolved through `grammar`); fills `match` with
+// the action matched to each role element (-1 when unmatched) and returns the LCS length.
+uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
+                   std::span<const std::string> role, std::vector<int32_t>& match);
+
+}  // namespace mogra

@@ -1,0 +1,278 @@
+// The sampler targets P: on a tiny library whose scene space can be enumerated, a long chain's
+// empirical distribution over scenes matches P(Z) ∝ exp(−E(Z)) (chi-squared, fixed seed), for
+// clip substitutions alone, for subtree replacements alone, and for both mixed. Plus splicing and
+// the energy terms on hand-checked cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "grammars/mg_reader.h"
+#include "importers/bvh_import.h"
+#include "importers/bvh_reader.h"
+#include "synth/sampler.h"
+#include "tests/support/test_support.h"
+
+namespace mogra {
+namespace {
+
+Grammar TinyGrammar() {
+  auto raw = ParseGrammar("start S\nS -> a B | a\nB -> b | b b\n", "tiny.mg");
+  EXPECT_TRUE(raw.ok());
+  auto grammar = Grammar::Build(raw.value());
+  EXPECT_TRUE(grammar.ok()) << grammar.error().message;
+  return std::move(grammar.value());
+}
+
+// A library on TinyBvh's skeleton: clips that walk forward at different speeds and lengths.
+ClipLibrary TinyLibrary(const Grammar& grammar) {
+  auto raw = ParseBvh(test::TinyBvh(), "tiny");
+  EXPECT_TRUE(raw.ok());
+  auto takes = BuildTakes(raw.value(), "tiny");
+  EXPECT_TRUE(takes.ok());
+  ClipLibrary library;
+  library.character = takes.value()[0].skeleton;
+  library.frame_time = 1.0 / 30.0;
+  library.clips_of_symbol.resize(grammar.terminal_count());
+  const uint32_t channels = library.character.channel_count();
+  struct Spec {
+    const char* symbol;
+    uint32_t frames;
+    float speed;  // metres per frame along +z
+  };
+  const Spec specs[] = {
+      {"a", 10, 0.02f}, {"a", 14, 0.05f}, {"b", 8, 0.03f}, {"b", 12, 0.01f}, {"b", 6, 0.06f}};
+  for (const Spec& spec : specs) {
+    LibraryClip clip;
+    clip.clip_id = static_cast<int64_t>(library.clips.size()) + 1;
+    clip.symbol = grammar.find_symbol(spec.symbol);
+    clip.symbol_name = spec.symbol;
+    clip.frames = spec.frames;
+    clip.pose_offset = library.channels.size();
+    for (uint32_t f = 0; f < spec.frames; ++f) {
+      std::vector<float> frame(channels, 0.0f);
+      frame[1] = 0.9f;            // Hips Yposition
+      frame[2] = spec.speed * f;  // Hips Zposition
+      library.channels.insert(library.channels.end(), frame.begin(), frame.end());
+    }
+    library.clips_of_symbol[clip.symbol].push_back(static_cast<uint32_t>(library.clips.size()));
+    library.clips.push_back(clip);
+  }
+  return library;
+}
+
+SynthesisProblem TinyProblem() {
+  SynthesisProblem problem;
+  CharacterProblem c;
+  c.id = "A";
+  c.team = "offense";
+  c.start_symbol = "S";
+  c.role = {"a"};
+  ActionConstraint end_of_a;
+  end_of_a.kind = ActionConstraint::Kind::kPosition;
+  end_of_a.role_index = 0;
+  end_of_a.point = {0.0f, 0.5f};
+  c.constraints.push_back(end_of_a);
+  problem.characters.push_back(c);
+  return problem;
+}
+
+class TinySampler : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tracks_ = ComputeClipTracks(library_).value();
+    weights_.w_effort = 2.0f;  // total time matters, so every scene has its own energy
+    weights_.position = 3.0f;
+  }
+  std::string Key(const Scene& scene) const {
+    std::string key;
+    for (uint32_t clip : scene.characters[0].clips) key += std::to_string(clip) + ",";
+    return key;
+  }
+  // Every scene: X ∈ {a, a b, a b b}, with every clip choice.
+  std::vector<Scene> Enumerate() {
+    std::vector<Scene> scenes;
+    EarleyParser parser(grammar_);
+    for (const char* text : {"a", "a b", "a b b"}) {
+      std::vector<std::string> words;
+      for (const char* p = text; *p; ++p) {
+        if (*p != ' ') words.emplace_back(1, *p);
+      }
+      std::vector<SymbolId> ids = ActionIds(grammar_, words);
+      ParseResult parsed = ParseWithTree(parser, ids);
+      EXPECT_TRUE(parsed.valid);
+      std::vector<std::vector<uint32_t>> choices{{}};
+      for (SymbolId s : ids) {
+        std::vector<std::vector<uint32_t>> next;
+        for (const auto& prefix : choices) {
+          for (uint32_t clip : library_.clips_of_symbol[s]) {
+            next.push_back(prefix);
+            next.back().push_back(clip);
+          }
+        }
+        choices = std::move(next);
+      }
+      for (const auto& clips : choices) {
+        Scene scene;
+        CharacterState state;
+        state.tree = parsed.tree;
+        state.actions = ids;
+        state.clips = clips;
+        scene.characters.push_back(state);
+        scenes.push_back(scene);
+      }
+    }
+    return scenes;
+  }
+  // Runs `steps` steps from the first scene of `space` and returns the chi-squared statistic of
+  // the visit counts against exp(-E)/Z over `space` (the scenes the moves can reach). Consecutive
+  // states of a chain are correlated, which inflates the statistic, so only every kThin-th state
+  // is counted.
+  double ChiSquared(const std::vector<Scene>& space, bool clip_moves, bool subtree_moves,
+                    uint64_t steps, uint64_t seed, const TransitionIndex* index = nullptr) {
+    SamplerOptions options;
+    options.length_slack = 3;
+    options.max_actions = 8;
+    options.candidates = 1;  // N smaller than the pool, so that α matters
+    Chain chain(problem_, grammar_, library_, tracks_, index, weights_, options, seed, 1.0);
+    std::map<std::string, double> probability;
+    double z = 0.0;
+    for (const Scene& scene : space) {
+      chain.Reset(scene);
+      probability[Key(scene)] = std::exp(-chain.energy());
+      z += probability[Key(scene)];
+    }
+    for (auto& [key, p] : probability) p /= z;
+    chain.Reset(space.front());
+    std::map<std::string, uint64_t> visits;
+    constexpr uint64_t kThin = 8;
+    for (uint64_t i = 0; i < steps * kThin; ++i) {
+      if (clip_moves && (!subtree_moves || i % 2 == 0)) {
+        chain.ClipStep();
+      } else {
+        chain.SubtreeStep();
+      }
+      if (i % kThin == kThin - 1) ++visits[Key(chain.scene())];
+    }
+    double chi2 = 0.0;
+    for (const auto& [key, p] : probability) {
+      const double expected = p * steps;
+      const double observed = static_cast<double>(visits[key]);
+      chi2 += (observed - expected) * (observed - expected) / expected;
+    }
+    for (const auto& [key, count] : visits)
+      EXPECT_TRUE(probability.count(key)) << "visited an unknown scene " << key;
+    return chi2;
+  }
+
+  Grammar grammar_ = TinyGrammar();
+  ClipLibrary library_ = TinyLibrary(grammar_);
+  ClipTracks tracks_;
+  SynthesisWeights weights_;
+  SynthesisProblem problem_ = TinyProblem();
+};
+
+TEST_F(TinySampler, SplicingContinuesWhereTheLastClipEnded) {
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  Scene scene = Enumerate()[2];  // "a b", clips 0 and 2
+  ASSERT_EQ(scene.characters[0].clips, (std::vector<uint32_t>{0, 2}));
+  evaluator.Instantiate(scene, 0);
+  const CharacterState& s = scene.characters[0];
+  EXPECT_EQ(s.start_frame, (std::vector<uint32_t>{0, 10}));
+  EXPECT_EQ(s.total_frames, 18u);
+  // Clip 0 covers 10 frames at 2 cm/frame: the next clip starts 20 cm ahead (its extrapolated
+  // end), and clip 2 adds 8 × 3 cm.
+  EXPECT_NEAR(evaluator.PositionAt(s, 0, 10).y, 0.20f, 1e-5f);
+  EXPECT_NEAR(evaluator.PositionAt(s, 0, 18).y, 0.44f, 1e-5f);
+  EXPECT_NEAR(evaluator.PositionAt(s, 0, 500).y, 0.44f, 1e-5f);  // stands where it ended
+  EXPECT_EQ(s.lcs, 1u);
+}
+
+TEST_F(TinySampler, EnergyTermsOnAKnownScene) {
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  Scene scene = Enumerate()[0];  // "a" with clip 0: ends 0.20 m ahead, 10 frames
+  evaluator.Instantiate(scene, 0);
+  EnergyTerms terms = evaluator.Evaluate(scene);
+  EXPECT_NEAR(terms.rules, 3.0 * 0.30, 1e-5);  // 0.30 m from the point, c = 3
+  EXPECT_NEAR(terms.effort, (10.0 / 30.0) / 2.0, 1e-6);
+  EXPECT_EQ(terms.user, 0.0);
+  EXPECT_EQ(terms.collision, 0.0);
+  ConstraintErrors errors = evaluator.Errors(scene);
+  ASSERT_EQ(errors.position_m.size(), 1u);
+  EXPECT_NEAR(errors.position_m[0], 0.30, 1e-5);
+}
+
+TEST_F(TinySampler, ClipSubstitutionTargetsP) {
+  // X fixed to "a b b": 2 × 3 × 3 = 18 scenes reachable by clip substitution alone.
+  std::vector<Scene> all = Enumerate(), fixed;
+  for (const Scene& s : all) {
+    if (s.characters[0].actions.size() == 3) fixed.push_back(s);
+  }
+  ASSERT_EQ(fixed.size(), 18u);
+  const double chi2 = ChiSquared(fixed, true, false, 200000, 17);
+  EXPECT_LT(chi2, 40.8) << "17 degrees of freedom, p = 0.001";
+}
+
+TEST_F(TinySampler, SubtreeReplacementTargetsP) {
+  std::vector<Scene> all = Enumerate();
+  ASSERT_EQ(all.size(), 2u + 6u + 18u);
+  const double chi2 = ChiSquared(all, false, true, 150000, 23);
+  EXPECT_LT(chi2, 52.6) << "25 degrees of freedom, p = 0.001";
+}
+
+TEST_F(TinySampler, MixedMovesTargetP) {
+  const double chi2 = ChiSquared(Enumerate(), true, true, 150000, 29);
+  EXPECT_LT(chi2, 52.6) << "25 degrees of freedom, p = 0.001";
+}
+
+// With a transition index, Q_I draws from the index's candidates N with probability α: the
+// proposal is not symmetric, and only the exact Hastings correction keeps P the target. The
+// seam costs (g_smooth) now differ between clip pairs too.
+TEST_F(TinySampler, IndexGuidedClipSubstitutionTargetsP) {
+  BoundarySet set;
+  set.symbols = {"a", "b"};
+  std::mt19937_64 rng(3);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  for (const LibraryClip& clip : library_.clips) {
+    set.clips.push_back(
+        BoundaryClip{clip.clip_id, 1, 0, clip.frames, clip.symbol_name == "a" ? 0u : 1u, true});
+    for (uint32_t d = 0; d < kBoundaryDimension; ++d) {
+      set.starts.push_back(normal(rng));
+      set.ends.push_back(normal(rng));
+    }
+  }
+  TransitionIndexOptions index_options;
+  index_options.exact = true;
+  auto index = TransitionIndex::Build(set, index_options);
+  ASSERT_TRUE(index.ok()) << index.error().message;
+  weights_.w_smooth = 0.5f;
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, &index.value(), weights_);
+  EXPECT_GT(evaluator.SeamCost(0, 2), 0.0);
+  std::vector<Scene> all = Enumerate(), fixed;
+  for (const Scene& s : all) {
+    if (s.characters[0].actions.size() == 3) fixed.push_back(s);
+  }
+  EXPECT_LT(ChiSquared(fixed, true, false, 200000, 31, &index.value()), 40.8);
+  EXPECT_LT(ChiSquared(all, true, true, 150000, 37, &index.value()), 52.6);
+}
+
+TEST_F(TinySampler, SynthesizeIsDeterministicAndImproves) {
+  SamplerOptions options;
+  options.outer_iterations = 60;
+  options.inner_iterations = 10;
+  options.max_actions = 8;
+  options.seed = 5;
+  for (uint32_t chains : {1u, 3u}) {
+    options.chains = chains;
+    auto a = Synthesize(problem_, grammar_, library_, tracks_, nullptr, weights_, options);
+    auto b = Synthesize(problem_, grammar_, library_, tracks_, nullptr, weights_, options);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(Key(a->best), Key(b->best));
+    EXPECT_LE(a->final_terms.total(), a->initial.total() + 1e-9);
+    EXPECT_EQ(a->chains.size(), chains);
+    EXPECT_EQ(a->iterations, 60u);
+  }
+}
+
+}  // namespace
+}  // namespace mogra
