@@ -6,6 +6,7 @@ add_library(mogra_synth
   transition_index.cpp
   index_store.cpp
   cost_matrix.cpp
+  clip_library.cpp
   clip_tracks.cpp
   scene.cpp
   sampler.cpp

@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include <glm/gtc/quaternion.hpp>
+
 #include "core/result.h"
 #include "core/skeleton.h"
 #include "db/library.h"
@@ -60,12 +62,29 @@ struct JointMap {
 };
 
 struct ClipLibraryOptions {
-  // The take whose skeleton becomes the character; empty = the skeleton of the first confirmed
-  // clip of the rarest terminal (so that the scarce actions need no retargeting).
+  // The take ("take:12" or a name) whose skeleton becomes the character; empty = the skeleton
+  // whose confirmed clips cover the most terminals (ties: the most clips), so that most actions
+  // need no retargeting. (The rarest terminal's skeleton was the first idea; in the curated
+  // basketball library that is a Bandai gesture take, which would make every basketball clip a
+  // retarget onto a 22-joint body.)
   std::string character_take;
-  double frame_rate = 30.0;  // clips are resampled to this rate
+  double frame_rate = 30.0;  // clips are resampled to this rate (nearest source frame)
+  // Tried in order, before the built-in maps. A map applies to takes whose name starts with
+  // source_skeleton, or to "skeleton:<id>", when all its joints exist on both sides.
   std::vector<JointMap> joint_maps;
+  // Also try BuiltinJointMaps() (Bandai Namco dataset 1 and CMU-3dsMax → CMU names).
+  bool use_builtin_joint_maps = true;
 };
+
+// Joint maps onto the CMU 31-joint skeleton: "dataset-1_" (Bandai Namco Research Motion
+// Dataset 1, 22 joints; 21 mapped, joint_Root dropped) and "131_" (CMU's 3dsMax-friendly
+// conversion, the same 31 joints under other names).
+std::vector<JointMap> BuiltinJointMaps();
+
+// Writes the Euler angles of local rotation `q` into `joint`'s rotation channels of `frame`
+// (degrees, the joint's channel order): the inverse of LocalRotation (core/fk.h).
+void QuatToChannels(const Skeleton& skeleton, uint32_t joint, const glm::dquat& q,
+                    std::span<float> frame);
 
 // Loads every confirmed clip whose symbol is a terminal of `grammar`. Fails when the database
 // has no such clip; terminals without clips are allowed here (the caller reports coverage).
