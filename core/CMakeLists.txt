@@ -3,5 +3,6 @@ add_library(mogra_core
   fk.cpp
   units.cpp
   file_io.cpp
+  euler.cpp
 )
 target_link_libraries(mogra_core PUBLIC mogra_options glm::glm)
