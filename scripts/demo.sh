@@ -63,6 +63,12 @@ step "mogra validate --grammar grammars/basketball.mg --start SA catch dribble h
 step "mogra suggest --grammar grammars/basketball.mg --start SA catch dribble"
 "$mogra" suggest --grammar grammars/basketball.mg --start SA catch dribble
 
+step "mogra diagram check examples/diagrams/pass_and_shoot.json   (Figure 4: roles, rules, synchs, ball holder)"
+"$mogra" diagram check examples/diagrams/pass_and_shoot.json
+
+step "mogra diagram check examples/diagrams/infeasible/backward_in_time.json   (rejected with its reason)"
+"$mogra" diagram check examples/diagrams/infeasible/backward_in_time.json || true
+
 step "mogra --db $db confirm --above 0.9   (accept the confident proposals)"
 "$mogra" --db "$db" confirm --above 0.9 | tail -n 1
 

@@ -2,6 +2,7 @@
 // grammar check of every role. The rules are documented in docs/diagram-format.md; every
 // rejection message there comes from this file.
 #include <cmath>
+#include <filesystem>
 #include <unordered_map>
 
 #include "synth/diagram.h"
@@ -228,6 +229,15 @@ class Compiler {
                                    DescribeElement(d_, j) + ": a link backward in time");
           }
         }
+        for (size_t j = 0; j < n; ++j) {
+          const DiagramElement& other = d_.elements[j];
+          if (j != i && other.step == e.step && UsesBall(other) && other.player != e.player) {
+            return RejectAt(i, e.player + " " + Verb(e) + " in step " + std::to_string(e.step) +
+                                   ", and so does " + other.player + " at " +
+                                   DescribeElement(d_, j) +
+                                   ": the diagram implies two ball holders");
+          }
+        }
         const std::string where =
             holder == kNoCharacter
                 ? std::string("nobody holds it")
@@ -448,7 +458,8 @@ class Compiler {
       RoleChecker::Check check = checker->Verify(ch.role, ch.start_symbol);
       if (check.realisable) continue;
       std::string why = ch.id + "'s role " + Quoted(ch.role) + " is not realisable under " +
-                        g_.file() + " (" + ch.start_symbol + "): " + check.message;
+                        std::filesystem::path(g_.file()).filename().string() + " (" +
+                        ch.start_symbol + "): " + check.message;
       const size_t element = check.failed_at < role_elements_[c].size()
                                  ? role_elements_[c][check.failed_at]
                                  : d_.elements.size();

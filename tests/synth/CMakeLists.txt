@@ -11,3 +11,8 @@ mogra_test(synth_sampler_test SOURCES sampler_test.cpp LIBS mogra_synth mogra_im
 mogra_test(synth_clip_library_test SOURCES clip_library_test.cpp LIBS mogra_synth mogra_grammars
            LABELS integration)
 target_compile_definitions(synth_clip_library_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Tactics diagrams: the shipped examples, every infeasible example's reason, reader errors, fuzz.
+mogra_test(synth_diagram_test SOURCES diagram_test.cpp LIBS mogra_synth mogra_grammars
+           nlohmann_json::nlohmann_json)
+target_compile_definitions(synth_diagram_test PRIVATE
+  MOGRA_GRAMMARS_DIR="${PROJECT_SOURCE_DIR}/grammars" MOGRA_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/diagrams")
