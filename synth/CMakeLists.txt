@@ -11,6 +11,7 @@ add_library(mogra_synth
   scene.cpp
   sampler.cpp
   sampler_run.cpp
+  scene_motion.cpp
   diagram_reader.cpp
   diagram_compile.cpp
   diagram_roles.cpp

@@ -7,10 +7,12 @@
 #include <cmath>
 #include <map>
 
+#include "core/fk.h"
 #include "grammars/mg_reader.h"
 #include "importers/bvh_import.h"
 #include "importers/bvh_reader.h"
 #include "synth/sampler.h"
+#include "synth/scene_motion.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
@@ -272,6 +274,72 @@ TEST_F(TinySampler, SynthesizeIsDeterministicAndImproves) {
     EXPECT_EQ(a->chains.size(), chains);
     EXPECT_EQ(a->iterations, 60u);
   }
+}
+
+TEST_F(TinySampler, SplicedMotionFollowsThePlacedRootPath) {
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  Scene scene = Enumerate()[25];  // "a b b" with clips 1, 4, 4
+  CharacterState& s = scene.characters[0];
+  s.clips = {1, 4, 4};
+  problem_.characters[0].start_position = {2.0f, -1.0f};
+  problem_.characters[0].start_heading = 1.2f;  // the whole path turns
+  evaluator.Instantiate(scene, 0);
+  SpliceOptions options;
+  options.blend_frames = 0;
+  Motion motion = SpliceCharacter(library_, s, options);
+  ASSERT_EQ(motion.frame_count(), s.total_frames);
+  std::vector<glm::vec3> positions(library_.character.joint_count());
+  std::vector<glm::quat> rotations(library_.character.joint_count());
+  for (uint32_t f = 0; f < motion.frame_count(); ++f) {
+    ComputeGlobalPose(library_.character, motion.frame(f), positions, rotations);
+    const glm::vec2 expected = evaluator.PositionAt(s, 0, f);
+    EXPECT_NEAR(positions[0].x, expected.x, 1e-4f) << f;
+    EXPECT_NEAR(positions[0].z, expected.y, 1e-4f) << f;
+    EXPECT_NEAR(positions[0].y, 0.9f, 1e-4f);
+  }
+}
+
+TEST(SplineDisplacement, HitsEveryKnotAndHoldsOutside) {
+  std::vector<std::pair<uint32_t, glm::vec2>> knots = {
+      {5, {1.0f, 0.0f}}, {20, {0.0f, 2.0f}}, {40, {-1.0f, 1.0f}}};
+  std::vector<glm::vec2> d = SplineDisplacement(60, knots);
+  for (const auto& [frame, value] : knots) {
+    EXPECT_NEAR(d[frame].x, value.x, 1e-5f);
+    EXPECT_NEAR(d[frame].y, value.y, 1e-5f);
+  }
+  EXPECT_EQ(d[0], d[5]);
+  EXPECT_EQ(d[59], d[40]);
+  // Smooth: no jump between neighbouring frames larger than the knots' slope allows.
+  for (uint32_t f = 1; f < 60; ++f) EXPECT_LT(glm::length(d[f] - d[f - 1]), 0.2f) << f;
+}
+
+TEST_F(TinySampler, PostProcessHitsTheTargetsAndLocksSlidingFeet) {
+  // Clips in which the hips glide 1 cm per frame (0.3 m/s, slow enough to count as standing)
+  // while the legs stay straight: the feet slide along the ground the whole time.
+  CharacterState s;
+  s.clips = {3, 3, 3};
+  s.actions = {grammar_.find_symbol("b"), grammar_.find_symbol("b"), grammar_.find_symbol("b")};
+  Scene scene;
+  scene.characters.push_back(s);
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  evaluator.Instantiate(scene, 0);
+  Motion motion = SpliceCharacter(library_, scene.characters[0]);
+  // Bend the knees a little (thigh forward, shin back), as a standing person does: the legs
+  // then have a bend plane and room to reach.
+  for (uint32_t f = 0; f < motion.frame_count(); ++f) {
+    std::span<float> frame = motion.frame(f);
+    for (uint32_t hip_x : {13u, 22u}) {
+      frame[hip_x] = -15.0f;     // LeftUpLeg / RightUpLeg Xrotation
+      frame[hip_x + 3] = 30.0f;  // LeftLeg / RightLeg Xrotation
+    }
+  }
+  std::vector<RootTarget> targets = {{10, {0.3f, 0.8f}}, {30, {-0.2f, 1.5f}}};
+  auto report = PostProcess(library_.character, motion, targets);
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  EXPECT_GT(report->max_target_error_before_m, 0.1);
+  EXPECT_LT(report->max_target_error_after_m, 1e-4);
+  ASSERT_GT(report->contact_frames, 0u);
+  EXPECT_LT(report->sliding_after_cm, 0.5 * report->sliding_before_cm);
 }
 
 }  // namespace
