@@ -3,6 +3,7 @@ add_library(mogra_importers
   bvh_import.cpp
   bvh_writer.cpp
   gltf_writer.cpp
+  gltf_scene_writer.cpp
   csv_writer.cpp
 )
-target_link_libraries(mogra_importers PUBLIC mogra_core PRIVATE TinyGLTF::TinyGLTF)
+target_link_libraries(mogra_importers PUBLIC mogra_core PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)

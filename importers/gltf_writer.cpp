@@ -1,7 +1,5 @@
 #include "importers/gltf_writer.h"
 
-#include <tiny_gltf.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -16,8 +14,9 @@
 
 #include "core/file_io.h"
 #include "core/fk.h"
+#include "importers/gltf_internal.h"
 
-namespace mogra {
+namespace mogra::gltf {
 namespace {
 
 // Bone boxes: thick enough to see on a 1.8 m figure, thin enough not to swallow the hands.
@@ -27,77 +26,6 @@ constexpr float kMaxThickness = 0.06f;   // metres
 constexpr float kTipTaper = 0.5f;        // tip width / base width: shows which way a bone points
 constexpr float kMinBoneLength = 1e-6f;  // metres; coincident joints get no box
 constexpr float kLoneBoxSize = 0.02f;    // metres; the box of a skeleton without bones
-
-// Every accessor gets its own tightly packed buffer view in the one GLB buffer.
-struct AccessorSpec {
-  int component_type;
-  int type;
-  size_t count;
-  int target;  // 0 (animation, skin data) or ARRAY_BUFFER / ELEMENT_ARRAY_BUFFER
-};
-
-AccessorSpec Floats(int type, size_t count, int target = 0) {
-  return {TINYGLTF_COMPONENT_TYPE_FLOAT, type, count, target};
-}
-
-int AddAccessor(tinygltf::Model& model, std::span<const unsigned char> bytes,
-                const AccessorSpec& spec, std::vector<double> min = {},
-                std::vector<double> max = {}) {
-  std::vector<unsigned char>& data = model.buffers[0].data;
-  data.resize((data.size() + 3) & ~size_t{3}, 0);  // views start 4-byte aligned
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = data.size();
-  view.byteLength = bytes.size();
-  view.target = spec.target;
-  data.insert(data.end(), bytes.begin(), bytes.end());
-  model.bufferViews.push_back(std::move(view));
-
-  tinygltf::Accessor accessor;
-  accessor.bufferView = static_cast<int>(model.bufferViews.size() - 1);
-  accessor.componentType = spec.component_type;
-  accessor.type = spec.type;
-  accessor.count = spec.count;
-  accessor.minValues = std::move(min);
-  accessor.maxValues = std::move(max);
-  model.accessors.push_back(std::move(accessor));
-  return static_cast<int>(model.accessors.size() - 1);
-}
-
-// Vertex data is copied as raw bytes, so the vectors must be packed floats.
-static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
-
-template <class T>
-std::span<const unsigned char> Bytes(const std::vector<T>& values) {
-  return {reinterpret_cast<const unsigned char*>(values.data()), values.size() * sizeof(T)};
-}
-
-// nlohmann::json refuses to serialise invalid UTF-8, and BVH names are often Latin-1.
-std::string ValidUtf8(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  size_t i = 0;
-  while (i < text.size()) {
-    const auto lead = static_cast<unsigned char>(text[i]);
-    const size_t length = lead < 0x80           ? 1
-                          : (lead >> 5) == 0x6  ? 2
-                          : (lead >> 4) == 0xE  ? 3
-                          : (lead >> 3) == 0x1E ? 4
-                                                : 0;
-    bool valid = length > 0 && i + length <= text.size();
-    for (size_t k = 1; valid && k < length; ++k) {
-      valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
-    }
-    if (valid) {
-      out.append(text.substr(i, length));
-      i += length;
-    } else {
-      out += "\xEF\xBF\xBD";  // U+FFFD REPLACEMENT CHARACTER
-      ++i;
-    }
-  }
-  return out;
-}
 
 // Rest pose = offsets only, so a joint's global rest transform is a pure translation.
 std::vector<glm::vec3> RestPositions(const Skeleton& skeleton) {
@@ -109,26 +37,18 @@ std::vector<glm::vec3> RestPositions(const Skeleton& skeleton) {
   return rest;
 }
 
-void AddJointNodes(tinygltf::Model& model, const Skeleton& skeleton) {
-  const uint32_t n = skeleton.joint_count();
-  model.nodes.resize(n);
-  for (uint32_t j = 0; j < n; ++j) {
-    tinygltf::Node& node = model.nodes[j];
-    node.name = ValidUtf8(skeleton.name(j));
+void AddJointNodes(tinygltf::Model& model, const Skeleton& skeleton, std::string_view prefix) {
+  const auto first = static_cast<int>(model.nodes.size());
+  model.nodes.resize(model.nodes.size() + skeleton.joint_count());
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+    tinygltf::Node& node = model.nodes[first + j];
+    node.name = Prefixed(prefix, ValidUtf8(skeleton.name(j)));
     const glm::vec3& t = skeleton.offset(j);
     if (t != glm::vec3(0.0f)) node.translation = {t.x, t.y, t.z};
     const int32_t p = skeleton.parent(j);
-    if (p >= 0) model.nodes[p].children.push_back(static_cast<int>(j));
+    if (p >= 0) model.nodes[first + p].children.push_back(first + static_cast<int>(j));
   }
 }
-
-struct MeshData {
-  std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;
-  std::vector<uint16_t> joints;  // four per vertex
-  std::vector<float> weights;    // four per vertex
-  std::vector<uint32_t> indices;
-};
 
 // One flat-shaded quad, wound counter-clockwise seen from outside the convex box.
 void AppendFace(MeshData& mesh, const glm::vec3 (&c)[4], const glm::vec3& box_centre,
@@ -196,15 +116,6 @@ MeshData BuildBoneMesh(const Skeleton& skeleton, std::span<const glm::vec3> rest
   return mesh;
 }
 
-std::pair<std::vector<double>, std::vector<double>> Bounds(std::span<const glm::vec3> points) {
-  glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
-  for (const glm::vec3& p : points) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-  }
-  return {{lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z}};
-}
-
 int AddIndices(tinygltf::Model& model, const std::vector<uint32_t>& indices, size_t vertices) {
   AccessorSpec spec{TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size(),
                     TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER};
@@ -216,7 +127,7 @@ int AddIndices(tinygltf::Model& model, const std::vector<uint32_t>& indices, siz
   return AddAccessor(model, Bytes(narrow), spec);
 }
 
-tinygltf::Primitive AddPrimitive(tinygltf::Model& model, const MeshData& mesh) {
+tinygltf::Primitive AddPrimitive(tinygltf::Model& model, const MeshData& mesh, int material) {
   const size_t n = mesh.positions.size();
   auto [lo, hi] = Bounds(mesh.positions);
   const int vertex = TINYGLTF_TARGET_ARRAY_BUFFER;
@@ -227,24 +138,16 @@ tinygltf::Primitive AddPrimitive(tinygltf::Model& model, const MeshData& mesh) {
                   std::move(lo), std::move(hi));
   primitive.attributes["NORMAL"] =
       AddAccessor(model, Bytes(mesh.normals), Floats(TINYGLTF_TYPE_VEC3, n, vertex));
-  primitive.attributes["JOINTS_0"] =
-      AddAccessor(model, Bytes(mesh.joints),
-                  {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n, vertex});
-  primitive.attributes["WEIGHTS_0"] =
-      AddAccessor(model, Bytes(mesh.weights), Floats(TINYGLTF_TYPE_VEC4, n, vertex));
+  if (!mesh.joints.empty()) {
+    primitive.attributes["JOINTS_0"] =
+        AddAccessor(model, Bytes(mesh.joints),
+                    {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n, vertex});
+    primitive.attributes["WEIGHTS_0"] =
+        AddAccessor(model, Bytes(mesh.weights), Floats(TINYGLTF_TYPE_VEC4, n, vertex));
+  }
   primitive.indices = AddIndices(model, mesh.indices, n);
-  primitive.material = 0;
+  primitive.material = material;
   return primitive;
-}
-
-// A neutral matte grey: the mesh is a stand-in, it should not look like a finished asset.
-void AddMaterial(tinygltf::Model& model) {
-  tinygltf::Material material;
-  material.name = "bones";
-  material.pbrMetallicRoughness.baseColorFactor = {0.72, 0.72, 0.75, 1.0};
-  material.pbrMetallicRoughness.metallicFactor = 0.0;
-  material.pbrMetallicRoughness.roughnessFactor = 0.8;
-  model.materials.push_back(std::move(material));
 }
 
 // Inverse bind matrices: the inverse of a pure translation, exactly representable.
@@ -258,51 +161,188 @@ int AddInverseBindMatrices(tinygltf::Model& model, std::span<const glm::vec3> re
   return AddAccessor(model, Bytes(matrices), Floats(TINYGLTF_TYPE_MAT4, rest.size()));
 }
 
-void AddSkinnedMeshAndScene(tinygltf::Model& model, const Skeleton& skeleton,
-                            const std::string& name) {
-  const std::vector<glm::vec3> rest = RestPositions(skeleton);
-  AddMaterial(model);
+// Frame f of the motion, or its last frame past the end.
+std::span<const float> HeldFrame(const Motion& motion, uint32_t f) {
+  return motion.frame(std::min(f, motion.frame_count() - 1));
+}
+
+// Unit quaternions whose sign follows the previous frame, so LINEAR interpolation (which does
+// not take the short way by itself in every viewer) never swings the long way round.
+Result<int> AddRotations(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
+                         uint32_t joint, uint32_t frames) {
+  std::vector<float> values;
+  values.reserve(static_cast<size_t>(frames) * 4);
+  glm::quat previous(1.0f, 0.0f, 0.0f, 0.0f);
+  for (uint32_t f = 0; f < frames; ++f) {
+    glm::quat q = LocalRotation(skeleton, joint, HeldFrame(motion, f));
+    const float length = glm::length(q);
+    if (!(length > 0.0f) || !std::isfinite(length)) {
+      return MakeError(ErrorCode::kInvalidInput, "glTF export: joint '" + skeleton.name(joint) +
+                                                     "' has a non-finite rotation at frame " +
+                                                     std::to_string(f));
+    }
+    q /= length;
+    if (f > 0 && glm::dot(q, previous) < 0.0f) q = -q;
+    previous = q;
+    values.insert(values.end(), {q.x, q.y, q.z, q.w});
+  }
+  return AddAccessor(model, Bytes(values), Floats(TINYGLTF_TYPE_VEC4, frames));
+}
+
+Result<int> AddTranslations(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
+                            uint32_t joint, uint32_t frames) {
+  std::vector<float> values;
+  values.reserve(static_cast<size_t>(frames) * 3);
+  for (uint32_t f = 0; f < frames; ++f) {
+    const glm::vec3 t = LocalTranslation(skeleton, joint, HeldFrame(motion, f));
+    if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z)) {
+      return MakeError(ErrorCode::kInvalidInput, "glTF export: joint '" + skeleton.name(joint) +
+                                                     "' has a non-finite position at frame " +
+                                                     std::to_string(f));
+    }
+    values.insert(values.end(), {t.x, t.y, t.z});
+  }
+  return AddAccessor(model, Bytes(values), Floats(TINYGLTF_TYPE_VEC3, frames));
+}
+
+}  // namespace
+
+int AddAccessor(tinygltf::Model& model, std::span<const unsigned char> bytes,
+                const AccessorSpec& spec, std::vector<double> min, std::vector<double> max) {
+  std::vector<unsigned char>& data = model.buffers[0].data;
+  data.resize((data.size() + 3) & ~size_t{3}, 0);  // views start 4-byte aligned
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = data.size();
+  view.byteLength = bytes.size();
+  view.target = spec.target;
+  data.insert(data.end(), bytes.begin(), bytes.end());
+  model.bufferViews.push_back(std::move(view));
+
+  tinygltf::Accessor accessor;
+  accessor.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+  accessor.componentType = spec.component_type;
+  accessor.type = spec.type;
+  accessor.count = spec.count;
+  accessor.minValues = std::move(min);
+  accessor.maxValues = std::move(max);
+  model.accessors.push_back(std::move(accessor));
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+tinygltf::Model NewModel() {
+  tinygltf::Model model;
+  model.asset.generator = "mogra";
+  model.asset.version = "2.0";
+  model.buffers.emplace_back();
+  return model;
+}
+
+// nlohmann::json refuses to serialise invalid UTF-8, and BVH names are often Latin-1.
+std::string ValidUtf8(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    const size_t length = lead < 0x80           ? 1
+                          : (lead >> 5) == 0x6  ? 2
+                          : (lead >> 4) == 0xE  ? 3
+                          : (lead >> 3) == 0x1E ? 4
+                                                : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (size_t k = 1; valid && k < length; ++k) {
+      valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    }
+    if (valid) {
+      out.append(text.substr(i, length));
+      i += length;
+    } else {
+      out += "\xEF\xBF\xBD";  // U+FFFD REPLACEMENT CHARACTER
+      ++i;
+    }
+  }
+  return out;
+}
+
+std::string Prefixed(std::string_view prefix, std::string_view name) {
+  if (prefix.empty()) return std::string(name);
+  std::string out(prefix);
+  out += ':';
+  out += name;
+  return out;
+}
+
+std::pair<std::vector<double>, std::vector<double>> Bounds(std::span<const glm::vec3> points) {
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+  for (const glm::vec3& p : points) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return {{lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z}};
+}
+
+int AddMaterial(tinygltf::Model& model, const std::string& name, const std::vector<double>& rgba) {
+  tinygltf::Material material;
+  material.name = name;
+  material.pbrMetallicRoughness.baseColorFactor = rgba;
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 0.8;
+  model.materials.push_back(std::move(material));
+  return static_cast<int>(model.materials.size() - 1);
+}
+
+int AddMesh(tinygltf::Model& model, const std::string& name, const MeshData& data, int material) {
   tinygltf::Mesh mesh;
-  mesh.name = "bones";
-  mesh.primitives.push_back(AddPrimitive(model, BuildBoneMesh(skeleton, rest)));
+  mesh.name = name;
+  mesh.primitives.push_back(AddPrimitive(model, data, material));
   model.meshes.push_back(std::move(mesh));
+  return static_cast<int>(model.meshes.size() - 1);
+}
+
+CharacterNodes AddCharacter(tinygltf::Model& model, const Skeleton& skeleton,
+                            const std::string& root_name, std::string_view prefix, int material) {
+  CharacterNodes nodes;
+  nodes.first_joint = static_cast<int>(model.nodes.size());
+  AddJointNodes(model, skeleton, prefix);
+  const std::vector<glm::vec3> rest = RestPositions(skeleton);
+  const int mesh =
+      AddMesh(model, Prefixed(prefix, "bones"), BuildBoneMesh(skeleton, rest), material);
 
   tinygltf::Skin skin;
-  skin.name = "skeleton";
-  skin.skeleton = 0;
+  skin.name = Prefixed(prefix, "skeleton");
+  skin.skeleton = nodes.first_joint;
   skin.inverseBindMatrices = AddInverseBindMatrices(model, rest);
   skin.joints.resize(skeleton.joint_count());
-  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) skin.joints[j] = static_cast<int>(j);
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+    skin.joints[j] = nodes.first_joint + static_cast<int>(j);
+  }
   model.skins.push_back(std::move(skin));
 
   // A scene root of its own: a skinned mesh ignores its parents' transforms, so the validator
   // warns (NODE_SKINNED_MESH_NON_ROOT) when it has any, even an identity.
   tinygltf::Node mesh_node;
-  mesh_node.name = "bones";
-  mesh_node.mesh = 0;
-  mesh_node.skin = 0;
+  mesh_node.name = Prefixed(prefix, "bones");
+  mesh_node.mesh = mesh;
+  mesh_node.skin = static_cast<int>(model.skins.size() - 1);
   model.nodes.push_back(std::move(mesh_node));
-  const int mesh_index = static_cast<int>(model.nodes.size() - 1);
+  nodes.mesh_node = static_cast<int>(model.nodes.size() - 1);
 
   tinygltf::Node root;
-  root.name = name;
-  root.children = {0};
+  root.name = root_name;
+  root.children = {nodes.first_joint};
   model.nodes.push_back(std::move(root));
-  tinygltf::Scene scene;
-  scene.name = name;
-  scene.nodes = {static_cast<int>(model.nodes.size() - 1), mesh_index};
-  model.scenes.push_back(std::move(scene));
-  model.defaultScene = 0;
+  nodes.root = static_cast<int>(model.nodes.size() - 1);
+  return nodes;
 }
 
-Result<int> AddTimes(tinygltf::Model& model, const Motion& motion) {
-  const uint32_t frames = motion.frame_count();
-  if (frames > 1 && !(motion.frame_time() > 0.0 && std::isfinite(motion.frame_time()))) {
+Result<int> AddTimes(tinygltf::Model& model, uint32_t frames, double frame_time) {
+  if (frames > 1 && !(frame_time > 0.0 && std::isfinite(frame_time))) {
     return MakeError(ErrorCode::kInvalidInput, "glTF export needs a positive frame time");
   }
   std::vector<float> times(frames);
   for (uint32_t f = 0; f < frames; ++f) {
-    times[f] = static_cast<float>(f * motion.frame_time());
+    times[f] = static_cast<float>(f * frame_time);
     // glTF key times must strictly increase; float32 runs out of resolution on very long takes.
     if (f > 0 && !(times[f] > times[f - 1])) {
       return MakeError(ErrorCode::kUnsupported,
@@ -327,66 +367,24 @@ void AddChannel(tinygltf::Animation& animation, int input, int output, int node,
   animation.channels.push_back(std::move(channel));
 }
 
-// Unit quaternions whose sign follows the previous frame, so LINEAR interpolation (which does
-// not take the short way by itself in every viewer) never swings the long way round.
-Result<int> AddRotations(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
-                         uint32_t joint) {
-  std::vector<float> values;
-  values.reserve(static_cast<size_t>(motion.frame_count()) * 4);
-  glm::quat previous(1.0f, 0.0f, 0.0f, 0.0f);
-  for (uint32_t f = 0; f < motion.frame_count(); ++f) {
-    glm::quat q = LocalRotation(skeleton, joint, motion.frame(f));
-    const float length = glm::length(q);
-    if (!(length > 0.0f) || !std::isfinite(length)) {
-      return MakeError(ErrorCode::kInvalidInput, "glTF export: joint '" + skeleton.name(joint) +
-                                                     "' has a non-finite rotation at frame " +
-                                                     std::to_string(f));
-    }
-    q /= length;
-    if (f > 0 && glm::dot(q, previous) < 0.0f) q = -q;
-    previous = q;
-    values.insert(values.end(), {q.x, q.y, q.z, q.w});
-  }
-  return AddAccessor(model, Bytes(values), Floats(TINYGLTF_TYPE_VEC4, motion.frame_count()));
-}
-
-Result<int> AddTranslations(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
-                            uint32_t joint) {
-  std::vector<float> values;
-  values.reserve(static_cast<size_t>(motion.frame_count()) * 3);
-  for (uint32_t f = 0; f < motion.frame_count(); ++f) {
-    const glm::vec3 t = LocalTranslation(skeleton, joint, motion.frame(f));
-    if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z)) {
-      return MakeError(ErrorCode::kInvalidInput, "glTF export: joint '" + skeleton.name(joint) +
-                                                     "' has a non-finite position at frame " +
-                                                     std::to_string(f));
-    }
-    values.insert(values.end(), {t.x, t.y, t.z});
-  }
-  return AddAccessor(model, Bytes(values), Floats(TINYGLTF_TYPE_VEC3, motion.frame_count()));
-}
-
-Status AddAnimation(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
-                    const std::string& name) {
-  if (motion.frame_count() == 0) return Status::Ok();  // an accessor cannot be empty
-  Result<int> times = AddTimes(model, motion);
-  MOGRA_TRY(times);
-  tinygltf::Animation animation;
-  animation.name = name;
+Status AddCharacterChannels(tinygltf::Model& model, tinygltf::Animation& animation, int times,
+                            uint32_t frames, const Skeleton& skeleton, const Motion& motion,
+                            int first_joint) {
+  if (motion.frame_count() == 0) return Status::Ok();
   for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
-    Result<int> rotations = AddRotations(model, skeleton, motion, j);
+    const int node = first_joint + static_cast<int>(j);
+    Result<int> rotations = AddRotations(model, skeleton, motion, j, frames);
     MOGRA_TRY(rotations);
-    AddChannel(animation, *times, *rotations, static_cast<int>(j), "rotation");
+    AddChannel(animation, times, *rotations, node, "rotation");
     if (!skeleton.channels(j).has_position()) continue;
-    Result<int> translations = AddTranslations(model, skeleton, motion, j);
+    Result<int> translations = AddTranslations(model, skeleton, motion, j, frames);
     MOGRA_TRY(translations);
-    AddChannel(animation, *times, *translations, static_cast<int>(j), "translation");
+    AddChannel(animation, times, *translations, node, "translation");
   }
-  model.animations.push_back(std::move(animation));
   return Status::Ok();
 }
 
-Status CheckInputs(const Skeleton& skeleton, const Motion& motion) {
+Status CheckCharacter(const Skeleton& skeleton, const Motion& motion) {
   if (skeleton.joint_count() == 0) {
     return MakeError(ErrorCode::kInvalidInput, "glTF export: the skeleton has no joints");
   }
@@ -424,18 +422,35 @@ Result<std::string> SerializeGlb(tinygltf::Model& model) {
   }
 }
 
+}  // namespace mogra::gltf
+
+namespace mogra {
+namespace {
+
 Result<std::string> BuildGlb(const Skeleton& skeleton, const Motion& motion,
                              const GltfOptions& options) {
-  MOGRA_TRY(CheckInputs(skeleton, motion));
-  tinygltf::Model model;
-  model.asset.generator = "mogra";
-  model.asset.version = "2.0";
-  model.buffers.emplace_back();
-  const std::string name = ValidUtf8(options.name);
-  AddJointNodes(model, skeleton);
-  AddSkinnedMeshAndScene(model, skeleton, name);
-  MOGRA_TRY(AddAnimation(model, skeleton, motion, name));
-  return SerializeGlb(model);
+  MOGRA_TRY(gltf::CheckCharacter(skeleton, motion));
+  tinygltf::Model model = gltf::NewModel();
+  const std::string name = gltf::ValidUtf8(options.name);
+  // A neutral matte grey: the mesh is a stand-in, it should not look like a finished asset.
+  const int material = gltf::AddMaterial(model, "bones", {0.72, 0.72, 0.75, 1.0});
+  const gltf::CharacterNodes nodes = gltf::AddCharacter(model, skeleton, name, "", material);
+  tinygltf::Scene scene;
+  scene.name = name;
+  scene.nodes = {nodes.root, nodes.mesh_node};
+  model.scenes.push_back(std::move(scene));
+  model.defaultScene = 0;
+
+  if (motion.frame_count() > 0) {  // an accessor cannot be empty
+    Result<int> times = gltf::AddTimes(model, motion.frame_count(), motion.frame_time());
+    MOGRA_TRY(times);
+    tinygltf::Animation animation;
+    animation.name = name;
+    MOGRA_TRY(gltf::AddCharacterChannels(model, animation, *times, motion.frame_count(), skeleton,
+                                         motion, nodes.first_joint));
+    model.animations.push_back(std::move(animation));
+  }
+  return gltf::SerializeGlb(model);
 }
 
 }  // namespace

@@ -23,8 +23,11 @@
 // Nothing recurses over the hierarchy; a 10,000-joint chain is fine.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 #include "core/motion.h"
 #include "core/result.h"
@@ -44,5 +47,56 @@ Result<std::vector<unsigned char>> WriteGlb(const Skeleton& skeleton, const Moti
 // WriteGlb, then an atomic write to `path` (temp file, fsync, rename).
 Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Motion& motion,
                      const GltfOptions& options = {});
+
+// ---- Scenes: several characters and props in one file (issue 6, scene.glb) -------------------
+//
+// Layout: for each character in order, its joint nodes (named "<name>:<joint>"), its skinned
+// mesh node ("<name>:bones", a scene root) and its root node (named <name>, parent of its first
+// joint, a scene root, carrying the character's extras); then one node per prop (named as the
+// prop, a scene root, an unskinned UV-sphere mesh "<name>:sphere" with the orange "prop"
+// material, rest translation = positions[0], carrying the prop's extras). Materials: "bones"
+// (when there are characters), then "prop" (when there are props). Skin i and mesh i belong to
+// character i; the prop meshes follow.
+//
+// One animation named GltfSceneOptions::name; every channel shares one time accessor of F keys,
+// F = the longest of the character motions and prop tracks, at f × frame_time seconds. Shorter
+// motions and tracks hold their last frame until F (so every viewer agrees on the pose after
+// a character's end). Characters get the channels WriteGlb writes; props a translation channel.
+// A character whose motion has no frames keeps its rest pose (no channels). The scene (named
+// options.name) carries options.extras_json.
+//
+// Extras: JSON texts that must hold one object each (empty text = no extras); glTF has no
+// standard event channel, so symbols and events travel there.
+struct GltfCharacter {
+  std::string name;                    // root-node name and prefix of its other nodes, e.g. "A1"
+  const Skeleton* skeleton = nullptr;  // metres
+  const Motion* motion = nullptr;      // its frame_time must equal the scene's (when > 1 frame)
+  std::string extras_json;             // JSON object stored as the root node's extras; may be empty
+};
+
+struct GltfProp {  // e.g. the ball: a sphere mesh node with a translation track
+  std::string name;
+  float radius = 0.12f;              // metres
+  std::vector<glm::vec3> positions;  // one per frame, metres, the scene's frame_time
+  std::string extras_json;
+};
+
+struct GltfSceneOptions {
+  std::string name = "scene";  // scene and animation name
+  std::string extras_json;     // JSON object stored as the scene's extras; may be empty
+};
+
+// The .glb bytes. kInvalidInput for: no characters and no props, frame_time not positive and
+// finite, a null skeleton or motion, a motion that does not match its skeleton (or has another
+// frame time), an empty or non-finite prop track, a radius not positive, extras that are not a
+// JSON object. kUnsupported as WriteGlb.
+Result<std::vector<unsigned char>> WriteSceneGlb(std::span<const GltfCharacter> characters,
+                                                 std::span<const GltfProp> props, double frame_time,
+                                                 const GltfSceneOptions& options = {});
+
+// WriteSceneGlb, then an atomic write to `path`.
+Status WriteSceneGltfFile(const std::string& path, std::span<const GltfCharacter> characters,
+                          std::span<const GltfProp> props, double frame_time,
+                          const GltfSceneOptions& options = {});
 
 }  // namespace mogra

@@ -1,5 +1,7 @@
 mogra_test(gltf_writer_test SOURCES gltf_writer_test.cpp LIBS mogra_importers TinyGLTF::TinyGLTF)
 mogra_test(csv_writer_test SOURCES csv_writer_test.cpp LIBS mogra_importers)
+mogra_test(gltf_scene_test SOURCES gltf_scene_test.cpp LIBS mogra_importers TinyGLTF::TinyGLTF
+           nlohmann_json::nlohmann_json)
 
 # Real captures the export checks run on: a CMU conversion (120 fps, 31 joints, a zero-length
 # hip joint) and a Bandai Namco take (30 fps, position channels on every joint).
@@ -28,3 +30,17 @@ mogra_script_test(gltf_blender_import blender_check.cmake
 mogra_script_test(bvh_blender_import blender_check.cmake
   -DFORMAT=bvh -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/blender_import_bvh.py)
 set_tests_properties(gltf_blender_import bvh_blender_import PROPERTIES LABELS "blender")
+
+# scene.glb (issue 6): a two-player scene with a ball from a tiny writer program (the mogra CLI
+# does not export scenes), checked by the Khronos validator with no errors and no warnings.
+add_executable(gltf_scene_sample gltf_scene_sample.cpp)
+target_link_libraries(gltf_scene_sample PRIVATE mogra_test_support mogra_importers)
+add_test(NAME gltf_scene_validator
+  COMMAND ${CMAKE_COMMAND}
+    -DSAMPLE=$<TARGET_FILE:gltf_scene_sample>
+    -DSAMPLES=${MOGRA_SAMPLES}
+    -DINPUTS=cmu/06_03.bvh,cmu/06_14.bvh
+    -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/gltf_scene_validator
+    -DVALIDATOR=${PROJECT_SOURCE_DIR}/tools/validate_gltf.mjs
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/gltf_scene_validate.cmake)
+set_tests_properties(gltf_scene_validator PROPERTIES LABELS "node" TIMEOUT 600)

@@ -1,0 +1,104 @@
+// Internal to mogra_importers: the glTF building blocks shared by the single-take writer
+// (gltf_writer.cpp) and the scene writer (gltf_scene_writer.cpp). Not installed, not for callers
+// outside importers/.
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "core/motion.h"
+#include "core/result.h"
+#include "core/skeleton.h"
+
+namespace mogra::gltf {
+
+// Every accessor gets its own tightly packed buffer view in the one GLB buffer.
+struct AccessorSpec {
+  int component_type;
+  int type;
+  size_t count;
+  int target;  // 0 (animation, skin data) or ARRAY_BUFFER / ELEMENT_ARRAY_BUFFER
+};
+
+inline AccessorSpec Floats(int type, size_t count, int target = 0) {
+  return {TINYGLTF_COMPONENT_TYPE_FLOAT, type, count, target};
+}
+
+// Vertex data is copied as raw bytes, so the vectors must be packed floats.
+static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+
+template <class T>
+std::span<const unsigned char> Bytes(const std::vector<T>& values) {
+  return {reinterpret_cast<const unsigned char*>(values.data()), values.size() * sizeof(T)};
+}
+
+int AddAccessor(tinygltf::Model& model, std::span<const unsigned char> bytes,
+                const AccessorSpec& spec, std::vector<double> min = {},
+                std::vector<double> max = {});
+
+// An empty model: asset "2.0" by "mogra", one (GLB) buffer.
+tinygltf::Model NewModel();
+
+// nlohmann::json refuses to serialise invalid UTF-8, and BVH names are often Latin-1.
+std::string ValidUtf8(std::string_view text);
+
+// "prefix:name", or `name` when the prefix is empty.
+std::string Prefixed(std::string_view prefix, std::string_view name);
+
+// A triangle mesh; `joints` and `weights` (four per vertex) are empty for an unskinned mesh.
+struct MeshData {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<uint16_t> joints;
+  std::vector<float> weights;
+  std::vector<uint32_t> indices;
+};
+
+// A matte metal-free material; returns its index.
+int AddMaterial(tinygltf::Model& model, const std::string& name, const std::vector<double>& rgba);
+
+// One mesh with one triangle primitive; returns the mesh index.
+int AddMesh(tinygltf::Model& model, const std::string& name, const MeshData& data, int material);
+
+// One skinned character, appended at the end of model.nodes:
+//   nodes [first_joint, first_joint + joint_count)  the joints, named Prefixed(prefix, joint);
+//   node  mesh_node                                  the skinned bone mesh (a scene root);
+//   node  root                                       named root_name, parent of the first joint.
+// Adds the bone mesh (with `material`) and the skin. The caller puts root and mesh_node in a
+// scene.
+struct CharacterNodes {
+  int first_joint = 0;
+  int mesh_node = 0;
+  int root = 0;
+};
+CharacterNodes AddCharacter(tinygltf::Model& model, const Skeleton& skeleton,
+                            const std::string& root_name, std::string_view prefix, int material);
+
+// The skeleton can be written and the motion matches it (kInvalidInput / kUnsupported).
+Status CheckCharacter(const Skeleton& skeleton, const Motion& motion);
+
+// Key times f × frame_time for f in [0, frames); frames > 0.
+Result<int> AddTimes(tinygltf::Model& model, uint32_t frames, double frame_time);
+
+void AddChannel(tinygltf::Animation& animation, int input, int output, int node, const char* path);
+
+// The character's rotation and translation channels on `frames` keys (the `times` accessor),
+// frames past the motion's end holding its last frame. Nothing for a motion without frames.
+Status AddCharacterChannels(tinygltf::Model& model, tinygltf::Animation& animation, int times,
+                            uint32_t frames, const Skeleton& skeleton, const Motion& motion,
+                            int first_joint);
+
+std::pair<std::vector<double>, std::vector<double>> Bounds(std::span<const glm::vec3> points);
+
+// The .glb bytes; never throws.
+Result<std::string> SerializeGlb(tinygltf::Model& model);
+
+}  // namespace mogra::gltf
