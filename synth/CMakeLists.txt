@@ -15,6 +15,7 @@ add_library(mogra_synth
   diagram_reader.cpp
   diagram_compile.cpp
   diagram_roles.cpp
+  court_svg.cpp
 )
 target_link_libraries(mogra_synth PUBLIC mogra_db mogra_annotate mogra_grammars)
 find_package(flann REQUIRED)

@@ -16,3 +16,4 @@ mogra_test(synth_diagram_test SOURCES diagram_test.cpp LIBS mogra_synth mogra_gr
            nlohmann_json::nlohmann_json)
 target_compile_definitions(synth_diagram_test PRIVATE
   MOGRA_GRAMMARS_DIR="${PROJECT_SOURCE_DIR}/grammars" MOGRA_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/diagrams")
+mogra_test(synth_court_svg_test SOURCES court_svg_test.cpp LIBS mogra_synth)
