@@ -10,6 +10,7 @@ add_executable(mogra
   cmd_relate.cpp
   cmd_propagate.cpp
   cmd_grammar.cpp
+  cmd_synth.cpp
   cmd_diagram.cpp
   cmd_index.cpp
 )

@@ -32,6 +32,7 @@ void RegisterSegmentCommands(CLI::App& app, Context& context);  // segment, labe
 void RegisterRelateCommand(CLI::App& app, Context& context);    // relate    // clip, label, confirm, undo, query, stats, log, event
 void RegisterGrammarCommands(CLI::App& app, Context& context);  // grammar check, validate, suggest
 void RegisterDiagramCommands(CLI::App& app, Context& context);  // diagram check
-void RegisterIndexCommands(CLI::App& app, Context& context);    // index, transitions
+void RegisterIndexCommands(CLI::App& app, Context& context);
+void RegisterSynthCommand(CLI::App& app, Context& context);  // synth    // index, transitions
 
 }  // namespace mogra::cli

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   RegisterRelateCommand(app, context);
   RegisterIndexCommands(app, context);
   RegisterGrammarCommands(app, context);
+  RegisterSynthCommand(app, context);
   RegisterDiagramCommands(app, context);
   try {
     app.parse(argc, argv);
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
   if (!context.run) {
     std::fprintf(stderr, "mogra: error: a command is required: init, import, takes, info, export, check, "
                          "segment, labels, clip, label, confirm, undo, query, stats, log, event, relate, index, transitions, "
-                         "grammar, validate, suggest (mogra --help)\n");
+                         "grammar, validate, suggest, diagram, synth (mogra --help)\n");
     return kExitUsage;
   }
   return context.run();

@@ -12,6 +12,8 @@ add_library(mogra_synth
   sampler.cpp
   sampler_run.cpp
   scene_motion.cpp
+  synthesis.cpp
+  synthesis_output.cpp
   diagram_reader.cpp
   diagram_compile.cpp
   diagram_roles.cpp

@@ -343,6 +343,7 @@ class Compiler {
       ch.start_position = position[c] = p.start;
       ch.has_ball = c == initial_holder_;
       if (!p.marks.empty()) ch.marks = index_.at(p.marks);
+      ch.heading_fixed = p.has_heading;
       if (p.has_heading) {
         ch.start_heading = p.heading;
       } else if (Offense(c)) {

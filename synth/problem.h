@@ -50,12 +50,15 @@ struct SynchConstraint {
 };
 
 struct CharacterProblem {
-  std::string id;             // "A1", "D2"
-  std::string team;           // "offense" or "defense"
-  std::string start_symbol;   // the grammar's start symbol for the team: "SA" or "SD"
+  std::string id;            // "A1", "D2"
+  std::string team;          // "offense" or "defense"
+  std::string start_symbol;  // the grammar's start symbol for the team: "SA" or "SD"
   glm::vec2 start_position{0.0f};
   float start_heading = 0.0f;
-  bool has_ball = false;      // the initial ball holder
+  // false: the diagram gave no heading, and the character starts facing its first positional
+  // target (the end of its first path) instead of start_heading.
+  bool heading_fixed = false;
+  bool has_ball = false;          // the initial ball holder
   uint32_t marks = kNoCharacter;  // a defender's attacker
   std::vector<std::string> role;  // X̂: terminals in order, the diagram's role string
   std::vector<ActionConstraint> constraints;

@@ -31,28 +31,32 @@ double OutsideBand(double d, double near, double far) {
   return 0.0;
 }
 
+// LCS with the rightmost alignment: each role element is matched to the latest action that
+// still lets the elements before it match. A diagram's path end then lands on the last move
+// before the next role action ("run run run catch": the third run ends at the path's end), so
+// that adding moves lets a player cover a long path.
 uint32_t Lcs(std::span<const SymbolId> actions, std::span<const SymbolId> role,
              std::vector<int32_t>& match) {
   const size_t n = actions.size(), m = role.size();
   std::vector<uint16_t> table((n + 1) * (m + 1), 0);
   auto at = [&](size_t i, size_t j) -> uint16_t& { return table[i * (m + 1) + j]; };
-  for (size_t i = n; i-- > 0;) {
-    for (size_t j = m; j-- > 0;) {
-      at(i, j) =
-          actions[i] == role[j] ? at(i + 1, j + 1) + 1 : std::max(at(i + 1, j), at(i, j + 1));
+  for (size_t i = 1; i <= n; ++i) {
+    for (size_t j = 1; j <= m; ++j) {
+      at(i, j) = actions[i - 1] == role[j - 1] ? at(i - 1, j - 1) + 1
+                                               : std::max(at(i - 1, j), at(i, j - 1));
     }
   }
   match.assign(m, -1);
-  for (size_t i = 0, j = 0; i < n && j < m;) {
-    if (actions[i] == role[j] && at(i, j) == at(i + 1, j + 1) + 1) {
-      match[j++] = static_cast<int32_t>(i++);
-    } else if (at(i + 1, j) >= at(i, j + 1)) {
-      ++i;
+  for (size_t i = n, j = m; i > 0 && j > 0;) {
+    if (actions[i - 1] == role[j - 1]) {
+      match[--j] = static_cast<int32_t>(--i);
+    } else if (at(i - 1, j) >= at(i, j - 1)) {
+      --i;
     } else {
-      ++j;
+      --j;
     }
   }
-  return at(0, 0);
+  return at(n, m);
 }
 
 std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::string> role) {
@@ -62,6 +66,19 @@ std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::strin
 }
 
 }  // namespace
+
+float StartHeading(const CharacterProblem& p) {
+  if (p.heading_fixed) return p.start_heading;
+  const ActionConstraint* first = nullptr;
+  for (const ActionConstraint& k : p.constraints) {
+    if (k.kind != ActionConstraint::Kind::kPosition || (k.at_start && k.role_index == 0)) continue;
+    if (!first || k.role_index < first->role_index) first = &k;
+  }
+  if (!first) return p.start_heading;
+  const glm::vec2 d = first->point - p.start_position;
+  if (std::hypot(d.x, d.y) < 1e-3f) return p.start_heading;
+  return std::atan2(d.x, d.y);
+}
 
 uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
                    std::span<const std::string> role, std::vector<int32_t>& match) {
@@ -99,7 +116,7 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
   s.placement.resize(n);
   s.start_frame.resize(n);
   glm::vec2 position = p.start_position;
-  float heading = p.start_heading;
+  float heading = StartHeading(p);
   uint32_t frame = 0;
   for (size_t a = 0; a < n; ++a) {
     const uint32_t clip = s.clips[a];
@@ -153,6 +170,12 @@ double SceneEvaluator::ConstraintError(const Scene& scene, uint32_t c,
     return 0.0;  // g_user counts it
   const uint32_t a = static_cast<uint32_t>(s.role_match[k.role_index]);
   const uint32_t clip = s.clips[a];
+  if (k.kind == ActionConstraint::Kind::kPosition && k.at_start && k.role_index == 0) {
+    // The start circle: every character starts its first clip there (Instantiate), which is
+    // where the diagram places it; actions before the first role action are the way it moves.
+    const glm::vec2 start = problem_.characters[c].start_position;
+    return weights_.position * std::hypot(start.x - k.point.x, start.y - k.point.y);
+  }
   const uint32_t local = k.kind == ActionConstraint::Kind::kPosition
                              ? (k.at_start ? 0 : library_.clips[clip].frames)
                              : tracks_.key_frame[clip];

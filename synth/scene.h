@@ -39,10 +39,10 @@ namespace mogra {
 
 // Every weight of −log P in one place (docs/synthesis.md explains how to tune them).
 struct SynthesisWeights {
-  float w_user = 0.1f;            // w1: g_user / w1, per missing role symbol
-  float w_smooth = 2.0f;          // w2: transition cost units
+  float w_user = 0.01f;           // w1: g_user / w1: 100 per missing role symbol (X keeps X̂)
+  float w_smooth = 10.0f;         // w2: transition cost units
   float w_collision = 0.02f;      // w3: metres of overlap summed over sampled frames
-  float w_effort = 20.0f;         // w4: seconds
+  float w_effort = 5.0f;          // w4: seconds
   float position = 4.0f;          // c_k of f_pos, per metre
   float direction = 1.0f;         // c_k of f_dir, per radian
   float distance = 2.0f;          // c_k of f_dist, per metre outside the band
@@ -128,6 +128,10 @@ class SceneEvaluator {
   std::vector<int32_t> rows_;
   std::vector<std::vector<double>> scratch_errors_;
 };
+
+// The heading a character starts with: the diagram's, or facing its first path's end when the
+// diagram gave none (CharacterProblem::heading_fixed).
+float StartHeading(const CharacterProblem& problem);
 
 // LCS of `actions` with `role` (terminal names resolved through `grammar`); fills `match` with
 // the action matched to each role element (-1 when unmatched) and returns the LCS length.

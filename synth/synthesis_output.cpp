@@ -1,0 +1,322 @@
+// WriteSynthesis and ReadSynthesisState: the files of a synthesis run.
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "core/file_io.h"
+#include "core/fk.h"
+#include "grammars/earley.h"
+#include "grammars/parse_tree.h"
+#include "importers/bvh_writer.h"
+#include "importers/gltf_writer.h"
+#include "synth/court_svg.h"
+#include "synth/synthesis.h"
+
+namespace mogra {
+namespace {
+
+using nlohmann::json;
+
+json TermsJson(const EnergyTerms& t) {
+  return {{"g_user", t.user},
+          {"rules", t.rules},
+          {"synch", t.synch},
+          {"g_smooth", t.smooth},
+          {"g_collision", t.collision},
+          {"g_effort", t.effort},
+          {"total_neg_log_p", t.total()}};
+}
+
+json TreeJson(const Grammar& grammar, const ParseTree& tree, uint32_t node) {
+  const ParseNode& n = tree.nodes[node];
+  if (n.production < 0) {
+    json leaf{{"symbol", grammar.symbol_name(n.symbol)}, {"index", n.begin}};
+    if (const std::string& mark = tree.LeafMark(grammar, node); !mark.empty()) leaf["mark"] = mark;
+    return leaf;
+  }
+  json children = json::array();
+  for (uint32_t child : tree.children_of(node)) children.push_back(TreeJson(grammar, tree, child));
+  return {{"symbol", grammar.symbol_name(n.symbol)}, {"children", children}};
+}
+
+json MoveJson(const MoveStats& m) {
+  return {{"proposed", m.proposed},
+          {"accepted", m.accepted},
+          {"rate", m.proposed ? static_cast<double>(m.accepted) / m.proposed : 0.0}};
+}
+
+std::string PlayerExtras(const Grammar& grammar, const SynthesisOutcome& outcome, uint32_t c) {
+  const CharacterState& s = outcome.result.best.characters[c];
+  const ClipLibrary& library = outcome.library;
+  json actions = json::array();
+  for (size_t a = 0; a < s.actions.size(); ++a) {
+    const LibraryClip& clip = library.clips[s.clips[a]];
+    json events = json::array();
+    for (const LibraryEvent& e : clip.events) {
+      events.push_back({{"kind", e.kind},
+                        {"frame", s.start_frame[a] + e.frame},
+                        {"time", (s.start_frame[a] + e.frame) * library.frame_time}});
+    }
+    actions.push_back({{"symbol", grammar.symbol_name(s.actions[a])},
+                       {"clip", clip.clip_id},
+                       {"start_frame", s.start_frame[a]},
+                       {"frames", clip.frames},
+                       {"start_time", s.start_frame[a] * library.frame_time},
+                       {"events", events}});
+  }
+  const CharacterProblem& p = outcome.problem.characters[c];
+  return json{{"player", p.id}, {"team", p.team}, {"role", p.role}, {"actions", actions}}.dump();
+}
+
+json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
+  const SamplerResult& r = o.result;
+  json players = json::array();
+  size_t position_index = 0;
+  for (uint32_t c = 0; c < r.best.characters.size(); ++c) {
+    const CharacterState& s = r.best.characters[c];
+    const CharacterProblem& p = o.problem.characters[c];
+    json actions = json::array();
+    for (SymbolId a : s.actions) actions.push_back(grammar.symbol_name(a));
+    json positions = json::array();
+    for (const ActionConstraint& k : p.constraints) {
+      if (k.kind != ActionConstraint::Kind::kPosition) continue;
+      const double e = position_index < o.errors_before_post.position_m.size()
+                           ? o.errors_before_post.position_m[position_index]
+                           : 0.0;
+      ++position_index;
+      positions.push_back(
+          {{"source", k.source}, {"target", {k.point.x, k.point.y}}, {"error_m", e}});
+    }
+    const PostProcessReport& post = o.post[c];
+    players.push_back({{"id", p.id},
+                       {"team", p.team},
+                       {"role", p.role},
+                       {"actions", actions},
+                       {"parse_tree", s.tree.nodes.empty() ? json() : TreeJson(grammar, s.tree, 0)},
+                       {"frames", s.total_frames},
+                       {"detail", json::parse(PlayerExtras(grammar, o, c))["actions"]},
+                       {"position_constraints", positions},
+                       {"post_processing",
+                        {{"max_target_error_before_m", post.max_target_error_before_m},
+                         {"max_target_error_after_m", post.max_target_error_after_m},
+                         {"foot_sliding_cm_per_contact_frame_before", post.sliding_before_cm},
+                         {"foot_sliding_cm_per_contact_frame_after", post.sliding_after_cm},
+                         {"contact_frames", post.contact_frames}}}});
+  }
+  json chains = json::array();
+  for (const ChainStats& c : r.chains) {
+    chains.push_back({{"temperature", c.temperature},
+                      {"clip_substitution", MoveJson(c.clip)},
+                      {"subtree_replacement", MoveJson(c.subtree)},
+                      {"swap_with_next", MoveJson(c.swap)}});
+  }
+  json flights = json::array();
+  for (const BallFlight& f : o.flights) {
+    flights.push_back({{"from", f.from},
+                       {"to", f.to},
+                       {"release_frame", f.release_frame},
+                       {"arrive_frame", f.catch_frame}});
+  }
+  const ConstraintErrors& e = o.errors_before_post;
+  return {{"diagram", o.problem.name},
+          {"frame_time", o.library.frame_time},
+          {"iterations", r.iterations},
+          {"terms", {{"start", TermsJson(r.initial)}, {"end", TermsJson(r.final_terms)}}},
+          {"constraint_errors",
+           {{"position_m", e.position_m},
+            {"synch_frames", e.synch_frames},
+            {"collision_frames", e.collision_frames},
+            {"collision_overlap_m", e.collision_overlap},
+            {"missing_role_symbols", e.missing_role_symbols}}},
+          {"chains", chains},
+          {"times_s",
+           {{"bootstrap", r.bootstrap_seconds},
+            {"outer_loop", r.outer_seconds},
+            {"inner_loop", r.inner_seconds},
+            {"sampler_total", r.total_seconds},
+            {"plausible_at", r.plausible_seconds},
+            {"library", o.seconds_library},
+            {"index", o.seconds_index},
+            {"post_processing", o.seconds_post}}},
+          {"players", players},
+          {"ball_flights", flights},
+          {"library",
+           {{"clips", o.library.clips.size()},
+            {"excluded", o.library.excluded.size()},
+            {"notes", o.library.notes}}},
+          {"notes", o.notes}};
+}
+
+CourtPlot Plot(const Grammar& grammar, const SynthesisOutcome& o) {
+  CourtPlot plot;
+  plot.title = o.problem.name;
+  plot.rim = o.problem.rim;
+  for (uint32_t c = 0; c < o.motions.size(); ++c) {
+    CourtPlayerPath path;
+    path.id = o.problem.characters[c].id;
+    path.team = o.problem.characters[c].team;
+    const CharacterState& s = o.result.best.characters[c];
+    for (uint32_t f = 0; f < o.motions[c].frame_count(); ++f) {
+      const glm::vec3 root = LocalTranslation(o.library.character, 0, o.motions[c].frame(f));
+      path.path.emplace_back(root.x, root.z);
+    }
+    for (size_t a = 0; a < s.actions.size(); ++a)
+      path.labels.emplace_back(s.start_frame[a], grammar.symbol_name(s.actions[a]));
+    plot.players.push_back(std::move(path));
+  }
+  plot.diagram = o.diagram_marks;
+  for (const BallFlight& f : o.flights) {
+    plot.arcs.push_back(CourtArc{{f.start.x, f.start.z}, {f.end.x, f.end.z}, f.to == "rim"});
+  }
+  return plot;
+}
+
+}  // namespace
+
+std::vector<CourtMark> DiagramMarks(const Diagram& diagram) {
+  std::vector<CourtMark> marks;
+  auto mark = [](CourtMark::Kind kind, const std::string& player, std::vector<glm::vec2> points) {
+    CourtMark m;
+    m.kind = kind;
+    m.player = player;
+    m.points = std::move(points);
+    return m;
+  };
+  std::map<std::string, glm::vec2> at;
+  for (const DiagramPlayer& p : diagram.players) {
+    marks.push_back(mark(CourtMark::Kind::kCircle, p.id, {p.start}));
+    at[p.id] = p.start;
+  }
+  for (const DiagramElement& e : diagram.elements) {
+    const glm::vec2 here = at[e.player];
+    std::vector<glm::vec2> path{here};
+    path.insert(path.end(), e.path.begin(), e.path.end());
+    switch (e.type) {
+      case ElementType::kMove:
+        marks.push_back(mark(CourtMark::Kind::kPath, e.player, path));
+        break;
+      case ElementType::kScreen:
+        marks.push_back(mark(CourtMark::Kind::kScreen, e.player, path));
+        break;
+      case ElementType::kFeint:
+        marks.push_back(mark(CourtMark::Kind::kFeint, e.player, path));
+        break;
+      case ElementType::kPass:
+        marks.push_back(mark(CourtMark::Kind::kPass, e.player, {here, at[e.receiver]}));
+        break;
+      case ElementType::kShoot:
+        marks.push_back(mark(CourtMark::Kind::kShoot, e.player, {here, diagram.rim}));
+        break;
+    }
+    if (!e.path.empty()) at[e.player] = e.path.back();
+  }
+  return marks;
+}
+
+Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
+                      const SynthesisOutcome& o) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec) return MakeError(ErrorCode::kIo, "cannot create '" + directory + "': " + ec.message());
+  std::vector<GltfCharacter> characters;
+  for (uint32_t c = 0; c < o.motions.size(); ++c) {
+    const std::string id = o.problem.characters[c].id;
+    if (Status s = WriteBvhFile(directory + "/" + id + ".bvh", o.library.character, o.motions[c]);
+        !s.ok())
+      return s;
+    characters.push_back(
+        GltfCharacter{id, &o.library.character, &o.motions[c], PlayerExtras(grammar, o, c)});
+  }
+  std::vector<GltfProp> props;
+  if (!o.ball.empty()) {
+    json flights = json::array();
+    for (const BallFlight& f : o.flights)
+      flights.push_back({{"from", f.from},
+                         {"to", f.to},
+                         {"release_frame", f.release_frame},
+                         {"arrive_frame", f.catch_frame}});
+    props.push_back(GltfProp{"ball", 0.12f, o.ball, json{{"flights", flights}}.dump()});
+  }
+  GltfSceneOptions scene;
+  scene.name = o.problem.name.empty() ? "scene" : o.problem.name;
+  scene.extras_json =
+      json{{"generator", "mogra synth"}, {"frame_time", o.library.frame_time}}.dump();
+  if (Status s = WriteSceneGltfFile(directory + "/scene.glb", characters, props,
+                                    o.library.frame_time, scene);
+      !s.ok())
+    return s;
+  if (Status s =
+          WriteFileAtomically(directory + "/report.json", ReportJson(grammar, o).dump(2) + "\n");
+      !s.ok())
+    return s;
+  if (Status s = WriteCourtSvg(directory + "/court.svg", Plot(grammar, o)); !s.ok()) return s;
+  json state = json::array();
+  for (uint32_t c = 0; c < o.result.best.characters.size(); ++c) {
+    const CharacterState& s = o.result.best.characters[c];
+    json actions = json::array(), clips = json::array();
+    for (size_t a = 0; a < s.actions.size(); ++a) {
+      actions.push_back(grammar.symbol_name(s.actions[a]));
+      clips.push_back(o.library.clips[s.clips[a]].clip_id);
+    }
+    state.push_back({{"id", o.problem.characters[c].id}, {"actions", actions}, {"clips", clips}});
+  }
+  return WriteFileAtomically(directory + "/state.json", json{{"players", state}}.dump(2) + "\n");
+}
+
+Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& grammar,
+                                 const ClipLibrary& library, const SynthesisProblem& problem,
+                                 std::vector<uint32_t>& restored) {
+  const std::string path = directory + "/state.json";
+  auto text = ReadWholeFile(path);
+  if (!text.ok()) return text.error();
+  json state = json::parse(text.value(), nullptr, false);
+  if (state.is_discarded() || !state.contains("players") || !state["players"].is_array()) {
+    return MakeError(ErrorCode::kInvalidInput,
+                     path + ": expected {\"players\": [...]} written by mogra synth");
+  }
+  Scene scene;
+  scene.characters.resize(problem.characters.size());
+  EarleyParser parser(grammar);
+  for (const json& player : state["players"]) {
+    if (!player.is_object() || !player.contains("id") || !player["id"].is_string()) continue;
+    uint32_t c = 0;
+    while (c < problem.characters.size() &&
+           problem.characters[c].id != player["id"].get<std::string>())
+      ++c;
+    if (c == problem.characters.size()) continue;
+    std::vector<std::string> names;
+    std::vector<uint32_t> clips;
+    bool ok = player.contains("actions") && player.contains("clips") &&
+              player["actions"].is_array() && player["clips"].is_array() &&
+              player["actions"].size() == player["clips"].size();
+    for (size_t a = 0; ok && a < player["actions"].size(); ++a) {
+      if (!player["actions"][a].is_string() || !player["clips"][a].is_number_integer()) {
+        ok = false;
+        break;
+      }
+      names.push_back(player["actions"][a].get<std::string>());
+      const int64_t id = player["clips"][a].get<int64_t>();
+      uint32_t found = UINT32_MAX;
+      for (uint32_t k = 0; k < library.clips.size(); ++k) {
+        if (library.clips[k].clip_id == id && library.clips[k].symbol_name == names.back())
+          found = k;
+      }
+      ok = found != UINT32_MAX;
+      clips.push_back(found);
+    }
+    if (!ok) continue;
+    const std::vector<SymbolId> ids = ActionIds(grammar, names);
+    ParseResult parsed =
+        ParseWithTree(parser, ids, grammar.find_symbol(problem.characters[c].start_symbol));
+    if (!parsed.valid) continue;
+    scene.characters[c].tree = std::move(parsed.tree);
+    scene.characters[c].actions = ids;
+    scene.characters[c].clips = std::move(clips);
+    restored.push_back(c);
+  }
+  return scene;
+}
+
+}  // namespace mogra
