@@ -12,15 +12,17 @@ glm::vec2 RotatePlanar(glm::vec2 p, float yaw) {
   return {p.x * c + p.y * s, -p.x * s + p.y * c};
 }
 
-glm::vec2 PlanarTransform::Apply(glm::vec2 p) const {
-  return RotatePlanar(p, yaw) + translation;
+void PlanarTransform::SetYaw(float radians) {
+  yaw = radians;
+  cos_yaw = std::cos(radians);
+  sin_yaw = std::sin(radians);
 }
 
 PlanarTransform PlaceClip(const ClipTracks& tracks, uint32_t clip, glm::vec2 position,
                           float heading) {
   const uint32_t o = tracks.offset[clip];
   PlanarTransform t;
-  t.yaw = heading - tracks.heading[o];
+  t.SetYaw(heading - tracks.heading[o]);
   t.translation = position - RotatePlanar(tracks.position[o], t.yaw);
   return t;
 }

@@ -36,7 +36,12 @@ Result<ClipTracks> ComputeClipTracks(const ClipLibrary& library);
 struct PlanarTransform {
   float yaw = 0.0f;
   glm::vec2 translation{0.0f};
-  glm::vec2 Apply(glm::vec2 p) const;
+  float cos_yaw = 1.0f, sin_yaw = 0.0f;  // of yaw, cached: Apply runs in the sampler's inner loop
+  void SetYaw(float radians);
+  glm::vec2 Apply(glm::vec2 p) const {
+    return {p.x * cos_yaw + p.y * sin_yaw + translation.x,
+            -p.x * sin_yaw + p.y * cos_yaw + translation.y};
+  }
   float ApplyHeading(float heading) const { return heading + yaw; }
 };
 

@@ -301,8 +301,10 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
                                                        "', which has no clip in the library");
       }
     }
-    // Bootstrapping: Metropolis–Hastings on P(X) ∝ exp(−g_user / w1) with uniformly chosen
-    // subtree regenerations, until X contains X̂ as a subsequence.
+    // Bootstrapping: Metropolis–Hastings over structures alone, with uniformly chosen subtree
+    // regenerations, on exp(−B(X)): B = g_user/w1 + g_extra + ½·|X|. It runs until X contains X̂
+    // and then `bootstrap_polish` iterations more, and keeps the lowest B: a short string whose
+    // only extra actions are free moves (the main loop adds moves where a path needs them).
     const uint32_t role = static_cast<uint32_t>(p.role.size());
     auto tree = deriver.Derive(start, {role, std::min(role + 6, options.max_actions)}, rng);
     for (int attempt = 0; attempt < 1000 && tree.ok() && !Instantiable(tree.value(), library);
@@ -312,8 +314,27 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
     if (!tree.ok())
       return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": " + tree.error().message);
     std::vector<int32_t> match;
-    uint32_t lcs = MatchRole(grammar, tree->Leaves(), p.role, match);
-    for (uint32_t it = 0; it < options.bootstrap_iterations && lcs < role; ++it) {
+    auto score = [&](const ParseTree& t, uint32_t& lcs_out) {
+      const std::vector<SymbolId> leaves = t.Leaves();
+      lcs_out = MatchRole(grammar, leaves, p.role, match);
+      std::vector<uint8_t> matched(leaves.size(), 0);
+      for (int32_t m : match) {
+        if (m >= 0) matched[static_cast<size_t>(m)] = 1;
+      }
+      double extra = 0.0;
+      for (size_t i = 0; i < leaves.size(); ++i) {
+        if (!matched[i] && !evaluator.IsFree(leaves[i])) extra += evaluator.weights().extra_action;
+      }
+      return (role - lcs_out) / evaluator.weights().w_user + extra + 0.5 * leaves.size();
+    };
+    uint32_t lcs = 0;
+    double current = score(tree.value(), lcs);
+    ParseTree best_tree = tree.value();
+    double best_score = current;
+    uint32_t polish = 0;
+    for (uint32_t it = 0; it < options.bootstrap_iterations && polish < options.bootstrap_polish;
+         ++it) {
+      if (lcs == role) ++polish;
       std::vector<uint32_t> inner;
       for (uint32_t n = 0; n < tree->nodes.size(); ++n) {
         if (tree->nodes[n].production >= 0) inner.push_back(n);
@@ -326,20 +347,27 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
       double log_new = 0.0;
       auto next = deriver.Regenerate(tree.value(), node, forward, rng, &log_new);
       if (!next.ok() || !Instantiable(next.value(), library)) continue;  // P(X') = 0: rejected
-      const uint32_t next_lcs = MatchRole(grammar, next->Leaves(), p.role, match);
+      uint32_t next_lcs = 0;
+      const double next_score = score(next.value(), next_lcs);
       uint32_t next_inner = 0;
       for (const ParseNode& n : next->nodes) next_inner += n.production >= 0;
       const ParseNode& v = next->nodes[node];
       const double log_old = deriver.LogProbability(
           tree.value(), node, Slack(v.end - v.begin, options.length_slack, max_length));
-      const double log_ratio = (static_cast<double>(next_lcs) - lcs) / evaluator.weights().w_user +
+      const double log_ratio = -(next_score - current) +
                                std::log(static_cast<double>(inner.size()) / next_inner) + log_old -
                                log_new;
       if (Accept(log_ratio, rng)) {
         tree = std::move(next);
         lcs = next_lcs;
+        current = next_score;
+        if (current < best_score) {
+          best_score = current;
+          best_tree = tree.value();
+        }
       }
     }
+    tree = std::move(best_tree);
     CharacterState state;
     state.tree = std::move(tree.value());
     state.actions = state.tree.Leaves();

@@ -15,11 +15,11 @@
 // move; that combined proposal has no tractable density, so the outer move is accepted on its
 // own first.) Bootstrapping runs Q_S on P(X) alone per character until g_user = 0.
 //
-// Parallel tempering: chain n targets P(Z)^(1/T_n), T_n = ratio^n; after every outer iteration
-// all chains meet at a barrier and neighbouring pairs (alternating even/odd) swap states with the
-// probability of eq. 11. Each chain has its own RNG seeded from (seed, n); swaps draw from a
-// master RNG: the result is deterministic for a seed and chain count unless the time limit
-// stops the run at a different iteration.
+// Parallel tempering: chain n targets P(Z)^(1/T_n), T_n = base · ratio^n; after every outer
+// iteration all chains meet at a barrier and neighbouring pairs (alternating even/odd) swap states
+// with the probability of eq. 11. Each chain has its own RNG seeded from (seed, n); swaps draw from
+// a master RNG: the result is deterministic for a seed and chain count unless the time limit stops
+// the run at a different iteration.
 #pragma once
 
 #include <cstdint>
@@ -39,12 +39,18 @@ struct SamplerOptions {
   uint32_t outer_iterations = 400;
   uint32_t inner_iterations = 40;  // M
   double time_limit_s = 0;         // 0: none
-  double temperature_ratio = 1.6;  // T_n = ratio^n
-  float neighbour_mix = 0.7f;      // α: share of Q_I proposals drawn from the index candidates
-  uint32_t candidates = 8;         // k per neighbour query
-  uint32_t length_slack = 3;       // Q_S: new subtree length within ±slack of the old
-  uint32_t max_actions = 48;       // per character
+  // T_n = base · ratio^n. P itself is T = 1; the scene space is huge (every clip choice of every
+  // action), so at T = 1 the sheer number of long strings outweighs their higher energy and the
+  // chain drifts to padded strings. A colder base chain concentrates on low −log P (the best
+  // sample is what synthesis returns) while the hotter ones keep exploring.
+  double base_temperature = 0.2;
+  double temperature_ratio = 1.6;
+  float neighbour_mix = 0.7f;  // α: share of Q_I proposals drawn from the index candidates
+  uint32_t candidates = 8;     // k per neighbour query
+  uint32_t length_slack = 3;   // Q_S: new subtree length within ±slack of the old
+  uint32_t max_actions = 48;   // per character
   uint32_t bootstrap_iterations = 20000;
+  uint32_t bootstrap_polish = 3000;  // structure-only iterations after X first contains X̂
   // Stop early once the best scene meets these (the benchmark's "plausible"); 0 disables.
   double plausible_position_m = 0.0, plausible_synch_frames = 0.0;
   // Called from the coordinating thread after each outer iteration.

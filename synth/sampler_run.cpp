@@ -45,9 +45,9 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
   const uint32_t k = std::max<uint32_t>(1, options.chains);
   std::vector<std::unique_ptr<Chain>> chains;
   for (uint32_t n = 0; n < k; ++n) {
-    chains.push_back(std::make_unique<Chain>(problem, grammar, library, tracks, index, weights,
-                                             options, options.seed * 1000003ULL + n,
-                                             std::pow(options.temperature_ratio, n)));
+    chains.push_back(std::make_unique<Chain>(
+        problem, grammar, library, tracks, index, weights, options, options.seed * 1000003ULL + n,
+        options.base_temperature * std::pow(options.temperature_ratio, n)));
   }
   Scene initial;
   if (from) {

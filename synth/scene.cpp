@@ -8,6 +8,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// sqrt(x² + y²) without std::hypot's overflow guards, which cost more than the sampler can
+// afford in its inner loop (distances here are metres on a court).
+inline float Length(float x, float y) {
+  return std::sqrt(x * x + y * y);
+}
+
 double AngleBetween(float heading, glm::vec2 direction) {
   if (direction.x == 0.0f && direction.y == 0.0f) return 0.0;
   double d = std::atan2(direction.x, direction.y) - heading;
@@ -22,7 +28,7 @@ double DistanceToSegment(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
   float t = length2 > 0 ? ((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / length2 : 0.0f;
   t = std::clamp(t, 0.0f, 1.0f);
   const glm::vec2 q = a + t * ab;
-  return std::hypot(p.x - q.x, p.y - q.y);
+  return Length(p.x - q.x, p.y - q.y);
 }
 
 double OutsideBand(double d, double near, double far) {
@@ -76,7 +82,7 @@ float StartHeading(const CharacterProblem& p) {
   }
   if (!first) return p.start_heading;
   const glm::vec2 d = first->point - p.start_position;
-  if (std::hypot(d.x, d.y) < 1e-3f) return p.start_heading;
+  if (Length(d.x, d.y) < 1e-3f) return p.start_heading;
   return std::atan2(d.x, d.y);
 }
 
@@ -94,6 +100,11 @@ SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& g
       tracks_(tracks),
       index_(index),
       weights_(weights) {
+  free_symbol_.assign(grammar.terminal_count(), 0);
+  for (const std::string& name : weights.free_symbols) {
+    const SymbolId t = grammar.find_symbol(name);
+    if (t != kNoSymbol && grammar.is_terminal(t)) free_symbol_[t] = 1;
+  }
   rows_.assign(library.clips.size(), -1);
   for (size_t i = 0; i < library.clips.size(); ++i) {
     if (library.clips[i].index_row >= 0) {
@@ -129,7 +140,17 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
     frame += frames;
   }
   s.total_frames = frame;
-  if (match_role) s.lcs = Lcs(s.actions, RoleIds(grammar_, p.role), s.role_match);
+  if (match_role) {
+    s.lcs = Lcs(s.actions, RoleIds(grammar_, p.role), s.role_match);
+    s.leaf_nodes.clear();
+    for (uint32_t node = 0; node < s.tree.nodes.size(); ++node) {
+      if (s.tree.nodes[node].production < 0) s.leaf_nodes.push_back(node);
+    }
+    s.matched.assign(s.actions.size(), 0);
+    for (int32_t m : s.role_match) {
+      if (m >= 0) s.matched[static_cast<size_t>(m)] = 1;
+    }
+  }
 }
 
 glm::vec2 SceneEvaluator::PositionAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
@@ -140,6 +161,22 @@ glm::vec2 SceneEvaluator::PositionAt(const CharacterState& s, uint32_t c, uint32
   const uint32_t clip = s.clips[a];
   const uint32_t f = std::min(frame - s.start_frame[a], library_.clips[clip].frames);
   return s.placement[a].Apply(tracks_.position[tracks_.offset[clip] + f]);
+}
+
+void SceneEvaluator::SampleTrack(const CharacterState& s, uint32_t c, uint32_t step, uint32_t count,
+                                 glm::vec2* out) const {
+  if (s.clips.empty()) {
+    std::fill(out, out + count, problem_.characters[c].start_position);
+    return;
+  }
+  size_t a = 0;
+  for (uint32_t k = 0; k < count; ++k) {
+    const uint32_t frame = k * step;
+    while (a + 1 < s.clips.size() && s.start_frame[a + 1] <= frame) ++a;
+    const uint32_t clip = s.clips[a];
+    const uint32_t f = std::min(frame - s.start_frame[a], library_.clips[clip].frames);
+    out[k] = s.placement[a].Apply(tracks_.position[tracks_.offset[clip] + f]);
+  }
 }
 
 float SceneEvaluator::HeadingAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
@@ -174,7 +211,7 @@ double SceneEvaluator::ConstraintError(const Scene& scene, uint32_t c,
     // The start circle: every character starts its first clip there (Instantiate), which is
     // where the diagram places it; actions before the first role action are the way it moves.
     const glm::vec2 start = problem_.characters[c].start_position;
-    return weights_.position * std::hypot(start.x - k.point.x, start.y - k.point.y);
+    return weights_.position * Length(start.x - k.point.x, start.y - k.point.y);
   }
   const uint32_t local = k.kind == ActionConstraint::Kind::kPosition
                              ? (k.at_start ? 0 : library_.clips[clip].frames)
@@ -185,7 +222,7 @@ double SceneEvaluator::ConstraintError(const Scene& scene, uint32_t c,
       k.target != kNoCharacter ? PositionAt(scene.characters[k.target], k.target, frame) : k.point;
   switch (k.kind) {
     case ActionConstraint::Kind::kPosition:
-      return weights_.position * std::hypot(p.x - k.point.x, p.y - k.point.y);
+      return weights_.position * Length(p.x - k.point.x, p.y - k.point.y);
     case ActionConstraint::Kind::kDirection: {
       const float heading =
           s.placement[a].ApplyHeading(tracks_.heading[tracks_.offset[clip] + local]);
@@ -193,7 +230,7 @@ double SceneEvaluator::ConstraintError(const Scene& scene, uint32_t c,
     }
     case ActionConstraint::Kind::kDistance:
       return weights_.distance *
-             OutsideBand(std::hypot(p.x - target.x, p.y - target.y), k.near_m, k.far_m);
+             OutsideBand(Length(p.x - target.x, p.y - target.y), k.near_m, k.far_m);
     case ActionConstraint::Kind::kLine: {
       const glm::vec2 b = k.target != kNoCharacter ? target : k.line_b;
       return weights_.line * DistanceToSegment(p, k.line_a, b);
@@ -212,7 +249,7 @@ uint32_t SceneEvaluator::OpponentOf(const Scene& scene, uint32_t c, uint32_t fra
   for (uint32_t o = 0; o < problem_.characters.size(); ++o) {
     if (problem_.characters[o].team == p.team) continue;
     const glm::vec2 there = PositionAt(scene.characters[o], o, frame);
-    const double d = std::hypot(here.x - there.x, here.y - there.y);
+    const double d = Length(here.x - there.x, here.y - there.y);
     if (d < best_d) best_d = d, best = o;
   }
   return best;
@@ -240,15 +277,9 @@ double SceneEvaluator::RuleErrors(const Scene& scene, uint32_t c, uint32_t a) co
   const glm::vec2 p = s.placement[a].Apply(tracks_.position[tracks_.offset[clip] + local]);
   const float heading = s.placement[a].ApplyHeading(tracks_.heading[tracks_.offset[clip] + local]);
   // The leaf of this action, for marked-occurrence rules.
-  uint32_t leaf = 0;
-  for (uint32_t n = 0, seen = 0; n < s.tree.nodes.size(); ++n) {
-    if (s.tree.nodes[n].production < 0 && seen++ == a) {
-      leaf = n;
-      break;
-    }
-  }
+  static const std::string kNoMark;
   const std::string& mark =
-      s.tree.nodes.empty() ? info.rule_marks.front() : s.tree.LeafMark(grammar_, leaf);
+      a < s.leaf_nodes.size() ? s.tree.LeafMark(grammar_, s.leaf_nodes[a]) : kNoMark;
   double error = 0.0;
   for (size_t r = 0; r < info.rules.size(); ++r) {
     if (!info.rule_marks[r].empty() && info.rule_marks[r] != mark) continue;
@@ -270,7 +301,7 @@ double SceneEvaluator::RuleErrors(const Scene& scene, uint32_t c, uint32_t a) co
         break;
       case RuleFunction::kDist:
         if (resolve(rule.target, target)) {
-          error += weights_.distance * OutsideBand(std::hypot(p.x - target.x, p.y - target.y),
+          error += weights_.distance * OutsideBand(Length(p.x - target.x, p.y - target.y),
                                                    rule.band.near_m.value_or(0.0),
                                                    rule.band.far_m.value_or(1e9));
         }
@@ -300,6 +331,10 @@ EnergyTerms SceneEvaluator::Evaluate(const Scene& scene,
     errors[c].assign(s.clips.size(), 0.0);
     terms.user += (p.role.size() - s.lcs) / weights_.w_user;
     for (uint32_t a = 0; a < s.clips.size(); ++a) {
+      if (a < s.matched.size() && !s.matched[a] && !free_symbol_[s.actions[a]]) {
+        terms.extra += weights_.extra_action;
+        errors[c][a] += weights_.extra_action;
+      }
       const double rules = RuleErrors(scene, c, a);
       terms.rules += rules;
       errors[c][a] += rules;
@@ -332,7 +367,7 @@ EnergyTerms SceneEvaluator::Evaluate(const Scene& scene,
     if (sy.flight_time) {
       const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
                       pb = PositionAt(sb, sy.character_b, tb);
-      offset = std::hypot(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
+      offset = Length(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
     }
     const double frames = std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
                           library_.frame_time;
@@ -341,14 +376,21 @@ EnergyTerms SceneEvaluator::Evaluate(const Scene& scene,
     errors[sy.character_a][a] += 0.5 * e;
     errors[sy.character_b][b] += 0.5 * e;
   }
-  const float reach = 2.0f * weights_.collision_radius;
-  for (uint32_t f = 0; f <= longest; f += weights_.collision_step) {
-    for (uint32_t i = 0; i < scene.characters.size(); ++i) {
-      const glm::vec2 pi = PositionAt(scene.characters[i], i, f);
-      for (uint32_t j = i + 1; j < scene.characters.size(); ++j) {
-        const glm::vec2 pj = PositionAt(scene.characters[j], j, f);
-        const double d = std::hypot(pi.x - pj.x, pi.y - pj.y);
-        if (d < reach) terms.collision += (reach - d) / weights_.w_collision;
+  // Collisions: every character's path sampled once into a contiguous buffer, then the pairs.
+  const uint32_t step = std::max(1u, weights_.collision_step);
+  const uint32_t samples = longest / step + 1;
+  const size_t characters = scene.characters.size();
+  scratch_track_.resize(characters * samples);
+  for (uint32_t c = 0; c < characters; ++c)
+    SampleTrack(scene.characters[c], c, step, samples, &scratch_track_[c * samples]);
+  const float reach = 2.0f * weights_.collision_radius, reach2 = reach * reach;
+  for (uint32_t i = 0; i < characters; ++i) {
+    for (uint32_t j = i + 1; j < characters; ++j) {
+      const glm::vec2* a = &scratch_track_[i * samples];
+      const glm::vec2* b = &scratch_track_[j * samples];
+      for (uint32_t k = 0; k < samples; ++k) {
+        const float dx = a[k].x - b[k].x, dy = a[k].y - b[k].y, d2 = dx * dx + dy * dy;
+        if (d2 < reach2) terms.collision += (reach - std::sqrt(d2)) / weights_.w_collision;
       }
     }
   }
@@ -381,7 +423,7 @@ ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
     if (sy.flight_time) {
       const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
                       pb = PositionAt(sb, sy.character_b, tb);
-      offset = std::hypot(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
+      offset = Length(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
     }
     out.synch_frames.push_back(
         std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
@@ -396,7 +438,7 @@ ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
       for (uint32_t j = i + 1; j < scene.characters.size(); ++j) {
         const glm::vec2 pi = PositionAt(scene.characters[i], i, f),
                         pj = PositionAt(scene.characters[j], j, f);
-        const double d = std::hypot(pi.x - pj.x, pi.y - pj.y);
+        const double d = Length(pi.x - pj.x, pi.y - pj.y);
         if (d < reach) out.collision_overlap += reach - d, colliding = true;
       }
     }

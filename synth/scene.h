@@ -7,8 +7,8 @@
 // other in time without overlap, so the scene frame of an action is the sum of the frames before
 // it. Pose seams are blended at export (scene_output.h); the root path is what the rules see.
 //
-// −log P(Z) = g_user/w1 + Σ_k c_k f_k + g_smooth/w2 + g_collision/w3 + g_effort/w4, with g_parse
-// always 1 because every proposal is a derivation of the grammar. The terms:
+// −log P(Z) = g_user/w1 + g_extra + Σ_k c_k f_k + g_smooth/w2 + g_collision/w3 + g_effort/w4,
+// g_parse always 1 because every proposal is a derivation of the grammar. The terms:
 //   g_user       |X̂| − LCS(X, X̂)
 //   f_pos        metres between the root and the point (diagram circles and path ends)
 //   f_dir        radians between the facing and the direction to the target (key frame)
@@ -19,6 +19,8 @@
 //   g_smooth     Σ transition cost (synth/transition_cost.h) over consecutive clips
 //   g_collision  Σ over sampled frames and character pairs of the overlap of their cylinders, m
 //   g_effort     total seconds of motion
+//   g_extra      actions that match no role symbol and are not free moves (an extension: the
+//                paper's g_user only counts missing symbols, so nothing stopped an extra shot)
 // Grammar rules come from the terminals' annotations (rules on a marked occurrence only where
 // the tree used that occurrence); the grammar's synch rules are not evaluated here because the
 // diagram's synchs (SynthesisProblem::synchs) name the partner and the action precisely.
@@ -42,7 +44,7 @@ struct SynthesisWeights {
   float w_user = 0.01f;           // w1: g_user / w1: 100 per missing role symbol (X keeps X̂)
   float w_smooth = 10.0f;         // w2: transition cost units
   float w_collision = 0.02f;      // w3: metres of overlap summed over sampled frames
-  float w_effort = 5.0f;          // w4: seconds
+  float w_effort = 1.0f;          // w4: seconds
   float position = 4.0f;          // c_k of f_pos, per metre
   float direction = 1.0f;         // c_k of f_dir, per radian
   float distance = 2.0f;          // c_k of f_dist, per metre outside the band
@@ -51,6 +53,10 @@ struct SynthesisWeights {
   float ball_speed = 7.0f;        // m/s along the ground, for pass flight times
   float collision_radius = 0.3f;  // m, per character cylinder
   uint32_t collision_step = 2;    // frames between collision samples
+  // g_extra: each action of X that matches no role symbol costs `extra_action`, except these
+  // (moving about, guarding): an unplanned catch, pass or shot would need a second ball.
+  float extra_action = 5.0f;
+  std::vector<std::string> free_symbols = {"run", "walk", "idle", "guard"};
 };
 
 struct CharacterState {
@@ -61,7 +67,9 @@ struct CharacterState {
   std::vector<PlanarTransform> placement;  // per action
   std::vector<uint32_t> start_frame;       // per action, scene frame of its frame 0
   uint32_t total_frames = 0;
-  std::vector<int32_t> role_match;  // per X̂ element: the matched action, or -1
+  std::vector<int32_t> role_match;   // per X̂ element: the matched action, or -1
+  std::vector<uint8_t> matched;      // per action: matched by an X̂ element
+  std::vector<uint32_t> leaf_nodes;  // per action: its leaf in the tree
   uint32_t lcs = 0;
 };
 
@@ -70,8 +78,8 @@ struct Scene {
 };
 
 struct EnergyTerms {
-  double user = 0, rules = 0, synch = 0, smooth = 0, collision = 0, effort = 0;
-  double total() const { return user + rules + synch + smooth + collision + effort; }
+  double user = 0, extra = 0, rules = 0, synch = 0, smooth = 0, collision = 0, effort = 0;
+  double total() const { return user + extra + rules + synch + smooth + collision + effort; }
 };
 
 // Raw constraint errors, for reports and the "plausible" test (issue 6's benchmark).
@@ -103,12 +111,17 @@ class SceneEvaluator {
   // frame at its start, after its last frame where its motion ended.
   glm::vec2 PositionAt(const CharacterState& state, uint32_t c, uint32_t frame) const;
   float HeadingAt(const CharacterState& state, uint32_t c, uint32_t frame) const;
+  // PositionAt at frames 0, step, 2·step, … (count of them), in one pass over the clips.
+  void SampleTrack(const CharacterState& state, uint32_t c, uint32_t step, uint32_t count,
+                   glm::vec2* out) const;
   // The scene frame of `event` in action `a` (its first event of that kind; the clip's end when
   // the kind is empty or absent and `at_end`, else its start).
   uint32_t EventFrame(const CharacterState& state, uint32_t a, const std::string& event,
                       bool at_end) const;
 
   const SynthesisWeights& weights() const { return weights_; }
+  // Whether unmatched occurrences of `terminal` are free (SynthesisWeights::free_symbols).
+  bool IsFree(SymbolId terminal) const { return free_symbol_[terminal] != 0; }
   // Index row of a library clip, or -1.
   int32_t Row(uint32_t clip) const { return rows_[clip]; }
   double SeamCost(uint32_t clip_a, uint32_t clip_b) const;
@@ -126,7 +139,9 @@ class SceneEvaluator {
   const TransitionIndex* index_;
   SynthesisWeights weights_;
   std::vector<int32_t> rows_;
+  std::vector<uint8_t> free_symbol_;  // per terminal
   std::vector<std::vector<double>> scratch_errors_;
+  std::vector<glm::vec2> scratch_track_;  // characters × samples, reused by Evaluate
 };
 
 // The heading a character starts with: the diagram's, or facing its first path's end when the
