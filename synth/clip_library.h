@@ -31,7 +31,7 @@ struct LibraryEvent {
 struct LibraryClip {
   int64_t clip_id = 0;
   int64_t take_id = 0;
-  uint32_t take_first = 0;  // the clip's first frame in its take
+  uint32_t take_first = 0;      // the clip's first frame in its take
   SymbolId symbol = kNoSymbol;  // a terminal of the grammar
   std::string symbol_name;
   uint32_t frames = 0;
@@ -48,7 +48,7 @@ struct ClipLibrary {
   // clips_of_symbol[terminal] = indices into clips; terminals without clips have none.
   std::vector<std::vector<uint32_t>> clips_of_symbol;
   std::vector<std::pair<int64_t, std::string>> excluded;  // clip id, why
-  std::vector<std::string> notes;  // retargeting decisions, for the report
+  std::vector<std::string> notes;                         // retargeting decisions, for the report
 
   std::span<const float> frame(const LibraryClip& clip, uint32_t f) const {
     const size_t n = character.channel_count();
