@@ -21,7 +21,7 @@ using nlohmann::ordered_json;
 
 struct DiagramArgs {
   std::string file;
-  std::string grammar = "grammars/basketball.mg";
+  std::string grammar = DefaultGrammarPath();
   bool json = false;
 };
 

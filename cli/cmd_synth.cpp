@@ -15,7 +15,7 @@ namespace mogra::cli {
 namespace {
 
 struct SynthArgs {
-  std::string grammar = "grammars/basketball.mg", diagram, output, from, character_take = "06_14";
+  std::string grammar = DefaultGrammarPath(), diagram, output, from, character_take = "06_14";
   uint64_t seed = 1;
   uint32_t chains = 2, iterations = 400, inner = 40;
   double time_limit = 10.0;

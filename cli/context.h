@@ -22,6 +22,10 @@ struct Context {
   std::string Author() const;
 };
 
+// The grammar used when --grammar is not given: grammars/basketball.mg in the working directory
+// when it is there, else the one in the source tree mogra was built from.
+std::string DefaultGrammarPath();
+
 // Each file registers its subcommands; the callback stores what to run in `context.run`.
 void RegisterTakeCommands(CLI::App& app, Context& context);    // init, takes, info
 void RegisterImportCommand(CLI::App& app, Context& context);   // import

@@ -17,7 +17,18 @@ std::string Context::DatabasePath() const {
   return "motion.mogra";
 }
 
-Result<Library> Context::OpenLibrary() const { return Library::Open(DatabasePath()); }
+std::string DefaultGrammarPath() {
+  const std::string local = "grammars/basketball.mg";
+  if (std::FILE* f = std::fopen(local.c_str(), "rb")) {
+    std::fclose(f);
+    return local;
+  }
+  return std::string(MOGRA_SOURCE_DIR) + "/" + local;
+}
+
+Result<Library> Context::OpenLibrary() const {
+  return Library::Open(DatabasePath());
+}
 
 std::string Context::Author() const {
   if (!who_option.empty()) return who_option;
@@ -35,12 +46,16 @@ int main(int argc, char** argv) {
   // kernel (mmap/munmap) and fault it in again; keeping them in the heap saves ~15% of the time.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  CLI::App app{"mogra: motion-capture database, annotation and synthesis (Motion Grammars, EG 2016)", "mogra"};
+  CLI::App app{
+      "mogra: motion-capture database, annotation and synthesis (Motion Grammars, EG 2016)",
+      "mogra"};
   app.set_version_flag("--version", "mogra 0.1.0");
   app.require_subcommand(0, 1);
   Context context;
-  app.add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)");
-  app.add_option("--who", context.who_option, "Author of edits, for the annotation log (default: $MOGRA_USER or $USER)");
+  app.add_option("--db", context.db_option,
+                 "Database directory (default: $MOGRA_DB or ./motion.mogra)");
+  app.add_option("--who", context.who_option,
+                 "Author of edits, for the annotation log (default: $MOGRA_USER or $USER)");
   RegisterTakeCommands(app, context);
   RegisterImportCommand(app, context);
   RegisterExportCommand(app, context);
@@ -65,9 +80,11 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!context.run) {
-    std::fprintf(stderr, "mogra: error: a command is required: init, import, takes, info, export, check, "
-                         "segment, labels, clip, label, confirm, undo, query, stats, log, event, relate, index, transitions, "
-                         "grammar, validate, suggest, diagram, synth (mogra --help)\n");
+    std::fprintf(stderr,
+                 "mogra: error: a command is required: init, import, takes, info, export, check, "
+                 "segment, labels, clip, label, confirm, undo, query, stats, log, event, relate, "
+                 "index, transitions, "
+                 "grammar, validate, suggest, diagram, synth (mogra --help)\n");
     return kExitUsage;
   }
   return context.run();

@@ -2,7 +2,8 @@
 # The main flow on the sample corpus: create demo.mogra, import every BVH, list the takes,
 # export one take to BVH and glTF, segment the takes and propose labels, print the clip
 # statistics, check the basketball grammar and validate the takes against it, build the
-# transition index and print one clip's best successors, verify the database.
+# transition index and print one clip's best successors, verify the database; then build the
+# curated basketball library and synthesise the Pass and Shoot diagram.
 set -euo pipefail
 
 mogra=${MOGRA:-build/release/bin/mogra}
@@ -96,5 +97,17 @@ step "mogra --db $db transitions $clip --k 5"
 
 step "mogra --db $db check"
 "$mogra" --db "$db" check
+
+# Synthesis (issue 6): the curated basketball library (examples/basketball_library.csv), then the
+# paper's Pass and Shoot diagram as a four-player scene.
+library="$out/basketball.mogra"
+step "scripts/build-library.sh $library   (curated clips for the 17 terminals; coverage)"
+MOGRA="$mogra" MOGRA_SAMPLES="$samples" scripts/build-library.sh "$library" > "$out/build-library.log"
+grep -A 20 '^SYMBOL' "$out/build-library.log" | head -n 20
+
+step "mogra --db $library synth examples/diagrams/pass_and_shoot.json -o $out/pass_and_shoot --seed 1 --chains 2"
+"$mogra" --db "$library" synth examples/diagrams/pass_and_shoot.json -o "$out/pass_and_shoot" --seed 1 --chains 2 \
+  --time-limit 10
+ls -l "$out/pass_and_shoot"
 
 ls -l "$out"

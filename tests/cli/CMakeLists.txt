@@ -187,3 +187,4 @@ mogra_index_step(check_stale CODE 0 MATCH "index-stale: transition index is stal
 mogra_index_step(auto_rebuild CODE 0 MATCH "the transition index was stale; built it \\(3 clips\\).*clip:3 +walk" ARGS transitions clip:2 --symbol walk)
 include(grammar.cmake)
 include(diagram.cmake)
+include(synth.cmake)
