@@ -150,7 +150,7 @@ bool Chain::ClipStep() {
   const double log_pick = std::log(PickWeight(errors_[c][a]) / total);
   s.clips[a] = new_clip;
   evaluator_.Instantiate(scene_, c, false);
-  const double proposed = evaluator_.Evaluate(scene_, &proposal_errors_).total();
+  const double proposed = evaluator_.EvaluateChanged(scene_, c, &proposal_errors_).total();
   double new_total = 0.0;
   for (const auto& row : proposal_errors_) {
     for (double e : row) new_total += PickWeight(e);
@@ -166,6 +166,7 @@ bool Chain::ClipStep() {
   }
   s.clips[a] = old_clip;
   evaluator_.Instantiate(scene_, c, false);
+  evaluator_.Rollback();
   return false;
 }
 
@@ -277,6 +278,7 @@ picked:
     ++stats_.subtree.accepted;
     return true;
   }
+  evaluator_.Evaluate(scene_);  // the evaluator's cache describes the proposal: back to scene_
   return false;
 }
 

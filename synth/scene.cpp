@@ -105,6 +105,21 @@ SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& g
     const SymbolId t = grammar.find_symbol(name);
     if (t != kNoSymbol && grammar.is_terminal(t)) free_symbol_[t] = 1;
   }
+  // readers_[c]: the characters whose own terms read c's position (their rules' targets).
+  const size_t n = problem.characters.size();
+  readers_.assign(n, {});
+  for (uint32_t k = 0; k < n; ++k) {
+    const CharacterProblem& pk = problem.characters[k];
+    for (uint32_t c = 0; c < n; ++c) {
+      if (c == k) continue;
+      bool reads =
+          pk.marks == c || (pk.marks == kNoCharacter && pk.team != problem.characters[c].team);
+      for (const ActionConstraint& constraint : pk.constraints) reads |= constraint.target == c;
+      for (const SynchConstraint& sy : problem.synchs)
+        reads |= sy.character_a == k && sy.character_b == c;
+      if (reads) readers_[c].push_back(k);
+    }
+  }
   rows_.assign(library.clips.size(), -1);
   for (size_t i = 0; i < library.clips.size(); ++i) {
     if (library.clips[i].index_row >= 0) {
@@ -319,42 +334,46 @@ double SceneEvaluator::RuleErrors(const Scene& scene, uint32_t c, uint32_t a) co
   return error;
 }
 
-EnergyTerms SceneEvaluator::Evaluate(const Scene& scene,
-                                     std::vector<std::vector<double>>* clip_errors) {
-  std::vector<std::vector<double>>& errors = clip_errors ? *clip_errors : scratch_errors_;
-  errors.resize(scene.characters.size());
-  EnergyTerms terms;
-  uint32_t longest = 0;
-  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
-    const CharacterState& s = scene.characters[c];
-    const CharacterProblem& p = problem_.characters[c];
-    errors[c].assign(s.clips.size(), 0.0);
-    terms.user += (p.role.size() - s.lcs) / weights_.w_user;
-    for (uint32_t a = 0; a < s.clips.size(); ++a) {
-      if (a < s.matched.size() && !s.matched[a] && !free_symbol_[s.actions[a]]) {
-        terms.extra += weights_.extra_action;
-        errors[c][a] += weights_.extra_action;
-      }
-      const double rules = RuleErrors(scene, c, a);
-      terms.rules += rules;
-      errors[c][a] += rules;
-      if (a + 1 < s.clips.size()) {
-        const double seam = SeamCost(s.clips[a], s.clips[a + 1]) / weights_.w_smooth;
-        terms.smooth += seam;
-        errors[c][a] += 0.5 * seam;
-        errors[c][a + 1] += 0.5 * seam;
-      }
+void SceneEvaluator::OwnTerms(const Scene& scene, uint32_t c) {
+  const CharacterState& s = scene.characters[c];
+  const CharacterProblem& p = problem_.characters[c];
+  CharacterTerms& t = own_[c];
+  t = CharacterTerms{};
+  std::vector<double>& errors = own_errors_[c];
+  errors.assign(s.clips.size(), 0.0);
+  t.user = (p.role.size() - s.lcs) / weights_.w_user;
+  for (uint32_t a = 0; a < s.clips.size(); ++a) {
+    if (a < s.matched.size() && !s.matched[a] && !free_symbol_[s.actions[a]]) {
+      t.extra += weights_.extra_action;
+      errors[a] += weights_.extra_action;
     }
-    for (const ActionConstraint& k : p.constraints) {
-      const double e = k.weight * ConstraintError(scene, c, k);
-      terms.rules += e;
-      if (k.role_index < s.role_match.size() && s.role_match[k.role_index] >= 0)
-        errors[c][s.role_match[k.role_index]] += e;
+    const double rules = RuleErrors(scene, c, a);
+    t.rules += rules;
+    errors[a] += rules;
+    if (a + 1 < s.clips.size()) {
+      const double seam = SeamCost(s.clips[a], s.clips[a + 1]) / weights_.w_smooth;
+      t.smooth += seam;
+      errors[a] += 0.5 * seam;
+      errors[a + 1] += 0.5 * seam;
     }
-    terms.effort += s.total_frames * library_.frame_time / weights_.w_effort;
-    longest = std::max(longest, s.total_frames);
   }
-  for (const SynchConstraint& sy : problem_.synchs) {
+  for (const ActionConstraint& k : p.constraints) {
+    const double e = k.weight * ConstraintError(scene, c, k);
+    t.rules += e;
+    if (k.role_index < s.role_match.size() && s.role_match[k.role_index] >= 0) {
+      errors[static_cast<size_t>(s.role_match[k.role_index])] += e;
+    }
+  }
+  t.effort = s.total_frames * library_.frame_time / weights_.w_effort;
+}
+
+void SceneEvaluator::SynchTerms(const Scene& scene) {
+  const size_t n = problem_.synchs.size();
+  synch_value_.assign(n, 0.0);
+  synch_action_a_.assign(n, -1);
+  synch_action_b_.assign(n, -1);
+  for (size_t k = 0; k < n; ++k) {
+    const SynchConstraint& sy = problem_.synchs[k];
     const CharacterState& sa = scene.characters[sy.character_a];
     const CharacterState& sb = scene.characters[sy.character_b];
     if (sy.role_index_a >= sa.role_match.size() || sy.role_index_b >= sb.role_match.size())
@@ -371,30 +390,123 @@ EnergyTerms SceneEvaluator::Evaluate(const Scene& scene,
     }
     const double frames = std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
                           library_.frame_time;
-    const double e = sy.weight * weights_.synch * frames;
-    terms.synch += e;
-    errors[sy.character_a][a] += 0.5 * e;
-    errors[sy.character_b][b] += 0.5 * e;
+    synch_value_[k] = sy.weight * weights_.synch * frames;
+    synch_action_a_[k] = a;
+    synch_action_b_[k] = b;
   }
-  // Collisions: every character's path sampled once into a contiguous buffer, then the pairs.
-  const uint32_t step = std::max(1u, weights_.collision_step);
-  const uint32_t samples = longest / step + 1;
-  const size_t characters = scene.characters.size();
-  scratch_track_.resize(characters * samples);
-  for (uint32_t c = 0; c < characters; ++c)
-    SampleTrack(scene.characters[c], c, step, samples, &scratch_track_[c * samples]);
+}
+
+double SceneEvaluator::PairCollision(uint32_t i, uint32_t j) const {
   const float reach = 2.0f * weights_.collision_radius, reach2 = reach * reach;
-  for (uint32_t i = 0; i < characters; ++i) {
-    for (uint32_t j = i + 1; j < characters; ++j) {
-      const glm::vec2* a = &scratch_track_[i * samples];
-      const glm::vec2* b = &scratch_track_[j * samples];
-      for (uint32_t k = 0; k < samples; ++k) {
-        const float dx = a[k].x - b[k].x, dy = a[k].y - b[k].y, d2 = dx * dx + dy * dy;
-        if (d2 < reach2) terms.collision += (reach - std::sqrt(d2)) / weights_.w_collision;
-      }
-    }
+  const glm::vec2* a = &track_[i * samples_];
+  const glm::vec2* b = &track_[j * samples_];
+  double sum = 0.0;
+  for (uint32_t k = 0; k < samples_; ++k) {
+    const float dx = a[k].x - b[k].x, dy = a[k].y - b[k].y, d2 = dx * dx + dy * dy;
+    if (d2 < reach2) sum += (reach - std::sqrt(d2)) / weights_.w_collision;
+  }
+  return sum;
+}
+
+// Tracks of all characters (when the longest motion's sample count changed) or of one.
+bool SceneEvaluator::SampleTracks(const Scene& scene, uint32_t only) {
+  const uint32_t step = std::max(1u, weights_.collision_step);
+  uint32_t longest = 0;
+  for (const CharacterState& s : scene.characters) longest = std::max(longest, s.total_frames);
+  const uint32_t samples = longest / step + 1;
+  const size_t n = scene.characters.size();
+  const bool all = samples != samples_ || track_.size() != n * samples || only == kNoCharacter;
+  samples_ = samples;
+  track_.resize(n * samples);
+  for (uint32_t c = 0; c < n; ++c) {
+    if (all || c == only) SampleTrack(scene.characters[c], c, step, samples, &track_[c * samples]);
+  }
+  return all;
+}
+
+EnergyTerms SceneEvaluator::Sum(std::vector<std::vector<double>>& errors) const {
+  EnergyTerms terms;
+  const size_t n = own_.size();
+  errors.resize(n);
+  for (size_t c = 0; c < n; ++c) {
+    terms.user += own_[c].user;
+    terms.extra += own_[c].extra;
+    terms.rules += own_[c].rules;
+    terms.smooth += own_[c].smooth;
+    terms.effort += own_[c].effort;
+    errors[c].assign(own_errors_[c].begin(), own_errors_[c].end());
+    for (size_t j = c + 1; j < n; ++j) terms.collision += pair_[c * n + j];
+  }
+  for (size_t k = 0; k < synch_value_.size(); ++k) {
+    if (synch_action_a_[k] < 0) continue;
+    terms.synch += synch_value_[k];
+    errors[problem_.synchs[k].character_a][static_cast<size_t>(synch_action_a_[k])] +=
+        0.5 * synch_value_[k];
+    errors[problem_.synchs[k].character_b][static_cast<size_t>(synch_action_b_[k])] +=
+        0.5 * synch_value_[k];
   }
   return terms;
+}
+
+EnergyTerms SceneEvaluator::Evaluate(const Scene& scene,
+                                     std::vector<std::vector<double>>* clip_errors) {
+  const size_t n = scene.characters.size();
+  own_.resize(n);
+  own_errors_.resize(n);
+  for (uint32_t c = 0; c < n; ++c) OwnTerms(scene, c);
+  SynchTerms(scene);
+  SampleTracks(scene, kNoCharacter);
+  pair_.assign(n * n, 0.0);
+  for (uint32_t i = 0; i < n; ++i) {
+    for (uint32_t j = i + 1; j < n; ++j) pair_[i * n + j] = PairCollision(i, j);
+  }
+  return Sum(clip_errors ? *clip_errors : scratch_errors_);
+}
+
+// Only what character `changed` touches: its own terms, those of the characters whose rules read
+// its position (readers_), its collision pairs (every pair when the scene's length changed), and
+// the synchs (a handful). The previous values are kept for Rollback.
+EnergyTerms SceneEvaluator::EvaluateChanged(const Scene& scene, uint32_t changed,
+                                            std::vector<std::vector<double>>* clip_errors) {
+  const size_t n = scene.characters.size();
+  backup_own_.assign(own_.begin(), own_.end());
+  backup_pair_.assign(pair_.begin(), pair_.end());
+  backup_synch_value_.assign(synch_value_.begin(), synch_value_.end());
+  backup_synch_a_.assign(synch_action_a_.begin(), synch_action_a_.end());
+  backup_synch_b_.assign(synch_action_b_.begin(), synch_action_b_.end());
+  backup_track_.assign(track_.begin(), track_.end());
+  backup_samples_ = samples_;
+  backup_errors_.resize(n);
+  backup_dirty_.assign(n, 0);
+  auto recompute = [&](uint32_t c) {
+    if (backup_dirty_[c]) return;
+    backup_dirty_[c] = 1;
+    backup_errors_[c].assign(own_errors_[c].begin(), own_errors_[c].end());
+    OwnTerms(scene, c);
+  };
+  recompute(changed);
+  for (uint32_t reader : readers_[changed]) recompute(reader);
+  SynchTerms(scene);
+  const bool all = SampleTracks(scene, changed);
+  for (uint32_t i = 0; i < n; ++i) {
+    for (uint32_t j = i + 1; j < n; ++j) {
+      if (all || i == changed || j == changed) pair_[i * n + j] = PairCollision(i, j);
+    }
+  }
+  return Sum(clip_errors ? *clip_errors : scratch_errors_);
+}
+
+void SceneEvaluator::Rollback() {
+  own_.swap(backup_own_);
+  pair_.swap(backup_pair_);
+  synch_value_.swap(backup_synch_value_);
+  synch_action_a_.swap(backup_synch_a_);
+  synch_action_b_.swap(backup_synch_b_);
+  track_.swap(backup_track_);
+  samples_ = backup_samples_;
+  for (size_t c = 0; c < backup_dirty_.size(); ++c) {
+    if (backup_dirty_[c]) own_errors_[c].swap(backup_errors_[c]);
+  }
 }
 
 ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {

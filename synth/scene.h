@@ -105,6 +105,12 @@ class SceneEvaluator {
   // attributed to that clip (its rules, half of each adjacent seam, its synchs and collisions),
   // the weights Q_I picks clips by. Allocation-free after the first call with a scene shape.
   EnergyTerms Evaluate(const Scene& scene, std::vector<std::vector<double>>* clip_errors = nullptr);
+  // The same after only character `changed`'s clips changed (X and T unchanged) since the last
+  // Evaluate or EvaluateChanged on this scene: re-evaluates only the terms that read it. Rollback
+  // undoes the last EvaluateChanged (the caller rejected the move and restored the scene).
+  EnergyTerms EvaluateChanged(const Scene& scene, uint32_t changed,
+                              std::vector<std::vector<double>>* clip_errors = nullptr);
+  void Rollback();
   ConstraintErrors Errors(const Scene& scene);
 
   // Where character `c` is (pelvis on the ground) and faces at scene frame t; before its first
@@ -140,8 +146,25 @@ class SceneEvaluator {
   SynthesisWeights weights_;
   std::vector<int32_t> rows_;
   std::vector<uint8_t> free_symbol_;  // per terminal
+  struct CharacterTerms {
+    double user = 0, extra = 0, rules = 0, smooth = 0, effort = 0;
+  };
+  void OwnTerms(const Scene& scene, uint32_t c);
+  void SynchTerms(const Scene& scene);
+  bool SampleTracks(const Scene& scene, uint32_t only);
+  double PairCollision(uint32_t i, uint32_t j) const;
+  EnergyTerms Sum(std::vector<std::vector<double>>& errors) const;
+
+  std::vector<std::vector<uint32_t>> readers_;
   std::vector<std::vector<double>> scratch_errors_;
-  std::vector<glm::vec2> scratch_track_;  // characters × samples, reused by Evaluate
+  // The cache of the last evaluation, and its copy before the last EvaluateChanged.
+  std::vector<CharacterTerms> own_, backup_own_;
+  std::vector<std::vector<double>> own_errors_, backup_errors_;
+  std::vector<uint8_t> backup_dirty_;
+  std::vector<double> pair_, backup_pair_, synch_value_, backup_synch_value_;
+  std::vector<int32_t> synch_action_a_, synch_action_b_, backup_synch_a_, backup_synch_b_;
+  std::vector<glm::vec2> track_, backup_track_;  // characters × samples_
+  uint32_t samples_ = 0, backup_samples_ = 0;
 };
 
 // The heading a character starts with: the diagram's, or facing its first path's end when the

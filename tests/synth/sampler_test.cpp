@@ -258,6 +258,43 @@ TEST_F(TinySampler, IndexGuidedClipSubstitutionTargetsP) {
   EXPECT_LT(ChiSquared(all, true, true, 150000, 37, &index.value()), 52.6);
 }
 
+// Incremental evaluation: after every accepted or rejected clip move, the chain's energy equals a
+// full evaluation of its scene, with two characters that read each other (a marking defender,
+// a synch, collisions) and seams from an index.
+TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
+  CharacterProblem defender = problem_.characters[0];
+  defender.id = "D";
+  defender.team = "defense";
+  defender.marks = 0;
+  defender.start_position = {0.3f, 0.2f};
+  defender.constraints[0].target = 0;
+  defender.constraints[0].kind = ActionConstraint::Kind::kDistance;
+  defender.constraints[0].near_m = 0.5f;
+  defender.constraints[0].far_m = 1.0f;
+  problem_.characters.push_back(defender);
+  SynchConstraint synch;
+  synch.character_a = 0;
+  synch.character_b = 1;
+  synch.flight_time = true;
+  problem_.synchs.push_back(synch);
+  weights_.collision_radius = 0.4f;
+  SamplerOptions options;
+  options.max_actions = 8;
+  Chain chain(problem_, grammar_, library_, tracks_, nullptr, weights_, options, 41, 1.0);
+  Scene start;
+  start.characters = {Enumerate()[25].characters[0], Enumerate()[10].characters[0]};
+  chain.Reset(start);
+  SceneEvaluator reference(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  uint32_t accepted = 0;
+  for (int step = 0; step < 3000; ++step) {
+    accepted += step % 7 == 0 ? chain.SubtreeStep() : chain.ClipStep();
+    Scene copy = chain.scene();
+    for (uint32_t c = 0; c < copy.characters.size(); ++c) reference.Instantiate(copy, c);
+    ASSERT_NEAR(chain.energy(), reference.Evaluate(copy).total(), 1e-6) << "step " << step;
+  }
+  EXPECT_GT(accepted, 100u);
+}
+
 TEST_F(TinySampler, SynthesizeIsDeterministicAndImproves) {
   SamplerOptions options;
   options.outer_iterations = 60;
