@@ -56,3 +56,24 @@ if(_mogra_bench_smoke)
   set_tests_properties(bench_grammar_smoke PROPERTIES TIMEOUT 300
     PASS_REGULAR_EXPRESSION "validate \\(20-200 symbols\\) +[0-9.]+ M symbols/s")
 endif()
+
+# Synthesis (issue 6): time to a plausible scene per diagram and seed beside the paper's Table 2,
+# and a convergence plot (SVG) for 1, 2 and 4 chains. Builds the curated database with
+# scripts/build-library.sh and the mogra binary beside it unless --db names one.
+add_executable(mogra_bench_synth synth_bench.cpp)
+target_link_libraries(mogra_bench_synth PRIVATE mogra_synth mogra_grammars CLI11::CLI11
+                                                nlohmann_json::nlohmann_json)
+add_dependencies(mogra_bench_synth mogra)
+target_compile_definitions(mogra_bench_synth PRIVATE MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(_mogra_bench_smoke)
+  add_test(NAME bench_synth_smoke COMMAND mogra_bench_synth --quick
+           --svg ${CMAKE_CURRENT_BINARY_DIR}/synth_convergence_smoke.svg)
+  set_tests_properties(bench_synth_smoke PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT 900
+    LABELS integration
+    PASS_REGULAR_EXPRESSION "diagram +players +\\| +chars +inst +frames")
+  if(DEFINED MOGRA_SAMPLES)
+    set_property(TEST bench_synth_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
+  endif()
+endif()

@@ -1,0 +1,514 @@
+// mogra_bench_synth: the synthesis benchmark of issue 6 (paper §9, Table 2).
+//
+//   mogra_bench_synth [--db lib.mogra] [--diagrams DIR] [--seeds 5] [--time-limit 10]
+//                     [--chains 2] [--quick] [--svg out.svg] [--json]
+//
+// For each diagram and seed, RunSynthesis (synth/synthesis.h) with the plausibility stop on
+// (every positional constraint within 0.3 m, every synch within 2 frames, no collision, no
+// missing role symbol): the sampler stops at the first plausible scene, so the time to plausible
+// is measured and the −log P and constraint errors reported are those of that (stopped) run, on
+// the sampler's scene before post-processing. One table gives the median over seeds beside the
+// paper's Table 2. Then Pass and Shoot runs for the whole time limit (no plausibility stop) on
+// 1, 2 and 4 chains, and the best −log P against seconds is written as an SVG line plot.
+//
+// Without --db a curated database is built in a temporary directory by scripts/build-library.sh
+// with the mogra binary beside this one. Exit codes: 0 measured, 1 error, 2 bad usage, 77 corpus
+// or database missing (CTest: skipped).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/file_io.h"
+#include "db/library.h"
+#include "grammars/mg_reader.h"
+#include "synth/diagram.h"
+#include "synth/synthesis.h"
+
+#ifndef MOGRA_BENCH_SOURCE_DIR
+#define MOGRA_BENCH_SOURCE_DIR "."
+#endif
+
+namespace mogra {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPlausiblePositionM = 0.3, kPlausibleSynchFrames = 2.0;
+
+// Paper §9, Table 2 (Intel i7-4820K, 8 cores).
+struct PaperRow {
+  const char* name;
+  int characters, instances, frames, outer_s, inner_s;
+};
+constexpr PaperRow kPaper[] = {
+    {"Pass and Shoot", 4, 33, 179, 25, 217}, {"Screen", 5, 18, 132, 28, 215},
+    {"Backdoor", 4, 20, 136, 17, 160},       {"Give and Go", 6, 36, 158, 45, 309},
+    {"Double Team", 4, 22, 170, 25, 244},    {"Passing Drills", 3, 34, 235, 103, 485},
+    {"Weave Pass", 3, 26, 245, 86, 436},
+};
+constexpr size_t kPaperRows = sizeof(kPaper) / sizeof(kPaper[0]);
+
+size_t PaperIndex(const std::string& name) {
+  for (size_t i = 0; i < kPaperRows; ++i) {
+    if (name == kPaper[i].name) return i;
+  }
+  return kPaperRows;
+}
+
+std::string SelfDirectory() {
+  std::error_code ec;
+  return fs::read_symlink("/proc/self/exe", ec).parent_path().string();
+}
+
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  if (n % 2 == 1) return v[n / 2];
+  if (std::isinf(v[n / 2])) return kInf;
+  return 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Run {
+  uint64_t seed = 0;
+  double energy = 0, position_m = 0, synch_frames = 0, plausible_s = -1, total_s = 0;
+  double library_s = 0;
+  uint32_t collisions = 0, missing = 0, frames = 0, instances = 0, iterations = 0;
+};
+
+struct DiagramEntry {
+  std::string path, name;
+  size_t paper = kPaperRows;
+  SynthesisProblem problem;
+  std::vector<Run> runs;
+};
+
+SynthesisRunOptions MakeOptions(uint64_t seed, uint32_t chains, double time_limit,
+                                bool plausible_stop) {
+  SynthesisRunOptions options;
+  options.sampler.seed = seed;
+  options.sampler.chains = chains;
+  options.sampler.time_limit_s = time_limit;
+  options.sampler.outer_iterations = 1000000000u;  // the time limit rules
+  if (plausible_stop) {
+    options.sampler.plausible_position_m = kPlausiblePositionM;
+    options.sampler.plausible_synch_frames = kPlausibleSynchFrames;
+  }
+  options.library.character_take = "06_14";  // as `mogra synth`
+  return options;
+}
+
+Run Summarise(const SynthesisOutcome& outcome, uint64_t seed) {
+  Run run;
+  run.seed = seed;
+  const SamplerResult& r = outcome.result;
+  const ConstraintErrors& e = outcome.errors_before_post;
+  run.energy = r.final_terms.total();
+  for (double d : e.position_m) run.position_m = std::max(run.position_m, d);
+  for (double d : e.synch_frames) run.synch_frames = std::max(run.synch_frames, d);
+  run.collisions = e.collision_frames;
+  run.missing = e.missing_role_symbols;
+  run.plausible_s = r.plausible_seconds;
+  run.total_s = r.total_seconds;
+  run.library_s = outcome.seconds_library + outcome.seconds_index;
+  run.iterations = r.iterations;
+  for (const CharacterState& c : r.best.characters) {
+    run.frames = std::max(run.frames, c.total_frames);
+    run.instances += static_cast<uint32_t>(c.actions.size());
+  }
+  return run;
+}
+
+// Best energy at or before `t` on a (seconds, best) curve.
+double CurveAt(const std::vector<std::pair<double, double>>& curve, double t) {
+  double value = curve.empty() ? std::nan("") : curve.front().second;
+  for (const auto& [s, e] : curve) {
+    if (s > t) break;
+    value = e;
+  }
+  return value;
+}
+
+struct Series {
+  uint32_t chains = 1;
+  std::vector<std::pair<double, double>> curve;
+};
+
+std::string Fmt(const char* format, double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, v);
+  return buffer;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    if (ch == '&')
+      out += "&amp;";
+    else if (ch == '<')
+      out += "&lt;";
+    else if (ch == '>')
+      out += "&gt;";
+    else
+      out += ch;
+  }
+  return out;
+}
+
+// Log-scale line plot of best −log P against seconds, one step polyline per chain count.
+std::string ConvergenceSvg(const std::vector<Series>& series, const std::string& title,
+                           double time_limit) {
+  const double width = 760, height = 460, left = 80, right = 170, top = 50, bottom = 60;
+  const double plot_w = width - left - right, plot_h = height - top - bottom;
+  double lo = kInf, hi = 0, t_max = time_limit;
+  for (const Series& s : series) {
+    for (const auto& [t, e] : s.curve) {
+      const double v = std::max(e, 1e-3);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      t_max = std::max(t_max, t);
+    }
+  }
+  if (!(lo < kInf)) lo = 1, hi = 10;
+  const double y0 = std::floor(std::log10(lo)), y1 = std::max(y0 + 1, std::ceil(std::log10(hi)));
+  auto X = [&](double t) { return left + plot_w * t / t_max; };
+  auto Y = [&](double e) {
+    return top + plot_h * (1.0 - (std::log10(std::max(e, 1e-3)) - y0) / (y1 - y0));
+  };
+  std::string svg =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
+      "width=\"" +
+      Fmt("%.0f", width) + "\" height=\"" + Fmt("%.0f", height) + "\" viewBox=\"0 0 " +
+      Fmt("%.0f", width) + " " + Fmt("%.0f", height) +
+      "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
+      "fill=\"white\"/>\n";
+  svg += "<text x=\"" + Fmt("%.1f", left + plot_w / 2) +
+         "\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">" + Escape(title) + "</text>\n";
+  // Axes, ticks, grid.
+  svg += "<g stroke=\"black\" fill=\"none\"><rect x=\"" + Fmt("%.1f", left) + "\" y=\"" +
+         Fmt("%.1f", top) + "\" width=\"" + Fmt("%.1f", plot_w) + "\" height=\"" +
+         Fmt("%.1f", plot_h) + "\"/></g>\n";
+  const double step = t_max <= 3 ? 0.5 : t_max <= 12 ? 1 : t_max <= 30 ? 5 : 10;
+  for (double t = 0; t <= t_max + 1e-9; t += step) {
+    const double x = X(t);
+    svg += "<line x1=\"" + Fmt("%.1f", x) + "\" y1=\"" + Fmt("%.1f", top + plot_h) + "\" x2=\"" +
+           Fmt("%.1f", x) + "\" y2=\"" + Fmt("%.1f", top + plot_h + 5) +
+           "\" stroke=\"black\"/>\n<text x=\"" + Fmt("%.1f", x) + "\" y=\"" +
+           Fmt("%.1f", top + plot_h + 19) + "\" text-anchor=\"middle\">" +
+           Fmt(step < 1 ? "%.1f" : "%.0f", t) + "</text>\n";
+  }
+  for (double d = y0; d <= y1 + 1e-9; d += 1) {
+    for (int m = 1; m <= 9; ++m) {
+      const double e = m * std::pow(10.0, d);
+      if (std::log10(e) > y1 + 1e-9) break;
+      const double y = Y(e);
+      const bool major = m == 1;
+      svg += "<line x1=\"" + Fmt("%.1f", left - (major ? 6 : 3)) + "\" y1=\"" + Fmt("%.1f", y) +
+             "\" x2=\"" + Fmt("%.1f", major ? left + plot_w : left) + "\" y2=\"" + Fmt("%.1f", y) +
+             "\" stroke=\"" + (major ? "#ccc" : "black") + "\"/>\n";
+      if (major || m == 2 || m == 5) {
+        svg += "<text x=\"" + Fmt("%.1f", left - 9) + "\" y=\"" + Fmt("%.1f", y + 4) +
+               "\" text-anchor=\"end\">" + Fmt(d < 0 ? "%.3g" : "%.0f", e) + "</text>\n";
+      }
+    }
+  }
+  svg += "<text x=\"" + Fmt("%.1f", left + plot_w / 2) + "\" y=\"" + Fmt("%.1f", height - 15) +
+         "\" text-anchor=\"middle\">seconds (wall clock, incl. bootstrap)</text>\n";
+  svg += "<text transform=\"translate(22," + Fmt("%.1f", top + plot_h / 2) +
+         ") rotate(-90)\" text-anchor=\"middle\">best \xe2\x88\x92log P (log scale)</text>\n";
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  for (size_t i = 0; i < series.size(); ++i) {
+    const Series& s = series[i];
+    const char* colour = colours[i % 5];
+    std::string points;
+    double previous = kInf;
+    for (const auto& [t, e] : s.curve) {
+      if (previous < kInf && e == previous) continue;
+      if (previous < kInf) points += Fmt("%.1f", X(t)) + "," + Fmt("%.1f", Y(previous)) + " ";
+      points += Fmt("%.1f", X(t)) + "," + Fmt("%.1f", Y(e)) + " ";
+      previous = e;
+    }
+    if (!s.curve.empty())
+      points += Fmt("%.1f", X(s.curve.back().first)) + "," + Fmt("%.1f", Y(s.curve.back().second));
+    svg += "<polyline fill=\"none\" stroke=\"" + std::string(colour) +
+           "\" stroke-width=\"2\" points=\"" + points + "\"/>\n";
+    const double ly = top + 20 + 22 * static_cast<double>(i);
+    svg += "<line x1=\"" + Fmt("%.1f", left + plot_w + 15) + "\" y1=\"" + Fmt("%.1f", ly) +
+           "\" x2=\"" + Fmt("%.1f", left + plot_w + 45) + "\" y2=\"" + Fmt("%.1f", ly) +
+           "\" stroke=\"" + colour + "\" stroke-width=\"2\"/>\n<text x=\"" +
+           Fmt("%.1f", left + plot_w + 52) + "\" y=\"" + Fmt("%.1f", ly + 4) + "\">" +
+           std::to_string(s.chains) + (s.chains == 1 ? " chain" : " chains") + "</text>\n";
+  }
+  return svg + "</svg>\n";
+}
+
+std::string Cell(double v, const char* format) {
+  return std::isinf(v) || std::isnan(v) ? std::string("\xe2\x80\x94") : Fmt(format, v);
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"Synthesis benchmark (issue 6): time to a plausible scene beside Table 2"};
+  std::string db, diagrams_dir = std::string(MOGRA_BENCH_SOURCE_DIR) + "/examples/diagrams";
+  std::string svg_path =
+      (fs::path(SelfDirectory()).parent_path() / "synth_convergence.svg").string();
+  uint32_t seeds = 5, chains = 2;
+  double time_limit = 10.0;
+  bool quick = false, json = false;
+  app.add_option("--db", db, "An existing curated database (default: build one in a temp dir)");
+  app.add_option("--diagrams", diagrams_dir, "Directory of diagram files (*.json)");
+  app.add_option("--seeds", seeds, "Seeds per diagram")->check(CLI::Range(1u, 1000u));
+  auto* limit_option =
+      app.add_option("--time-limit", time_limit, "Seconds per run")->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--chains", chains, "Chains per run")->check(CLI::Range(1u, 64u));
+  app.add_flag("--quick", quick, "One diagram, one seed, a short time limit (smoke test)");
+  app.add_option("--svg", svg_path,
+                 "Convergence plot (default: synth_convergence.svg in the build dir)");
+  app.add_flag("--json", json, "Also print the results as JSON");
+  CLI11_PARSE(app, argc, argv);
+  if (quick) {
+    seeds = 1;
+    if (limit_option->count() == 0) time_limit = 2.0;
+  }
+
+  const std::string source = MOGRA_BENCH_SOURCE_DIR;
+  auto grammar = LoadGrammar(source + "/grammars/basketball.mg");
+  if (!grammar.ok()) {
+    std::fprintf(stderr, "bench: %s\n", grammar.error().message.c_str());
+    return 1;
+  }
+  std::vector<DiagramEntry> diagrams;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(diagrams_dir, ec)) {
+    if (entry.path().extension() != ".json") continue;
+    auto diagram = ReadDiagram(entry.path().string());
+    if (!diagram.ok()) {
+      std::fprintf(stderr, "bench: %s\n", diagram.error().message.c_str());
+      return 1;
+    }
+    auto problem = CompileDiagram(diagram.value(), grammar.value());
+    if (!problem.ok()) {
+      std::fprintf(stderr, "bench: %s: infeasible: %s\n", entry.path().c_str(),
+                   problem.error().message.c_str());
+      return 1;
+    }
+    DiagramEntry d;
+    d.path = entry.path().string();
+    d.name = diagram->name;
+    d.paper = PaperIndex(d.name);
+    d.problem = std::move(problem.value());
+    diagrams.push_back(std::move(d));
+  }
+  if (ec || diagrams.empty()) {
+    std::fprintf(stderr, "bench: no diagrams in '%s'\n", diagrams_dir.c_str());
+    return 1;
+  }
+  std::sort(diagrams.begin(), diagrams.end(), [](const DiagramEntry& a, const DiagramEntry& b) {
+    return a.paper != b.paper ? a.paper < b.paper : a.name < b.name;
+  });
+  if (quick) diagrams.resize(1);  // Pass and Shoot (the paper's first row) when present
+
+  fs::path temp;
+  if (db.empty()) {
+    const char* env = std::getenv("MOGRA_SAMPLES");
+    const std::string samples = env && *env ? env : source + "/../shared/mocap";
+    if (!fs::is_directory(samples)) {
+      std::fprintf(stderr, "bench: no sample corpus at '%s'\n", samples.c_str());
+      return 77;
+    }
+    temp = fs::temp_directory_path() / ("mogra-bench-synth-" + std::to_string(::getpid()));
+    fs::remove_all(temp);
+    fs::create_directories(temp);
+    db = (temp / "basketball.mogra").string();
+    const std::string command = "MOGRA=" + Quote(SelfDirectory() + "/mogra") +
+                                " MOGRA_SAMPLES=" + Quote(samples) + " bash " +
+                                Quote(source + "/scripts/build-library.sh") + " " + Quote(db) +
+                                " > " + Quote((temp / "build-library.log").string()) + " 2>&1";
+    std::fprintf(stderr, "bench: %s\n", command.c_str());
+    if (std::system(command.c_str()) != 0) {
+      std::fprintf(stderr, "bench: build-library.sh failed (log: %s)\n",
+                   (temp / "build-library.log").c_str());
+      return 1;
+    }
+  } else if (!fs::exists(db)) {
+    std::fprintf(stderr, "bench: no database at '%s'\n", db.c_str());
+    return 77;
+  }
+  auto library = Library::Open(db);
+  if (!library) {
+    std::fprintf(stderr, "bench: %s\n", library.error().message.c_str());
+    return 1;
+  }
+
+  std::printf(
+      "synthesis benchmark: %zu diagram(s) x %u seed(s), %u chain(s), time limit %.1f s, %u "
+      "hardware thread(s), load %s\n",
+      diagrams.size(), seeds, chains, time_limit, std::thread::hardware_concurrency(),
+      LoadAverage().c_str());
+  std::printf(
+      "each run stops at the first plausible scene (positions <= %.1f m, synchs <= %.0f frames, "
+      "no collision, no missing role symbol); -log P and errors are those of that run's scene "
+      "(sampler output, before post-processing)\n",
+      kPlausiblePositionM, kPlausibleSynchFrames);
+  nlohmann::json report;
+  report["time_limit_s"] = time_limit;
+  report["chains"] = chains;
+  report["seeds"] = seeds;
+  for (DiagramEntry& d : diagrams) {
+    for (uint32_t s = 1; s <= seeds; ++s) {
+      auto outcome = RunSynthesis(*library, grammar.value(), d.problem,
+                                  MakeOptions(s, chains, time_limit, true));
+      if (!outcome.ok()) {
+        std::fprintf(stderr, "bench: %s seed %u: %s\n", d.name.c_str(), s,
+                     outcome.error().message.c_str());
+        return 1;
+      }
+      const Run run = Summarise(outcome.value(), s);
+      d.runs.push_back(run);
+      std::fprintf(stderr,
+                   "  %-15s seed %u: -log P %8.3f  pos %.2f m  synch %s fr  coll %u  missing %u "
+                   " plausible %s  (%u iterations, %.2f s; library+index load %.2f s)\n",
+                   d.name.c_str(), s, run.energy, run.position_m,
+                   // A synch on a missing role symbol is reported as 1e9 frames by Errors().
+                   run.synch_frames >= 1e8 ? "unmatched" : Fmt("%.1f", run.synch_frames).c_str(),
+                   run.collisions, run.missing,
+                   run.plausible_s >= 0 ? Fmt("%.2f s", run.plausible_s).c_str() : "no",
+                   run.iterations, run.total_s, run.library_s);
+    }
+  }
+
+  std::printf("\n%-15s %7s | %-30s | %s\n", "", "", "paper Table 2 (8-core i7-4820K)",
+              ("ours: median over seeds (" + std::to_string(chains) + " chains, limit " +
+               Fmt("%.0f", time_limit) + " s)")
+                  .c_str());
+  std::printf("%-15s %7s | %5s %5s %6s %5s %5s | %5s %6s %8s %6s %6s %5s %9s %11s\n", "diagram",
+              "players", "chars", "inst", "frames", "out s", "in s", "inst", "frames", "-log P",
+              "pos m", "synch", "coll", "plausible", "t plaus s");
+  int plausible_diagrams = 0;
+  for (const DiagramEntry& d : diagrams) {
+    std::vector<double> inst, frames, energy, pos, synch, coll, t_plaus;
+    int plausible = 0;
+    for (const Run& r : d.runs) {
+      inst.push_back(r.instances);
+      frames.push_back(r.frames);
+      energy.push_back(r.energy);
+      pos.push_back(r.position_m);
+      synch.push_back(r.synch_frames);
+      coll.push_back(r.collisions);
+      t_plaus.push_back(r.plausible_s >= 0 ? r.plausible_s : kInf);
+      plausible += r.plausible_s >= 0;
+    }
+    plausible_diagrams += plausible == static_cast<int>(d.runs.size());
+    std::string paper = "    -     -      -     -     -";
+    if (d.paper < kPaperRows) {
+      const PaperRow& p = kPaper[d.paper];
+      char buffer[64];
+      std::snprintf(buffer, sizeof(buffer), "%5d %5d %6d %5d %5d", p.characters, p.instances,
+                    p.frames, p.outer_s, p.inner_s);
+      paper = buffer;
+    }
+    const std::string k = std::to_string(plausible) + "/" + std::to_string(d.runs.size());
+    std::printf("%-15s %7zu | %s | %5.0f %6.0f %8.2f %6.2f %6.1f %5.0f %9s %11s\n", d.name.c_str(),
+                d.problem.characters.size(), paper.c_str(), Median(inst), Median(frames),
+                Median(energy), Median(pos), Median(synch), Median(coll), k.c_str(),
+                Cell(Median(t_plaus), "%.2f").c_str());
+    nlohmann::json& j = report["diagrams"][d.name];
+    j["players"] = d.problem.characters.size();
+    if (d.paper < kPaperRows) {
+      const PaperRow& p = kPaper[d.paper];
+      j["paper"] = {{"characters", p.characters},
+                    {"instances", p.instances},
+                    {"frames", p.frames},
+                    {"outer_s", p.outer_s},
+                    {"inner_s", p.inner_s}};
+    }
+    for (const Run& r : d.runs) {
+      j["runs"].push_back({{"seed", r.seed},
+                           {"neg_log_p", r.energy},
+                           {"worst_position_m", r.position_m},
+                           {"worst_synch_frames", r.synch_frames},
+                           {"collision_frames", r.collisions},
+                           {"missing_role_symbols", r.missing},
+                           {"plausible_s", r.plausible_s >= 0 ? nlohmann::json(r.plausible_s)
+                                                              : nlohmann::json(nullptr)},
+                           {"frames", r.frames},
+                           {"instances", r.instances},
+                           {"iterations", r.iterations},
+                           {"seconds", r.total_s}});
+    }
+  }
+  std::printf(
+      "%d of %zu diagram(s) plausible on every seed within %.1f s (t plaus: median, a seed that "
+      "never got there counts as infinite; '\xe2\x80\x94' = median not reached)\n",
+      plausible_diagrams, diagrams.size(), time_limit);
+
+  // Convergence: the first diagram (Pass and Shoot) for the whole limit, 1, 2 and 4 chains.
+  const DiagramEntry& d = diagrams.front();
+  std::vector<Series> series;
+  std::printf("\nconvergence: %s, seed 1, %.1f s, no plausibility stop; best -log P at\n",
+              d.name.c_str(), time_limit);
+  std::vector<double> marks;
+  for (double f : {0.05, 0.1, 0.2, 0.5, 1.0}) marks.push_back(f * time_limit);
+  std::printf("%-8s", "chains");
+  for (double t : marks) std::printf(" %8s", Fmt("%.1f s", t).c_str());
+  std::printf(" %10s %8s %6s %6s %5s\n", "iterations", "final", "pos m", "synch", "coll");
+  for (uint32_t n : {1u, 2u, 4u}) {
+    auto outcome =
+        RunSynthesis(*library, grammar.value(), d.problem, MakeOptions(1, n, time_limit, false));
+    if (!outcome.ok()) {
+      std::fprintf(stderr, "bench: convergence %u chains: %s\n", n,
+                   outcome.error().message.c_str());
+      return 1;
+    }
+    const Run run = Summarise(outcome.value(), 1);
+    series.push_back({n, outcome->result.curve});
+    std::printf("%-8u", n);
+    for (double t : marks) std::printf(" %8.2f", CurveAt(series.back().curve, t));
+    std::printf(" %10u %8.2f %6.2f %6.1f %5u\n", run.iterations, run.energy, run.position_m,
+                run.synch_frames, run.collisions);
+    nlohmann::json& j = report["convergence"][std::to_string(n)];
+    j["iterations"] = run.iterations;
+    j["final_neg_log_p"] = run.energy;
+    for (double t : marks) j["at"].push_back({t, CurveAt(series.back().curve, t)});
+  }
+  const std::string svg = ConvergenceSvg(
+      series, "Convergence: " + d.name + " (best \xe2\x88\x92log P, seed 1)", time_limit);
+  if (Status s = WriteFileAtomically(svg_path, svg); !s.ok()) {
+    std::fprintf(stderr, "bench: %s\n", s.error().message.c_str());
+    return 1;
+  }
+  std::printf("wrote %s\n", svg_path.c_str());
+  if (json) std::printf("%s\n", report.dump(2).c_str());
+  if (!temp.empty()) fs::remove_all(temp, ec);
+  return 0;
+}
+
+}  // namespace
+}  // namespace mogra
+
+int main(int argc, char** argv) {
+  return mogra::Main(argc, argv);
+}
