@@ -14,7 +14,7 @@ CMAKE_FLAGS   ?=
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test test-asan bench format clean
+.PHONY: all deps test-deps configure build demo test test-asan bench format clean annotate
 
 all: build
 
@@ -51,6 +51,10 @@ test-asan:
 	  { cat $(ASAN_DIR).configure.log; exit 1; }
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
+
+# The annotator on the demo database (make demo first): http://127.0.0.1:8080/
+annotate: build
+	@$(BUILD_DIR)/bin/mogra --db demo.mogra annotate
 
 bench: build
 	@$(BUILD_DIR)/bin/mogra_bench_import --samples $(MOGRA_SAMPLES)

@@ -13,7 +13,8 @@ add_executable(mogra
   cmd_synth.cpp
   cmd_diagram.cpp
   cmd_index.cpp
+  cmd_annotate.cpp
 )
-target_link_libraries(mogra PRIVATE mogra_grammars mogra_db mogra_importers mogra_annotate mogra_synth CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(mogra PRIVATE mogra_grammars mogra_db mogra_importers mogra_annotate mogra_synth mogra_annotate_server CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The default grammar (DefaultGrammarPath) falls back to the source tree's grammars/.
 target_compile_definitions(mogra PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

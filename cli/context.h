@@ -38,5 +38,6 @@ void RegisterGrammarCommands(CLI::App& app, Context& context);  // grammar check
 void RegisterDiagramCommands(CLI::App& app, Context& context);  // diagram check
 void RegisterIndexCommands(CLI::App& app, Context& context);
 void RegisterSynthCommand(CLI::App& app, Context& context);  // synth    // index, transitions
+void RegisterAnnotateCommand(CLI::App& app, Context& context);  // annotate (web app)
 
 }  // namespace mogra::cli

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   RegisterGrammarCommands(app, context);
   RegisterSynthCommand(app, context);
   RegisterDiagramCommands(app, context);
+  RegisterAnnotateCommand(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -9,12 +9,14 @@ build_packages=(
   libglm-dev libflann-dev libopenexr-dev libtinygltf-dev libstb-dev libsqlite3-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev
   libssl-dev   # SHA-256 of source files and stored data (OpenSSL's libcrypto)
+  libcpp-httplib-dev  # the annotator's HTTP server (mogra annotate)
 )
 test_packages=(
   nodejs        # runs the Khronos glTF validator (npm gltf-validator)
   blender       # imports our .glb and .bvh exports headless: the independent check
   sqlite3       # CLI tests inspect the catalog with it
   python3-numpy # Blender's glTF importer needs it (not pulled in without recommends)
+  chromium      # the annotator's end-to-end tests (headless, driven by playwright-core)
 )
 
 packages=("${build_packages[@]}")

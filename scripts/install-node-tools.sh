@@ -1,5 +1,6 @@
 #!/bin/sh
-# Installs the Node tools the test suite uses (the Khronos glTF validator) into tools/node_modules.
+# Installs the Node tools the test suite uses (the Khronos glTF validator; playwright-core for the
+# annotator's Chromium tests; three.js, whose build annotate/web/vendor copies) into tools/node_modules.
 # Idempotent: does nothing when the installed tree already matches tools/package-lock.json.
 set -eu
 
@@ -14,6 +15,7 @@ fi
 # npm ci always wipes node_modules; skip it when npm's own record of the install matches the lock.
 marker="$tools/node_modules/.package-lock.json"
 if [ -f "$marker" ] && [ -d "$tools/node_modules/gltf-validator" ] &&
+   [ -d "$tools/node_modules/playwright-core" ] && [ -d "$tools/node_modules/three" ] &&
    [ "$marker" -nt "$tools/package-lock.json" ]; then
   echo "install-node-tools: tools/node_modules is up to date"
   exit 0

@@ -1,0 +1,9 @@
+#!/bin/sh
+# Refreshes vendor/ from the three.js pinned in tools/package-lock.json (npm ci --prefix tools
+# first). The vendored copies are committed so that building mogra needs no network or npm.
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+three="$here/../../tools/node_modules/three"
+cp "$three/build/three.module.min.js" "$here/vendor/three.module.min.js"
+cp "$three/examples/jsm/controls/OrbitControls.js" "$here/vendor/OrbitControls.js"
+echo "vendor/: three $(node -p "require('$three/package.json').version")"

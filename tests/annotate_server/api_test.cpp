@@ -1,0 +1,367 @@
+// Every endpoint of the annotator's API, the bad cases (400, 404, 409, 413, 416, 401) and static
+// files (no traversal), against a server on a free loopback port.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <httplib.h>
+#pragma GCC diagnostic pop
+
+#include "annotate/server/server.h"
+#include "db/clips.h"
+#include "db/import.h"
+#include "db/library.h"
+#include "tests/support/test_support.h"
+
+namespace mogra {
+namespace {
+
+using json = nlohmann::json;
+
+class ApiTest : public ::testing::Test {
+ protected:
+  void SetUp() override { Start(""); }
+  void TearDown() override { StopServer(); }
+
+  void Start(const std::string& token) {
+    db_ = (dir_ / "api.mogra").string();
+    if (!std::filesystem::exists(db_)) {
+      auto library = Library::Create(db_);
+      ASSERT_TRUE(library.ok()) << library.error().message;
+      test::WriteTextFile(dir_ / "a.bvh", test::TinyBvh(240));
+      test::WriteTextFile(dir_ / "b.bvh", test::TinyBvh(120));
+      ImportOptions options;
+      options.inputs = {(dir_ / "a.bvh").string(), (dir_ / "b.bvh").string()};
+      options.session = "s1";
+      options.jobs = 1;
+      auto report = ImportFiles(*library, options);
+      ASSERT_TRUE(report.ok());
+      ASSERT_EQ(report->imported, 2u);
+    }
+    AnnotateOptions options;
+    options.db_path = db_;
+    options.grammar_path = std::string(MOGRA_SOURCE_DIR) + "/grammars/basketball.mg";
+    options.port = 0;
+    options.token = token;
+    options.who = "tester";
+    options.max_body_bytes = 4096;
+    auto server = AnnotateServer::Create(options);
+    ASSERT_TRUE(server.ok()) << server.error().message;
+    server_ = std::move(*server);
+    thread_ = std::thread([this] { server_->Run(); });
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+    for (int i = 0; i < 200; ++i) {  // until it answers
+      if (client_->Get("/index.html")) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  void StopServer() {
+    if (!server_) return;
+    server_->Stop();
+    thread_.join();
+    server_.reset();
+  }
+
+  json Json(const httplib::Result& res) { return json::parse(res->body, nullptr, false); }
+  httplib::Result Post(const std::string& path, const json& body) {
+    return client_->Post(path.c_str(), body.dump(), "application/json");
+  }
+  httplib::Result Patch(const std::string& path, const json& body) {
+    return client_->Patch(path.c_str(), body.dump(), "application/json");
+  }
+  json NewClip(int first, int end, const std::string& symbol = "walk", int64_t take = 1) {
+    auto res =
+        Post("/api/clips", {{"take", take}, {"first", first}, {"end", end}, {"symbol", symbol}});
+    EXPECT_TRUE(res);
+    EXPECT_EQ(res->status, 201) << res->body;
+    return Json(res);
+  }
+
+  test::TempDir dir_;
+  std::string db_;
+  std::unique_ptr<AnnotateServer> server_;
+  std::thread thread_;
+  std::unique_ptr<httplib::Client> client_;
+};
+
+TEST_F(ApiTest, InfoListsTheGrammarsTerminals) {
+  auto res = client_->Get("/api/info");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  json info = Json(res);
+  ASSERT_TRUE(info["terminals"].is_array());
+  EXPECT_NE(std::find(info["terminals"].begin(), info["terminals"].end(), "pass"),
+            info["terminals"].end());
+  EXPECT_TRUE(info["requirements"].contains("pass"));
+}
+
+TEST_F(ApiTest, TakesAndSkeleton) {
+  auto res = client_->Get("/api/takes");
+  ASSERT_TRUE(res);
+  json takes = Json(res);
+  ASSERT_EQ(takes.size(), 2u);
+  EXPECT_EQ(takes[0]["frames"], 240);
+  EXPECT_EQ(takes[0]["session"], "s1");
+  EXPECT_EQ(Json(client_->Get("/api/takes/1"))["id"], 1);
+  auto missing = client_->Get("/api/takes/999");
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_TRUE(Json(missing)["error"].is_string());
+  json skeleton = Json(client_->Get("/api/takes/1/skeleton"));
+  EXPECT_EQ(skeleton["joints"].size(), 9u);
+  EXPECT_EQ(skeleton["joints"][0]["parent"], -1);
+  EXPECT_EQ(client_->Get("/api/takes/999/skeleton")->status, 404);
+}
+
+TEST_F(ApiTest, FramesWholeQueryAndRange) {
+  auto all = client_->Get("/api/takes/1/frames");
+  ASSERT_TRUE(all);
+  EXPECT_EQ(all->status, 200);
+  const size_t frame_bytes = 9 * 3 * 4;
+  ASSERT_EQ(all->body.size(), 240 * frame_bytes);
+  EXPECT_EQ(all->get_header_value("X-Mogra-Floats-Per-Frame"), "27");
+  EXPECT_EQ(all->get_header_value("Accept-Ranges"), "bytes");
+  EXPECT_NE(all->get_header_value("X-Mogra-Frame-Time"), "");
+
+  auto part = client_->Get("/api/takes/1/frames?first=10&end=20");
+  ASSERT_TRUE(part);
+  EXPECT_EQ(part->status, 200);
+  EXPECT_EQ(part->get_header_value("X-Mogra-First"), "10");
+  EXPECT_EQ(part->get_header_value("X-Mogra-Frames"), "10");
+  EXPECT_EQ(part->body, all->body.substr(10 * frame_bytes, 10 * frame_bytes));
+
+  // A byte range that starts and ends inside frames.
+  auto range = client_->Get("/api/takes/1/frames", {{"Range", "bytes=1000-5001"}});
+  ASSERT_TRUE(range);
+  EXPECT_EQ(range->status, 206);
+  EXPECT_EQ(range->get_header_value("Content-Range"),
+            "bytes 1000-5001/" + std::to_string(240 * frame_bytes));
+  EXPECT_EQ(range->body, all->body.substr(1000, 4002));
+
+  auto channels = client_->Get("/api/takes/1/frames?kind=channels&first=0&end=2");
+  EXPECT_EQ(channels->body.size(), 2u * 30 * 4);
+
+  EXPECT_EQ(client_->Get("/api/takes/1/frames?first=300")->status, 400);
+  EXPECT_EQ(client_->Get("/api/takes/1/frames?first=20&end=10")->status, 400);
+  EXPECT_EQ(client_->Get("/api/takes/1/frames?first=abc")->status, 400);
+  EXPECT_EQ(client_->Get("/api/takes/1/frames?kind=bones")->status, 400);
+  EXPECT_EQ(client_->Get("/api/takes/999/frames")->status, 404);
+  auto suffix = client_->Get("/api/takes/1/frames", {{"Range", "bytes=-100"}});
+  ASSERT_TRUE(suffix);
+  EXPECT_EQ(suffix->status, 206);
+  EXPECT_EQ(suffix->body, all->body.substr(all->body.size() - 100));
+  auto open_ended = client_->Get("/api/takes/1/frames", {{"Range", "bytes=6400-"}});
+  ASSERT_TRUE(open_ended);
+  EXPECT_EQ(open_ended->body, all->body.substr(6400));
+  for (const char* bad : {"bytes=0-99999999", "bytes=5-1", "bytes=0-1,4-5", "frames=0-1"}) {
+    auto res = client_->Get("/api/takes/1/frames", {{"Range", bad}});
+    ASSERT_TRUE(res) << bad;
+    EXPECT_EQ(res->status, 416) << bad;
+  }
+  auto unsatisfiable = client_->Get("/api/takes/1/frames", {{"Range", "bytes=999999-1000000"}});
+  ASSERT_TRUE(unsatisfiable);
+  EXPECT_EQ(unsatisfiable->status, 416);
+}
+
+TEST_F(ApiTest, CreateClipAndBadRequests) {
+  json clip = NewClip(0, 60);
+  EXPECT_EQ(clip["symbol"], "walk");
+  EXPECT_EQ(clip["status"], "proposed");
+  EXPECT_EQ(clip["row_version"], 1);
+  EXPECT_EQ(clip["origin"], "annotator");
+
+  auto bad_json = client_->Post("/api/clips", "{not json", "application/json");
+  EXPECT_EQ(bad_json->status, 400);
+  EXPECT_EQ(Json(bad_json)["error"], "request body is not valid JSON");
+  auto array = client_->Post("/api/clips", "[1]", "application/json");
+  EXPECT_EQ(array->status, 400);
+  auto missing = Post("/api/clips", {{"take", 1}, {"first", 0}, {"symbol", "walk"}});
+  EXPECT_EQ(missing->status, 400);
+  EXPECT_EQ(Json(missing)["error"], "missing field 'end'");
+  auto wrong_type =
+      Post("/api/clips", {{"take", 1}, {"first", "0"}, {"end", 5}, {"symbol", "walk"}});
+  EXPECT_EQ(Json(wrong_type)["error"], "field 'first' must be an integer");
+  auto empty = Post("/api/clips", {{"take", 1}, {"first", 5}, {"end", 5}, {"symbol", "walk"}});
+  EXPECT_EQ(Json(empty)["error"], "end must be greater than first");
+  auto negative = Post("/api/clips", {{"take", 1}, {"first", -1}, {"end", 5}, {"symbol", "walk"}});
+  EXPECT_EQ(negative->status, 400);
+  auto no_take = Post("/api/clips", {{"take", 77}, {"first", 0}, {"end", 5}, {"symbol", "walk"}});
+  EXPECT_GE(no_take->status, 400);
+  EXPECT_LT(no_take->status, 500);
+  auto past_end =
+      Post("/api/clips", {{"take", 1}, {"first", 0}, {"end", 5000}, {"symbol", "walk"}});
+  EXPECT_EQ(past_end->status, 400) << past_end->body;
+
+  auto oversize = client_->Post("/api/clips", std::string(10000, ' '), "application/json");
+  ASSERT_TRUE(oversize);
+  EXPECT_EQ(oversize->status, 413);
+
+  json listed = Json(client_->Get("/api/takes/1/clips"));
+  ASSERT_EQ(listed.size(), 1u);
+  EXPECT_EQ(Json(client_->Get("/api/clips?take=1")).size(), 1u);
+  EXPECT_EQ(Json(client_->Get("/api/clips?session=s1")).size(), 1u);
+  EXPECT_EQ(Json(client_->Get("/api/clips?session=other")).size(), 0u);
+  EXPECT_EQ(client_->Get("/api/clips?take=x")->status, 400);
+  json one = Json(client_->Get("/api/clips/" + std::to_string(clip["id"].get<int64_t>())));
+  EXPECT_TRUE(one["events"].is_array());
+  EXPECT_EQ(client_->Get("/api/clips/999")->status, 404);
+}
+
+TEST_F(ApiTest, StaleEditsAre409WithTheCurrentState) {
+  json clip = NewClip(0, 60);
+  const std::string path = "/api/clips/" + std::to_string(clip["id"].get<int64_t>());
+  auto first = Patch(path, {{"row_version", 1}, {"symbol", "run"}});
+  ASSERT_EQ(first->status, 200) << first->body;
+  EXPECT_EQ(Json(first)["row_version"], 2);
+  auto stale = Patch(path, {{"row_version", 1}, {"symbol", "dribble"}});
+  ASSERT_EQ(stale->status, 409) << stale->body;
+  json body = Json(stale);
+  EXPECT_EQ(body["current"]["symbol"], "run");
+  EXPECT_EQ(body["current"]["row_version"], 2);
+  EXPECT_EQ(Json(client_->Get(path.c_str()))["symbol"], "run");  // nothing lost
+
+  EXPECT_EQ(Patch(path, {{"symbol", "run"}})->status, 400);                 // no version
+  EXPECT_EQ(Patch(path, {{"row_version", 2}})->status, 400);                // nothing to change
+  EXPECT_EQ(Patch(path, {{"row_version", 2}, {"first", 3}})->status, 400);  // half a trim
+  EXPECT_EQ(Patch("/api/clips/999", {{"row_version", 1}, {"symbol", "run"}})->status, 404);
+
+  auto trimmed = Patch(path, {{"row_version", 2}, {"first", 5}, {"end", 50}});
+  ASSERT_EQ(trimmed->status, 200) << trimmed->body;
+  EXPECT_EQ(Json(trimmed)["first"], 5);
+  EXPECT_EQ(Post(path + "/confirm", {{"row_version", 2}})->status, 409);
+  auto confirmed = Post(path + "/confirm", {{"row_version", 3}});
+  ASSERT_EQ(confirmed->status, 200) << confirmed->body;
+  EXPECT_EQ(Json(confirmed)["status"], "confirmed");
+
+  EXPECT_EQ(client_->Delete((path + "?row_version=1").c_str())->status, 409);
+  EXPECT_EQ(client_->Delete(path.c_str())->status, 400);
+  EXPECT_EQ(client_->Delete((path + "?row_version=4").c_str())->status, 200);
+  EXPECT_EQ(client_->Get(path.c_str())->status, 404);
+  auto gone = Patch(path, {{"row_version", 4}, {"symbol", "walk"}});
+  EXPECT_EQ(gone->status, 404);
+
+  auto undo = client_->Post("/api/undo", "", "application/json");
+  ASSERT_EQ(undo->status, 200) << undo->body;
+  EXPECT_EQ(client_->Get(path.c_str())->status, 200);  // back
+}
+
+TEST_F(ApiTest, SplitMergeAndDelete) {
+  json clip = NewClip(0, 100);
+  const int64_t id = clip["id"];
+  const std::string path = "/api/clips/" + std::to_string(id);
+  EXPECT_EQ(Post(path + "/split", {{"row_version", 1}, {"frame", 500}})->status, 400);
+  EXPECT_EQ(Post(path + "/split", {{"row_version", 9}, {"frame", 40}})->status, 409);
+  auto split = Post(path + "/split", {{"row_version", 1}, {"frame", 40}});
+  ASSERT_EQ(split->status, 201) << split->body;
+  json halves = Json(split);
+  EXPECT_EQ(halves["kept"]["end"], 40);
+  EXPECT_EQ(halves["added"]["first"], 40);
+  const int64_t b = halves["added"]["id"];
+  auto stale =
+      Post("/api/clips/merge", {{"a", id}, {"b", b}, {"row_version_a", 1}, {"row_version_b", 1}});
+  EXPECT_EQ(stale->status, 409);
+  EXPECT_TRUE(Json(stale)["current"].is_object());
+  auto merged = Post("/api/clips/merge", {{"a", id},
+                                          {"b", b},
+                                          {"row_version_a", halves["kept"]["row_version"]},
+                                          {"row_version_b", halves["added"]["row_version"]}});
+  ASSERT_EQ(merged->status, 200) << merged->body;
+  EXPECT_EQ(Json(merged)["end"], 100);
+  EXPECT_EQ(Post("/api/clips/merge", {{"a", id}})->status, 400);
+  EXPECT_EQ(Json(client_->Get("/api/takes/1/clips")).size(), 1u);
+}
+
+TEST_F(ApiTest, EventsRelationsValidationProposals) {
+  auto event = Post("/api/events", {{"take", 1}, {"frame", 30}, {"kind", "release"}});
+  ASSERT_EQ(event->status, 201) << event->body;
+  EXPECT_EQ(Json(event)["frame"], 30);
+  EXPECT_EQ(Post("/api/events", {{"take", 1}, {"frame", 999}, {"kind", "release"}})->status, 400);
+  EXPECT_EQ(Post("/api/events", {{"take", 1}, {"frame", 3}})->status, 400);
+  EXPECT_EQ(Post("/api/events", {{"take", 42}, {"frame", 3}, {"kind", "x"}})->status, 404);
+  EXPECT_EQ(Json(client_->Get("/api/takes/1/events")).size(), 1u);
+
+  json a = NewClip(0, 60, "pass", 1);
+  json b = NewClip(0, 60, "catch", 2);  // another take of the same session
+  auto relation = Post("/api/relations", {{"a", a["id"]}, {"b", b["id"]}, {"kind", "pass->catch"}});
+  ASSERT_EQ(relation->status, 201) << relation->body;
+  json r = Json(relation);
+  EXPECT_EQ(r["frame_a"], 30);  // A's release event
+  EXPECT_TRUE(r["rel_x"].is_number());
+  EXPECT_EQ(Post("/api/relations", {{"a", a["id"]}, {"b", a["id"]}, {"kind", "x"}})->status, 400);
+  EXPECT_EQ(Post("/api/relations", {{"a", a["id"]}, {"b", 999}, {"kind", "x"}})->status, 404);
+  EXPECT_EQ(Json(client_->Get(
+                ("/api/clips/" + std::to_string(a["id"].get<int64_t>())).c_str()))["relations"]
+                .size(),
+            1u);
+
+  // Validation of confirmed clips: an unknown-looking string fails and names its clip.
+  json v0 = Json(client_->Get("/api/takes/1/validation"));
+  EXPECT_TRUE(v0["actions"].empty());
+  EXPECT_FALSE(v0["suggestions"].empty());
+  ASSERT_EQ(Post("/api/clips/" + std::to_string(a["id"].get<int64_t>()) + "/confirm",
+                 {{"row_version", 1}})
+                ->status,
+            200);
+  json v1 = Json(client_->Get("/api/takes/1/validation"));
+  EXPECT_EQ(v1["actions"], json::array({"pass"}));
+  EXPECT_TRUE(v1["message"].is_string());
+  EXPECT_EQ(client_->Get("/api/takes/77/validation")->status, 404);
+
+  // Proposals, most confident first.
+  Post("/api/clips",
+       {{"take", 1}, {"first", 100}, {"end", 120}, {"symbol", "walk"}, {"confidence", 0.2}});
+  Post("/api/clips",
+       {{"take", 1}, {"first", 130}, {"end", 150}, {"symbol", "run"}, {"confidence", 0.9}});
+  EXPECT_EQ(Post("/api/clips",
+                 {{"take", 1}, {"first", 160}, {"end", 170}, {"symbol", "run"}, {"confidence", 2}})
+                ->status,
+            400);
+  json proposals = Json(client_->Get("/api/proposals?take=1"));
+  ASSERT_GE(proposals.size(), 2u);
+  EXPECT_EQ(proposals[0]["confidence"], 0.9);
+}
+
+TEST_F(ApiTest, StaticFilesOnlyFromTheEmbeddedSet) {
+  auto index = client_->Get("/");
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  EXPECT_NE(index->body.find("mogra annotator"), std::string::npos);
+  EXPECT_EQ(client_->Get("/app.js")->get_header_value("Content-Type"),
+            "text/javascript; charset=utf-8");
+  EXPECT_EQ(client_->Get("/vendor/three.module.min.js")->status, 200);
+  for (const char* path :
+       {"/../CMakeLists.txt", "/%2e%2e/%2e%2e/etc/passwd", "/vendor/../../README.md",
+        "//etc/passwd", "/nope.html", "/api/nothing"}) {
+    auto res = client_->Get(path);
+    ASSERT_TRUE(res) << path;
+    EXPECT_EQ(res->status, 404) << path;
+    EXPECT_EQ(res->body.find("root:"), std::string::npos);
+  }
+}
+
+TEST_F(ApiTest, TokenRequiredWhenSet) {
+  StopServer();
+  Start("s3cret-token");
+  EXPECT_EQ(client_->Get("/api/info")->status, 401);
+  EXPECT_EQ(client_->Get("/api/info", {{"Authorization", "Bearer wrong"}})->status, 401);
+  EXPECT_EQ(client_->Get("/api/info", {{"Authorization", "Bearer s3cret-token"}})->status, 200);
+  EXPECT_EQ(client_->Get("/api/info?token=s3cret-token")->status, 200);
+  EXPECT_EQ(client_->Post("/api/undo", "", "application/json")->status, 401);
+  EXPECT_EQ(client_->Get("/")->status, 200);  // the page itself carries no data
+}
+
+TEST_F(ApiTest, StopKeepsCommittedEdits) {
+  json clip = NewClip(10, 20);
+  StopServer();
+  auto library = Library::Open(db_);
+  ASSERT_TRUE(library.ok());
+  auto stored = ClipStore(*library, "x").Get(clip["id"]);
+  ASSERT_TRUE(stored.ok());
+  EXPECT_EQ(stored->first, 10u);
+}
+
+}  // namespace
+}  // namespace mogra
