@@ -316,6 +316,7 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
     if (!tree.ok())
       return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": " + tree.error().message);
     std::vector<int32_t> match;
+    std::vector<uint8_t> extra_flags;
     auto score = [&](const ParseTree& t, uint32_t& lcs_out) {
       const std::vector<SymbolId> leaves = t.Leaves();
       lcs_out = MatchRole(grammar, leaves, p.role, match);
@@ -323,10 +324,9 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
       for (int32_t m : match) {
         if (m >= 0) matched[static_cast<size_t>(m)] = 1;
       }
+      evaluator.MarkExtraActions(leaves, matched, extra_flags);
       double extra = 0.0;
-      for (size_t i = 0; i < leaves.size(); ++i) {
-        if (!matched[i] && !evaluator.IsFree(leaves[i])) extra += evaluator.weights().extra_action;
-      }
+      for (uint8_t flag : extra_flags) extra += flag * evaluator.weights().extra_action;
       return (role - lcs_out) / evaluator.weights().w_user + extra + 0.5 * leaves.size();
     };
     uint32_t lcs = 0;

@@ -73,6 +73,24 @@ std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::strin
 
 }  // namespace
 
+void SceneEvaluator::MarkExtraActions(std::span<const SymbolId> actions,
+                                      std::span<const uint8_t> matched,
+                                      std::vector<uint8_t>& extra) const {
+  // Right to left: an unmatched action that repeats the matched action after it ("dribble
+  // dribble dribble" for the role's dribble: the star the role string drops) is not extra.
+  extra.assign(actions.size(), 0);
+  SymbolId repeating = kNoSymbol;
+  for (size_t a = actions.size(); a-- > 0;) {
+    if (a < matched.size() && matched[a]) {
+      repeating = actions[a];
+      continue;
+    }
+    if (actions[a] == repeating || free_symbol_[actions[a]]) continue;
+    repeating = kNoSymbol;
+    extra[a] = 1;
+  }
+}
+
 float StartHeading(const CharacterProblem& p) {
   if (p.heading_fixed) return p.start_heading;
   const ActionConstraint* first = nullptr;
@@ -139,33 +157,67 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
   CharacterState& s = scene.characters[c];
   const CharacterProblem& p = problem_.characters[c];
   const size_t n = s.clips.size();
-  s.placement.resize(n);
-  s.start_frame.resize(n);
-  glm::vec2 position = p.start_position;
-  float heading = StartHeading(p);
-  uint32_t frame = 0;
-  for (size_t a = 0; a < n; ++a) {
-    const uint32_t clip = s.clips[a];
-    s.placement[a] = PlaceClip(tracks_, clip, position, heading);
-    s.start_frame[a] = frame;
-    const uint32_t frames = library_.clips[clip].frames;
-    const uint32_t end = tracks_.offset[clip] + frames;
-    position = s.placement[a].Apply(tracks_.position[end]);
-    heading = s.placement[a].ApplyHeading(tracks_.heading[end]);
-    frame += frames;
-  }
-  s.total_frames = frame;
   if (match_role) {
     s.lcs = Lcs(s.actions, RoleIds(grammar_, p.role), s.role_match);
     s.leaf_nodes.clear();
     for (uint32_t node = 0; node < s.tree.nodes.size(); ++node) {
       if (s.tree.nodes[node].production < 0) s.leaf_nodes.push_back(node);
     }
-    s.matched.assign(s.actions.size(), 0);
+    s.matched.assign(n, 0);
     for (int32_t m : s.role_match) {
       if (m >= 0) s.matched[static_cast<size_t>(m)] = 1;
     }
+    // The target each action steers towards: the next path end (a positional constraint at
+    // the end of a matched action at or after it).
+    s.steer_target.assign(n, -1);
+    for (size_t k = 0; k < p.constraints.size(); ++k) {
+      const ActionConstraint& constraint = p.constraints[k];
+      if (constraint.kind != ActionConstraint::Kind::kPosition || constraint.at_start ||
+          constraint.role_index >= s.role_match.size() || s.role_match[constraint.role_index] < 0) {
+        continue;
+      }
+      const size_t m = static_cast<size_t>(s.role_match[constraint.role_index]);
+      for (size_t a = m + 1; a-- > 0;) {
+        if (s.steer_target[a] >= 0 &&
+            static_cast<size_t>(
+                s.role_match[p.constraints[static_cast<size_t>(s.steer_target[a])].role_index]) <=
+                m)
+          break;
+        if (s.steer_target[a] < 0) s.steer_target[a] = static_cast<int32_t>(k);
+      }
+    }
   }
+  s.placement.resize(n);
+  s.start_frame.resize(n);
+  glm::vec2 position = p.start_position;
+  float heading = StartHeading(p);
+  const float max_turn = weights_.steer_degrees * 0.0174532925f;
+  uint32_t frame = 0;
+  for (size_t a = 0; a < n; ++a) {
+    const uint32_t clip = s.clips[a];
+    const uint32_t first = tracks_.offset[clip];
+    const uint32_t frames = library_.clips[clip].frames;
+    const uint32_t end = first + frames;
+    // Steering: turn the clip (by at most max_turn) so that its own displacement points at the
+    // next path end. Clips that barely move (catch, idle) are not turned.
+    if (max_turn > 0.0f && a < s.steer_target.size() && s.steer_target[a] >= 0) {
+      const glm::vec2 local =
+          RotatePlanar(tracks_.position[end] - tracks_.position[first], -tracks_.heading[first]);
+      const glm::vec2 to_target =
+          p.constraints[static_cast<size_t>(s.steer_target[a])].point - position;
+      if (Length(local.x, local.y) > 0.2f && Length(to_target.x, to_target.y) > 0.1f) {
+        float turn = std::atan2(to_target.x, to_target.y) - std::atan2(local.x, local.y) - heading;
+        turn = std::remainder(turn, 6.28318531f);
+        heading += std::clamp(turn, -max_turn, max_turn);
+      }
+    }
+    s.placement[a] = PlaceClip(tracks_, clip, position, heading);
+    s.start_frame[a] = frame;
+    position = s.placement[a].Apply(tracks_.position[end]);
+    heading = s.placement[a].ApplyHeading(tracks_.heading[end]);
+    frame += frames;
+  }
+  s.total_frames = frame;
 }
 
 glm::vec2 SceneEvaluator::PositionAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
@@ -342,8 +394,9 @@ void SceneEvaluator::OwnTerms(const Scene& scene, uint32_t c) {
   std::vector<double>& errors = own_errors_[c];
   errors.assign(s.clips.size(), 0.0);
   t.user = (p.role.size() - s.lcs) / weights_.w_user;
+  MarkExtraActions(s.actions, s.matched, scratch_extra_);
   for (uint32_t a = 0; a < s.clips.size(); ++a) {
-    if (a < s.matched.size() && !s.matched[a] && !free_symbol_[s.actions[a]]) {
+    if (a < scratch_extra_.size() && scratch_extra_[a]) {
       t.extra += weights_.extra_action;
       errors[a] += weights_.extra_action;
     }

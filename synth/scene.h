@@ -19,7 +19,8 @@
 //   g_smooth     Σ transition cost (synth/transition_cost.h) over consecutive clips
 //   g_collision  Σ over sampled frames and character pairs of the overlap of their cylinders, m
 //   g_effort     total seconds of motion
-//   g_extra      actions that match no role symbol and are not free moves (an extension: the
+//   g_extra      actions that match no role symbol, are not free moves and do not repeat the
+//                role action after them (an extension: the
 //                paper's g_user only counts missing symbols, so nothing stopped an extra shot)
 // Grammar rules come from the terminals' annotations (rules on a marked occurrence only where
 // the tree used that occurrence); the grammar's synch rules are not evaluated here because the
@@ -41,18 +42,21 @@ namespace mogra {
 
 // Every weight of −log P in one place (docs/synthesis.md explains how to tune them).
 struct SynthesisWeights {
-  float w_user = 0.01f;           // w1: g_user / w1: 100 per missing role symbol (X keeps X̂)
-  float w_smooth = 10.0f;         // w2: transition cost units
-  float w_collision = 0.02f;      // w3: metres of overlap summed over sampled frames
-  float w_effort = 1.0f;          // w4: seconds
-  float position = 4.0f;          // c_k of f_pos, per metre
-  float direction = 1.0f;         // c_k of f_dir, per radian
-  float distance = 2.0f;          // c_k of f_dist, per metre outside the band
-  float line = 2.0f;              // c_k of f_line, per metre
-  float synch = 0.5f;             // c_k of f_synch, per frame
-  float ball_speed = 7.0f;        // m/s along the ground, for pass flight times
-  float collision_radius = 0.3f;  // m, per character cylinder
-  uint32_t collision_step = 2;    // frames between collision samples
+  float w_user = 0.01f;       // w1: g_user / w1: 100 per missing role symbol (X keeps X̂)
+  float w_smooth = 10.0f;     // w2: transition cost units
+  float w_collision = 0.02f;  // w3: metres of overlap summed over sampled frames
+  float w_effort = 1.0f;      // w4: seconds
+  float position = 10.0f;     // c_k of f_pos, per metre
+  float direction = 1.0f;     // c_k of f_dir, per radian
+  float distance = 2.0f;      // c_k of f_dist, per metre outside the band
+  float line = 2.0f;          // c_k of f_line, per metre
+  float synch = 1.0f;         // c_k of f_synch, per frame
+  float ball_speed = 7.0f;    // m/s along the ground, for pass flight times
+  // Splicing may turn each clip by up to this many degrees towards the character's next path end
+  // (a curved run from straight clips; 0 disables). Post-processing removes what remains.
+  float steer_degrees = 25.0f;
+  float collision_radius = 0.22f;  // m, per character cylinder
+  uint32_t collision_step = 2;     // frames between collision samples
   // g_extra: each action of X that matches no role symbol costs `extra_action`, except these
   // (moving about, guarding): an unplanned catch, pass or shot would need a second ball.
   float extra_action = 5.0f;
@@ -67,9 +71,10 @@ struct CharacterState {
   std::vector<PlanarTransform> placement;  // per action
   std::vector<uint32_t> start_frame;       // per action, scene frame of its frame 0
   uint32_t total_frames = 0;
-  std::vector<int32_t> role_match;   // per X̂ element: the matched action, or -1
-  std::vector<uint8_t> matched;      // per action: matched by an X̂ element
-  std::vector<uint32_t> leaf_nodes;  // per action: its leaf in the tree
+  std::vector<int32_t> role_match;    // per X̂ element: the matched action, or -1
+  std::vector<uint8_t> matched;       // per action: matched by an X̂ element
+  std::vector<uint32_t> leaf_nodes;   // per action: its leaf in the tree
+  std::vector<int32_t> steer_target;  // per action: the constraint it steers towards, or -1
   uint32_t lcs = 0;
 };
 
@@ -128,6 +133,10 @@ class SceneEvaluator {
   const SynthesisWeights& weights() const { return weights_; }
   // Whether unmatched occurrences of `terminal` are free (SynthesisWeights::free_symbols).
   bool IsFree(SymbolId terminal) const { return free_symbol_[terminal] != 0; }
+  // extra[a] = 1 for each action that g_extra charges: unmatched, not a free move, and not a
+  // repeat of the matched action that follows it.
+  void MarkExtraActions(std::span<const SymbolId> actions, std::span<const uint8_t> matched,
+                        std::vector<uint8_t>& extra) const;
   // Index row of a library clip, or -1.
   int32_t Row(uint32_t clip) const { return rows_[clip]; }
   double SeamCost(uint32_t clip_a, uint32_t clip_b) const;
@@ -156,6 +165,7 @@ class SceneEvaluator {
   EnergyTerms Sum(std::vector<std::vector<double>>& errors) const;
 
   std::vector<std::vector<uint32_t>> readers_;
+  std::vector<uint8_t> scratch_extra_;
   std::vector<std::vector<double>> scratch_errors_;
   // The cache of the last evaluation, and its copy before the last EvaluateChanged.
   std::vector<CharacterTerms> own_, backup_own_;
