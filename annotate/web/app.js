@@ -72,16 +72,40 @@ function symbolColor(symbol) {
 
 // ---------- viewer ----------
 const viewerEl = $('viewer');
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-renderer.setPixelRatio(window.devicePixelRatio);
-viewerEl.appendChild(renderer.domElement);
+// Without WebGL the timeline and the editing still work; the viewer says why it is empty.
+let renderer = null;
+try {
+  renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(window.devicePixelRatio);
+  viewerEl.appendChild(renderer.domElement);
+} catch (err) {
+  viewerEl.insertAdjacentHTML('beforeend', `<p style="padding:2em">No WebGL in this browser (${err.message}): the 3D view is off.</p>`);
+}
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0x202329);
 const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 500);
 camera.position.set(3, 2, 4);
-const controls = new OrbitControls(camera, renderer.domElement);
+const controls = new OrbitControls(camera, renderer ? renderer.domElement : viewerEl);
+S.camera = camera;
+S.controls = controls;
 controls.target.set(0, 1, 0);
-scene.add(new THREE.GridHelper(60, 60, 0x666666, 0x3a3a3a));
+// The ground grid as 1 m segments: software rasterisers (headless Chromium, SwiftShader) drop
+// long lines that cross the camera plane, so GridHelper's 60 m lines vanish near the camera.
+{
+  const n = 30, v = [], c = [];
+  const minor = new THREE.Color(0x4a505c), major = new THREE.Color(0x8a8f99);
+  for (let i = -n; i <= n; ++i) {
+    for (let j = -n; j < n; ++j) {
+      v.push(i, 0, j, i, 0, j + 1, j, 0, i, j + 1, 0, i);
+      const col = i === 0 ? major : minor;
+      for (let k = 0; k < 4; ++k) c.push(col.r, col.g, col.b);
+    }
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(v, 3));
+  g.setAttribute('color', new THREE.Float32BufferAttribute(c, 3));
+  scene.add(new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true })));
+}
 scene.add(new THREE.AxesHelper(0.5));
 let bones = null, joints = null;
 const footMarkers = [0, 1].map(() => {
@@ -93,7 +117,7 @@ eventMarker.rotation.x = Math.PI / 2; eventMarker.visible = false; scene.add(eve
 
 function resize() {
   const w = viewerEl.clientWidth, h = viewerEl.clientHeight;
-  renderer.setSize(w, h);
+  if (renderer) renderer.setSize(w, h);
   camera.aspect = w / Math.max(h, 1);
   camera.updateProjectionMatrix();
   const tl = $('timeline');
@@ -101,11 +125,14 @@ function resize() {
   tl.height = tl.clientHeight * window.devicePixelRatio;
 }
 window.addEventListener('resize', resize);
+new ResizeObserver(() => resize()).observe(viewerEl);
 
 function buildSkeleton() {
   if (bones) { scene.remove(bones); scene.remove(joints); }
   const J = S.skeleton.joints.length;
-  const pairs = S.skeleton.joints.map((j, i) => [i, j.parent]).filter(([, p]) => p >= 0);
+  // Bones child → parent; not above the pelvis (Bandai Namco's joint_Root stays at the origin).
+  const pelvis = S.skeleton.feet ? S.skeleton.feet.pelvis : 0;
+  const pairs = S.skeleton.joints.map((j, i) => [i, j.parent]).filter(([i, p]) => p >= 0 && !(i <= pelvis && p < pelvis));
   const bg = new THREE.BufferGeometry();
   bg.setAttribute('position', new THREE.BufferAttribute(new Float32Array(pairs.length * 6), 3));
   bones = new THREE.LineSegments(bg, new THREE.LineBasicMaterial({ color: 0xe0e6f0 }));
@@ -426,7 +453,7 @@ function tick(now) {
     drawTimeline();
   }
   controls.update();
-  renderer.render(scene, camera);
+  if (renderer) renderer.render(scene, camera);
   requestAnimationFrame(tick);
 }
 
@@ -545,7 +572,7 @@ document.addEventListener('keydown', async (e) => {
     e.preventDefault();
     const i = S.clips.findIndex((c) => c.id === S.selected);
     const next = S.clips[(i + 1) % Math.max(S.clips.length, 1)];
-    if (next) { S.selected = next.id; seek(next.first); renderPanels(); }
+    if (next) { S.selected = next.id; seek(next.first); renderPanels(); await refreshRelationTargets(); }
   }
   else if (key === 'a' || key === 'A') await acceptProposal();
   else if (key === 'c' || key === 'C') correctProposal();

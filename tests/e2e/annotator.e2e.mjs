@@ -147,6 +147,19 @@ try {
   check(after.length === 1 && after[0].symbol === 'run' && after[0].row_version === clip.row_version + 1,
     `after the conflict the database holds ${after.map((c) => `${c.symbol} v${c.row_version}`).join(', ')}`);
 
+  // Relations across takes of one session: A in take 1 (the page), B in take 2 (added by the CLI).
+  run('clip', 'add', 'take:2', '10', '40', 'catch');
+  const b2 = JSON.parse(run('query', '--take', 'take:2', '--json'))[0];
+  await page.keyboard.press('Tab');
+  await page.waitForFunction((id) => [...document.querySelectorAll('#rel-b option')].some((o) => Number(o.value) === id), b2.id);
+  await page.selectOption('#rel-b', String(b2.id));
+  await page.evaluate(() => document.activeElement.blur());
+  await page.keyboard.press('r');
+  await page.waitForFunction(() => /relation:\d+/.test(document.getElementById('rel-result').textContent));
+  const relation = JSON.parse(run('clip', 'show', `clip:${clip.id}`)).relations;
+  check(relation.length === 1 && relation[0].clip_b === b2.id && relation[0].kind === 'pass->catch',
+    `relation across takes: ${await page.textContent('#rel-result')}`);
+
   // 4. A screenshot of the main view.
   await page.keyboard.press('Space');
   await page.waitForFunction(() => Number(document.getElementById('frame').textContent) > 0);
