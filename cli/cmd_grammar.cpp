@@ -14,6 +14,7 @@
 #include "grammars/earley.h"
 #include "grammars/mg_reader.h"
 #include "grammars/parse_tree.h"
+#include "grammars/parse_tree_json.h"
 #include "grammars/take_validation.h"
 
 namespace mogra::cli {
@@ -65,20 +66,6 @@ std::string SymbolList(const Grammar& grammar, const std::vector<SymbolId>& symb
   std::string text;
   for (SymbolId s : symbols) text += (text.empty() ? "" : " ") + grammar.symbol_name(s);
   return text;
-}
-
-json TreeJson(const Grammar& grammar, const ParseTree& tree, uint32_t node) {
-  const ParseNode& n = tree.nodes[node];
-  if (n.production < 0) {
-    json leaf{{"symbol", grammar.symbol_name(n.symbol)}, {"index", n.begin}};
-    if (const std::string& mark = tree.LeafMark(grammar, node); !mark.empty()) leaf["mark"] = mark;
-    return leaf;
-  }
-  json children = json::array();
-  for (uint32_t child : tree.children_of(node)) children.push_back(TreeJson(grammar, tree, child));
-  return {{"symbol", grammar.symbol_name(n.symbol)},
-          {"production", ProductionText(grammar, static_cast<uint32_t>(n.production))},
-          {"children", children}};
 }
 
 // --- grammar check
@@ -167,7 +154,8 @@ int ValidateString(const Grammar& g, SymbolId start, const std::vector<std::stri
   EarleyParser parser(g);
   const std::vector<SymbolId> ids = ActionIds(g, actions);
   ParseResult result = tree || json_output ? ParseWithTree(parser, ids, start) : ParseResult{};
-  if (!result.valid && (tree || json_output)) result.diagnostic = parser.Diagnose(ids, start, actions);
+  if (!result.valid && (tree || json_output))
+    result.diagnostic = parser.Diagnose(ids, start, actions);
   if (!tree && !json_output) {
     result.diagnostic = parser.Diagnose(ids, start, actions);
     result.valid = result.diagnostic.valid;
@@ -177,7 +165,7 @@ int ValidateString(const Grammar& g, SymbolId start, const std::vector<std::stri
     json out{{"valid", result.valid}, {"actions", actions}};
     if (result.valid) {
       out["trees"] = result.trees.saturated ? json("infinite or > 2^63") : json(result.trees.count);
-      out["tree"] = TreeJson(g, result.tree, 0);
+      out["tree"] = ParseTreeJson(g, result.tree);
     } else {
       out["position"] = d.position;
       out["expected"] = SymbolsJson(g, d.expected);

@@ -26,6 +26,7 @@
 #include <glm/mat3x3.hpp>
 
 #include "annotate/foot_joints.h"
+#include "core/euler.h"
 #include "core/fk.h"
 #include "db/clips.h"
 
@@ -73,46 +74,6 @@ std::vector<glm::dvec3> RestPositions(const Skeleton& s) {
   }
   return p;
 }
-
-// Element (row, column) of a rotation matrix (glm is column-major).
-inline double M(const glm::dmat3& m, int row, int col) {
-  return m[col][row];
-}
-
-}  // namespace
-
-// Euler angles (degrees) of `q` for the joint's rotation channels, in their file order: the
-// inverse of core/fk.h's LocalRotation for three distinct axes. Joints with fewer axes get the
-// decomposition over their axes plus the missing one, which is dropped (lossy, documented).
-void QuatToChannels(const Skeleton& skeleton, uint32_t joint, const glm::dquat& q,
-                    std::span<float> frame) {
-  const JointChannels& c = skeleton.channels(joint);
-  if (c.rotation_count == 0) return;
-  int axes[3];
-  int n = 0;
-  for (uint8_t k = 0; k < c.rotation_count && n < 3; ++k) axes[n++] = c.rotation_axis[k];
-  for (int a = 0; a < 3 && n < 3; ++a) {
-    if (std::find(axes, axes + n, a) == axes + n) axes[n++] = a;
-  }
-  const int i = axes[0], j = axes[1], k = axes[2];
-  const double s = (j == (i + 1) % 3) ? 1.0 : -1.0;
-  const glm::dmat3 m = glm::mat3_cast(glm::normalize(q));
-  const double sb = std::clamp(s * M(m, i, k), -1.0, 1.0);
-  double angle[3];
-  angle[1] = std::asin(sb);
-  if (std::abs(sb) < 0.999999) {
-    angle[0] = std::atan2(-s * M(m, j, k), M(m, k, k));
-    angle[2] = std::atan2(-s * M(m, i, j), M(m, i, i));
-  } else {  // gimbal lock: put everything in the first angle
-    angle[2] = 0.0;
-    angle[0] = std::atan2(s * M(m, k, j), M(m, j, j));
-  }
-  for (uint8_t r = 0; r < c.rotation_count; ++r) {
-    frame[c.first + c.rotation_column[r]] = static_cast<float>(angle[r] * 180.0 / kPi);
-  }
-}
-
-namespace {
 
 // Shortest-arc rotation taking unit vector a to unit vector b.
 glm::dquat Arc(const glm::dvec3& a, const glm::dvec3& b) {
@@ -365,7 +326,7 @@ void ConvertFrame(const Skeleton& character, const Skeleton& source, const Plan&
     } else {
       for (uint32_t j = 0; j < n; ++j) {
         const uint32_t sj = static_cast<uint32_t>(plan.source_of[j]);
-        QuatToChannels(character, j, glm::dquat(LocalRotation(source, sj, in)), out);
+        SetLocalRotation(character, j, glm::dquat(LocalRotation(source, sj, in)), out);
       }
     }
     const glm::vec3 root = LocalTranslation(source, static_cast<uint32_t>(plan.source_root), in);
@@ -396,7 +357,7 @@ void ConvertFrame(const Skeleton& character, const Skeleton& source, const Plan&
       }
     }
     scratch.global[j] = g;
-    QuatToChannels(character, j, glm::inverse(parent) * g, out);
+    SetLocalRotation(character, j, glm::inverse(parent) * g, out);
   }
   const glm::dvec3 root(scratch.positions[static_cast<uint32_t>(plan.source_root)]);
   const JointChannels& c = character.channels(0);

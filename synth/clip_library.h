@@ -81,11 +81,6 @@ struct ClipLibraryOptions {
 // conversion, the same 31 joints under other names).
 std::vector<JointMap> BuiltinJointMaps();
 
-// Writes the Euler angles of local rotation `q` into `joint`'s rotation channels of `frame`
-// (degrees, the joint's channel order): the inverse of LocalRotation (core/fk.h).
-void QuatToChannels(const Skeleton& skeleton, uint32_t joint, const glm::dquat& q,
-                    std::span<float> frame);
-
 // Loads every confirmed clip whose symbol is a terminal of `grammar`. Fails when the database
 // has no such clip; terminals without clips are allowed here (the caller reports coverage).
 Result<ClipLibrary> LoadClipLibrary(Library& library, const Grammar& grammar,

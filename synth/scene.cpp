@@ -220,14 +220,19 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
   s.total_frames = frame;
 }
 
-glm::vec2 SceneEvaluator::PositionAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
-  if (s.clips.empty()) return problem_.characters[c].start_position;
+// The action playing at scene frame `frame` and the frame inside its clip (clamped to the
+// clip's extrapolated end after the last action).
+std::pair<size_t, uint32_t> SceneEvaluator::Locate(const CharacterState& s, uint32_t frame) const {
   auto it = std::upper_bound(s.start_frame.begin(), s.start_frame.end(), frame);
   const size_t a =
       it == s.start_frame.begin() ? 0 : static_cast<size_t>(it - s.start_frame.begin()) - 1;
-  const uint32_t clip = s.clips[a];
-  const uint32_t f = std::min(frame - s.start_frame[a], library_.clips[clip].frames);
-  return s.placement[a].Apply(tracks_.position[tracks_.offset[clip] + f]);
+  return {a, std::min(frame - s.start_frame[a], library_.clips[s.clips[a]].frames)};
+}
+
+glm::vec2 SceneEvaluator::PositionAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
+  if (s.clips.empty()) return problem_.characters[c].start_position;
+  const auto [a, f] = Locate(s, frame);
+  return s.placement[a].Apply(tracks_.position[tracks_.offset[s.clips[a]] + f]);
 }
 
 void SceneEvaluator::SampleTrack(const CharacterState& s, uint32_t c, uint32_t step, uint32_t count,
@@ -248,12 +253,8 @@ void SceneEvaluator::SampleTrack(const CharacterState& s, uint32_t c, uint32_t s
 
 float SceneEvaluator::HeadingAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
   if (s.clips.empty()) return problem_.characters[c].start_heading;
-  auto it = std::upper_bound(s.start_frame.begin(), s.start_frame.end(), frame);
-  const size_t a =
-      it == s.start_frame.begin() ? 0 : static_cast<size_t>(it - s.start_frame.begin()) - 1;
-  const uint32_t clip = s.clips[a];
-  const uint32_t f = std::min(frame - s.start_frame[a], library_.clips[clip].frames);
-  return s.placement[a].ApplyHeading(tracks_.heading[tracks_.offset[clip] + f]);
+  const auto [a, f] = Locate(s, frame);
+  return s.placement[a].ApplyHeading(tracks_.heading[tracks_.offset[s.clips[a]] + f]);
 }
 
 uint32_t SceneEvaluator::EventFrame(const CharacterState& s, uint32_t a, const std::string& event,

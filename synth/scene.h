@@ -142,6 +142,7 @@ class SceneEvaluator {
   double SeamCost(uint32_t clip_a, uint32_t clip_b) const;
 
  private:
+  std::pair<size_t, uint32_t> Locate(const CharacterState& state, uint32_t frame) const;
   double ConstraintError(const Scene& scene, uint32_t c, const ActionConstraint& k) const;
   double RuleErrors(const Scene& scene, uint32_t c, uint32_t a) const;
   uint32_t OpponentOf(const Scene& scene, uint32_t c, uint32_t frame) const;

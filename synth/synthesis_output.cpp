@@ -9,6 +9,7 @@
 #include "core/fk.h"
 #include "grammars/earley.h"
 #include "grammars/parse_tree.h"
+#include "grammars/parse_tree_json.h"
 #include "importers/bvh_writer.h"
 #include "importers/gltf_writer.h"
 #include "synth/court_svg.h"
@@ -27,18 +28,6 @@ json TermsJson(const EnergyTerms& t) {
           {"g_collision", t.collision},
           {"g_effort", t.effort},
           {"total_neg_log_p", t.total()}};
-}
-
-json TreeJson(const Grammar& grammar, const ParseTree& tree, uint32_t node) {
-  const ParseNode& n = tree.nodes[node];
-  if (n.production < 0) {
-    json leaf{{"symbol", grammar.symbol_name(n.symbol)}, {"index", n.begin}};
-    if (const std::string& mark = tree.LeafMark(grammar, node); !mark.empty()) leaf["mark"] = mark;
-    return leaf;
-  }
-  json children = json::array();
-  for (uint32_t child : tree.children_of(node)) children.push_back(TreeJson(grammar, tree, child));
-  return {{"symbol", grammar.symbol_name(n.symbol)}, {"children", children}};
 }
 
 json MoveJson(const MoveStats& m) {
@@ -90,20 +79,21 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
           {{"source", k.source}, {"target", {k.point.x, k.point.y}}, {"error_m", e}});
     }
     const PostProcessReport& post = o.post[c];
-    players.push_back({{"id", p.id},
-                       {"team", p.team},
-                       {"role", p.role},
-                       {"actions", actions},
-                       {"parse_tree", s.tree.nodes.empty() ? json() : TreeJson(grammar, s.tree, 0)},
-                       {"frames", s.total_frames},
-                       {"detail", json::parse(PlayerExtras(grammar, o, c))["actions"]},
-                       {"position_constraints", positions},
-                       {"post_processing",
-                        {{"max_target_error_before_m", post.max_target_error_before_m},
-                         {"max_target_error_after_m", post.max_target_error_after_m},
-                         {"foot_sliding_cm_per_contact_frame_before", post.sliding_before_cm},
-                         {"foot_sliding_cm_per_contact_frame_after", post.sliding_after_cm},
-                         {"contact_frames", post.contact_frames}}}});
+    players.push_back(
+        {{"id", p.id},
+         {"team", p.team},
+         {"role", p.role},
+         {"actions", actions},
+         {"parse_tree", s.tree.nodes.empty() ? json() : ParseTreeJson(grammar, s.tree)},
+         {"frames", s.total_frames},
+         {"detail", json::parse(PlayerExtras(grammar, o, c))["actions"]},
+         {"position_constraints", positions},
+         {"post_processing",
+          {{"max_target_error_before_m", post.max_target_error_before_m},
+           {"max_target_error_after_m", post.max_target_error_after_m},
+           {"foot_sliding_cm_per_contact_frame_before", post.sliding_before_cm},
+           {"foot_sliding_cm_per_contact_frame_after", post.sliding_after_cm},
+           {"contact_frames", post.contact_frames}}}});
   }
   json chains = json::array();
   for (const ChainStats& c : r.chains) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/euler.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -25,8 +27,8 @@ namespace {
 
 const std::string kSource = MOGRA_SOURCE_DIR;
 
-// ---- QuatToChannels inverts LocalRotation for every rotation order (no corpus needed).
-TEST(ClipLibrary, QuatToChannelsInvertsLocalRotationForEveryOrder) {
+// ---- SetLocalRotation inverts LocalRotation for every rotation order (no corpus needed).
+TEST(ClipLibrary, SetLocalRotationInvertsLocalRotationForEveryOrder) {
   const ChannelType x = ChannelType::kXrotation, y = ChannelType::kYrotation,
                     z = ChannelType::kZrotation;
   const std::vector<std::vector<ChannelType>> orders = {{x, y, z}, {x, z, y}, {y, x, z},
@@ -42,7 +44,7 @@ TEST(ClipLibrary, QuatToChannelsInvertsLocalRotationForEveryOrder) {
       std::vector<float> in = {angle(rng), angle(rng) * 0.5f, angle(rng)};
       const glm::quat q = LocalRotation(*skeleton, 0, in);
       std::vector<float> out(3, 0.0f);
-      QuatToChannels(*skeleton, 0, glm::dquat(q), out);
+      SetLocalRotation(*skeleton, 0, glm::dquat(q), out);
       const glm::quat back = LocalRotation(*skeleton, 0, out);
       EXPECT_GT(std::abs(glm::dot(q, back)), 0.99999f)
           << "order " << ChannelTypeName(order[0]) << ChannelTypeName(order[1])
