@@ -20,3 +20,9 @@ mogra_test(synth_court_svg_test SOURCES court_svg_test.cpp LIBS mogra_synth)
 # Synthesis end to end on the curated library (builds it with scripts/build-library.sh).
 mogra_test(synth_synthesis_test SOURCES synthesis_test.cpp LIBS mogra_synth mogra_grammars LABELS integration)
 target_compile_definitions(synth_synthesis_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# mogra synth end to end through the CLI, and the Khronos validator on its scene.glb.
+add_test(NAME synth_scene_validator
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:mogra> -DSOURCE=${PROJECT_SOURCE_DIR} -DSAMPLES=${MOGRA_SAMPLES}
+          -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/synth_scene_validator
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/synth_scene_validate.cmake)
+set_tests_properties(synth_scene_validator PROPERTIES LABELS "node;integration" TIMEOUT 600)
