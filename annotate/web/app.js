@@ -273,7 +273,7 @@ async function refreshRelationTargets() {
     o.textContent = `clip:${c.id} take:${c.take} ${c.symbol} [${c.first}, ${c.end})`;
     sel.appendChild(o);
   }
-  if (prev) sel.value = prev;
+  if (prev && [...sel.options].some((o) => o.value === prev)) sel.value = prev;
 }
 
 // ---------- panels ----------

@@ -160,6 +160,18 @@ try {
   check(relation.length === 1 && relation[0].clip_b === b2.id && relation[0].kind === 'pass->catch',
     `relation across takes: ${await page.textContent('#rel-result')}`);
 
+  // Proposals: segment the take from the CLI, accept the most confident proposal with A.
+  run('segment', 'take:1', '--method', 'contacts');
+  await page.reload();
+  await page.waitForSelector('body[data-ready="1"]', { timeout: 60000 });
+  await page.waitForFunction(() => window.__annotator.proposals.length > 0);
+  const proposal = await page.evaluate(() => window.__annotator.proposals[0]);
+  await page.keyboard.press('a');
+  await page.waitForFunction((id) => window.__annotator.clips.some((c) => c.id === id && c.status === 'confirmed'), proposal.id);
+  const accepted = JSON.parse(run('clip', 'show', `clip:${proposal.id}`));
+  check(accepted.status === 'confirmed' && accepted.symbol === proposal.symbol,
+    `proposal clip:${proposal.id} ${proposal.symbol} accepted: ${accepted.status}`);
+
   // 4. A screenshot of the main view.
   await page.keyboard.press('Space');
   await page.waitForFunction(() => Number(document.getElementById('frame').textContent) > 0);
