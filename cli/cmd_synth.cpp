@@ -17,7 +17,7 @@ namespace {
 struct SynthArgs {
   std::string grammar = DefaultGrammarPath(), diagram, output, from, character_take = "06_14";
   uint64_t seed = 1;
-  uint32_t chains = 2, iterations = 400, inner = 40;
+  uint32_t chains = 2, iterations = 20000, inner = 40;
   double time_limit = 10.0;
   bool no_foot_lock = false, until_plausible = false;
 };

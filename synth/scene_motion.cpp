@@ -144,6 +144,12 @@ std::vector<RootTarget> RootTargets(const SynthesisProblem& problem,
       continue;
     const int32_t a = s.role_match[k.role_index];
     if (a < 0 || s.total_frames == 0) continue;
+    if (k.at_start && k.role_index == 0) {
+      // The start circle holds at the scene's first frame, as the sampler evaluates it (the
+      // player may move before its first role action).
+      targets.push_back({0, k.point});
+      continue;
+    }
     const uint32_t local = k.at_start ? 0 : library.clips[s.clips[a]].frames;
     targets.push_back({std::min(s.start_frame[a] + local, s.total_frames - 1), k.point});
   }
