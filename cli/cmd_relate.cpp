@@ -17,31 +17,20 @@ struct RelateArgs {
 };
 
 // The frame of a clip's event: the one given, else the clip's first event, else its first frame.
-Result<std::pair<uint32_t, std::optional<int64_t>>> EventFrame(ClipStore& store, const Clip& clip, int64_t given) {
-  auto events = store.EventsOf(clip.take_id, clip.first, clip.end);
-  if (!events) return events.error();
-  if (given >= 0) {
-    if (given < clip.first || given >= clip.end) {
-      return MakeError(ErrorCode::kInvalidInput, "usage: frame " + std::to_string(given) + " is outside clip:" +
-                                                     std::to_string(clip.id) + " [" + std::to_string(clip.first) +
-                                                     ", " + std::to_string(clip.end) + ")");
-    }
-    for (const Event& e : *events) {
-      if (e.frame == given) return std::make_pair(e.frame, std::optional<int64_t>(e.id));
-    }
-    return std::make_pair(static_cast<uint32_t>(given), std::optional<int64_t>());
+// A bad --frame is a usage error of this command.
+Result<std::pair<uint32_t, std::optional<int64_t>>> EventFrame(ClipStore& store, const Clip& clip,
+                                                               int64_t given) {
+  auto frame = RelationEventFrame(store, clip, given);
+  if (!frame.ok() && frame.error().code == ErrorCode::kInvalidInput) {
+    return MakeError(ErrorCode::kInvalidInput, "usage: " + frame.error().message);
   }
-  for (const Event& e : *events) {
-    if (e.kind.rfind("contact_", 0) != 0 && e.kind.rfind("lift_", 0) != 0) {
-      return std::make_pair(e.frame, std::optional<int64_t>(e.id));
-    }
-  }
-  return std::make_pair(clip.first, std::optional<int64_t>());
+  return frame;
 }
 
 int RunRelate(Library& library, const Context& context, const RelateArgs& args) {
   const auto a_id = ParseClipRef(args.clip_a), b_id = ParseClipRef(args.clip_b);
-  if (!a_id || !b_id) return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: expected clip:<id> clip:<id>"));
+  if (!a_id || !b_id)
+    return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: expected clip:<id> clip:<id>"));
   ClipStore store(library, context.Author());
   auto a = store.Get(*a_id);
   auto b = store.Get(*b_id);
@@ -69,10 +58,13 @@ int RunRelate(Library& library, const Context& context, const RelateArgs& args) 
   relation.rel_heading = pose->heading;
   auto stored = store.AddRelation(relation);
   if (!stored) return ReportError(stored.error());
-  std::printf("relation:%lld %s clip:%lld (frame %u) -> clip:%lld (frame %u): dt %.3f s, partner at x %.3f m "
-              "(left), z %.3f m (ahead), heading %.1f deg\n",
-              static_cast<long long>(stored->id), args.kind.c_str(), static_cast<long long>(a->id), event_a->first,
-              static_cast<long long>(b->id), event_b->first, pose->dt, pose->x, pose->z, pose->heading * 180.0 / M_PI);
+  std::printf(
+      "relation:%lld %s clip:%lld (frame %u) -> clip:%lld (frame %u): dt %.3f s, partner at x %.3f "
+      "m "
+      "(left), z %.3f m (ahead), heading %.1f deg\n",
+      static_cast<long long>(stored->id), args.kind.c_str(), static_cast<long long>(a->id),
+      event_a->first, static_cast<long long>(b->id), event_b->first, pose->dt, pose->x, pose->z,
+      pose->heading * 180.0 / M_PI);
   return kExitOk;
 }
 
@@ -80,13 +72,17 @@ int RunRelate(Library& library, const Context& context, const RelateArgs& args) 
 
 void RegisterRelateCommand(CLI::App& app, Context& context) {
   auto args = std::make_shared<RelateArgs>();
-  auto* relate = app.add_subcommand("relate", "Link two clips (pass->catch, shoot->block, screen->push, …), "
-                                              "storing the time between their events and B's pose relative to A");
+  auto* relate =
+      app.add_subcommand("relate",
+                         "Link two clips (pass->catch, shoot->block, screen->push, …), "
+                         "storing the time between their events and B's pose relative to A");
   relate->add_option("a", args->clip_a, "clip:<id> (the passer, shooter, screener)")->required();
   relate->add_option("b", args->clip_b, "clip:<id> (the partner)")->required();
   relate->add_option("kind", args->kind, "Relation kind, e.g. pass->catch")->required();
-  relate->add_option("--frame-a", args->frame_a, "A's event frame (default: A's first event, else its first frame)");
-  relate->add_option("--frame-b", args->frame_b, "B's event frame (default: B's first event, else its first frame)");
+  relate->add_option("--frame-a", args->frame_a,
+                     "A's event frame (default: A's first event, else its first frame)");
+  relate->add_option("--frame-b", args->frame_b,
+                     "B's event frame (default: B's first event, else its first frame)");
   relate->callback([&context, args] {
     context.run = [&context, args] {
       auto library = context.OpenLibrary();

@@ -11,10 +11,13 @@ namespace mogra {
 namespace {
 
 constexpr const char* kClipColumns =
-    "c.id, c.take_id, c.first_frame, c.end_frame, c.symbol, c.status, c.confidence, c.performer, c.tags, "
+    "c.id, c.take_id, c.first_frame, c.end_frame, c.symbol, c.status, c.confidence, c.performer, "
+    "c.tags, "
     "c.origin, c.row_version, c.created_at, c.updated_at";
 
-std::string Ref(int64_t id) { return "clip:" + std::to_string(id); }
+std::string Ref(int64_t id) {
+  return "clip:" + std::to_string(id);
+}
 
 Clip ReadClip(const sql::Statement& row) {
   Clip clip;
@@ -60,9 +63,10 @@ Status ValidateRange(Library& library, int64_t take_id, uint32_t first, uint32_t
   auto take = library.GetTake(take_id);
   if (!take) return take.error();
   if (first >= end || end > take->frames) {
-    return MakeError(ErrorCode::kInvalidInput, "frames [" + std::to_string(first) + ", " + std::to_string(end) +
-                                                   ") are not a range inside take:" + std::to_string(take_id) +
-                                                   "'s " + std::to_string(take->frames) + " frames");
+    return MakeError(ErrorCode::kInvalidInput,
+                     "frames [" + std::to_string(first) + ", " + std::to_string(end) +
+                         ") are not a range inside take:" + std::to_string(take_id) + "'s " +
+                         std::to_string(take->frames) + " frames");
   }
   return Status::Ok();
 }
@@ -70,7 +74,8 @@ Status ValidateRange(Library& library, int64_t take_id, uint32_t first, uint32_t
 Status ValidateNew(Library& library, const NewClip& clip) {
   MOGRA_TRY(ValidateSymbol(clip.symbol));
   if (clip.status != kProposed && clip.status != kConfirmed) {
-    return MakeError(ErrorCode::kInvalidInput, "status is proposed or confirmed, found '" + clip.status + "'");
+    return MakeError(ErrorCode::kInvalidInput,
+                     "status is proposed or confirmed, found '" + clip.status + "'");
   }
   if (clip.confidence && !(*clip.confidence >= 0.0 && *clip.confidence <= 1.0)) {
     return MakeError(ErrorCode::kInvalidInput, "confidence must be within [0, 1]");
@@ -80,10 +85,13 @@ Status ValidateNew(Library& library, const NewClip& clip) {
 
 Result<int64_t> InsertClip(sql::Connection& db, const NewClip& clip) {
   auto insert = db.Prepare(
-      "INSERT INTO clips (take_id, first_frame, end_frame, symbol, status, confidence, performer, tags, origin) "
+      "INSERT INTO clips (take_id, first_frame, end_frame, symbol, status, confidence, performer, "
+      "tags, origin) "
       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert) return insert.error();
-  insert->Bind(1, clip.take_id).Bind(2, static_cast<int64_t>(clip.first)).Bind(3, static_cast<int64_t>(clip.end));
+  insert->Bind(1, clip.take_id)
+      .Bind(2, static_cast<int64_t>(clip.first))
+      .Bind(3, static_cast<int64_t>(clip.end));
   insert->Bind(4, clip.symbol).Bind(5, clip.status);
   if (clip.confidence) {
     insert->Bind(6, *clip.confidence);
@@ -111,9 +119,10 @@ class ClipEdit {
     auto clip = store_.Get(clip_id);
     if (!clip) return clip.error();
     if (expected_version && *expected_version != clip->row_version) {
-      return MakeError(ErrorCode::kConflict, Ref(clip_id) + " was changed by someone else (it is at version " +
-                                                 std::to_string(clip->row_version) + ", you edited version " +
-                                                 std::to_string(*expected_version) + "): reload it and retry");
+      return MakeError(ErrorCode::kConflict,
+                       Ref(clip_id) + " was changed by someone else (it is at version " +
+                           std::to_string(clip->row_version) + ", you edited version " +
+                           std::to_string(*expected_version) + "): reload it and retry");
     }
     return clip;
   }
@@ -123,9 +132,10 @@ class ClipEdit {
   Status Update(int64_t clip_id, const std::string& assignments, BindFn bind) {
     auto before = batch_.Snapshot(Entity::kClip, clip_id);
     if (!before) return before.error();
-    auto update = library_.connection().Prepare(
-        "UPDATE clips SET " + assignments +
-        ", row_version = row_version + 1, updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?1");
+    auto update =
+        library_.connection().Prepare("UPDATE clips SET " + assignments +
+                                      ", row_version = row_version + 1, updated_at = "
+                                      "strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?1");
     if (!update) return update.error();
     update->Bind(1, clip_id);
     bind(*update);
@@ -139,13 +149,18 @@ class ClipEdit {
     MOGRA_TRY(batch_.LogInsert(Entity::kClip, *id));
     return id;
   }
-  Status Delete(Entity entity, int64_t id) { return LoggedDelete(batch_, library_.connection(), entity, id); }
+  Status Delete(Entity entity, int64_t id) {
+    return LoggedDelete(batch_, library_.connection(), entity, id);
+  }
   EditBatch& batch() { return batch_; }
   Status Commit() { return transaction_.Commit(); }
 
  private:
   ClipEdit(ClipStore& store, Library& library, sql::Transaction transaction, EditBatch batch)
-      : store_(store), library_(library), transaction_(std::move(transaction)), batch_(std::move(batch)) {}
+      : store_(store),
+        library_(library),
+        transaction_(std::move(transaction)),
+        batch_(std::move(batch)) {}
   ClipStore& store_;
   Library& library_;
   sql::Transaction transaction_;
@@ -173,12 +188,14 @@ std::optional<int64_t> ParseClipRef(const std::string& text) {
   if (digits.rfind("clip:", 0) == 0) digits.remove_prefix(5);
   int64_t id = 0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
-  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() || id <= 0) return std::nullopt;
+  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() || id <= 0)
+    return std::nullopt;
   return id;
 }
 
 Result<Clip> ClipStore::Get(int64_t clip_id) {
-  auto query = library_.connection().Prepare(std::string("SELECT ") + kClipColumns + " FROM clips c WHERE c.id = ?");
+  auto query = library_.connection().Prepare(std::string("SELECT ") + kClipColumns +
+                                             " FROM clips c WHERE c.id = ?");
   if (!query) return query.error();
   query->Bind(1, clip_id);
   auto clips = ReadClips(*query);
@@ -196,10 +213,14 @@ Result<std::vector<Clip>> ClipStore::Find(const ClipQuery& q) {
   if (q.min_frames) sql += " AND c.end_frame - c.first_frame >= :min";
   if (q.max_frames) sql += " AND c.end_frame - c.first_frame <= :max";
   if (q.has_event) {
-    sql += " AND EXISTS (SELECT 1 FROM events e WHERE e.take_id = c.take_id AND e.kind = :event"
-           " AND e.frame >= c.first_frame AND e.frame < c.end_frame)";
+    sql +=
+        " AND EXISTS (SELECT 1 FROM events e WHERE e.take_id = c.take_id AND e.kind = :event"
+        " AND e.frame >= c.first_frame AND e.frame < c.end_frame)";
   }
-  if (q.related) sql += " AND EXISTS (SELECT 1 FROM relations r WHERE r.kind = :related AND (r.clip_a = c.id OR r.clip_b = c.id))";
+  if (q.related)
+    sql +=
+        " AND EXISTS (SELECT 1 FROM relations r WHERE r.kind = :related AND (r.clip_a = c.id OR "
+        "r.clip_b = c.id))";
   sql += " ORDER BY c.take_id, c.first_frame, c.id";
   auto query = library_.connection().Prepare(sql);
   if (!query) return query.error();
@@ -233,15 +254,15 @@ Result<Clip> ClipStore::Label(int64_t clip_id, const std::string& symbol, bool c
   auto clip = edit->Current(clip_id, expected_version);
   if (!clip) return clip.error();
   const std::string status = confirm ? kConfirmed : clip->status;
-  MOGRA_TRY(edit->Update(clip_id, "symbol = ?2, status = ?3, confidence = NULL", [&](sql::Statement& s) {
-    s.Bind(2, symbol).Bind(3, status);
-  }));
+  MOGRA_TRY(edit->Update(clip_id, "symbol = ?2, status = ?3, confidence = NULL",
+                         [&](sql::Statement& s) { s.Bind(2, symbol).Bind(3, status); }));
   MOGRA_TRY(edit->Commit());
   return Get(clip_id);
 }
 
 Result<std::vector<Clip>> ClipStore::Confirm(const std::vector<int64_t>& clip_ids) {
-  auto edit = ClipEdit::Begin(*this, library_, who_, "confirm " + std::to_string(clip_ids.size()) + " clip(s)");
+  auto edit = ClipEdit::Begin(*this, library_, who_,
+                              "confirm " + std::to_string(clip_ids.size()) + " clip(s)");
   if (!edit) return edit.error();
   for (int64_t id : clip_ids) {
     auto clip = edit->Current(id, std::nullopt);
@@ -259,7 +280,8 @@ Result<std::vector<Clip>> ClipStore::Confirm(const std::vector<int64_t>& clip_id
   return clips;
 }
 
-Result<size_t> ClipStore::ApplyProposals(const std::vector<Proposal>& proposals, const std::string& command) {
+Result<size_t> ClipStore::ApplyProposals(const std::vector<Proposal>& proposals,
+                                         const std::string& command) {
   for (const Proposal& p : proposals) MOGRA_TRY(ValidateSymbol(p.symbol));
   auto edit = ClipEdit::Begin(*this, library_, who_, command);
   if (!edit) return edit.error();
@@ -268,7 +290,9 @@ Result<size_t> ClipStore::ApplyProposals(const std::vector<Proposal>& proposals,
     auto clip = edit->Current(p.clip_id, std::nullopt);
     if (!clip) return clip.error();
     if (clip->status == kConfirmed) continue;
-    if (clip->symbol == p.symbol && clip->confidence && std::abs(*clip->confidence - p.confidence) < 1e-9) continue;
+    if (clip->symbol == p.symbol && clip->confidence &&
+        std::abs(*clip->confidence - p.confidence) < 1e-9)
+      continue;
     MOGRA_TRY(edit->Update(p.clip_id, "symbol = ?2, confidence = ?3", [&](sql::Statement& s) {
       s.Bind(2, p.symbol).Bind(3, std::clamp(p.confidence, 0.0, 1.0));
     }));
@@ -280,7 +304,8 @@ Result<size_t> ClipStore::ApplyProposals(const std::vector<Proposal>& proposals,
 
 Result<std::vector<Clip>> ClipStore::ConfirmAbove(double confidence) {
   auto query = library_.connection().Prepare(
-      "SELECT id FROM clips WHERE status = 'proposed' AND confidence IS NOT NULL AND confidence >= ? ORDER BY id");
+      "SELECT id FROM clips WHERE status = 'proposed' AND confidence IS NOT NULL AND confidence >= "
+      "? ORDER BY id");
   if (!query) return query.error();
   query->Bind(1, confidence);
   std::vector<int64_t> ids;
@@ -293,17 +318,21 @@ Result<std::vector<Clip>> ClipStore::ConfirmAbove(double confidence) {
   return Confirm(ids);
 }
 
-Result<std::pair<Clip, Clip>> ClipStore::Split(int64_t clip_id, uint32_t frame, std::optional<int64_t> expected_version) {
-  auto edit = ClipEdit::Begin(*this, library_, who_, "clip split " + Ref(clip_id) + " " + std::to_string(frame));
+Result<std::pair<Clip, Clip>> ClipStore::Split(int64_t clip_id, uint32_t frame,
+                                               std::optional<int64_t> expected_version) {
+  auto edit = ClipEdit::Begin(*this, library_, who_,
+                              "clip split " + Ref(clip_id) + " " + std::to_string(frame));
   if (!edit) return edit.error();
   auto clip = edit->Current(clip_id, expected_version);
   if (!clip) return clip.error();
   if (frame <= clip->first || frame >= clip->end) {
-    return MakeError(ErrorCode::kInvalidInput, "split frame " + std::to_string(frame) + " must be inside " +
-                                                   Ref(clip_id) + " (" + std::to_string(clip->first) + ", " +
+    return MakeError(ErrorCode::kInvalidInput, "split frame " + std::to_string(frame) +
+                                                   " must be inside " + Ref(clip_id) + " (" +
+                                                   std::to_string(clip->first) + ", " +
                                                    std::to_string(clip->end) + ")");
   }
-  MOGRA_TRY(edit->Update(clip_id, "end_frame = ?2", [&](sql::Statement& s) { s.Bind(2, static_cast<int64_t>(frame)); }));
+  MOGRA_TRY(edit->Update(clip_id, "end_frame = ?2",
+                         [&](sql::Statement& s) { s.Bind(2, static_cast<int64_t>(frame)); }));
   auto second = edit->Insert(CopyLabels(*clip, frame, clip->end));
   if (!second) return second.error();
   MOGRA_TRY(edit->Commit());
@@ -315,7 +344,8 @@ Result<std::pair<Clip, Clip>> ClipStore::Split(int64_t clip_id, uint32_t frame, 
 }
 
 Result<Clip> ClipStore::Merge(int64_t clip_a, int64_t clip_b) {
-  auto edit = ClipEdit::Begin(*this, library_, who_, "clip merge " + Ref(clip_a) + " " + Ref(clip_b));
+  auto edit =
+      ClipEdit::Begin(*this, library_, who_, "clip merge " + Ref(clip_a) + " " + Ref(clip_b));
   if (!edit) return edit.error();
   auto a = edit->Current(clip_a, std::nullopt);
   auto b = edit->Current(clip_b, std::nullopt);
@@ -323,11 +353,12 @@ Result<Clip> ClipStore::Merge(int64_t clip_a, int64_t clip_b) {
   if (!b) return b.error();
   if (clip_a == clip_b || a->take_id != b->take_id || a->symbol != b->symbol ||
       std::max(a->first, b->first) > std::min(a->end, b->end)) {
-    return MakeError(ErrorCode::kInvalidInput, "only two adjacent or overlapping clips of one take and one symbol "
-                                               "can merge: " + Ref(clip_a) + " is " + a->symbol + " [" +
-                                                   std::to_string(a->first) + ", " + std::to_string(a->end) + "), " +
-                                                   Ref(clip_b) + " is " + b->symbol + " [" + std::to_string(b->first) +
-                                                   ", " + std::to_string(b->end) + ")");
+    return MakeError(ErrorCode::kInvalidInput,
+                     "only two adjacent or overlapping clips of one take and one symbol "
+                     "can merge: " +
+                         Ref(clip_a) + " is " + a->symbol + " [" + std::to_string(a->first) + ", " +
+                         std::to_string(a->end) + "), " + Ref(clip_b) + " is " + b->symbol + " [" +
+                         std::to_string(b->first) + ", " + std::to_string(b->end) + ")");
   }
   const uint32_t first = std::min(a->first, b->first), end = std::max(a->end, b->end);
   MOGRA_TRY(edit->Delete(Entity::kClip, clip_b));
@@ -338,9 +369,11 @@ Result<Clip> ClipStore::Merge(int64_t clip_a, int64_t clip_b) {
   return Get(clip_a);
 }
 
-Result<Clip> ClipStore::Trim(int64_t clip_id, uint32_t first, uint32_t end, std::optional<int64_t> expected_version) {
-  auto edit = ClipEdit::Begin(*this, library_, who_,
-                              "clip trim " + Ref(clip_id) + " " + std::to_string(first) + " " + std::to_string(end));
+Result<Clip> ClipStore::Trim(int64_t clip_id, uint32_t first, uint32_t end,
+                             std::optional<int64_t> expected_version) {
+  auto edit = ClipEdit::Begin(
+      *this, library_, who_,
+      "clip trim " + Ref(clip_id) + " " + std::to_string(first) + " " + std::to_string(end));
   if (!edit) return edit.error();
   auto clip = edit->Current(clip_id, expected_version);
   if (!clip) return clip.error();
@@ -403,9 +436,14 @@ Result<Event> ClipStore::AddEvent(int64_t take_id, uint32_t frame, const std::st
   MOGRA_TRY(ValidateRange(library_, take_id, frame, frame + 1));
   auto edit = ClipEdit::Begin(*this, library_, who_, "event add " + kind);
   if (!edit) return edit.error();
-  auto insert = library_.connection().Prepare("INSERT INTO events (take_id, frame, kind, origin) VALUES (?, ?, ?, ?)");
+  auto insert = library_.connection().Prepare(
+      "INSERT INTO events (take_id, frame, kind, origin) VALUES (?, ?, ?, ?)");
   if (!insert) return insert.error();
-  MOGRA_TRY(insert->Bind(1, take_id).Bind(2, static_cast<int64_t>(frame)).Bind(3, kind).Bind(4, origin).Run());
+  MOGRA_TRY(insert->Bind(1, take_id)
+                .Bind(2, static_cast<int64_t>(frame))
+                .Bind(3, kind)
+                .Bind(4, origin)
+                .Run());
   const int64_t id = library_.connection().LastInsertId();
   MOGRA_TRY(edit->batch().LogInsert(Entity::kEvent, id));
   MOGRA_TRY(edit->Commit());
@@ -413,7 +451,8 @@ Result<Event> ClipStore::AddEvent(int64_t take_id, uint32_t frame, const std::st
 }
 
 Result<size_t> ClipStore::ReplaceEvents(int64_t take_id, const std::vector<std::string>& kinds,
-                                        const std::vector<Event>& events, const std::string& command) {
+                                        const std::vector<Event>& events,
+                                        const std::string& command) {
   auto edit = ClipEdit::Begin(*this, library_, who_, command);
   if (!edit) return edit.error();
   auto old = EventsOf(take_id);
@@ -423,12 +462,16 @@ Result<size_t> ClipStore::ReplaceEvents(int64_t take_id, const std::vector<std::
       MOGRA_TRY(edit->Delete(Entity::kEvent, event.id));
     }
   }
-  auto insert = library_.connection().Prepare("INSERT INTO events (take_id, frame, kind, origin) VALUES (?, ?, ?, ?)");
+  auto insert = library_.connection().Prepare(
+      "INSERT INTO events (take_id, frame, kind, origin) VALUES (?, ?, ?, ?)");
   if (!insert) return insert.error();
   for (const Event& event : events) {
     insert->Reset();
-    MOGRA_TRY(insert->Bind(1, take_id).Bind(2, static_cast<int64_t>(event.frame)).Bind(3, event.kind)
-                  .Bind(4, event.origin).Run());
+    MOGRA_TRY(insert->Bind(1, take_id)
+                  .Bind(2, static_cast<int64_t>(event.frame))
+                  .Bind(3, event.kind)
+                  .Bind(4, event.origin)
+                  .Run());
     MOGRA_TRY(edit->batch().LogInsert(Entity::kEvent, library_.connection().LastInsertId()));
   }
   MOGRA_TRY(edit->Commit());
@@ -437,7 +480,8 @@ Result<size_t> ClipStore::ReplaceEvents(int64_t take_id, const std::vector<std::
 
 Result<std::vector<Event>> ClipStore::EventsOf(int64_t take_id, uint32_t first, uint32_t end) {
   auto query = library_.connection().Prepare(
-      "SELECT id, take_id, frame, kind, origin FROM events WHERE take_id = ? AND frame >= ? AND frame < ? "
+      "SELECT id, take_id, frame, kind, origin FROM events WHERE take_id = ? AND frame >= ? AND "
+      "frame < ? "
       "ORDER BY frame, id");
   if (!query) return query.error();
   query->Bind(1, take_id).Bind(2, static_cast<int64_t>(first)).Bind(3, static_cast<int64_t>(end));
@@ -446,8 +490,8 @@ Result<std::vector<Event>> ClipStore::EventsOf(int64_t take_id, uint32_t first, 
     auto row = query->Step();
     if (!row) return row.error();
     if (!*row) return events;
-    events.push_back({query->Int(0), query->Int(1), static_cast<uint32_t>(query->Int(2)), query->Text(3),
-                      query->OptionalText(4)});
+    events.push_back({query->Int(0), query->Int(1), static_cast<uint32_t>(query->Int(2)),
+                      query->Text(3), query->OptionalText(4)});
   }
 }
 
@@ -456,13 +500,17 @@ Result<Relation> ClipStore::AddRelation(const Relation& relation) {
   auto edit = ClipEdit::Begin(*this, library_, who_, "relate " + relation.kind);
   if (!edit) return edit.error();
   auto insert = library_.connection().Prepare(
-      "INSERT INTO relations (kind, clip_a, clip_b, event_a, event_b, dt, rel_x, rel_z, rel_heading) "
+      "INSERT INTO relations (kind, clip_a, clip_b, event_a, event_b, dt, rel_x, rel_z, "
+      "rel_heading) "
       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert) return insert.error();
   insert->Bind(1, relation.kind).Bind(2, relation.clip_a).Bind(3, relation.clip_b);
   relation.event_a ? (void)insert->Bind(4, *relation.event_a) : (void)insert->BindNull(4);
   relation.event_b ? (void)insert->Bind(5, *relation.event_b) : (void)insert->BindNull(5);
-  insert->Bind(6, relation.dt).Bind(7, relation.rel_x).Bind(8, relation.rel_z).Bind(9, relation.rel_heading);
+  insert->Bind(6, relation.dt)
+      .Bind(7, relation.rel_x)
+      .Bind(8, relation.rel_z)
+      .Bind(9, relation.rel_heading);
   MOGRA_TRY(insert->Run());
   Relation out = relation;
   out.id = library_.connection().LastInsertId();
@@ -473,7 +521,8 @@ Result<Relation> ClipStore::AddRelation(const Relation& relation) {
 
 Result<std::vector<Relation>> ClipStore::RelationsOf(int64_t clip_id) {
   auto query = library_.connection().Prepare(
-      "SELECT id, kind, clip_a, clip_b, event_a, event_b, dt, rel_x, rel_z, rel_heading FROM relations "
+      "SELECT id, kind, clip_a, clip_b, event_a, event_b, dt, rel_x, rel_z, rel_heading FROM "
+      "relations "
       "WHERE clip_a = ?1 OR clip_b = ?1 ORDER BY id");
   if (!query) return query.error();
   query->Bind(1, clip_id);
@@ -495,6 +544,31 @@ Result<std::vector<Relation>> ClipStore::RelationsOf(int64_t clip_id) {
     r.rel_heading = query->Real(9);
     relations.push_back(r);
   }
+}
+
+Result<std::pair<uint32_t, std::optional<int64_t>>> RelationEventFrame(ClipStore& store,
+                                                                       const Clip& clip,
+                                                                       int64_t given) {
+  auto events = store.EventsOf(clip.take_id, clip.first, clip.end);
+  if (!events) return events.error();
+  if (given >= 0) {
+    if (given < clip.first || given >= clip.end) {
+      return MakeError(ErrorCode::kInvalidInput, "frame " + std::to_string(given) +
+                                                     " is outside clip:" + std::to_string(clip.id) +
+                                                     " [" + std::to_string(clip.first) + ", " +
+                                                     std::to_string(clip.end) + ")");
+    }
+    for (const Event& e : *events) {
+      if (e.frame == given) return std::make_pair(e.frame, std::optional<int64_t>(e.id));
+    }
+    return std::make_pair(static_cast<uint32_t>(given), std::optional<int64_t>());
+  }
+  for (const Event& e : *events) {
+    if (e.kind.rfind("contact_", 0) != 0 && e.kind.rfind("lift_", 0) != 0) {
+      return std::make_pair(e.frame, std::optional<int64_t>(e.id));
+    }
+  }
+  return std::make_pair(clip.first, std::optional<int64_t>());
 }
 
 }  // namespace mogra

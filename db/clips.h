@@ -71,14 +71,14 @@ struct Relation {
   std::string kind;  // "pass->catch", …
   int64_t clip_a = 0, clip_b = 0;
   std::optional<int64_t> event_a, event_b;
-  double dt = 0.0;                                // seconds, t(event_b) - t(event_a)
+  double dt = 0.0;                                     // seconds, t(event_b) - t(event_a)
   double rel_x = 0.0, rel_z = 0.0, rel_heading = 0.0;  // B in A's root frame: metres, radians
 };
 
 struct SegmentResult {
-  size_t removed_proposed = 0;   // proposed clips of the take that were replaced
+  size_t removed_proposed = 0;  // proposed clips of the take that were replaced
   size_t added = 0;
-  size_t kept_confirmed = 0;     // confirmed clips left alone
+  size_t kept_confirmed = 0;       // confirmed clips left alone
   size_t skipped_overlapping = 0;  // new clips that would overlap a confirmed one
 };
 
@@ -122,7 +122,8 @@ class ClipStore {
   // Replaces the take's events of these kinds (e.g. contact_left/contact_right from detection).
   Result<size_t> ReplaceEvents(int64_t take_id, const std::vector<std::string>& kinds,
                                const std::vector<Event>& events, const std::string& command);
-  Result<std::vector<Event>> EventsOf(int64_t take_id, uint32_t first = 0, uint32_t end = UINT32_MAX);
+  Result<std::vector<Event>> EventsOf(int64_t take_id, uint32_t first = 0,
+                                      uint32_t end = UINT32_MAX);
 
   Result<Relation> AddRelation(const Relation& relation);
   Result<std::vector<Relation>> RelationsOf(int64_t clip_id);
@@ -131,6 +132,14 @@ class ClipStore {
   Library& library_;
   std::string who_;
 };
+
+// The frame a relation is anchored at in `clip`, and the event there: `given` when it is >= 0
+// (kInvalidInput "frame N is outside clip:ID [first, end)" when it is not in the clip; the event
+// at that frame if there is one), else the clip's first event that is not a foot contact or lift,
+// else its first frame. Shared by `mogra relate` and the annotator.
+Result<std::pair<uint32_t, std::optional<int64_t>>> RelationEventFrame(ClipStore& store,
+                                                                       const Clip& clip,
+                                                                       int64_t given);
 
 // "clip:12" or "12" → 12.
 std::optional<int64_t> ParseClipRef(const std::string& text);

@@ -1,5 +1,7 @@
 #include "db/take_store.h"
 
+#include "db/exr_memory_stream.h"
+
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfDoubleAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -20,24 +22,6 @@ constexpr const char* kFrameTime = "mogra.frameTime";
 constexpr const char* kUnitScale = "mogra.unitScale";
 constexpr const char* kSourceSha = "mogra.sourceSha256";
 constexpr const char* kSkeleton = "mogra.skeleton";
-
-// An OStream into a growing string: the encoded file is written to disk in one call later.
-class MemoryOStream : public Imf::OStream {
- public:
-  explicit MemoryOStream(std::string& out) : Imf::OStream("memory"), out_(out) {}
-  void write(const char c[], int n) override {
-    const size_t end = position_ + static_cast<size_t>(n);
-    if (end > out_.size()) out_.resize(end);
-    std::memcpy(out_.data() + position_, c, static_cast<size_t>(n));
-    position_ = end;
-  }
-  uint64_t tellp() override { return position_; }
-  void seekp(uint64_t pos) override { position_ = static_cast<size_t>(pos); }
-
- private:
-  std::string& out_;
-  size_t position_ = 0;
-};
 
 Imf::Header MakeHeader(const Skeleton& skeleton, const Motion& motion, const TakeFileHeader& info,
                        int zip_level) {
@@ -82,7 +66,7 @@ Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion
   // Float data barely compresses in this layout: the raw size plus the header is a tight bound.
   encoded.reserve(motion.values().size_bytes() + header.skeleton_json.size() + 64 * 1024);
   try {
-    MemoryOStream stream(encoded);
+    ExrMemoryOStream stream(encoded);
     Imf::OutputFile file(stream, MakeHeader(skeleton, motion, header, zip_level));
     // OpenEXR only reads through the frame buffer when writing.
     char* base = const_cast<char*>(reinterpret_cast<const char*>(motion.values().data()));
@@ -125,20 +109,23 @@ Status ReadTakeExrFrames(const std::string& path, const Skeleton& skeleton, uint
     const Imath::Box2i window = file.header().dataWindow();
     const uint32_t frames = static_cast<uint32_t>(window.max.y - window.min.y + 1);
     if (first >= end || end > frames) {
-      return MakeError(ErrorCode::kInvalidInput, "frame range [" + std::to_string(first) + ", " +
-                                                     std::to_string(end) + ") is outside the take's " +
-                                                     std::to_string(frames) + " frames");
+      return MakeError(ErrorCode::kInvalidInput,
+                       "frame range [" + std::to_string(first) + ", " + std::to_string(end) +
+                           ") is outside the take's " + std::to_string(frames) + " frames");
     }
     for (uint32_t c = 0; c < skeleton.channel_count(); ++c) {
       if (!file.header().channels().findChannel(skeleton.ChannelName(c))) {
-        return MakeError(ErrorCode::kCorrupt, "'" + path + "' has no channel '" + skeleton.ChannelName(c) + "'");
+        return MakeError(ErrorCode::kCorrupt,
+                         "'" + path + "' has no channel '" + skeleton.ChannelName(c) + "'");
       }
     }
     const size_t stride = sizeof(float) * skeleton.channel_count();
     out.resize(static_cast<size_t>(end - first) * skeleton.channel_count());
-    char* base = reinterpret_cast<char*>(out.data()) - (window.min.y + static_cast<ptrdiff_t>(first)) * stride;
+    char* base = reinterpret_cast<char*>(out.data()) -
+                 (window.min.y + static_cast<ptrdiff_t>(first)) * stride;
     file.setFrameBuffer(MakeFrameBuffer(skeleton, base));
-    file.readPixels(window.min.y + static_cast<int>(first), window.min.y + static_cast<int>(end) - 1);
+    file.readPixels(window.min.y + static_cast<int>(first),
+                    window.min.y + static_cast<int>(end) - 1);
     return Status::Ok();
   } catch (const std::exception& e) {
     return ExrError("cannot read '" + path + "'", e);

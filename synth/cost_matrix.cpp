@@ -17,28 +17,12 @@
 #include <stb/stb_image_write.h>
 
 #include "core/file_io.h"
+#include "db/exr_memory_stream.h"
 
 namespace mogra {
 namespace {
 
 constexpr size_t kMaxClips = 16384;
-
-class MemoryOStream : public Imf::OStream {
- public:
-  explicit MemoryOStream(std::string& out) : Imf::OStream("memory"), out_(out) {}
-  void write(const char c[], int n) override {
-    const size_t end = position_ + static_cast<size_t>(n);
-    if (end > out_.size()) out_.resize(end);
-    std::memcpy(out_.data() + position_, c, static_cast<size_t>(n));
-    position_ = end;
-  }
-  uint64_t tellp() override { return position_; }
-  void seekp(uint64_t pos) override { position_ = static_cast<size_t>(pos); }
-
- private:
-  std::string& out_;
-  size_t position_ = 0;
-};
 
 // A compact perceptual ramp (viridis, 5 stops), t in [0, 1].
 void Colour(float t, unsigned char* rgb) {
@@ -97,7 +81,7 @@ Status WriteCostMatrixExr(const CostMatrix& matrix, const std::string& path) {
     header.insert("mogra.clips", Imf::StringAttribute(ids));
     header.insert("mogra.layout", Imf::StringAttribute("row = from clip (end), column = to clip "
                                                        "(start), value = transition cost"));
-    MemoryOStream stream(encoded);
+    ExrMemoryOStream stream(encoded);
     Imf::OutputFile file(stream, header);
     Imf::FrameBuffer frame_buffer;
     char* base = const_cast<char*>(reinterpret_cast<const char*>(matrix.costs.data()));

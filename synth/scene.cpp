@@ -427,27 +427,37 @@ void SceneEvaluator::SynchTerms(const Scene& scene) {
   synch_action_a_.assign(n, -1);
   synch_action_b_.assign(n, -1);
   for (size_t k = 0; k < n; ++k) {
-    const SynchConstraint& sy = problem_.synchs[k];
-    const CharacterState& sa = scene.characters[sy.character_a];
-    const CharacterState& sb = scene.characters[sy.character_b];
-    if (sy.role_index_a >= sa.role_match.size() || sy.role_index_b >= sb.role_match.size())
-      continue;
-    const int32_t a = sa.role_match[sy.role_index_a], b = sb.role_match[sy.role_index_b];
-    if (a < 0 || b < 0) continue;
-    const uint32_t ta = EventFrame(sa, static_cast<uint32_t>(a), sy.event_a, true);
-    const uint32_t tb = EventFrame(sb, static_cast<uint32_t>(b), sy.event_b, false);
-    double offset = sy.offset_s;
-    if (sy.flight_time) {
-      const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
-                      pb = PositionAt(sb, sy.character_b, tb);
-      offset = Length(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
-    }
-    const double frames = std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
-                          library_.frame_time;
-    synch_value_[k] = sy.weight * weights_.synch * frames;
+    int32_t a = -1, b = -1;
+    const double frames = SynchFrames(scene, k, a, b);
+    if (a < 0) continue;
+    synch_value_[k] = problem_.synchs[k].weight * weights_.synch * frames;
     synch_action_a_[k] = a;
     synch_action_b_[k] = b;
   }
+}
+
+// |(t_b − t_a) − Δt| in frames for synch k, and the matched actions (a = -1: a role action of
+// either side is unmatched, and the synch cannot be measured).
+double SceneEvaluator::SynchFrames(const Scene& scene, size_t k, int32_t& a, int32_t& b) const {
+  const SynchConstraint& sy = problem_.synchs[k];
+  const CharacterState& sa = scene.characters[sy.character_a];
+  const CharacterState& sb = scene.characters[sy.character_b];
+  a = sy.role_index_a < sa.role_match.size() ? sa.role_match[sy.role_index_a] : -1;
+  b = sy.role_index_b < sb.role_match.size() ? sb.role_match[sy.role_index_b] : -1;
+  if (a < 0 || b < 0) {
+    a = b = -1;
+    return 0.0;
+  }
+  const uint32_t ta = EventFrame(sa, static_cast<uint32_t>(a), sy.event_a, true);
+  const uint32_t tb = EventFrame(sb, static_cast<uint32_t>(b), sy.event_b, false);
+  double offset = sy.offset_s;
+  if (sy.flight_time) {
+    const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
+                    pb = PositionAt(sb, sy.character_b, tb);
+    offset = Length(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
+  }
+  return std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
+         library_.frame_time;
 }
 
 double SceneEvaluator::PairCollision(uint32_t i, uint32_t j) const {
@@ -574,26 +584,10 @@ ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
           weights_.position > 0 ? ConstraintError(scene, c, k) / weights_.position : 0.0);
     }
   }
-  for (const SynchConstraint& sy : problem_.synchs) {
-    const CharacterState& sa = scene.characters[sy.character_a];
-    const CharacterState& sb = scene.characters[sy.character_b];
-    const int32_t a = sy.role_index_a < sa.role_match.size() ? sa.role_match[sy.role_index_a] : -1;
-    const int32_t b = sy.role_index_b < sb.role_match.size() ? sb.role_match[sy.role_index_b] : -1;
-    if (a < 0 || b < 0) {
-      out.synch_frames.push_back(1e9);
-      continue;
-    }
-    const uint32_t ta = EventFrame(sa, static_cast<uint32_t>(a), sy.event_a, true);
-    const uint32_t tb = EventFrame(sb, static_cast<uint32_t>(b), sy.event_b, false);
-    double offset = sy.offset_s;
-    if (sy.flight_time) {
-      const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
-                      pb = PositionAt(sb, sy.character_b, tb);
-      offset = Length(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
-    }
-    out.synch_frames.push_back(
-        std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
-        library_.frame_time);
+  for (size_t k = 0; k < problem_.synchs.size(); ++k) {
+    int32_t a = -1, b = -1;
+    const double frames = SynchFrames(scene, k, a, b);
+    out.synch_frames.push_back(a < 0 ? 1e9 : frames);
   }
   uint32_t longest = 0;
   for (const CharacterState& s : scene.characters) longest = std::max(longest, s.total_frames);

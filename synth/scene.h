@@ -161,6 +161,7 @@ class SceneEvaluator {
   };
   void OwnTerms(const Scene& scene, uint32_t c);
   void SynchTerms(const Scene& scene);
+  double SynchFrames(const Scene& scene, size_t k, int32_t& a, int32_t& b) const;
   bool SampleTracks(const Scene& scene, uint32_t only);
   double PairCollision(uint32_t i, uint32_t j) const;
   EnergyTerms Sum(std::vector<std::vector<double>>& errors) const;

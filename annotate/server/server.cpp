@@ -321,31 +321,6 @@ struct AnnotateServer::Impl {
     return out;
   }
 
-  // The frame of a clip's event (as `mogra relate`): given, else its first non-contact event,
-  // else its first frame.
-  Result<std::pair<uint32_t, std::optional<int64_t>>> EventFrame(ClipStore& store, const Clip& clip,
-                                                                 int64_t given) {
-    auto events = store.EventsOf(clip.take_id, clip.first, clip.end);
-    if (!events) return events.error();
-    if (given >= 0) {
-      if (given < clip.first || given >= clip.end) {
-        return MakeError(
-            ErrorCode::kInvalidInput,
-            "frame " + std::to_string(given) + " is outside clip:" + std::to_string(clip.id));
-      }
-      for (const Event& e : *events) {
-        if (e.frame == given) return std::make_pair(e.frame, std::optional<int64_t>(e.id));
-      }
-      return std::make_pair(static_cast<uint32_t>(given), std::optional<int64_t>());
-    }
-    for (const Event& e : *events) {
-      if (e.kind.rfind("contact_", 0) != 0 && e.kind.rfind("lift_", 0) != 0) {
-        return std::make_pair(e.frame, std::optional<int64_t>(e.id));
-      }
-    }
-    return std::make_pair(clip.first, std::optional<int64_t>());
-  }
-
   Result<std::vector<float>> LoadFrames(int64_t take_id, bool positions, uint32_t first,
                                         uint32_t end);
   void Frames(const httplib::Request& req, httplib::Response& res);
@@ -904,8 +879,8 @@ void AnnotateServer::Impl::Routes() {
               return HttpError{400, "clips of different takes must belong to one session"};
             }
           }
-          auto event_a = EventFrame(store, *a, frame_a);
-          auto event_b = EventFrame(store, *b, frame_b);
+          auto event_a = RelationEventFrame(store, *a, frame_a);
+          auto event_b = RelationEventFrame(store, *b, frame_b);
           if (!event_a) return FromError(event_a.error());
           if (!event_b) return FromError(event_b.error());
           auto take_a = library.LoadTake(a->take_id);
