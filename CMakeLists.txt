@@ -41,6 +41,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)
+# libdeflate compresses the take files' ZIP chunks (db/take_exr_encode.cpp); it ships no CMake
+# config, only a pkg-config file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(Deflate REQUIRED IMPORTED_TARGET libdeflate)
 
 add_subdirectory(core)
 add_subdirectory(importers)

@@ -23,10 +23,14 @@ struct ImportArgs {
 
 const char* OutcomeName(ImportOutcome outcome) {
   switch (outcome) {
-    case ImportOutcome::kImported: return "imported";
-    case ImportOutcome::kUnchanged: return "unchanged";
-    case ImportOutcome::kFailed: return "failed";
-    case ImportOutcome::kSkipped: return "skipped";
+    case ImportOutcome::kImported:
+      return "imported";
+    case ImportOutcome::kUnchanged:
+      return "unchanged";
+    case ImportOutcome::kFailed:
+      return "failed";
+    case ImportOutcome::kSkipped:
+      return "skipped";
   }
   return "?";
 }
@@ -34,16 +38,18 @@ const char* OutcomeName(ImportOutcome outcome) {
 void PrintJson(const ImportReport& report) {
   nlohmann::json files = nlohmann::json::array();
   for (const ImportedFile& file : report.files) {
-    nlohmann::json entry = {{"path", file.path}, {"outcome", OutcomeName(file.outcome)},
-                            {"takes", file.take_ids}, {"bytes", file.bytes}, {"frames", file.frames}};
+    nlohmann::json entry = {{"path", file.path},
+                            {"outcome", OutcomeName(file.outcome)},
+                            {"takes", file.take_ids},
+                            {"bytes", file.bytes},
+                            {"frames", file.frames}};
     if (!file.message.empty()) entry["error"] = file.message;
     files.push_back(std::move(entry));
   }
-  const nlohmann::json out = {{"imported", report.imported}, {"unchanged", report.unchanged},
-                              {"failed", report.failed},     {"skipped", report.skipped},
-                              {"bytes", report.bytes},       {"frames", report.frames},
-                              {"exr_bytes", report.exr_bytes}, {"seconds", report.seconds},
-                              {"files", files}};
+  const nlohmann::json out = {
+      {"imported", report.imported},   {"unchanged", report.unchanged}, {"failed", report.failed},
+      {"skipped", report.skipped},     {"bytes", report.bytes},         {"frames", report.frames},
+      {"exr_bytes", report.exr_bytes}, {"seconds", report.seconds},     {"files", files}};
   std::printf("%s\n", out.dump(2).c_str());
 }
 
@@ -52,17 +58,20 @@ void PrintSummary(const ImportReport& report) {
   for (const ImportedFile& file : report.files) {
     if (file.outcome == ImportOutcome::kImported) takes += file.take_ids.size();
     if (file.outcome == ImportOutcome::kUnchanged && !file.take_ids.empty()) {
-      std::printf("%s: already imported as take:%lld (same SHA-256), nothing to do\n", file.path.c_str(),
-                  static_cast<long long>(file.take_ids.front()));
+      std::printf("%s: already imported as take:%lld (same SHA-256), nothing to do\n",
+                  file.path.c_str(), static_cast<long long>(file.take_ids.front()));
     }
   }
   const double mb = report.bytes / 1e6;
-  std::printf("imported %zu file(s) as %zu take(s), %llu frames; %zu unchanged, %zu failed%s; %.1f MB in %.2f s "
-              "(%.1f MB/s), %s stored\n",
-              report.imported, takes, static_cast<unsigned long long>(report.frames), report.unchanged,
-              report.failed, report.skipped ? (", " + std::to_string(report.skipped) + " skipped").c_str() : "",
-              mb, report.seconds, report.seconds > 0 ? mb / report.seconds : 0.0,
-              FormatBytes(report.exr_bytes).c_str());
+  std::printf(
+      "imported %zu file(s) as %zu take(s), %llu frames; %zu unchanged, %zu failed%s; %.1f MB in "
+      "%.2f s "
+      "(%.1f MB/s), %s stored\n",
+      report.imported, takes, static_cast<unsigned long long>(report.frames), report.unchanged,
+      report.failed,
+      report.skipped ? (", " + std::to_string(report.skipped) + " skipped").c_str() : "", mb,
+      report.seconds, report.seconds > 0 ? mb / report.seconds : 0.0,
+      FormatBytes(report.exr_bytes).c_str());
 }
 
 int RunImport(const Context& context, const ImportArgs& args) {
@@ -71,9 +80,10 @@ int RunImport(const Context& context, const ImportArgs& args) {
   if (!args.scale.empty()) {
     options.metres_per_unit = ParseLengthUnit(args.scale);
     if (!options.metres_per_unit) {
-      return ReportError(MakeError(ErrorCode::kInvalidInput,
-                                   "usage: --scale expects m, cm, mm, in, ft, cmu or metres per unit, found '" +
-                                       args.scale + "'"));
+      return ReportError(
+          MakeError(ErrorCode::kInvalidInput,
+                    "usage: --scale expects m, cm, mm, in, ft, cmu or metres per unit, found '" +
+                        args.scale + "'"));
     }
   }
   if (!args.performer.empty()) options.performer = args.performer;
@@ -92,7 +102,8 @@ int RunImport(const Context& context, const ImportArgs& args) {
   progress.Finish();
   if (!report) return ReportError(report.error());
   for (const ImportedFile& file : report->files) {
-    if (file.outcome == ImportOutcome::kFailed) std::fprintf(stderr, "mogra: error: %s\n", file.message.c_str());
+    if (file.outcome == ImportOutcome::kFailed)
+      std::fprintf(stderr, "mogra: error: %s\n", file.message.c_str());
   }
   if (args.json) {
     PrintJson(*report);
@@ -106,18 +117,30 @@ int RunImport(const Context& context, const ImportArgs& args) {
 
 void RegisterImportCommand(CLI::App& app, Context& context) {
   auto args = std::make_shared<ImportArgs>();
-  auto* import = app.add_subcommand("import", "Import BVH files (or directories of them) into the database");
-  import->add_option("inputs", args->inputs, "BVH files, or directories searched recursively for *.bvh")->required();
+  auto* import =
+      app.add_subcommand("import", "Import BVH files (or directories of them) into the database");
+  import
+      ->add_option("inputs", args->inputs,
+                   "BVH files, or directories searched recursively for *.bvh")
+      ->required();
   import->add_option("--performer", args->performer, "Performer recorded with every imported take");
-  import->add_option("--session", args->session, "Capture session recorded with every imported take");
-  import->add_option("--scale", args->scale,
-                     "File unit: m, cm, mm, in, ft, cmu (CMU ASF unit) or metres per unit; detected when absent");
+  import->add_option("--session", args->session,
+                     "Capture session recorded with every imported take");
+  import->add_option(
+      "--scale", args->scale,
+      "File unit: m, cm, mm, in, ft, cmu (CMU ASF unit) or metres per unit; detected when absent");
   import->add_option("--jobs,-j", args->jobs, "Parallel workers (default: all cores)");
-  import->add_option("--zip-level", args->zip_level, "OpenEXR ZIP compression level, 1 (fast, the default) to 9 (smallest)")
-      ->check(CLI::Range(0, 9));
+  import
+      ->add_option("--zip-level", args->zip_level,
+                   "ZIP (deflate) level of the take files: 0 (stored), 1 (fast, the default) to 12 "
+                   "(smallest)")
+      ->check(CLI::Range(0, 12));
   import->add_flag("--all-or-nothing", args->all_or_nothing, "Import nothing if any file fails");
   import->add_flag("--json", args->json, "Print the per-file report as JSON");
-  import->callback([&context, args] { context.run = [&context, args] { return RunImport(context, *args); }; });
+  import->callback([&context, args] { context.run = [&context, args] { return RunImport(context, *args);
+};
+}  // namespace mogra::cli
+);
 }
 
 }  // namespace mogra::cli

@@ -4,6 +4,7 @@ add_library(mogra_db
   sha256.cpp
   skeleton_json.cpp
   take_store.cpp
+  take_exr_encode.cpp
   library.cpp
   import.cpp
   check.cpp
@@ -12,4 +13,4 @@ add_library(mogra_db
 )
 target_link_libraries(mogra_db
   PUBLIC mogra_core mogra_importers
-  PRIVATE SQLite::SQLite3 OpenEXR::OpenEXR OpenSSL::Crypto nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE SQLite::SQLite3 OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::Deflate OpenSSL::Crypto nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,6 +1,6 @@
 #include "db/take_store.h"
 
-#include "db/exr_memory_stream.h"
+#include "db/take_exr_attributes.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfDoubleAttribute.h>
@@ -8,7 +8,6 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
-#include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include <algorithm>
@@ -17,27 +16,6 @@
 
 namespace mogra {
 namespace {
-
-constexpr const char* kFrameTime = "mogra.frameTime";
-constexpr const char* kUnitScale = "mogra.unitScale";
-constexpr const char* kSourceSha = "mogra.sourceSha256";
-constexpr const char* kSkeleton = "mogra.skeleton";
-
-Imf::Header MakeHeader(const Skeleton& skeleton, const Motion& motion, const TakeFileHeader& info,
-                       int zip_level) {
-  const int height = static_cast<int>(motion.frame_count());
-  Imf::Header header(1, height);  // one pixel wide, one scanline per frame
-  header.compression() = Imf::ZIP_COMPRESSION;
-  header.zipCompressionLevel() = zip_level;
-  for (uint32_t c = 0; c < skeleton.channel_count(); ++c) {
-    header.channels().insert(skeleton.ChannelName(c), Imf::Channel(Imf::FLOAT));
-  }
-  header.insert(kFrameTime, Imf::DoubleAttribute(info.frame_time));
-  header.insert(kUnitScale, Imf::DoubleAttribute(info.unit_scale));
-  header.insert(kSourceSha, Imf::StringAttribute(info.source_sha256));
-  header.insert(kSkeleton, Imf::StringAttribute(info.skeleton_json));
-  return header;
-}
 
 // Slices of `base` for every channel: pixel (0, y) of column c lives at base + y * stride + c.
 // `base` may point before the caller's buffer (OpenEXR addresses by absolute scanline).
@@ -57,36 +35,17 @@ Error ExrError(const std::string& what, const std::exception& e) {
 
 }  // namespace
 
-Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion,
-                                  const TakeFileHeader& header, int zip_level) {
-  if (motion.channel_count() != skeleton.channel_count() || motion.frame_count() == 0) {
-    return MakeError(ErrorCode::kInternal, "motion does not match its skeleton");
-  }
-  std::string encoded;
-  // Float data barely compresses in this layout: the raw size plus the header is a tight bound.
-  encoded.reserve(motion.values().size_bytes() + header.skeleton_json.size() + 64 * 1024);
-  try {
-    ExrMemoryOStream stream(encoded);
-    Imf::OutputFile file(stream, MakeHeader(skeleton, motion, header, zip_level));
-    // OpenEXR only reads through the frame buffer when writing.
-    char* base = const_cast<char*>(reinterpret_cast<const char*>(motion.values().data()));
-    file.setFrameBuffer(MakeFrameBuffer(skeleton, base));
-    file.writePixels(static_cast<int>(motion.frame_count()));
-  } catch (const std::exception& e) {
-    return ExrError("cannot encode the take as OpenEXR", e);
-  }
-  return encoded;
-}
-
 Result<TakeFileInfo> ReadTakeExrInfo(const std::string& path) {
   try {
     Imf::InputFile file(path.c_str());
     const Imf::Header& header = file.header();
     TakeFileInfo info;
-    const auto* frame_time = header.findTypedAttribute<Imf::DoubleAttribute>(kFrameTime);
-    const auto* unit_scale = header.findTypedAttribute<Imf::DoubleAttribute>(kUnitScale);
-    const auto* sha = header.findTypedAttribute<Imf::StringAttribute>(kSourceSha);
-    const auto* skeleton = header.findTypedAttribute<Imf::StringAttribute>(kSkeleton);
+    const auto* frame_time =
+        header.findTypedAttribute<Imf::DoubleAttribute>(kTakeFrameTimeAttribute);
+    const auto* unit_scale =
+        header.findTypedAttribute<Imf::DoubleAttribute>(kTakeUnitScaleAttribute);
+    const auto* sha = header.findTypedAttribute<Imf::StringAttribute>(kTakeSourceShaAttribute);
+    const auto* skeleton = header.findTypedAttribute<Imf::StringAttribute>(kTakeSkeletonAttribute);
     if (!frame_time || !unit_scale || !sha || !skeleton) {
       return MakeError(ErrorCode::kCorrupt, "'" + path + "' lacks the mogra header attributes");
     }

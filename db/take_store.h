@@ -33,6 +33,7 @@ struct TakeFileInfo {
 };
 
 // Encodes the whole motion as an EXR file in memory (callers decide where and how it is written).
+// `zip_level` is libdeflate's: 0 stores, 1 is fastest, 12 smallest; outside 0-12 is an error.
 Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion,
                                   const TakeFileHeader& header, int zip_level = 1);
 

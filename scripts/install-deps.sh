@@ -8,6 +8,7 @@ build_packages=(
   build-essential cmake pkg-config
   libglm-dev libflann-dev libopenexr-dev libtinygltf-dev libstb-dev libsqlite3-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev
+  libdeflate-dev  # ZIP chunks of the take files, 2-3x faster than OpenEXR 3.1's zlib path
   libssl-dev   # SHA-256 of source files and stored data (OpenSSL's libcrypto)
   libcpp-httplib-dev  # the annotator's HTTP server (mogra annotate)
 )
