@@ -34,6 +34,7 @@
 #include "grammars/mg_reader.h"
 #include "synth/diagram.h"
 #include "synth/synthesis.h"
+#include "synth/weights_json.h"
 
 #ifndef MOGRA_BENCH_SOURCE_DIR
 #define MOGRA_BENCH_SOURCE_DIR "."
@@ -108,8 +109,9 @@ struct DiagramEntry {
 };
 
 SynthesisRunOptions MakeOptions(uint64_t seed, uint32_t chains, double time_limit,
-                                bool plausible_stop) {
+                                bool plausible_stop, const SynthesisWeights& weights) {
   SynthesisRunOptions options;
+  options.weights = weights;
   options.sampler.seed = seed;
   options.sampler.chains = chains;
   options.sampler.time_limit_s = time_limit;
@@ -277,7 +279,8 @@ int Main(int argc, char** argv) {
       (fs::path(SelfDirectory()).parent_path() / "synth_convergence.svg").string();
   uint32_t seeds = 5, chains = 2;
   double time_limit = 10.0;
-  bool quick = false, json = false;
+  std::string weights_path;
+  bool quick = false, json = false, skip_convergence = false;
   app.add_option("--db", db, "An existing curated database (default: build one in a temp dir)");
   app.add_option("--diagrams", diagrams_dir, "Directory of diagram files (*.json)");
   app.add_option("--seeds", seeds, "Seeds per diagram")->check(CLI::Range(1u, 1000u));
@@ -288,7 +291,18 @@ int Main(int argc, char** argv) {
   app.add_option("--svg", svg_path,
                  "Convergence plot (default: synth_convergence.svg in the build dir)");
   app.add_flag("--json", json, "Also print the results as JSON");
+  app.add_option("--weights", weights_path,
+                 "JSON file overriding plausibility weights (as mogra synth)");
+  app.add_flag("--skip-convergence", skip_convergence,
+               "Leave out the 1/2/4-chain convergence runs");
   CLI11_PARSE(app, argc, argv);
+  SynthesisWeights weights;
+  if (!weights_path.empty()) {
+    if (Status s = ReadSynthesisWeights(weights_path, weights); !s) {
+      std::fprintf(stderr, "bench: %s\n", s.error().message.c_str());
+      return 2;
+    }
+  }
   if (quick) {
     seeds = 1;
     if (limit_option->count() == 0) time_limit = 2.0;
@@ -380,7 +394,7 @@ int Main(int argc, char** argv) {
   for (DiagramEntry& d : diagrams) {
     for (uint32_t s = 1; s <= seeds; ++s) {
       auto outcome = RunSynthesis(*library, grammar.value(), d.problem,
-                                  MakeOptions(s, chains, time_limit, true));
+                                  MakeOptions(s, chains, time_limit, true, weights));
       if (!outcome.ok()) {
         std::fprintf(stderr, "bench: %s seed %u: %s\n", d.name.c_str(), s,
                      outcome.error().message.c_str());
@@ -465,42 +479,44 @@ int Main(int argc, char** argv) {
       "never got there counts as infinite; '\xe2\x80\x94' = median not reached)\n",
       plausible_diagrams, diagrams.size(), time_limit);
 
-  // Convergence: the first diagram (Pass and Shoot) for the whole limit, 1, 2 and 4 chains.
-  const DiagramEntry& d = diagrams.front();
-  std::vector<Series> series;
-  std::printf("\nconvergence: %s, seed 1, %.1f s, no plausibility stop; best -log P at\n",
-              d.name.c_str(), time_limit);
-  std::vector<double> marks;
-  for (double f : {0.05, 0.1, 0.2, 0.5, 1.0}) marks.push_back(f * time_limit);
-  std::printf("%-8s", "chains");
-  for (double t : marks) std::printf(" %8s", Fmt("%.1f s", t).c_str());
-  std::printf(" %10s %8s %6s %6s %5s\n", "iterations", "final", "pos m", "synch", "coll");
-  for (uint32_t n : {1u, 2u, 4u}) {
-    auto outcome =
-        RunSynthesis(*library, grammar.value(), d.problem, MakeOptions(1, n, time_limit, false));
-    if (!outcome.ok()) {
-      std::fprintf(stderr, "bench: convergence %u chains: %s\n", n,
-                   outcome.error().message.c_str());
+  if (!skip_convergence) {
+    // Convergence: the first diagram (Pass and Shoot) for the whole limit, 1, 2 and 4 chains.
+    const DiagramEntry& d = diagrams.front();
+    std::vector<Series> series;
+    std::printf("\nconvergence: %s, seed 1, %.1f s, no plausibility stop; best -log P at\n",
+                d.name.c_str(), time_limit);
+    std::vector<double> marks;
+    for (double f : {0.05, 0.1, 0.2, 0.5, 1.0}) marks.push_back(f * time_limit);
+    std::printf("%-8s", "chains");
+    for (double t : marks) std::printf(" %8s", Fmt("%.1f s", t).c_str());
+    std::printf(" %10s %8s %6s %6s %5s\n", "iterations", "final", "pos m", "synch", "coll");
+    for (uint32_t n : {1u, 2u, 4u}) {
+      auto outcome = RunSynthesis(*library, grammar.value(), d.problem,
+                                  MakeOptions(1, n, time_limit, false, weights));
+      if (!outcome.ok()) {
+        std::fprintf(stderr, "bench: convergence %u chains: %s\n", n,
+                     outcome.error().message.c_str());
+        return 1;
+      }
+      const Run run = Summarise(outcome.value(), 1);
+      series.push_back({n, outcome->result.curve});
+      std::printf("%-8u", n);
+      for (double t : marks) std::printf(" %8.2f", CurveAt(series.back().curve, t));
+      std::printf(" %10u %8.2f %6.2f %6.1f %5u\n", run.iterations, run.energy, run.position_m,
+                  run.synch_frames, run.collisions);
+      nlohmann::json& j = report["convergence"][std::to_string(n)];
+      j["iterations"] = run.iterations;
+      j["final_neg_log_p"] = run.energy;
+      for (double t : marks) j["at"].push_back({t, CurveAt(series.back().curve, t)});
+    }
+    const std::string svg = ConvergenceSvg(
+        series, "Convergence: " + d.name + " (best \xe2\x88\x92log P, seed 1)", time_limit);
+    if (Status s = WriteFileAtomically(svg_path, svg); !s.ok()) {
+      std::fprintf(stderr, "bench: %s\n", s.error().message.c_str());
       return 1;
     }
-    const Run run = Summarise(outcome.value(), 1);
-    series.push_back({n, outcome->result.curve});
-    std::printf("%-8u", n);
-    for (double t : marks) std::printf(" %8.2f", CurveAt(series.back().curve, t));
-    std::printf(" %10u %8.2f %6.2f %6.1f %5u\n", run.iterations, run.energy, run.position_m,
-                run.synch_frames, run.collisions);
-    nlohmann::json& j = report["convergence"][std::to_string(n)];
-    j["iterations"] = run.iterations;
-    j["final_neg_log_p"] = run.energy;
-    for (double t : marks) j["at"].push_back({t, CurveAt(series.back().curve, t)});
+    std::printf("wrote %s\n", svg_path.c_str());
   }
-  const std::string svg = ConvergenceSvg(
-      series, "Convergence: " + d.name + " (best \xe2\x88\x92log P, seed 1)", time_limit);
-  if (Status s = WriteFileAtomically(svg_path, svg); !s.ok()) {
-    std::fprintf(stderr, "bench: %s\n", s.error().message.c_str());
-    return 1;
-  }
-  std::printf("wrote %s\n", svg_path.c_str());
   if (json) std::printf("%s\n", report.dump(2).c_str());
   if (!temp.empty()) fs::remove_all(temp, ec);
   return 0;

@@ -10,12 +10,14 @@
 #include "grammars/mg_reader.h"
 #include "synth/diagram.h"
 #include "synth/synthesis.h"
+#include "synth/weights_json.h"
 
 namespace mogra::cli {
 namespace {
 
 struct SynthArgs {
-  std::string grammar = DefaultGrammarPath(), diagram, output, from, character_take = "06_14";
+  std::string grammar = DefaultGrammarPath(), diagram, output, from, weights,
+              character_take = "06_14";
   uint64_t seed = 1;
   uint32_t chains = 2, iterations = 20000, inner = 40;
   double time_limit = 10.0;
@@ -38,9 +40,15 @@ int RunSynth(const Context& context, const SynthArgs& args) {
     std::printf("%s: infeasible: %s\n", args.diagram.c_str(), problem.error().message.c_str());
     return kExitFailure;
   }
+  SynthesisRunOptions options;
+  if (!args.weights.empty()) {
+    if (Status s = ReadSynthesisWeights(args.weights, options.weights); !s) {
+      std::fprintf(stderr, "mogra: error: %s\n", s.error().message.c_str());
+      return kExitUsage;
+    }
+  }
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
-  SynthesisRunOptions options;
   options.sampler.seed = args.seed;
   options.sampler.chains = args.chains;
   options.sampler.outer_iterations = args.iterations;
@@ -127,6 +135,8 @@ void RegisterSynthCommand(CLI::App& app, Context& context) {
                     "Restart from an earlier output directory (incremental update)");
   synth->add_option("--character-take", args->character_take,
                     "Take whose skeleton every player uses");
+  synth->add_option("--weights", args->weights,
+                    "JSON file overriding any of the plausibility weights (docs/synthesis.md)");
   synth->add_flag("--until-plausible", args->until_plausible,
                   "Stop as soon as the scene is plausible");
   synth->add_flag("--no-foot-lock", args->no_foot_lock, "Skip foot locking in post-processing");

@@ -7,6 +7,7 @@ add_library(mogra_synth
   index_store.cpp
   cost_matrix.cpp
   clip_library.cpp
+  clip_trims.cpp
   clip_tracks.cpp
   scene.cpp
   sampler.cpp
@@ -18,6 +19,7 @@ add_library(mogra_synth
   diagram_compile.cpp
   diagram_roles.cpp
   court_svg.cpp
+  weights_json.cpp
 )
 target_link_libraries(mogra_synth PUBLIC mogra_db mogra_annotate mogra_grammars)
 find_package(flann REQUIRED)

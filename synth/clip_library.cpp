@@ -618,6 +618,7 @@ Result<ClipLibrary> LoadClipLibrary(Library& library, const Grammar& grammar,
     return MakeError(ErrorCode::kNotFound, "clip library: every confirmed clip was excluded (" +
                                                out.excluded.front().second + ")");
   }
+  AddTrimmedVariants(options, out);
   return out;
 }
 

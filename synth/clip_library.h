@@ -38,6 +38,9 @@ struct LibraryClip {
   size_t pose_offset = 0;  // into ClipLibrary::channels: frames × character.channel_count()
   std::vector<LibraryEvent> events;
   int32_t index_row = -1;  // the clip's row in the transition index, when there is one
+  // A trimmed variant (AddTrimmedVariants): the library index of the full clip whose first
+  // `frames` frames it plays, sharing its poses and its clip_id; -1 for a full clip.
+  int32_t trimmed_from = -1;
 };
 
 struct ClipLibrary {
@@ -74,12 +77,25 @@ struct ClipLibraryOptions {
   std::vector<JointMap> joint_maps;
   // Also try BuiltinJointMaps() (Bandai Namco dataset 1 and CMU-3dsMax → CMU names).
   bool use_builtin_joint_maps = true;
+  // Waiting actions that may last less than their clip (AddTrimmedVariants): a player who must
+  // catch a pass on time waits for as long as it takes, which whole clips of 0.6-0.7 s cannot
+  // time to the 2 frames a synch allows.
+  std::vector<std::string> trim_symbols = {"idle", "hold"};
+  uint32_t trim_min_frames = 6;   // shortest variant (0.2 s at 30 fps)
+  uint32_t trim_step_frames = 2;  // variant lengths: min, min + step, … below the clip's own
 };
 
 // Joint maps onto the CMU 31-joint skeleton: "dataset-1_" (Bandai Namco Research Motion
 // Dataset 1, 22 joints; 21 mapped, joint_Root dropped) and "131_" (CMU's 3dsMax-friendly
 // conversion, the same 31 joints under other names).
 std::vector<JointMap> BuiltinJointMaps();
+
+// Adds, for every event-free clip of a trim symbol, its prefixes of trim_min_frames,
+// trim_min_frames + trim_step_frames, … frames (below its own length) as clips of the same
+// symbol: they share its poses (no copy), its clip_id and so its transition-index row (the seam
+// cost of a prefix is taken as the full clip's: standing still ends in the pose it passes
+// through). LoadClipLibrary calls it; it appends a note saying what it added.
+void AddTrimmedVariants(const ClipLibraryOptions& options, ClipLibrary& library);
 
 // Loads every confirmed clip whose symbol is a terminal of `grammar`. Fails when the database
 // has no such clip; terminals without clips are allowed here (the caller reports coverage).

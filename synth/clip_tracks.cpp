@@ -12,18 +12,19 @@ glm::vec2 RotatePlanar(glm::vec2 p, float yaw) {
   return {p.x * c + p.y * s, -p.x * s + p.y * c};
 }
 
-void PlanarTransform::SetYaw(float radians) {
-  yaw = radians;
-  cos_yaw = std::cos(radians);
-  sin_yaw = std::sin(radians);
+void PlanarTransform::Set(float yaw_radians, float stride_scale) {
+  yaw = yaw_radians;
+  scale = stride_scale;
+  scaled_cos = stride_scale * std::cos(yaw_radians);
+  scaled_sin = stride_scale * std::sin(yaw_radians);
 }
 
 PlanarTransform PlaceClip(const ClipTracks& tracks, uint32_t clip, glm::vec2 position,
-                          float heading) {
+                          float heading, float stride_scale) {
   const uint32_t o = tracks.offset[clip];
   PlanarTransform t;
-  t.SetYaw(heading - tracks.heading[o]);
-  t.translation = position - RotatePlanar(tracks.position[o], t.yaw);
+  t.Set(heading - tracks.heading[o], stride_scale);
+  t.translation = position - stride_scale * RotatePlanar(tracks.position[o], t.yaw);
   return t;
 }
 

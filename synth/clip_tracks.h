@@ -32,23 +32,28 @@ struct ClipTracks {
 // Fails (kUnsupported) when the character skeleton has no legs (no pelvis, no facing).
 Result<ClipTracks> ComputeClipTracks(const ClipLibrary& library);
 
-// A planar rigid transform: p' = R(yaw) p + translation, with R(θ) mapping +z to (sin θ, cos θ).
+// A planar similarity: p' = scale · R(yaw) p + translation, with R(θ) mapping +z to (sin θ, cos θ).
+// `scale` is the stride warp (1: rigid): it lengthens or shortens a clip's ground travel, never
+// its height or timing.
 struct PlanarTransform {
   float yaw = 0.0f;
+  float scale = 1.0f;
   glm::vec2 translation{0.0f};
-  float cos_yaw = 1.0f, sin_yaw = 0.0f;  // of yaw, cached: Apply runs in the sampler's inner loop
-  void SetYaw(float radians);
+  // scale·cos(yaw) and scale·sin(yaw), cached: Apply runs in the sampler's inner loop.
+  float scaled_cos = 1.0f, scaled_sin = 0.0f;
+  void Set(float yaw_radians, float stride_scale);
   glm::vec2 Apply(glm::vec2 p) const {
-    return {p.x * cos_yaw + p.y * sin_yaw + translation.x,
-            -p.x * sin_yaw + p.y * cos_yaw + translation.y};
+    return {p.x * scaled_cos + p.y * scaled_sin + translation.x,
+            -p.x * scaled_sin + p.y * scaled_cos + translation.y};
   }
   float ApplyHeading(float heading) const { return heading + yaw; }
 };
 
 glm::vec2 RotatePlanar(glm::vec2 p, float yaw);
 
-// The transform that puts `clip`'s frame 0 at `position` facing `heading`.
+// The transform that puts `clip`'s frame 0 at `position` facing `heading`, its ground travel
+// scaled by `stride_scale`.
 PlanarTransform PlaceClip(const ClipTracks& tracks, uint32_t clip, glm::vec2 position,
-                          float heading);
+                          float heading, float stride_scale = 1.0f);
 
 }  // namespace mogra

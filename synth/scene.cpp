@@ -14,6 +14,9 @@ inline float Length(float x, float y) {
   return std::sqrt(x * x + y * y);
 }
 
+// Clips whose root moves less than this are not steered or warped (catch, idle, shots).
+constexpr float kMovingClipMetres = 0.2f;
+
 double AngleBetween(float heading, glm::vec2 direction) {
   if (direction.x == 0.0f && direction.y == 0.0f) return 0.0;
   double d = std::atan2(direction.x, direction.y) - heading;
@@ -189,35 +192,69 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
   }
   s.placement.resize(n);
   s.start_frame.resize(n);
+  MeasureSteerTravel(s);
   glm::vec2 position = p.start_position;
   float heading = StartHeading(p);
   const float max_turn = weights_.steer_degrees * 0.0174532925f;
+  const float max_warp = weights_.stride_warp;
   uint32_t frame = 0;
   for (size_t a = 0; a < n; ++a) {
     const uint32_t clip = s.clips[a];
     const uint32_t first = tracks_.offset[clip];
     const uint32_t frames = library_.clips[clip].frames;
     const uint32_t end = first + frames;
-    // Steering: turn the clip (by at most max_turn) so that its own displacement points at the
-    // next path end. Clips that barely move (catch, idle) are not turned.
-    if (max_turn > 0.0f && a < s.steer_target.size() && s.steer_target[a] >= 0) {
+    float stride = 1.0f;
+    // Steering (orientation warping): turn the clip by at most max_turn so that its own
+    // displacement points at the next path end. Stride warping: scale the ground travel of this
+    // and the following moving clips alike, by at most max_warp, so that together they cover the
+    // straight-line distance left. Clips that barely move (catch, idle) are neither.
+    if (a < s.steer_target.size() && s.steer_target[a] >= 0) {
       const glm::vec2 local =
           RotatePlanar(tracks_.position[end] - tracks_.position[first], -tracks_.heading[first]);
       const glm::vec2 to_target =
           p.constraints[static_cast<size_t>(s.steer_target[a])].point - position;
-      if (Length(local.x, local.y) > 0.2f && Length(to_target.x, to_target.y) > 0.1f) {
-        float turn = std::atan2(to_target.x, to_target.y) - std::atan2(local.x, local.y) - heading;
-        turn = std::remainder(turn, 6.28318531f);
-        heading += std::clamp(turn, -max_turn, max_turn);
+      const float distance = Length(to_target.x, to_target.y);
+      if (Length(local.x, local.y) > kMovingClipMetres && distance > 0.1f) {
+        if (max_turn > 0.0f) {
+          float turn =
+              std::atan2(to_target.x, to_target.y) - std::atan2(local.x, local.y) - heading;
+          turn = std::remainder(turn, 6.28318531f);
+          heading += std::clamp(turn, -max_turn, max_turn);
+        }
+        if (max_warp > 0.0f && s.steer_travel[a] > 0.0f) {
+          stride = std::clamp(distance / s.steer_travel[a], 1.0f - max_warp, 1.0f + max_warp);
+        }
       }
     }
-    s.placement[a] = PlaceClip(tracks_, clip, position, heading);
+    s.placement[a] = PlaceClip(tracks_, clip, position, heading, stride);
     s.start_frame[a] = frame;
     position = s.placement[a].Apply(tracks_.position[end]);
     heading = s.placement[a].ApplyHeading(tracks_.heading[end]);
     frame += frames;
   }
   s.total_frames = frame;
+}
+
+// steer_travel[a]: the ground travel (straight, unwarped) of the moving clips from action a to
+// the last action that steers towards the same path end.
+void SceneEvaluator::MeasureSteerTravel(CharacterState& s) const {
+  const size_t n = s.clips.size();
+  s.steer_travel.resize(n);
+  float rest = 0.0f;
+  int32_t target = -1;
+  for (size_t a = n; a-- > 0;) {
+    const int32_t own = a < s.steer_target.size() ? s.steer_target[a] : -1;
+    if (own != target) {
+      rest = 0.0f;
+      target = own;
+    }
+    const uint32_t first = tracks_.offset[s.clips[a]];
+    const glm::vec2 d =
+        tracks_.position[first + library_.clips[s.clips[a]].frames] - tracks_.position[first];
+    const float travel = Length(d.x, d.y);
+    if (travel > kMovingClipMetres) rest += travel;
+    s.steer_travel[a] = rest;
+  }
 }
 
 // The action playing at scene frame `frame` and the frame inside its clip (clamped to the

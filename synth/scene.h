@@ -42,7 +42,7 @@ namespace mogra {
 
 // Every weight of −log P in one place (docs/synthesis.md explains how to tune them).
 struct SynthesisWeights {
-  float w_user = 0.01f;       // w1: g_user / w1: 100 per missing role symbol (X keeps X̂)
+  float w_user = 0.001f;      // w1: g_user / w1: 1000 per missing role symbol (X keeps X̂)
   float w_smooth = 10.0f;     // w2: transition cost units
   float w_collision = 0.02f;  // w3: metres of overlap summed over sampled frames
   float w_effort = 1.0f;      // w4: seconds
@@ -55,6 +55,10 @@ struct SynthesisWeights {
   // Splicing may turn each clip by up to this many degrees towards the character's next path end
   // (a curved run from straight clips; 0 disables). Post-processing removes what remains.
   float steer_degrees = 25.0f;
+  // ... and scale each moving clip's ground travel by up to ±this fraction so that the clips
+  // towards a path end cover its distance (stride warping, as in Unreal's Animation Warping; the
+  // feet are re-planted by post-processing's foot locking). 0 disables.
+  float stride_warp = 0.15f;
   float collision_radius = 0.22f;  // m, per character cylinder
   uint32_t collision_step = 2;     // frames between collision samples
   // g_extra: each action of X that matches no role symbol costs `extra_action`, except these
@@ -75,6 +79,7 @@ struct CharacterState {
   std::vector<uint8_t> matched;       // per action: matched by an X̂ element
   std::vector<uint32_t> leaf_nodes;   // per action: its leaf in the tree
   std::vector<int32_t> steer_target;  // per action: the constraint it steers towards, or -1
+  std::vector<float> steer_travel;    // per action: see SceneEvaluator::MeasureSteerTravel
   uint32_t lcs = 0;
 };
 
@@ -142,6 +147,7 @@ class SceneEvaluator {
   double SeamCost(uint32_t clip_a, uint32_t clip_b) const;
 
  private:
+  void MeasureSteerTravel(CharacterState& state) const;
   std::pair<size_t, uint32_t> Locate(const CharacterState& state, uint32_t frame) const;
   double ConstraintError(const Scene& scene, uint32_t c, const ActionConstraint& k) const;
   double RuleErrors(const Scene& scene, uint32_t c, uint32_t a) const;

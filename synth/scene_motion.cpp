@@ -97,8 +97,8 @@ Motion SpliceCharacter(const ClipLibrary& library, const CharacterState& state,
       std::span<float> target = motion.frame(state.start_frame[a] + f);
       std::copy(source.begin(), source.end(), target.begin());
       glm::vec3 t = yaw * LocalTranslation(skeleton, 0, source);
-      t.x += g.translation.x;
-      t.z += g.translation.y;
+      t.x = g.scale * t.x + g.translation.x;  // the stride warp scales ground travel only
+      t.z = g.scale * t.z + g.translation.y;
       SetLocalTranslation(skeleton, 0, t, target);
       SetLocalRotation(skeleton, 0, yaw * LocalRotation(skeleton, 0, source), target);
     }

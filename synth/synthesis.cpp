@@ -131,6 +131,7 @@ Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
                                       const SynthesisRunOptions& options) {
   SynthesisOutcome out;
   out.problem = problem;
+  out.weights = options.weights;
   auto t0 = Clock::now();
   auto clips = LoadClipLibrary(library, grammar, options.library);
   if (!clips.ok()) return clips.error();

@@ -41,6 +41,7 @@ struct BallFlight {
 
 struct SynthesisOutcome {
   SynthesisProblem problem;
+  SynthesisWeights weights;  // what −log P was computed with
   ClipLibrary library;
   SamplerResult result;
   std::vector<Motion> motions;  // per player, post-processed

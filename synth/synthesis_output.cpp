@@ -14,6 +14,7 @@
 #include "importers/gltf_writer.h"
 #include "synth/court_svg.h"
 #include "synth/synthesis.h"
+#include "synth/weights_json.h"
 
 namespace mogra {
 namespace {
@@ -113,6 +114,7 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
   return {{"diagram", o.problem.name},
           {"frame_time", o.library.frame_time},
           {"iterations", r.iterations},
+          {"weights", SynthesisWeightsJson(o.weights)},
           {"terms", {{"start", TermsJson(r.initial)}, {"end", TermsJson(r.final_terms)}}},
           {"constraint_errors",
            {{"position_m", e.position_m},
@@ -245,12 +247,16 @@ Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
   json state = json::array();
   for (uint32_t c = 0; c < o.result.best.characters.size(); ++c) {
     const CharacterState& s = o.result.best.characters[c];
-    json actions = json::array(), clips = json::array();
+    json actions = json::array(), clips = json::array(), frames = json::array();
     for (size_t a = 0; a < s.actions.size(); ++a) {
       actions.push_back(grammar.symbol_name(s.actions[a]));
       clips.push_back(o.library.clips[s.clips[a]].clip_id);
+      frames.push_back(o.library.clips[s.clips[a]].frames);  // tells trimmed variants apart
     }
-    state.push_back({{"id", o.problem.characters[c].id}, {"actions", actions}, {"clips", clips}});
+    state.push_back({{"id", o.problem.characters[c].id},
+                     {"actions", actions},
+                     {"clips", clips},
+                     {"frames", frames}});
   }
   return WriteFileAtomically(directory + "/state.json", json{{"players", state}}.dump(2) + "\n");
 }
@@ -288,10 +294,18 @@ Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& gr
       }
       names.push_back(player["actions"][a].get<std::string>());
       const int64_t id = player["clips"][a].get<int64_t>();
+      // The clip's length picks a trimmed variant; without it (older files), the full clip.
+      const json* frames = player.contains("frames") && player["frames"].is_array() &&
+                                   a < player["frames"].size() &&
+                                   player["frames"][a].is_number_unsigned()
+                               ? &player["frames"][a]
+                               : nullptr;
       uint32_t found = UINT32_MAX;
       for (uint32_t k = 0; k < library.clips.size(); ++k) {
-        if (library.clips[k].clip_id == id && library.clips[k].symbol_name == names.back())
-          found = k;
+        const LibraryClip& clip = library.clips[k];
+        if (clip.clip_id != id || clip.symbol_name != names.back()) continue;
+        const bool wanted = frames ? clip.frames == frames->get<uint32_t>() : clip.trimmed_from < 0;
+        if (wanted) found = k;
       }
       ok = found != UINT32_MAX;
       clips.push_back(found);

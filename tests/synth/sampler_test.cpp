@@ -336,6 +336,67 @@ TEST_F(TinySampler, SplicedMotionFollowsThePlacedRootPath) {
   }
 }
 
+// Stride warping scales the ground travel of the clips towards a path end so that they cover
+// its distance, by at most ±stride_warp, and never changes timing.
+TEST_F(TinySampler, StrideWarpCoversTheDistanceLeftWithinItsBound) {
+  weights_.steer_degrees = 0.0f;
+  // Clip 1: 14 frames at 5 cm/frame, so its extrapolated end lies 0.70 m ahead.
+  const std::pair<float, float> cases[] = {
+      {0.63f, 0.63f},          // 0.9x: within 15 %, hit exactly
+      {1.40f, 0.70f * 1.15f},  // 2x wanted: clamped at +15 %
+      {0.20f, 0.70f * 0.85f},  // clamped at -15 %
+  };
+  for (const auto& [target, reached] : cases) {
+    problem_.characters[0].constraints[0].point = {0.0f, target};
+    SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
+    Scene scene = Enumerate()[1];  // "a" with clip 1
+    ASSERT_EQ(scene.characters[0].clips, (std::vector<uint32_t>{1}));
+    evaluator.Instantiate(scene, 0);
+    const CharacterState& s = scene.characters[0];
+    EXPECT_EQ(s.total_frames, 14u);
+    EXPECT_NEAR(evaluator.PositionAt(s, 0, 14).y, reached, 1e-5f) << target;
+    EXPECT_NEAR(evaluator.PositionAt(s, 0, 0).y, 0.0f, 1e-6f);  // the start does not move
+    EXPECT_NEAR(evaluator.Evaluate(scene).rules, 3.0 * std::abs(target - reached), 1e-4);
+  }
+  weights_.stride_warp = 0.0f;  // off: rigid placement
+  SceneEvaluator rigid(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  Scene scene = Enumerate()[1];
+  rigid.Instantiate(scene, 0);
+  EXPECT_NEAR(rigid.PositionAt(scene.characters[0], 0, 14).y, 0.70f, 1e-5f);
+}
+
+// Trimmed variants of waiting clips: prefixes that share the full clip's poses and clip id.
+TEST_F(TinySampler, TrimmedVariantsArePrefixesOfTheirClip) {
+  ClipLibraryOptions options;
+  options.trim_symbols = {"b"};
+  options.trim_min_frames = 4;
+  options.trim_step_frames = 2;
+  library_.clips[3].events.push_back({"catch", 5});  // a clip with an event is never trimmed
+  const size_t before = library_.clips.size();
+  AddTrimmedVariants(options, library_);
+  // b clips: 8 frames -> 4, 6; 12 frames (with an event) -> none; 6 frames -> 4.
+  ASSERT_EQ(library_.clips.size(), before + 3);
+  EXPECT_EQ(library_.clips_of_symbol[grammar_.find_symbol("b")].size(), 6u);
+  const uint32_t expected_frames[] = {4, 6, 4};
+  const int32_t expected_parent[] = {2, 2, 4};
+  for (size_t i = 0; i < 3; ++i) {
+    const LibraryClip& v = library_.clips[before + i];
+    const LibraryClip& full = library_.clips[static_cast<size_t>(expected_parent[i])];
+    EXPECT_EQ(v.frames, expected_frames[i]);
+    EXPECT_EQ(v.trimmed_from, expected_parent[i]);
+    EXPECT_EQ(v.clip_id, full.clip_id);
+    EXPECT_EQ(v.pose_offset, full.pose_offset);
+  }
+  ASSERT_FALSE(library_.notes.empty());
+  EXPECT_NE(library_.notes.back().find("trimmed variants"), std::string::npos);
+  // A variant plays the first frames of its clip: same root track, ending sooner.
+  ClipTracks tracks = ComputeClipTracks(library_).value();
+  const uint32_t variant = static_cast<uint32_t>(before);
+  for (uint32_t f = 0; f < library_.clips[variant].frames; ++f) {
+    EXPECT_EQ(tracks.position[tracks.offset[variant] + f], tracks.position[tracks.offset[2] + f]);
+  }
+}
+
 TEST(SplineDisplacement, HitsEveryKnotAndHoldsOutside) {
   std::vector<std::pair<uint32_t, glm::vec2>> knots = {
       {5, {1.0f, 0.0f}}, {20, {0.0f, 2.0f}}, {40, {-1.0f, 1.0f}}};
