@@ -25,6 +25,13 @@
 namespace mogra {
 namespace {
 
+// Clips loaded from the catalog (not the trimmed variants AddTrimmedVariants adds).
+size_t FullClips(const ClipLibrary& library) {
+  return static_cast<size_t>(
+      std::count_if(library.clips.begin(), library.clips.end(),
+                    [](const LibraryClip& c) { return c.trimmed_from < 0; }));
+}
+
 const std::string kSource = MOGRA_SOURCE_DIR;
 
 // ---- SetLocalRotation inverts LocalRotation for every rotation order (no corpus needed).
@@ -203,10 +210,22 @@ TEST_F(CuratedLibrary, LoadsClipsForEveryTerminalWithConsistentLayout) {
     EXPECT_GE(lib->clips_of_symbol[s].size(), 1u) << grammar_->symbol_name(s);
     for (uint32_t c : lib->clips_of_symbol[s]) EXPECT_EQ(lib->clips[c].symbol, s);
   }
-  EXPECT_EQ(lib->clips.size() + lib->excluded.size(), rows_.size());
+  EXPECT_EQ(FullClips(*lib) + lib->excluded.size(), rows_.size());
   const size_t n = lib->character.channel_count();
   size_t offset = 0;
+  size_t variants = 0;
   for (const LibraryClip& clip : lib->clips) {
+    if (clip.trimmed_from >= 0) {
+      // A trimmed variant (idle, hold) plays the first frames of its full clip.
+      const LibraryClip& full = lib->clips[static_cast<size_t>(clip.trimmed_from)];
+      EXPECT_TRUE(clip.symbol_name == "idle" || clip.symbol_name == "hold") << clip.symbol_name;
+      EXPECT_EQ(clip.pose_offset, full.pose_offset);
+      EXPECT_EQ(clip.clip_id, full.clip_id);
+      EXPECT_LT(clip.frames, full.frames);
+      EXPECT_EQ(clip.frames % 2, 0u);
+      ++variants;
+      continue;
+    }
     EXPECT_EQ(clip.pose_offset, offset);
     EXPECT_EQ(clip.index_row, -1);
     EXPECT_GE(clip.frames, 1u);
@@ -227,6 +246,7 @@ TEST_F(CuratedLibrary, LoadsClipsForEveryTerminalWithConsistentLayout) {
     for (float v : lib->frame(clip, clip.frames - 1)) ASSERT_TRUE(std::isfinite(v));
   }
   EXPECT_EQ(lib->channels.size(), offset);
+  EXPECT_GT(variants, 0u);
 }
 
 TEST_F(CuratedLibrary, SameTopologyClipKeepsRotationsAndScalesTheRoot) {
@@ -292,7 +312,7 @@ TEST_F(CuratedLibrary, OtherTopologiesWithoutAJointMapAreExcludedWithAReason) {
       }
     }
   }
-  EXPECT_EQ(lib->clips.size() + excluded.size(), rows_.size());
+  EXPECT_EQ(FullClips(*lib) + excluded.size(), rows_.size());
 }
 
 TEST_F(CuratedLibrary, EventsLandInsideTheirClipsAfterResampling) {
