@@ -60,6 +60,12 @@ Chain::Chain(const SynthesisProblem& problem, const Grammar& grammar, const Clip
       index_symbol_[t] = static_cast<int32_t>(*id);
   }
   transitions_.resize(options.candidates);
+  mean_frames_.assign(grammar.terminal_count(), 0.0);
+  for (SymbolId t = 0; t < grammar.terminal_count(); ++t) {
+    const std::vector<uint32_t>& pool = library.clips_of_symbol[t];
+    for (uint32_t clip : pool) mean_frames_[t] += library.clips[clip].frames;
+    if (!pool.empty()) mean_frames_[t] /= static_cast<double>(pool.size());
+  }
 }
 
 void Chain::Reset(const Scene& scene) {
@@ -190,14 +196,62 @@ void Chain::NodeErrors(const CharacterState& s, const std::vector<double>& clip_
   }
 }
 
+// Clips for actions [begin, end), drawn in order so that their total length comes near
+// `target_frames`. Action i's clip y has probability
+//   q_i(y) = β·w(y) / Σ_{y' ∈ S_i} w(y') + (1 − β) / |S_i|,
+//   w(y)   = exp(−|target − (before_i + len(y) + rest_i)| / τ),
+// before_i the frames of the clips chosen for actions begin..i−1 and rest_i the mean clip
+// lengths of the actions after i (β = timed_mix, τ = timed_frames). Returns Σ log q_i of the
+// chosen clips. With `draw`, it draws them into clips[begin, end); without, it scores the clips
+// already there (the reverse move's probability of re-drawing the old clips).
+double Chain::TimedClips(const std::vector<SymbolId>& actions, uint32_t begin, uint32_t end,
+                         double target_frames, bool draw, std::vector<uint32_t>& clips) {
+  rest_frames_.assign(end - begin + 1, 0.0);
+  for (uint32_t i = end; i-- > begin;) {
+    rest_frames_[i - begin] = rest_frames_[i - begin + 1] + mean_frames_[actions[i]];
+  }
+  const double beta = options_.timed_mix, tau = std::max(1e-3f, options_.timed_frames);
+  double before = 0.0, log_q = 0.0;
+  for (uint32_t i = begin; i < end; ++i) {
+    const std::vector<uint32_t>& pool = library_.clips_of_symbol[actions[i]];
+    const double rest = rest_frames_[i - begin + 1];
+    timed_weights_.resize(pool.size());
+    double sum = 0.0;
+    for (size_t k = 0; k < pool.size(); ++k) {
+      const double miss = target_frames - (before + library_.clips[pool[k]].frames + rest);
+      timed_weights_[k] = std::exp(-std::abs(miss) / tau);
+      sum += timed_weights_[k];
+    }
+    auto q = [&](size_t k) {
+      const double timed = sum > 0.0 ? timed_weights_[k] / sum : 1.0 / pool.size();
+      return beta * timed + (1.0 - beta) / static_cast<double>(pool.size());
+    };
+    size_t chosen = 0;
+    if (draw) {
+      double u = Uniform01(rng_);
+      for (chosen = 0; chosen + 1 < pool.size(); ++chosen) {
+        u -= q(chosen);
+        if (u <= 0.0) break;
+      }
+      clips[i] = pool[chosen];
+    } else {
+      chosen = static_cast<size_t>(std::find(pool.begin(), pool.end(), clips[i]) - pool.begin());
+    }
+    log_q += std::log(q(chosen));
+    before += library_.clips[clips[i]].frames;
+  }
+  return log_q;
+}
+
 // Q_S. Forward: pick a nonterminal node v of character c with p = E(v) / Σ E over every
 // character's nonterminal nodes; regenerate its subtree with a length in B(L) = [L − s, L + s]
-// (probability P_D(new | B(L)), derivation.h) and give each new action a uniform clip of its
-// terminal (Π 1/|S_x|). The reverse move picks v in the new tree (regeneration keeps v's preorder
-// index) with p', regenerates the old subtree with probability P_D(old | B(L')) — |L − L'| <= s, so
-// L ∈ B(L') — and re-draws the old clips. Hastings:
-//   log r = −(E' − E)/T + log p' + log P_D(old | B(L')) + Σ_old log(1/|S|)
-//                      − log p  − log P_D(new | B(L))  − Σ_new log(1/|S|).
+// (probability P_D(new | B(L)), derivation.h) and draw the new actions' clips with TimedClips,
+// aiming at D, the old subtree's frames (probability Q(new clips | D)). The reverse move picks v
+// in the new tree (regeneration keeps v's preorder index) with p', regenerates the old subtree
+// with probability P_D(old | B(L')) — |L − L'| <= s, so L ∈ B(L') — and re-draws the old clips
+// aiming at D', the new subtree's frames. Hastings:
+//   log r = −(E' − E)/T + log p' + log P_D(old | B(L')) + log Q(old clips | D')
+//                      − log p  − log P_D(new | B(L))  − log Q(new clips | D).
 bool Chain::SubtreeStep() {
   // Node weights over all characters.
   double total = 0.0;
@@ -237,23 +291,26 @@ picked:
   p.actions = p.tree.Leaves();
   const ParseNode& new_node = p.tree.nodes[node];
   const uint32_t new_length = new_node.end - new_node.begin;
-  p.clips.clear();
-  double log_inst_new = 0.0, log_inst_old = 0.0;
+  p.clips.assign(p.actions.size(), 0);
+  double old_frames = 0.0, new_frames = 0.0;
   for (uint32_t i = 0; i < p.actions.size(); ++i) {
     if (i < new_node.begin) {
-      p.clips.push_back(s.clips[i]);
+      p.clips[i] = s.clips[i];
     } else if (i >= new_node.end) {
-      p.clips.push_back(s.clips[i - new_length + length]);
-    } else {
-      const std::vector<uint32_t>& pool = library_.clips_of_symbol[p.actions[i]];
-      if (pool.empty()) return false;  // a terminal without clips cannot be instantiated
-      p.clips.push_back(pool[UniformIndex(rng_, pool.size())]);
-      log_inst_new -= std::log(static_cast<double>(pool.size()));
+      p.clips[i] = s.clips[i - new_length + length];
+    } else if (library_.clips_of_symbol[p.actions[i]].empty()) {
+      return false;  // a terminal without clips cannot be instantiated
     }
   }
-  for (uint32_t i = old_node.begin; i < old_node.end; ++i) {
-    log_inst_old -= std::log(static_cast<double>(library_.clips_of_symbol[s.actions[i]].size()));
-  }
+  for (uint32_t i = old_node.begin; i < old_node.end; ++i)
+    old_frames += library_.clips[s.clips[i]].frames;
+  const double log_inst_new =
+      TimedClips(p.actions, new_node.begin, new_node.end, old_frames, true, p.clips);
+  for (uint32_t i = new_node.begin; i < new_node.end; ++i)
+    new_frames += library_.clips[p.clips[i]].frames;
+  std::vector<uint32_t>& old_clips = scene_.characters[c].clips;
+  const double log_inst_old =
+      TimedClips(s.actions, old_node.begin, old_node.end, new_frames, false, old_clips);
   evaluator_.Instantiate(proposal_, c);
   const double proposed = evaluator_.Evaluate(proposal_, &proposal_errors_).total();
   double new_total = 0.0, new_weight = 0.0;

@@ -48,7 +48,12 @@ struct SamplerOptions {
   float neighbour_mix = 0.7f;  // α: share of Q_I proposals drawn from the index candidates
   uint32_t candidates = 8;     // k per neighbour query
   uint32_t length_slack = 3;   // Q_S: new subtree length within ±slack of the old
-  uint32_t max_actions = 48;   // per character
+  // Q_S draws the new subtree's clips so that their total length comes near the old one's
+  // (Chain::TimedClips): with probability `timed_mix` from weights exp(−|miss| / timed_frames),
+  // else uniformly. A regenerated subtree then keeps its partners' synchs more often.
+  float timed_mix = 0.8f;
+  float timed_frames = 3.0f;
+  uint32_t max_actions = 48;  // per character
   uint32_t bootstrap_iterations = 20000;
   uint32_t bootstrap_polish = 3000;  // structure-only iterations after X first contains X̂
   // Stop early once the best scene meets these (the benchmark's "plausible"); 0 disables.
@@ -109,6 +114,8 @@ class Chain {
  private:
   double PickWeight(double error) const;
   void CandidatesFor(uint32_t c, uint32_t a, std::vector<uint32_t>& out);
+  double TimedClips(const std::vector<SymbolId>& actions, uint32_t begin, uint32_t end,
+                    double target_frames, bool draw, std::vector<uint32_t>& clips);
   // Node errors E(T) of character c's tree (preorder), from its clip errors.
   void NodeErrors(const CharacterState& s, const std::vector<double>& clip_errors,
                   std::vector<double>& out) const;
@@ -126,6 +133,8 @@ class Chain {
   double energy_ = 0;
   std::vector<std::vector<double>> errors_, proposal_errors_;
   std::vector<int32_t> index_symbol_;  // grammar terminal → index symbol id (-1: none)
+  std::vector<double> mean_frames_;    // per terminal: the mean length of its clips
+  std::vector<double> rest_frames_, timed_weights_;  // TimedClips scratch
   std::vector<uint32_t> candidates_;
   std::vector<Transition> transitions_;
   TransitionScratch scratch_;
