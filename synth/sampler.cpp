@@ -1,5 +1,7 @@
 #include "synth/sampler.h"
 
+#include "synth/action_alignment.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -198,14 +200,16 @@ void Chain::NodeErrors(const CharacterState& s, const std::vector<double>& clip_
 
 // Clips for actions [begin, end), drawn in order so that their total length comes near
 // `target_frames`. Action i's clip y has probability
-//   q_i(y) = β·w(y) / Σ_{y' ∈ S_i} w(y') + (1 − β) / |S_i|,
+//   q_i(y) = γ_i·[y = k_i] + (1 − γ_i)·(β·w(y) / Σ_{y' ∈ S_i} w(y') + (1 − β) / |S_i|),
 //   w(y)   = exp(−|target − (before_i + len(y) + rest_i)| / τ),
-// before_i the frames of the clips chosen for actions begin..i−1 and rest_i the mean clip
-// lengths of the actions after i (β = timed_mix, τ = timed_frames). Returns Σ log q_i of the
-// chosen clips. With `draw`, it draws them into clips[begin, end); without, it scores the clips
-// already there (the reverse move's probability of re-drawing the old clips).
+// k_i = keep[i − begin], the clip to keep (γ_i = keep_mix) or −1 (γ_i = 0); before_i the frames
+// of the clips chosen for actions begin..i−1 and rest_i the mean clip lengths of the actions
+// after i (β = timed_mix, τ = timed_frames). Returns Σ log q_i of the chosen clips. With `draw`,
+// it draws them into clips[begin, end); without, it scores the clips already there (the reverse
+// move's probability of re-drawing the old clips).
 double Chain::TimedClips(const std::vector<SymbolId>& actions, uint32_t begin, uint32_t end,
-                         double target_frames, bool draw, std::vector<uint32_t>& clips) {
+                         double target_frames, const std::vector<int32_t>& keep, bool draw,
+                         std::vector<uint32_t>& clips) {
   rest_frames_.assign(end - begin + 1, 0.0);
   for (uint32_t i = end; i-- > begin;) {
     rest_frames_[i - begin] = rest_frames_[i - begin + 1] + mean_frames_[actions[i]];
@@ -222,15 +226,24 @@ double Chain::TimedClips(const std::vector<SymbolId>& actions, uint32_t begin, u
       timed_weights_[k] = std::exp(-std::abs(miss) / tau);
       sum += timed_weights_[k];
     }
-    auto q = [&](size_t k) {
+    const int32_t kept = keep[i - begin];
+    const double gamma = kept >= 0 ? options_.keep_mix : 0.0;
+    auto q_drawn = [&](size_t k) {
       const double timed = sum > 0.0 ? timed_weights_[k] / sum : 1.0 / pool.size();
       return beta * timed + (1.0 - beta) / static_cast<double>(pool.size());
     };
+    auto q = [&](size_t k) {
+      return gamma * (static_cast<int64_t>(pool[k]) == kept) + (1.0 - gamma) * q_drawn(k);
+    };
     size_t chosen = 0;
-    if (draw) {
+    if (draw && gamma > 0.0 && Uniform01(rng_) < gamma) {
+      chosen = static_cast<size_t>(
+          std::find(pool.begin(), pool.end(), static_cast<uint32_t>(kept)) - pool.begin());
+      clips[i] = pool[chosen];
+    } else if (draw) {
       double u = Uniform01(rng_);
       for (chosen = 0; chosen + 1 < pool.size(); ++chosen) {
-        u -= q(chosen);
+        u -= q_drawn(chosen);
         if (u <= 0.0) break;
       }
       clips[i] = pool[chosen];
@@ -246,12 +259,14 @@ double Chain::TimedClips(const std::vector<SymbolId>& actions, uint32_t begin, u
 // Q_S. Forward: pick a nonterminal node v of character c with p = E(v) / Σ E over every
 // character's nonterminal nodes; regenerate its subtree with a length in B(L) = [L − s, L + s]
 // (probability P_D(new | B(L)), derivation.h) and draw the new actions' clips with TimedClips,
-// aiming at D, the old subtree's frames (probability Q(new clips | D)). The reverse move picks v
-// in the new tree (regeneration keeps v's preorder index) with p', regenerates the old subtree
-// with probability P_D(old | B(L')) — |L − L'| <= s, so L ∈ B(L') — and re-draws the old clips
-// aiming at D', the new subtree's frames. Hastings:
-//   log r = −(E' − E)/T + log p' + log P_D(old | B(L')) + log Q(old clips | D')
-//                      − log p  − log P_D(new | B(L))  − log Q(new clips | D).
+// aiming at D, the old subtree's frames, and keeping the clips of the actions that the alignment
+// A(old actions, new actions) pairs (probability Q(new clips | D, old clips)). The reverse move
+// picks v in the new tree (regeneration keeps v's preorder index) with p', regenerates the old
+// subtree with probability P_D(old | B(L')) — |L − L'| <= s, so L ∈ B(L') — and re-draws the old
+// clips aiming at D', the new subtree's frames, keeping the new clips along the same alignment
+// (AlignActions is symmetric). Hastings:
+//   log r = −(E' − E)/T + log p' + log P_D(old | B(L')) + log Q(old clips | D', new clips)
+//                      − log p  − log P_D(new | B(L))  − log Q(new clips | D, old clips).
 bool Chain::SubtreeStep() {
   // Node weights over all characters.
   double total = 0.0;
@@ -304,13 +319,26 @@ picked:
   }
   for (uint32_t i = old_node.begin; i < old_node.end; ++i)
     old_frames += library_.clips[s.clips[i]].frames;
+  const std::span<const SymbolId> old_actions(s.actions.data() + old_node.begin, length);
+  const std::span<const SymbolId> new_actions(p.actions.data() + new_node.begin, new_length);
+  AlignActions(old_actions, new_actions, old_to_new_, new_to_old_, lcs_table_);
+  keep_new_.assign(new_length, -1);
+  for (uint32_t i = 0; i < new_length; ++i) {
+    if (new_to_old_[i] >= 0)
+      keep_new_[i] = static_cast<int32_t>(s.clips[old_node.begin + new_to_old_[i]]);
+  }
   const double log_inst_new =
-      TimedClips(p.actions, new_node.begin, new_node.end, old_frames, true, p.clips);
+      TimedClips(p.actions, new_node.begin, new_node.end, old_frames, keep_new_, true, p.clips);
   for (uint32_t i = new_node.begin; i < new_node.end; ++i)
     new_frames += library_.clips[p.clips[i]].frames;
+  keep_old_.assign(length, -1);
+  for (uint32_t i = 0; i < length; ++i) {
+    if (old_to_new_[i] >= 0)
+      keep_old_[i] = static_cast<int32_t>(p.clips[new_node.begin + old_to_new_[i]]);
+  }
   std::vector<uint32_t>& old_clips = scene_.characters[c].clips;
   const double log_inst_old =
-      TimedClips(s.actions, old_node.begin, old_node.end, new_frames, false, old_clips);
+      TimedClips(s.actions, old_node.begin, old_node.end, new_frames, keep_old_, false, old_clips);
   evaluator_.Instantiate(proposal_, c);
   const double proposed = evaluator_.Evaluate(proposal_, &proposal_errors_).total();
   double new_total = 0.0, new_weight = 0.0;

@@ -8,8 +8,9 @@
 //        precede the next one), else uniformly among the terminal's clips (ergodicity).
 //   Q_S  subtree replacement: pick a nonterminal node with probability ∝ E(T) (eq. 10, the
 //        geometric mean of its children's errors; a leaf's error is its clip's), regenerate its
-//        subtree by random derivation with a length within ±3 of the old one, and give each new
-//        action a uniformly chosen clip of its terminal.
+//        subtree by random derivation with a length within ±3 of the old one, and instantiate it:
+//        a new action that the leaf alignment pairs with an old action of the same terminal
+//        keeps that clip with probability γ; the others draw clips aimed at the old duration.
 // Outer loop: one Q_S step; inner loop: M Q_I steps. Both are P-invariant kernels, so their
 // composition targets P exactly. (Algorithm 1 runs the inner loop before accepting the outer
 // move; that combined proposal has no tractable density, so the outer move is accepted on its
@@ -53,6 +54,11 @@ struct SamplerOptions {
   // else uniformly. A regenerated subtree then keeps its partners' synchs more often.
   float timed_mix = 0.8f;
   float timed_frames = 3.0f;
+  // γ: Q_S aligns the old and the new subtree's actions (a longest common subsequence) and an
+  // aligned new action keeps the old action's clip with this probability. A re-derived tree then
+  // changes only the actions it adds or drops, so that large subtrees (the whole string: waiting
+  // before an attack needs the root's production) get accepted.
+  float keep_mix = 0.9f;
   uint32_t max_actions = 48;  // per character
   uint32_t bootstrap_iterations = 20000;
   uint32_t bootstrap_polish = 3000;  // structure-only iterations after X first contains X̂
@@ -115,7 +121,8 @@ class Chain {
   double PickWeight(double error) const;
   void CandidatesFor(uint32_t c, uint32_t a, std::vector<uint32_t>& out);
   double TimedClips(const std::vector<SymbolId>& actions, uint32_t begin, uint32_t end,
-                    double target_frames, bool draw, std::vector<uint32_t>& clips);
+                    double target_frames, const std::vector<int32_t>& keep, bool draw,
+                    std::vector<uint32_t>& clips);
   // Node errors E(T) of character c's tree (preorder), from its clip errors.
   void NodeErrors(const CharacterState& s, const std::vector<double>& clip_errors,
                   std::vector<double>& out) const;
@@ -135,6 +142,9 @@ class Chain {
   std::vector<int32_t> index_symbol_;  // grammar terminal → index symbol id (-1: none)
   std::vector<double> mean_frames_;    // per terminal: the mean length of its clips
   std::vector<double> rest_frames_, timed_weights_;  // TimedClips scratch
+  std::vector<int32_t> keep_new_, keep_old_;         // Q_S: clip kept per re-derived action
+  std::vector<int32_t> old_to_new_, new_to_old_;     // Q_S: the leaf alignment
+  std::vector<uint16_t> lcs_table_;
   std::vector<uint32_t> candidates_;
   std::vector<Transition> transitions_;
   TransitionScratch scratch_;

@@ -6,6 +6,7 @@ mogra_test(synth_index_test SOURCES transition_index_test.cpp index_store_test.c
 mogra_test(synth_realdata_test SOURCES realdata_transitions_test.cpp LIBS mogra_synth
            LABELS integration)
 mogra_test(synth_sampler_test SOURCES sampler_test.cpp LIBS mogra_synth mogra_importers)
+mogra_test(synth_action_alignment_test SOURCES action_alignment_test.cpp LIBS mogra_synth)
 # The curated basketball library (examples/basketball_library.csv) and LoadClipLibrary: imports
 # the corpus with the mogra binary, so integration.
 mogra_test(synth_clip_library_test SOURCES clip_library_test.cpp LIBS mogra_synth mogra_grammars
