@@ -99,6 +99,7 @@ struct Run {
   double energy = 0, position_m = 0, synch_frames = 0, plausible_s = -1, total_s = 0;
   double library_s = 0;
   uint32_t collisions = 0, missing = 0, frames = 0, instances = 0, iterations = 0;
+  uint32_t restarts = 0;
 };
 
 struct DiagramEntry {
@@ -138,6 +139,7 @@ Run Summarise(const SynthesisOutcome& outcome, uint64_t seed) {
   run.total_s = r.total_seconds;
   run.library_s = outcome.seconds_library + outcome.seconds_index;
   run.iterations = r.iterations;
+  run.restarts = r.restarts;
   for (const CharacterState& c : r.best.characters) {
     run.frames = std::max(run.frames, c.total_frames);
     run.instances += static_cast<uint32_t>(c.actions.size());
@@ -402,15 +404,16 @@ int Main(int argc, char** argv) {
       }
       const Run run = Summarise(outcome.value(), s);
       d.runs.push_back(run);
-      std::fprintf(stderr,
-                   "  %-15s seed %u: -log P %8.3f  pos %.2f m  synch %s fr  coll %u  missing %u "
-                   " plausible %s  (%u iterations, %.2f s; library+index load %.2f s)\n",
-                   d.name.c_str(), s, run.energy, run.position_m,
-                   // A synch on a missing role symbol is reported as 1e9 frames by Errors().
-                   run.synch_frames >= 1e8 ? "unmatched" : Fmt("%.1f", run.synch_frames).c_str(),
-                   run.collisions, run.missing,
-                   run.plausible_s >= 0 ? Fmt("%.2f s", run.plausible_s).c_str() : "no",
-                   run.iterations, run.total_s, run.library_s);
+      std::fprintf(
+          stderr,
+          "  %-15s seed %u: -log P %8.3f  pos %.2f m  synch %s fr  coll %u  missing %u "
+          " plausible %s  (%u iterations, %u restart(s), %.2f s; library+index load %.2f s)\n",
+          d.name.c_str(), s, run.energy, run.position_m,
+          // A synch on a missing role symbol is reported as 1e9 frames by Errors().
+          run.synch_frames >= 1e8 ? "unmatched" : Fmt("%.1f", run.synch_frames).c_str(),
+          run.collisions, run.missing,
+          run.plausible_s >= 0 ? Fmt("%.2f s", run.plausible_s).c_str() : "no", run.iterations,
+          run.restarts, run.total_s, run.library_s);
     }
   }
 
@@ -471,6 +474,7 @@ int Main(int argc, char** argv) {
                            {"frames", r.frames},
                            {"instances", r.instances},
                            {"iterations", r.iterations},
+                           {"restarts", r.restarts},
                            {"seconds", r.total_s}});
     }
   }

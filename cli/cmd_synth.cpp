@@ -19,7 +19,7 @@ struct SynthArgs {
   std::string grammar = DefaultGrammarPath(), diagram, output, from, weights,
               character_take = "06_14";
   uint64_t seed = 1;
-  uint32_t chains = 2, iterations = 20000, inner = 40;
+  uint32_t chains = 2, iterations = 20000, inner = 40, restart_after = 3000;
   double time_limit = 10.0;
   bool no_foot_lock = false, until_plausible = false;
 };
@@ -52,6 +52,7 @@ int RunSynth(const Context& context, const SynthArgs& args) {
   options.sampler.seed = args.seed;
   options.sampler.chains = args.chains;
   options.sampler.outer_iterations = args.iterations;
+  options.sampler.restart_after = args.restart_after;
   options.sampler.inner_iterations = args.inner;
   options.sampler.time_limit_s = args.time_limit;
   if (args.until_plausible) {
@@ -78,10 +79,10 @@ int RunSynth(const Context& context, const SynthArgs& args) {
   const SamplerResult& r = outcome->result;
   const ConstraintErrors& e = outcome->errors_before_post;
   std::printf(
-      "synthesised %s: %zu player(s), %u iteration(s) on %u chain(s) in %.2f s (bootstrap %.2f s, "
-      "outer %.2f s, inner %.2f s)\n",
-      problem->name.c_str(), problem->characters.size(), r.iterations, args.chains, r.total_seconds,
-      r.bootstrap_seconds, r.outer_seconds, r.inner_seconds);
+      "synthesised %s: %zu player(s), %u iteration(s) on %u chain(s), %u restart(s), in %.2f s "
+      "(bootstrap %.2f s, outer %.2f s, inner %.2f s)\n",
+      problem->name.c_str(), problem->characters.size(), r.iterations, args.chains, r.restarts,
+      r.total_seconds, r.bootstrap_seconds, r.outer_seconds, r.inner_seconds);
   std::printf("-log P: %.3f at the start, %.3f at the end\n", r.initial.total(),
               r.final_terms.total());
   for (uint32_t c = 0; c < r.best.characters.size(); ++c) {
@@ -130,6 +131,9 @@ void RegisterSynthCommand(CLI::App& app, Context& context) {
   synth->add_option("--iterations", args->iterations, "Outer-loop iterations (structure moves)");
   synth->add_option("--inner", args->inner,
                     "Inner-loop iterations (clip moves) per outer iteration");
+  synth->add_option("--restart-after", args->restart_after,
+                    "Restart from a fresh bootstrap after this many outer iterations without "
+                    "progress (0: never)");
   synth->add_option("--time-limit", args->time_limit, "Stop after this many seconds (0: no limit)");
   synth->add_option("--from", args->from,
                     "Restart from an earlier output directory (incremental update)");

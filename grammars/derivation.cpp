@@ -217,6 +217,62 @@ Result<ParseTree> RandomDeriver::Regenerate(const ParseTree& tree, uint32_t node
   return out;
 }
 
+Result<ParseTree> RandomDeriver::ChangeProduction(const ParseTree& tree, uint32_t node,
+                                                  uint32_t production,
+                                                  std::span<const int32_t> kept_from,
+                                                  LengthBounds fresh, std::mt19937_64& rng) const {
+  if (node >= tree.nodes.size() || tree.nodes[node].production < 0 ||
+      production >= grammar_.productions().size() ||
+      grammar_.productions()[production].lhs != tree.nodes[node].symbol) {
+    return MakeError(ErrorCode::kInvalidInput,
+                     "a production change needs a nonterminal node and a production of its symbol");
+  }
+  const auto rhs = grammar_.rhs(production);
+  const auto old_children = tree.children_of(node);
+  if (kept_from.size() != rhs.size()) {
+    return MakeError(ErrorCode::kInvalidInput, "a production change needs one entry per child");
+  }
+  // The node with its new children, as a tree of its own, then spliced in like a regeneration.
+  ParseTree replacement;
+  ParseNode root = tree.nodes[node];
+  root.production = static_cast<int32_t>(production);
+  root.parent = kNoParent;
+  root.children_begin = 0;
+  root.children_size = static_cast<uint32_t>(rhs.size());
+  replacement.nodes.push_back(root);
+  replacement.children.resize(rhs.size());
+  for (uint32_t d = 0; d < rhs.size(); ++d) {
+    replacement.children[d] = static_cast<uint32_t>(replacement.nodes.size());
+    const uint32_t copy = static_cast<uint32_t>(replacement.nodes.size());
+    if (kept_from[d] >= 0) {
+      const uint32_t old_child = old_children[static_cast<size_t>(kept_from[d])];
+      if (tree.nodes[old_child].symbol != rhs[d]) {
+        return MakeError(ErrorCode::kInvalidInput, "a kept child must have the new child's symbol");
+      }
+      CopyReplacing(tree, old_child, kNoParent, tree, replacement, 0);
+    } else if (grammar_.is_terminal(rhs[d])) {
+      ParseNode leaf;
+      leaf.symbol = rhs[d];
+      replacement.nodes.push_back(leaf);
+    } else {
+      auto derived = Derive(rhs[d], fresh, rng);
+      if (!derived.ok()) return derived.error();
+      CopyReplacing(derived.value(), 0, kNoParent, derived.value(), replacement, 0);
+    }
+    replacement.nodes[copy].parent = 0;
+    replacement.nodes[copy].rhs_index = d;
+  }
+  ParseTree out;
+  out.nodes.reserve(tree.nodes.size() + replacement.nodes.size());
+  CopyReplacing(tree, 0, node, replacement, out, kNoParent);
+  AssignSpans(out, 0, 0);
+  if (Status status = CheckTree(grammar_, out); !status.ok()) {
+    return MakeError(ErrorCode::kInternal, "a production change produced an inconsistent tree: " +
+                                               status.error().message);
+  }
+  return out;
+}
+
 double RandomDeriver::SubtreeLogProbability(const ParseTree& tree, uint32_t node) const {
   const ParseNode& n = tree.nodes[node];
   if (n.production < 0) return 0.0;

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <random>
+#include <span>
 
 #include "core/result.h"
 #include "grammars/grammar.h"
@@ -48,6 +49,17 @@ class RandomDeriver {
   // preorder are recomputed. `log_probability` receives log P(new subtree).
   Result<ParseTree> Regenerate(const ParseTree& tree, uint32_t node, LengthBounds bounds,
                                std::mt19937_64& rng, double* log_probability = nullptr) const;
+
+  // A copy of `tree` in which nonterminal `node` takes `production` (a production of the same
+  // symbol). Child d of the new right-hand side keeps the subtree of old child kept_from[d] when
+  // that is >= 0 (the caller pairs children of the same symbol); every other child is derived
+  // afresh: a terminal as itself, a nonterminal by Derive with a length in `fresh`. Spans,
+  // parents and preorder are recomputed (the node keeps its preorder index). The probability of
+  // the fresh children is Σ LogProbability(result, child, fresh) over the unkept nonterminal
+  // children. Fails (kInvalidInput) when a fresh child cannot be derived within `fresh`.
+  Result<ParseTree> ChangeProduction(const ParseTree& tree, uint32_t node, uint32_t production,
+                                     std::span<const int32_t> kept_from, LengthBounds fresh,
+                                     std::mt19937_64& rng) const;
 
   // log P(Derive(symbol at `node`, bounds) == the subtree at `node`); -infinity when the
   // subtree's length is outside `bounds` or it cannot be produced.

@@ -267,29 +267,41 @@ double Chain::TimedClips(const std::vector<SymbolId>& actions, uint32_t begin, u
 // (AlignActions is symmetric). Hastings:
 //   log r = −(E' − E)/T + log p' + log P_D(old | B(L')) + log Q(old clips | D', new clips)
 //                      − log p  − log P_D(new | B(L))  − log Q(new clips | D, old clips).
-bool Chain::SubtreeStep() {
-  // Node weights over all characters.
+double Chain::NodeWeights(const Scene& scene, const std::vector<std::vector<double>>& errors,
+                          bool changeable_only, std::vector<std::vector<double>>& out) const {
+  out.resize(scene.characters.size());
   double total = 0.0;
-  std::vector<std::vector<double>> node_weights(scene_.characters.size());
-  for (uint32_t c = 0; c < scene_.characters.size(); ++c) {
-    NodeErrors(scene_.characters[c], errors_[c], node_weights[c]);
-    for (size_t n = 0; n < node_weights[c].size(); ++n) {
-      const bool inner = scene_.characters[c].tree.nodes[n].production >= 0;
-      node_weights[c][n] = inner ? std::exp(node_weights[c][n]) : 0.0;
-      total += node_weights[c][n];
+  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
+    NodeErrors(scene.characters[c], errors[c], out[c]);
+    const ParseTree& tree = scene.characters[c].tree;
+    for (size_t n = 0; n < out[c].size(); ++n) {
+      const ParseNode& node = tree.nodes[n];
+      const bool eligible = node.production >= 0 &&
+                            (!changeable_only || grammar_.productions_of(node.symbol).size() > 1);
+      out[c][n] = eligible ? std::exp(out[c][n]) : 0.0;
+      total += out[c][n];
     }
   }
+  return total;
+}
+
+bool Chain::PickNode(const std::vector<std::vector<double>>& weights, double total, uint32_t& c,
+                     uint32_t& node) {
   if (total <= 0.0) return false;
   double pick = Uniform01(rng_) * total;
-  uint32_t c = 0, node = 0;
-  for (c = 0; c < node_weights.size(); ++c) {
-    for (node = 0; node < node_weights[c].size(); ++node) {
-      pick -= node_weights[c][node];
-      if (pick <= 0.0 && node_weights[c][node] > 0.0) goto picked;
+  for (c = 0; c < weights.size(); ++c) {
+    for (node = 0; node < weights[c].size(); ++node) {
+      pick -= weights[c][node];
+      if (pick <= 0.0 && weights[c][node] > 0.0) return true;
     }
   }
   return false;
-picked:
+}
+
+bool Chain::SubtreeStep() {
+  const double total = NodeWeights(scene_, errors_, false, node_weights_);
+  uint32_t c = 0, node = 0;
+  if (!PickNode(node_weights_, total, c, node)) return false;
   ++stats_.subtree.proposed;
   const CharacterState& s = scene_.characters[c];
   const ParseNode& old_node = s.tree.nodes[node];
@@ -341,26 +353,108 @@ picked:
       TimedClips(s.actions, old_node.begin, old_node.end, new_frames, keep_old_, false, old_clips);
   evaluator_.Instantiate(proposal_, c);
   const double proposed = evaluator_.Evaluate(proposal_, &proposal_errors_).total();
-  double new_total = 0.0, new_weight = 0.0;
-  for (uint32_t k = 0; k < proposal_.characters.size(); ++k) {
-    NodeErrors(proposal_.characters[k], proposal_errors_[k], proposal_node_errors_);
-    for (size_t n = 0; n < proposal_node_errors_.size(); ++n) {
-      if (proposal_.characters[k].tree.nodes[n].production < 0) continue;
-      const double w = std::exp(proposal_node_errors_[n]);
-      new_total += w;
-      if (k == c && n == node) new_weight = w;
-    }
-  }
+  const double new_total = NodeWeights(proposal_, proposal_errors_, false, proposal_weights_);
+  const double new_weight = proposal_weights_[c][node];
   const LengthBounds reverse = Slack(new_length, options_.length_slack, max_length);
   const double log_old = deriver_.LogProbability(s.tree, node, reverse);
   const double log_ratio = -(proposed - energy_) / temperature_ + std::log(new_weight / new_total) +
-                           log_old + log_inst_old - std::log(node_weights[c][node] / total) -
+                           log_old + log_inst_old - std::log(node_weights_[c][node] / total) -
                            log_new - log_inst_new;
   if (Accept(log_ratio, rng_)) {
     std::swap(scene_, proposal_);
     std::swap(errors_, proposal_errors_);
     energy_ = proposed;
     ++stats_.subtree.accepted;
+    return true;
+  }
+  evaluator_.Evaluate(scene_);  // the evaluator's cache describes the proposal: back to scene_
+  return false;
+}
+
+// Q_P, production change. Forward: pick a node v whose symbol has several productions, with
+// p = E(v) / Σ E over such nodes, and one of its symbol's other productions uniformly. The old
+// and the new right-hand sides are aligned (AlignActions on their symbols): a paired child
+// keeps its subtree and its clips, every other new child is derived afresh with a length in
+// F = [0, length_slack] (probability P_D(child | F)) and its actions draw clips uniformly. The
+// reverse picks v in the new tree with p' and the old production (the same 1 / (n − 1)), the
+// alignment pairs the same children, and it re-derives the old unpaired children. Hastings:
+//   log r = −(E' − E)/T + log p' + Σ_old unpaired [log P_D(child | F) − Σ log |S_i|]
+//                      − log p  − Σ_new unpaired [log P_D(child | F) − Σ log |S_i|].
+// An old unpaired child longer than F has P_D = 0: such a move cannot be reversed and is
+// rejected. The move inserts or drops a wait before an attack (SA → Moves Attacks) or a feint
+// without disturbing the rest of the string, which Q_S does only by re-deriving it all.
+bool Chain::ProductionStep() {
+  const double total = NodeWeights(scene_, errors_, true, node_weights_);
+  uint32_t c = 0, node = 0;
+  if (!PickNode(node_weights_, total, c, node)) return false;
+  ++stats_.production.proposed;
+  const CharacterState& s = scene_.characters[c];
+  const ParseNode& v = s.tree.nodes[node];
+  const auto productions = grammar_.productions_of(v.symbol);
+  const uint32_t old_index = static_cast<uint32_t>(
+      std::find(productions.begin(), productions.end(), static_cast<uint32_t>(v.production)) -
+      productions.begin());
+  uint32_t new_index = UniformIndex(rng_, productions.size() - 1);
+  new_index += new_index >= old_index;
+  const uint32_t production = productions[new_index];
+  AlignActions(grammar_.rhs(static_cast<uint32_t>(v.production)), grammar_.rhs(production),
+               old_to_new_, new_to_old_, lcs_table_);
+  const LengthBounds fresh{0, options_.length_slack};
+  auto tree = deriver_.ChangeProduction(s.tree, node, production, new_to_old_, fresh, rng_);
+  if (!tree.ok()) return false;
+  const uint32_t new_leaves = LeafCount(tree.value());
+  if (new_leaves > options_.max_actions) return false;  // outside the scene space: P = 0
+  proposal_ = scene_;
+  CharacterState& p = proposal_.characters[c];
+  p.tree = std::move(tree.value());
+  p.actions = p.tree.Leaves();
+  const ParseNode& w = p.tree.nodes[node];
+  const uint32_t old_length = v.end - v.begin, new_length = w.end - w.begin;
+  p.clips.resize(p.actions.size());
+  for (uint32_t i = 0; i < p.actions.size(); ++i) {
+    if (i < w.begin) p.clips[i] = s.clips[i];
+    if (i >= w.end) p.clips[i] = s.clips[i - new_length + old_length];
+  }
+  // Kept children copy their clips; fresh ones draw them. `log_fresh` sums the probability of
+  // the unpaired children of one side (their derivation and their uniform clips).
+  auto log_fresh = [&](const CharacterState& side, uint32_t child) {
+    const ParseNode& n = side.tree.nodes[child];
+    double log_p = n.production >= 0 ? deriver_.LogProbability(side.tree, child, fresh) : 0.0;
+    for (uint32_t i = n.begin; i < n.end; ++i)
+      log_p -= std::log(static_cast<double>(library_.clips_of_symbol[side.actions[i]].size()));
+    return log_p;
+  };
+  double log_forward = 0.0, log_reverse = 0.0;
+  const auto old_children = s.tree.children_of(node), new_children = p.tree.children_of(node);
+  for (uint32_t d = 0; d < new_children.size(); ++d) {
+    const ParseNode& n = p.tree.nodes[new_children[d]];
+    if (new_to_old_[d] >= 0) {
+      const ParseNode& o = s.tree.nodes[old_children[static_cast<size_t>(new_to_old_[d])]];
+      std::copy(s.clips.begin() + o.begin, s.clips.begin() + o.end, p.clips.begin() + n.begin);
+      continue;
+    }
+    for (uint32_t i = n.begin; i < n.end; ++i) {
+      const std::vector<uint32_t>& pool = library_.clips_of_symbol[p.actions[i]];
+      if (pool.empty()) return false;  // a terminal without clips cannot be instantiated
+      p.clips[i] = pool[UniformIndex(rng_, pool.size())];
+    }
+    log_forward += log_fresh(p, new_children[d]);
+  }
+  for (uint32_t d = 0; d < old_children.size(); ++d) {
+    if (old_to_new_[d] < 0) log_reverse += log_fresh(s, old_children[d]);
+  }
+  if (!std::isfinite(log_reverse)) return false;
+  evaluator_.Instantiate(proposal_, c);
+  const double proposed = evaluator_.Evaluate(proposal_, &proposal_errors_).total();
+  const double new_total = NodeWeights(proposal_, proposal_errors_, true, proposal_weights_);
+  const double log_ratio = -(proposed - energy_) / temperature_ +
+                           std::log(proposal_weights_[c][node] / new_total) + log_reverse -
+                           std::log(node_weights_[c][node] / total) - log_forward;
+  if (Accept(log_ratio, rng_)) {
+    std::swap(scene_, proposal_);
+    std::swap(errors_, proposal_errors_);
+    energy_ = proposed;
+    ++stats_.production.accepted;
     return true;
   }
   evaluator_.Evaluate(scene_);  // the evaluator's cache describes the proposal: back to scene_

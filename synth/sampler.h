@@ -6,13 +6,16 @@
 //        its clip by another of the same terminal: with probability α one of the candidates N
 //        the transition index proposes (the k best to follow the previous clip and the k best to
 //        precede the next one), else uniformly among the terminal's clips (ergodicity).
+//   Q_P  production change: pick a node whose symbol has several productions (∝ E(T)), give it
+//        another production; children that the old and new right-hand sides share keep their
+//        subtrees and clips, the others are derived afresh (a wait inserted before an attack).
 //   Q_S  subtree replacement: pick a nonterminal node with probability ∝ E(T) (eq. 10, the
 //        geometric mean of its children's errors; a leaf's error is its clip's), regenerate its
 //        subtree by random derivation with a length within ±3 of the old one, and instantiate it:
 //        a new action that the leaf alignment pairs with an old action of the same terminal
 //        keeps that clip with probability γ; the others draw clips aimed at the old duration.
-// Outer loop: one Q_S step; inner loop: M Q_I steps. Both are P-invariant kernels, so their
-// composition targets P exactly. (Algorithm 1 runs the inner loop before accepting the outer
+// Outer loop: one Q_S and one Q_P step; inner loop: M Q_I steps. Each is a P-invariant kernel, so
+// their composition targets P exactly. (Algorithm 1 runs the inner loop before accepting the outer
 // move; that combined proposal has no tractable density, so the outer move is accepted on its
 // own first.) Bootstrapping runs Q_S on P(X) alone per character until g_user = 0.
 //
@@ -20,7 +23,8 @@
 // iteration all chains meet at a barrier and neighbouring pairs (alternating even/odd) swap states
 // with the probability of eq. 11. Each chain has its own RNG seeded from (seed, n); swaps draw from
 // a master RNG: the result is deterministic for a seed and chain count unless the time limit stops
-// the run at a different iteration.
+// the run at a different iteration. A run that stagnates restarts from a fresh bootstrap
+// (SamplerOptions::restart_after); the best scene over all runs is the result.
 #pragma once
 
 #include <cstdint>
@@ -59,6 +63,14 @@ struct SamplerOptions {
   // changes only the actions it adds or drops, so that large subtrees (the whole string: waiting
   // before an attack needs the root's production) get accepted.
   float keep_mix = 0.9f;
+  // Restarts: when the lowest energy of the current run has not dropped by `restart_gain` for
+  // `restart_after` outer iterations, every chain starts again from a fresh bootstrap (seeded by
+  // the seed and the restart count; with --from, from the earlier scene again). The best scene of
+  // all runs is kept. Within a run each kernel still targets P; restarts only cut the heavy tail
+  // of the time to a plausible scene, where a chain sits in a local minimum that needs several
+  // uphill structure moves (a wait added at the root, a feint dropped) to leave. 0 disables.
+  uint32_t restart_after = 3000;
+  double restart_gain = 1.0;
   uint32_t max_actions = 48;  // per character
   uint32_t bootstrap_iterations = 20000;
   uint32_t bootstrap_polish = 3000;  // structure-only iterations after X first contains X̂
@@ -74,7 +86,7 @@ struct MoveStats {
 
 struct ChainStats {
   double temperature = 1;
-  MoveStats clip, subtree, swap;
+  MoveStats clip, subtree, production, swap;
 };
 
 struct SamplerResult {
@@ -82,6 +94,7 @@ struct SamplerResult {
   EnergyTerms initial, final_terms;
   std::vector<ChainStats> chains;
   uint32_t iterations = 0;
+  uint32_t restarts = 0;
   double outer_seconds = 0, inner_seconds = 0, bootstrap_seconds = 0, total_seconds = 0;
   double plausible_seconds = -1;  // when the best scene first met the plausibility thresholds
   std::vector<std::pair<double, double>> curve;  // (seconds, best energy) after each iteration
@@ -109,6 +122,7 @@ class Chain {
   // One Q_I / Q_S Metropolis–Hastings step; returns whether it was accepted.
   bool ClipStep();
   bool SubtreeStep();
+  bool ProductionStep();
   const Scene& scene() const { return scene_; }
   double energy() const { return energy_; }
   EnergyTerms terms() { return evaluator_.Evaluate(scene_); }
@@ -123,6 +137,13 @@ class Chain {
   double TimedClips(const std::vector<SymbolId>& actions, uint32_t begin, uint32_t end,
                     double target_frames, const std::vector<int32_t>& keep, bool draw,
                     std::vector<uint32_t>& clips);
+  // exp E(v) per node of every character (0 for leaves and, with `changeable_only`, for nodes
+  // whose symbol has one production); returns the sum.
+  double NodeWeights(const Scene& scene, const std::vector<std::vector<double>>& errors,
+                     bool changeable_only, std::vector<std::vector<double>>& out) const;
+  // Draws (character, node) with probability weights[c][node] / total.
+  bool PickNode(const std::vector<std::vector<double>>& weights, double total, uint32_t& c,
+                uint32_t& node);
   // Node errors E(T) of character c's tree (preorder), from its clip errors.
   void NodeErrors(const CharacterState& s, const std::vector<double>& clip_errors,
                   std::vector<double>& out) const;
@@ -148,7 +169,7 @@ class Chain {
   std::vector<uint32_t> candidates_;
   std::vector<Transition> transitions_;
   TransitionScratch scratch_;
-  std::vector<double> node_errors_, proposal_node_errors_;
+  std::vector<std::vector<double>> node_weights_, proposal_weights_;
   ChainStats stats_;
 };
 

@@ -49,16 +49,17 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
         problem, grammar, library, tracks, index, weights, options, options.seed * 1000003ULL + n,
         options.base_temperature * std::pow(options.temperature_ratio, n)));
   }
-  Scene initial;
-  if (from) {
-    initial = *from;
-  } else {
-    auto scene = InitialScene(problem, grammar, library, chains[0]->evaluator(), options);
-    if (!scene.ok()) return scene.error();
-    initial = std::move(scene.value());
-  }
+  // Run r starts from the earlier scene (--from) or from a bootstrap seeded by (seed, r).
+  auto start_scene = [&](uint32_t run) -> Result<Scene> {
+    if (from) return *from;
+    SamplerOptions seeded = options;
+    seeded.seed = options.seed + 0x9e3779b9ULL * run;
+    return InitialScene(problem, grammar, library, chains[0]->evaluator(), seeded);
+  };
+  auto initial = start_scene(0);
+  if (!initial.ok()) return initial.error();
   result.bootstrap_seconds = Seconds(start_time);
-  for (auto& chain : chains) chain->Reset(initial);
+  for (auto& chain : chains) chain->Reset(initial.value());
   result.initial = chains[0]->terms();
   result.best = chains[0]->scene();
   double best = chains[0]->energy();
@@ -72,7 +73,26 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
   std::vector<MoveStats> swaps(k);
   std::atomic<bool> stop{false};
   uint32_t iteration = 0;
-  // Runs on one thread while the others wait: swaps, best scene, stopping rules, progress.
+  double run_best = best;  // the current run's lowest energy when it last dropped by restart_gain
+  uint32_t run_gain_at = 0;
+  // A stagnating run starts again from a fresh bootstrap (SamplerOptions::restart_after).
+  auto restart_if_stuck = [&]() {
+    double lowest = chains[0]->energy();
+    for (auto& chain : chains) lowest = std::min(lowest, chain->energy());
+    if (lowest < run_best - options.restart_gain) {
+      run_best = lowest;
+      run_gain_at = iteration;
+    }
+    if (options.restart_after == 0 || iteration - run_gain_at < options.restart_after) return;
+    auto scene = start_scene(result.restarts + 1);
+    if (!scene.ok()) return;  // the first bootstrap succeeded, so a later one only fails alike
+    ++result.restarts;
+    for (auto& chain : chains) chain->Reset(scene.value());
+    run_best = chains[0]->energy();
+    run_gain_at = iteration;
+  };
+  // Runs on one thread while the others wait: swaps, best scene, restarts, stopping rules,
+  // progress.
   auto coordinate = [&]() noexcept {
     ++iteration;
     for (uint32_t n = iteration % 2; n + 1 < k; n += 2) {
@@ -102,6 +122,7 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
         }
       }
     }
+    restart_if_stuck();
     result.curve.emplace_back(Seconds(start_time), best);
     if (options.progress) options.progress(iteration, best);
     if (iteration >= options.outer_iterations) stop = true;
@@ -116,6 +137,7 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
       Chain& chain = *chains[slot_hint];
       auto t0 = Clock::now();
       chain.SubtreeStep();
+      chain.ProductionStep();
       auto t1 = Clock::now();
       for (uint32_t j = 0; j < options.inner_iterations; ++j) chain.ClipStep();
       times[slot_hint].outer += std::chrono::duration<double>(t1 - t0).count();

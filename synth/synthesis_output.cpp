@@ -101,6 +101,7 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
     chains.push_back({{"temperature", c.temperature},
                       {"clip_substitution", MoveJson(c.clip)},
                       {"subtree_replacement", MoveJson(c.subtree)},
+                      {"production_change", MoveJson(c.production)},
                       {"swap_with_next", MoveJson(c.swap)}});
   }
   json flights = json::array();
@@ -114,6 +115,7 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
   return {{"diagram", o.problem.name},
           {"frame_time", o.library.frame_time},
           {"iterations", r.iterations},
+          {"restarts", r.restarts},
           {"weights", SynthesisWeightsJson(o.weights)},
           {"terms", {{"start", TermsJson(r.initial)}, {"end", TermsJson(r.final_terms)}}},
           {"constraint_errors",

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include "brute_force.h"
 #include "grammars/derivation.h"
@@ -109,6 +110,92 @@ TEST(Derivation, RegenerateReplacesOneSubtree) {
     EXPECT_EQ(regenerated->nodes[node].symbol, old_node.symbol);
     EXPECT_NEAR(deriver.LogProbability(regenerated.value(), node, {0, 10}), log_p, 1e-9);
   }
+}
+
+// A production change keeps the paired children's subtrees verbatim, derives the others, and
+// leaves a tree of the same start symbol whose string differs only inside the node's span.
+TEST(Derivation, ChangeProductionKeepsPairedChildren) {
+  Grammar g = Load("basketball.mg");
+  RandomDeriver deriver(g, 64);
+  EarleyParser parser(g);
+  std::mt19937_64 rng(11);
+  const SymbolId sa = g.find_symbol("SA");
+  int changed = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    auto tree = deriver.Derive(sa, {4, 20}, rng);
+    ASSERT_TRUE(tree.ok());
+    std::vector<uint32_t> changeable;
+    for (uint32_t n = 0; n < tree->nodes.size(); ++n) {
+      const ParseNode& node = tree->nodes[n];
+      if (node.production >= 0 && g.productions_of(node.symbol).size() > 1) changeable.push_back(n);
+    }
+    if (changeable.empty()) continue;
+    const uint32_t node = changeable[rng() % changeable.size()];
+    const ParseNode old_node = tree->nodes[node];
+    const auto productions = g.productions_of(old_node.symbol);
+    uint32_t production = productions[rng() % productions.size()];
+    if (production == static_cast<uint32_t>(old_node.production)) continue;
+    // Pair each new child with the first unused old child of its symbol.
+    const auto old_children = tree->children_of(node);
+    const auto rhs = g.rhs(production);
+    std::vector<int32_t> kept(rhs.size(), -1);
+    std::vector<bool> used(old_children.size(), false);
+    for (size_t d = 0; d < rhs.size(); ++d) {
+      for (size_t o = 0; o < old_children.size(); ++o) {
+        if (!used[o] && tree->nodes[old_children[o]].symbol == rhs[d]) {
+          kept[d] = static_cast<int32_t>(o);
+          used[o] = true;
+          break;
+        }
+      }
+    }
+    auto result = deriver.ChangeProduction(tree.value(), node, production, kept, {0, 6}, rng);
+    if (!result.ok()) continue;  // a fresh child that derives nothing of length 0..6
+    ++changed;
+    ASSERT_TRUE(CheckTree(g, result.value()).ok());
+    const std::vector<SymbolId> before = tree->Leaves(), after = result->Leaves();
+    EXPECT_TRUE(parser.Recognize(after, sa)) << JoinActions(g, after);
+    const ParseNode& new_node = result->nodes[node];
+    EXPECT_EQ(new_node.symbol, old_node.symbol);
+    EXPECT_EQ(new_node.production, static_cast<int32_t>(production));
+    EXPECT_EQ(new_node.begin, old_node.begin);
+    for (uint32_t i = 0; i < old_node.begin; ++i) EXPECT_EQ(after[i], before[i]);
+    for (size_t i = 0; i < before.size() - old_node.end; ++i)
+      EXPECT_EQ(after[after.size() - 1 - i], before[before.size() - 1 - i]);
+    // Every kept child carries its old leaves and its old shape.
+    const auto new_children = result->children_of(node);
+    for (size_t d = 0; d < rhs.size(); ++d) {
+      if (kept[d] < 0) continue;
+      const ParseNode& o = tree->nodes[old_children[static_cast<size_t>(kept[d])]];
+      const ParseNode& n = result->nodes[new_children[d]];
+      ASSERT_EQ(n.end - n.begin, o.end - o.begin);
+      for (uint32_t i = 0; i < n.end - n.begin; ++i)
+        EXPECT_EQ(after[n.begin + i], before[o.begin + i]);
+      EXPECT_EQ(n.production, o.production);
+    }
+  }
+  EXPECT_GT(changed, 50);
+}
+
+TEST(Derivation, ChangeProductionRejectsAMismatchedRequest) {
+  Grammar g = Load("basketball.mg");
+  RandomDeriver deriver(g, 64);
+  std::mt19937_64 rng(3);
+  auto tree = deriver.Derive(g.find_symbol("SA"), {4, 12}, rng);
+  ASSERT_TRUE(tree.ok());
+  // The root with a production of another symbol.
+  uint32_t foreign = 0;
+  while (g.productions()[foreign].lhs == tree->nodes[0].symbol) ++foreign;
+  std::vector<int32_t> none(g.rhs(foreign).size(), -1);
+  auto result = deriver.ChangeProduction(tree.value(), 0, foreign, none, {0, 6}, rng);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.error().code, ErrorCode::kInvalidInput);
+  // The right production with the wrong number of pairings.
+  const uint32_t own = static_cast<uint32_t>(tree->nodes[0].production);
+  std::vector<int32_t> too_many(g.rhs(own).size() + 1, -1);
+  result = deriver.ChangeProduction(tree.value(), 0, own, too_many, {0, 6}, rng);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.error().code, ErrorCode::kInvalidInput);
 }
 
 TEST(Derivation, BoundsThatNoStringMeetsAreRejected) {

@@ -1,10 +1,12 @@
 // The sampler targets P: on a tiny library whose scene space can be enumerated, a long chain's
 // empirical distribution over scenes matches P(Z) ∝ exp(−E(Z)) (chi-squared, fixed seed), for
-// clip substitutions alone, for subtree replacements alone, and for both mixed. Plus splicing and
+// clip substitutions alone, for subtree replacements alone, for production changes with clip
+// substitutions, and for all three mixed, on a grammar with and without ε. Plus splicing and
 // the energy terms on hand-checked cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "core/fk.h"
@@ -130,11 +132,13 @@ class TinySampler : public ::testing::Test {
   // the visit counts against exp(-E)/Z over `space` (the scenes the moves can reach). Consecutive
   // states of a chain are correlated, which inflates the statistic, so only every kThin-th state
   // is counted.
-  double ChiSquared(const std::vector<Scene>& space, bool clip_moves, bool subtree_moves,
-                    uint64_t steps, uint64_t seed, const TransitionIndex* index = nullptr) {
+  // `step(chain, i)` makes step i.
+  using Step = std::function<void(Chain&, uint64_t)>;
+  double ChiSquared(const std::vector<Scene>& space, const Step& step, uint64_t steps,
+                    uint64_t seed, const TransitionIndex* index = nullptr) {
     SamplerOptions options;
     options.length_slack = 3;
-    options.max_actions = 8;
+    options.max_actions = max_actions_;
     options.candidates = 1;  // N smaller than the pool, so that α matters
     Chain chain(problem_, grammar_, library_, tracks_, index, weights_, options, seed, 1.0);
     std::map<std::string, double> probability;
@@ -149,11 +153,7 @@ class TinySampler : public ::testing::Test {
     std::map<std::string, uint64_t> visits;
     constexpr uint64_t kThin = 8;
     for (uint64_t i = 0; i < steps * kThin; ++i) {
-      if (clip_moves && (!subtree_moves || i % 2 == 0)) {
-        chain.ClipStep();
-      } else {
-        chain.SubtreeStep();
-      }
+      step(chain, i);
       if (i % kThin == kThin - 1) ++visits[Key(chain.scene())];
     }
     double chi2 = 0.0;
@@ -167,7 +167,22 @@ class TinySampler : public ::testing::Test {
     return chi2;
   }
 
+  static void ClipSteps(Chain& chain, uint64_t) { chain.ClipStep(); }
+  static void SubtreeSteps(Chain& chain, uint64_t) { chain.SubtreeStep(); }
+  static void ClipAndSubtreeSteps(Chain& chain, uint64_t i) {
+    i % 2 == 0 ? chain.ClipStep() : chain.SubtreeStep();
+  }
+  static void ClipAndProductionSteps(Chain& chain, uint64_t i) {
+    i % 2 == 0 ? chain.ClipStep() : chain.ProductionStep();
+  }
+  static void AllSteps(Chain& chain, uint64_t i) {
+    if (i % 3 == 0) chain.ClipStep();
+    if (i % 3 == 1) chain.SubtreeStep();
+    if (i % 3 == 2) chain.ProductionStep();
+  }
+
   Grammar grammar_ = TinyGrammar();
+  uint32_t max_actions_ = 8;
   ClipLibrary library_ = TinyLibrary(grammar_);
   ClipTracks tracks_;
   SynthesisWeights weights_;
@@ -211,19 +226,61 @@ TEST_F(TinySampler, ClipSubstitutionTargetsP) {
     if (s.characters[0].actions.size() == 3) fixed.push_back(s);
   }
   ASSERT_EQ(fixed.size(), 18u);
-  const double chi2 = ChiSquared(fixed, true, false, 200000, 17);
+  const double chi2 = ChiSquared(fixed, ClipSteps, 200000, 17);
   EXPECT_LT(chi2, 40.8) << "17 degrees of freedom, p = 0.001";
 }
 
 TEST_F(TinySampler, SubtreeReplacementTargetsP) {
   std::vector<Scene> all = Enumerate();
   ASSERT_EQ(all.size(), 2u + 6u + 18u);
-  const double chi2 = ChiSquared(all, false, true, 150000, 23);
+  const double chi2 = ChiSquared(all, SubtreeSteps, 150000, 23);
   EXPECT_LT(chi2, 52.6) << "25 degrees of freedom, p = 0.001";
 }
 
 TEST_F(TinySampler, MixedMovesTargetP) {
-  const double chi2 = ChiSquared(Enumerate(), true, true, 150000, 29);
+  const double chi2 = ChiSquared(Enumerate(), ClipAndSubtreeSteps, 150000, 29);
+  EXPECT_LT(chi2, 52.6) << "25 degrees of freedom, p = 0.001";
+}
+
+// Q_P changes S -> a B into S -> a (and back, deriving B afresh) and B -> b into B -> b b while
+// the shared children keep their clips; with Q_I, which changes the kept clips, it is ergodic.
+TEST_F(TinySampler, ProductionChangeTargetsP) {
+  const double chi2 = ChiSquared(Enumerate(), ClipAndProductionSteps, 150000, 41);
+  EXPECT_LT(chi2, 52.6) << "25 degrees of freedom, p = 0.001";
+}
+
+TEST_F(TinySampler, AllThreeMovesTargetP) {
+  const double chi2 = ChiSquared(Enumerate(), AllSteps, 150000, 43);
+  EXPECT_LT(chi2, 52.6) << "25 degrees of freedom, p = 0.001";
+}
+
+// A right-recursive grammar with ε: T -> b T | ε. Q_P turns T -> ε into T -> b T (a fresh b and
+// a fresh T of any length the bounds allow) and back (dropping a whole tail, whose reverse
+// probability is its derivation's), and max_actions cuts the space at three actions: the same
+// 26 scenes as the tiny grammar, with different trees.
+class EpsilonSampler : public TinySampler {
+ protected:
+  void SetUp() override {
+    auto raw = ParseGrammar("start S\nS -> a T\nT -> b T | ε\n", "epsilon.mg");
+    ASSERT_TRUE(raw.ok());
+    auto grammar = Grammar::Build(raw.value());
+    ASSERT_TRUE(grammar.ok()) << grammar.error().message;
+    grammar_ = std::move(grammar.value());
+    library_ = TinyLibrary(grammar_);
+    max_actions_ = 3;
+    TinySampler::SetUp();
+  }
+};
+
+TEST_F(EpsilonSampler, ProductionChangeTargetsP) {
+  std::vector<Scene> all = Enumerate();
+  ASSERT_EQ(all.size(), 26u);
+  const double chi2 = ChiSquared(all, ClipAndProductionSteps, 150000, 47);
+  EXPECT_LT(chi2, 52.6) << "25 degrees of freedom, p = 0.001";
+}
+
+TEST_F(EpsilonSampler, AllThreeMovesTargetP) {
+  const double chi2 = ChiSquared(Enumerate(), AllSteps, 150000, 53);
   EXPECT_LT(chi2, 52.6) << "25 degrees of freedom, p = 0.001";
 }
 
@@ -254,8 +311,8 @@ TEST_F(TinySampler, IndexGuidedClipSubstitutionTargetsP) {
   for (const Scene& s : all) {
     if (s.characters[0].actions.size() == 3) fixed.push_back(s);
   }
-  EXPECT_LT(ChiSquared(fixed, true, false, 200000, 31, &index.value()), 40.8);
-  EXPECT_LT(ChiSquared(all, true, true, 150000, 37, &index.value()), 52.6);
+  EXPECT_LT(ChiSquared(fixed, ClipSteps, 200000, 31, &index.value()), 40.8);
+  EXPECT_LT(ChiSquared(all, ClipAndSubtreeSteps, 150000, 37, &index.value()), 52.6);
 }
 
 // Incremental evaluation: after every accepted or rejected clip move, the chain's energy equals a
