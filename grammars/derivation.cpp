@@ -122,19 +122,19 @@ void RandomDeriver::Expand(SymbolId symbol, uint32_t length, std::mt19937_64& rn
   }
 }
 
-Result<ParseTree> RandomDeriver::Derive(SymbolId symbol, LengthBounds bounds, std::mt19937_64& rng,
-                                        double* log_probability) const {
-  if (symbol == kNoSymbol) symbol = grammar_.starts()[0];
-  if (symbol >= grammar_.symbol_count() || grammar_.is_terminal(symbol)) {
-    return MakeError(ErrorCode::kInvalidInput, "random derivation needs a nonterminal");
-  }
+Error RandomDeriver::NoLengthError(SymbolId symbol, LengthBounds bounds) const {
+  return MakeError(ErrorCode::kInvalidInput,
+                   "'" + grammar_.symbol_name(symbol) + "' derives no string of length " +
+                       std::to_string(bounds.min) + ".." + std::to_string(bounds.max) +
+                       " (tabulated up to " + std::to_string(max_length_) + ")");
+}
+
+bool RandomDeriver::DeriveInto(SymbolId symbol, LengthBounds bounds, std::mt19937_64& rng,
+                               ParseTree& out, double& log_p) const {
+  out.nodes.clear();
+  out.children.clear();
   const uint32_t lengths = CountLengths(symbol, bounds);
-  if (lengths == 0) {
-    return MakeError(ErrorCode::kInvalidInput,
-                     "'" + grammar_.symbol_name(symbol) + "' derives no string of length " +
-                         std::to_string(bounds.min) + ".." + std::to_string(bounds.max) +
-                         " (tabulated up to " + std::to_string(max_length_) + ")");
-  }
+  if (lengths == 0) return false;
   uint32_t pick = Uniform(rng, lengths), length = 0;
   for (uint32_t l = bounds.min; l <= std::min(bounds.max, max_length_); ++l) {
     if (Feasible(symbol, l) && pick-- == 0) {
@@ -142,10 +142,21 @@ Result<ParseTree> RandomDeriver::Derive(SymbolId symbol, LengthBounds bounds, st
       break;
     }
   }
-  double log_p = -std::log(static_cast<double>(lengths));
+  log_p = -std::log(static_cast<double>(lengths));
+  Expand(symbol, length, rng, out, kNoParent, 0, 0, log_p, 0);
+  return CheckTree(grammar_, out).ok();  // fails only for a unit cycle past kMaxDepth
+}
+
+Result<ParseTree> RandomDeriver::Derive(SymbolId symbol, LengthBounds bounds, std::mt19937_64& rng,
+                                        double* log_probability) const {
+  if (symbol == kNoSymbol) symbol = grammar_.starts()[0];
+  if (symbol >= grammar_.symbol_count() || grammar_.is_terminal(symbol)) {
+    return MakeError(ErrorCode::kInvalidInput, "random derivation needs a nonterminal");
+  }
+  if (CountLengths(symbol, bounds) == 0) return NoLengthError(symbol, bounds);
   ParseTree tree;
-  Expand(symbol, length, rng, tree, kNoParent, 0, 0, log_p, 0);
-  if (Status status = CheckTree(grammar_, tree); !status.ok()) {
+  double log_p = 0.0;
+  if (!DeriveInto(symbol, bounds, rng, tree, log_p)) {
     return MakeError(ErrorCode::kInternal, "random derivation did not terminate (a unit cycle?)");
   }
   if (log_probability) *log_probability = log_p;
@@ -194,7 +205,27 @@ uint32_t AssignSpans(ParseTree& tree, uint32_t node, uint32_t position) {
   return position;
 }
 
+// `out` = `tree` with node `node` replaced by the root of `replacement`, spans recomputed.
+bool Splice(const Grammar& grammar, const ParseTree& tree, uint32_t node,
+            const ParseTree& replacement, ParseTree& out) {
+  out.nodes.clear();
+  out.children.clear();
+  CopyReplacing(tree, 0, node, replacement, out, kNoParent);
+  AssignSpans(out, 0, 0);
+  return CheckTree(grammar, out).ok();
+}
+
 }  // namespace
+
+bool RandomDeriver::RegenerateInto(const ParseTree& tree, uint32_t node, LengthBounds bounds,
+                                   std::mt19937_64& rng, Scratch& scratch, ParseTree& out,
+                                   double* log_probability) const {
+  double log_p = 0.0;
+  if (!DeriveInto(tree.nodes[node].symbol, bounds, rng, scratch.fresh, log_p)) return false;
+  if (!Splice(grammar_, tree, node, scratch.fresh, out)) return false;
+  if (log_probability) *log_probability = log_p;
+  return true;
+}
 
 Result<ParseTree> RandomDeriver::Regenerate(const ParseTree& tree, uint32_t node,
                                             LengthBounds bounds, std::mt19937_64& rng,
@@ -202,19 +233,51 @@ Result<ParseTree> RandomDeriver::Regenerate(const ParseTree& tree, uint32_t node
   if (node >= tree.nodes.size() || tree.nodes[node].production < 0) {
     return MakeError(ErrorCode::kInvalidInput, "regeneration needs a nonterminal node of the tree");
   }
-  double log_p = 0.0;
-  auto fresh = Derive(tree.nodes[node].symbol, bounds, rng, &log_p);
-  if (!fresh.ok()) return fresh.error();
+  const SymbolId symbol = tree.nodes[node].symbol;
+  if (CountLengths(symbol, bounds) == 0) return NoLengthError(symbol, bounds);
+  Scratch scratch;
   ParseTree out;
-  out.nodes.reserve(tree.nodes.size() + fresh->nodes.size());
-  CopyReplacing(tree, 0, node, fresh.value(), out, kNoParent);
-  AssignSpans(out, 0, 0);
-  if (Status status = CheckTree(grammar_, out); !status.ok()) {
-    return MakeError(ErrorCode::kInternal,
-                     "regeneration produced an inconsistent tree: " + status.error().message);
+  if (!RegenerateInto(tree, node, bounds, rng, scratch, out, log_probability)) {
+    return MakeError(ErrorCode::kInternal, "regeneration produced an inconsistent tree");
   }
-  if (log_probability) *log_probability = log_p;
   return out;
+}
+
+bool RandomDeriver::ChangeProductionInto(const ParseTree& tree, uint32_t node, uint32_t production,
+                                         std::span<const int32_t> kept_from, LengthBounds fresh,
+                                         std::mt19937_64& rng, Scratch& scratch,
+                                         ParseTree& out) const {
+  const auto rhs = grammar_.rhs(production);
+  const auto old_children = tree.children_of(node);
+  // The node with its new children, as a tree of its own, then spliced in like a regeneration.
+  ParseTree& replacement = scratch.replacement;
+  replacement.nodes.clear();
+  replacement.children.assign(rhs.size(), 0);
+  ParseNode root = tree.nodes[node];
+  root.production = static_cast<int32_t>(production);
+  root.parent = kNoParent;
+  root.children_begin = 0;
+  root.children_size = static_cast<uint32_t>(rhs.size());
+  replacement.nodes.push_back(root);
+  for (uint32_t d = 0; d < rhs.size(); ++d) {
+    const uint32_t copy = static_cast<uint32_t>(replacement.nodes.size());
+    replacement.children[d] = copy;
+    if (kept_from[d] >= 0) {
+      const uint32_t old_child = old_children[static_cast<size_t>(kept_from[d])];
+      CopyReplacing(tree, old_child, kNoParent, tree, replacement, 0);
+    } else if (grammar_.is_terminal(rhs[d])) {
+      ParseNode leaf;
+      leaf.symbol = rhs[d];
+      replacement.nodes.push_back(leaf);
+    } else {
+      double log_p = 0.0;
+      if (!DeriveInto(rhs[d], fresh, rng, scratch.fresh, log_p)) return false;
+      CopyReplacing(scratch.fresh, 0, kNoParent, scratch.fresh, replacement, 0);
+    }
+    replacement.nodes[copy].parent = 0;
+    replacement.nodes[copy].rhs_index = d;
+  }
+  return Splice(grammar_, tree, node, replacement, out);
 }
 
 Result<ParseTree> RandomDeriver::ChangeProduction(const ParseTree& tree, uint32_t node,
@@ -232,43 +295,20 @@ Result<ParseTree> RandomDeriver::ChangeProduction(const ParseTree& tree, uint32_
   if (kept_from.size() != rhs.size()) {
     return MakeError(ErrorCode::kInvalidInput, "a production change needs one entry per child");
   }
-  // The node with its new children, as a tree of its own, then spliced in like a regeneration.
-  ParseTree replacement;
-  ParseNode root = tree.nodes[node];
-  root.production = static_cast<int32_t>(production);
-  root.parent = kNoParent;
-  root.children_begin = 0;
-  root.children_size = static_cast<uint32_t>(rhs.size());
-  replacement.nodes.push_back(root);
-  replacement.children.resize(rhs.size());
   for (uint32_t d = 0; d < rhs.size(); ++d) {
-    replacement.children[d] = static_cast<uint32_t>(replacement.nodes.size());
-    const uint32_t copy = static_cast<uint32_t>(replacement.nodes.size());
-    if (kept_from[d] >= 0) {
-      const uint32_t old_child = old_children[static_cast<size_t>(kept_from[d])];
-      if (tree.nodes[old_child].symbol != rhs[d]) {
-        return MakeError(ErrorCode::kInvalidInput, "a kept child must have the new child's symbol");
-      }
-      CopyReplacing(tree, old_child, kNoParent, tree, replacement, 0);
-    } else if (grammar_.is_terminal(rhs[d])) {
-      ParseNode leaf;
-      leaf.symbol = rhs[d];
-      replacement.nodes.push_back(leaf);
-    } else {
-      auto derived = Derive(rhs[d], fresh, rng);
-      if (!derived.ok()) return derived.error();
-      CopyReplacing(derived.value(), 0, kNoParent, derived.value(), replacement, 0);
+    if (kept_from[d] >= static_cast<int32_t>(old_children.size()) ||
+        (kept_from[d] >= 0 &&
+         tree.nodes[old_children[static_cast<size_t>(kept_from[d])]].symbol != rhs[d])) {
+      return MakeError(ErrorCode::kInvalidInput,
+                       "a kept child must be an old child with the new child's symbol");
     }
-    replacement.nodes[copy].parent = 0;
-    replacement.nodes[copy].rhs_index = d;
+    if (kept_from[d] < 0 && !grammar_.is_terminal(rhs[d]) && CountLengths(rhs[d], fresh) == 0)
+      return NoLengthError(rhs[d], fresh);
   }
+  Scratch scratch;
   ParseTree out;
-  out.nodes.reserve(tree.nodes.size() + replacement.nodes.size());
-  CopyReplacing(tree, 0, node, replacement, out, kNoParent);
-  AssignSpans(out, 0, 0);
-  if (Status status = CheckTree(grammar_, out); !status.ok()) {
-    return MakeError(ErrorCode::kInternal, "a production change produced an inconsistent tree: " +
-                                               status.error().message);
+  if (!ChangeProductionInto(tree, node, production, kept_from, fresh, rng, scratch, out)) {
+    return MakeError(ErrorCode::kInternal, "a production change produced an inconsistent tree");
   }
   return out;
 }

@@ -61,6 +61,21 @@ class RandomDeriver {
                                      std::span<const int32_t> kept_from, LengthBounds fresh,
                                      std::mt19937_64& rng) const;
 
+  // Allocation-free forms of Regenerate and ChangeProduction for samplers that call them per
+  // step: the result goes into `out` (which must not be `tree`) and temporaries into `scratch`,
+  // both caller-owned and reused, so that nothing is allocated once their buffers have grown to
+  // the largest trees seen. The arguments must be valid (as the Result forms check); they
+  // return false, leaving `out` unspecified, when no derivation exists within the bounds.
+  struct Scratch {
+    ParseTree fresh, replacement;
+  };
+  bool RegenerateInto(const ParseTree& tree, uint32_t node, LengthBounds bounds,
+                      std::mt19937_64& rng, Scratch& scratch, ParseTree& out,
+                      double* log_probability = nullptr) const;
+  bool ChangeProductionInto(const ParseTree& tree, uint32_t node, uint32_t production,
+                            std::span<const int32_t> kept_from, LengthBounds fresh,
+                            std::mt19937_64& rng, Scratch& scratch, ParseTree& out) const;
+
   // log P(Derive(symbol at `node`, bounds) == the subtree at `node`); -infinity when the
   // subtree's length is outside `bounds` or it cannot be produced.
   double LogProbability(const ParseTree& tree, uint32_t node, LengthBounds bounds) const;
@@ -68,6 +83,11 @@ class RandomDeriver {
  private:
   bool SuffixFeasible(uint32_t production, uint32_t position, uint32_t length) const;
   uint32_t CountLengths(SymbolId symbol, LengthBounds bounds) const;
+  // Derive into `out` (cleared first); false when no length in `bounds` is feasible or the
+  // derivation did not terminate.
+  bool DeriveInto(SymbolId symbol, LengthBounds bounds, std::mt19937_64& rng, ParseTree& out,
+                  double& log_p) const;
+  Error NoLengthError(SymbolId symbol, LengthBounds bounds) const;
   void Expand(SymbolId symbol, uint32_t length, std::mt19937_64& rng, ParseTree& tree,
               uint32_t parent, uint32_t rhs_index, uint32_t begin, double& log_p,
               uint32_t depth) const;

@@ -259,11 +259,16 @@ class TreeBuilder {
 
 std::vector<SymbolId> ParseTree::Leaves() const {
   std::vector<SymbolId> leaves;
-  for (const ParseNode& node : nodes) {
-    if (node.production < 0) leaves.push_back(node.symbol);
-  }
-  // Nodes are in preorder, so leaves come out left to right.
+  Leaves(leaves);
   return leaves;
+}
+
+void ParseTree::Leaves(std::vector<SymbolId>& out) const {
+  out.clear();
+  // Nodes are in preorder, so leaves come out left to right.
+  for (const ParseNode& node : nodes) {
+    if (node.production < 0) out.push_back(node.symbol);
+  }
 }
 
 const std::string& ParseTree::LeafMark(const Grammar& grammar, uint32_t leaf) const {

@@ -35,6 +35,8 @@ struct ParseTree {
   }
   // The action string (the leaves, left to right).
   std::vector<SymbolId> Leaves() const;
+  // The same into a caller-owned buffer (reused: no allocation once it has grown).
+  void Leaves(std::vector<SymbolId>& out) const;
   // The occurrence mark of a leaf ("" when unmarked or for the root).
   const std::string& LeafMark(const Grammar& grammar, uint32_t leaf) const;
 };

@@ -310,12 +310,11 @@ bool Chain::SubtreeStep() {
       options_.max_actions - (static_cast<uint32_t>(s.actions.size()) - length);
   const LengthBounds forward = Slack(length, options_.length_slack, max_length);
   double log_new = 0.0;
-  auto tree = deriver_.Regenerate(s.tree, node, forward, rng_, &log_new);
-  if (!tree.ok()) return false;
-  proposal_ = scene_;
+  proposal_ = scene_;  // copy-assignment reuses the proposal's buffers
   CharacterState& p = proposal_.characters[c];
-  p.tree = std::move(tree.value());
-  p.actions = p.tree.Leaves();
+  if (!deriver_.RegenerateInto(s.tree, node, forward, rng_, derivation_, p.tree, &log_new))
+    return false;
+  p.tree.Leaves(p.actions);
   const ParseNode& new_node = p.tree.nodes[node];
   const uint32_t new_length = new_node.end - new_node.begin;
   p.clips.assign(p.actions.size(), 0);
@@ -400,14 +399,14 @@ bool Chain::ProductionStep() {
   AlignActions(grammar_.rhs(static_cast<uint32_t>(v.production)), grammar_.rhs(production),
                old_to_new_, new_to_old_, lcs_table_);
   const LengthBounds fresh{0, options_.length_slack};
-  auto tree = deriver_.ChangeProduction(s.tree, node, production, new_to_old_, fresh, rng_);
-  if (!tree.ok()) return false;
-  const uint32_t new_leaves = LeafCount(tree.value());
-  if (new_leaves > options_.max_actions) return false;  // outside the scene space: P = 0
-  proposal_ = scene_;
+  proposal_ = scene_;  // copy-assignment reuses the proposal's buffers
   CharacterState& p = proposal_.characters[c];
-  p.tree = std::move(tree.value());
-  p.actions = p.tree.Leaves();
+  if (!deriver_.ChangeProductionInto(s.tree, node, production, new_to_old_, fresh, rng_,
+                                     derivation_, p.tree)) {
+    return false;
+  }
+  if (LeafCount(p.tree) > options_.max_actions) return false;  // outside the scene space: P = 0
+  p.tree.Leaves(p.actions);
   const ParseNode& w = p.tree.nodes[node];
   const uint32_t old_length = v.end - v.begin, new_length = w.end - w.begin;
   p.clips.resize(p.actions.size());

@@ -169,6 +169,7 @@ class Chain {
   std::vector<uint32_t> candidates_;
   std::vector<Transition> transitions_;
   TransitionScratch scratch_;
+  RandomDeriver::Scratch derivation_;
   std::vector<std::vector<double>> node_weights_, proposal_weights_;
   ChainStats stats_;
 };

@@ -45,9 +45,9 @@ double OutsideBand(double d, double near, double far) {
 // before the next role action ("run run run catch": the third run ends at the path's end), so
 // that adding moves lets a player cover a long path.
 uint32_t Lcs(std::span<const SymbolId> actions, std::span<const SymbolId> role,
-             std::vector<int32_t>& match) {
+             std::vector<int32_t>& match, std::vector<uint16_t>& table) {
   const size_t n = actions.size(), m = role.size();
-  std::vector<uint16_t> table((n + 1) * (m + 1), 0);
+  table.assign((n + 1) * (m + 1), 0);
   auto at = [&](size_t i, size_t j) -> uint16_t& { return table[i * (m + 1) + j]; };
   for (size_t i = 1; i <= n; ++i) {
     for (size_t j = 1; j <= m; ++j) {
@@ -109,7 +109,8 @@ float StartHeading(const CharacterProblem& p) {
 
 uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
                    std::span<const std::string> role, std::vector<int32_t>& match) {
-  return Lcs(actions, RoleIds(grammar, role), match);
+  std::vector<uint16_t> table;
+  return Lcs(actions, RoleIds(grammar, role), match, table);
 }
 
 SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& grammar,
@@ -126,6 +127,8 @@ SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& g
     const SymbolId t = grammar.find_symbol(name);
     if (t != kNoSymbol && grammar.is_terminal(t)) free_symbol_[t] = 1;
   }
+  for (const CharacterProblem& character : problem.characters)
+    role_ids_.push_back(RoleIds(grammar, character.role));
   // readers_[c]: the characters whose own terms read c's position (their rules' targets).
   const size_t n = problem.characters.size();
   readers_.assign(n, {});
@@ -161,7 +164,7 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
   const CharacterProblem& p = problem_.characters[c];
   const size_t n = s.clips.size();
   if (match_role) {
-    s.lcs = Lcs(s.actions, RoleIds(grammar_, p.role), s.role_match);
+    s.lcs = Lcs(s.actions, role_ids_[c], s.role_match, lcs_table_);
     s.leaf_nodes.clear();
     for (uint32_t node = 0; node < s.tree.nodes.size(); ++node) {
       if (s.tree.nodes[node].production < 0) s.leaf_nodes.push_back(node);

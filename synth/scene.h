@@ -173,6 +173,8 @@ class SceneEvaluator {
   EnergyTerms Sum(std::vector<std::vector<double>>& errors) const;
 
   std::vector<std::vector<uint32_t>> readers_;
+  std::vector<std::vector<SymbolId>> role_ids_;  // X̂ per character
+  mutable std::vector<uint16_t> lcs_table_;      // Instantiate's scratch (one evaluator per chain)
   std::vector<uint8_t> scratch_extra_;
   std::vector<std::vector<double>> scratch_errors_;
   // The cache of the last evaluation, and its copy before the last EvaluateChanged.

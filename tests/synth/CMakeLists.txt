@@ -5,7 +5,11 @@ mogra_test(synth_index_test SOURCES transition_index_test.cpp index_store_test.c
 # Builds a database of the whole corpus with the mogra binary: slow-ish, integration.
 mogra_test(synth_realdata_test SOURCES realdata_transitions_test.cpp LIBS mogra_synth
            LABELS integration)
-mogra_test(synth_sampler_test SOURCES sampler_test.cpp LIBS mogra_synth mogra_importers)
+add_library(mogra_tiny_library STATIC tiny_library.cpp)
+target_link_libraries(mogra_tiny_library PUBLIC mogra_test_support mogra_synth mogra_grammars mogra_importers)
+mogra_test(synth_sampler_test SOURCES sampler_test.cpp LIBS mogra_tiny_library)
+# Replaces the global operator new to count allocations: its own executable.
+mogra_test(synth_sampler_allocation_test SOURCES sampler_allocation_test.cpp LIBS mogra_tiny_library)
 mogra_test(synth_action_alignment_test SOURCES action_alignment_test.cpp LIBS mogra_synth)
 # The curated basketball library (examples/basketball_library.csv) and LoadClipLibrary: imports
 # the corpus with the mogra binary, so integration.

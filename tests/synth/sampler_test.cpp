@@ -16,70 +16,10 @@
 #include "synth/sampler.h"
 #include "synth/scene_motion.h"
 #include "tests/support/test_support.h"
+#include "tests/synth/tiny_library.h"
 
 namespace mogra {
 namespace {
-
-Grammar TinyGrammar() {
-  auto raw = ParseGrammar("start S\nS -> a B | a\nB -> b | b b\n", "tiny.mg");
-  EXPECT_TRUE(raw.ok());
-  auto grammar = Grammar::Build(raw.value());
-  EXPECT_TRUE(grammar.ok()) << grammar.error().message;
-  return std::move(grammar.value());
-}
-
-// A library on TinyBvh's skeleton: clips that walk forward at different speeds and lengths.
-ClipLibrary TinyLibrary(const Grammar& grammar) {
-  auto raw = ParseBvh(test::TinyBvh(), "tiny");
-  EXPECT_TRUE(raw.ok());
-  auto takes = BuildTakes(raw.value(), "tiny");
-  EXPECT_TRUE(takes.ok());
-  ClipLibrary library;
-  library.character = takes.value()[0].skeleton;
-  library.frame_time = 1.0 / 30.0;
-  library.clips_of_symbol.resize(grammar.terminal_count());
-  const uint32_t channels = library.character.channel_count();
-  struct Spec {
-    const char* symbol;
-    uint32_t frames;
-    float speed;  // metres per frame along +z
-  };
-  const Spec specs[] = {
-      {"a", 10, 0.02f}, {"a", 14, 0.05f}, {"b", 8, 0.03f}, {"b", 12, 0.01f}, {"b", 6, 0.06f}};
-  for (const Spec& spec : specs) {
-    LibraryClip clip;
-    clip.clip_id = static_cast<int64_t>(library.clips.size()) + 1;
-    clip.symbol = grammar.find_symbol(spec.symbol);
-    clip.symbol_name = spec.symbol;
-    clip.frames = spec.frames;
-    clip.pose_offset = library.channels.size();
-    for (uint32_t f = 0; f < spec.frames; ++f) {
-      std::vector<float> frame(channels, 0.0f);
-      frame[1] = 0.9f;            // Hips Yposition
-      frame[2] = spec.speed * f;  // Hips Zposition
-      library.channels.insert(library.channels.end(), frame.begin(), frame.end());
-    }
-    library.clips_of_symbol[clip.symbol].push_back(static_cast<uint32_t>(library.clips.size()));
-    library.clips.push_back(clip);
-  }
-  return library;
-}
-
-SynthesisProblem TinyProblem() {
-  SynthesisProblem problem;
-  CharacterProblem c;
-  c.id = "A";
-  c.team = "offense";
-  c.start_symbol = "S";
-  c.role = {"a"};
-  ActionConstraint end_of_a;
-  end_of_a.kind = ActionConstraint::Kind::kPosition;
-  end_of_a.role_index = 0;
-  end_of_a.point = {0.0f, 0.5f};
-  c.constraints.push_back(end_of_a);
-  problem.characters.push_back(c);
-  return problem;
-}
 
 class TinySampler : public ::testing::Test {
  protected:
@@ -181,12 +121,12 @@ class TinySampler : public ::testing::Test {
     if (i % 3 == 2) chain.ProductionStep();
   }
 
-  Grammar grammar_ = TinyGrammar();
+  Grammar grammar_ = test::TinyGrammar();
   uint32_t max_actions_ = 8;
-  ClipLibrary library_ = TinyLibrary(grammar_);
+  ClipLibrary library_ = test::TinyLibrary(grammar_);
   ClipTracks tracks_;
   SynthesisWeights weights_;
-  SynthesisProblem problem_ = TinyProblem();
+  SynthesisProblem problem_ = test::TinyProblem();
 };
 
 TEST_F(TinySampler, SplicingContinuesWhereTheLastClipEnded) {
@@ -261,12 +201,8 @@ TEST_F(TinySampler, AllThreeMovesTargetP) {
 class EpsilonSampler : public TinySampler {
  protected:
   void SetUp() override {
-    auto raw = ParseGrammar("start S\nS -> a T\nT -> b T | ε\n", "epsilon.mg");
-    ASSERT_TRUE(raw.ok());
-    auto grammar = Grammar::Build(raw.value());
-    ASSERT_TRUE(grammar.ok()) << grammar.error().message;
-    grammar_ = std::move(grammar.value());
-    library_ = TinyLibrary(grammar_);
+    grammar_ = test::TinyGrammar("start S\nS -> a T\nT -> b T | ε\n");
+    library_ = test::TinyLibrary(grammar_);
     max_actions_ = 3;
     TinySampler::SetUp();
   }
@@ -288,52 +224,23 @@ TEST_F(EpsilonSampler, AllThreeMovesTargetP) {
 // proposal is not symmetric, and only the exact Hastings correction keeps P the target. The
 // seam costs (g_smooth) now differ between clip pairs too.
 TEST_F(TinySampler, IndexGuidedClipSubstitutionTargetsP) {
-  BoundarySet set;
-  set.symbols = {"a", "b"};
-  std::mt19937_64 rng(3);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  for (const LibraryClip& clip : library_.clips) {
-    set.clips.push_back(
-        BoundaryClip{clip.clip_id, 1, 0, clip.frames, clip.symbol_name == "a" ? 0u : 1u, true});
-    for (uint32_t d = 0; d < kBoundaryDimension; ++d) {
-      set.starts.push_back(normal(rng));
-      set.ends.push_back(normal(rng));
-    }
-  }
-  TransitionIndexOptions index_options;
-  index_options.exact = true;
-  auto index = TransitionIndex::Build(set, index_options);
-  ASSERT_TRUE(index.ok()) << index.error().message;
+  const TransitionIndex index = test::RandomBoundaryIndex(library_, 3);
   weights_.w_smooth = 0.5f;
-  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, &index.value(), weights_);
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, &index, weights_);
   EXPECT_GT(evaluator.SeamCost(0, 2), 0.0);
   std::vector<Scene> all = Enumerate(), fixed;
   for (const Scene& s : all) {
     if (s.characters[0].actions.size() == 3) fixed.push_back(s);
   }
-  EXPECT_LT(ChiSquared(fixed, ClipSteps, 200000, 31, &index.value()), 40.8);
-  EXPECT_LT(ChiSquared(all, ClipAndSubtreeSteps, 150000, 37, &index.value()), 52.6);
+  EXPECT_LT(ChiSquared(fixed, ClipSteps, 200000, 31, &index), 40.8);
+  EXPECT_LT(ChiSquared(all, ClipAndSubtreeSteps, 150000, 37, &index), 52.6);
 }
 
 // Incremental evaluation: after every accepted or rejected clip move, the chain's energy equals a
 // full evaluation of its scene, with two characters that read each other (a marking defender,
 // a synch, collisions) and seams from an index.
 TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
-  CharacterProblem defender = problem_.characters[0];
-  defender.id = "D";
-  defender.team = "defense";
-  defender.marks = 0;
-  defender.start_position = {0.3f, 0.2f};
-  defender.constraints[0].target = 0;
-  defender.constraints[0].kind = ActionConstraint::Kind::kDistance;
-  defender.constraints[0].near_m = 0.5f;
-  defender.constraints[0].far_m = 1.0f;
-  problem_.characters.push_back(defender);
-  SynchConstraint synch;
-  synch.character_a = 0;
-  synch.character_b = 1;
-  synch.flight_time = true;
-  problem_.synchs.push_back(synch);
+  problem_ = test::TinyDuelProblem();
   weights_.collision_radius = 0.4f;
   SamplerOptions options;
   options.max_actions = 8;
@@ -344,7 +251,13 @@ TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
   SceneEvaluator reference(problem_, grammar_, library_, tracks_, nullptr, weights_);
   uint32_t accepted = 0;
   for (int step = 0; step < 3000; ++step) {
-    accepted += step % 7 == 0 ? chain.SubtreeStep() : chain.ClipStep();
+    if (step % 7 == 0) {
+      accepted += chain.SubtreeStep();
+    } else if (step % 7 == 3) {
+      accepted += chain.ProductionStep();
+    } else {
+      accepted += chain.ClipStep();
+    }
     Scene copy = chain.scene();
     for (uint32_t c = 0; c < copy.characters.size(); ++c) reference.Instantiate(copy, c);
     ASSERT_NEAR(chain.energy(), reference.Evaluate(copy).total(), 1e-6) << "step " << step;
