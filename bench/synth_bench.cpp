@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/allocation_counter.h"
 #include "core/file_io.h"
 #include "db/library.h"
 #include "grammars/mg_reader.h"
@@ -100,6 +101,18 @@ struct Run {
   double library_s = 0;
   uint32_t collisions = 0, missing = 0, frames = 0, instances = 0, iterations = 0;
   uint32_t restarts = 0;
+  double allocations_per_iteration = -1;  // after the first outer iteration, all threads
+};
+
+// Allocations between the end of the first outer iteration (bootstrap and warm-up done) and the
+// end of the last: the steps of every chain, plus the coordinator's curve and best-scene copies.
+struct AllocationProbe {
+  uint64_t at_first = 0, at_last = 0;
+  uint32_t first_iteration = 0, last_iteration = 0;
+  double PerIteration() const {
+    if (last_iteration <= first_iteration) return -1;
+    return static_cast<double>(at_last - at_first) / (last_iteration - first_iteration);
+  }
 };
 
 struct DiagramEntry {
@@ -123,6 +136,17 @@ SynthesisRunOptions MakeOptions(uint64_t seed, uint32_t chains, double time_limi
   }
   options.library.character_take = "06_14";  // as `mogra synth`
   return options;
+}
+
+void AttachProbe(SynthesisRunOptions& options, AllocationProbe& probe) {
+  options.sampler.progress = [&probe](uint32_t iteration, double) {
+    probe.last_iteration = iteration;
+    probe.at_last = bench::AllocationCount();
+    if (probe.first_iteration == 0) {
+      probe.first_iteration = iteration;
+      probe.at_first = probe.at_last;
+    }
+  };
 }
 
 Run Summarise(const SynthesisOutcome& outcome, uint64_t seed) {
@@ -395,25 +419,29 @@ int Main(int argc, char** argv) {
   report["seeds"] = seeds;
   for (DiagramEntry& d : diagrams) {
     for (uint32_t s = 1; s <= seeds; ++s) {
-      auto outcome = RunSynthesis(*library, grammar.value(), d.problem,
-                                  MakeOptions(s, chains, time_limit, true, weights));
+      SynthesisRunOptions options = MakeOptions(s, chains, time_limit, true, weights);
+      AllocationProbe probe;
+      AttachProbe(options, probe);
+      auto outcome = RunSynthesis(*library, grammar.value(), d.problem, options);
       if (!outcome.ok()) {
         std::fprintf(stderr, "bench: %s seed %u: %s\n", d.name.c_str(), s,
                      outcome.error().message.c_str());
         return 1;
       }
-      const Run run = Summarise(outcome.value(), s);
+      Run run = Summarise(outcome.value(), s);
+      run.allocations_per_iteration = probe.PerIteration();
       d.runs.push_back(run);
       std::fprintf(
           stderr,
           "  %-15s seed %u: -log P %8.3f  pos %.2f m  synch %s fr  coll %u  missing %u "
-          " plausible %s  (%u iterations, %u restart(s), %.2f s; library+index load %.2f s)\n",
+          " plausible %s  (%u iterations, %u restart(s), %.1f allocations/iteration, %.2f s; "
+          "library+index load %.2f s)\n",
           d.name.c_str(), s, run.energy, run.position_m,
           // A synch on a missing role symbol is reported as 1e9 frames by Errors().
           run.synch_frames >= 1e8 ? "unmatched" : Fmt("%.1f", run.synch_frames).c_str(),
           run.collisions, run.missing,
           run.plausible_s >= 0 ? Fmt("%.2f s", run.plausible_s).c_str() : "no", run.iterations,
-          run.restarts, run.total_s, run.library_s);
+          run.restarts, run.allocations_per_iteration, run.total_s, run.library_s);
     }
   }
 
@@ -475,6 +503,7 @@ int Main(int argc, char** argv) {
                            {"instances", r.instances},
                            {"iterations", r.iterations},
                            {"restarts", r.restarts},
+                           {"allocations_per_iteration", r.allocations_per_iteration},
                            {"seconds", r.total_s}});
     }
   }
@@ -482,6 +511,16 @@ int Main(int argc, char** argv) {
       "%d of %zu diagram(s) plausible on every seed within %.1f s (t plaus: median, a seed that "
       "never got there counts as infinite; '\xe2\x80\x94' = median not reached)\n",
       plausible_diagrams, diagrams.size(), time_limit);
+  double most_allocations = 0;
+  for (const DiagramEntry& d : diagrams) {
+    for (const Run& r : d.runs)
+      most_allocations = std::max(most_allocations, r.allocations_per_iteration);
+  }
+  std::printf(
+      "allocations per outer iteration after the first (every chain's Q_S, Q_P and %u Q_I steps, "
+      "plus the coordinator): at most %.2f over all runs\n",
+      SamplerOptions{}.inner_iterations, most_allocations);
+  report["max_allocations_per_iteration"] = most_allocations;
 
   if (!skip_convergence) {
     // Convergence: the first diagram (Pass and Shoot) for the whole limit, 1, 2 and 4 chains.

@@ -1,5 +1,5 @@
 # synth: boundary features, the transition cost (g_smooth) and the boundary-pose index (issue 5);
-# synthesis itself (issue 6) will live here too.
+# synthesis: clip library, scene evaluation, the sampler, post-processing and outputs (issue 6).
 add_library(mogra_synth
   boundary_features.cpp
   transition_cost.cpp
@@ -12,6 +12,7 @@ add_library(mogra_synth
   scene.cpp
   action_alignment.cpp
   sampler.cpp
+  sampler_bootstrap.cpp
   sampler_run.cpp
   scene_motion.cpp
   synthesis.cpp

@@ -1,6 +1,7 @@
 #include "synth/sampler.h"
 
 #include "synth/action_alignment.h"
+#include "synth/sampler_moves.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,37 +12,13 @@ namespace {
 
 constexpr double kErrorFloor = 0.05;  // every clip and node keeps a chance to be picked
 
-double Uniform01(std::mt19937_64& rng) {
-  return std::uniform_real_distribution<double>(0.0, 1.0)(rng);
-}
-
-uint32_t UniformIndex(std::mt19937_64& rng, size_t n) {
-  return static_cast<uint32_t>(std::uniform_int_distribution<uint64_t>(0, n - 1)(rng));
-}
-
-bool Accept(double log_ratio, std::mt19937_64& rng) {
-  return log_ratio >= 0.0 || std::log(Uniform01(rng)) < log_ratio;
-}
-
-LengthBounds Slack(uint32_t length, uint32_t slack, uint32_t max_length) {
-  return {length > slack ? length - slack : 0, std::min(length + slack, max_length)};
-}
-
-// Whether every action of the tree has at least one clip to instantiate it with.
-bool Instantiable(const ParseTree& tree, const ClipLibrary& library) {
-  for (const ParseNode& node : tree.nodes) {
-    if (node.production < 0 && library.clips_of_symbol[node.symbol].empty()) return false;
-  }
-  return true;
-}
-
-uint32_t LeafCount(const ParseTree& tree) {
-  uint32_t n = 0;
-  for (const ParseNode& node : tree.nodes) n += node.production < 0;
-  return n;
-}
-
 }  // namespace
+
+using sampler_moves::Accept;
+using sampler_moves::LeafCount;
+using sampler_moves::Slack;
+using sampler_moves::Uniform01;
+using sampler_moves::UniformIndex;
 
 Chain::Chain(const SynthesisProblem& problem, const Grammar& grammar, const ClipLibrary& library,
              const ClipTracks& tracks, const TransitionIndex* index,
@@ -458,112 +435,6 @@ bool Chain::ProductionStep() {
   }
   evaluator_.Evaluate(scene_);  // the evaluator's cache describes the proposal: back to scene_
   return false;
-}
-
-Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& grammar,
-                           const ClipLibrary& library, const SceneEvaluator& evaluator,
-                           const SamplerOptions& options) {
-  Scene scene;
-  RandomDeriver deriver(grammar, options.max_actions);
-  std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
-  for (uint32_t c = 0; c < problem.characters.size(); ++c) {
-    const CharacterProblem& p = problem.characters[c];
-    const SymbolId start = grammar.find_symbol(p.start_symbol);
-    if (start == kNoSymbol || grammar.augmented_start(start) == kNoSymbol) {
-      return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": '" + p.start_symbol +
-                                                     "' is not a start symbol of the grammar");
-    }
-    for (const std::string& symbol : p.role) {
-      const SymbolId t = grammar.find_symbol(symbol);
-      if (t == kNoSymbol || !grammar.is_terminal(t) || library.clips_of_symbol[t].empty()) {
-        return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": the role needs '" +
-                                                       symbol +
-                                                       "', which has no clip in the library");
-      }
-    }
-    // Bootstrapping: Metropolis–Hastings over structures alone, with uniformly chosen subtree
-    // regenerations, on exp(−B(X)): B = g_user/w1 + g_extra + ½·|X|. It runs until X contains X̂
-    // and then `bootstrap_polish` iterations more, and keeps the lowest B: a short string whose
-    // only extra actions are free moves (the main loop adds moves where a path needs them).
-    const uint32_t role = static_cast<uint32_t>(p.role.size());
-    auto tree = deriver.Derive(start, {role, std::min(role + 6, options.max_actions)}, rng);
-    for (int attempt = 0; attempt < 1000 && tree.ok() && !Instantiable(tree.value(), library);
-         ++attempt) {
-      tree = deriver.Derive(start, {role, std::min(role + 6, options.max_actions)}, rng);
-    }
-    if (!tree.ok())
-      return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": " + tree.error().message);
-    std::vector<int32_t> match;
-    std::vector<uint8_t> extra_flags;
-    auto score = [&](const ParseTree& t, uint32_t& lcs_out) {
-      const std::vector<SymbolId> leaves = t.Leaves();
-      lcs_out = MatchRole(grammar, leaves, p.role, match);
-      std::vector<uint8_t> matched(leaves.size(), 0);
-      for (int32_t m : match) {
-        if (m >= 0) matched[static_cast<size_t>(m)] = 1;
-      }
-      evaluator.MarkExtraActions(leaves, matched, extra_flags);
-      double extra = 0.0;
-      for (uint8_t flag : extra_flags) extra += flag * evaluator.weights().extra_action;
-      return (role - lcs_out) / evaluator.weights().w_user + extra + 0.5 * leaves.size();
-    };
-    uint32_t lcs = 0;
-    double current = score(tree.value(), lcs);
-    ParseTree best_tree = tree.value();
-    double best_score = current;
-    uint32_t polish = 0;
-    for (uint32_t it = 0; it < options.bootstrap_iterations && polish < options.bootstrap_polish;
-         ++it) {
-      if (lcs == role) ++polish;
-      std::vector<uint32_t> inner;
-      for (uint32_t n = 0; n < tree->nodes.size(); ++n) {
-        if (tree->nodes[n].production >= 0) inner.push_back(n);
-      }
-      const uint32_t node = inner[UniformIndex(rng, inner.size())];
-      const uint32_t length = tree->nodes[node].end - tree->nodes[node].begin;
-      const uint32_t leaves = LeafCount(tree.value());
-      const uint32_t max_length = options.max_actions - (leaves - length);
-      const LengthBounds forward = Slack(length, options.length_slack, max_length);
-      double log_new = 0.0;
-      auto next = deriver.Regenerate(tree.value(), node, forward, rng, &log_new);
-      if (!next.ok() || !Instantiable(next.value(), library)) continue;  // P(X') = 0: rejected
-      uint32_t next_lcs = 0;
-      const double next_score = score(next.value(), next_lcs);
-      uint32_t next_inner = 0;
-      for (const ParseNode& n : next->nodes) next_inner += n.production >= 0;
-      const ParseNode& v = next->nodes[node];
-      const double log_old = deriver.LogProbability(
-          tree.value(), node, Slack(v.end - v.begin, options.length_slack, max_length));
-      const double log_ratio = -(next_score - current) +
-                               std::log(static_cast<double>(inner.size()) / next_inner) + log_old -
-                               log_new;
-      if (Accept(log_ratio, rng)) {
-        tree = std::move(next);
-        lcs = next_lcs;
-        current = next_score;
-        if (current < best_score) {
-          best_score = current;
-          best_tree = tree.value();
-        }
-      }
-    }
-    tree = std::move(best_tree);
-    CharacterState state;
-    state.tree = std::move(tree.value());
-    state.actions = state.tree.Leaves();
-    for (SymbolId a : state.actions) {
-      const std::vector<uint32_t>& pool = library.clips_of_symbol[a];
-      if (pool.empty()) {
-        return MakeError(ErrorCode::kInvalidInput,
-                         "character " + p.id + ": the grammar derived '" + grammar.symbol_name(a) +
-                             "', which has no clip in the library (every terminal needs one)");
-      }
-      state.clips.push_back(pool[UniformIndex(rng, pool.size())]);
-    }
-    scene.characters.push_back(std::move(state));
-  }
-  for (uint32_t c = 0; c < scene.characters.size(); ++c) evaluator.Instantiate(scene, c);
-  return scene;
 }
 
 }  // namespace mogra

@@ -68,13 +68,13 @@ uint32_t Lcs(std::span<const SymbolId> actions, std::span<const SymbolId> role,
   return at(n, m);
 }
 
+}  // namespace
+
 std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::string> role) {
   std::vector<SymbolId> ids;
   for (const std::string& name : role) ids.push_back(grammar.find_symbol(name));
   return ids;
 }
-
-}  // namespace
 
 void SceneEvaluator::MarkExtraActions(std::span<const SymbolId> actions,
                                       std::span<const uint8_t> matched,
@@ -111,6 +111,11 @@ uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
                    std::span<const std::string> role, std::vector<int32_t>& match) {
   std::vector<uint16_t> table;
   return Lcs(actions, RoleIds(grammar, role), match, table);
+}
+
+uint32_t MatchRole(std::span<const SymbolId> actions, std::span<const SymbolId> role,
+                   std::vector<int32_t>& match, std::vector<uint16_t>& table) {
+  return Lcs(actions, role, match, table);
 }
 
 SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& grammar,

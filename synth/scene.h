@@ -195,5 +195,11 @@ float StartHeading(const CharacterProblem& problem);
 // the action matched to each role element (-1 when unmatched) and returns the LCS length.
 uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
                    std::span<const std::string> role, std::vector<int32_t>& match);
+// The same with the role's terminal ids, and the LCS table in a caller-owned buffer (reused:
+// no allocation once it has grown).
+uint32_t MatchRole(std::span<const SymbolId> actions, std::span<const SymbolId> role,
+                   std::vector<int32_t>& match, std::vector<uint16_t>& table);
+// X̂'s terminal ids (kNoSymbol for a name the grammar lacks).
+std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::string> role);
 
 }  // namespace mogra
