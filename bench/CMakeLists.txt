@@ -60,7 +60,8 @@ endif()
 # Synthesis (issue 6): time to a plausible scene per diagram and seed beside the paper's Table 2,
 # and a convergence plot (SVG) for 1, 2 and 4 chains. Builds the curated database with
 # scripts/build-library.sh and the mogra binary beside it unless --db names one.
-add_executable(mogra_bench_synth synth_bench.cpp allocation_counter.cpp)
+# The counting operator new (allocations per outer iteration) is compiled into the executable.
+add_executable(mogra_bench_synth synth_bench.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
 target_link_libraries(mogra_bench_synth PRIVATE mogra_synth mogra_grammars CLI11::CLI11
                                                 nlohmann_json::nlohmann_json)
 add_dependencies(mogra_bench_synth mogra)

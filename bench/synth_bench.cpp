@@ -29,13 +29,13 @@
 #include <thread>
 #include <vector>
 
-#include "bench/allocation_counter.h"
 #include "core/file_io.h"
 #include "db/library.h"
 #include "grammars/mg_reader.h"
 #include "synth/diagram.h"
 #include "synth/synthesis.h"
 #include "synth/weights_json.h"
+#include "tests/support/allocation_counter.h"
 
 #ifndef MOGRA_BENCH_SOURCE_DIR
 #define MOGRA_BENCH_SOURCE_DIR "."
@@ -123,8 +123,10 @@ struct DiagramEntry {
 };
 
 SynthesisRunOptions MakeOptions(uint64_t seed, uint32_t chains, double time_limit,
-                                bool plausible_stop, const SynthesisWeights& weights) {
+                                bool plausible_stop, const SynthesisWeights& weights,
+                                uint32_t restart_after) {
   SynthesisRunOptions options;
+  options.sampler.restart_after = restart_after;
   options.weights = weights;
   options.sampler.seed = seed;
   options.sampler.chains = chains;
@@ -141,7 +143,7 @@ SynthesisRunOptions MakeOptions(uint64_t seed, uint32_t chains, double time_limi
 void AttachProbe(SynthesisRunOptions& options, AllocationProbe& probe) {
   options.sampler.progress = [&probe](uint32_t iteration, double) {
     probe.last_iteration = iteration;
-    probe.at_last = bench::AllocationCount();
+    probe.at_last = test::AllocationCount();
     if (probe.first_iteration == 0) {
       probe.first_iteration = iteration;
       probe.at_first = probe.at_last;
@@ -303,7 +305,7 @@ int Main(int argc, char** argv) {
   std::string db, diagrams_dir = std::string(MOGRA_BENCH_SOURCE_DIR) + "/examples/diagrams";
   std::string svg_path =
       (fs::path(SelfDirectory()).parent_path() / "synth_convergence.svg").string();
-  uint32_t seeds = 5, chains = 2;
+  uint32_t seeds = 5, chains = 2, restart_after = SamplerOptions{}.restart_after;
   double time_limit = 10.0;
   std::string weights_path;
   bool quick = false, json = false, skip_convergence = false;
@@ -319,6 +321,8 @@ int Main(int argc, char** argv) {
   app.add_flag("--json", json, "Also print the results as JSON");
   app.add_option("--weights", weights_path,
                  "JSON file overriding plausibility weights (as mogra synth)");
+  app.add_option("--restart-after", restart_after,
+                 "Outer iterations without progress before a restart (0: never; as mogra synth)");
   app.add_flag("--skip-convergence", skip_convergence,
                "Leave out the 1/2/4-chain convergence runs");
   CLI11_PARSE(app, argc, argv);
@@ -404,10 +408,10 @@ int Main(int argc, char** argv) {
   }
 
   std::printf(
-      "synthesis benchmark: %zu diagram(s) x %u seed(s), %u chain(s), time limit %.1f s, %u "
-      "hardware thread(s), load %s\n",
-      diagrams.size(), seeds, chains, time_limit, std::thread::hardware_concurrency(),
-      LoadAverage().c_str());
+      "synthesis benchmark: %zu diagram(s) x %u seed(s), %u chain(s), time limit %.1f s, restart "
+      "after %u, %u hardware thread(s), load %s\n",
+      diagrams.size(), seeds, chains, time_limit, restart_after,
+      std::thread::hardware_concurrency(), LoadAverage().c_str());
   std::printf(
       "each run stops at the first plausible scene (positions <= %.1f m, synchs <= %.0f frames, "
       "no collision, no missing role symbol); -log P and errors are those of that run's scene "
@@ -419,7 +423,8 @@ int Main(int argc, char** argv) {
   report["seeds"] = seeds;
   for (DiagramEntry& d : diagrams) {
     for (uint32_t s = 1; s <= seeds; ++s) {
-      SynthesisRunOptions options = MakeOptions(s, chains, time_limit, true, weights);
+      SynthesisRunOptions options =
+          MakeOptions(s, chains, time_limit, true, weights, restart_after);
       AllocationProbe probe;
       AttachProbe(options, probe);
       auto outcome = RunSynthesis(*library, grammar.value(), d.problem, options);
@@ -511,16 +516,23 @@ int Main(int argc, char** argv) {
       "%d of %zu diagram(s) plausible on every seed within %.1f s (t plaus: median, a seed that "
       "never got there counts as infinite; '\xe2\x80\x94' = median not reached)\n",
       plausible_diagrams, diagrams.size(), time_limit);
-  double most_allocations = 0;
+  // Short runs are dominated by their first iterations' buffer growth and best-scene copies,
+  // so the figure is the total over every run divided by the total iterations.
+  double allocations = 0, iterations = 0;
   for (const DiagramEntry& d : diagrams) {
-    for (const Run& r : d.runs)
-      most_allocations = std::max(most_allocations, r.allocations_per_iteration);
+    for (const Run& r : d.runs) {
+      if (r.allocations_per_iteration < 0) continue;
+      allocations += r.allocations_per_iteration * r.iterations;
+      iterations += r.iterations;
+    }
   }
+  const double per_iteration = iterations > 0 ? allocations / iterations : 0.0;
   std::printf(
-      "allocations per outer iteration after the first (every chain's Q_S, Q_P and %u Q_I steps, "
-      "plus the coordinator): at most %.2f over all runs\n",
-      SamplerOptions{}.inner_iterations, most_allocations);
-  report["max_allocations_per_iteration"] = most_allocations;
+      "allocations per outer iteration (every chain's Q_S, Q_P and %u Q_I steps, restarts and the "
+      "coordinator; all runs, after each run's first iteration): %.2f\n",
+      SamplerOptions{}.inner_iterations, per_iteration);
+  report["allocations_per_iteration"] = per_iteration;
+  report["restart_after"] = restart_after;
 
   if (!skip_convergence) {
     // Convergence: the first diagram (Pass and Shoot) for the whole limit, 1, 2 and 4 chains.
@@ -535,7 +547,7 @@ int Main(int argc, char** argv) {
     std::printf(" %10s %8s %6s %6s %5s\n", "iterations", "final", "pos m", "synch", "coll");
     for (uint32_t n : {1u, 2u, 4u}) {
       auto outcome = RunSynthesis(*library, grammar.value(), d.problem,
-                                  MakeOptions(1, n, time_limit, false, weights));
+                                  MakeOptions(1, n, time_limit, false, weights, restart_after));
       if (!outcome.ok()) {
         std::fprintf(stderr, "bench: convergence %u chains: %s\n", n,
                      outcome.error().message.c_str());

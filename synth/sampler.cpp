@@ -275,6 +275,18 @@ bool Chain::PickNode(const std::vector<std::vector<double>>& weights, double tot
   return false;
 }
 
+bool Chain::AcceptProposal(double log_ratio, double proposed_energy, MoveStats& stats) {
+  if (Accept(log_ratio, rng_)) {
+    std::swap(scene_, proposal_);
+    std::swap(errors_, proposal_errors_);
+    energy_ = proposed_energy;
+    ++stats.accepted;
+    return true;
+  }
+  evaluator_.Evaluate(scene_);  // the evaluator's cache describes the proposal: back to scene_
+  return false;
+}
+
 bool Chain::SubtreeStep() {
   const double total = NodeWeights(scene_, errors_, false, node_weights_);
   uint32_t c = 0, node = 0;
@@ -336,15 +348,7 @@ bool Chain::SubtreeStep() {
   const double log_ratio = -(proposed - energy_) / temperature_ + std::log(new_weight / new_total) +
                            log_old + log_inst_old - std::log(node_weights_[c][node] / total) -
                            log_new - log_inst_new;
-  if (Accept(log_ratio, rng_)) {
-    std::swap(scene_, proposal_);
-    std::swap(errors_, proposal_errors_);
-    energy_ = proposed;
-    ++stats_.subtree.accepted;
-    return true;
-  }
-  evaluator_.Evaluate(scene_);  // the evaluator's cache describes the proposal: back to scene_
-  return false;
+  return AcceptProposal(log_ratio, proposed, stats_.subtree);
 }
 
 // Q_P, production change. Forward: pick a node v whose symbol has several productions, with
@@ -426,15 +430,7 @@ bool Chain::ProductionStep() {
   const double log_ratio = -(proposed - energy_) / temperature_ +
                            std::log(proposal_weights_[c][node] / new_total) + log_reverse -
                            std::log(node_weights_[c][node] / total) - log_forward;
-  if (Accept(log_ratio, rng_)) {
-    std::swap(scene_, proposal_);
-    std::swap(errors_, proposal_errors_);
-    energy_ = proposed;
-    ++stats_.production.accepted;
-    return true;
-  }
-  evaluator_.Evaluate(scene_);  // the evaluator's cache describes the proposal: back to scene_
-  return false;
+  return AcceptProposal(log_ratio, proposed, stats_.production);
 }
 
 }  // namespace mogra

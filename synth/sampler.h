@@ -141,6 +141,9 @@ class Chain {
   // whose symbol has one production); returns the sum.
   double NodeWeights(const Scene& scene, const std::vector<std::vector<double>>& errors,
                      bool changeable_only, std::vector<std::vector<double>>& out) const;
+  // Metropolis–Hastings on a whole-scene proposal (proposal_, proposal_errors_): swaps it in
+  // when accepted, else restores the evaluator's cache to scene_.
+  bool AcceptProposal(double log_ratio, double proposed_energy, MoveStats& stats);
   // Draws (character, node) with probability weights[c][node] / total.
   bool PickNode(const std::vector<std::vector<double>>& weights, double total, uint32_t& c,
                 uint32_t& node);

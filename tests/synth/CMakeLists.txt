@@ -9,7 +9,8 @@ add_library(mogra_tiny_library STATIC tiny_library.cpp)
 target_link_libraries(mogra_tiny_library PUBLIC mogra_test_support mogra_synth mogra_grammars mogra_importers)
 mogra_test(synth_sampler_test SOURCES sampler_test.cpp LIBS mogra_tiny_library)
 # Replaces the global operator new to count allocations: its own executable.
-mogra_test(synth_sampler_allocation_test SOURCES sampler_allocation_test.cpp LIBS mogra_tiny_library)
+mogra_test(synth_sampler_allocation_test SOURCES sampler_allocation_test.cpp
+           ../support/allocation_counter.cpp LIBS mogra_tiny_library)
 mogra_test(synth_action_alignment_test SOURCES action_alignment_test.cpp LIBS mogra_synth)
 # The curated basketball library (examples/basketball_library.csv) and LoadClipLibrary: imports
 # the corpus with the mogra binary, so integration.

@@ -1,41 +1,15 @@
 // The sampler's steps allocate nothing once their buffers have grown: this binary replaces the
-// global operator new with a counting one and runs every move type (Q_I, Q_S, Q_P) on two
-// characters that read each other (a marking defender, a synch, collisions), with seams from an
-// index. The count is exact and deterministic (fixed seed), not a timing.
+// global operator new with a counting one (tests/support/allocation_counter) and runs every move
+// type (Q_I, Q_S, Q_P) on two characters that read each other (a marking defender, a synch,
+// collisions), with seams from an index. The count is exact and deterministic (fixed seed), not a
+// timing.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdio>
-#include <cstdlib>
-#include <new>
 
 #include "synth/sampler.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/synth/tiny_library.h"
-
-namespace {
-std::atomic<uint64_t> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace mogra {
 namespace {
@@ -79,9 +53,9 @@ TEST_F(SamplerAllocation, StepsAllocateNothingOnceWarm) {
   ASSERT_TRUE(start.ok()) << start.error().message;
   chain.Reset(start.value());
   Run(chain, 2000, 10);  // the buffers grow to the largest scene the chain visits
-  const uint64_t before = g_allocations.load();
+  const uint64_t before = test::AllocationCount();
   const uint64_t accepted = Run(chain, 2000, 10);
-  const uint64_t allocations = g_allocations.load() - before;
+  const uint64_t allocations = test::AllocationCount() - before;
   EXPECT_EQ(allocations, 0u) << "over 2,000 Q_S, 2,000 Q_P and 20,000 Q_I steps";
   // The chain kept moving, structure included: the count covers accepted moves, not only
   // rejections.
@@ -100,10 +74,10 @@ TEST_F(SamplerAllocation, TheCounterSeesTheFirstSteps) {
   Chain chain(problem_, grammar_, library_, tracks_, &index_, weights_, options_, 7, 1.0);
   auto start = InitialScene(problem_, grammar_, library_, chain.evaluator(), options_);
   ASSERT_TRUE(start.ok());
-  const uint64_t before = g_allocations.load();
+  const uint64_t before = test::AllocationCount();
   chain.Reset(start.value());
   Run(chain, 5, 10);
-  EXPECT_GT(g_allocations.load() - before, 0u);
+  EXPECT_GT(test::AllocationCount() - before, 0u);
 }
 
 }  // namespace

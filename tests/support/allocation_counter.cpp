@@ -1,4 +1,4 @@
-#include "bench/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 
 #include <atomic>
 #include <cstdlib>
@@ -29,10 +29,10 @@ void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
 
-namespace mogra::bench {
+namespace mogra::test {
 
 uint64_t AllocationCount() {
   return g_allocations.load(std::memory_order_relaxed);
 }
 
-}  // namespace mogra::bench
+}  // namespace mogra::test
