@@ -19,7 +19,8 @@ struct SynthArgs {
   std::string grammar = DefaultGrammarPath(), diagram, output, from, weights,
               character_take = "06_14";
   uint64_t seed = 1;
-  uint32_t chains = 2, iterations = 20000, inner = 40, restart_after = 3000;
+  uint32_t chains = 2, iterations = 20000, inner = 40,
+           restart_after = SamplerOptions{}.restart_after;
   double time_limit = 10.0;
   bool no_foot_lock = false, until_plausible = false;
 };

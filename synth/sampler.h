@@ -69,12 +69,15 @@ struct SamplerOptions {
   // all runs is kept. Within a run each kernel still targets P; restarts only cut the heavy tail
   // of the time to a plausible scene, where a chain sits in a local minimum that needs several
   // uphill structure moves (a wait added at the root, a feint dropped) to leave. 0 disables.
-  uint32_t restart_after = 3000;
+  // 1500 against 3000: both 35 of 35 plausible in the benchmark, the slowest run 3.5 s against
+  // 5.3 s (docs/benchmarks.md).
+  uint32_t restart_after = 1500;
   double restart_gain = 1.0;
   uint32_t max_actions = 48;  // per character
   uint32_t bootstrap_iterations = 20000;
   uint32_t bootstrap_polish = 3000;  // structure-only iterations after X first contains X̂
-  // Stop early once the best scene meets these (the benchmark's "plausible"); 0 disables.
+  // Stop early once a chain's current scene meets these (the benchmark's "plausible"), and
+  // return that scene rather than the lowest-energy one; 0 disables.
   double plausible_position_m = 0.0, plausible_synch_frames = 0.0;
   // Called from the coordinating thread after each outer iteration.
   std::function<void(uint32_t iteration, double best_energy)> progress;
@@ -96,7 +99,7 @@ struct SamplerResult {
   uint32_t iterations = 0;
   uint32_t restarts = 0;
   double outer_seconds = 0, inner_seconds = 0, bootstrap_seconds = 0, total_seconds = 0;
-  double plausible_seconds = -1;  // when the best scene first met the plausibility thresholds
+  double plausible_seconds = -1;  // when a scene first met the plausibility thresholds
   std::vector<std::pair<double, double>> curve;  // (seconds, best energy) after each iteration
 };
 

@@ -18,9 +18,8 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-bool Plausible(const ConstraintErrors& e, const SamplerOptions& o) {
-  if (o.plausible_position_m <= 0.0) return false;
-  if (e.missing_role_symbols > 0 || e.collision_frames > 0) return false;
+bool PlausibleWithoutCollisions(const ConstraintErrors& e, const SamplerOptions& o) {
+  if (e.missing_role_symbols > 0) return false;
   for (double d : e.position_m) {
     if (d > o.plausible_position_m) return false;
   }
@@ -28,6 +27,17 @@ bool Plausible(const ConstraintErrors& e, const SamplerOptions& o) {
     if (d > o.plausible_synch_frames) return false;
   }
   return true;
+}
+
+// Whether `scene` meets the plausibility thresholds (false when they are unset). The collision
+// sweep, most of the cost, runs only when everything else passes; `errors` is scratch.
+bool Plausible(SceneEvaluator& evaluator, const Scene& scene, const SamplerOptions& o,
+               ConstraintErrors& errors) {
+  if (o.plausible_position_m <= 0.0) return false;
+  evaluator.Errors(scene, errors, false);
+  if (!PlausibleWithoutCollisions(errors, o)) return false;
+  evaluator.Errors(scene, errors, true);
+  return errors.collision_frames == 0;
 }
 
 struct ChainTimes {
@@ -65,7 +75,8 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
   double best = chains[0]->energy();
   const auto loop_start = Clock::now();
   result.curve.emplace_back(Seconds(start_time), best);
-  if (Plausible(chains[0]->evaluator().Errors(result.best), options))
+  ConstraintErrors errors;
+  if (Plausible(chains[0]->evaluator(), result.best, options, errors))
     result.plausible_seconds = Seconds(start_time);
 
   std::vector<ChainTimes> times(k);
@@ -112,14 +123,19 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
         ++swaps[n].accepted;
       }
     }
+    // The result is the lowest-energy scene, or, with plausibility thresholds, the first
+    // plausible scene any chain reaches: after a restart the chains' scenes are all above the
+    // best energy, yet one of them may be plausible where the best is not (a lower energy
+    // bought by a missed path end), so every chain's scene is checked, not only a new best.
     for (auto& chain : chains) {
-      if (chain->energy() < best) {
+      if (result.plausible_seconds >= 0) break;
+      if (Plausible(chain->evaluator(), chain->scene(), options, errors)) {
+        result.best = chain->scene();
+        best = std::min(best, chain->energy());
+        result.plausible_seconds = Seconds(start_time);
+      } else if (chain->energy() < best) {
         best = chain->energy();
         result.best = chain->scene();
-        if (result.plausible_seconds < 0 &&
-            Plausible(chain->evaluator().Errors(result.best), options)) {
-          result.plausible_seconds = Seconds(start_time);
-        }
       }
     }
     restart_if_stuck();

@@ -620,6 +620,16 @@ void SceneEvaluator::Rollback() {
 
 ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
   ConstraintErrors out;
+  Errors(scene, out);
+  return out;
+}
+
+void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool collisions) {
+  out.position_m.clear();
+  out.synch_frames.clear();
+  out.collision_overlap = 0;
+  out.collision_frames = 0;
+  out.missing_role_symbols = 0;
   for (uint32_t c = 0; c < scene.characters.size(); ++c) {
     const CharacterState& s = scene.characters[c];
     out.missing_role_symbols += static_cast<uint32_t>(problem_.characters[c].role.size() - s.lcs);
@@ -634,6 +644,7 @@ ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
     const double frames = SynchFrames(scene, k, a, b);
     out.synch_frames.push_back(a < 0 ? 1e9 : frames);
   }
+  if (!collisions) return;
   uint32_t longest = 0;
   for (const CharacterState& s : scene.characters) longest = std::max(longest, s.total_frames);
   const float reach = 2.0f * weights_.collision_radius;
@@ -649,7 +660,6 @@ ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
     }
     out.collision_frames += colliding;
   }
-  return out;
 }
 
 }  // namespace mogra

@@ -122,6 +122,10 @@ class SceneEvaluator {
                               std::vector<std::vector<double>>* clip_errors = nullptr);
   void Rollback();
   ConstraintErrors Errors(const Scene& scene);
+  // The same into `out` (its buffers reused); without `collisions`, collision_frames and
+  // collision_overlap stay 0 and the frame-by-frame collision sweep, most of the cost, is
+  // skipped.
+  void Errors(const Scene& scene, ConstraintErrors& out, bool collisions = true);
 
   // Where character `c` is (pelvis on the ground) and faces at scene frame t; before its first
   // frame at its start, after its last frame where its motion ended.
