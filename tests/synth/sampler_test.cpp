@@ -283,6 +283,39 @@ TEST_F(TinySampler, SynthesizeIsDeterministicAndImproves) {
   }
 }
 
+// With plausibility thresholds the result is the first plausible scene a chain reaches, even
+// when a lower energy misses a target: here effort outweighs position, so the short a clip (its
+// end 0.27 m or more from the target) has the lowest energy, while only the long one (≈ 0.1 m
+// off once stride-warped) is within 0.15 m.
+TEST_F(TinySampler, ThresholdsReturnAPlausibleSceneOverALowerEnergyOne) {
+  weights_.w_effort = 0.08f;  // effort = seconds / w_effort: the 4 frames more cost 1.7
+  weights_.position = 1.0f;   // and 0.2 m closer gains 0.2
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  SamplerOptions options;
+  options.outer_iterations = 400;
+  options.inner_iterations = 10;
+  options.max_actions = 8;
+  options.seed = 3;
+  options.chains = 4;  // the hottest (T = 0.82) visits the long clip often
+  auto lowest = Synthesize(problem_, grammar_, library_, tracks_, nullptr, weights_, options);
+  ASSERT_TRUE(lowest.ok());
+  Scene best = lowest->best;
+  evaluator.Instantiate(best, 0);
+  const double lowest_error = evaluator.Errors(best).position_m[0];
+  EXPECT_GT(lowest_error, 0.15) << "the lowest energy should miss the target here";
+  EXPECT_LT(lowest->plausible_seconds, 0.0);  // no thresholds: none checked
+  options.plausible_position_m = 0.15;
+  options.plausible_synch_frames = 2.0;
+  auto plausible = Synthesize(problem_, grammar_, library_, tracks_, nullptr, weights_, options);
+  ASSERT_TRUE(plausible.ok());
+  EXPECT_GE(plausible->plausible_seconds, 0.0);
+  EXPECT_LT(plausible->iterations, options.outer_iterations);  // it stopped there
+  Scene chosen = plausible->best;
+  evaluator.Instantiate(chosen, 0);
+  EXPECT_LE(evaluator.Errors(chosen).position_m[0], 0.15);
+  EXPECT_GT(plausible->final_terms.total(), lowest->final_terms.total());
+}
+
 TEST_F(TinySampler, SplicedMotionFollowsThePlacedRootPath) {
   SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
   Scene scene = Enumerate()[25];  // "a b b" with clips 1, 4, 4
