@@ -46,12 +46,15 @@ struct SynthesisWeights {
   float w_smooth = 10.0f;     // w2: transition cost units
   float w_collision = 0.02f;  // w3: metres of overlap summed over sampled frames
   float w_effort = 1.0f;      // w4: seconds
-  float position = 10.0f;     // c_k of f_pos, per metre
-  float direction = 1.0f;     // c_k of f_dir, per radian
-  float distance = 2.0f;      // c_k of f_dist, per metre outside the band
-  float line = 2.0f;          // c_k of f_line, per metre
-  float synch = 1.0f;         // c_k of f_synch, per frame
-  float ball_speed = 7.0f;    // m/s along the ground, for pass flight times
+  // c_k of f_pos, per metre. 20 rather than 10: at 10 a missed path end could cost less than
+  // the shorter, smoother clips it allowed (Backdoor's zigzag end 0.6 m off at −log P 33, below
+  // every plausible scene's 43–93); the benchmark went from 68–69 to 70 of 70 plausible runs.
+  float position = 20.0f;
+  float direction = 1.0f;   // c_k of f_dir, per radian
+  float distance = 2.0f;    // c_k of f_dist, per metre outside the band
+  float line = 2.0f;        // c_k of f_line, per metre
+  float synch = 1.0f;       // c_k of f_synch, per frame
+  float ball_speed = 7.0f;  // m/s along the ground, for pass flight times
   // Splicing may turn each clip by up to this many degrees towards the character's next path end
   // (a curved run from straight clips; 0 disables). Post-processing removes what remains.
   float steer_degrees = 25.0f;

@@ -17,10 +17,10 @@ std::string ErrorOf(const nlohmann::json& document, SynthesisWeights& weights) {
 TEST(SynthesisWeightsJson, OverridesOnlyTheKeysGiven) {
   SynthesisWeights weights;
   const SynthesisWeights defaults;
-  ASSERT_EQ(ErrorOf({{"position", 20}, {"collision_step", 3}, {"free_symbols", {"run", "idle"}}},
+  ASSERT_EQ(ErrorOf({{"position", 35}, {"collision_step", 3}, {"free_symbols", {"run", "idle"}}},
                     weights),
             "");
-  EXPECT_EQ(weights.position, 20.0f);
+  EXPECT_EQ(weights.position, 35.0f);
   EXPECT_EQ(weights.collision_step, 3u);
   EXPECT_EQ(weights.free_symbols, (std::vector<std::string>{"run", "idle"}));
   EXPECT_EQ(weights.synch, defaults.synch);
