@@ -10,6 +10,7 @@ add_library(mogra_synth
   clip_trims.cpp
   clip_tracks.cpp
   scene.cpp
+  scene_errors.cpp
   action_alignment.cpp
   sampler.cpp
   sampler_bootstrap.cpp
