@@ -101,7 +101,12 @@ struct Run {
   double library_s = 0;
   uint32_t collisions = 0, missing = 0, frames = 0, instances = 0, iterations = 0;
   uint32_t restarts = 0;
-  double allocations_per_iteration = -1;  // after the first outer iteration, all threads
+  // Allocations and outer iterations counted after the first outer iteration, all threads.
+  uint64_t allocations = 0;
+  uint32_t counted_iterations = 0;
+  double AllocationsPerIteration() const {
+    return counted_iterations > 0 ? static_cast<double>(allocations) / counted_iterations : -1;
+  }
 };
 
 // Allocations between the end of the first outer iteration (bootstrap and warm-up done) and the
@@ -109,10 +114,6 @@ struct Run {
 struct AllocationProbe {
   uint64_t at_first = 0, at_last = 0;
   uint32_t first_iteration = 0, last_iteration = 0;
-  double PerIteration() const {
-    if (last_iteration <= first_iteration) return -1;
-    return static_cast<double>(at_last - at_first) / (last_iteration - first_iteration);
-  }
 };
 
 struct DiagramEntry {
@@ -434,7 +435,8 @@ int Main(int argc, char** argv) {
         return 1;
       }
       Run run = Summarise(outcome.value(), s);
-      run.allocations_per_iteration = probe.PerIteration();
+      run.allocations = probe.at_last - probe.at_first;
+      run.counted_iterations = probe.last_iteration - probe.first_iteration;
       d.runs.push_back(run);
       std::fprintf(
           stderr,
@@ -446,7 +448,7 @@ int Main(int argc, char** argv) {
           run.synch_frames >= 1e8 ? "unmatched" : Fmt("%.1f", run.synch_frames).c_str(),
           run.collisions, run.missing,
           run.plausible_s >= 0 ? Fmt("%.2f s", run.plausible_s).c_str() : "no", run.iterations,
-          run.restarts, run.allocations_per_iteration, run.total_s, run.library_s);
+          run.restarts, run.AllocationsPerIteration(), run.total_s, run.library_s);
     }
   }
 
@@ -508,7 +510,7 @@ int Main(int argc, char** argv) {
                            {"instances", r.instances},
                            {"iterations", r.iterations},
                            {"restarts", r.restarts},
-                           {"allocations_per_iteration", r.allocations_per_iteration},
+                           {"allocations_per_iteration", r.AllocationsPerIteration()},
                            {"seconds", r.total_s}});
     }
   }
@@ -518,15 +520,15 @@ int Main(int argc, char** argv) {
       plausible_diagrams, diagrams.size(), time_limit);
   // Short runs are dominated by their first iterations' buffer growth and best-scene copies,
   // so the figure is the total over every run divided by the total iterations.
-  double allocations = 0, iterations = 0;
+  uint64_t allocations = 0, iterations = 0;
   for (const DiagramEntry& d : diagrams) {
     for (const Run& r : d.runs) {
-      if (r.allocations_per_iteration < 0) continue;
-      allocations += r.allocations_per_iteration * r.iterations;
-      iterations += r.iterations;
+      allocations += r.allocations;
+      iterations += r.counted_iterations;
     }
   }
-  const double per_iteration = iterations > 0 ? allocations / iterations : 0.0;
+  const double per_iteration =
+      iterations > 0 ? static_cast<double>(allocations) / static_cast<double>(iterations) : 0.0;
   std::printf(
       "allocations per outer iteration (every chain's Q_S, Q_P and %u Q_I steps, restarts and the "
       "coordinator; all runs, after each run's first iteration): %.2f\n",

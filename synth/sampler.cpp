@@ -262,8 +262,9 @@ double Chain::NodeWeights(const Scene& scene, const std::vector<std::vector<doub
   return total;
 }
 
-bool Chain::PickNode(const std::vector<std::vector<double>>& weights, double total, uint32_t& c,
-                     uint32_t& node) {
+bool Chain::PickNode(bool changeable_only, uint32_t& c, uint32_t& node, double& total) {
+  total = NodeWeights(scene_, errors_, changeable_only, node_weights_);
+  const std::vector<std::vector<double>>& weights = node_weights_;
   if (total <= 0.0) return false;
   double pick = Uniform01(rng_) * total;
   for (c = 0; c < weights.size(); ++c) {
@@ -288,9 +289,9 @@ bool Chain::AcceptProposal(double log_ratio, double proposed_energy, MoveStats& 
 }
 
 bool Chain::SubtreeStep() {
-  const double total = NodeWeights(scene_, errors_, false, node_weights_);
   uint32_t c = 0, node = 0;
-  if (!PickNode(node_weights_, total, c, node)) return false;
+  double total = 0.0;
+  if (!PickNode(false, c, node, total)) return false;
   ++stats_.subtree.proposed;
   const CharacterState& s = scene_.characters[c];
   const ParseNode& old_node = s.tree.nodes[node];
@@ -364,9 +365,9 @@ bool Chain::SubtreeStep() {
 // rejected. The move inserts or drops a wait before an attack (SA → Moves Attacks) or a feint
 // without disturbing the rest of the string, which Q_S does only by re-deriving it all.
 bool Chain::ProductionStep() {
-  const double total = NodeWeights(scene_, errors_, true, node_weights_);
   uint32_t c = 0, node = 0;
-  if (!PickNode(node_weights_, total, c, node)) return false;
+  double total = 0.0;
+  if (!PickNode(true, c, node, total)) return false;
   ++stats_.production.proposed;
   const CharacterState& s = scene_.characters[c];
   const ParseNode& v = s.tree.nodes[node];

@@ -147,9 +147,10 @@ class Chain {
   // Metropolis–Hastings on a whole-scene proposal (proposal_, proposal_errors_): swaps it in
   // when accepted, else restores the evaluator's cache to scene_.
   bool AcceptProposal(double log_ratio, double proposed_energy, MoveStats& stats);
-  // Draws (character, node) with probability weights[c][node] / total.
-  bool PickNode(const std::vector<std::vector<double>>& weights, double total, uint32_t& c,
-                uint32_t& node);
+  // Draws (character, node) of the current scene with probability weight / total, the weights
+  // being NodeWeights(scene_, errors_, changeable_only) (kept in node_weights_ for the Hastings
+  // ratio); false when no node is eligible.
+  bool PickNode(bool changeable_only, uint32_t& c, uint32_t& node, double& total);
   // Node errors E(T) of character c's tree (preorder), from its clip errors.
   void NodeErrors(const CharacterState& s, const std::vector<double>& clip_errors,
                   std::vector<double>& out) const;

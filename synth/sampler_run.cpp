@@ -36,7 +36,7 @@ bool Plausible(SceneEvaluator& evaluator, const Scene& scene, const SamplerOptio
   if (o.plausible_position_m <= 0.0) return false;
   evaluator.Errors(scene, errors, false);
   if (!PlausibleWithoutCollisions(errors, o)) return false;
-  evaluator.Errors(scene, errors, true);
+  evaluator.AddCollisions(scene, errors);
   return errors.collision_frames == 0;
 }
 

@@ -40,34 +40,6 @@ double OutsideBand(double d, double near, double far) {
   return 0.0;
 }
 
-// LCS with the rightmost alignment: each role element is matched to the latest action that
-// still lets the elements before it match. A diagram's path end then lands on the last move
-// before the next role action ("run run run catch": the third run ends at the path's end), so
-// that adding moves lets a player cover a long path.
-uint32_t Lcs(std::span<const SymbolId> actions, std::span<const SymbolId> role,
-             std::vector<int32_t>& match, std::vector<uint16_t>& table) {
-  const size_t n = actions.size(), m = role.size();
-  table.assign((n + 1) * (m + 1), 0);
-  auto at = [&](size_t i, size_t j) -> uint16_t& { return table[i * (m + 1) + j]; };
-  for (size_t i = 1; i <= n; ++i) {
-    for (size_t j = 1; j <= m; ++j) {
-      at(i, j) = actions[i - 1] == role[j - 1] ? at(i - 1, j - 1) + 1
-                                               : std::max(at(i - 1, j), at(i, j - 1));
-    }
-  }
-  match.assign(m, -1);
-  for (size_t i = n, j = m; i > 0 && j > 0;) {
-    if (actions[i - 1] == role[j - 1]) {
-      match[--j] = static_cast<int32_t>(--i);
-    } else if (at(i - 1, j) >= at(i, j - 1)) {
-      --i;
-    } else {
-      --j;
-    }
-  }
-  return at(n, m);
-}
-
 }  // namespace
 
 std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::string> role) {
@@ -110,12 +82,35 @@ float StartHeading(const CharacterProblem& p) {
 uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
                    std::span<const std::string> role, std::vector<int32_t>& match) {
   std::vector<uint16_t> table;
-  return Lcs(actions, RoleIds(grammar, role), match, table);
+  return MatchRole(actions, RoleIds(grammar, role), match, table);
 }
 
+// LCS with the rightmost alignment: each role element is matched to the latest action that
+// still lets the elements before it match. A diagram's path end then lands on the last move
+// before the next role action ("run run run catch": the third run ends at the path's end), so
+// that adding moves lets a player cover a long path.
 uint32_t MatchRole(std::span<const SymbolId> actions, std::span<const SymbolId> role,
                    std::vector<int32_t>& match, std::vector<uint16_t>& table) {
-  return Lcs(actions, role, match, table);
+  const size_t n = actions.size(), m = role.size();
+  table.assign((n + 1) * (m + 1), 0);
+  auto at = [&](size_t i, size_t j) -> uint16_t& { return table[i * (m + 1) + j]; };
+  for (size_t i = 1; i <= n; ++i) {
+    for (size_t j = 1; j <= m; ++j) {
+      at(i, j) = actions[i - 1] == role[j - 1] ? at(i - 1, j - 1) + 1
+                                               : std::max(at(i - 1, j), at(i, j - 1));
+    }
+  }
+  match.assign(m, -1);
+  for (size_t i = n, j = m; i > 0 && j > 0;) {
+    if (actions[i - 1] == role[j - 1]) {
+      match[--j] = static_cast<int32_t>(--i);
+    } else if (at(i - 1, j) >= at(i, j - 1)) {
+      --i;
+    } else {
+      --j;
+    }
+  }
+  return at(n, m);
 }
 
 SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& grammar,
@@ -169,7 +164,7 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
   const CharacterProblem& p = problem_.characters[c];
   const size_t n = s.clips.size();
   if (match_role) {
-    s.lcs = Lcs(s.actions, role_ids_[c], s.role_match, lcs_table_);
+    s.lcs = MatchRole(s.actions, role_ids_[c], s.role_match, lcs_table_);
     s.leaf_nodes.clear();
     for (uint32_t node = 0; node < s.tree.nodes.size(); ++node) {
       if (s.tree.nodes[node].production < 0) s.leaf_nodes.push_back(node);

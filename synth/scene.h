@@ -127,8 +127,9 @@ class SceneEvaluator {
   ConstraintErrors Errors(const Scene& scene);
   // The same into `out` (its buffers reused); without `collisions`, collision_frames and
   // collision_overlap stay 0 and the frame-by-frame collision sweep, most of the cost, is
-  // skipped.
+  // skipped. AddCollisions runs that sweep alone, filling in the collision fields.
   void Errors(const Scene& scene, ConstraintErrors& out, bool collisions = true);
+  void AddCollisions(const Scene& scene, ConstraintErrors& out) const;
 
   // Where character `c` is (pelvis on the ground) and faces at scene frame t; before its first
   // frame at its start, after its last frame where its motion ended.

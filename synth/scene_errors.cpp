@@ -33,7 +33,12 @@ void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool coll
     const double frames = SynchFrames(scene, k, a, b);
     out.synch_frames.push_back(a < 0 ? 1e9 : frames);
   }
-  if (!collisions) return;
+  if (collisions) AddCollisions(scene, out);
+}
+
+void SceneEvaluator::AddCollisions(const Scene& scene, ConstraintErrors& out) const {
+  out.collision_overlap = 0;
+  out.collision_frames = 0;
   uint32_t longest = 0;
   for (const CharacterState& s : scene.characters) longest = std::max(longest, s.total_frames);
   const float reach = 2.0f * weights_.collision_radius;
