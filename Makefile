@@ -11,6 +11,11 @@ JOBS          ?= $(shell nproc)
 MOGRA_SAMPLES ?= $(abspath ../shared/mocap)
 WERROR        ?= $(if $(CI),ON,OFF)
 CMAKE_FLAGS   ?=
+# ccache, when the machine has it, makes rebuilds in several clones cheap; CI has none.
+CCACHE        := $(shell command -v ccache 2>/dev/null)
+ifneq ($(CCACHE),)
+CMAKE_FLAGS   += -DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE) -DCMAKE_C_COMPILER_LAUNCHER=$(CCACHE)
+endif
 
 export MOGRA_SAMPLES
 
@@ -47,7 +52,7 @@ test: test-deps
 # The parsers and the storage layer again under AddressSanitizer + UndefinedBehaviorSanitizer.
 test-asan:
 	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOGRA_SANITIZE=ON -DMOGRA_BUILD_BENCH=OFF \
-	  -DMOGRA_WERROR=$(WERROR) -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) > $(ASAN_DIR).configure.log 2>&1 || \
+	  -DMOGRA_WERROR=$(WERROR) -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) $(CMAKE_FLAGS) > $(ASAN_DIR).configure.log 2>&1 || \
 	  { cat $(ASAN_DIR).configure.log; exit 1; }
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
