@@ -48,6 +48,10 @@ int RunSynth(const Context& context, const SynthArgs& args) {
       return kExitUsage;
     }
   }
+  if (Status s = CheckSynthesisOutputDirectory(args.output); !s) {
+    std::fprintf(stderr, "mogra: error: %s\n", s.error().message.c_str());
+    return kExitUsage;
+  }
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
   options.sampler.seed = args.seed;

@@ -3,6 +3,7 @@ add_library(mogra_core
   fk.cpp
   units.cpp
   file_io.cpp
+  json_nesting.cpp
   euler.cpp
 )
 target_link_libraries(mogra_core PUBLIC mogra_options glm::glm)

@@ -4,7 +4,9 @@
 //                  (index_store.h, rebuilt when stale), runs the sampler (sampler.h), splices and
 //                  post-processes every player (scene_motion.h) and computes the ball's track;
 //   WriteSynthesis writes OUTDIR/scene.glb, one BVH per player, report.json, court.svg and
-//                  state.json (what `--from` restarts from). Every file is written atomically.
+//                  state.json (what `--from` restarts from). The directory appears whole or
+//                  not at all (StagedDirectory, core/file_io.h): it is written beside OUTDIR
+//                  and renamed onto it, so an existing OUTDIR may hold only synth's own files.
 #pragma once
 
 #include <string>
@@ -63,6 +65,8 @@ std::vector<CourtMark> DiagramMarks(const Diagram& diagram);
 
 Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
                       const SynthesisOutcome& outcome);
+// What WriteSynthesis refuses up front: an existing `directory` with files synth did not write.
+Status CheckSynthesisOutputDirectory(const std::string& directory);
 
 // state.json of an earlier run → a scene for `problem` (players matched by id; players not in the
 // state, or whose clips are gone, are left out of the returned list of indices).

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "core/json_nesting.h"
 #include "core/fk.h"
 #include "grammars/earley.h"
 #include "grammars/parse_tree.h"
@@ -209,11 +210,31 @@ std::vector<CourtMark> DiagramMarks(const Diagram& diagram) {
   return marks;
 }
 
-Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
-                      const SynthesisOutcome& o) {
+// The output directory is replaced as a whole, so it may hold only what synth writes there.
+Status CheckSynthesisOutputDirectory(const std::string& directory) {
   std::error_code ec;
-  std::filesystem::create_directories(directory, ec);
-  if (ec) return MakeError(ErrorCode::kIo, "cannot create '" + directory + "': " + ec.message());
+  if (!std::filesystem::is_directory(directory, ec)) return Status::Ok();
+  for (const auto& entry : std::filesystem::directory_iterator(directory, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = entry.is_regular_file(ec) &&
+                      (name == "scene.glb" || name == "report.json" || name == "court.svg" ||
+                       name == "state.json" || entry.path().extension() == ".bvh");
+    if (!ours) {
+      return MakeError(ErrorCode::kInvalidInput,
+                       "output directory '" + directory + "' holds '" + name +
+                           "', which mogra synth did not write: synth replaces the directory as "
+                           "a whole, so give a new directory or one an earlier synth wrote");
+    }
+  }
+  if (ec) return MakeError(ErrorCode::kIo, "cannot list '" + directory + "': " + ec.message());
+  return Status::Ok();
+}
+
+namespace {
+
+// Writes every output file into `directory` (the staging directory).
+Status WriteSynthesisFiles(const std::string& directory, const Grammar& grammar,
+                           const SynthesisOutcome& o) {
   std::vector<GltfCharacter> characters;
   for (uint32_t c = 0; c < o.motions.size(); ++c) {
     const std::string id = o.problem.characters[c].id;
@@ -263,12 +284,29 @@ Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
   return WriteFileAtomically(directory + "/state.json", json{{"players", state}}.dump(2) + "\n");
 }
 
+}  // namespace
+
+// Written whole or not at all: into a staging directory that then replaces `directory`.
+Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
+                      const SynthesisOutcome& o) {
+  MOGRA_TRY(CheckSynthesisOutputDirectory(directory));
+  const auto failed = [&directory](const Error& error) {
+    return MakeError(error.code, "cannot write the output directory '" + directory + "': " + error.message);
+  };
+  auto staged = StagedDirectory::Create(directory);
+  if (!staged.ok()) return failed(staged.error());
+  if (Status s = WriteSynthesisFiles(staged->path(), grammar, o); !s) return failed(s.error());
+  if (Status s = staged->Publish(); !s) return failed(s.error());
+  return Status::Ok();
+}
+
 Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& grammar,
                                  const ClipLibrary& library, const SynthesisProblem& problem,
                                  std::vector<uint32_t>& restored) {
   const std::string path = directory + "/state.json";
   auto text = ReadWholeFile(path);
   if (!text.ok()) return text.error();
+  MOGRA_TRY(CheckJsonNesting(text.value(), path));
   json state = json::parse(text.value(), nullptr, false);
   if (state.is_discarded() || !state.contains("players") || !state["players"].is_array()) {
     return MakeError(ErrorCode::kInvalidInput,

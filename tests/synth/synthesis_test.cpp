@@ -140,6 +140,18 @@ TEST_F(Synthesis, WritesEveryOutputAndRestartsFromThem) {
     restored |= note.find("5 of 5 player(s) restored") != std::string::npos;
   EXPECT_TRUE(restored);
   EXPECT_NEAR(again->result.initial.total(), outcome->result.final_terms.total(), 1e-6);
+  // Written again over the first run: replaced as a whole, with nothing left beside it.
+  ASSERT_TRUE(WriteSynthesis(out.string(), *grammar_, again.value()).ok());
+  EXPECT_TRUE(fs::exists(out / "state.json"));
+  for (const auto& entry : fs::directory_iterator(dir_->path()))
+    EXPECT_EQ(entry.path().filename().string().find(".screen."), std::string::npos) << entry.path();
+  // A directory holding anything else is refused before anything is written.
+  test::WriteTextFile(out / "notes.txt", "mine");
+  const Status refused = WriteSynthesis(out.string(), *grammar_, again.value());
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("holds 'notes.txt'"), std::string::npos)
+      << refused.error().message;
+  EXPECT_EQ(test::ReadTextFile(out / "notes.txt"), "mine");
 }
 
 }  // namespace
