@@ -1,5 +1,6 @@
 #include "annotate/label_track.h"
 
+#include "core/json_nesting.h"
 #include "core/text.h"
 
 #include <algorithm>
@@ -19,7 +20,6 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 constexpr double kFrameLimit = 4294967296.0;  // frames are uint32_t
-constexpr size_t kMaxJsonDepth = 64;          // label files need 5 levels
 
 bool IsBlank(char c) {
   return c == ' ' || c == '\t';
@@ -434,20 +434,14 @@ size_t SkipString(std::string_view t, size_t i) {
   return t.size();
 }
 
-// Deep nesting is refused before nlohmann builds it: no label file needs it, and it would only
-// cost memory and time.
+// Deep nesting is refused before nlohmann builds it (core/json_nesting.h): no label file needs
+// it, and copies and dump() of deep documents recurse.
 Status CheckNesting(const Context& ctx) {
-  size_t depth = 0;
-  for (size_t i = 0; i < ctx.text.size(); ++i) {
-    const char c = ctx.text[i];
-    if (c == '"') i = SkipString(ctx.text, i) - 1;
-    if (c == ']' || c == '}') depth -= depth > 0;
-    if ((c == '[' || c == '{') && ++depth > kMaxJsonDepth) {
-      return ctx.problems.Fatal(i, "expected at most " + std::to_string(kMaxJsonDepth) +
-                                       " levels of nesting, found more");
-    }
-  }
-  return Status::Ok();
+  const size_t at = FindJsonNestingBeyond(ctx.text);
+  if (at == std::string_view::npos) return Status::Ok();
+  return ctx.problems.Fatal(at, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                    " levels of arrays and objects (expected at most " +
+                                    std::to_string(kMaxJsonDepth) + ", found more)");
 }
 
 Result<Json> ParseJson(const Context& ctx) {

@@ -6,6 +6,7 @@
 
 #include "cli/context.h"
 #include "cli/output.h"
+#include "core/json_nesting.h"
 #include "db/annotation_log.h"
 #include "db/clips.h"
 
@@ -62,6 +63,16 @@ nlohmann::json ClipToJson(const Clip& clip) {
           {"row_version", clip.row_version},
           {"created_at", clip.created_at},
           {"updated_at", clip.updated_at}};
+}
+
+// A row of the annotation log as JSON (it is SQLite's json_object text); text that is not
+// JSON, or nests too deep, is shown as the string it is.
+nlohmann::json LoggedRow(const std::optional<std::string>& text) {
+  if (!text) return nlohmann::json();
+  nlohmann::json row = CheckJsonNesting(*text, "annotation log").ok()
+                           ? nlohmann::json::parse(*text, nullptr, false)
+                           : nlohmann::json(nlohmann::json::value_t::discarded);
+  return row.is_discarded() ? nlohmann::json(*text) : row;
 }
 
 void PrintClips(const std::vector<Clip>& clips, bool json) {
@@ -268,8 +279,8 @@ int RunLog(Library& library, const ClipArgs& args) {
     for (const LogEntry& e : *entries) {
       out.push_back({{"batch", e.batch}, {"at", e.at}, {"who", e.who}, {"command", e.command},
                      {"entity", e.entity}, {"entity_id", e.entity_id}, {"action", e.action},
-                     {"old", e.old_value ? nlohmann::json::parse(*e.old_value) : nlohmann::json()},
-                     {"new", e.new_value ? nlohmann::json::parse(*e.new_value) : nlohmann::json()}});
+                     {"old", LoggedRow(e.old_value)},
+                     {"new", LoggedRow(e.new_value)}});
     }
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/json_nesting.h"
 #include "db/annotation_log.h"
 
 namespace mogra {
@@ -29,7 +30,10 @@ Clip ReadClip(const sql::Statement& row) {
   clip.status = row.Text(5);
   if (!row.IsNull(6)) clip.confidence = row.Real(6);
   clip.performer = row.OptionalText(7);
-  const auto tags = nlohmann::json::parse(row.Text(8), nullptr, false);
+  const std::string tag_text = row.Text(8);
+  const auto tags = CheckJsonNesting(tag_text, "clip tags").ok()
+                        ? nlohmann::json::parse(tag_text, nullptr, false)
+                        : nlohmann::json();
   if (tags.is_array()) {
     for (const auto& tag : tags) {
       if (tag.is_string()) clip.tags.push_back(tag.get<std::string>());

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_nesting.h"
+
 namespace mogra {
 
 std::string SkeletonToJson(const Skeleton& skeleton) {
@@ -23,6 +25,7 @@ std::string SkeletonToJson(const Skeleton& skeleton) {
 }
 
 Result<Skeleton> SkeletonFromJson(const std::string& json) {
+  MOGRA_TRY(CheckJsonNesting(json, "skeleton definition"));
   try {
     const nlohmann::json doc = nlohmann::json::parse(json);
     RawSkeleton raw;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "core/json_nesting.h"
 #include "importers/gltf_internal.h"
 #include "importers/gltf_writer.h"
 
@@ -21,7 +22,6 @@ namespace {
 
 constexpr int kSphereRings = 12;              // latitude bands
 constexpr int kSphereSegments = 24;           // longitude bands
-constexpr int kMaxExtrasDepth = 64;           // nesting; tinygltf serialises recursively
 constexpr double kFrameTimeTolerance = 1e-9;  // relative
 
 // An unskinned UV sphere centred on the origin, wound counter-clockwise seen from outside, with
@@ -62,19 +62,13 @@ gltf::MeshData Sphere(float radius) {
 
 using Json = nlohmann::json;
 
-// Nesting depth, bounded: the check stops descending past the limit.
-bool DeeperThan(const Json& json, int limit) {
-  if (!json.is_structured()) return false;
-  if (limit == 0) return true;
-  for (const Json& element : json) {
-    if (DeeperThan(element, limit - 1)) return true;
-  }
-  return false;
-}
-
 // Extras from a JSON object text; an empty text (or "{}") gives null: no "extras" written.
 Result<Json> ParseExtras(const std::string& text, const std::string& owner) {
   if (text.empty()) return Json();
+  if (Status nesting = CheckJsonNesting(text, "glTF scene export: the extras of " + owner);
+      !nesting) {
+    return nesting.error();
+  }
   Json json;
   try {
     json = Json::parse(text);
@@ -85,11 +79,6 @@ Result<Json> ParseExtras(const std::string& text, const std::string& owner) {
   if (!json.is_object()) {
     return MakeError(ErrorCode::kInvalidInput,
                      "glTF scene export: the extras of " + owner + " must be a JSON object");
-  }
-  if (DeeperThan(json, kMaxExtrasDepth)) {
-    return MakeError(ErrorCode::kInvalidInput, "glTF scene export: the extras of " + owner +
-                                                   " nest deeper than " +
-                                                   std::to_string(kMaxExtrasDepth) + " levels");
   }
   if (json.empty()) return Json();
   return json;

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/file_io.h"
+#include "core/json_nesting.h"
 #include "synth/diagram.h"
 
 namespace mogra {
@@ -283,20 +284,6 @@ class Reader {
   const std::string& file_;
 };
 
-// 1-based line and column (in characters) of byte `offset`.
-std::string LineColumn(std::string_view text, size_t offset) {
-  offset = std::min(offset, text.size());
-  uint32_t line = 1, column = 1;
-  for (size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else if ((static_cast<unsigned char>(text[i]) & 0xc0) != 0x80) {
-      ++column;
-    }
-  }
-  return std::to_string(line) + ":" + std::to_string(column);
-}
 
 }  // namespace
 
@@ -330,6 +317,7 @@ std::string DescribeElement(const Diagram& diagram, size_t index) {
 }
 
 Result<Diagram> ParseDiagram(std::string_view text, const std::string& file) {
+  MOGRA_TRY(CheckJsonNesting(text, file));
   Json root;
   try {
     root = Json::parse(text.begin(), text.end());
@@ -339,7 +327,7 @@ Result<Diagram> ParseDiagram(std::string_view text, const std::string& file) {
     if (size_t colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
     size_t offset = e.byte > 0 ? e.byte - 1 : 0;
     return MakeError(ErrorCode::kInvalidInput,
-                     file + ":" + LineColumn(text, offset) + ": invalid JSON: " + what);
+                     file + ":" + TextLineColumn(text, offset) + ": invalid JSON: " + what);
   } catch (const std::exception& e) {
     return MakeError(ErrorCode::kInvalidInput, file + ": invalid JSON: " + e.what());
   }

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "core/json_nesting.h"
 #include "db/sha256.h"
 
 namespace mogra {
@@ -174,6 +175,9 @@ Result<Manifest> ReadManifest(const std::string& directory) {
   }
   auto text = ReadWholeFile(path);
   if (!text) return text.error();
+  if (Status nesting = CheckJsonNesting(*text, path); !nesting) {
+    return Corrupt(directory, nesting.error().message);
+  }
   try {
     const nlohmann::json j = nlohmann::json::parse(*text);
     if (j.at("format").get<int>() != kIndexFormatVersion) {

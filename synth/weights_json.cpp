@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "core/json_nesting.h"
 
 namespace mogra {
 namespace {
@@ -104,16 +105,22 @@ Status ApplySynthesisWeights(const nlohmann::json& document, const std::string& 
   return Status::Ok();
 }
 
+Status ParseSynthesisWeights(std::string_view text, const std::string& where,
+                             SynthesisWeights& weights) {
+  MOGRA_TRY(CheckJsonNesting(text, where));
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
+    return MakeError(ErrorCode::kInvalidInput, where + ": not valid JSON: " + e.what());
+  }
+  return ApplySynthesisWeights(document, where, weights);
+}
+
 Status ReadSynthesisWeights(const std::string& path, SynthesisWeights& weights) {
   auto text = ReadWholeFile(path);
   if (!text) return text.error();
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(*text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return MakeError(ErrorCode::kInvalidInput, path + ": not valid JSON: " + e.what());
-  }
-  return ApplySynthesisWeights(document, path, weights);
+  return ParseSynthesisWeights(*text, path, weights);
 }
 
 nlohmann::json SynthesisWeightsJson(const SynthesisWeights& weights) {

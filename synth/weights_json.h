@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -21,6 +22,9 @@ namespace mogra {
 // Reads `path` and overrides the weights it names; on error `weights` is unchanged and the
 // message names the file and the key (or the JSON syntax error's line and column).
 Status ReadSynthesisWeights(const std::string& path, SynthesisWeights& weights);
+// The same from the file's text; `where` (the path) prefixes the messages.
+Status ParseSynthesisWeights(std::string_view text, const std::string& where,
+                             SynthesisWeights& weights);
 // The same from a parsed document; `where` prefixes the messages.
 Status ApplySynthesisWeights(const nlohmann::json& document, const std::string& where,
                              SynthesisWeights& weights);

@@ -290,7 +290,8 @@ TEST(LabelTrackJson, SyntaxErrorsAreLocated) {
   r = Json(std::string(100, '[') + std::string(100, ']'));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message,
-            "labels.json:1:65: expected at most 64 levels of nesting, found more");
+            "labels.json:1:65: JSON nested deeper than 64 levels of arrays and objects (expected "
+            "at most 64, found more)");
 }
 
 TEST(LabelTrackJson, SemanticErrorsPointAtTheValue) {

@@ -374,7 +374,7 @@ TEST(GltfScene, RejectsBadInput) {
   deep += "1";
   for (int i = 0; i < 100; ++i) deep += "}";
   ExpectInvalid(WriteSceneGlb(fx.characters, fx.props, dt, {.name = "s", .extras_json = deep}),
-                "nest deeper than");
+                "JSON nested deeper than 64 levels");
 }
 
 TEST(GltfScene, SingleTakeLayoutIsUnchanged) {

@@ -24,6 +24,7 @@ target_compile_definitions(synth_diagram_test PRIVATE
   MOGRA_GRAMMARS_DIR="${PROJECT_SOURCE_DIR}/grammars" MOGRA_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/diagrams")
 mogra_test(synth_court_svg_test SOURCES court_svg_test.cpp LIBS mogra_synth)
 mogra_test(synth_weights_test SOURCES weights_json_test.cpp LIBS mogra_synth nlohmann_json::nlohmann_json)
+target_compile_definitions(synth_weights_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Synthesis end to end on the curated library (builds it with scripts/build-library.sh).
 mogra_test(synth_synthesis_test SOURCES synthesis_test.cpp LIBS mogra_synth mogra_grammars LABELS integration)
 target_compile_definitions(synth_synthesis_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

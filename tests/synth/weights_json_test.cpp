@@ -3,6 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grammars/mg_reader.h"
+#include "synth/diagram.h"
+#include "synth/synthesis.h"
 #include "synth/weights_json.h"
 #include "tests/support/test_support.h"
 
@@ -76,6 +79,43 @@ TEST(SynthesisWeightsJson, FileErrorsNameTheFileAndThePlace) {
   test::WriteTextFile(path, "{\"synch\": 3}");
   ASSERT_TRUE(ReadSynthesisWeights(path, weights));
   EXPECT_EQ(weights.synch, 3.0f);
+}
+
+}  // namespace
+}  // namespace mogra
+
+namespace mogra {
+namespace {
+
+// Every JSON reader of synth bounds nesting (core/json_nesting.h): 100,000 brackets crashed
+// `mogra diagram check` (dump() of the value found recursed per level).
+TEST(DeepJson, EveryReaderRefusesItWithItsPosition) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  SynthesisWeights weights;
+  const Status w = ParseSynthesisWeights(deep, "w.json", weights);
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error().message.rfind("w.json:1:65: JSON nested deeper than 64 levels", 0), 0u)
+      << w.error().message;
+  const auto diagram = ParseDiagram(deep, "d.json");
+  ASSERT_FALSE(diagram.ok());
+  EXPECT_EQ(diagram.error().message.rfind("d.json:1:65: JSON nested deeper than 64 levels", 0), 0u)
+      << diagram.error().message;
+  // state.json of `synth --from`.
+  test::TempDir dir;
+  test::WriteTextFile(dir / "state.json", deep);
+  std::vector<uint32_t> restored;
+  auto grammar = LoadGrammar(std::string(MOGRA_SOURCE_DIR) + "/grammars/basketball.mg");
+  ASSERT_TRUE(grammar.ok());
+  const auto state = ReadSynthesisState(dir.path().string(), *grammar, ClipLibrary{}, SynthesisProblem{}, restored);
+  ASSERT_FALSE(state.ok());
+  EXPECT_NE(state.error().message.find("state.json:1:65: JSON nested deeper than 64 levels"), std::string::npos)
+      << state.error().message;
+  // Within the bound the reader's own checks answer (and may quote the deep value).
+  const std::string within = "{\"court\": {\"rim\": [0, 0]}, \"players\": " + std::string(60, '[') +
+                             std::string(60, ']') + ", \"elements\": []}";
+  const auto shallow = ParseDiagram(within, "d.json");
+  ASSERT_FALSE(shallow.ok());
+  EXPECT_NE(shallow.error().message.find("/players/0"), std::string::npos) << shallow.error().message;
 }
 
 }  // namespace
