@@ -75,7 +75,9 @@ json ConflictsJson(const Grammar& grammar, const std::vector<GrammarConflict>& c
   for (const GrammarConflict& c : conflicts) {
     json productions = json::array();
     for (uint32_t p : c.productions) productions.push_back(ProductionText(grammar, p));
-    list.push_back({{"productions", productions}, {"text", c.text}});
+    list.push_back({{"productions", productions},
+                    {"more_productions", c.more_productions},
+                    {"text", c.text}});
   }
   return list;
 }
@@ -101,8 +103,10 @@ int RunGrammarCheck(const std::string& path, bool json_output) {
     json lr = json::array();
     for (const auto& r : report.lr1) {
       lr.push_back({{"start", start_name(r.start)},
-                    {"lr1", r.lr1},
+                    {"lr1", r.skipped.empty() ? json(r.lr1) : json()},
+                    {"skipped", r.skipped.empty() ? json() : json(r.skipped)},
                     {"states", r.states},
+                    {"conflict_count", r.conflict_count},
                     {"conflicts", ConflictsJson(g, r.conflicts)}});
     }
     std::vector<SymbolId> terminals(g.terminal_count());
@@ -116,6 +120,7 @@ int RunGrammarCheck(const std::string& path, bool json_output) {
                              {"terminal_symbols", SymbolsJson(g, terminals)},
                              {"semantic_rules", rules},
                              {"ll1", report.ll1},
+                             {"ll1_conflict_count", report.ll1_conflict_count},
                              {"ll1_conflicts", ConflictsJson(g, report.ll1_conflicts)},
                              {"lr1", lr},
                              {"problems", json::array()}}
@@ -131,17 +136,27 @@ int RunGrammarCheck(const std::string& path, bool json_output) {
       "  semantic rules: %zu on %zu terminals; clips must carry events for %zu and relations for "
       "%zu terminals\n",
       rules, ruled, with_events, with_relations);
-  std::printf(
-      "LL(1): %s\n",
-      report.ll1 ? "yes"
-                 : ("no, " + std::to_string(report.ll1_conflicts.size()) + " conflict(s)").c_str());
-  for (const GrammarConflict& c : report.ll1_conflicts) std::printf("  %s\n", c.text.c_str());
+  const auto print_conflicts = [](const std::vector<GrammarConflict>& conflicts, uint64_t count) {
+    for (const GrammarConflict& c : conflicts) std::printf("  %s\n", c.text.c_str());
+    if (count > conflicts.size())
+      std::printf("  … and %llu more\n", static_cast<unsigned long long>(count - conflicts.size()));
+  };
+  std::printf("LL(1): %s\n",
+              report.ll1 ? "yes"
+                         : ("no, " + std::to_string(report.ll1_conflict_count) + " conflict(s)")
+                               .c_str());
+  print_conflicts(report.ll1_conflicts, report.ll1_conflict_count);
   for (const auto& r : report.lr1) {
+    if (!r.skipped.empty()) {
+      std::printf("LR(1) from %s: report skipped: %s; validation is unaffected\n",
+                  start_name(r.start).c_str(), r.skipped.c_str());
+      continue;
+    }
     std::printf(
         "LR(1) from %s: %s (%u canonical LR(1) states)\n", start_name(r.start).c_str(),
-        r.lr1 ? "yes" : ("no, " + std::to_string(r.conflicts.size()) + " conflict(s)").c_str(),
+        r.lr1 ? "yes" : ("no, " + std::to_string(r.conflict_count) + " conflict(s)").c_str(),
         r.states);
-    for (const GrammarConflict& c : r.conflicts) std::printf("  %s\n", c.text.c_str());
+    print_conflicts(r.conflicts, r.conflict_count);
   }
   std::printf("problems: none\n");
   return kExitOk;

@@ -7,6 +7,7 @@ add_library(mogra_grammars
   earley.cpp
   parse_tree.cpp
   determinism.cpp
+  set_propagation.cpp
   derivation.cpp
   take_validation.cpp
 )

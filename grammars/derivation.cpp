@@ -29,31 +29,45 @@ RandomDeriver::RandomDeriver(const Grammar& grammar, uint32_t max_length)
   for (SymbolId t = 0; t < grammar.terminal_count() && max_length >= 1; ++t) {
     feasible_[static_cast<size_t>(t) * width + 1] = 1;
   }
-  // For each length, iterate to a fixpoint: at a fixed L, a symbol's feasibility can depend on
-  // others' at the same L through nullable siblings and unit productions.
-  for (uint32_t length = 0; length <= max_length; ++length) {
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (uint32_t p = 0; p < productions.size(); ++p) {
-        auto rhs = grammar.rhs(p);
-        for (uint32_t d = static_cast<uint32_t>(rhs.size()); d-- > 0;) {
-          uint8_t& cell = suffix_[(static_cast<size_t>(dotted_base_[p]) + d) * width + length];
-          if (cell) continue;
-          for (uint32_t l = 0; l <= length; ++l) {
-            if (feasible_[static_cast<size_t>(rhs[d]) * width + l] &&
-                suffix_[(static_cast<size_t>(dotted_base_[p]) + d + 1) * width + length - l]) {
-              cell = 1;
-              changed = true;
-              break;
-            }
-          }
-        }
-        uint8_t& symbol = feasible_[static_cast<size_t>(productions[p].lhs) * width + length];
-        if (!symbol && suffix_[static_cast<size_t>(dotted_base_[p]) * width + length]) {
-          symbol = 1;
-          changed = true;
+  // Length by length. At a fixed L a symbol's feasibility can depend on others' at the same L
+  // (through nullable siblings and unit productions): one pass over every production, then a
+  // worklist of the symbols that became feasible at L re-evaluates only the productions they
+  // occur in. A round-robin fixpoint would instead repeat the pass once per link of a chain of
+  // unit productions.
+  std::vector<std::vector<std::pair<uint32_t, uint32_t>>> occurrences(grammar.symbol_count());
+  for (uint32_t p = 0; p < productions.size(); ++p) {
+    auto rhs = grammar.rhs(p);
+    for (uint32_t d = 0; d < rhs.size(); ++d) {
+      if (!grammar.is_terminal(rhs[d])) occurrences[rhs[d]].emplace_back(p, d);
+    }
+  }
+  std::vector<SymbolId> ready;
+  // Suffix cells of production p at `length` for positions upto-1 .. 0; marks its left-hand side.
+  const auto evaluate = [&](uint32_t p, uint32_t upto, uint32_t length) {
+    auto rhs = grammar.rhs(p);
+    for (uint32_t d = upto; d-- > 0;) {
+      uint8_t& cell = suffix_[(static_cast<size_t>(dotted_base_[p]) + d) * width + length];
+      if (cell) continue;
+      for (uint32_t l = 0; l <= length; ++l) {
+        if (feasible_[static_cast<size_t>(rhs[d]) * width + l] &&
+            suffix_[(static_cast<size_t>(dotted_base_[p]) + d + 1) * width + length - l]) {
+          cell = 1;
+          break;
         }
       }
+    }
+    uint8_t& symbol = feasible_[static_cast<size_t>(productions[p].lhs) * width + length];
+    if (!symbol && suffix_[static_cast<size_t>(dotted_base_[p]) * width + length]) {
+      symbol = 1;
+      ready.push_back(productions[p].lhs);
+    }
+  };
+  for (uint32_t length = 0; length <= max_length; ++length) {
+    for (uint32_t p = 0; p < productions.size(); ++p) evaluate(p, productions[p].rhs_size, length);
+    while (!ready.empty()) {
+      const SymbolId s = ready.back();
+      ready.pop_back();
+      for (const auto& [p, d] : occurrences[s]) evaluate(p, d + 1, length);
     }
   }
 }

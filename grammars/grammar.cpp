@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <limits>
+#include <queue>
 #include <unordered_map>
+
+#include "grammars/set_propagation.h"
 
 namespace mogra {
 
@@ -59,7 +62,8 @@ class GrammarCompiler {
   Result<Grammar> Run() {
     out_.file_ = raw_.file;
     out_.name_ = raw_.name;
-    for (auto step : {&GrammarCompiler::AssignSymbols, &GrammarCompiler::CompileProductions,
+    for (auto step : {&GrammarCompiler::CheckSize, &GrammarCompiler::AssignSymbols,
+                      &GrammarCompiler::CompileProductions,
                       &GrammarCompiler::CheckProductive, &GrammarCompiler::CheckReachable,
                       &GrammarCompiler::CompileAnnotations}) {
       if (Status status = (this->*step)(); !status.ok()) return status.error();
@@ -78,6 +82,24 @@ class GrammarCompiler {
   SymbolId Id(const std::string& name) const {
     auto it = ids_.find(name);
     return it == ids_.end() ? kNoSymbol : it->second;
+  }
+
+  Status CheckSize() {
+    if (raw_.productions.size() > kMaxGrammarProductions) {
+      return ErrorAt(raw_.productions[kMaxGrammarProductions].location,
+                     "more than " + std::to_string(kMaxGrammarProductions) +
+                         " productions (alternatives): larger than mogra's grammar limit");
+    }
+    size_t rhs = 0;
+    for (const RawProduction& p : raw_.productions) {
+      rhs += p.rhs.size();
+      if (rhs > kMaxGrammarRhsSymbols) {
+        return ErrorAt(p.location, "more than " + std::to_string(kMaxGrammarRhsSymbols) +
+                                       " symbols on right-hand sides: larger than mogra's "
+                                       "grammar limit");
+      }
+    }
+    return Status::Ok();
   }
 
   Status AssignSymbols() {
@@ -116,6 +138,16 @@ class GrammarCompiler {
         terminals.push_back(ref.name);
       }
     }
+    if (terminals.size() > kMaxGrammarTerminals) {
+      return ErrorAt(DeclaredLocation(terminals[kMaxGrammarTerminals]),
+                     "more than " + std::to_string(kMaxGrammarTerminals) +
+                         " terminals: larger than mogra's grammar limit");
+    }
+    if (terminals.size() + nonterminals.size() > kMaxGrammarSymbols) {
+      return ErrorAt(lhs_location[nonterminals[kMaxGrammarSymbols - terminals.size()]],
+                     "more than " + std::to_string(kMaxGrammarSymbols) +
+                         " symbols: larger than mogra's grammar limit");
+    }
     out_.terminal_count_ = static_cast<uint32_t>(terminals.size());
     for (const std::string& name : terminals) AddSymbol(name);
     for (const std::string& name : nonterminals) AddSymbol(name);
@@ -149,46 +181,97 @@ class GrammarCompiler {
       out_.starts_.push_back(out_.productions_.front().lhs);
       return Status::Ok();
     }
+    std::unordered_map<SymbolId, size_t> listed;  // start symbol → its first position
     for (size_t i = 0; i < raw_.starts.size(); ++i) {
       SymbolId s = Id(raw_.starts[i]);
       if (s == kNoSymbol || out_.is_terminal(s)) {
         return ErrorAt(raw_.start_locations[i],
                        "start symbol '" + raw_.starts[i] + "' has no productions");
       }
+      // A repeated start symbol would add a second, identical "<any start>" production: every
+      // string would parse twice and the LR(1) report would show a conflict the file never meant.
+      if (const auto [it, fresh] = listed.emplace(s, i); !fresh) {
+        const SourceLocation first = raw_.start_locations[it->second];
+        return ErrorAt(raw_.start_locations[i],
+                       "start symbol '" + raw_.starts[i] + "' listed twice (first at line " +
+                           std::to_string(first.line) + ", column " +
+                           std::to_string(first.column) + ")");
+      }
       out_.starts_.push_back(s);
     }
     return Status::Ok();
   }
 
-  Status CheckProductive() {
-    std::vector<uint8_t> productive(out_.symbol_count(), 0);
-    for (SymbolId t = 0; t < out_.terminal_count_; ++t) productive[t] = 1;
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (const Production& p : out_.productions_) {
-        if (productive[p.lhs]) continue;
-        auto rhs = out_.rhs(p);
-        if (std::all_of(rhs.begin(), rhs.end(), [&](SymbolId s) { return productive[s] != 0; })) {
-          productive[p.lhs] = 1;
-          changed = true;
-        }
+  // Productions (with multiplicity) in which each nonterminal occurs on the right-hand side, as a
+  // CSR over nonterminals: the worklist passes below visit each occurrence once.
+  struct Occurrences {
+    std::vector<uint32_t> offsets, productions;
+    std::span<const uint32_t> of(uint32_t nonterminal_index) const {
+      return {productions.data() + offsets[nonterminal_index],
+              offsets[nonterminal_index + 1] - offsets[nonterminal_index]};
+    }
+  };
+  Occurrences FindOccurrences() const {
+    const uint32_t t0 = out_.terminal_count_;
+    Occurrences o;
+    o.offsets.assign(out_.nonterminal_count() + 1, 0);
+    for (const Production& p : out_.productions_) {
+      for (SymbolId s : out_.rhs(p)) {
+        if (!out_.is_terminal(s)) ++o.offsets[s - t0 + 1];
       }
     }
+    for (uint32_t i = 0; i + 1 < o.offsets.size(); ++i) o.offsets[i + 1] += o.offsets[i];
+    o.productions.resize(o.offsets.back());
+    std::vector<uint32_t> fill(o.offsets.begin(), o.offsets.end() - 1);
+    for (uint32_t q = 0; q < out_.productions_.size(); ++q) {
+      for (SymbolId s : out_.rhs(out_.productions_[q])) {
+        if (!out_.is_terminal(s)) o.productions[fill[s - t0]++] = q;
+      }
+    }
+    return o;
+  }
+
+  // The least set of nonterminals closed under "some production's right-hand side is made only
+  // of `counted` symbols and of members": linear (each occurrence is visited once). `counted`
+  // says whether a terminal counts as already in (productive) or never (nullable).
+  std::vector<uint8_t> Closure(bool terminals_in) const {
+    const uint32_t t0 = out_.terminal_count_;
+    const Occurrences occurrences = FindOccurrences();
+    std::vector<uint8_t> in(out_.symbol_count(), 0);
+    for (SymbolId t = 0; t < t0; ++t) in[t] = terminals_in;
+    std::vector<uint32_t> missing(out_.productions_.size(), 0);
+    std::vector<SymbolId> ready;
+    for (uint32_t q = 0; q < out_.productions_.size(); ++q) {
+      const Production& p = out_.productions_[q];
+      for (SymbolId s : out_.rhs(p)) missing[q] += out_.is_terminal(s) ? !terminals_in : 1;
+      if (missing[q] == 0) ready.push_back(p.lhs);
+    }
+    while (!ready.empty()) {
+      const SymbolId s = ready.back();
+      ready.pop_back();
+      if (in[s]) continue;
+      in[s] = 1;
+      for (uint32_t q : occurrences.of(s - t0)) {
+        if (--missing[q] == 0) ready.push_back(out_.productions_[q].lhs);
+      }
+    }
+    return in;
+  }
+
+  Status CheckProductive() {
+    const std::vector<uint8_t> productive = Closure(/*terminals_in=*/true);
     // Name the nonterminal that causes it: one whose every alternative refers to itself (S -> a B
-    // is unproductive only because B -> carry B is).
+    // is unproductive only because B -> carry B is); else the first unproductive one.
+    std::vector<uint8_t> self_recursive(out_.symbol_count(), 1);
+    for (const Production& p : out_.productions_) {
+      auto rhs = out_.rhs(p);
+      if (!productive[p.lhs] && std::find(rhs.begin(), rhs.end(), p.lhs) == rhs.end())
+        self_recursive[p.lhs] = 0;
+    }
     SymbolId culprit = kNoSymbol;
-    bool culprit_self_recursive = false;
     for (SymbolId s = out_.terminal_count_; s < out_.symbol_count(); ++s) {
       if (productive[s]) continue;
-      bool self_recursive = true;
-      for (const Production& p : out_.productions_) {
-        auto rhs = out_.rhs(p);
-        if (p.lhs == s && std::find(rhs.begin(), rhs.end(), s) == rhs.end()) self_recursive = false;
-      }
-      if (culprit == kNoSymbol || (self_recursive && !culprit_self_recursive)) {
-        culprit = s;
-        culprit_self_recursive = self_recursive;
-      }
+      if (culprit == kNoSymbol || (self_recursive[s] && !self_recursive[culprit])) culprit = s;
     }
     if (culprit != kNoSymbol) {
       return ErrorAt(lhs_location_[out_.names_[culprit]],
@@ -200,15 +283,18 @@ class GrammarCompiler {
   }
 
   Status CheckReachable() {
+    std::vector<std::vector<uint32_t>> by_lhs(out_.nonterminal_count());
+    for (uint32_t q = 0; q < out_.productions_.size(); ++q)
+      by_lhs[out_.productions_[q].lhs - out_.terminal_count_].push_back(q);
     std::vector<uint8_t> reached(out_.symbol_count(), 0);
     std::vector<SymbolId> stack(out_.starts_.begin(), out_.starts_.end());
     for (SymbolId s : stack) reached[s] = 1;
     while (!stack.empty()) {
       SymbolId s = stack.back();
       stack.pop_back();
-      for (const Production& p : out_.productions_) {
-        if (p.lhs != s) continue;
-        for (SymbolId child : out_.rhs(p)) {
+      if (out_.is_terminal(s)) continue;
+      for (uint32_t q : by_lhs[s - out_.terminal_count_]) {
+        for (SymbolId child : out_.rhs(out_.productions_[q])) {
           if (!reached[child]) {
             reached[child] = 1;
             stack.push_back(child);
@@ -244,15 +330,17 @@ class GrammarCompiler {
     return {};
   }
 
-  bool HasMarkedOccurrence(SymbolId terminal, const std::string& mark) const {
-    for (size_t i = 0; i < out_.rhs_symbols_.size(); ++i) {
-      if (out_.rhs_symbols_[i] == terminal && out_.rhs_marks_[i] == mark) return true;
-    }
-    return false;
-  }
-
   Status CompileAnnotations() {
     out_.terminal_info_.resize(out_.terminal_count_);
+    std::unordered_map<SymbolId, std::vector<std::string>> marks;  // marked occurrences
+    for (size_t i = 0; i < out_.rhs_symbols_.size(); ++i) {
+      if (!out_.rhs_marks_[i].empty()) AddUnique(marks[out_.rhs_symbols_[i]], out_.rhs_marks_[i]);
+    }
+    const auto has_marked_occurrence = [&marks](SymbolId terminal, const std::string& mark) {
+      const auto it = marks.find(terminal);
+      return it != marks.end() &&
+             std::find(it->second.begin(), it->second.end(), mark) != it->second.end();
+    };
     for (const RawAnnotation& a : raw_.annotations) {
       SymbolId s = Id(a.target.name);
       if (s == kNoSymbol) {
@@ -262,7 +350,7 @@ class GrammarCompiler {
         return ErrorAt(a.target.location, "rules and requirements attach to terminals; '" +
                                               a.target.name + "' is a nonterminal");
       }
-      if (!a.target.mark.empty() && !HasMarkedOccurrence(s, a.target.mark)) {
+      if (!a.target.mark.empty() && !has_marked_occurrence(s, a.target.mark)) {
         return ErrorAt(a.target.location,
                        "no production has an occurrence of '" + a.target.name + "' with this mark");
       }
@@ -310,34 +398,70 @@ class GrammarCompiler {
   }
 
   void ComputeTables() {
-    const uint32_t n = out_.symbol_count(), t = out_.terminal_count_;
-    out_.nullable_.assign(n, 0);
-    out_.first_.assign(static_cast<size_t>(n) * t, 0);
-    out_.min_length_.assign(n, std::numeric_limits<uint32_t>::max());
-    for (SymbolId s = 0; s < t; ++s) {
-      out_.first_[static_cast<size_t>(s) * t + s] = 1;
-      out_.min_length_[s] = 1;
+    out_.nullable_ = Closure(/*terminals_in=*/false);
+    ComputeFirst();
+    ComputeMinLength();
+  }
+
+  // FIRST sets as bits: FIRST(A) ⊇ FIRST(X) for every X in the nullable prefix of A's
+  // right-hand sides, each terminal seeded with itself (set_propagation.h).
+  void ComputeFirst() {
+    const uint32_t n = out_.symbol_count(), t0 = out_.terminal_count_;
+    const uint32_t words = out_.first_words_ = (t0 + 63) / 64;
+    out_.first_.assign(static_cast<size_t>(n) * words, 0);
+    for (SymbolId s = 0; s < t0; ++s)
+      out_.first_[static_cast<size_t>(s) * words + s / 64] |= uint64_t{1} << (s % 64);
+    std::vector<uint32_t> offsets(n + 1, 0), targets;
+    for (const Production& p : out_.productions_) {
+      for (SymbolId s : out_.rhs(p)) {
+        ++offsets[p.lhs + 1];
+        if (!out_.nullable_[s]) break;
+      }
     }
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (const Production& p : out_.productions_) {
-        uint64_t length = 0;
-        bool all_nullable = true;
-        for (SymbolId s : out_.rhs(p)) {
-          length += out_.min_length_[s];
-          if (all_nullable) {
-            for (SymbolId a = 0; a < t; ++a) {
-              uint8_t& bit = out_.first_[static_cast<size_t>(p.lhs) * t + a];
-              if (!bit && out_.first_[static_cast<size_t>(s) * t + a]) bit = 1, changed = true;
-            }
-          }
-          all_nullable = all_nullable && out_.nullable_[s];
+    for (uint32_t v = 0; v < n; ++v) offsets[v + 1] += offsets[v];
+    targets.resize(offsets.back());
+    std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (const Production& p : out_.productions_) {
+      for (SymbolId s : out_.rhs(p)) {
+        targets[fill[p.lhs]++] = s;
+        if (!out_.nullable_[s]) break;
+      }
+    }
+    PropagateSets(offsets, targets, words, out_.first_);
+  }
+
+  // Shortest derivable string per symbol (Knuth's generalisation of Dijkstra's algorithm to
+  // grammars): a production is ready once all its right-hand-side symbols are final, and the
+  // shortest ready length is final. Lengths saturate below UINT32_MAX.
+  void ComputeMinLength() {
+    constexpr uint64_t kCap = std::numeric_limits<uint32_t>::max() - 1;
+    const uint32_t t0 = out_.terminal_count_;
+    const Occurrences occurrences = FindOccurrences();
+    out_.min_length_.assign(out_.symbol_count(), std::numeric_limits<uint32_t>::max());
+    std::vector<uint64_t> length(out_.productions_.size(), 0);
+    std::vector<uint32_t> missing(out_.productions_.size(), 0);
+    using Ready = std::pair<uint64_t, SymbolId>;
+    std::priority_queue<Ready, std::vector<Ready>, std::greater<>> ready;
+    for (uint32_t q = 0; q < out_.productions_.size(); ++q) {
+      const Production& p = out_.productions_[q];
+      for (SymbolId s : out_.rhs(p)) {
+        if (out_.is_terminal(s)) {
+          ++length[q];
+        } else {
+          ++missing[q];
         }
-        if (all_nullable && !out_.nullable_[p.lhs]) out_.nullable_[p.lhs] = 1, changed = true;
-        if (length < out_.min_length_[p.lhs]) {
-          out_.min_length_[p.lhs] = static_cast<uint32_t>(length);
-          changed = true;
-        }
+      }
+      if (missing[q] == 0) ready.emplace(std::min(length[q], kCap), p.lhs);
+    }
+    for (SymbolId s = 0; s < t0; ++s) out_.min_length_[s] = 1;
+    while (!ready.empty()) {
+      const auto [best, s] = ready.top();
+      ready.pop();
+      if (out_.min_length_[s] != std::numeric_limits<uint32_t>::max()) continue;
+      out_.min_length_[s] = static_cast<uint32_t>(best);
+      for (uint32_t q : occurrences.of(s - t0)) {
+        length[q] = std::min(length[q] + best, kCap);
+        if (--missing[q] == 0) ready.emplace(length[q], out_.productions_[q].lhs);
       }
     }
   }

@@ -67,6 +67,15 @@ struct RawGrammar {
   std::vector<RawAnnotation> annotations;
 };
 
+// Size limits. Build refuses a larger grammar with the line of the first symbol or production
+// past the limit. They bound every analysis of any file (the FIRST table is at most
+// kMaxGrammarSymbols × kMaxGrammarTerminals bits, 32 MB); a motion grammar's terminals are the
+// action kinds of a clip library, a few dozen (basketball.mg: 17 terminals, 43 productions).
+inline constexpr uint32_t kMaxGrammarTerminals = 8192;
+inline constexpr uint32_t kMaxGrammarSymbols = 32768;           // terminals and nonterminals
+inline constexpr uint32_t kMaxGrammarProductions = 262144;      // alternatives, over all
+inline constexpr uint32_t kMaxGrammarRhsSymbols = 1048576;      // right-hand-side symbols, over all
+
 using SymbolId = uint32_t;
 inline constexpr SymbolId kNoSymbol = 0xffffffffu;
 
@@ -127,9 +136,12 @@ class Grammar {
   SymbolId augmented_start(SymbolId start) const;
 
   bool nullable(SymbolId s) const { return nullable_[s] != 0; }
-  // FIRST(s) as a bit mask over terminals (terminal_count() bits).
+  // FIRST(s) as a bit set over terminals: terminal t is bit t % 64 of word t / 64.
+  std::span<const uint64_t> first_set(SymbolId s) const {
+    return {first_.data() + static_cast<size_t>(s) * first_words_, first_words_};
+  }
   bool first_contains(SymbolId s, SymbolId terminal) const {
-    return first_[static_cast<size_t>(s) * terminal_count_ + terminal] != 0;
+    return (first_set(s)[terminal / 64] >> (terminal % 64)) & 1u;
   }
   // Shortest terminal string a symbol derives; UINT32_MAX never happens after Build.
   uint32_t min_length(SymbolId s) const { return min_length_[s]; }
@@ -145,7 +157,9 @@ class Grammar {
   std::vector<std::string> rhs_marks_;
   std::vector<uint32_t> productions_by_lhs_, lhs_offsets_;  // CSR over nonterminals
   std::vector<SymbolId> starts_, augmented_starts_;         // augmented_starts_.back() = any
-  std::vector<uint8_t> nullable_, first_;
+  std::vector<uint8_t> nullable_;
+  std::vector<uint64_t> first_;  // symbol_count() rows of first_words_ words
+  uint32_t first_words_ = 0;
   std::vector<uint32_t> min_length_;
   std::vector<TerminalInfo> terminal_info_;
 

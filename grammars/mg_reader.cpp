@@ -27,14 +27,25 @@ bool IsInnerHyphen(std::string_view text, size_t i) {
          IsIdentifierPart(static_cast<unsigned char>(text[i + 1]));
 }
 
-// Code points before byte `offset`: columns count characters, as editors do.
-uint32_t ColumnOf(std::string_view text, size_t offset) {
-  uint32_t column = 1;
-  for (size_t i = 0; i < offset; ++i) {
-    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++column;
+// Columns count characters (code points), as editors do. Offsets are asked for in increasing
+// order along a line, so the count resumes where it stopped: a line of a million tokens costs a
+// million steps, not a million scans of the line.
+class ColumnCounter {
+ public:
+  explicit ColumnCounter(std::string_view text) : text_(text) {}
+  uint32_t operator()(size_t offset) {
+    if (offset < done_) done_ = 0, column_ = 1;  // not expected; stays correct
+    for (; done_ < offset && done_ < text_.size(); ++done_) {
+      if ((static_cast<unsigned char>(text_[done_]) & 0xC0) != 0x80) ++column_;
+    }
+    return column_;
   }
-  return column;
-}
+
+ private:
+  std::string_view text_;
+  size_t done_ = 0;
+  uint32_t column_ = 1;
+};
 
 bool StartsWithAt(std::string_view text, size_t i, std::string_view what) {
   return text.substr(i, what.size()) == what;
@@ -66,9 +77,10 @@ Result<std::vector<Token>> TokenizeLine(std::string_view text, uint32_t line,
                                         const std::string& file) {
   std::vector<Token> tokens;
   size_t i = 0;
+  ColumnCounter column_of(text);
   auto push = [&](TokenKind kind, size_t begin, size_t end) {
     tokens.push_back(Token{kind, std::string(text.substr(begin, end - begin)),
-                           SourceLocation{line, ColumnOf(text, begin)}});
+                           SourceLocation{line, column_of(begin)}});
   };
   while (i < text.size()) {
     unsigned char c = static_cast<unsigned char>(text[i]);
@@ -109,7 +121,7 @@ Result<std::vector<Token>> TokenizeLine(std::string_view text, uint32_t line,
       if (i == name_begin) {
         return MakeError(
             ErrorCode::kInvalidInput,
-            FormatLocation(file, {line, ColumnOf(text, begin)}) +
+            FormatLocation(file, {line, column_of(begin)}) +
                 ": expected a mark name after '@', found " +
                 (i < text.size() ? "'" + std::string(1, text[i]) + "'" : "end of line"));
       }
@@ -147,7 +159,7 @@ Result<std::vector<Token>> TokenizeLine(std::string_view text, uint32_t line,
           break;
         default:
           return MakeError(ErrorCode::kInvalidInput,
-                           FormatLocation(file, {line, ColumnOf(text, begin)}) +
+                           FormatLocation(file, {line, column_of(begin)}) +
                                ": unexpected character '" + std::string(1, static_cast<char>(c)) +
                                "'");
       }
@@ -155,7 +167,7 @@ Result<std::vector<Token>> TokenizeLine(std::string_view text, uint32_t line,
       push(kind, begin, i);
     }
   }
-  tokens.push_back(Token{TokenKind::kEnd, "", SourceLocation{line, ColumnOf(text, text.size())}});
+  tokens.push_back(Token{TokenKind::kEnd, "", SourceLocation{line, column_of(text.size())}});
   return tokens;
 }
 
