@@ -18,6 +18,7 @@ struct ImportArgs {
   unsigned jobs = 0;
   int zip_level = 1;
   bool all_or_nothing = false;
+  bool lenient = false;
   bool json = false;
 };
 
@@ -44,6 +45,7 @@ void PrintJson(const ImportReport& report) {
                             {"bytes", file.bytes},
                             {"frames", file.frames}};
     if (!file.message.empty()) entry["error"] = file.message;
+    if (!file.warnings.empty()) entry["warnings"] = file.warnings;
     files.push_back(std::move(entry));
   }
   const nlohmann::json out = {
@@ -91,6 +93,7 @@ int RunImport(const Context& context, const ImportArgs& args) {
   options.jobs = args.jobs;
   options.zip_level = args.zip_level;
   options.all_or_nothing = args.all_or_nothing;
+  options.lenient = args.lenient;
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
   Progress progress("importing");
@@ -104,6 +107,9 @@ int RunImport(const Context& context, const ImportArgs& args) {
   for (const ImportedFile& file : report->files) {
     if (file.outcome == ImportOutcome::kFailed)
       std::fprintf(stderr, "mogra: error: %s\n", file.message.c_str());
+    for (const std::string& warning : file.warnings)
+      std::fprintf(stderr, "mogra: warning: %s (accepted by --lenient, recorded on the take)\n",
+                   warning.c_str());
   }
   if (args.json) {
     PrintJson(*report);
@@ -136,6 +142,10 @@ void RegisterImportCommand(CLI::App& app, Context& context) {
                    "(smallest)")
       ->check(CLI::Range(0, 12));
   import->add_flag("--all-or-nothing", args->all_or_nothing, "Import nothing if any file fails");
+  import->add_flag("--lenient", args->lenient,
+                   "Accept near-miss BVH files: a frame count that disagrees with 'Frames:', "
+                   "trailing text after the last frame, a last line cut off; each is a warning "
+                   "recorded on the take (see mogra info)");
   import->add_flag("--json", args->json, "Print the per-file report as JSON");
   import->callback([&context, args] { context.run = [&context, args] { return RunImport(context, *args);
 };

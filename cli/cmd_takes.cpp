@@ -94,8 +94,11 @@ int RunInfo(const Context& context, const std::string& ref, bool json) {
   if (!take) return ReportError(take.error());
   auto skeleton = library->LoadSkeleton(take->skeleton_id);
   if (!skeleton) return ReportError(skeleton.error());
+  auto warnings = library->TakeWarnings(*id);
+  if (!warnings) return ReportError(warnings.error());
   if (json) {
     nlohmann::json out = TakeToJson(*take);
+    out["import_warnings"] = *warnings;
     out["exr_path"] = library->TakeFilePath(*id);
     out["skeleton"] = SkeletonJointsToJson(*skeleton);
     std::printf("%s\n", out.dump(2).c_str());
@@ -113,6 +116,10 @@ int RunInfo(const Context& context, const std::string& ref, bool json) {
   std::printf("  stored       %s (%s), data sha256 %s\n", library->TakeFilePath(*id).c_str(),
               FormatBytes(static_cast<uint64_t>(take->exr_bytes)).c_str(), take->data_sha256.c_str());
   std::printf("  imported     %s\n", take->imported_at.c_str());
+  if (!warnings->empty()) {
+    std::printf("  lenient      %zu warning(s) accepted by import --lenient:\n", warnings->size());
+    for (const std::string& w : *warnings) std::printf("               %s\n", w.c_str());
+  }
   std::printf("  skeleton     %u joints, %u channels, %zu end sites\n", skeleton->joint_count(),
               skeleton->channel_count(), skeleton->end_sites().size());
   Table table({"  #", "JOINT", "PARENT", "CHANNELS"});

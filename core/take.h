@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/motion.h"
 #include "core/skeleton.h"
@@ -16,6 +17,9 @@ struct Take {
   Skeleton skeleton;       // metres
   Motion motion;           // positions in metres, rotations in degrees
   UnitDetection units;     // how file units were turned into metres
+  // What a lenient import accepted in the source file ("walk.bvh:3075:1: …"), kept in the
+  // catalog with the take; empty for a file read strictly.
+  std::vector<std::string> warnings;
 };
 
 }  // namespace mogra

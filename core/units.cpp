@@ -7,12 +7,15 @@
 #include <vector>
 
 #include "core/fk.h"
+#include "core/text.h"
 
 namespace mogra {
 namespace {
 
 constexpr double kNominalLegChain = 1.0;                    // metres, adult hip-to-toe chain
 constexpr double kMinLegChain = 0.35, kMaxLegChain = 1.7;   // metres: a toddler to a tall adult
+constexpr uint32_t kMinLegJoints = 2;   // below the branch: a thigh and a shin at least
+constexpr double kMinLegDrop = 0.25;    // the foot hangs this fraction of the chain below the branch
 
 bool HasCmuJointNames(const Skeleton& skeleton) {
   return skeleton.FindJoint("LHipJoint") >= 0 && skeleton.FindJoint("RHipJoint") >= 0;
@@ -22,6 +25,15 @@ std::string Format(const char* format, double a, double b = 0.0) {
   char buffer[160];
   std::snprintf(buffer, sizeof buffer, format, a, b);
   return buffer;
+}
+
+// Joint names of legs in the exporters we know (UpLeg, LeftHip, RThigh, l_knee, Foot, ToeBase…).
+bool HasLegName(std::string_view name) {
+  const std::string lower = AsciiLower(name);
+  for (const char* part : {"leg", "thigh", "knee", "shin", "calf", "foot", "ankle", "toe", "hip"}) {
+    if (lower.find(part) != std::string::npos) return true;
+  }
+  return false;
 }
 
 // Child counts of every joint (end sites count as children).
@@ -98,17 +110,28 @@ double MeasureLegChain(const Skeleton& skeleton, const Motion& motion) {
     }
   }
   // Climb to the branch that separates this leg from the rest of the body.
-  bool reached_branch = false;
+  const double leaf_height = lowest;
+  bool reached_branch = false, named_leg = false;
+  uint32_t chain_joints = 0;
+  double branch_height = 0.0;
   while (joint > 0) {
     chain += bone_length[joint];
+    ++chain_joints;
+    named_leg = named_leg || HasLegName(skeleton.name(static_cast<uint32_t>(joint)));
     const int32_t parent = skeleton.parent(joint);
     if (children[parent] >= 2) {
       reached_branch = true;
+      branch_height = joint_height[parent];
       break;
     }
     joint = parent;
   }
-  return reached_branch ? chain / samples : 0.0;
+  // A leg has a thigh and a shin below the branch (or a joint named like a leg's), and hangs down
+  // from it (even crouching). A lowest leaf one bone from the root (a tracker's hand: root, head,
+  // two hands) is no leg, and measuring it would only pick a unit at random.
+  if (!reached_branch || (chain_joints < kMinLegJoints && !named_leg)) return 0.0;
+  if ((branch_height - leaf_height) < kMinLegDrop * chain) return 0.0;
+  return chain / samples;
 }
 
 UnitDetection DetectUnit(const Skeleton& skeleton, const Motion& motion) {
@@ -125,9 +148,10 @@ UnitDetection DetectUnit(const Skeleton& skeleton, const Motion& motion) {
     return out;
   }
   if (leg <= 0.0) {
-    out.metres_per_unit = 0.01;
-    out.unit = "cm";
-    out.method = "no leg chain found; assumed centimetres (override with --scale)";
+    // Skeletons without legs are mostly trackers (VR: a head and two hands), which write metres.
+    out.metres_per_unit = 1.0;
+    out.unit = "m";
+    out.method = "no leg chain; assumed metres; override with --scale";
     return out;
   }
   double best_score = INFINITY;

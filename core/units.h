@@ -41,8 +41,10 @@ struct UnitDetection {
 };
 
 // Leg chain length in the skeleton's own units: from the pelvis branch to the lowest leaf
-// (mean over up to 32 evenly spaced frames). Returns 0 when the skeleton has no leaf below
-// a branch (a single chain, say).
+// (mean over up to 32 evenly spaced frames). Returns 0 when there is no leg: no leaf below a
+// branch (a single chain, say), fewer than two joints between them (a thigh and a shin) unless
+// one is named like a leg joint, or a leaf that does not hang below the branch by a quarter of
+// the chain's length.
 double MeasureLegChain(const Skeleton& skeleton, const Motion& motion);
 
 // `skeleton` and `motion` in file units (built with metres_per_unit = 1).

@@ -44,6 +44,7 @@ struct PreparedTake {
   uint32_t joints = 0, channels = 0, frames = 0;
   double frame_time = 0.0;
   UnitDetection units;
+  std::vector<BvhWarning> warnings;  // lenient reading, recorded with the take
   std::string skeleton_json, skeleton_hash, data_sha256;
   std::string temp_path;
   int fd = -1;  // open and flock'ed until the batch is committed or abandoned
@@ -130,11 +131,12 @@ void PrepareFile(const std::string& path, const ImportOptions& options, const st
     out.known = true;
     return;
   }
-  auto raw = ParseBvh(*text, path);
+  auto raw = ParseBvh(*text, path, BvhReadOptions{options.lenient});
   if (!raw) {
     out.error = raw.error().message;
     return;
   }
+  const std::vector<BvhWarning> warnings = raw->warnings;
   text->clear();
   text->shrink_to_fit();
   BvhImportOptions build_options;
@@ -146,6 +148,7 @@ void PrepareFile(const std::string& path, const ImportOptions& options, const st
   }
   out.takes.resize(takes->size());
   for (size_t i = 0; i < takes->size(); ++i) {
+    out.takes[i].warnings = warnings;
     if (Status status = PrepareTake((*takes)[i], out.sha256, directory, options.zip_level, out.takes[i]); !status) {
       out.error = status.error().message;
       ReleaseAll(out, true);
@@ -264,7 +267,14 @@ Result<int64_t> InsertTake(sql::Connection& db, const PreparedFile& file, const 
   insert->Bind(12, options.performer).Bind(13, options.session);
   insert->Bind(14, take.data_sha256).Bind(15, take.exr_bytes);
   MOGRA_TRY(insert->Run());
-  return db.LastInsertId();
+  const int64_t take_id = db.LastInsertId();
+  for (const BvhWarning& warning : take.warnings) {
+    auto note = db.Prepare("INSERT INTO take_warnings (take_id, line, message) VALUES (?, ?, ?)");
+    if (!note) return note.error();
+    note->Bind(1, take_id).Bind(2, static_cast<int64_t>(warning.line)).Bind(3, warning.message);
+    MOGRA_TRY(note->Run());
+  }
+  return take_id;
 }
 
 // Inserts one file's rows and renames its temp files into place (inside the open transaction).
@@ -293,6 +303,9 @@ Status StageFile(Library& library, PreparedFile& file, const ImportOptions& opti
     CrashPoint("renamed");
     report.take_ids.push_back(*take_id);
     report.frames += take.frames;
+    if (report.warnings.empty()) {  // one file's takes share its warnings
+      for (const BvhWarning& w : take.warnings) report.warnings.push_back(w.message);
+    }
   }
   report.outcome = ImportOutcome::kImported;
   return Status::Ok();
@@ -308,6 +321,7 @@ Status CommitBatch(Library& library, std::vector<PreparedFile*>& files, std::vec
       ReleaseAll(*files[i], true);
       reports[i]->outcome = ImportOutcome::kFailed;
       reports[i]->take_ids.clear();
+      reports[i]->warnings.clear();
       reports[i]->message = files[i]->path + ": not imported: " + error.message;
     }
     return Status(error);

@@ -41,6 +41,9 @@ struct ImportOptions {
   std::optional<std::string> session;
   unsigned jobs = 0;                        // worker threads; 0 = all cores
   bool all_or_nothing = false;              // any failure → nothing is committed
+  // Accept near-miss BVH files (importers/bvh_reader.h): each acceptance is a warning, in the
+  // report and in the catalog's take_warnings.
+  bool lenient = false;
   // EXR ZIP level (zlib 1–9). Level 1: with one scanline per frame, neighbouring values belong to
   // different channels, so higher levels shrink the corpus by 0.2% at 1.3× the time.
   int zip_level = 1;
@@ -54,6 +57,7 @@ struct ImportedFile {
   ImportOutcome outcome = ImportOutcome::kFailed;
   std::vector<int64_t> take_ids;   // new takes, or the existing ones for kUnchanged
   std::string message;             // the error for kFailed
+  std::vector<std::string> warnings;  // what --lenient accepted ("file:line:column: …")
   uint64_t bytes = 0;
   uint64_t frames = 0;
 };

@@ -166,6 +166,19 @@ Result<int64_t> Library::CatalogRevision() {
   return *row ? query->Int(0) : 0;
 }
 
+Result<std::vector<std::string>> Library::TakeWarnings(int64_t take_id) {
+  auto query = connection_.Prepare("SELECT message FROM take_warnings WHERE take_id = ? ORDER BY id");
+  if (!query) return query.error();
+  query->Bind(1, take_id);
+  std::vector<std::string> warnings;
+  for (;;) {
+    auto row = query->Step();
+    if (!row) return row.error();
+    if (!*row) return warnings;
+    warnings.push_back(query->Text(0));
+  }
+}
+
 std::optional<int64_t> ParseTakeRef(const std::string& text) {
   std::string_view digits = text;
   if (digits.rfind("take:", 0) == 0) digits.remove_prefix(5);

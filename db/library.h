@@ -61,6 +61,8 @@ class Library {
   Result<Skeleton> LoadSkeleton(int64_t skeleton_id);
   // The whole take, or frames [first, end) of it (end = 0 means the last frame).
   Result<Take> LoadTake(int64_t take_id, uint32_t first = 0, uint32_t end = 0);
+  // What `import --lenient` accepted in the take's source file, in file order (empty if nothing).
+  Result<std::vector<std::string>> TakeWarnings(int64_t take_id);
   // Bumped by every change to takes or clips.
   Result<int64_t> CatalogRevision();
 

@@ -170,6 +170,18 @@ const std::vector<const char*>& Migrations() {
       CREATE TRIGGER relations_revision_delete AFTER DELETE ON relations
         BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
       )sql",
+
+      // 5: what `mogra import --lenient` accepted in a take's source file (frame-count mismatch,
+      // trailing text), one row per warning, kept with the take.
+      R"sql(
+      CREATE TABLE take_warnings (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        take_id       INTEGER NOT NULL REFERENCES takes(id) ON DELETE CASCADE,
+        line          INTEGER NOT NULL CHECK (line >= 0),  -- of the source file
+        message       TEXT NOT NULL                        -- "file:line:column: …"
+      );
+      CREATE INDEX take_warnings_by_take ON take_warnings(take_id);
+      )sql",
   };
   return migrations;
 }

@@ -82,6 +82,7 @@ Result<std::vector<Take>> BuildTakes(RawBvh&& raw, std::string_view stem,
     take.skeleton = std::move(*skeleton);
     take.motion = Motion(raw.frame_count, channels, raw.frame_time, std::move(values));
     take.units = std::move(units);
+    for (const BvhWarning& w : raw.warnings) take.warnings.push_back(w.message);
     takes.push_back(std::move(take));
   }
   return takes;

@@ -15,6 +15,7 @@ namespace mogra {
 struct BvhImportOptions {
   std::optional<double> metres_per_unit;  // forces the unit (--scale); detection otherwise
 };
+// Each Take gets the RawBvh's warnings (lenient reading) in Take::warnings.
 
 // `stem` names the takes: "walk" for a single root, "walk#Performer2" for the second ROOT.
 Result<std::vector<Take>> BuildTakes(const RawBvh& raw, std::string_view stem,

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "core/file_io.h"
 #include "core/text.h"
@@ -47,8 +48,8 @@ struct OpenBlock {
 
 class BvhParser {
  public:
-  BvhParser(std::string_view text, std::string_view name)
-      : begin_(text.data()), p_(text.data()), end_(text.data() + text.size()), name_(name) {}
+  BvhParser(std::string_view text, std::string_view name, const BvhReadOptions& options)
+      : begin_(text.data()), p_(text.data()), end_(text.data() + text.size()), name_(name), options_(options) {}
 
   Result<RawBvh> Parse() {
     MOGRA_TRY(CheckEncoding());
@@ -373,18 +374,23 @@ class BvhParser {
     for (uint32_t f = 0; f < bvh_.frame_count; ++f) {
       // Skip the rest of the previous line and any blank lines.
       while (p_ < end_ && IsSpace(*p_)) ++p_;
-      if (p_ == end_) return MissingFrames(f);
-      if (f >= frames) return MissingFrames(f);  // unreachable by the bound above; kept as a guard
-      for (uint32_t c = 0; c < channels; ++c) {
-        while (p_ < end_ && IsBlank(*p_)) ++p_;
-        if (p_ == end_ || IsNewline(*p_)) return WrongValueCount(f, c);
-        MOGRA_TRY(ParseValue(out++));
+      if (p_ == end_) {
+        if (options_.lenient && f > 0) return AcceptFewerFrames(p_, f);
+        return MissingFrames(f);
       }
-      while (p_ < end_ && IsBlank(*p_)) ++p_;
-      if (p_ < end_ && !IsNewline(*p_)) return WrongValueCount(f, channels);
+      if (f >= frames) return MissingFrames(f);  // unreachable by the bound above; kept as a guard
+      const char* line = p_;
+      if (Status parsed = ParseFrameLine(f, out); !parsed) {
+        // Lenient: a bad line with no frame line after it starts the trailing text.
+        if (!options_.lenient || f == 0 || FrameLineFollows(line)) return parsed;
+        AcceptTrailingText(line);
+        return AcceptFewerFrames(line, f);
+      }
+      out += channels;
     }
     SkipSpace();
-    if (p_ != end_) {
+    if (p_ == end_) return Status::Ok();
+    if (!options_.lenient) {
       size_t extra = 0;
       const char* first_extra = p_;
       while (p_ < end_) {
@@ -396,32 +402,145 @@ class BvhParser {
                                       "' (line " + std::to_string(LineOf(frames_word_)) + ") but " +
                                       std::to_string(extra) + " more non-empty line(s) follow the last frame");
     }
+    // Lenient: whole frame lines after the declared ones are frames too; the first line that is
+    // not one starts the trailing text.
+    const char* first_extra = p_;
+    uint32_t extra = 0;
+    std::vector<float> line_values(channels);
+    while (p_ < end_ && bvh_.frame_count + extra < std::numeric_limits<uint32_t>::max()) {
+      const char* line = p_;
+      if (!IsFrameLine(line_values.data())) {
+        AcceptTrailingText(line);
+        break;
+      }
+      bvh_.values.insert(bvh_.values.end(), line_values.begin(), line_values.end());
+      ++extra;
+      SkipSpace();
+    }
+    if (extra > 0) {
+      Warn(first_extra, "'Frames: " + std::to_string(bvh_.frame_count) + "' (line " +
+                            std::to_string(LineOf(frames_word_)) + ") but " +
+                            std::to_string(extra) + " more frame line(s) follow: imported all " +
+                            std::to_string(bvh_.frame_count + extra) + " frames");
+      bvh_.frame_count += extra;
+    }
     return Status::Ok();
   }
 
-  Status ParseValue(float* out) {
+  // One frame line at p_: `channel_count` values, then the end of the line (or of the file).
+  // `frame` (0-based) is for the message.
+  Status ParseFrameLine(uint32_t frame, float* out) {
+    for (uint32_t c = 0; c < bvh_.channel_count; ++c) {
+      while (p_ < end_ && IsBlank(*p_)) ++p_;
+      if (p_ == end_ || IsNewline(*p_)) return WrongValueCount(frame, c);
+      MOGRA_TRY(ParseValue(out++));
+    }
+    while (p_ < end_ && IsBlank(*p_)) ++p_;
+    if (p_ < end_ && !IsNewline(*p_)) return WrongValueCount(frame, bvh_.channel_count);
+    return Status::Ok();
+  }
+  // The same test without a message (messages locate themselves, which costs a pass over the
+  // text: trial parses must not pay it per line).
+  bool IsFrameLine(float* out) {
+    for (uint32_t c = 0; c < bvh_.channel_count; ++c) {
+      while (p_ < end_ && IsBlank(*p_)) ++p_;
+      if (p_ == end_ || IsNewline(*p_) || ScanValue(out++) != Value::kOk) return false;
+    }
+    while (p_ < end_ && IsBlank(*p_)) ++p_;
+    return p_ == end_ || IsNewline(*p_);
+  }
+
+  // Whether a whole frame line starts after `line` (p_ is kept).
+  bool FrameLineFollows(const char* line) {
+    const char* saved = p_;
+    std::vector<float> scratch(bvh_.channel_count);
+    p_ = line;
+    bool found = false;
+    while (!found) {
+      while (p_ < end_ && !IsNewline(*p_)) ++p_;
+      SkipSpace();
+      if (p_ == end_) break;
+      found = IsFrameLine(scratch.data());
+    }
+    p_ = saved;
+    return found;
+  }
+
+  // ---- --lenient acceptances: each is a warning on the take --------------------------------
+  void Warn(const char* at, const std::string& message) {
+    const Location where = LocationOf(at);
+    bvh_.warnings.push_back(BvhWarning{static_cast<uint32_t>(std::min<size_t>(where.line, UINT32_MAX)),
+                                       std::string(name_) + ":" + std::to_string(where.line) + ":" +
+                                           std::to_string(where.column) + ": " + message});
+  }
+  Status AcceptFewerFrames(const char* at, uint32_t found) {
+    Warn(at, "'Frames: " + std::to_string(bvh_.frame_count) + "' (line " +
+                 std::to_string(LineOf(frames_word_)) + ") but only " + std::to_string(found) +
+                 " frame line(s): imported " + std::to_string(found) + " frames");
+    bvh_.frame_count = found;
+    bvh_.values.resize(static_cast<size_t>(found) * bvh_.channel_count);
+    return Status::Ok();
+  }
+  // Ignores everything from `line` to the end of the file.
+  void AcceptTrailingText(const char* line) {
+    size_t lines = 0;
+    for (p_ = line; p_ < end_;) {
+      ++lines;
+      while (p_ < end_ && !IsNewline(*p_)) ++p_;
+      SkipSpace();
+    }
+    const char* stop = line;
+    while (stop < end_ && !IsNewline(*stop)) ++stop;
+    const std::string_view first{line, static_cast<size_t>(std::min<ptrdiff_t>(stop - line, 32))};
+    const bool cut_off = lines == 1 && end_ > begin_ && !IsNewline(end_[-1]);
+    if (cut_off) {
+      Warn(line, "the last line is not a whole frame and the file ends without a newline (cut "
+                 "off while written?): ignored " + Describe(first));
+    } else {
+      Warn(line, "ignored " + std::to_string(lines) + " line(s) of trailing text after the last "
+                 "frame, from " + Describe(first));
+    }
+  }
+
+  enum class Value { kOk, kNotANumber, kOutOfRange, kNotFinite };
+  // A number at p_ (advancing past it on success); no message, so that trial parses are cheap.
+  Value ScanValue(float* out) {
     const char* first = p_;
     if (*first == '+') {
       ++first;
-      if (first < end_ && (*first == '-' || *first == '+')) return BadValue("expected a number");
+      if (first < end_ && (*first == '-' || *first == '+')) return Value::kNotANumber;
     }
     const auto [stop, ec] = std::from_chars(first, end_, *out);
     const bool delimited = stop == end_ || IsSpace(*stop);
-    if (ec == std::errc::invalid_argument || !delimited) return BadValue("expected a number");
+    if (ec == std::errc::invalid_argument || !delimited) return Value::kNotANumber;
     if (ec == std::errc::result_out_of_range) {
       // Subnormal values (1e-40) underflow float: keep them as the nearest float.
       double wide = 0.0;
       const auto [wide_stop, wide_ec] = std::from_chars(first, stop, wide);
       if (wide_ec != std::errc() || !std::isfinite(wide) || std::abs(wide) > std::numeric_limits<float>::max()) {
-        return BadValue("value out of range for a 32-bit float");
+        return Value::kOutOfRange;
       }
       (void)wide_stop;
       *out = static_cast<float>(wide);
     } else if (!std::isfinite(*out)) {
-      return BadValue("expected a finite number (NaN and infinity are not motion)");
+      return Value::kNotFinite;
     }
     p_ = stop;
-    return Status::Ok();
+    return Value::kOk;
+  }
+
+  Status ParseValue(float* out) {
+    switch (ScanValue(out)) {
+      case Value::kOk:
+        return Status::Ok();
+      case Value::kNotANumber:
+        return BadValue("expected a number");
+      case Value::kOutOfRange:
+        return BadValue("value out of range for a 32-bit float");
+      case Value::kNotFinite:
+        return BadValue("expected a finite number (NaN and infinity are not motion)");
+    }
+    return BadValue("expected a number");
   }
 
   Error BadValue(const std::string& what) {
@@ -459,6 +578,7 @@ class BvhParser {
   const char* p_;
   const char* end_;
   std::string_view name_;
+  const BvhReadOptions options_;
   RawBvh bvh_;
   std::unordered_map<std::string, const char*> names_;  // joint name → where it was defined
   int32_t end_site_owner_ = -1;
@@ -469,14 +589,14 @@ class BvhParser {
 
 }  // namespace
 
-Result<RawBvh> ParseBvh(std::string_view text, std::string_view name) {
-  return BvhParser(text, name).Parse();
+Result<RawBvh> ParseBvh(std::string_view text, std::string_view name, const BvhReadOptions& options) {
+  return BvhParser(text, name, options).Parse();
 }
 
-Result<RawBvh> ReadBvhFile(const std::string& path) {
+Result<RawBvh> ReadBvhFile(const std::string& path, const BvhReadOptions& options) {
   auto text = ReadWholeFile(path);
   if (!text) return text.error();
-  return ParseBvh(*text, path);
+  return ParseBvh(*text, path, options);
 }
 
 }  // namespace mogra

@@ -210,17 +210,38 @@ TEST(DetectUnit, CmuNamesWithImplausibleCmuLegUseLength) {
   EXPECT_NEAR(d.leg_length, 113.2, 0.1);
 }
 
-TEST(DetectUnit, NoLegBranchFallsBackToCentimetres) {
+TEST(DetectUnit, NoLegBranchFallsBackToMetres) {
   const std::string chain =
       "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n"
       "JOINT Spine\n{\nOFFSET 0 30 0\nCHANNELS 1 Zrotation\n"
       "JOINT Head\n{\nOFFSET 0 40 0\nCHANNELS 1 Zrotation\nEnd Site\n{\nOFFSET 0 10 0\n}\n}\n}\n}\n"
       "MOTION\nFrames: 1\nFrame Time: 0.04\n0 90 0 10 -10\n";
   const UnitDetection d = DetectFromText(chain);
-  EXPECT_EQ(d.unit, "cm");
-  EXPECT_EQ(d.metres_per_unit, 0.01);
+  EXPECT_EQ(d.unit, "m");
+  EXPECT_EQ(d.metres_per_unit, 1.0);
   EXPECT_EQ(d.leg_length, 0.0);
-  EXPECT_EQ(d.method, "no leg chain found; assumed centimetres (override with --scale)");
+  EXPECT_EQ(d.method, "no leg chain; assumed metres; override with --scale");
+}
+
+// A VR tracker export: a root, a head and two hands. The hands are the lowest leaves and hang
+// 2.732 units from the root, which measured as a leg would read as feet (2.732 ft = 0.83 m).
+TEST(DetectUnit, TrackerWithoutLegsIsNotMeasuredAsALeg) {
+  const std::string tracker =
+      "HIERARCHY\nROOT Root\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition "
+      "Yrotation Xrotation Zrotation\n"
+      "JOINT Head\n{\nOFFSET 0 0.25 0\nCHANNELS 3 Yrotation Xrotation Zrotation\n"
+      "End Site\n{\nOFFSET 0 0.1 0\n}\n}\n"
+      "JOINT LeftHand\n{\nOFFSET 0.9 -2.579 0\nCHANNELS 3 Yrotation Xrotation Zrotation\n"
+      "End Site\n{\nOFFSET 0 0 0\n}\n}\n"
+      "JOINT RightHand\n{\nOFFSET -0.9 -2.579 0\nCHANNELS 3 Yrotation Xrotation Zrotation\n"
+      "End Site\n{\nOFFSET 0 0 0\n}\n}\n}\n"
+      "MOTION\nFrames: 2\nFrame Time: 0.011111\n"
+      "0 1.6 0 0 0 0 0 0 0 0 0 0 0 0 0\n0.1 1.6 0 5 0 0 0 0 0 0 0 0 0 0 0\n";
+  const UnitDetection d = DetectFromText(tracker);
+  EXPECT_EQ(d.unit, "m");
+  EXPECT_EQ(d.metres_per_unit, 1.0);
+  EXPECT_EQ(d.leg_length, 0.0);
+  EXPECT_EQ(d.method, "no leg chain; assumed metres; override with --scale");
 }
 
 TEST(DetectUnit, LegFittingNoUnitFallsBackToCentimetres) {
