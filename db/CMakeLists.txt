@@ -9,6 +9,7 @@ add_library(mogra_db
   import.cpp
   check.cpp
   annotation_log.cpp
+  log_replay.cpp
   clips.cpp
 )
 target_link_libraries(mogra_db

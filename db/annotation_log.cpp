@@ -173,8 +173,10 @@ Result<EditBatch> EditBatch::Begin(sql::Connection& db, const std::string& who, 
   return EditBatch(db, db.LastInsertId());
 }
 
-Result<std::string> EditBatch::Snapshot(Entity entity, int64_t row_id) {
-  auto query = db_->Prepare(SnapshotSql(Info(entity)));
+Result<std::string> EditBatch::Snapshot(Entity entity, int64_t row_id) { return SnapshotRow(*db_, entity, row_id); }
+
+Result<std::string> SnapshotRow(sql::Connection& db, Entity entity, int64_t row_id) {
+  auto query = db.Prepare(SnapshotSql(Info(entity)));
   if (!query) return query.error();
   query->Bind(1, row_id);
   auto row = query->Step();

@@ -41,6 +41,9 @@ class EditBatch {
   int64_t id_;
 };
 
+// A row as the log records it (JSON of every column), or kNotFound.
+Result<std::string> SnapshotRow(sql::Connection& db, Entity entity, int64_t row_id);
+
 // Deletes a row with its log entry (the snapshot is taken first).
 Status LoggedDelete(EditBatch& batch, sql::Connection& db, Entity entity, int64_t row_id);
 

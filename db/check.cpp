@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include "db/log_replay.h"
 #include "db/sha256.h"
 #include "db/take_store.h"
 
@@ -140,6 +141,13 @@ bool CheckReport::consistent() const {
 Result<CheckReport> CheckLibrary(Library& library, bool repair, const std::function<void(size_t, size_t)>& progress) {
   CheckReport report;
   MOGRA_TRY(CheckSqlite(library, report));
+  auto replay = ReplayAnnotationLog(library.connection());
+  if (!replay) return replay.error();
+  for (const std::string& mismatch : replay->listed) Add(report, CheckIssue::Kind::kCatalog, "annotation_log", mismatch);
+  if (replay->mismatches > replay->listed.size()) {
+    Add(report, CheckIssue::Kind::kCatalog, "annotation_log",
+        std::to_string(replay->mismatches - replay->listed.size()) + " more disagreement(s) with the catalog");
+  }
   auto takes = library.ListTakes();
   if (!takes) return takes.error();
   for (size_t i = 0; i < takes->size(); ++i) {

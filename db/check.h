@@ -24,7 +24,8 @@ struct CheckReport {
   bool consistent() const;
 };
 
-// Checks SQLite integrity and foreign keys, then reads every take file in full and compares its
+// Checks SQLite integrity and foreign keys, replays the annotation log against the clips, events
+// and relations (db/log_replay.h), then reads every take file in full and compares its
 // channels, frame count and data hash with the catalog, then looks for orphan files. With
 // `repair`, orphan files are deleted (nothing else is ever changed).
 Result<CheckReport> CheckLibrary(Library& library, bool repair,

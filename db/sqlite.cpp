@@ -2,13 +2,28 @@
 
 #include <sqlite3.h>
 
+#include <cstring>
 #include <utility>
 
 namespace mogra::sql {
 namespace {
 
+// Failures of the file system under the catalog (full disk, read-only directory, I/O error)
+// name the catalog's file and the system's reason, so the message says where to look.
 Error SqlError(sqlite3* db, std::string_view what) {
-  return MakeError(ErrorCode::kDatabase, std::string(what) + ": " + (db ? sqlite3_errmsg(db) : "no connection"));
+  if (!db) return MakeError(ErrorCode::kDatabase, std::string(what) + ": no connection");
+  std::string message = std::string(what) + ": " + sqlite3_errmsg(db);
+  const int code = sqlite3_errcode(db) & 0xff;
+  if (code == SQLITE_FULL || code == SQLITE_READONLY || code == SQLITE_IOERR || code == SQLITE_CANTOPEN ||
+      code == SQLITE_PERM) {
+    const char* file = sqlite3_db_filename(db, "main");
+    if (file && *file) message += std::string(" ('") + file + "'";
+    const int system = sqlite3_system_errno(db);
+    if (system != 0) message += std::string(file && *file ? ": " : " (") + std::strerror(system);
+    if ((file && *file) || system != 0) message += ")";
+    return MakeError(ErrorCode::kIo, message);
+  }
+  return MakeError(ErrorCode::kDatabase, message);
 }
 
 // Ten minutes: a long import in another process commits in short batches, so waiting is fine.
@@ -124,9 +139,8 @@ Status Connection::Exec(std::string_view sql) {
   char* message = nullptr;
   const std::string text(sql);
   if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
-    std::string what = message ? message : sqlite3_errmsg(db_);
     sqlite3_free(message);
-    return MakeError(ErrorCode::kDatabase, "SQL failed: " + what);
+    return SqlError(db_, "SQL failed");
   }
   return Status::Ok();
 }
