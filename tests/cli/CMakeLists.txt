@@ -188,3 +188,4 @@ mogra_index_step(auto_rebuild CODE 0 MATCH "the transition index was stale; buil
 include(grammar.cmake)
 include(diagram.cmake)
 include(synth.cmake)
+include(hostile.cmake)
