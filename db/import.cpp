@@ -150,7 +150,7 @@ void PrepareFile(const std::string& path, const ImportOptions& options, const st
   for (size_t i = 0; i < takes->size(); ++i) {
     out.takes[i].warnings = warnings;
     if (Status status = PrepareTake((*takes)[i], out.sha256, directory, options.zip_level, out.takes[i]); !status) {
-      out.error = status.error().message;
+      out.error = path + ": not imported: " + status.error().message;
       ReleaseAll(out, true);
       out.takes.clear();
       return;

@@ -1,8 +1,10 @@
 #include "db/sqlite.h"
 
 #include <sqlite3.h>
+#include <sys/statvfs.h>
 
 #include <cstring>
+#include <filesystem>
 #include <utility>
 
 namespace mogra::sql {
@@ -129,9 +131,20 @@ Result<Connection> Connection::Open(const std::string& path, bool create) {
   }
   sqlite3_busy_timeout(connection.db_, kBusyTimeoutMs);
   sqlite3_extended_result_codes(connection.db_, 1);
-  MOGRA_TRY(connection.Exec("PRAGMA journal_mode=WAL"));
-  MOGRA_TRY(connection.Exec("PRAGMA synchronous=FULL"));
-  MOGRA_TRY(connection.Exec("PRAGMA foreign_keys=ON"));
+  for (const char* pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"}) {
+    if (Status set = connection.Exec(pragma); !set) {
+      // The first statement reads the file and sets up the WAL journal beside it, which needs a
+      // writable directory even to read.
+      const std::string directory = std::filesystem::path(path).parent_path().string();
+      struct statvfs fs {};
+      if (::statvfs(directory.empty() ? "." : directory.c_str(), &fs) == 0 && (fs.f_flag & ST_RDONLY)) {
+        return MakeError(ErrorCode::kIo, "cannot open catalog '" + path + "': '" + directory +
+                                             "' is on a read-only file system, and mogra writes its journal "
+                                             "there even to read (mount it read-write)");
+      }
+      return MakeError(set.error().code, "cannot open catalog '" + path + "': " + set.error().message);
+    }
+  }
   return connection;
 }
 
