@@ -3,3 +3,14 @@ mogra_test(db_schema_test SOURCES schema_test.cpp LIBS mogra_db)
 mogra_test(db_library_test SOURCES library_test.cpp LIBS mogra_db mogra_importers)
 mogra_test(db_crash_test SOURCES crash_test.cpp LIBS mogra_db nlohmann_json::nlohmann_json LABELS integration)
 mogra_test(db_clips_test SOURCES clips_test.cpp LIBS mogra_db)
+# kill -9 during segment, propagate, index, relate and synth; full disk and read-only database.
+# One CTest test for the whole binary: its sample databases are built once per process.
+add_executable(db_hostile_conditions_test operations_crash_test.cpp storage_failure_test.cpp
+               sample_databases.cpp)
+target_link_libraries(db_hostile_conditions_test PRIVATE mogra_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(db_hostile_conditions_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(db_hostile_conditions_test mogra)
+add_test(NAME db_hostile_conditions COMMAND db_hostile_conditions_test)
+set_tests_properties(db_hostile_conditions PROPERTIES ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}"
+                     LABELS integration TIMEOUT 2400)

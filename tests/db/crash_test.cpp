@@ -4,64 +4,25 @@
 // afterwards `mogra check` must find nothing but orphan files, `check --repair` must clean them,
 // and a new import must complete. Two imports into one database at once must both succeed.
 #include <gtest/gtest.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
 
+#include "tests/support/process.h"
 #include "tests/support/test_support.h"
-
-extern char** environ;
 
 namespace mogra {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  bool killed = false;  // ended by SIGKILL
-  int exit_code = -1;
-  std::string out;
-};
+using test::Outcome;
 
-// Runs `args` with extra environment entries; kills it after `kill_after` when given.
 Outcome RunProcess(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
-            std::optional<std::chrono::microseconds> kill_after = std::nullopt) {
-  const fs::path out_file = fs::temp_directory_path() / ("mogra-crash-out-" + std::to_string(::getpid()));
-  std::vector<std::string> environment;
-  for (char** e = environ; *e; ++e) environment.emplace_back(*e);
-  environment.insert(environment.end(), env.begin(), env.end());
-  std::vector<char*> argv, envp;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  for (const auto& e : environment) envp.push_back(const_cast<char*>(e.c_str()));
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  EXPECT_EQ(spawned, 0) << args[0];
-  if (kill_after) {
-    std::this_thread::sleep_for(*kill_after);
-    ::kill(pid, SIGKILL);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Outcome outcome;
-  outcome.killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  outcome.out = test::ReadTextFile(out_file);
-  fs::remove(out_file);
-  return outcome;
+                   std::optional<std::chrono::microseconds> kill_after = std::nullopt) {
+  return test::RunProcess(args, test::ProcessOptions{env, kill_after, std::nullopt});
 }
 
 class CrashTest : public ::testing::Test {
