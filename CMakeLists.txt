@@ -14,6 +14,7 @@ option(MOGRA_WERROR "Treat warnings as errors (CI sets this)" OFF)
 option(MOGRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOGRA_BUILD_TESTS "Build the test suite" ON)
 option(MOGRA_BUILD_BENCH "Build the benchmarks" ON)
+option(MOGRA_FUZZ "Build the libFuzzer targets (clang; everything with ASan + UBSan)" OFF)
 
 # One place for the project's warning and sanitizer flags; every module target links it.
 add_library(mogra_options INTERFACE)
@@ -29,6 +30,16 @@ endif()
 if(MOGRA_SANITIZE)
   target_compile_options(mogra_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                  -fno-sanitize-recover=undefined)
+  target_link_options(mogra_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(MOGRA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MOGRA_FUZZ needs clang (libFuzzer): configure with CXX=clang++ CC=clang")
+  endif()
+  # Coverage instrumentation for libFuzzer in every library; the fuzz executables link the
+  # fuzzer itself (fuzz/CMakeLists.txt).
+  target_compile_options(mogra_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                 -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(mogra_options INTERFACE -fsanitize=address,undefined)
 endif()
 target_include_directories(mogra_options INTERFACE ${PROJECT_SOURCE_DIR})
@@ -54,6 +65,7 @@ add_subdirectory(annotate/server)
 add_subdirectory(grammars)
 add_subdirectory(synth)
 add_subdirectory(cli)
+add_subdirectory(fuzz)
 
 if(MOGRA_BUILD_TESTS)
   enable_testing()

@@ -7,6 +7,10 @@
 
 BUILD_DIR     ?= build/release
 ASAN_DIR      ?= build/asan
+FUZZ_DIR      ?= build/fuzz
+# Seconds per fuzz target: `make fuzz` (long runs), and the short run that `make test` makes.
+FUZZ_SECONDS  ?= 300
+FUZZ_TEST_SECONDS ?= 30
 JOBS          ?= $(shell nproc)
 MOGRA_SAMPLES ?= $(abspath ../shared/mocap)
 WERROR        ?= $(if $(CI),ON,OFF)
@@ -19,7 +23,7 @@ endif
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test test-asan bench format clean annotate
+.PHONY: all deps test-deps configure build demo test test-asan fuzz-build fuzz bench format clean annotate
 
 all: build
 
@@ -48,6 +52,7 @@ test: test-deps
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
 	@$(MAKE) --no-print-directory test-asan
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(FUZZ_TEST_SECONDS)
 
 # The parsers and the storage layer again under AddressSanitizer + UndefinedBehaviorSanitizer.
 test-asan:
@@ -56,6 +61,20 @@ test-asan:
 	  { cat $(ASAN_DIR).configure.log; exit 1; }
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
+
+# The libFuzzer targets (fuzz/): clang, ASan + UBSan, coverage. `make fuzz` runs each for
+# FUZZ_SECONDS (one at a time; FUZZ_NICE=19 for low priority); any crash, hang or failed check
+# fails it (scripts/fuzz.sh says where the input is).
+fuzz-build: test-deps
+	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_COMPILER=clang++ -DMOGRA_FUZZ=ON -DMOGRA_BUILD_TESTS=OFF -DMOGRA_BUILD_BENCH=OFF \
+	  -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) $(CMAKE_FLAGS) > $(FUZZ_DIR).configure.log 2>&1 || \
+	  { cat $(FUZZ_DIR).configure.log; exit 1; }
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target mogra_fuzz_bvh mogra_fuzz_grammar \
+	  mogra_fuzz_diagram mogra_fuzz_label_track mogra_fuzz_weights
+
+fuzz: fuzz-build
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(FUZZ_DIR)
 
 # The annotator on the demo database (make demo first): http://127.0.0.1:8080/
 annotate: build

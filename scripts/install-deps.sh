@@ -18,6 +18,8 @@ test_packages=(
   sqlite3       # CLI tests inspect the catalog with it
   python3-numpy # Blender's glTF importer needs it (not pulled in without recommends)
   chromium      # the annotator's end-to-end tests (headless, driven by playwright-core)
+  clang libclang-rt-14-dev  # the libFuzzer targets (fuzz/, make fuzz): clang's fuzzer and sanitizer runtimes
+  llvm-14       # llvm-symbolizer: fuzz findings with file:line stacks
 )
 
 packages=("${build_packages[@]}")

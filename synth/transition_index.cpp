@@ -238,7 +238,8 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
                                             const QueryOptions& query) const {
   const std::vector<float>& targets = forward ? starts : ends;
   const auto [first, last] = Range(symbol);
-  const auto accept = [&](uint32_t row) {
+  // Bindings copied into the capture: clang 14 cannot capture structured bindings.
+  const auto accept = [&, first = first, last = last](uint32_t row) {
     if (row < first || row >= last) return false;
     if (query.exclude_self && row == self) return false;
     return !query.confirmed_only || set.clips[row].confirmed;
