@@ -57,9 +57,10 @@ test-asan:
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
 
-# The annotator on the demo database (make demo first): http://127.0.0.1:8080/
+# The annotator on the demo database (make demo first): http://127.0.0.1:8080/. The demo's takes
+# are locomotion, labelled by `mogra segment`: the locomotion grammar has those labels.
 annotate: build
-	@$(BUILD_DIR)/bin/mogra --db demo.mogra annotate
+	@$(BUILD_DIR)/bin/mogra --db demo.mogra annotate --grammar grammars/locomotion.mg
 
 bench: build
 	@$(BUILD_DIR)/bin/mogra_bench_import --samples $(MOGRA_SAMPLES)

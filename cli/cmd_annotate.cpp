@@ -4,6 +4,8 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "annotate/server/server.h"
@@ -16,7 +18,8 @@ namespace {
 struct AnnotateArgs {
   int port = 8080;
   std::string bind = "127.0.0.1";
-  std::string token, grammar;
+  std::string token;
+  std::optional<std::string> grammar;  // "" (given empty): no grammar
   size_t max_body = 1 << 20;
 };
 
@@ -46,7 +49,7 @@ int RunAnnotate(const Context& context, const AnnotateArgs& args) {
   }
   AnnotateOptions options;
   options.db_path = context.DatabasePath();
-  options.grammar_path = args.grammar.empty() ? DefaultGrammarPath() : args.grammar;
+  options.grammar_path = args.grammar ? *args.grammar : DefaultGrammarPath();
   options.bind = args.bind;
   options.port = args.port;
   options.token = args.token;
@@ -73,8 +76,18 @@ int RunAnnotate(const Context& context, const AnnotateArgs& args) {
   std::string url = "http://" + (args.bind == "0.0.0.0" ? std::string("127.0.0.1") : args.bind) +
                     ":" + std::to_string(raw->port()) + "/";
   if (!args.token.empty()) url += "?token=" + args.token;
-  std::printf("annotate: serving %s on %s (grammar %s)\n", options.db_path.c_str(), url.c_str(),
-              options.grammar_path.c_str());
+  std::printf(
+      "annotate: serving %s on %s (%s)\n", options.db_path.c_str(), url.c_str(),
+      options.grammar_path.empty() ? "no grammar" : ("grammar " + options.grammar_path).c_str());
+  if (auto outside = raw->SymbolsOutsideGrammar(); !outside.empty()) {
+    std::string names;
+    for (size_t i = 0; i < outside.size() && i < 6; ++i) names += (i ? ", " : "") + outside[i];
+    if (outside.size() > 6) names += ", ...";
+    std::printf(
+        "annotate: %zu symbol(s) of the database are not terminals of the grammar (%s): the page "
+        "offers them marked as outside it, and confirmed clips with them are violations\n",
+        outside.size(), names.c_str());
+  }
   std::fflush(stdout);
   raw->Run();
   watcher.join();
@@ -96,8 +109,9 @@ void RegisterAnnotateCommand(CLI::App& app, Context& context) {
   cmd->add_option("--token", args->token,
                   "Secret every API request must carry (Bearer header or ?token=)");
   cmd->add_option("--grammar", args->grammar,
-                  "Grammar for terminals, validation and suggestions "
-                  "(default: grammars/basketball.mg)");
+                  "Grammar for terminals, validation and suggestions (default: "
+                  "grammars/basketball.mg; grammars/locomotion.mg suits locomotion takes; \"\" for "
+                  "none: any symbol, no validation)");
   cmd->add_option("--max-body", args->max_body, "Largest request body accepted, bytes")
       ->capture_default_str();
   cmd->callback(

@@ -4,7 +4,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 set(web_dir "${PROJECT_SOURCE_DIR}/annotate/web")
-set(web_files index.html app.js style.css vendor/three.module.min.js vendor/OrbitControls.js)
+# The page's ES modules (app.js imports the others), its style, icon, and three.js.
+set(web_files index.html favicon.svg style.css app.js http.js state.js viewer.js timeline.js
+              navigate.js edits.js panels.js picker.js keys.js
+              vendor/three.module.min.js vendor/OrbitControls.js)
 set(web_sources "")
 foreach(file IN LISTS web_files)
   list(APPEND web_sources "${web_dir}/${file}")
@@ -18,6 +21,7 @@ add_custom_command(
   COMMENT "Embedding the annotator web app"
   VERBATIM)
 
-add_library(mogra_annotate_server server.cpp "${web_cpp}")
+add_library(mogra_annotate_server server.cpp frames.cpp clip_routes.cpp annotation_routes.cpp
+            api_json.cpp "${web_cpp}")
 target_link_libraries(mogra_annotate_server PUBLIC mogra_db mogra_grammars mogra_annotate mogra_core
                       PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)

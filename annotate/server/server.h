@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/result.h"
 
@@ -18,7 +19,7 @@ namespace mogra {
 
 struct AnnotateOptions {
   std::string db_path;
-  std::string grammar_path;  // terminals, validation and suggestions
+  std::string grammar_path;  // terminals, validation and suggestions; empty: no grammar
   std::string bind = "127.0.0.1";
   int port = 8080;    // 0: any free port (see AnnotateServer::port)
   std::string token;  // non-empty: every /api request needs it (Bearer or ?token=)
@@ -33,6 +34,9 @@ class AnnotateServer {
   ~AnnotateServer();
 
   int port() const;
+  // The symbols clips of the database use that are not terminals of the grammar (sorted; empty
+  // without a grammar): the page offers them marked, a start-up note names them.
+  std::vector<std::string> SymbolsOutsideGrammar();
   // Serves until Stop(); in-flight requests finish first.
   void Run();
   // Thread-safe; Run returns once it has stopped.

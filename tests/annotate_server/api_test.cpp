@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 #include <thread>
 
 #pragma GCC diagnostic push
@@ -27,7 +29,8 @@ class ApiTest : public ::testing::Test {
   void SetUp() override { Start(""); }
   void TearDown() override { StopServer(); }
 
-  void Start(const std::string& token) {
+  void Start(const std::string& token,
+             std::string grammar = std::string(MOGRA_SOURCE_DIR) + "/grammars/basketball.mg") {
     db_ = (dir_ / "api.mogra").string();
     if (!std::filesystem::exists(db_)) {
       auto library = Library::Create(db_);
@@ -44,7 +47,7 @@ class ApiTest : public ::testing::Test {
     }
     AnnotateOptions options;
     options.db_path = db_;
-    options.grammar_path = std::string(MOGRA_SOURCE_DIR) + "/grammars/basketball.mg";
+    options.grammar_path = grammar;
     options.port = 0;
     options.token = token;
     options.who = "tester";
@@ -72,6 +75,11 @@ class ApiTest : public ::testing::Test {
   }
   httplib::Result Patch(const std::string& path, const json& body) {
     return client_->Patch(path.c_str(), body.dump(), "application/json");
+  }
+  json Get(const std::string& path, const httplib::Headers& headers = {}) {
+    auto res = client_->Get(path.c_str(), headers);
+    EXPECT_TRUE(res) << path;
+    return res ? Json(res) : json();
   }
   json NewClip(int first, int end, const std::string& symbol = "walk", int64_t take = 1) {
     auto res =
@@ -340,6 +348,157 @@ TEST_F(ApiTest, StaticFilesOnlyFromTheEmbeddedSet) {
     EXPECT_EQ(res->status, 404) << path;
     EXPECT_EQ(res->body.find("root:"), std::string::npos);
   }
+}
+
+// Issue 22, item 6: confirming a confirmed clip changes nothing: no new version, no batch in the
+// log, so the next undo takes back the real confirm (logged as a confirm, not as a label).
+TEST_F(ApiTest, ConfirmingAConfirmedClipIsANoOp) {
+  json clip = NewClip(0, 60);
+  const std::string path = "/api/clips/" + std::to_string(clip["id"].get<int64_t>());
+  auto first = Post(path + "/confirm", {{"row_version", 1}});
+  ASSERT_EQ(first->status, 200) << first->body;
+  EXPECT_EQ(Json(first)["status"], "confirmed");
+  EXPECT_EQ(Json(first)["row_version"], 2);
+  auto again = Post(path + "/confirm", {{"row_version", 2}});
+  ASSERT_EQ(again->status, 200) << again->body;
+  EXPECT_EQ(Json(again)["row_version"], 2);
+  // PATCH {confirm} with the clip's own symbol is the same no-op.
+  auto patched = Patch(path, {{"row_version", 2}, {"symbol", "walk"}, {"confirm", true}});
+  ASSERT_EQ(patched->status, 200) << patched->body;
+  EXPECT_EQ(Json(patched)["row_version"], 2);
+  EXPECT_EQ(Get(path)["row_version"], 2);
+
+  auto undo = client_->Post("/api/undo", "", "application/json");
+  ASSERT_EQ(undo->status, 200) << undo->body;
+  EXPECT_EQ(Json(undo)["command"].get<std::string>().rfind("confirm", 0), 0u) << undo->body;
+  EXPECT_EQ(Get(path)["status"], "proposed");
+}
+
+// Item 22: the proposals on screen above a confidence, accepted in one edit (one undo).
+TEST_F(ApiTest, BulkConfirmIsOneBatch) {
+  std::vector<json> clips;
+  for (int i = 0; i < 3; ++i) {
+    auto res = Post("/api/clips", {{"take", 1},
+                                   {"first", i * 20},
+                                   {"end", i * 20 + 20},
+                                   {"symbol", "run"},
+                                   {"confidence", 0.9}});
+    ASSERT_EQ(res->status, 201) << res->body;
+    clips.push_back(Json(res));
+  }
+  auto stale = Post("/api/clips/confirm", {{"clips",
+                                            {{{"id", clips[0]["id"]}, {"row_version", 1}},
+                                             {{"id", clips[1]["id"]}, {"row_version", 7}}}}});
+  ASSERT_EQ(stale->status, 409) << stale->body;
+  EXPECT_EQ(Json(stale)["current"]["id"], clips[1]["id"]);
+  EXPECT_EQ(Get("/api/clips/" + std::to_string(clips[0]["id"].get<int64_t>()))["status"],
+            "proposed");  // nothing confirmed
+
+  auto ok = Post("/api/clips/confirm", {{"clips",
+                                         {{{"id", clips[0]["id"]}, {"row_version", 1}},
+                                          {{"id", clips[1]["id"]}, {"row_version", 1}}}}});
+  ASSERT_EQ(ok->status, 200) << ok->body;
+  ASSERT_EQ(Json(ok)["confirmed"].size(), 2u);
+  EXPECT_EQ(Json(ok)["confirmed"][1]["status"], "confirmed");
+  EXPECT_EQ(Json(ok)["confirmed"][1]["confidence"], 0.9);  // a confirm keeps the confidence
+  EXPECT_EQ(Json(client_->Get("/api/proposals?take=1")).size(), 1u);
+  ASSERT_EQ(client_->Post("/api/undo", "", "application/json")->status, 200);
+  EXPECT_EQ(Json(client_->Get("/api/proposals?take=1")).size(), 3u);  // both back
+
+  EXPECT_EQ(Json(Post("/api/clips/confirm", {{"clips", json::array()}}))["status"], 400);
+  EXPECT_EQ(Json(Post("/api/clips/confirm", {{"clips", {{{"id", 1}}}}}))["error"],
+            "/clips/0/row_version must be a positive integer");
+  EXPECT_EQ(Json(Post("/api/clips/confirm", {{"clips", {1, 2}}}))["error"],
+            "/clips/0 must be an object {id, row_version}");
+  EXPECT_EQ(Post("/api/clips/confirm", {{"clips", {{{"id", 999}, {"row_version", 1}}}}})->status,
+            404);
+}
+
+// Item 17: the database's symbols beside the grammar's, marked when the grammar lacks them.
+TEST_F(ApiTest, SymbolsInUseAreListedWithTheGrammarsVerdict) {
+  NewClip(0, 20, "walk");
+  NewClip(20, 40, "walk-back");
+  json confirmed = NewClip(40, 60, "walk-back");
+  Post("/api/clips/" + std::to_string(confirmed["id"].get<int64_t>()) + "/confirm",
+       {{"row_version", 1}});
+  json symbols = Get("/api/symbols");
+  ASSERT_EQ(symbols.size(), 2u) << symbols.dump();
+  EXPECT_EQ(symbols[0],
+            json({{"symbol", "walk"}, {"clips", 1}, {"confirmed", 0}, {"in_grammar", true}}));
+  EXPECT_EQ(symbols[1],
+            json({{"symbol", "walk-back"}, {"clips", 2}, {"confirmed", 1}, {"in_grammar", false}}));
+  EXPECT_EQ(server_->SymbolsOutsideGrammar(), std::vector<std::string>{"walk-back"});
+
+  // The locomotion grammar has them all.
+  StopServer();
+  Start("", std::string(MOGRA_SOURCE_DIR) + "/grammars/locomotion.mg");
+  json info = Get("/api/info");
+  EXPECT_EQ(info["grammar_name"], "locomotion");
+  // Every label annotate/rules.h proposes is a terminal.
+  for (const char* label :
+       {"idle", "walk", "walk-back", "walk-left", "walk-right", "run", "dash"}) {
+    EXPECT_NE(std::find(info["terminals"].begin(), info["terminals"].end(), label),
+              info["terminals"].end())
+        << label;
+  }
+  // A segmented take's string of any of them is valid.
+  json a = NewClip(60, 80, "dash");
+  Post("/api/clips/" + std::to_string(a["id"].get<int64_t>()) + "/confirm", {{"row_version", 1}});
+  json v = Get("/api/takes/1/validation");
+  EXPECT_EQ(v["actions"], json::array({"walk-back", "dash"}));
+  EXPECT_EQ(v["valid"], true) << v.dump();
+  for (const json& s : Get("/api/symbols")) EXPECT_TRUE(s["in_grammar"].get<bool>()) << s.dump();
+  EXPECT_TRUE(server_->SymbolsOutsideGrammar().empty());
+}
+
+// Item 17: `--grammar ""` is no grammar: no terminals, no verdict, any symbol.
+TEST_F(ApiTest, NoGrammar) {
+  StopServer();
+  Start("", "");
+  json info = Get("/api/info");
+  EXPECT_TRUE(info["grammar"].is_null());
+  EXPECT_TRUE(info["grammar_name"].is_null());
+  EXPECT_TRUE(info["terminals"].empty());
+  json clip = NewClip(0, 30, "stumble");
+  Post("/api/clips/" + std::to_string(clip["id"].get<int64_t>()) + "/confirm",
+       {{"row_version", 1}});
+  json v = Get("/api/takes/1/validation");
+  EXPECT_TRUE(v["valid"].is_null()) << v.dump();
+  EXPECT_EQ(v["actions"], json::array({"stumble"}));
+  EXPECT_EQ(v["message"], "no grammar");
+  EXPECT_EQ(Get("/api/symbols")[0]["in_grammar"], false);
+  EXPECT_TRUE(server_->SymbolsOutsideGrammar().empty());
+}
+
+// Item 22: the page's modules and its icon are served (no 404 in the browser's console).
+TEST_F(ApiTest, PageModulesAndFavicon) {
+  auto icon = client_->Get("/favicon.svg");
+  ASSERT_TRUE(icon);
+  EXPECT_EQ(icon->status, 200);
+  EXPECT_EQ(icon->get_header_value("Content-Type"), "image/svg+xml");
+  EXPECT_NE(icon->body.find("<svg"), std::string::npos);
+  auto index = client_->Get("/index.html");
+  EXPECT_NE(index->body.find("href=\"/favicon.svg\""), std::string::npos);
+  // Every module the page imports, transitively from app.js, is embedded.
+  std::vector<std::string> todo = {"/app.js"};
+  std::set<std::string> seen;
+  const std::regex import_from(R"(from '\.?(/[A-Za-z_./]+\.js)')");
+  while (!todo.empty()) {
+    const std::string module = todo.back();
+    todo.pop_back();
+    if (!seen.insert(module).second) continue;
+    auto res = client_->Get(module.c_str());
+    ASSERT_TRUE(res) << module;
+    ASSERT_EQ(res->status, 200) << module;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "text/javascript; charset=utf-8") << module;
+    if (module.rfind("/vendor/", 0) == 0) continue;
+    for (std::sregex_iterator m(res->body.begin(), res->body.end(), import_from), end; m != end;
+         ++m) {
+      todo.push_back((*m)[1].str());
+    }
+  }
+  EXPECT_GE(seen.size(), 10u);  // app.js and the modules it imports
+  EXPECT_TRUE(seen.count("/vendor/OrbitControls.js"));
 }
 
 TEST_F(ApiTest, TokenRequiredWhenSet) {

@@ -1,0 +1,177 @@
+// Edits: every one is one API call (one transaction and one batch of the annotation log), sent
+// with the row version the page last saw. A stale edit shows the conflict banner.
+import { api, ApiError } from './http.js';
+import { S, $, hooks, setStatus, selectedClip, currentFrame, symbolInfo, hasGrammar } from './state.js';
+import { reviewProposal, select } from './navigate.js';
+
+function showConflict(err) {
+  const el = $('conflict');
+  const cur = err.body.current;
+  let text = `Conflict: ${err.message}. Your edit was not applied.`;
+  if (cur) text += ` Current state: clip:${cur.id} ${cur.symbol} [${cur.first}, ${cur.end}) ${cur.status}, version ${cur.row_version}.`;
+  else text += ' The clip no longer exists.';
+  el.textContent = text;
+  el.classList.remove('hidden');
+  el.dataset.clip = cur ? cur.id : '';
+}
+
+// Runs one API edit and reloads the take's annotations. A 409 that carries the clip's current
+// state is a stale edit (banner); any other error is said in the status line.
+async function edit(fn) {
+  try {
+    $('conflict').classList.add('hidden');
+    const out = await fn();
+    await hooks.refresh();
+    return out;
+  } catch (err) {
+    if (err instanceof ApiError && err.status === 409 && err.body && 'current' in err.body) {
+      showConflict(err);
+      await hooks.refresh();
+    } else {
+      setStatus(err.message, 'error');
+    }
+    return null;
+  }
+}
+
+// An undo hint after edits that lose something (removals, bulk accepts).
+let toastTimer = null;
+export function toast(text) {
+  const el = $('toast');
+  $('toast-text').textContent = text;
+  el.classList.remove('hidden');
+  clearTimeout(toastTimer);
+  toastTimer = setTimeout(() => el.classList.add('hidden'), 10000);
+}
+export function hideToast() { $('toast').classList.add('hidden'); }
+
+export async function assignSymbol(symbol) {
+  const info = symbolInfo(symbol);
+  const c = selectedClip();
+  const note = !info ? ` (new symbol${hasGrammar() ? ', not in the grammar' : ''})` : (!info.inGrammar && hasGrammar() ? ' (not in the grammar)' : '');
+  if (S.markIn != null && S.markOut != null && S.markOut > S.markIn) {
+    const created = await edit(() => api('POST', '/api/clips', { take: S.take.id, first: S.markIn, end: S.markOut, symbol }));
+    if (created) {
+      S.markIn = S.markOut = null;
+      select(created.id, { seekTo: false });
+      setStatus(`created clip:${created.id} ${symbol} [${created.first}, ${created.end})${note}`);
+    }
+  } else if (c) {
+    if (c.symbol === symbol) { setStatus(`clip:${c.id} is already ${symbol}`); return; }
+    const out = await edit(() => api('PATCH', `/api/clips/${c.id}`, { row_version: c.row_version, symbol }));
+    if (out) setStatus(`labelled clip:${c.id} ${symbol}${note}`);
+  } else {
+    setStatus('select a clip, or set in and out with [ and ] first', 'error');
+  }
+}
+
+export async function confirmSelected() {
+  const c = selectedClip();
+  if (!c) { setStatus('select a clip first (click a block, or Tab)', 'error'); return; }
+  if (c.status === 'confirmed') { setStatus(`clip:${c.id} is already confirmed`); return; }
+  const out = await edit(() => api('POST', `/api/clips/${c.id}/confirm`, { row_version: c.row_version }));
+  if (out) setStatus(`confirmed clip:${c.id} ${c.symbol}`);
+}
+
+export async function splitSelected() {
+  const c = selectedClip();
+  if (!c) return;
+  const out = await edit(() => api('POST', `/api/clips/${c.id}/split`, { row_version: c.row_version, frame: currentFrame() }));
+  if (out) setStatus(`split clip:${c.id} at ${currentFrame()} → clip:${out.added.id}`);
+}
+
+export async function mergeSelected() {
+  const c = selectedClip();
+  if (!c) return;
+  const next = S.clips.find((o) => o.id !== c.id && o.symbol === c.symbol && o.first >= c.first && o.first <= c.end);
+  if (!next) { setStatus('no adjacent clip of the same symbol to merge with', 'error'); return; }
+  const out = await edit(() => api('POST', '/api/clips/merge', { a: c.id, b: next.id, row_version_a: c.row_version, row_version_b: next.row_version }));
+  if (out) setStatus(`merged clip:${next.id} into clip:${c.id}`);
+}
+
+export async function removeSelected() {
+  const c = selectedClip();
+  if (!c) return;
+  const out = await edit(() => api('DELETE', `/api/clips/${c.id}?row_version=${c.row_version}`));
+  if (out) {
+    setStatus(`removed clip:${c.id}`);
+    toast(`Removed clip:${c.id} ${c.symbol} [${c.first}, ${c.end}) ${c.status}.`);
+  }
+}
+
+export async function addEvent(kind, frame) {
+  const dup = S.events.find((e) => e.frame === frame && e.kind === kind);
+  if (dup) {
+    S.selectedEvent = dup.id;
+    setStatus(`event:${dup.id} ${kind} is already at frame ${frame}`, 'error');
+    hooks.render();
+    return;
+  }
+  const out = await edit(() => api('POST', '/api/events', { take: S.take.id, frame, kind }));
+  if (out) {
+    S.lastEventKind = kind;
+    S.selectedEvent = out.id;
+    setStatus(`event:${out.id} ${kind} at frame ${out.frame}`);
+    hooks.render();
+  }
+}
+
+export async function removeEvent(event) {
+  const out = await edit(() => api('DELETE', `/api/events/${event.id}`));
+  if (out) {
+    setStatus(`removed event:${event.id}`);
+    toast(`Removed event:${event.id} ${event.kind} at frame ${event.frame}.`);
+  }
+}
+
+export async function changeEvent(event, kind) {
+  if (!kind || kind === event.kind) return;
+  if (S.events.some((e) => e.frame === event.frame && e.kind === kind)) {
+    setStatus(`a ${kind} event is already at frame ${event.frame}`, 'error');
+    hooks.render();
+    return;
+  }
+  const out = await edit(() => api('PATCH', `/api/events/${event.id}`, { kind }));
+  if (out) { S.lastEventKind = kind; setStatus(`event:${event.id} is now ${kind}`); }
+}
+
+export async function undo() {
+  hideToast();
+  const out = await edit(() => api('POST', '/api/undo'));
+  if (out) setStatus(`undid ${out.who}'s '${out.command}' (${out.rows} row(s))`);
+}
+
+export async function relate() {
+  const c = selectedClip();
+  const b = Number($('rel-b').value);
+  if (!c || !b) { setStatus('select clip A on the timeline and clip B in the list', 'error'); return; }
+  const out = await edit(() => api('POST', '/api/relations', { a: c.id, b, kind: $('rel-kind').value }));
+  if (out) {
+    $('rel-result').textContent = `relation:${out.id} ${out.kind}: Δt ${out.dt.toFixed(3)} s, B at x ${out.rel_x.toFixed(2)} m (left), z ${out.rel_z.toFixed(2)} m (ahead), heading ${out.rel_heading_deg.toFixed(1)}°`;
+  }
+}
+
+export async function acceptProposal() {
+  const p = S.proposals[S.proposalIndex];
+  if (!p) return;
+  S.selected = p.id;
+  const out = await edit(() => api('POST', `/api/clips/${p.id}/confirm`, { row_version: p.row_version }));
+  if (out) { setStatus(`accepted clip:${p.id} ${p.symbol}`); reviewProposal(); }
+}
+
+// The proposals on screen (overlapping the timeline's view) at or above the threshold, in one
+// edit: one batch, so one Ctrl+Z takes them all back.
+export function visibleProposals(threshold) {
+  return S.proposals.filter((p) => p.confidence != null && p.confidence >= threshold && p.end > S.view0 && p.first < S.view1);
+}
+export async function acceptVisible() {
+  const threshold = Number($('bulk-threshold').value);
+  if (!(threshold >= 0 && threshold <= 1)) { setStatus('the confidence threshold is a number in [0, 1]', 'error'); return; }
+  const chosen = visibleProposals(threshold);
+  if (!chosen.length) { setStatus(`no proposal on screen has confidence ≥ ${threshold.toFixed(2)}`, 'error'); return; }
+  const out = await edit(() => api('POST', '/api/clips/confirm', { clips: chosen.map((p) => ({ id: p.id, row_version: p.row_version })) }));
+  if (out) {
+    setStatus(`accepted ${out.confirmed.length} proposal(s) with confidence ≥ ${threshold.toFixed(2)}`);
+    toast(`Accepted ${out.confirmed.length} proposal(s) on screen with confidence ≥ ${threshold.toFixed(2)}.`);
+  }
+}
