@@ -20,12 +20,12 @@ window.addEventListener('resize', resize);
 new ResizeObserver(() => resize()).observe($('viewer'));
 
 // Every symbol the page offers: the grammar's terminals in grammar order, then the database's
-// other symbols, most used first.
+// other symbols in name order (so that palette keys and colours do not move as clips change).
 async function refreshSymbols() {
   const used = await api('GET', '/api/symbols');
   const byName = new Map(used.map((u) => [u.symbol, u]));
   const grammar = S.info.terminals.map((t) => ({ name: t, inGrammar: true, clips: byName.get(t)?.clips ?? 0, confirmed: byName.get(t)?.confirmed ?? 0 }));
-  const others = used.filter((u) => !S.info.terminals.includes(u.symbol)).sort((a, b) => b.clips - a.clips || a.symbol.localeCompare(b.symbol))
+  const others = used.filter((u) => !S.info.terminals.includes(u.symbol))
     .map((u) => ({ name: u.symbol, inGrammar: false, clips: u.clips, confirmed: u.confirmed }));
   S.symbols = [...grammar, ...others];
 }

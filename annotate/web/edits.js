@@ -15,12 +15,16 @@ function showConflict(err) {
   el.dataset.clip = cur ? cur.id : '';
 }
 
-// Runs one API edit and reloads the take's annotations. A 409 that carries the clip's current
-// state is a stale edit (banner); any other error is said in the status line.
-async function edit(fn) {
+// Runs one API edit, then `said(out)` (status line, undo hint), then reloads the take's
+// annotations. A 409 that carries the clip's current state is a stale edit (banner); any other
+// error is said in the status line. body[data-busy] counts the edits in flight (for the tests).
+let busy = 0;
+async function edit(fn, said = () => {}) {
+  document.body.dataset.busy = String(++busy);
   try {
     $('conflict').classList.add('hidden');
     const out = await fn();
+    said(out);
     await hooks.refresh();
     return out;
   } catch (err) {
@@ -31,6 +35,8 @@ async function edit(fn) {
       setStatus(err.message, 'error');
     }
     return null;
+  } finally {
+    document.body.dataset.busy = String(--busy);
   }
 }
 
@@ -50,16 +56,13 @@ export async function assignSymbol(symbol) {
   const c = selectedClip();
   const note = !info ? ` (new symbol${hasGrammar() ? ', not in the grammar' : ''})` : (!info.inGrammar && hasGrammar() ? ' (not in the grammar)' : '');
   if (S.markIn != null && S.markOut != null && S.markOut > S.markIn) {
-    const created = await edit(() => api('POST', '/api/clips', { take: S.take.id, first: S.markIn, end: S.markOut, symbol }));
-    if (created) {
-      S.markIn = S.markOut = null;
-      select(created.id, { seekTo: false });
-      setStatus(`created clip:${created.id} ${symbol} [${created.first}, ${created.end})${note}`);
-    }
+    const created = await edit(() => api('POST', '/api/clips', { take: S.take.id, first: S.markIn, end: S.markOut, symbol }),
+      (out) => { S.markIn = S.markOut = null; S.selected = out.id; setStatus(`created clip:${out.id} ${symbol} [${out.first}, ${out.end})${note}`); });
+    if (created) select(created.id, { seekTo: false });
   } else if (c) {
     if (c.symbol === symbol) { setStatus(`clip:${c.id} is already ${symbol}`); return; }
-    const out = await edit(() => api('PATCH', `/api/clips/${c.id}`, { row_version: c.row_version, symbol }));
-    if (out) setStatus(`labelled clip:${c.id} ${symbol}${note}`);
+    await edit(() => api('PATCH', `/api/clips/${c.id}`, { row_version: c.row_version, symbol }),
+      () => setStatus(`labelled clip:${c.id} ${symbol}${note}`));
   } else {
     setStatus('select a clip, or set in and out with [ and ] first', 'error');
   }
@@ -69,15 +72,16 @@ export async function confirmSelected() {
   const c = selectedClip();
   if (!c) { setStatus('select a clip first (click a block, or Tab)', 'error'); return; }
   if (c.status === 'confirmed') { setStatus(`clip:${c.id} is already confirmed`); return; }
-  const out = await edit(() => api('POST', `/api/clips/${c.id}/confirm`, { row_version: c.row_version }));
-  if (out) setStatus(`confirmed clip:${c.id} ${c.symbol}`);
+  await edit(() => api('POST', `/api/clips/${c.id}/confirm`, { row_version: c.row_version }),
+    () => setStatus(`confirmed clip:${c.id} ${c.symbol}`));
 }
 
 export async function splitSelected() {
   const c = selectedClip();
   if (!c) return;
-  const out = await edit(() => api('POST', `/api/clips/${c.id}/split`, { row_version: c.row_version, frame: currentFrame() }));
-  if (out) setStatus(`split clip:${c.id} at ${currentFrame()} → clip:${out.added.id}`);
+  const frame = currentFrame();
+  await edit(() => api('POST', `/api/clips/${c.id}/split`, { row_version: c.row_version, frame }),
+    (out) => setStatus(`split clip:${c.id} at ${frame} → clip:${out.added.id}`));
 }
 
 export async function mergeSelected() {
@@ -85,18 +89,17 @@ export async function mergeSelected() {
   if (!c) return;
   const next = S.clips.find((o) => o.id !== c.id && o.symbol === c.symbol && o.first >= c.first && o.first <= c.end);
   if (!next) { setStatus('no adjacent clip of the same symbol to merge with', 'error'); return; }
-  const out = await edit(() => api('POST', '/api/clips/merge', { a: c.id, b: next.id, row_version_a: c.row_version, row_version_b: next.row_version }));
-  if (out) setStatus(`merged clip:${next.id} into clip:${c.id}`);
+  await edit(() => api('POST', '/api/clips/merge', { a: c.id, b: next.id, row_version_a: c.row_version, row_version_b: next.row_version }),
+    () => setStatus(`merged clip:${next.id} into clip:${c.id}`));
 }
 
 export async function removeSelected() {
   const c = selectedClip();
   if (!c) return;
-  const out = await edit(() => api('DELETE', `/api/clips/${c.id}?row_version=${c.row_version}`));
-  if (out) {
+  await edit(() => api('DELETE', `/api/clips/${c.id}?row_version=${c.row_version}`), () => {
     setStatus(`removed clip:${c.id}`);
     toast(`Removed clip:${c.id} ${c.symbol} [${c.first}, ${c.end}) ${c.status}.`);
-  }
+  });
 }
 
 export async function addEvent(kind, frame) {
@@ -107,21 +110,18 @@ export async function addEvent(kind, frame) {
     hooks.render();
     return;
   }
-  const out = await edit(() => api('POST', '/api/events', { take: S.take.id, frame, kind }));
-  if (out) {
-    S.lastEventKind = kind;
+  S.lastEventKind = kind;  // the kind E proposes next
+  await edit(() => api('POST', '/api/events', { take: S.take.id, frame, kind }), (out) => {
     S.selectedEvent = out.id;
     setStatus(`event:${out.id} ${kind} at frame ${out.frame}`);
-    hooks.render();
-  }
+  });
 }
 
 export async function removeEvent(event) {
-  const out = await edit(() => api('DELETE', `/api/events/${event.id}`));
-  if (out) {
+  await edit(() => api('DELETE', `/api/events/${event.id}`), () => {
     setStatus(`removed event:${event.id}`);
     toast(`Removed event:${event.id} ${event.kind} at frame ${event.frame}.`);
-  }
+  });
 }
 
 export async function changeEvent(event, kind) {
@@ -131,32 +131,31 @@ export async function changeEvent(event, kind) {
     hooks.render();
     return;
   }
-  const out = await edit(() => api('PATCH', `/api/events/${event.id}`, { kind }));
-  if (out) { S.lastEventKind = kind; setStatus(`event:${event.id} is now ${kind}`); }
+  S.lastEventKind = kind;
+  await edit(() => api('PATCH', `/api/events/${event.id}`, { kind }), () => setStatus(`event:${event.id} is now ${kind}`));
 }
 
 export async function undo() {
   hideToast();
-  const out = await edit(() => api('POST', '/api/undo'));
-  if (out) setStatus(`undid ${out.who}'s '${out.command}' (${out.rows} row(s))`);
+  await edit(() => api('POST', '/api/undo'), (out) => setStatus(`undid ${out.who}'s '${out.command}' (${out.rows} row(s))`));
 }
 
 export async function relate() {
   const c = selectedClip();
   const b = Number($('rel-b').value);
   if (!c || !b) { setStatus('select clip A on the timeline and clip B in the list', 'error'); return; }
-  const out = await edit(() => api('POST', '/api/relations', { a: c.id, b, kind: $('rel-kind').value }));
-  if (out) {
+  await edit(() => api('POST', '/api/relations', { a: c.id, b, kind: $('rel-kind').value }), (out) => {
     $('rel-result').textContent = `relation:${out.id} ${out.kind}: Δt ${out.dt.toFixed(3)} s, B at x ${out.rel_x.toFixed(2)} m (left), z ${out.rel_z.toFixed(2)} m (ahead), heading ${out.rel_heading_deg.toFixed(1)}°`;
-  }
+  });
 }
 
 export async function acceptProposal() {
   const p = S.proposals[S.proposalIndex];
   if (!p) return;
   S.selected = p.id;
-  const out = await edit(() => api('POST', `/api/clips/${p.id}/confirm`, { row_version: p.row_version }));
-  if (out) { setStatus(`accepted clip:${p.id} ${p.symbol}`); reviewProposal(); }
+  const out = await edit(() => api('POST', `/api/clips/${p.id}/confirm`, { row_version: p.row_version }),
+    () => setStatus(`accepted clip:${p.id} ${p.symbol}`));
+  if (out) reviewProposal();
 }
 
 // The proposals on screen (overlapping the timeline's view) at or above the threshold, in one
@@ -169,9 +168,8 @@ export async function acceptVisible() {
   if (!(threshold >= 0 && threshold <= 1)) { setStatus('the confidence threshold is a number in [0, 1]', 'error'); return; }
   const chosen = visibleProposals(threshold);
   if (!chosen.length) { setStatus(`no proposal on screen has confidence ≥ ${threshold.toFixed(2)}`, 'error'); return; }
-  const out = await edit(() => api('POST', '/api/clips/confirm', { clips: chosen.map((p) => ({ id: p.id, row_version: p.row_version })) }));
-  if (out) {
+  await edit(() => api('POST', '/api/clips/confirm', { clips: chosen.map((p) => ({ id: p.id, row_version: p.row_version })) }), (out) => {
     setStatus(`accepted ${out.confirmed.length} proposal(s) with confidence ≥ ${threshold.toFixed(2)}`);
     toast(`Accepted ${out.confirmed.length} proposal(s) on screen with confidence ≥ ${threshold.toFixed(2)}.`);
-  }
+  });
 }

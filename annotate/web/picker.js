@@ -14,9 +14,9 @@ export class Picker {
     this.items = [];
     this.index = -1;      // highlighted menu entry
     this.picked = false;  // the highlight was moved by the user
-    input.addEventListener('input', () => { this.picked = false; this.render(); });
+    input.addEventListener('input', () => { this.picked = false; this.filtering = true; this.render(); });
     input.addEventListener('keydown', (e) => this.keydown(e));
-    input.addEventListener('focus', () => { this.isOpen = true; this.render(); });
+    input.addEventListener('focus', () => { if (!this.isOpen) this.filtering = true; this.isOpen = true; this.render(); });
     input.addEventListener('blur', () => setTimeout(() => { if (document.activeElement !== input) this.close(false); }, 0));
     menu.addEventListener('mousedown', (e) => {
       const li = e.target.closest('li[data-index]');
@@ -28,8 +28,11 @@ export class Picker {
     });
   }
 
+  // With an initial value (selected, so typing replaces it) the menu lists every option until
+  // the user types.
   open(initial = '') {
     this.isOpen = true;
+    this.filtering = !initial;
     this.input.value = initial;
     this.picked = false;
     this.input.focus();
@@ -47,6 +50,7 @@ export class Picker {
     this.onClose();
   }
 
+  // The options the typed text is a prefix of (case-insensitive).
   matches(typed) {
     const t = typed.toLowerCase();
     return this.options().filter((o) => o.value.toLowerCase().startsWith(t));
@@ -54,7 +58,7 @@ export class Picker {
 
   render() {
     const typed = this.input.value.trim();
-    const items = this.matches(typed);
+    const items = this.filtering ? this.matches(typed) : this.options();
     const exact = items.some((o) => o.value === typed);
     if (typed && !exact && this.newValues !== 'never' && /^[^\s,]+$/.test(typed)) {
       items.push({ value: typed, note: `new ${this.noun}`, isNew: true });
@@ -98,7 +102,7 @@ export class Picker {
   resolveTyped() {
     const typed = this.input.value.trim();
     if (!typed) return { error: `type a ${this.noun} (or pick one with ↓), Esc to cancel` };
-    const known = this.items.filter((o) => !o.isNew);
+    const known = this.matches(typed);
     const exact = known.find((o) => o.value === typed);
     if (exact) return { value: exact.value };
     if (known.length === 1) return { value: known[0].value };
@@ -136,7 +140,7 @@ export class Picker {
       this.render();
     } else if (e.key === 'Tab') {
       e.preventDefault();
-      const known = this.items.filter((o) => !o.isNew).map((o) => o.value);
+      const known = this.matches(this.input.value.trim()).map((o) => o.value);
       if (!known.length) return;
       let p = known[0];
       for (const v of known) while (!v.startsWith(p)) p = p.slice(0, -1);

@@ -2,7 +2,7 @@
 // type-ahead (item 1), empty and ambiguous prefixes (2), the database's own symbols (17), E twice
 // (9), Delete with an undo hint and per-author Ctrl+Z (21), loop, Shift+Tab, palette keys past 9,
 // bulk accept and the favicon (22).
-import { setUp, startServer, browserContext, openPage, check, finish, grammarPath, annotator, waitFor, seekTo, apiGet } from './harness.mjs';
+import { setUp, startServer, browserContext, openPage, check, finish, grammarPath, annotator, waitFor, seekTo, apiGet, settled } from './harness.mjs';
 
 const env = await setUp(['dataset-1_walk_normal_001.bvh', 'dataset-1_dash_normal_001.bvh']);
 env.run('segment', '--all', '--method', 'contacts');
@@ -107,7 +107,7 @@ await finish(env, async () => {
   await page.keyboard.press('e');
   check(await page.inputValue('#event-kind') === 'mark', `the second E proposes the last kind: '${await page.inputValue('#event-kind')}'`);
   await page.keyboard.press('Enter');
-  await page.waitForTimeout(300);
+  await settled(page);
   const at40 = (await annotator(page)).events.filter((e) => e.frame === 40 && e.kind === 'mark');
   check(at40.length === 1, `E, E at frame 40: ${at40.length} mark event(s)`);
   check(/already at frame 40/.test(await status(page)), `the second E says: '${await status(page)}'`);
@@ -116,6 +116,7 @@ await finish(env, async () => {
   await page.keyboard.press('Tab');
   sel = (await annotator(page)).selected;
   await page.keyboard.press('Backspace');
+  await settled(page);
   await waitFor(page, (id) => !window.__annotator.clips.some((c) => c.id === id), sel, 'the removal');
   const toast = await page.evaluate(() => !document.getElementById('toast').classList.contains('hidden') && document.getElementById('toast').textContent);
   check(toast && /Removed clip:/.test(toast) && /Undo/.test(toast), `Backspace shows an undo hint: '${toast}'`);
@@ -123,6 +124,7 @@ await finish(env, async () => {
   const other = (await annotator(page)).clips.find((c) => c.id !== sel);
   env.run('label', `clip:${other.id}`, 'idle');
   await page.keyboard.press('Control+z');
+  await settled(page);
   await waitFor(page, (id) => window.__annotator.clips.some((c) => c.id === id), sel, 'Ctrl+Z brings the clip back');
   const otherNow = await clipOf(other.id);
   check(otherNow.symbol === 'idle', `the CLI's edit by another author stays: clip:${other.id} ${otherNow.symbol}`);

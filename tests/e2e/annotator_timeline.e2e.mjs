@@ -3,7 +3,7 @@
 // grammar chips, a symbol field without stale text (19); events asked for, listed, edited and
 // deleted, a new tick above the playhead (20); `--grammar ""` (17). Screenshots in E2E_OUT.
 import path from 'node:path';
-import { setUp, startServer, browserContext, openPage, check, finish, out, grammarPath, annotator, waitFor, seekTo, apiGet } from './harness.mjs';
+import { setUp, startServer, browserContext, openPage, check, finish, out, grammarPath, annotator, waitFor, seekTo, apiGet, settled } from './harness.mjs';
 
 // The issue's take: Bandai Namco's dance-short, 1,901 frames; a walk for the second take.
 const env = await setUp(['dataset-1_dance-short_normal_001.bvh', 'dataset-1_walk_normal_001.bvh']);
@@ -29,10 +29,22 @@ await finish(env, async () => {
   await page.screenshot({ path: path.join(out, 'timeline-long-take.png') });
 
   // Item 18: labels without zooming: runs of one symbol labelled once, abbreviated to fit.
+  // Every block 20 px wide or more (room for any short form) is labelled, and most blocks are;
+  // narrower ones have the colour, the legend and the tooltip.
   const labels = await page.evaluate(() => window.__annotator.drawnLabels);
   const labelled = new Set(labels.flatMap((l) => l.ids));
   const share = labelled.size / s0.clips.length;
-  check(share >= 0.8, `${(100 * share).toFixed(0)}% of the ${s0.clips.length} clips carry a label at full view (${labels.length} labels: ${labels.slice(0, 8).map((l) => l.text).join(', ')}…)`);
+  const width = await page.evaluate(() => document.getElementById('timeline').clientWidth);
+  const runs = [];  // adjacent clips of one symbol
+  for (const c of [...s0.clips].sort((a, b) => a.first - b.first)) {
+    const last = runs[runs.length - 1];
+    if (last && last.symbol === c.symbol && c.first <= last.end + 1) { last.end = Math.max(last.end, c.end); last.ids.push(c.id); }
+    else runs.push({ symbol: c.symbol, first: c.first, end: c.end, ids: [c.id] });
+  }
+  const wide = runs.filter((r) => ((r.end - r.first) / 1901) * width >= 20);
+  const missed = wide.filter((r) => !r.ids.every((id) => labelled.has(id))).map((r) => `${r.symbol} [${r.first}, ${r.end})`);
+  check(share >= 0.5 && wide.length >= 10 && missed.length === 0,
+    `${(100 * share).toFixed(0)}% of the ${s0.clips.length} clips carry a label at full view, all ${wide.length} runs ≥ 20 px wide (unlabelled: ${missed}); ${labels.length} labels: ${labels.slice(0, 8).map((l) => l.text).join(', ')}…`);
   // The colour legend: a chip per symbol of the take, its swatch the colour of its blocks.
   const confirmed = s0.clips.filter((c) => c.status === 'confirmed');
   for (const symbol of [...new Set(confirmed.map((c) => c.symbol))]) {
@@ -59,11 +71,13 @@ await finish(env, async () => {
   await page.evaluate(() => { const S = window.__annotator; const span = S.view1 - S.view0; S.view0 = 1901 - span; S.view1 = 1901; });
   const count = s.clips.length;
   await page.keyboard.press('1');
+  await settled(page);
   await waitFor(page, (n) => window.__annotator.clips.length === n + 1, count, 'the new clip');
   s = await annotator(page);
   const made = s.clips.find((c) => c.id === s.selected);
   check(made && made.first === 0 && made.end === 11 && inView(s, 0, 11), `new clip:${made && made.id} [0, 11) is in view [${s.view0.toFixed(0)}, ${s.view1.toFixed(0)})`);
-  // …and the view follows the playhead during playback.
+  // …and the view follows the playhead during playback (at 4×: past the view within 2 s).
+  await page.selectOption('#speed', '4');
   await page.keyboard.press('Space');
   let followed = true;
   for (let i = 0; i < 20; ++i) {
@@ -72,6 +86,7 @@ await finish(env, async () => {
     followed = followed && p.frame >= Math.floor(p.view0) && p.frame <= Math.ceil(p.view1);
   }
   await page.keyboard.press('Space');
+  await page.selectOption('#speed', '1');
   s = await annotator(page);
   check(followed && s.frame > s.view1 - s.view0, `the view followed the playhead to frame ${s.frame} ([${s.view0.toFixed(0)}, ${s.view1.toFixed(0)}))`);
 
@@ -121,8 +136,9 @@ await finish(env, async () => {
   await waitFor(page, (f) => window.__annotator.events.some((e) => e.frame === f && e.kind === 'plant'), frame, 'the plant event');
   const ev = (await annotator(page)).events.find((e) => e.frame === frame && e.kind === 'plant');
   // The new tick shows above the playhead (its frame is the current one).
+  // (the playhead is red #f44; the mark is yellow, white while selected)
   const tick = await pixel(page, frame, 75);
-  check(tick[0] > 200 && tick[1] > 160 && tick[2] < 120, `the new event's tick at the playhead is yellow on the canvas: rgb(${tick})`);
+  check(tick[0] > 200 && tick[1] > 160, `the new event's mark at the playhead shows on the canvas: rgb(${tick})`);
   // Listed in the panel…
   const row = page.locator(`#events li[data-event="${ev.id}"]`);
   check(await row.count() === 1 && await row.locator('.event-kind').inputValue() === 'plant', `event:${ev.id} is listed in the Events panel`);

@@ -110,6 +110,9 @@ export async function waitFor(page, fn, arg, what, timeout = 10000) {
     return false;
   }
 }
+// Until the page's edits in flight have answered and it has reloaded the take's annotations.
+export const settled = (page) => page.waitForSelector('body:not([data-busy]), body[data-busy="0"]', { state: 'attached' });
+
 // Seeks as the scrub bar does (its input event), then gives the keyboard back to the page.
 export async function seekTo(page, frame) {
   await page.evaluate((f) => {
