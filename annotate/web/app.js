@@ -131,6 +131,9 @@ async function main() {
     S.info = await api('GET', '/api/info');
     $('who').textContent = `as ${author || S.info.who}`;
     $('grammar-name').textContent = S.info.grammar ? S.info.grammar_name || S.info.grammar : 'none';
+    // Relation kinds: the grammar's required ones first, then the paper's.
+    const kinds = [...new Set([...Object.values(S.info.requirements).flatMap((r) => r.relations), 'pass->catch', 'shoot->block', 'screen->push'])];
+    $('rel-kind').replaceChildren(...kinds.map((k) => Object.assign(document.createElement('option'), { textContent: k })));
     S.takes = await api('GET', '/api/takes');
     const sel = $('take-select');
     for (const t of S.takes) {

@@ -66,9 +66,9 @@ function labelRuns(clips) {
     const last = runs[runs.length - 1];
     if (last && last.symbol === c.symbol && c.first <= last.end + 1 && c.first >= last.first) {
       last.end = Math.max(last.end, c.end);
-      last.ids.push(c.id);
+      last.clips.push(c);
     } else {
-      runs.push({ symbol: c.symbol, first: c.first, end: c.end, ids: [c.id] });
+      runs.push({ symbol: c.symbol, first: c.first, end: c.end, clips: [c] });
     }
   }
   return runs;
@@ -81,16 +81,30 @@ export function shortName(symbol) {
   if (key !== abbrevKey) { abbrev = abbreviations(names); abbrevKey = key; }
   return abbrev.get(symbol) || symbol;
 }
+// Runs whose every clip has room for the full name are labelled clip by clip instead.
+function labelUnits(dpr) {
+  const units = [];
+  for (const run of labelRuns(S.clips)) {
+    const need = ctx.measureText(run.symbol).width + 3 * dpr;
+    if (run.clips.length > 1 && run.clips.every((c) => fx(c.end) - fx(c.first) >= need)) {
+      for (const c of run.clips) units.push({ symbol: c.symbol, first: c.first, end: c.end, clips: [c] });
+    } else {
+      units.push(run);
+    }
+  }
+  return units;
+}
+
 function drawLabels(dpr) {
   S.drawnLabels = [];
   const W = tl.width;
   ctx.font = `600 ${11 * dpr}px system-ui`;
   ctx.lineJoin = 'round';
-  for (const run of labelRuns(S.clips)) {
+  for (const run of labelUnits(dpr)) {
     const a = Math.max(fx(run.first), 0), b = Math.min(fx(run.end), W);
     const room = b - a - 3 * dpr;
     if (room <= 0) continue;
-    const n = run.ids.length;
+    const n = run.clips.length;
     const texts = [...(n > 1 ? [`${run.symbol} ×${n}`] : []), run.symbol, shortName(run.symbol)];
     const text = texts.find((t) => ctx.measureText(t).width <= room);
     if (!text) continue;
@@ -99,7 +113,7 @@ function drawLabels(dpr) {
     ctx.strokeText(text, a + 2 * dpr, y);
     ctx.fillStyle = '#fff';
     ctx.fillText(text, a + 2 * dpr, y);
-    S.drawnLabels.push({ text, symbol: run.symbol, first: run.first, end: run.end, ids: run.ids });
+    S.drawnLabels.push({ text, symbol: run.symbol, first: run.first, end: run.end, ids: run.clips.map((c) => c.id) });
   }
 }
 
