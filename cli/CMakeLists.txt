@@ -1,5 +1,8 @@
 add_executable(mogra
   main.cpp
+  context.cpp
+  suggest.cpp
+  cmd_events.cpp
   output.cpp
   cmd_takes.cpp
   cmd_import.cpp

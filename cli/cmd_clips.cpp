@@ -1,4 +1,4 @@
-// clip add|split|merge|trim|rm|show, label, confirm, undo, query, stats, log, event add.
+// clip add|split|merge|trim|rm|show, label, confirm, undo, query, stats, log.
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -19,12 +19,12 @@ struct ClipArgs {
   int64_t expect_version = 0;
   double above = -1.0;
   size_t limit = 20;
-  bool confirm = false, json = false, propagate = false;
+  bool confirm = false, json = false, propagate = false, anyone = false;
   uint32_t k = 5;
   std::string reference = "facing";
 };
 
-Error Usage(const std::string& message) { return MakeError(ErrorCode::kInvalidInput, "usage: " + message); }
+Error Usage(const std::string& message) { return UsageError(message); }
 
 }  // namespace
 
@@ -32,15 +32,8 @@ int RunPropagate(Library& library, const std::string& who, uint32_t k, const std
 
 namespace {
 
-Result<int64_t> ClipId(const std::string& ref) {
-  if (auto id = ParseClipRef(ref)) return *id;
-  return Usage("expected clip:<id>, found '" + ref + "'");
-}
-
-Result<int64_t> TakeId(const std::string& ref) {
-  if (auto id = ParseTakeRef(ref)) return *id;
-  return Usage("expected take:<id>, found '" + ref + "'");
-}
+Result<int64_t> ClipId(const std::string& ref) { return ClipArg(ref); }
+Result<int64_t> TakeId(const std::string& ref) { return TakeArg(ref); }
 
 std::optional<int64_t> Expected(const ClipArgs& args) {
   return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
@@ -173,27 +166,42 @@ int RunLabel(Library& library, const Context& context, const ClipArgs& args) {
 
 int RunConfirm(Library& library, const Context& context, const ClipArgs& args) {
   ClipStore store(library, context.Author());
-  Result<std::vector<Clip>> confirmed = std::vector<Clip>{};
+  Result<ConfirmResult> confirmed = ConfirmResult{};
   if (args.above >= 0.0) {
     if (!args.clips.empty()) return ReportError(Usage("give clip:<id>… or --above, not both"));
     confirmed = store.ConfirmAbove(args.above);
   } else {
-    std::vector<int64_t> ids;
+    std::vector<ClipAtVersion> ids;
     for (const std::string& ref : args.clips) {
       auto id = ClipId(ref);
       if (!id) return ReportError(id.error());
-      ids.push_back(*id);
+      ids.push_back({*id, args.clips.size() == 1 ? Expected(args) : std::nullopt});
     }
     if (ids.empty()) return ReportError(Usage("confirm expects clip:<id>… or --above CONFIDENCE"));
+    if (ids.size() > 1 && Expected(args)) return ReportError(Usage("--expect-version needs exactly one clip"));
     confirmed = store.Confirm(ids);
   }
   if (!confirmed) return ReportError(confirmed.error());
-  std::printf("confirmed %zu clip(s)\n", confirmed->size());
+  if (confirmed->clips.empty()) {
+    std::printf("no proposed clip has a confidence of %s or more: nothing to confirm\n",
+                FormatFixed(args.above, 2).c_str());
+    return kExitOk;
+  }
+  if (confirmed->newly_confirmed == 0) {
+    const std::string which = confirmed->clips.size() == 1
+                                  ? "clip:" + std::to_string(confirmed->clips[0].id) + " was"
+                                  : "all " + std::to_string(confirmed->clips.size()) + " clips were";
+    std::printf("nothing to confirm: %s already confirmed (unchanged)\n", which.c_str());
+    return kExitOk;
+  }
+  std::printf("confirmed %zu clip(s)", confirmed->newly_confirmed);
+  if (confirmed->already_confirmed()) std::printf("; %zu already confirmed, unchanged", confirmed->already_confirmed());
+  std::printf("\n");
   return kExitOk;
 }
 
-int RunUndo(Library& library, const Context& context) {
-  auto undone = UndoLastBatch(library.connection(), context.Author());
+int RunUndo(Library& library, const Context& context, bool anyone) {
+  auto undone = UndoLastBatch(library.connection(), context.Author(), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
   if (!undone) return ReportError(undone.error());
   std::printf("undid '%s' by %s at %s (%zu row(s) restored)\n", undone->command.c_str(), undone->who.c_str(),
               undone->at.c_str(), undone->rows);
@@ -282,28 +290,9 @@ int RunLog(Library& library, const ClipArgs& args) {
   return kExitOk;
 }
 
-int RunEventAdd(Library& library, const Context& context, const ClipArgs& args) {
-  auto take = TakeId(args.take);
-  if (!take) return ReportError(take.error());
-  auto event = ClipStore(library, context.Author()).AddEvent(*take, args.frame, args.symbol, "manual");
-  if (!event) return ReportError(event.error());
-  std::printf("added event:%lld %s at take:%lld frame %u\n", static_cast<long long>(event->id), event->kind.c_str(),
-              static_cast<long long>(*take), event->frame);
-  return kExitOk;
-}
-
-// Registers `name` whose body needs the open database.
 CLI::App* AddCommand(CLI::App& parent, Context& context, const std::string& name, const std::string& help,
                      std::function<int(Library&)> body) {
-  auto* command = parent.add_subcommand(name, help);
-  command->callback([&context, body] {
-    context.run = [&context, body] {
-      auto library = context.OpenLibrary();
-      if (!library) return ReportError(library.error());
-      return body(*library);
-    };
-  });
-  return command;
+  return AddDatabaseCommand(parent, context, name, help, std::move(body));
 }
 
 void AddVersionOption(CLI::App* command, ClipArgs& args) {
@@ -367,8 +356,11 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
                              [args, &c](Library& l) { return RunConfirm(l, c, *args); });
   confirm->add_option("clips", args->clips, "clip:<id>…");
   confirm->add_option("--above", args->above, "Confirm proposed clips with confidence >= this")->check(CLI::Range(0.0, 1.0));
-  AddCommand(app, context, "undo", "Revert the last change to clips, events or relations",
-             [&c](Library& l) { return RunUndo(l, c); });
+  AddVersionOption(confirm, *args);
+  auto* undo = AddCommand(app, context, "undo",
+                          "Revert your latest change to clips, events or relations (--who, $MOGRA_USER, login name)",
+                          [args, &c](Library& l) { return RunUndo(l, c, args->anyone); });
+  undo->add_flag("--anyone", args->anyone, "Revert the latest change whoever made it");
   auto* query = AddCommand(app, context, "query", "List clips matching every filter given",
                            [args, &c](Library& l) { return RunQuery(l, c, *args); });
   query->add_option("--symbol", args->symbol, "Symbol");
@@ -387,13 +379,6 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
                          [args](Library& l) { return RunLog(l, *args); });
   log->add_option("--limit", args->limit, "How many entries")->capture_default_str();
   log->add_flag("--json", args->json, "Print JSON, with the rows before and after");
-  auto* event = app.add_subcommand("event", "Keyframe events");
-  event->require_subcommand(1);
-  auto* event_add = AddCommand(*event, context, "add", "Add an event (release, catch, impact, …) at a take frame",
-                               [args, &c](Library& l) { return RunEventAdd(l, c, *args); });
-  event_add->add_option("take", args->take, "take:<id>")->required();
-  event_add->add_option("frame", args->frame, "Take frame")->required();
-  event_add->add_option("kind", args->symbol, "Event kind")->required();
 }
 
 }  // namespace mogra::cli

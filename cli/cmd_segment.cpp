@@ -12,13 +12,14 @@
 #include "cli/output.h"
 #include "core/file_io.h"
 #include "db/clips.h"
+#include "db/label_tracks.h"
 
 namespace mogra::cli {
 namespace {
 
 struct SegmentArgs {
   std::vector<std::string> takes;
-  bool all = false, json = false, allow_overlaps = false;
+  bool all = false, json = false, allow_overlaps = false, replace = false, parents = false;
   std::string method = "contacts", file, reference = "facing", format, status;
   double min_seconds = 0.5, max_seconds = 4.0;
   RuleOptions rules;  // thresholds of the rule labels, overridable from the command line
@@ -94,15 +95,67 @@ Result<TakeSegmentation> SegmentTake(const Take& take, int64_t take_id, const Se
   return out;
 }
 
+const char* FormatTitle(LabelFormat format) {
+  switch (format) {
+    case LabelFormat::kCsv: return "CSV";
+    case LabelFormat::kJson: return "JSON rows";
+    case LabelFormat::kBabel: return "BABEL JSON";
+  }
+  return "?";
+}
+
+// "…, 5 earlier proposal(s) replaced, 2 kept (…)": what a run did to a take's clips.
+std::string Summary(const SegmentResult& r, const SegmentArgs& args) {
+  std::string text = std::to_string(r.added) + " clip(s) added";
+  if (r.updated) text += ", " + std::to_string(r.updated) + " updated";
+  if (r.unchanged) text += ", " + std::to_string(r.unchanged) + " already there";
+  text += ", " + std::to_string(r.removed_proposed) + " earlier proposal(s) replaced";
+  if (r.kept_proposed) {
+    text += ", " + std::to_string(r.kept_proposed) +
+            " kept where the new clips do not cover them (--replace removes them)";
+  }
+  text += ", " + std::to_string(r.kept_confirmed) + " confirmed clip(s) kept";
+  if (r.skipped_overlapping) {
+    text += " (" + std::to_string(r.skipped_overlapping) + " new clip(s) skipped: they overlap a confirmed clip)";
+  }
+  (void)args;
+  return text;
+}
+
+void Add(SegmentResult& total, const SegmentResult& r) {
+  total.added += r.added;
+  total.updated += r.updated;
+  total.unchanged += r.unchanged;
+  total.removed_proposed += r.removed_proposed;
+  total.kept_proposed += r.kept_proposed;
+  total.kept_confirmed += r.kept_confirmed;
+  total.skipped_overlapping += r.skipped_overlapping;
+}
+
+std::string CommandLine(const SegmentArgs& args) {
+  std::string line = "segment";
+  if (args.all) line += " --all";
+  for (const std::string& take : args.takes) line += " " + take;
+  line += " --method " + args.method;
+  if (!args.file.empty()) line += " --file " + args.file;
+  if (args.replace) line += " --replace";
+  return line;
+}
+
+SegmentMode Mode(const SegmentArgs& args) {
+  return args.replace ? SegmentMode::kReplace : SegmentMode::kKeepUncovered;
+}
+
 int RunMotionSegmenter(Library& library, const Context& context, const SegmentArgs& args) {
   auto takes = SelectTakes(library, args);
   if (!takes) return ReportError(takes.error());
-  ClipStore store(library, context.Author());
+  // Compute every take first, then write them all as one command (one batch: one undo reverts
+  // it), so the write lock is held for the writes only, not for the motion analysis.
   Progress progress("segmenting");
-  SegmentResult total;
-  size_t failed = 0, done = 0;
+  std::vector<std::pair<const TakeRecord*, TakeSegmentation>> done;
+  size_t failed = 0, seen = 0;
   for (const TakeRecord& record : *takes) {
-    progress.Update(++done, takes->size());
+    progress.Update(++seen, takes->size(), record.name);
     auto take = library.LoadTake(record.id);
     if (!take) return ReportError(take.error());
     auto segmentation = SegmentTake(*take, record.id, args);
@@ -113,22 +166,25 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
       ++failed;
       continue;
     }
-    const std::string command = "segment take:" + std::to_string(record.id) + " --method " + args.method;
-    auto events = store.ReplaceEvents(record.id, {"contact_left", "contact_right", "lift_left", "lift_right"},
-                                      segmentation->events, "contacts take:" + std::to_string(record.id));
-    if (!events) return ReportError(events.error());
-    auto result = store.ReplaceProposed(record.id, segmentation->clips, command);
-    if (!result) return ReportError(result.error());
-    total.added += result->added;
-    total.removed_proposed += result->removed_proposed;
-    total.kept_confirmed += result->kept_confirmed;
-    total.skipped_overlapping += result->skipped_overlapping;
+    done.emplace_back(&record, std::move(*segmentation));
   }
   progress.Finish();
-  std::printf("segmented %zu take(s) with %s: %zu clip(s) proposed, %zu earlier proposal(s) replaced, %zu confirmed "
-              "clip(s) kept (%zu new clip(s) skipped for overlapping them)%s\n",
-              takes->size() - failed, args.method.c_str(), total.added, total.removed_proposed, total.kept_confirmed,
-              total.skipped_overlapping, failed ? (", " + std::to_string(failed) + " take(s) failed").c_str() : "");
+  ClipStore store(library, context.Author());
+  const std::string command = CommandLine(args);
+  auto open = store.BeginCommand(command);
+  if (!open) return ReportError(open.error());
+  SegmentResult total;
+  for (const auto& [record, segmentation] : done) {
+    auto events = store.ReplaceEvents(record->id, {"contact_left", "contact_right", "lift_left", "lift_right"},
+                                      segmentation.events, command);
+    if (!events) return ReportError(events.error());
+    auto result = store.ReplaceProposed(record->id, segmentation.clips, command, Mode(args));
+    if (!result) return ReportError(result.error());
+    Add(total, *result);
+  }
+  if (Status committed = open->Commit(); !committed) return ReportError(committed.error());
+  std::printf("segmented %zu take(s) with %s: %s%s\n", done.size(), args.method.c_str(), Summary(total, args).c_str(),
+              failed ? (", " + std::to_string(failed) + " take(s) failed").c_str() : "");
   return failed ? kExitFailure : kExitOk;
 }
 
@@ -150,65 +206,79 @@ int RunLabelTrack(Library& library, const Context& context, const SegmentArgs& a
   const std::vector<TakeInfo> infos = TakeInfos(*takes);
   auto rows = ParseLabelTrack(*text, args.file, *format, infos, options);
   if (!rows) return ReportError(rows.error());  // nothing applied
-  std::map<int64_t, std::vector<NewClip>> per_take;
-  for (const LabelRow& row : *rows) {
-    NewClip clip;
-    clip.take_id = row.take_id;
-    clip.first = row.first;
-    clip.end = row.end;
-    clip.symbol = row.symbol;
-    clip.origin = "labels:" + args.file;
-    if (auto performer = row.extras.find("performer"); performer != row.extras.end()) clip.performer = performer->second;
-    per_take[row.take_id].push_back(std::move(clip));
-  }
   ClipStore store(library, context.Author());
-  size_t added = 0, skipped = 0;
-  for (const auto& [take_id, clips] : per_take) {
-    auto result = store.ReplaceProposed(take_id, clips, "segment take:" + std::to_string(take_id) + " --method labels");
-    if (!result) return ReportError(result.error());
-    added += result->added;
-    skipped += result->skipped_overlapping;
+  auto report = ApplyLabelRows(store, *rows, args.file, Mode(args), CommandLine(args));
+  if (!report) return ReportError(report.error());  // nothing applied
+  std::printf("applied %zu label row(s) from %s (%s) to %zu take(s): %s\n", rows->size(), args.file.c_str(),
+              FormatTitle(*format), report->takes, Summary(report->clips, args).c_str());
+  if (report->events_added || report->events_present || report->relations_added || report->relations_present ||
+      report->relations_skipped) {
+    std::printf("events: %zu added, %zu already there; relations: %zu added, %zu already there", report->events_added,
+                report->events_present, report->relations_added, report->relations_present);
+    if (report->relations_skipped) std::printf(", %zu skipped (a clip of theirs was skipped)", report->relations_skipped);
+    std::printf("\n");
   }
-  std::printf("applied %zu label row(s) from %s to %zu take(s) as proposed clips (%zu skipped: overlap a confirmed clip)\n",
-              added, args.file.c_str(), per_take.size(), skipped);
   return kExitOk;
 }
 
 int RunSegment(Library& library, const Context& context, const SegmentArgs& args) {
   if (args.method == "labels") {
-    if (args.file.empty()) return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: --method labels needs FILE"));
+    if (args.file.empty()) return ReportError(UsageError("--method labels needs --file FILE"));
     return RunLabelTrack(library, context, args);
   }
+  if (!args.file.empty()) return ReportError(UsageError("--file is for --method labels"));
   return RunMotionSegmenter(library, context, args);
+}
+
+// The format of a label track to write: --format, else the extension; the two must agree.
+Result<LabelFormat> ExportFormat(const SegmentArgs& args) {
+  const size_t dot = args.file.find_last_of("./");
+  std::string extension = dot == std::string::npos || args.file[dot] == '/' ? "" : args.file.substr(dot);
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::optional<LabelFormat> named = args.format.empty() ? std::nullopt : LabelFormatFromName(args.format);
+  if (named) {
+    const bool fits = extension == ".csv"    ? *named == LabelFormat::kCsv
+                      : extension == ".json" ? *named != LabelFormat::kCsv
+                                             : true;
+    if (!fits) {
+      return UsageError("--format " + args.format + " does not fit '" + args.file + "' (" + extension +
+                        "): name the file ." + (*named == LabelFormat::kCsv ? "csv" : "json") +
+                        ", or leave --format out");
+    }
+    return *named;
+  }
+  if (extension == ".csv") return LabelFormat::kCsv;
+  if (extension == ".json") return LabelFormat::kJson;
+  return UsageError("cannot tell the format of '" + args.file +
+                    "' from its name: end it in .csv or .json, or give --format csv|json|babel");
 }
 
 int RunLabelsExport(Library& library, const Context& context, const SegmentArgs& args) {
   auto takes = library.ListTakes();
   if (!takes) return ReportError(takes.error());
-  std::optional<LabelFormat> format = args.format.empty() ? std::nullopt : LabelFormatFromName(args.format);
-  if (!format) {
-    const std::string ext = args.file.size() > 4 ? args.file.substr(args.file.size() - 4) : "";
-    format = ext == ".csv" ? LabelFormat::kCsv : LabelFormat::kJson;
-  }
+  auto format = ExportFormat(args);
+  if (!format) return ReportError(format.error());
   ClipQuery query;
   if (!args.status.empty()) query.status = args.status;
-  auto clips = ClipStore(library, context.Author()).Find(query);
-  if (!clips) return ReportError(clips.error());
-  std::vector<LabelRow> rows;
-  for (const Clip& clip : *clips) {
-    LabelRow row;
-    row.take_id = clip.take_id;
-    row.first = clip.first;
-    row.end = clip.end;
-    row.symbol = clip.symbol;
-    if (clip.performer) row.extras["performer"] = *clip.performer;
-    rows.push_back(std::move(row));
-  }
-  auto text = WriteLabelTrack(rows, *format, TakeInfos(*takes));
+  ClipStore store(library, context.Author());
+  auto exported = ExportLabelRows(store, query);
+  if (!exported) return ReportError(exported.error());
+  auto text = WriteLabelTrack(exported->rows, *format, TakeInfos(*takes));
   if (!text) return ReportError(text.error());
-  if (Status written = WriteFileAtomically(args.file, *text); !written) return ReportError(written.error());
-  std::printf("wrote %zu label row(s) to %s (%s)\n", rows.size(), args.file.c_str(),
-              std::string(LabelFormatName(*format)).c_str());
+  if (Status written = WriteOutputFile(args.file, *text, args.parents); !written) return ReportError(written.error());
+  std::printf("wrote %zu label row(s) to %s as %s: status, confidence, performer, tags, origin, %zu event(s) and %zu "
+              "relation(s)\n",
+              exported->rows.size(), args.file.c_str(), FormatTitle(*format), exported->events_written,
+              exported->relations_written);
+  if (exported->events_outside_clips) {
+    std::printf("note: %zu event(s) lie outside every exported clip and are not in the track (a label track holds "
+                "clips)\n",
+                exported->events_outside_clips);
+  }
+  if (exported->relations_left_out) {
+    std::printf("note: %zu relation(s) to clips outside --status %s are not in the track\n",
+                exported->relations_left_out, args.status.c_str());
+  }
   return kExitOk;
 }
 
@@ -232,6 +302,9 @@ void RegisterSegmentCommands(CLI::App& app, Context& context) {
   segment->add_option("--min-seconds", args->min_seconds, "speed: shortest clip")->capture_default_str();
   segment->add_option("--max-seconds", args->max_seconds, "speed: longest clip")->capture_default_str();
   segment->add_flag("--allow-overlaps", args->allow_overlaps, "labels: rows of one take may overlap");
+  segment->add_flag("--replace", args->replace,
+                    "Remove every earlier proposal of the takes, even where the new clips leave frames uncovered "
+                    "(default: an earlier proposal goes only where the new clips cover all of it)");
   segment->add_option("--idle-speed", args->rules.idle_speed, "Rule labels: idle below this pelvis speed, m/s")
       ->capture_default_str();
   segment->add_option("--run-speed", args->rules.run_speed, "Rule labels: a run at this speed even without flight, m/s")
@@ -254,8 +327,12 @@ void RegisterSegmentCommands(CLI::App& app, Context& context) {
 
   auto* labels = app.add_subcommand("labels", "Label tracks");
   labels->require_subcommand(1);
-  auto* export_command = labels->add_subcommand("export", "Write clips as a label track (CSV, JSON rows or BABEL)");
+  auto* export_command = labels->add_subcommand(
+      "export",
+      "Write clips as a label track (CSV, JSON rows or BABEL) with their status, confidence, performer, tags, "
+      "origin, events and relations: `segment --method labels --file FILE` applies it back unchanged");
   export_command->add_option("file", args->file, "Output file (.csv or .json)")->required();
+  export_command->add_flag("--parents", args->parents, "Create the file's folder when it is missing");
   export_command->add_option("--format", args->format, "csv, json or babel (default: from the extension)")
       ->check(CLI::IsMember({"csv", "json", "babel"}));
   export_command->add_option("--status", args->status, "Only clips with this status")

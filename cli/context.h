@@ -14,13 +14,25 @@ struct Context {
   std::string db_option;  // --db; empty means $MOGRA_DB or ./motion.mogra
   std::function<int()> run;  // the chosen subcommand's body
 
-  std::string who_option;  // --who; empty means $MOGRA_USER, $USER, then "unknown"
+  std::string who_option;  // --who; empty means $MOGRA_USER, $USER, then the login name
 
   std::string DatabasePath() const;
   Result<Library> OpenLibrary() const;
   // The author recorded in the annotation log.
   std::string Author() const;
 };
+
+// A take or clip named on the command line: "take:12" or "12" (likewise "clip:12"). Every command
+// reads references through these, so each takes the same forms; anything else is a usage error
+// naming what was expected.
+Result<int64_t> TakeArg(const std::string& text);
+Result<int64_t> ClipArg(const std::string& text);
+// "usage: <message>": exit code 2.
+Error UsageError(const std::string& message);
+
+// Registers subcommand `name` of `parent` whose body needs the open database.
+CLI::App* AddDatabaseCommand(CLI::App& parent, Context& context, const std::string& name,
+                             const std::string& help, std::function<int(Library&)> body);
 
 // The grammar used when --grammar is not given: grammars/basketball.mg in the working directory
 // when it is there, else the one in the source tree mogra was built from.
@@ -31,13 +43,14 @@ void RegisterTakeCommands(CLI::App& app, Context& context);    // init, takes, i
 void RegisterImportCommand(CLI::App& app, Context& context);   // import
 void RegisterExportCommand(CLI::App& app, Context& context);   // export
 void RegisterCheckCommand(CLI::App& app, Context& context);    // check
-void RegisterClipCommands(CLI::App& app, Context& context);
+void RegisterClipCommands(CLI::App& app, Context& context);   // clip, label, confirm, undo, query, stats, log
+void RegisterEventCommands(CLI::App& app, Context& context);  // event add|list|edit|rm
 void RegisterSegmentCommands(CLI::App& app, Context& context);  // segment, labels export
-void RegisterRelateCommand(CLI::App& app, Context& context);    // relate    // clip, label, confirm, undo, query, stats, log, event
+void RegisterRelateCommand(CLI::App& app, Context& context);    // relate
 void RegisterGrammarCommands(CLI::App& app, Context& context);  // grammar check, validate, suggest
 void RegisterDiagramCommands(CLI::App& app, Context& context);  // diagram check
-void RegisterIndexCommands(CLI::App& app, Context& context);
-void RegisterSynthCommand(CLI::App& app, Context& context);  // synth    // index, transitions
+void RegisterIndexCommands(CLI::App& app, Context& context);    // index, transitions
+void RegisterSynthCommand(CLI::App& app, Context& context);     // synth
 void RegisterAnnotateCommand(CLI::App& app, Context& context);  // annotate (web app)
 
 }  // namespace mogra::cli

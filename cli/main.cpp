@@ -3,41 +3,96 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
 #include "cli/context.h"
 #include "cli/output.h"
+#include "cli/suggest.h"
+
 
 namespace mogra::cli {
+namespace {
 
-std::string Context::DatabasePath() const {
-  if (!db_option.empty()) return db_option;
-  if (const char* env = std::getenv("MOGRA_DB"); env && *env) return env;
-  return "motion.mogra";
-}
-
-std::string DefaultGrammarPath() {
-  const std::string local = "grammars/basketball.mg";
-  if (std::FILE* f = std::fopen(local.c_str(), "rb")) {
-    std::fclose(f);
-    return local;
+// --db and --who belong to the whole command line, as in git: `mogra takes --db x` and
+// `mogra --db x label clip:5 run --who a1` both work. Every subcommand gets them, bound to the same
+// settings, so its --help lists them too.
+void AddGlobalOptions(CLI::App& app, Context& context) {
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    command->add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)")
+        ->group("Global options");
+    command->add_option("--who", context.who_option,
+                        "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
+        ->group("Global options");
+    AddGlobalOptions(*command, context);
   }
-  return std::string(MOGRA_SOURCE_DIR) + "/" + local;
 }
 
-Result<Library> Context::OpenLibrary() const {
-  return Library::Open(DatabasePath());
-}
-
-std::string Context::Author() const {
-  if (!who_option.empty()) return who_option;
-  for (const char* name : {"MOGRA_USER", "USER"}) {
-    if (const char* env = std::getenv(name); env && *env) return env;
+std::vector<std::string> SubcommandNames(CLI::App& app) {
+  std::vector<std::string> names;
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    names.push_back(command->get_name());
+    for (const std::string& alias : command->get_aliases()) names.push_back(alias);
   }
-  return "unknown";
+  return names;
 }
 
+std::vector<std::string> OptionNames(CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : app.get_options()) {
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+  }
+  return names;
+}
+
+// The innermost subcommand that the parser entered: where an unexpected word was met.
+CLI::App* Innermost(CLI::App& app) {
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    if (command->parsed()) return Innermost(*command);
+  }
+  return &app;
+}
+
+// Bare `mogra`: every command, from what is registered (so nothing can be left out).
+int ListCommands(CLI::App& app) {
+  std::fprintf(stderr, "mogra: error: a command is required. The commands:\n");
+  size_t width = 0;
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    width = std::max(width, command->get_name().size());
+  }
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    std::fprintf(stderr, "  %-*s  %s\n", static_cast<int>(width), command->get_name().c_str(),
+                 command->get_description().c_str());
+  }
+  std::fprintf(stderr, "mogra COMMAND --help shows a command's options.\n");
+  return kExitUsage;
+}
+
+// "The following argument was not expected: tkaes" → which word, and what was probably meant.
+int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
+  CLI::App* where = Innermost(app);
+  const std::vector<std::string> extras = where->remaining(false);
+  const std::string word = extras.empty() ? std::string() : extras.front();
+  const bool option = word.rfind("-", 0) == 0;
+  const std::vector<std::string> known = option ? OptionNames(*where) : SubcommandNames(*where);
+  const std::string path = where == &app ? "mogra" : "mogra " + where->get_name();
+  if (auto guess = word.empty() ? std::nullopt : Nearest(word.substr(0, word.find('=')), known)) {
+    std::fprintf(stderr, "mogra: error: %s '%s' is not known to %s: did you mean %s? (%s --help)\n",
+                 option ? "option" : where->get_subcommands({}).empty() ? "argument" : "command", word.c_str(),
+                 path.c_str(), guess->c_str(), path.c_str());
+    return kExitUsage;
+  }
+  if (!word.empty() && !option && where == &app) {
+    std::fprintf(stderr, "mogra: error: unknown command '%s' (mogra with no arguments lists the commands)\n",
+                 word.c_str());
+    return kExitUsage;
+  }
+  std::fprintf(stderr, "mogra: error: %s (%s --help)\n", error.what(), path.c_str());
+  return kExitUsage;
+}
+
+}  // namespace
 }  // namespace mogra::cli
 
 int main(int argc, char** argv) {
@@ -52,15 +107,17 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "mogra 0.1.0");
   app.require_subcommand(0, 1);
   Context context;
-  app.add_option("--db", context.db_option,
-                 "Database directory (default: $MOGRA_DB or ./motion.mogra)");
+  app.add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)")
+      ->group("Global options");
   app.add_option("--who", context.who_option,
-                 "Author of edits, for the annotation log (default: $MOGRA_USER or $USER)");
+                 "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
+      ->group("Global options");
   RegisterTakeCommands(app, context);
   RegisterImportCommand(app, context);
   RegisterExportCommand(app, context);
   RegisterCheckCommand(app, context);
   RegisterClipCommands(app, context);
+  RegisterEventCommands(app, context);
   RegisterSegmentCommands(app, context);
   RegisterRelateCommand(app, context);
   RegisterIndexCommands(app, context);
@@ -68,6 +125,7 @@ int main(int argc, char** argv) {
   RegisterSynthCommand(app, context);
   RegisterDiagramCommands(app, context);
   RegisterAnnotateCommand(app, context);
+  AddGlobalOptions(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -76,17 +134,17 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ExtrasError& e) {
+    return ReportUnexpected(app, e);
+  } catch (const CLI::RequiredError& e) {
+    // `mogra clip shwo clip:1`: the missing subcommand is the word that was not understood.
+    if (!Innermost(app)->remaining(false).empty()) return ReportUnexpected(app, e);
+    app.exit(e);
+    return kExitUsage;
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitUsage;
   }
-  if (!context.run) {
-    std::fprintf(stderr,
-                 "mogra: error: a command is required: init, import, takes, info, export, check, "
-                 "segment, labels, clip, label, confirm, undo, query, stats, log, event, relate, "
-                 "index, transitions, "
-                 "grammar, validate, suggest, diagram, synth (mogra --help)\n");
-    return kExitUsage;
-  }
+  if (!context.run) return ListCommands(app);
   return context.run();
 }

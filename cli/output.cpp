@@ -3,7 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cstdio>
+
+#include "core/file_io.h"
 
 namespace mogra::cli {
 
@@ -56,14 +59,43 @@ int ReportError(const Error& error) {
   return error.code == ErrorCode::kInvalidInput && error.message.find("usage") == 0 ? kExitUsage : kExitFailure;
 }
 
+Status CheckOutputFile(const std::string& path, bool create_parents) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.empty()) return MakeError(ErrorCode::kInvalidInput, "usage: the output file name is empty");
+  if (path.back() == '/' || fs::is_directory(path, ec)) {
+    return MakeError(ErrorCode::kInvalidInput, "usage: '" + path +
+                                                   "' is a folder, not a file name: give the file to write, e.g. " +
+                                                   (fs::path(path) / "take.bvh").lexically_normal().string());
+  }
+  const fs::path parent = fs::path(path).parent_path();
+  if (parent.empty() || fs::is_directory(parent, ec)) return Status::Ok();
+  if (fs::exists(parent, ec)) {
+    return MakeError(ErrorCode::kIo, "cannot write '" + path + "': '" + parent.string() + "' is not a folder");
+  }
+  if (!create_parents) {
+    return MakeError(ErrorCode::kNotFound, "cannot write '" + path + "': the folder '" + parent.string() +
+                                               "' does not exist (create it, or pass --parents)");
+  }
+  if (!fs::create_directories(parent, ec) && ec) {
+    return MakeError(ErrorCode::kIo, "cannot create the folder '" + parent.string() + "': " + ec.message());
+  }
+  return Status::Ok();
+}
+
+Status WriteOutputFile(const std::string& path, std::string_view contents, bool create_parents) {
+  MOGRA_TRY(CheckOutputFile(path, create_parents));
+  return WriteFileAtomically(path, contents);
+}
+
 std::string FormatBytes(uint64_t bytes) {
   char buffer[32];
-  if (bytes < 1024) {
+  if (bytes < 1000) {
     std::snprintf(buffer, sizeof buffer, "%llu B", static_cast<unsigned long long>(bytes));
-  } else if (bytes < 1024 * 1024) {
-    std::snprintf(buffer, sizeof buffer, "%.1f KiB", bytes / 1024.0);
+  } else if (bytes < 1000 * 1000) {
+    std::snprintf(buffer, sizeof buffer, "%.1f kB", bytes / 1e3);
   } else {
-    std::snprintf(buffer, sizeof buffer, "%.1f MiB", bytes / (1024.0 * 1024.0));
+    std::snprintf(buffer, sizeof buffer, "%.1f MB", bytes / 1e6);
   }
   return buffer;
 }

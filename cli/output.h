@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/result.h"
@@ -46,6 +47,14 @@ class Progress {
 // Prints "mogra: error: <message>" to stderr and returns the exit code for it.
 int ReportError(const Error& error);
 
+// An output file named on the command line (-o, labels export FILE): refuses a folder (an
+// existing directory, or a name ending in '/') and a missing parent folder, unless
+// `create_parents` (--parents), which creates it. Messages say what to do instead.
+Status CheckOutputFile(const std::string& path, bool create_parents);
+// CheckOutputFile, then WriteFileAtomically.
+Status WriteOutputFile(const std::string& path, std::string_view contents, bool create_parents);
+
+// Sizes in MB (10^6 bytes) everywhere: what `ls -l --si`, file managers and the import summary show.
 std::string FormatBytes(uint64_t bytes);
 std::string FormatFixed(double value, int decimals);
 

@@ -9,8 +9,13 @@ add_library(mogra_db
   import.cpp
   check.cpp
   annotation_log.cpp
+  clip_edit.cpp
   clips.cpp
+  events.cpp
+  relations.cpp
+  relate.cpp
+  label_tracks.cpp
 )
 target_link_libraries(mogra_db
-  PUBLIC mogra_core mogra_importers
+  PUBLIC mogra_core mogra_importers mogra_annotate
   PRIVATE SQLite::SQLite3 OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::Deflate OpenSSL::Crypto nlohmann_json::nlohmann_json Threads::Threads)

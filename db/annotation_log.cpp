@@ -1,5 +1,7 @@
 #include "db/annotation_log.h"
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 namespace mogra {
@@ -16,8 +18,8 @@ const TableInfo& Info(Entity entity) {
                                  "performer", "tags", "origin", "row_version", "created_at", "updated_at"}};
   static const TableInfo kEvents{"events", {"id", "take_id", "frame", "kind", "origin", "row_version", "created_at"}};
   static const TableInfo kRelations{"relations",
-                                    {"id", "kind", "clip_a", "clip_b", "event_a", "event_b", "dt", "rel_x", "rel_z",
-                                     "rel_heading", "row_version", "created_at"}};
+                                    {"id", "kind", "clip_a", "clip_b", "event_a", "event_b", "frame_a", "frame_b", "dt",
+                                     "rel_x", "rel_z", "rel_heading", "row_version", "created_at"}};
   switch (entity) {
     case Entity::kClip: return kClips;
     case Entity::kEvent: return kEvents;
@@ -87,11 +89,14 @@ struct BatchRow {
   std::string command, who, at;
 };
 
-Result<std::optional<BatchRow>> LatestRevertibleBatch(sql::Connection& db) {
+Result<std::optional<BatchRow>> LatestRevertibleBatch(sql::Connection& db, const std::string& who,
+                                                      UndoScope scope) {
   auto query = db.Prepare(
       "SELECT b.id, b.command, b.who, b.at FROM annotation_batches b WHERE b.reverts IS NULL AND NOT EXISTS "
-      "(SELECT 1 FROM annotation_batches u WHERE u.reverts = b.id) ORDER BY b.id DESC LIMIT 1");
+      "(SELECT 1 FROM annotation_batches u WHERE u.reverts = b.id) AND (?1 OR b.who = ?2) ORDER BY b.id DESC "
+      "LIMIT 1");
   if (!query) return query.error();
+  query->Bind(1, static_cast<int64_t>(scope == UndoScope::kAnyone)).Bind(2, who);
   auto row = query->Step();
   if (!row) return row.error();
   if (!*row) return std::optional<BatchRow>();
@@ -120,17 +125,74 @@ Result<std::vector<Change>> ChangesOf(sql::Connection& db, int64_t batch) {
   }
 }
 
+// Equal rows. Rows logged before a migration added a column lack it: a missing member reads as
+// null, as the column does for rows that existed then.
+bool SameRow(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  const auto x = nlohmann::json::parse(a, nullptr, false), y = nlohmann::json::parse(b, nullptr, false);
+  if (!x.is_object() || !y.is_object()) return false;
+  for (const auto* one : {&x, &y}) {
+    const auto& other = one == &x ? y : x;
+    for (const auto& [key, value] : one->items()) {
+      if (other.value(key, nlohmann::json()) != value) return false;
+    }
+  }
+  return true;
+}
+
+// "by bob ('label clip:5 run', 2026-01-02T10:00:00.000Z)": the last logged change of a row after
+// batch `since`, or "outside the annotation log" when none was logged.
+Result<std::string> ChangedBy(sql::Connection& db, const std::string& entity, int64_t id, int64_t since) {
+  auto query = db.Prepare(
+      "SELECT b.who, b.command, b.at FROM annotation_log l JOIN annotation_batches b ON b.id = l.batch "
+      "WHERE l.entity = ? AND l.entity_id = ? AND l.batch > ? ORDER BY l.id DESC LIMIT 1");
+  if (!query) return query.error();
+  query->Bind(1, entity).Bind(2, id).Bind(3, since);
+  auto row = query->Step();
+  if (!row) return row.error();
+  if (!*row) return std::string("outside the annotation log");
+  return "by " + query->Text(0) + " ('" + query->Text(1) + "', " + query->Text(2) + ")";
+}
+
 // The row must still be exactly as the batch left it.
-Status CheckUnchanged(EditBatch& batch, const Change& change) {
+Status CheckUnchanged(EditBatch& batch, sql::Connection& db, int64_t undone, const Change& change) {
   auto now = batch.Snapshot(change.entity, change.id);
   const std::string subject = std::string(EntityName(change.entity)) + ":" + std::to_string(change.id);
-  if (!change.new_value) {
-    if (now) return MakeError(ErrorCode::kConflict, subject + " was re-created since; undo refused");
-    return Status::Ok();
-  }
-  if (!now) return MakeError(ErrorCode::kConflict, subject + " was deleted since; undo refused");
-  if (*now != *change.new_value) {
-    return MakeError(ErrorCode::kConflict, subject + " was changed since; undo refused (nothing was reverted)");
+  const bool gone = !now.ok(), expected_gone = !change.new_value;
+  if (gone == expected_gone && (gone || SameRow(*now, *change.new_value))) return Status::Ok();
+  auto by = ChangedBy(db, EntityName(change.entity), change.id, undone);
+  if (!by) return by.error();
+  const char* what = expected_gone ? "was re-created" : gone ? "was deleted" : "was changed";
+  return MakeError(ErrorCode::kConflict,
+                   subject + " " + what + " since, " + *by + "; undo refused (nothing was reverted)");
+}
+
+// A relation can come back only while both its clips and its events are there (or come back with
+// it: rows the batch deleted are restored first, as the log holds them in order).
+Status CheckRestorable(sql::Connection& db, int64_t undone, const std::vector<Change>& changes,
+                       const Change& change) {
+  if (change.entity != Entity::kRelation || !change.old_value) return Status::Ok();
+  const auto row = nlohmann::json::parse(*change.old_value, nullptr, false);
+  if (!row.is_object()) return Status::Ok();
+  for (const auto& [column, entity] : {std::pair{"clip_a", "clip"}, std::pair{"clip_b", "clip"},
+                                       std::pair{"event_a", "event"}, std::pair{"event_b", "event"}}) {
+    if (!row.contains(column) || !row[column].is_number_integer()) continue;
+    const int64_t id = row[column].get<int64_t>();
+    const Entity kind = entity[0] == 'c' ? Entity::kClip : Entity::kEvent;
+    const bool restored = std::any_of(changes.begin(), changes.end(), [&](const Change& c) {
+      return c.entity == kind && c.id == id && c.action == "delete";
+    });
+    if (restored) continue;
+    auto exists = db.Prepare(std::string("SELECT 1 FROM ") + entity + "s WHERE id = ?");
+    if (!exists) return exists.error();
+    auto found = exists->Bind(1, id).Step();
+    if (!found) return found.error();
+    if (*found) continue;
+    auto by = ChangedBy(db, entity, id, undone);
+    if (!by) return by.error();
+    return MakeError(ErrorCode::kConflict, "relation:" + std::to_string(change.id) + " cannot come back: " +
+                                               entity + ":" + std::to_string(id) + " was removed since, " + *by +
+                                               "; undo refused (nothing was reverted)");
   }
   return Status::Ok();
 }
@@ -189,7 +251,9 @@ Status EditBatch::Append(Entity entity, int64_t row_id, const char* action, cons
       "INSERT INTO annotation_log (batch, entity, entity_id, action, old_value, new_value) VALUES (?, ?, ?, ?, ?, ?)");
   if (!insert) return insert.error();
   insert->Bind(1, id_).Bind(2, EntityName(entity)).Bind(3, row_id).Bind(4, action).Bind(5, before).Bind(6, after);
-  return insert->Run();
+  MOGRA_TRY(insert->Run());
+  ++entries_;
+  return Status::Ok();
 }
 
 Status EditBatch::LogInsert(Entity entity, int64_t row_id) {
@@ -231,20 +295,25 @@ Status LoggedDelete(EditBatch& batch, sql::Connection& db, Entity entity, int64_
   return batch.LogDelete(entity, row_id, *before);
 }
 
-Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who) {
+Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who, UndoScope scope) {
   auto transaction = sql::Transaction::Begin(db);
   if (!transaction) return transaction.error();
-  auto target = LatestRevertibleBatch(db);
+  auto target = LatestRevertibleBatch(db, who, scope);
   if (!target) return target.error();
-  if (!*target) return MakeError(ErrorCode::kNotFound, "nothing to undo");
-  auto changes = ChangesOf(db, (*target)->id);
+  if (!*target) {
+    if (scope == UndoScope::kAnyone) return MakeError(ErrorCode::kNotFound, "nothing to undo");
+    return MakeError(ErrorCode::kNotFound, "nothing of " + who + "'s to undo (--anyone undoes the latest change by anyone)");
+  }
+  const int64_t undone = (*target)->id;
+  auto changes = ChangesOf(db, undone);
   if (!changes) return changes.error();
-  auto batch = EditBatch::Begin(db, who, "undo " + (*target)->command, (*target)->id);
+  auto batch = EditBatch::Begin(db, who, "undo " + (*target)->command, undone);
   if (!batch) return batch.error();
-  for (const Change& change : *changes) MOGRA_TRY(CheckUnchanged(*batch, change));
+  for (const Change& change : *changes) MOGRA_TRY(CheckUnchanged(*batch, db, undone, change));
+  for (const Change& change : *changes) MOGRA_TRY(CheckRestorable(db, undone, *changes, change));
   for (const Change& change : *changes) MOGRA_TRY(Revert(*batch, db, change));
   MOGRA_TRY(transaction->Commit());
-  return UndoReport{(*target)->id, (*target)->command, (*target)->who, (*target)->at, changes->size()};
+  return UndoReport{undone, (*target)->command, (*target)->who, (*target)->at, changes->size()};
 }
 
 Result<std::vector<LogEntry>> ReadAnnotationLog(sql::Connection& db, size_t limit) {

@@ -26,6 +26,10 @@ class EditBatch {
   static Result<EditBatch> Begin(sql::Connection& db, const std::string& who, const std::string& command,
                                  std::optional<int64_t> reverts = std::nullopt);
   int64_t id() const { return id_; }
+  // Rows logged so far. A batch with none is not committed (a command that changed nothing).
+  size_t entries() const { return entries_; }
+  // After a rolled-back step: the entries it logged are gone.
+  void ForgetEntriesAfter(size_t entries) { entries_ = entries; }
 
   // The row as JSON, or kNotFound.
   Result<std::string> Snapshot(Entity entity, int64_t row_id);
@@ -39,6 +43,7 @@ class EditBatch {
                 const std::optional<std::string>& after);
   sql::Connection* db_;
   int64_t id_;
+  size_t entries_ = 0;
 };
 
 // Deletes a row with its log entry (the snapshot is taken first).
@@ -52,9 +57,16 @@ struct UndoReport {
   size_t rows = 0;         // rows restored
 };
 
-// Reverts the latest batch that has not been reverted. kNotFound when there is nothing to undo;
-// kConflict when a row it touched has changed since (nothing is reverted then).
-Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who);
+// Whose change an undo reverts: the author's own latest by default (several people label one
+// database: Ctrl+Z in the annotator must not revert a colleague's CLI edit), or whoever's is latest.
+enum class UndoScope { kOwn, kAnyone };
+
+// Reverts `who`'s latest batch that has not been reverted (kAnyone: anyone's), as a new batch by
+// `who`. Undo batches themselves are not undone. kNotFound when there is nothing to undo;
+// kConflict when a row it touched has changed since, naming who changed it and with which
+// command (nothing is reverted then).
+Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who,
+                                 UndoScope scope = UndoScope::kOwn);
 
 struct LogEntry {
   int64_t batch = 0;

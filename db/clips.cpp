@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "db/annotation_log.h"
+#include "db/clip_edit.h"
 
 namespace mogra {
 namespace {
@@ -13,7 +14,8 @@ namespace {
 constexpr const char* kClipColumns =
     "c.id, c.take_id, c.first_frame, c.end_frame, c.symbol, c.status, c.confidence, c.performer, "
     "c.tags, "
-    "c.origin, c.row_version, c.created_at, c.updated_at";
+    "c.origin, c.row_version, c.created_at, c.updated_at, "
+    "(SELECT t.performer FROM takes t WHERE t.id = c.take_id)";
 
 std::string Ref(int64_t id) {
   return "clip:" + std::to_string(id);
@@ -39,6 +41,7 @@ Clip ReadClip(const sql::Statement& row) {
   clip.row_version = row.Int(10);
   clip.created_at = row.Text(11);
   clip.updated_at = row.Text(12);
+  clip.take_performer = row.OptionalText(13);
   return clip;
 }
 
@@ -52,27 +55,8 @@ Result<std::vector<Clip>> ReadClips(sql::Statement& query) {
   }
 }
 
-Status ValidateSymbol(const std::string& symbol) {
-  if (symbol.empty() || symbol.find_first_of(" \t\r\n") != std::string::npos) {
-    return MakeError(ErrorCode::kInvalidInput, "a symbol is one word, found '" + symbol + "'");
-  }
-  return Status::Ok();
-}
-
-Status ValidateRange(Library& library, int64_t take_id, uint32_t first, uint32_t end) {
-  auto take = library.GetTake(take_id);
-  if (!take) return take.error();
-  if (first >= end || end > take->frames) {
-    return MakeError(ErrorCode::kInvalidInput,
-                     "frames [" + std::to_string(first) + ", " + std::to_string(end) +
-                         ") are not a range inside take:" + std::to_string(take_id) + "'s " +
-                         std::to_string(take->frames) + " frames");
-  }
-  return Status::Ok();
-}
-
 Status ValidateNew(Library& library, const NewClip& clip) {
-  MOGRA_TRY(ValidateSymbol(clip.symbol));
+  MOGRA_TRY(ValidateWord(clip.symbol, "a symbol"));
   if (clip.status != kProposed && clip.status != kConfirmed) {
     return MakeError(ErrorCode::kInvalidInput,
                      "status is proposed or confirmed, found '" + clip.status + "'");
@@ -82,90 +66,6 @@ Status ValidateNew(Library& library, const NewClip& clip) {
   }
   return ValidateRange(library, clip.take_id, clip.first, clip.end);
 }
-
-Result<int64_t> InsertClip(sql::Connection& db, const NewClip& clip) {
-  auto insert = db.Prepare(
-      "INSERT INTO clips (take_id, first_frame, end_frame, symbol, status, confidence, performer, "
-      "tags, origin) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  if (!insert) return insert.error();
-  insert->Bind(1, clip.take_id)
-      .Bind(2, static_cast<int64_t>(clip.first))
-      .Bind(3, static_cast<int64_t>(clip.end));
-  insert->Bind(4, clip.symbol).Bind(5, clip.status);
-  if (clip.confidence) {
-    insert->Bind(6, *clip.confidence);
-  } else {
-    insert->BindNull(6);
-  }
-  insert->Bind(7, clip.performer).Bind(8, nlohmann::json(clip.tags).dump()).Bind(9, clip.origin);
-  MOGRA_TRY(insert->Run());
-  return db.LastInsertId();
-}
-
-// One edit: a transaction, a log batch, and the clip as it is now (checked against the version).
-class ClipEdit {
- public:
-  static Result<ClipEdit> Begin(ClipStore& store, Library& library, const std::string& who,
-                                const std::string& command) {
-    auto transaction = sql::Transaction::Begin(library.connection());
-    if (!transaction) return transaction.error();
-    auto batch = EditBatch::Begin(library.connection(), who, command);
-    if (!batch) return batch.error();
-    return ClipEdit(store, library, std::move(*transaction), std::move(*batch));
-  }
-
-  Result<Clip> Current(int64_t clip_id, std::optional<int64_t> expected_version) {
-    auto clip = store_.Get(clip_id);
-    if (!clip) return clip.error();
-    if (expected_version && *expected_version != clip->row_version) {
-      return MakeError(ErrorCode::kConflict,
-                       Ref(clip_id) + " was changed by someone else (it is at version " +
-                           std::to_string(clip->row_version) + ", you edited version " +
-                           std::to_string(*expected_version) + "): reload it and retry");
-    }
-    return clip;
-  }
-
-  // UPDATE clips SET <assignments>, row_version + 1 WHERE id; binds from `bind`.
-  template <class BindFn>
-  Status Update(int64_t clip_id, const std::string& assignments, BindFn bind) {
-    auto before = batch_.Snapshot(Entity::kClip, clip_id);
-    if (!before) return before.error();
-    auto update =
-        library_.connection().Prepare("UPDATE clips SET " + assignments +
-                                      ", row_version = row_version + 1, updated_at = "
-                                      "strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?1");
-    if (!update) return update.error();
-    update->Bind(1, clip_id);
-    bind(*update);
-    MOGRA_TRY(update->Run());
-    return batch_.LogUpdate(Entity::kClip, clip_id, *before);
-  }
-
-  Result<int64_t> Insert(const NewClip& clip) {
-    auto id = InsertClip(library_.connection(), clip);
-    if (!id) return id.error();
-    MOGRA_TRY(batch_.LogInsert(Entity::kClip, *id));
-    return id;
-  }
-  Status Delete(Entity entity, int64_t id) {
-    return LoggedDelete(batch_, library_.connection(), entity, id);
-  }
-  EditBatch& batch() { return batch_; }
-  Status Commit() { return transaction_.Commit(); }
-
- private:
-  ClipEdit(ClipStore& store, Library& library, sql::Transaction transaction, EditBatch batch)
-      : store_(store),
-        library_(library),
-        transaction_(std::move(transaction)),
-        batch_(std::move(batch)) {}
-  ClipStore& store_;
-  Library& library_;
-  sql::Transaction transaction_;
-  EditBatch batch_;
-};
 
 NewClip CopyLabels(const Clip& clip, uint32_t first, uint32_t end) {
   NewClip copy;
@@ -208,7 +108,9 @@ Result<std::vector<Clip>> ClipStore::Find(const ClipQuery& q) {
   std::string sql = std::string("SELECT ") + kClipColumns + " FROM clips c WHERE 1";
   if (q.symbol) sql += " AND c.symbol = :symbol";
   if (q.status) sql += " AND c.status = :status";
-  if (q.performer) sql += " AND c.performer = :performer";
+  if (q.performer) {
+    sql += " AND COALESCE(c.performer, (SELECT t.performer FROM takes t WHERE t.id = c.take_id)) = :performer";
+  }
   if (q.take_id) sql += " AND c.take_id = :take";
   if (q.min_frames) sql += " AND c.end_frame - c.first_frame >= :min";
   if (q.max_frames) sql += " AND c.end_frame - c.first_frame <= :max";
@@ -236,9 +138,24 @@ Result<std::vector<Clip>> ClipStore::Find(const ClipQuery& q) {
   return ReadClips(*query);
 }
 
+Result<std::vector<ClipStore::SymbolUse>> ClipStore::Symbols() {
+  auto query = library_.connection().Prepare(
+      "SELECT symbol, count(*), sum(status = 'confirmed') FROM clips GROUP BY symbol ORDER BY symbol");
+  if (!query) return query.error();
+  std::vector<SymbolUse> symbols;
+  for (;;) {
+    auto row = query->Step();
+    if (!row) return row.error();
+    if (!*row) return symbols;
+    symbols.push_back({query->Text(0), static_cast<size_t>(query->Int(1)), static_cast<size_t>(query->Int(2))});
+  }
+}
+
 Result<Clip> ClipStore::Add(const NewClip& clip) {
   MOGRA_TRY(ValidateNew(library_, clip));
-  auto edit = ClipEdit::Begin(*this, library_, who_, "clip add");
+  auto edit = ClipEdit::Begin(*this, "clip add take:" + std::to_string(clip.take_id) + " " +
+                                         std::to_string(clip.first) + " " + std::to_string(clip.end) + " " +
+                                         clip.symbol);
   if (!edit) return edit.error();
   auto id = edit->Insert(clip);
   if (!id) return id.error();
@@ -248,42 +165,44 @@ Result<Clip> ClipStore::Add(const NewClip& clip) {
 
 Result<Clip> ClipStore::Label(int64_t clip_id, const std::string& symbol, bool confirm,
                               std::optional<int64_t> expected_version) {
-  MOGRA_TRY(ValidateSymbol(symbol));
-  auto edit = ClipEdit::Begin(*this, library_, who_, "label " + Ref(clip_id) + " " + symbol);
+  MOGRA_TRY(ValidateWord(symbol, "a symbol"));
+  auto edit = ClipEdit::Begin(*this, "label " + Ref(clip_id) + " " + symbol + (confirm ? " --confirm" : ""));
   if (!edit) return edit.error();
   auto clip = edit->Current(clip_id, expected_version);
   if (!clip) return clip.error();
   const std::string status = confirm ? kConfirmed : clip->status;
+  if (clip->symbol == symbol && clip->status == status && !clip->confidence) return clip;  // nothing to change
   MOGRA_TRY(edit->Update(clip_id, "symbol = ?2, status = ?3, confidence = NULL",
                          [&](sql::Statement& s) { s.Bind(2, symbol).Bind(3, status); }));
   MOGRA_TRY(edit->Commit());
   return Get(clip_id);
 }
 
-Result<std::vector<Clip>> ClipStore::Confirm(const std::vector<int64_t>& clip_ids) {
-  auto edit = ClipEdit::Begin(*this, library_, who_,
-                              "confirm " + std::to_string(clip_ids.size()) + " clip(s)");
+Result<ConfirmResult> ClipStore::Confirm(const std::vector<ClipAtVersion>& clips) {
+  auto edit = ClipEdit::Begin(*this, clips.size() == 1 ? "confirm " + Ref(clips[0].id)
+                                                       : "confirm " + std::to_string(clips.size()) + " clips");
   if (!edit) return edit.error();
-  for (int64_t id : clip_ids) {
-    auto clip = edit->Current(id, std::nullopt);
+  ConfirmResult result;
+  for (const ClipAtVersion& wanted : clips) {
+    auto clip = edit->Current(wanted.id, wanted.version);
     if (!clip) return clip.error();
     if (clip->status == kConfirmed) continue;
-    MOGRA_TRY(edit->Update(id, "status = 'confirmed'", [](sql::Statement&) {}));
+    MOGRA_TRY(edit->Update(wanted.id, "status = 'confirmed'", [](sql::Statement&) {}));
+    ++result.newly_confirmed;
   }
   MOGRA_TRY(edit->Commit());
-  std::vector<Clip> clips;
-  for (int64_t id : clip_ids) {
-    auto clip = Get(id);
+  for (const ClipAtVersion& wanted : clips) {
+    auto clip = Get(wanted.id);
     if (!clip) return clip.error();
-    clips.push_back(std::move(*clip));
+    result.clips.push_back(std::move(*clip));
   }
-  return clips;
+  return result;
 }
 
 Result<size_t> ClipStore::ApplyProposals(const std::vector<Proposal>& proposals,
                                          const std::string& command) {
-  for (const Proposal& p : proposals) MOGRA_TRY(ValidateSymbol(p.symbol));
-  auto edit = ClipEdit::Begin(*this, library_, who_, command);
+  for (const Proposal& p : proposals) MOGRA_TRY(ValidateWord(p.symbol, "a symbol"));
+  auto edit = ClipEdit::Begin(*this, command);
   if (!edit) return edit.error();
   size_t changed = 0;
   for (const Proposal& p : proposals) {
@@ -302,26 +221,25 @@ Result<size_t> ClipStore::ApplyProposals(const std::vector<Proposal>& proposals,
   return changed;
 }
 
-Result<std::vector<Clip>> ClipStore::ConfirmAbove(double confidence) {
+Result<ConfirmResult> ClipStore::ConfirmAbove(double confidence) {
   auto query = library_.connection().Prepare(
       "SELECT id FROM clips WHERE status = 'proposed' AND confidence IS NOT NULL AND confidence >= "
       "? ORDER BY id");
   if (!query) return query.error();
   query->Bind(1, confidence);
-  std::vector<int64_t> ids;
+  std::vector<ClipAtVersion> ids;
   for (;;) {
     auto row = query->Step();
     if (!row) return row.error();
     if (!*row) break;
-    ids.push_back(query->Int(0));
+    ids.push_back({query->Int(0), std::nullopt});
   }
   return Confirm(ids);
 }
 
 Result<std::pair<Clip, Clip>> ClipStore::Split(int64_t clip_id, uint32_t frame,
                                                std::optional<int64_t> expected_version) {
-  auto edit = ClipEdit::Begin(*this, library_, who_,
-                              "clip split " + Ref(clip_id) + " " + std::to_string(frame));
+  auto edit = ClipEdit::Begin(*this, "clip split " + Ref(clip_id) + " " + std::to_string(frame));
   if (!edit) return edit.error();
   auto clip = edit->Current(clip_id, expected_version);
   if (!clip) return clip.error();
@@ -344,8 +262,7 @@ Result<std::pair<Clip, Clip>> ClipStore::Split(int64_t clip_id, uint32_t frame,
 }
 
 Result<Clip> ClipStore::Merge(int64_t clip_a, int64_t clip_b) {
-  auto edit =
-      ClipEdit::Begin(*this, library_, who_, "clip merge " + Ref(clip_a) + " " + Ref(clip_b));
+  auto edit = ClipEdit::Begin(*this, "clip merge " + Ref(clip_a) + " " + Ref(clip_b));
   if (!edit) return edit.error();
   auto a = edit->Current(clip_a, std::nullopt);
   auto b = edit->Current(clip_b, std::nullopt);
@@ -372,12 +289,12 @@ Result<Clip> ClipStore::Merge(int64_t clip_a, int64_t clip_b) {
 Result<Clip> ClipStore::Trim(int64_t clip_id, uint32_t first, uint32_t end,
                              std::optional<int64_t> expected_version) {
   auto edit = ClipEdit::Begin(
-      *this, library_, who_,
-      "clip trim " + Ref(clip_id) + " " + std::to_string(first) + " " + std::to_string(end));
+      *this, "clip trim " + Ref(clip_id) + " " + std::to_string(first) + " " + std::to_string(end));
   if (!edit) return edit.error();
   auto clip = edit->Current(clip_id, expected_version);
   if (!clip) return clip.error();
   MOGRA_TRY(ValidateRange(library_, clip->take_id, first, end));
+  if (clip->first == first && clip->end == end) return clip;  // nothing to change
   MOGRA_TRY(edit->Update(clip_id, "first_frame = ?2, end_frame = ?3", [&](sql::Statement& s) {
     s.Bind(2, static_cast<int64_t>(first)).Bind(3, static_cast<int64_t>(end));
   }));
@@ -386,7 +303,7 @@ Result<Clip> ClipStore::Trim(int64_t clip_id, uint32_t first, uint32_t end,
 }
 
 Status ClipStore::Remove(int64_t clip_id, std::optional<int64_t> expected_version) {
-  auto edit = ClipEdit::Begin(*this, library_, who_, "clip rm " + Ref(clip_id));
+  auto edit = ClipEdit::Begin(*this, "clip rm " + Ref(clip_id));
   if (!edit) return edit.error();
   auto clip = edit->Current(clip_id, expected_version);
   if (!clip) return clip.error();
@@ -394,10 +311,37 @@ Status ClipStore::Remove(int64_t clip_id, std::optional<int64_t> expected_versio
   return edit->Commit();
 }
 
+namespace {
+
+// Whether [first, end) lies inside the union of `ranges` (sorted by first).
+bool Covered(uint32_t first, uint32_t end, const std::vector<std::pair<uint32_t, uint32_t>>& ranges) {
+  uint32_t reached = first;
+  for (const auto& [a, b] : ranges) {
+    if (a > reached) break;
+    reached = std::max(reached, b);
+    if (reached >= end) return true;
+  }
+  return reached >= end;
+}
+
+// What a restated clip may change. Not the origin: who first made a clip stays on it.
+bool SameFields(const Clip& clip, const NewClip& row) {
+  return clip.status == row.status && clip.confidence == row.confidence && clip.performer == row.performer &&
+         clip.tags == row.tags;
+}
+
+}  // namespace
+
 Result<SegmentResult> ClipStore::ReplaceProposed(int64_t take_id, const std::vector<NewClip>& clips,
-                                                 const std::string& command) {
-  for (const NewClip& clip : clips) MOGRA_TRY(ValidateNew(library_, clip));
-  auto edit = ClipEdit::Begin(*this, library_, who_, command);
+                                                 const std::string& command, SegmentMode mode) {
+  for (const NewClip& clip : clips) {
+    MOGRA_TRY(ValidateNew(library_, clip));
+    if (clip.take_id != take_id) {
+      return MakeError(ErrorCode::kInvalidInput, "a clip of take:" + std::to_string(clip.take_id) +
+                                                     " among the clips for take:" + std::to_string(take_id));
+    }
+  }
+  auto edit = ClipEdit::Begin(*this, command);
   if (!edit) return edit.error();
   ClipQuery query;
   query.take_id = take_id;
@@ -406,15 +350,32 @@ Result<SegmentResult> ClipStore::ReplaceProposed(int64_t take_id, const std::vec
   SegmentResult result;
   std::vector<const Clip*> confirmed;
   for (const Clip& clip : *existing) {
-    if (clip.status == kConfirmed) {
-      confirmed.push_back(&clip);
-      continue;
-    }
-    MOGRA_TRY(edit->Delete(Entity::kClip, clip.id));
-    ++result.removed_proposed;
+    if (clip.status == kConfirmed) confirmed.push_back(&clip);
   }
   result.kept_confirmed = confirmed.size();
+  std::vector<bool> matched(existing->size(), false);  // an earlier clip that a new one restates
+  std::vector<const NewClip*> to_add;
+  std::vector<std::pair<uint32_t, uint32_t>> covered;  // frames the new clips now hold
   for (const NewClip& clip : clips) {
+    auto same = std::find_if(existing->begin(), existing->end(), [&](const Clip& c) {
+      return c.first == clip.first && c.end == clip.end && c.symbol == clip.symbol;
+    });
+    if (same != existing->end()) {
+      matched[static_cast<size_t>(same - existing->begin())] = true;
+      covered.emplace_back(clip.first, clip.end);
+      if (same->status == kConfirmed || SameFields(*same, clip)) {
+        ++result.unchanged;
+        continue;
+      }
+      MOGRA_TRY(edit->Update(same->id, "status = ?2, confidence = ?3, performer = ?4, tags = ?5",
+                             [&](sql::Statement& s) {
+                               s.Bind(2, clip.status);
+                               clip.confidence ? (void)s.Bind(3, *clip.confidence) : (void)s.BindNull(3);
+                               s.Bind(4, clip.performer).Bind(5, nlohmann::json(clip.tags).dump());
+                             }));
+      ++result.updated;
+      continue;
+    }
     const bool overlaps = std::any_of(confirmed.begin(), confirmed.end(), [&](const Clip* c) {
       return clip.first < c->end && c->first < clip.end;
     });
@@ -422,153 +383,27 @@ Result<SegmentResult> ClipStore::ReplaceProposed(int64_t take_id, const std::vec
       ++result.skipped_overlapping;
       continue;
     }
-    auto id = edit->Insert(clip);
+    to_add.push_back(&clip);
+    covered.emplace_back(clip.first, clip.end);
+  }
+  std::sort(covered.begin(), covered.end());
+  for (size_t i = 0; i < existing->size(); ++i) {
+    const Clip& clip = (*existing)[i];
+    if (clip.status == kConfirmed || matched[i]) continue;
+    if (mode == SegmentMode::kKeepUncovered && !Covered(clip.first, clip.end, covered)) {
+      ++result.kept_proposed;
+      continue;
+    }
+    MOGRA_TRY(edit->Delete(Entity::kClip, clip.id));
+    ++result.removed_proposed;
+  }
+  for (const NewClip* clip : to_add) {
+    auto id = edit->Insert(*clip);
     if (!id) return id.error();
     ++result.added;
   }
   MOGRA_TRY(edit->Commit());
   return result;
-}
-
-Result<Event> ClipStore::AddEvent(int64_t take_id, uint32_t frame, const std::string& kind,
-                                  const std::optional<std::string>& origin) {
-  MOGRA_TRY(ValidateSymbol(kind));
-  MOGRA_TRY(ValidateRange(library_, take_id, frame, frame + 1));
-  auto edit = ClipEdit::Begin(*this, library_, who_, "event add " + kind);
-  if (!edit) return edit.error();
-  auto insert = library_.connection().Prepare(
-      "INSERT INTO events (take_id, frame, kind, origin) VALUES (?, ?, ?, ?)");
-  if (!insert) return insert.error();
-  MOGRA_TRY(insert->Bind(1, take_id)
-                .Bind(2, static_cast<int64_t>(frame))
-                .Bind(3, kind)
-                .Bind(4, origin)
-                .Run());
-  const int64_t id = library_.connection().LastInsertId();
-  MOGRA_TRY(edit->batch().LogInsert(Entity::kEvent, id));
-  MOGRA_TRY(edit->Commit());
-  return Event{id, take_id, frame, kind, origin};
-}
-
-Result<size_t> ClipStore::ReplaceEvents(int64_t take_id, const std::vector<std::string>& kinds,
-                                        const std::vector<Event>& events,
-                                        const std::string& command) {
-  auto edit = ClipEdit::Begin(*this, library_, who_, command);
-  if (!edit) return edit.error();
-  auto old = EventsOf(take_id);
-  if (!old) return old.error();
-  for (const Event& event : *old) {
-    if (std::find(kinds.begin(), kinds.end(), event.kind) != kinds.end()) {
-      MOGRA_TRY(edit->Delete(Entity::kEvent, event.id));
-    }
-  }
-  auto insert = library_.connection().Prepare(
-      "INSERT INTO events (take_id, frame, kind, origin) VALUES (?, ?, ?, ?)");
-  if (!insert) return insert.error();
-  for (const Event& event : events) {
-    insert->Reset();
-    MOGRA_TRY(insert->Bind(1, take_id)
-                  .Bind(2, static_cast<int64_t>(event.frame))
-                  .Bind(3, event.kind)
-                  .Bind(4, event.origin)
-                  .Run());
-    MOGRA_TRY(edit->batch().LogInsert(Entity::kEvent, library_.connection().LastInsertId()));
-  }
-  MOGRA_TRY(edit->Commit());
-  return events.size();
-}
-
-Result<std::vector<Event>> ClipStore::EventsOf(int64_t take_id, uint32_t first, uint32_t end) {
-  auto query = library_.connection().Prepare(
-      "SELECT id, take_id, frame, kind, origin FROM events WHERE take_id = ? AND frame >= ? AND "
-      "frame < ? "
-      "ORDER BY frame, id");
-  if (!query) return query.error();
-  query->Bind(1, take_id).Bind(2, static_cast<int64_t>(first)).Bind(3, static_cast<int64_t>(end));
-  std::vector<Event> events;
-  for (;;) {
-    auto row = query->Step();
-    if (!row) return row.error();
-    if (!*row) return events;
-    events.push_back({query->Int(0), query->Int(1), static_cast<uint32_t>(query->Int(2)),
-                      query->Text(3), query->OptionalText(4)});
-  }
-}
-
-Result<Relation> ClipStore::AddRelation(const Relation& relation) {
-  MOGRA_TRY(ValidateSymbol(relation.kind));
-  auto edit = ClipEdit::Begin(*this, library_, who_, "relate " + relation.kind);
-  if (!edit) return edit.error();
-  auto insert = library_.connection().Prepare(
-      "INSERT INTO relations (kind, clip_a, clip_b, event_a, event_b, dt, rel_x, rel_z, "
-      "rel_heading) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  if (!insert) return insert.error();
-  insert->Bind(1, relation.kind).Bind(2, relation.clip_a).Bind(3, relation.clip_b);
-  relation.event_a ? (void)insert->Bind(4, *relation.event_a) : (void)insert->BindNull(4);
-  relation.event_b ? (void)insert->Bind(5, *relation.event_b) : (void)insert->BindNull(5);
-  insert->Bind(6, relation.dt)
-      .Bind(7, relation.rel_x)
-      .Bind(8, relation.rel_z)
-      .Bind(9, relation.rel_heading);
-  MOGRA_TRY(insert->Run());
-  Relation out = relation;
-  out.id = library_.connection().LastInsertId();
-  MOGRA_TRY(edit->batch().LogInsert(Entity::kRelation, out.id));
-  MOGRA_TRY(edit->Commit());
-  return out;
-}
-
-Result<std::vector<Relation>> ClipStore::RelationsOf(int64_t clip_id) {
-  auto query = library_.connection().Prepare(
-      "SELECT id, kind, clip_a, clip_b, event_a, event_b, dt, rel_x, rel_z, rel_heading FROM "
-      "relations "
-      "WHERE clip_a = ?1 OR clip_b = ?1 ORDER BY id");
-  if (!query) return query.error();
-  query->Bind(1, clip_id);
-  std::vector<Relation> relations;
-  for (;;) {
-    auto row = query->Step();
-    if (!row) return row.error();
-    if (!*row) return relations;
-    Relation r;
-    r.id = query->Int(0);
-    r.kind = query->Text(1);
-    r.clip_a = query->Int(2);
-    r.clip_b = query->Int(3);
-    if (!query->IsNull(4)) r.event_a = query->Int(4);
-    if (!query->IsNull(5)) r.event_b = query->Int(5);
-    r.dt = query->Real(6);
-    r.rel_x = query->Real(7);
-    r.rel_z = query->Real(8);
-    r.rel_heading = query->Real(9);
-    relations.push_back(r);
-  }
-}
-
-Result<std::pair<uint32_t, std::optional<int64_t>>> RelationEventFrame(ClipStore& store,
-                                                                       const Clip& clip,
-                                                                       int64_t given) {
-  auto events = store.EventsOf(clip.take_id, clip.first, clip.end);
-  if (!events) return events.error();
-  if (given >= 0) {
-    if (given < clip.first || given >= clip.end) {
-      return MakeError(ErrorCode::kInvalidInput, "frame " + std::to_string(given) +
-                                                     " is outside clip:" + std::to_string(clip.id) +
-                                                     " [" + std::to_string(clip.first) + ", " +
-                                                     std::to_string(clip.end) + ")");
-    }
-    for (const Event& e : *events) {
-      if (e.frame == given) return std::make_pair(e.frame, std::optional<int64_t>(e.id));
-    }
-    return std::make_pair(static_cast<uint32_t>(given), std::optional<int64_t>());
-  }
-  for (const Event& e : *events) {
-    if (e.kind.rfind("contact_", 0) != 0 && e.kind.rfind("lift_", 0) != 0) {
-      return std::make_pair(e.frame, std::optional<int64_t>(e.id));
-    }
-  }
-  return std::make_pair(clip.first, std::optional<int64_t>());
 }
 
 }  // namespace mogra

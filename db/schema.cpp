@@ -170,6 +170,16 @@ const std::vector<const char*>& Migrations() {
       CREATE TRIGGER relations_revision_delete AFTER DELETE ON relations
         BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
       )sql",
+
+      // 5: the take frames a relation was measured at (A's and B's events), so that a label track
+      // can carry it and re-apply it exactly even where no event marks the frame. Rows from
+      // version 4 keep NULL: their frames are their events' (rewriting them here would bypass
+      // the annotation log).
+      R"sql(
+      ALTER TABLE relations ADD COLUMN frame_a INTEGER CHECK (frame_a IS NULL OR frame_a >= 0);
+      ALTER TABLE relations ADD COLUMN frame_b INTEGER CHECK (frame_b IS NULL OR frame_b >= 0);
+      CREATE INDEX events_by_take_kind ON events(take_id, kind, frame);
+      )sql",
   };
   return migrations;
 }

@@ -65,6 +65,12 @@ Result<bool> Statement::Step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;
+  if ((rc & 0xff) == SQLITE_CONSTRAINT) {
+    // db/ checks its rules before writing and says so in words; this is the last line, for a
+    // rule that no check caught, phrased for a person rather than as "query failed".
+    return MakeError(ErrorCode::kInvalidInput,
+                     std::string("the catalog refused the change (") + sqlite3_errmsg(db_) + ")");
+  }
   return SqlError(db_, "query failed");
 }
 
@@ -153,6 +159,22 @@ Transaction::~Transaction() {
 
 Status Transaction::Commit() {
   Status status = connection_->Exec("COMMIT");
+  if (status.ok()) connection_ = nullptr;
+  return status;
+}
+
+Result<Savepoint> Savepoint::Begin(Connection& connection) {
+  MOGRA_TRY(connection.Exec("SAVEPOINT mogra_step"));
+  return Savepoint(&connection);
+}
+
+Savepoint::~Savepoint() {
+  // The innermost savepoint of that name: nested steps unwind in order.
+  if (connection_) (void)connection_->Exec("ROLLBACK TO mogra_step; RELEASE mogra_step");
+}
+
+Status Savepoint::Release() {
+  Status status = connection_->Exec("RELEASE mogra_step");
   if (status.ok()) connection_ = nullptr;
   return status;
 }

@@ -91,4 +91,22 @@ class Transaction {
   Connection* connection_;
 };
 
+// SAVEPOINT … RELEASE inside an open transaction: a step that can fail on its own without
+// undoing what the transaction did before it. Rolled back to its start when it goes out of scope
+// unreleased.
+class Savepoint {
+ public:
+  static Result<Savepoint> Begin(Connection& connection);
+  Savepoint(Savepoint&& other) noexcept : connection_(other.connection_) { other.connection_ = nullptr; }
+  Savepoint(const Savepoint&) = delete;
+  Savepoint& operator=(const Savepoint&) = delete;
+  Savepoint& operator=(Savepoint&&) = delete;
+  ~Savepoint();
+  Status Release();
+
+ private:
+  explicit Savepoint(Connection* connection) : connection_(connection) {}
+  Connection* connection_;
+};
+
 }  // namespace mogra::sql

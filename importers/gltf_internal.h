@@ -100,5 +100,7 @@ std::pair<std::vector<double>, std::vector<double>> Bounds(std::span<const glm::
 
 // The .glb bytes; never throws.
 Result<std::string> SerializeGlb(tinygltf::Model& model);
+// The .gltf text: the same model as JSON, its buffer embedded as a base64 data URI; never throws.
+Result<std::string> SerializeEmbeddedGltf(tinygltf::Model& model);
 
 }  // namespace mogra::gltf

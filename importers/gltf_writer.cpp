@@ -1,6 +1,7 @@
 #include "importers/gltf_writer.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -422,13 +423,29 @@ Result<std::string> SerializeGlb(tinygltf::Model& model) {
   }
 }
 
+Result<std::string> SerializeEmbeddedGltf(tinygltf::Model& model) {
+  try {
+    std::ostringstream stream(std::ios::out | std::ios::binary);
+    tinygltf::TinyGLTF writer;
+    // To a stream, tinygltf writes every buffer as a data: URI: one self-contained .gltf file.
+    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/true,
+                                       /*writeBinary=*/false) ||
+        !stream) {
+      return MakeError(ErrorCode::kInternal, "glTF export: tinygltf could not write the model");
+    }
+    return std::move(stream).str();
+  } catch (const std::exception& e) {
+    return MakeError(ErrorCode::kInternal, std::string("glTF export: ") + e.what());
+  }
+}
+
 }  // namespace mogra::gltf
 
 namespace mogra {
 namespace {
 
-Result<std::string> BuildGlb(const Skeleton& skeleton, const Motion& motion,
-                             const GltfOptions& options) {
+Result<std::string> BuildGltf(const Skeleton& skeleton, const Motion& motion,
+                              const GltfOptions& options, bool binary) {
   MOGRA_TRY(gltf::CheckCharacter(skeleton, motion));
   tinygltf::Model model = gltf::NewModel();
   const std::string name = gltf::ValidUtf8(options.name);
@@ -450,23 +467,30 @@ Result<std::string> BuildGlb(const Skeleton& skeleton, const Motion& motion,
                                          motion, nodes.first_joint));
     model.animations.push_back(std::move(animation));
   }
-  return gltf::SerializeGlb(model);
+  return binary ? gltf::SerializeGlb(model) : gltf::SerializeEmbeddedGltf(model);
 }
 
 }  // namespace
 
+bool IsGltfTextPath(const std::string& path) {
+  if (path.size() < 5) return false;
+  std::string extension = path.substr(path.size() - 5);
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".gltf";
+}
+
 Result<std::vector<unsigned char>> WriteGlb(const Skeleton& skeleton, const Motion& motion,
                                             const GltfOptions& options) {
-  Result<std::string> glb = BuildGlb(skeleton, motion, options);
+  Result<std::string> glb = BuildGltf(skeleton, motion, options, true);
   if (!glb) return glb.error();
   return std::vector<unsigned char>(glb->begin(), glb->end());
 }
 
 Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Motion& motion,
                      const GltfOptions& options) {
-  Result<std::string> glb = BuildGlb(skeleton, motion, options);
-  if (!glb) return glb.error();
-  return WriteFileAtomically(path, *glb);
+  Result<std::string> bytes = BuildGltf(skeleton, motion, options, !IsGltfTextPath(path));
+  if (!bytes) return bytes.error();
+  return WriteFileAtomically(path, *bytes);
 }
 
 }  // namespace mogra

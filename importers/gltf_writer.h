@@ -1,4 +1,5 @@
-// glTF 2.0 writer: a built Skeleton + Motion as a binary .glb with a skinned stand-in mesh.
+// glTF 2.0 writer: a built Skeleton + Motion as a binary .glb (or a text .gltf) with a skinned
+// stand-in mesh.
 //
 // Layout of the written file (tests and the CLI rely on it):
 //   nodes [0, joint_count)   one node per joint, node i = joint i, named as the joint, rest
@@ -44,7 +45,12 @@ struct GltfOptions {
 Result<std::vector<unsigned char>> WriteGlb(const Skeleton& skeleton, const Motion& motion,
                                             const GltfOptions& options = {});
 
-// WriteGlb, then an atomic write to `path` (temp file, fsync, rename).
+// Whether `path` names a text .gltf (its extension is .gltf, any case) rather than a .glb.
+bool IsGltfTextPath(const std::string& path);
+
+// WriteGlb, then an atomic write to `path` (temp file, fsync, rename). A path ending in .gltf
+// gets the same model as a text .gltf instead: JSON with the buffer embedded as a base64 data
+// URI (one self-contained file, a third larger than the .glb).
 Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Motion& motion,
                      const GltfOptions& options = {});
 

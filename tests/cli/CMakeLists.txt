@@ -34,8 +34,14 @@ mogra_cli_test(help STANDALONE CODE 0 MATCH "init.*takes.*info.*import.*export.*
 foreach(command init import takes info export check)
   mogra_cli_test(help_${command} STANDALONE CODE 0 MATCH "Usage:.*${command}" ARGS ${command} --help)
 endforeach()
-mogra_cli_test(no_command STANDALONE CODE 2 MATCH "a command is required: init, import, takes, info, export, check" ARGS)
-mogra_cli_test(unknown_command STANDALONE CODE 2 MATCH "not expected: frobnicate" ARGS frobnicate)
+mogra_cli_test(no_command STANDALONE CODE 2 MATCH "a command is required.*init .*import .*annotate " ARGS)
+mogra_cli_test(unknown_command STANDALONE CODE 2 MATCH "unknown command 'frobnicate'" ARGS frobnicate)
+# Issue 22 item 11: typos get the nearest command or option.
+mogra_cli_test(typo_command STANDALONE CODE 2 MATCH "'tkaes' is not known to mogra: did you mean takes\\?" ARGS tkaes)
+mogra_cli_test(typo_subcommand STANDALONE CODE 2 MATCH "'shwo' is not known to mogra clip: did you mean show\\?"
+               ARGS clip shwo clip:1)
+mogra_cli_test(typo_option STANDALONE CODE 2 MATCH "option '--jsno' is not known to mogra takes: did you mean --json\\?"
+               ARGS takes --jsno)
 mogra_cli_test(version STANDALONE CODE 0 MATCH "mogra 0\\.1\\.0" ARGS --version)
 mogra_cli_test(no_database STANDALONE CODE 1 MATCH "no mogra database at '/nonexistent/x.mogra'"
                ARGS --db /nonexistent/x.mogra takes)
@@ -65,10 +71,10 @@ mogra_cli_test(info CODE 0 MATCH "take:1  tiny.*unit +cm, 0\\.01 m per file unit
 mogra_cli_test(info_json CODE 0 MATCH "\"skeleton\": .*\"offset_m\"" ARGS --db ${cli_db} info take:1 --json)
 mogra_cli_test(info_unknown CODE 1 MATCH "no take:99 in" ARGS --db ${cli_db} info take:99)
 mogra_cli_test(info_bad_ref CODE 2 MATCH "expected take:<id>, found 'clip:1'" ARGS --db ${cli_db} info clip:1)
-mogra_cli_test(export_bvh CODE 0 MATCH "wrote .*tiny.bvh" ARGS --db ${cli_db} export take:1 --format bvh --units original -o ${cli_out}/tiny.bvh)
-mogra_cli_test(export_csv CODE 0 MATCH "wrote" ARGS --db ${cli_db} export take:1 -f csv -o ${cli_out}/tiny.csv)
-mogra_cli_test(export_glb CODE 0 MATCH "wrote" ARGS --db ${cli_db} export take:1 -f gltf -o ${cli_out}/tiny.glb)
-mogra_cli_test(export_frames CODE 0 MATCH "frames 1\\.\\.3" ARGS --db ${cli_db} export take:1 -f bvh --frames 1:3 -o ${cli_out}/part.bvh)
+mogra_cli_test(export_bvh CODE 0 MATCH "wrote .*tiny.bvh" ARGS --db ${cli_db} export take:1 --format bvh --units original -o ${cli_out}/tiny.bvh --parents)
+mogra_cli_test(export_csv CODE 0 MATCH "wrote" ARGS --db ${cli_db} export take:1 -f csv -o ${cli_out}/tiny.csv --parents)
+mogra_cli_test(export_glb CODE 0 MATCH "wrote .*glTF binary" ARGS --db ${cli_db} export take:1 -f gltf -o ${cli_out}/tiny.glb --parents)
+mogra_cli_test(export_frames CODE 0 MATCH "frames .1, 3\\)" ARGS --db ${cli_db} export take:1 -f bvh --frames 1:3 -o ${cli_out}/part.bvh --parents)
 mogra_cli_test(export_bad_frames CODE 2 MATCH "--frames expects FIRST:END within \\[0, 3\\], found '2:9'"
                ARGS --db ${cli_db} export take:1 -f bvh --frames 2:9 -o ${cli_out}/x.bvh)
 mogra_cli_test(export_bad_format CODE 2 MATCH "xyz" ARGS --db ${cli_db} export take:1 -f xyz -o ${cli_out}/x)
@@ -103,8 +109,8 @@ set_tests_properties(cli_clips_setup PROPERTIES FIXTURES_SETUP cli_clips LABELS 
 mogra_clip_step(init CODE 0 MATCH "created" ARGS init ${clips_db})
 mogra_clip_step(import CODE 0 MATCH "imported 1 file" ARGS import ${cli_data}/tiny.bvh)
 mogra_clip_step(add CODE 0 MATCH "added clip:1  take:1 .0, 2\\) walk proposed \\(version 1\\)" ARGS clip add take:1 0 2 walk --tag t1)
-mogra_clip_step(add_out_of_range CODE 1 MATCH "frames .0, 9\\) are not a range inside take:1's 3 frames" ARGS clip add take:1 0 9 walk)
-mogra_clip_step(add_bad_ref CODE 2 MATCH "expected take:<id>, found 'clip:1'" ARGS clip add clip:1 0 2 walk)
+mogra_clip_step(add_out_of_range CODE 1 MATCH "frames .0, 9\\) run past the end of take:1 \\(3 frames: the last end is 3\\)" ARGS clip add take:1 0 9 walk)
+mogra_clip_step(add_bad_ref CODE 2 MATCH "expected take:<id> \\(or the take's number\\), found 'clip:1'" ARGS clip add clip:1 0 2 walk)
 mogra_clip_step(split CODE 0 MATCH "kept clip:1  take:1 .0, 1\\).*added clip:2  take:1 .1, 2\\)" ARGS clip split clip:1 1)
 mogra_clip_step(label CODE 0 MATCH "labelled clip:2 .* run confirmed \\(version 2\\)" ARGS label clip:2 run --confirm)
 mogra_clip_step(label_conflict CODE 1 MATCH "clip:2 was changed by someone else \\(it is at version 2, you edited version 1\\)"
@@ -112,12 +118,12 @@ mogra_clip_step(label_conflict CODE 1 MATCH "clip:2 was changed by someone else 
 mogra_clip_step(query CODE 0 MATCH "clip:2 +take:1 +1 +2 +1 +run +confirmed.*1 clip\\(s\\)" ARGS query --status confirmed)
 mogra_clip_step(query_json CODE 0 MATCH "\"symbol\": \"walk\"" ARGS query --symbol walk --json)
 mogra_clip_step(stats CODE 0 MATCH "run +1 +1 +0\\.0.*walk +1 +0.*confirmed fraction: 50\\.0% of 2 clip\\(s\\)" ARGS stats)
-mogra_clip_step(log CODE 0 MATCH "ana +label clip:2 run +update clip:2" ARGS log)
-mogra_clip_step(undo CODE 0 MATCH "undid 'label clip:2 run' by ana" ARGS undo)
+mogra_clip_step(log CODE 0 MATCH "ana +label clip:2 run --confirm +update clip:2" ARGS log)
+mogra_clip_step(undo CODE 0 MATCH "undid 'label clip:2 run --confirm' by ana" ARGS undo)
 mogra_clip_step(after_undo CODE 0 MATCH "clip:2 +take:1 +1 +2 +1 +walk +proposed" ARGS query)
 mogra_clip_step(event CODE 0 MATCH "added event:1 release at take:1 frame 1" ARGS event add take:1 1 release)
 mogra_clip_step(has_event CODE 0 MATCH "clip:2.*1 clip\\(s\\)" ARGS query --has-event release)
-mogra_clip_step(export_clip CODE 0 MATCH "clip:2 of take:1, frames 1\\.\\.2" ARGS export clip:2 -f bvh -o ${cli_out}/clip2.bvh)
+mogra_clip_step(export_clip CODE 0 MATCH "clip:2 of take:1, frames .1, 2\\)" ARGS export clip:2 -f bvh -o ${cli_out}/clip2.bvh --parents)
 mogra_clip_step(merge CODE 0 MATCH "merged into clip:1  take:1 .0, 2\\)" ARGS clip merge clip:1 clip:2)
 mogra_clip_step(rm CODE 0 MATCH "removed clip:1" ARGS clip rm clip:1)
 mogra_clip_step(undo_rm CODE 0 MATCH "undid 'clip rm clip:1'" ARGS undo)
@@ -128,14 +134,14 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/labels_good.csv "take,first,end,symbol\nt
 mogra_clip_step(labels_bad CODE 1
                 MATCH "labels_bad.csv:2:10: expected end <= 3.*labels_bad.csv:3:1: unknown take 'nope'.*2 problem\\(s\\) in 2 row\\(s\\); no row was applied"
                 ARGS segment --method labels --file ${CMAKE_CURRENT_BINARY_DIR}/labels_bad.csv)
-mogra_clip_step(labels_good CODE 0 MATCH "applied 2 label row\\(s\\).*0 skipped: overlap a confirmed clip"
+mogra_clip_step(labels_good CODE 0 MATCH "applied 2 label row\\(s\\) from .*labels_good.csv \\(CSV\\) to 1 take\\(s\\): 2 clip\\(s\\) added"
                 ARGS segment --method labels --file ${CMAKE_CURRENT_BINARY_DIR}/labels_good.csv)
-mogra_clip_step(labels_export CODE 0 MATCH "wrote 2 label row\\(s\\)" ARGS labels export ${cli_out}/labels.csv)
+mogra_clip_step(labels_export CODE 0 MATCH "wrote 2 label row\\(s\\) to .*labels.csv as CSV" ARGS labels export ${cli_out}/labels.csv --parents)
 # tiny.bvh's legs end in End Sites under LeftLeg: no foot joint, and the message says so.
 mogra_clip_step(segment_contacts CODE 1 MATCH "1 take\\(s\\) failed.*take:1 \\(tiny\\): no legs found" ARGS segment --all)
 mogra_clip_step(segment_bad_method CODE 2 MATCH "--method: .*not in" ARGS segment --all --method magic)
 mogra_clip_step(segment_needs_takes CODE 2 MATCH "give take:<id>… or --all" ARGS segment)
-mogra_clip_step(relate_bad CODE 2 MATCH "expected clip:<id> clip:<id>" ARGS relate take:1 clip:1 pass->catch)
+mogra_clip_step(relate_bad CODE 2 MATCH "expected clip:<id> \\(or the clip's number\\), found 'take:1'" ARGS relate take:1 clip:1 pass->catch)
 mogra_clip_step(relate_no_legs CODE 1 MATCH "no legs found" ARGS relate clip:3 clip:4 pass->catch)
 mogra_clip_step(label_usage CODE 2 MATCH "label expects clip:<id> SYMBOL, or --propagate" ARGS label clip:3)
 mogra_clip_step(propagate_needs_confirmed CODE 1 MATCH "no confirmed clips to learn from" ARGS label --propagate)

@@ -72,7 +72,7 @@ TEST_F(ClipsTest, AddValidatesAndStores) {
   EXPECT_EQ(clip->row_version, 1);
   auto past_end = store_->Add(Walk(90, 101));
   ASSERT_FALSE(past_end.ok());
-  EXPECT_NE(past_end.error().message.find("not a range inside take:1's 100 frames"), std::string::npos)
+  EXPECT_NE(past_end.error().message.find("run past the end of take:1 (100 frames"), std::string::npos)
       << past_end.error().message;
   NewClip bad = Walk(0, 5);
   bad.symbol = "two words";
@@ -170,19 +170,19 @@ TEST_F(ClipsTest, UndoRestoresTheExactPreviousState) {
   ASSERT_TRUE(UndoLastBatch(library_->connection(), "ana").ok());
   ASSERT_TRUE(UndoLastBatch(library_->connection(), "ana").ok());
   EXPECT_EQ(store_->Find({})->size(), 0u);
-  auto nothing = UndoLastBatch(library_->connection(), "ana");
+  auto nothing = UndoLastBatch(library_->connection(), "ana", UndoScope::kAnyone);
   ASSERT_FALSE(nothing.ok());
   EXPECT_EQ(nothing.error().message, "nothing to undo");
 }
 
-TEST_F(ClipsTest, UndoTakesTheNewestBatchWhoeverMadeIt) {
+TEST_F(ClipsTest, UndoAnyoneTakesTheNewestBatchWhoeverMadeIt) {
   auto clip = store_->Add(Walk(0, 30));
   ASSERT_TRUE(store_->Label(clip->id, "run", false).ok());
   auto other = Library::Open(path_);
   ASSERT_TRUE(other.ok());
   ClipStore bob(*other, "bob");
   ASSERT_TRUE(bob.Trim(clip->id, 2, 28).ok());
-  auto undone = UndoLastBatch(library_->connection(), "ana");
+  auto undone = UndoLastBatch(library_->connection(), "ana", UndoScope::kAnyone);
   ASSERT_TRUE(undone.ok());
   EXPECT_EQ(undone->who, "bob");
   EXPECT_EQ(store_->Get(clip->id)->first, 0u);
@@ -198,7 +198,9 @@ TEST_F(ClipsTest, UndoRefusesWhenARowChangedOutsideTheLog) {
   auto undone = UndoLastBatch(library_->connection(), "ana");
   ASSERT_FALSE(undone.ok());
   EXPECT_EQ(undone.error().code, ErrorCode::kConflict);
-  EXPECT_NE(undone.error().message.find("clip:1 was changed since; undo refused"), std::string::npos);
+  EXPECT_NE(undone.error().message.find("clip:1 was changed since, outside the annotation log; undo refused"),
+            std::string::npos)
+      << undone.error().message;
   EXPECT_EQ(DumpAnnotations(*library_), before);  // nothing reverted
 }
 
@@ -225,7 +227,7 @@ TEST_F(ClipsTest, SegmenterRunsReplaceOnlyProposedClips) {
   ASSERT_TRUE(store_->Add(Walk(0, 20)).ok());
   ASSERT_TRUE(store_->Add(Walk(40, 70)).ok());
   std::vector<NewClip> proposal = {Walk(0, 15), Walk(15, 30), Walk(45, 60), Walk(60, 100)};
-  auto result = store_->ReplaceProposed(take_, proposal, "segment take:1 --method test");
+  auto result = store_->ReplaceProposed(take_, proposal, "segment take:1 --method test --replace", SegmentMode::kReplace);
   ASSERT_TRUE(result.ok()) << result.error().message;
   EXPECT_EQ(result->removed_proposed, 2u);
   EXPECT_EQ(result->kept_confirmed, 1u);
@@ -247,9 +249,10 @@ TEST_F(ClipsTest, ConfirmAboveAConfidence) {
   ASSERT_TRUE(store_->Add(Walk(10, 20)).ok());  // 0.75
   auto confirmed = store_->ConfirmAbove(0.7);
   ASSERT_TRUE(confirmed.ok());
-  ASSERT_EQ(confirmed->size(), 1u);
-  EXPECT_EQ(confirmed->front().first, 10u);
-  EXPECT_EQ(confirmed->front().status, "confirmed");
+  ASSERT_EQ(confirmed->clips.size(), 1u);
+  EXPECT_EQ(confirmed->newly_confirmed, 1u);
+  EXPECT_EQ(confirmed->clips.front().first, 10u);
+  EXPECT_EQ(confirmed->clips.front().status, "confirmed");
 }
 
 TEST_F(ClipsTest, ContactEventsAreReplacedPerKind) {

@@ -1,0 +1,70 @@
+#include "cli/context.h"
+
+#include <pwd.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "cli/output.h"
+#include "db/clips.h"
+
+namespace mogra::cli {
+
+std::string Context::DatabasePath() const {
+  if (!db_option.empty()) return db_option;
+  if (const char* env = std::getenv("MOGRA_DB"); env && *env) return env;
+  return "motion.mogra";
+}
+
+std::string DefaultGrammarPath() {
+  const std::string local = "grammars/basketball.mg";
+  if (std::FILE* f = std::fopen(local.c_str(), "rb")) {
+    std::fclose(f);
+    return local;
+  }
+  return std::string(MOGRA_SOURCE_DIR) + "/" + local;
+}
+
+Result<Library> Context::OpenLibrary() const {
+  return Library::Open(DatabasePath());
+}
+
+std::string Context::Author() const {
+  if (!who_option.empty()) return who_option;
+  for (const char* name : {"MOGRA_USER", "USER"}) {
+    if (const char* env = std::getenv(name); env && *env) return env;
+  }
+  // Cron jobs, containers and `env -i` have no $USER: the account's login name still says who.
+  if (const passwd* account = ::getpwuid(::geteuid()); account && account->pw_name && *account->pw_name) {
+    return account->pw_name;
+  }
+  return "uid " + std::to_string(::geteuid());
+}
+
+Result<int64_t> TakeArg(const std::string& text) {
+  if (auto id = ParseTakeRef(text)) return *id;
+  return UsageError("expected take:<id> (or the take's number), found '" + text + "'");
+}
+
+Result<int64_t> ClipArg(const std::string& text) {
+  if (auto id = ParseClipRef(text)) return *id;
+  return UsageError("expected clip:<id> (or the clip's number), found '" + text + "'");
+}
+
+Error UsageError(const std::string& message) { return MakeError(ErrorCode::kInvalidInput, "usage: " + message); }
+
+CLI::App* AddDatabaseCommand(CLI::App& parent, Context& context, const std::string& name, const std::string& help,
+                             std::function<int(Library&)> body) {
+  auto* command = parent.add_subcommand(name, help);
+  command->callback([&context, body] {
+    context.run = [&context, body] {
+      auto library = context.OpenLibrary();
+      if (!library) return ReportError(library.error());
+      return body(*library);
+    };
+  });
+  return command;
+}
+
+}  // namespace mogra::cli
