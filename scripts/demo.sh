@@ -82,6 +82,12 @@ head -n 8 "$out/validate.txt"
 echo "…"
 tail -n 1 "$out/validate.txt"
 
+# The locomotion grammar has the segmenter's labels: the same takes against it (make annotate
+# uses it on this database).
+step "mogra --db $db validate --grammar grammars/locomotion.mg --all   (summary)"
+"$mogra" --db "$db" validate --grammar grammars/locomotion.mg --all > "$out/validate-locomotion.txt" || true
+tail -n 1 "$out/validate-locomotion.txt"
+
 step "mogra --db $db index   (boundary-pose transition index)"
 "$mogra" --db "$db" index
 

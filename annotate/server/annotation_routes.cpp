@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "annotate/partner_pose.h"
 #include "annotate/server/api_json.h"
 #include "annotate/server/server_impl.h"
 #include "db/annotation_log.h"
+#include "db/relate.h"
 #include "grammars/take_validation.h"
 
 namespace mogra {
@@ -80,18 +80,19 @@ AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(int64_t take_id) {
   return out;
 }
 
-Result<std::map<std::string, AnnotateServer::Impl::SymbolCount>>
-AnnotateServer::Impl::SymbolCounts() {
-  auto clips = ClipStore(library, options.who).Find({});
-  if (!clips) return clips.error();
-  std::map<std::string, SymbolCount> counts;
-  for (const Clip& c : *clips) {
-    SymbolCount& n = counts[c.symbol];
-    ++n.clips;
-    n.confirmed += c.status == kConfirmed;
-  }
-  return counts;
+// The event's id from the path and its row_version from the body or the query (required: an
+// edit names the version it saw).
+namespace {
+std::optional<HttpError> EventVersion(const httplib::Request& req, const Body* body,
+                                      int64_t& version) {
+  if (body) return body->Int("row_version", version, 1, INT64_MAX, true);
+  if (!req.has_param("row_version")) return HttpError{400, "missing query parameter 'row_version'"};
+  auto v = ParseInt(req.get_param_value("row_version"));
+  if (!v || *v < 1) return HttpError{400, "row_version must be a positive integer"};
+  version = *v;
+  return std::nullopt;
 }
+}  // namespace
 
 void AnnotateServer::Impl::AnnotationRoutes() {
   http.Get(R"(/api/takes/(\d+)/events)",
@@ -115,6 +116,49 @@ void AnnotateServer::Impl::AnnotationRoutes() {
                return Validation(*id);
              });
            });
+  // Events of a take (or of every take) by kind and frame range: ?take=&kind=&first=&end=.
+  http.Get("/api/events", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      EventQuery query;
+      auto param = [&](const char* key,
+                       int64_t max) -> std::variant<std::optional<int64_t>, HttpError> {
+        if (!req.has_param(key)) return std::optional<int64_t>();
+        auto v = ParseInt(req.get_param_value(key));
+        if (!v || *v < 0 || *v > max)
+          return HttpError{
+              400, std::string(key) + " must be an integer in [0, " + std::to_string(max) + "]"};
+        return v;
+      };
+      auto take = param("take", INT64_MAX);
+      auto first = param("first", kMaxFrame);
+      auto end = param("end", kMaxFrame);
+      for (auto* p : {&take, &first, &end}) {
+        if (auto* e = std::get_if<HttpError>(p)) return *e;
+      }
+      query.take_id = std::get<0>(take);
+      if (auto f = std::get<0>(first)) query.first = static_cast<uint32_t>(*f);
+      if (auto e = std::get<0>(end)) query.end = static_cast<uint32_t>(*e);
+      if (req.has_param("kind")) query.kind = req.get_param_value("kind");
+      if (query.take_id) {
+        if (auto record = library.GetTake(*query.take_id); !record) return FromError(record.error());
+      }
+      auto events = ClipStore(library, options.who).FindEvents(query);
+      if (!events) return FromError(events.error());
+      json out = json::array();
+      for (const Event& e : *events) out.push_back(EventJson(e));
+      return out;
+    });
+  });
+  http.Get(R"(/api/events/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      auto id = PathId(req);
+      if (!id) return HttpError{404, "no such event"};
+      auto event = ClipStore(library, options.who).GetEvent(*id);
+      if (!event) return FromError(event.error());
+      return EventJson(*event);
+    });
+  });
+  // A new event; the same kind at the same frame of the take is a 409 (ClipStore::AddEvent).
   http.Post("/api/events", [this](const httplib::Request& req, httplib::Response& res) {
     Handle(
         res,
@@ -127,12 +171,6 @@ void AnnotateServer::Impl::AnnotationRoutes() {
           if (auto e = body.Int("take", take, 1, INT64_MAX, true)) return *e;
           if (auto e = body.Int("frame", frame, 0, kMaxFrame, true)) return *e;
           if (auto e = body.String("kind", kind, true)) return *e;
-          auto record = library.GetTake(take);
-          if (!record) return FromError(record.error());
-          if (frame >= record->frames) {
-            return HttpError{400, "frame " + std::to_string(frame) + " is past the take's " +
-                                      std::to_string(record->frames) + " frames"};
-          }
           auto event = ClipStore(library, Who(req))
                            .AddEvent(take, static_cast<uint32_t>(frame), kind, "annotator");
           if (!event) return FromError(event.error());
@@ -140,6 +178,45 @@ void AnnotateServer::Impl::AnnotationRoutes() {
         },
         201);
   });
+  // Rename and/or move an event: {row_version, kind?, frame?} (ClipStore::EditEvent).
+  http.Patch(R"(/api/events/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      auto id = PathId(req);
+      if (!id) return HttpError{404, "no such event"};
+      auto parsed = Body::Parse(req.body);
+      if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+      const Body& body = std::get<Body>(parsed);
+      int64_t version = 0, frame = -1;
+      std::string kind;
+      if (auto e = EventVersion(req, &body, version)) return *e;
+      if (auto e = body.String("kind", kind, false)) return *e;
+      if (auto e = body.Int("frame", frame, 0, kMaxFrame, false)) return *e;
+      if (body.has("kind") && kind.empty()) return HttpError{400, "field 'kind' must not be empty"};
+      if (kind.empty() && frame < 0) return HttpError{400, "nothing to change: give kind or frame"};
+      ClipStore store(library, Who(req));
+      if (auto event = store.GetEvent(*id); !event) return FromError(event.error());
+      EventEdit edit;
+      if (!kind.empty()) edit.kind = kind;
+      if (frame >= 0) edit.frame = static_cast<uint32_t>(frame);
+      auto edited = store.EditEvent(*id, edit, version);
+      if (!edited) return EventConflict(store, *id, edited.error());
+      return EventJson(*edited);
+    });
+  });
+  http.Delete(R"(/api/events/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      auto id = PathId(req);
+      if (!id) return HttpError{404, "no such event"};
+      int64_t version = 0;
+      if (auto e = EventVersion(req, nullptr, version)) return *e;
+      ClipStore store(library, Who(req));
+      if (auto event = store.GetEvent(*id); !event) return FromError(event.error());
+      if (Status removed = store.RemoveEvent(*id, version); !removed)
+        return EventConflict(store, *id, removed.error());
+      return json{{"removed", *id}};
+    });
+  });
+  // A relation (RelateClips, as `mogra relate`); B in A's take or a take of the same session.
   http.Post("/api/relations", [this](const httplib::Request& req, httplib::Response& res) {
     Handle(
         res,
@@ -148,60 +225,52 @@ void AnnotateServer::Impl::AnnotationRoutes() {
           if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
           const Body& body = std::get<Body>(parsed);
           int64_t a_id = 0, b_id = 0, frame_a = -1, frame_b = -1;
-          std::string kind;
+          RelateRequest request;
           if (auto e = body.Int("a", a_id, 1, INT64_MAX, true)) return *e;
           if (auto e = body.Int("b", b_id, 1, INT64_MAX, true)) return *e;
-          if (auto e = body.String("kind", kind, true)) return *e;
+          if (auto e = body.String("kind", request.kind, true)) return *e;
           if (auto e = body.Int("frame_a", frame_a, 0, kMaxFrame, false)) return *e;
           if (auto e = body.Int("frame_b", frame_b, 0, kMaxFrame, false)) return *e;
-          if (a_id == b_id) return HttpError{400, "a relation links two different clips"};
+          request.clip_a = a_id;
+          request.clip_b = b_id;
+          if (frame_a >= 0) request.frame_a = static_cast<uint32_t>(frame_a);
+          if (frame_b >= 0) request.frame_b = static_cast<uint32_t>(frame_b);
           ClipStore store(library, Who(req));
-          auto a = store.Get(a_id);
-          auto b = store.Get(b_id);
-          if (!a) return FromError(a.error());
-          if (!b) return FromError(b.error());
-          if (a->take_id != b->take_id) {
-            auto ta = library.GetTake(a->take_id);
-            auto tb = library.GetTake(b->take_id);
-            if (!ta) return FromError(ta.error());
-            if (!tb) return FromError(tb.error());
-            if (!ta->session || ta->session != tb->session) {
-              return HttpError{400, "clips of different takes must belong to one session"};
+          if (a_id != b_id) {
+            auto a = store.Get(a_id);
+            auto b = store.Get(b_id);
+            if (!a) return FromError(a.error());
+            if (!b) return FromError(b.error());
+            if (a->take_id != b->take_id) {
+              auto ta = library.GetTake(a->take_id);
+              auto tb = library.GetTake(b->take_id);
+              if (!ta) return FromError(ta.error());
+              if (!tb) return FromError(tb.error());
+              if (!ta->session || ta->session != tb->session) {
+                return HttpError{400, "clips of different takes must belong to one session"};
+              }
             }
           }
-          auto event_a = RelationEventFrame(store, *a, frame_a);
-          auto event_b = RelationEventFrame(store, *b, frame_b);
-          if (!event_a) return FromError(event_a.error());
-          if (!event_b) return FromError(event_b.error());
-          auto take_a = library.LoadTake(a->take_id);
-          auto take_b = library.LoadTake(b->take_id);
-          if (!take_a) return FromError(take_a.error());
-          if (!take_b) return FromError(take_b.error());
-          auto pose = ComputePartnerPose(*take_a, event_a->first, *take_b, event_b->first);
-          if (!pose) return FromError(pose.error());
-          Relation relation;
-          relation.kind = kind;
-          relation.clip_a = a->id;
-          relation.clip_b = b->id;
-          relation.event_a = event_a->second;
-          relation.event_b = event_b->second;
-          relation.dt = pose->dt;
-          relation.rel_x = pose->x;
-          relation.rel_z = pose->z;
-          relation.rel_heading = pose->heading;
-          auto stored = store.AddRelation(relation);
+          auto stored = RelateClips(store, request);
           if (!stored) return FromError(stored.error());
           json out = RelationJson(*stored);
-          out["frame_a"] = event_a->first;
-          out["frame_b"] = event_b->first;
-          out["rel_heading_deg"] = pose->heading * 180.0 / M_PI;
+          out["rel_heading_deg"] = stored->rel_heading * 180.0 / M_PI;
           return out;
         },
         201);
   });
+  // Undo the author's own latest batch (as `mogra undo`); {"anyone": true} takes whoever's is
+  // latest (`mogra undo --anyone`).
   http.Post("/api/undo", [this](const httplib::Request& req, httplib::Response& res) {
     Handle(res, [&]() -> Reply {
-      auto undone = UndoLastBatch(library.connection(), Who(req));
+      bool anyone = false;
+      if (!req.body.empty()) {
+        auto parsed = Body::Parse(req.body);
+        if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+        if (auto e = std::get<Body>(parsed).Bool("anyone", anyone)) return *e;
+      }
+      auto undone = UndoLastBatch(library.connection(), Who(req),
+                                  anyone ? UndoScope::kAnyone : UndoScope::kOwn);
       if (!undone) return FromError(undone.error());
       return json{{"undone_batch", undone->undone_batch},
                   {"command", undone->command},
@@ -214,14 +283,14 @@ void AnnotateServer::Impl::AnnotationRoutes() {
   // them beside the grammar's terminals.
   http.Get("/api/symbols", [this](const httplib::Request&, httplib::Response& res) {
     Handle(res, [&]() -> Reply {
-      auto counts = SymbolCounts();
-      if (!counts) return FromError(counts.error());
+      auto used = ClipStore(library, options.who).Symbols();
+      if (!used) return FromError(used.error());
       json out = json::array();
-      for (const auto& [symbol, n] : *counts) {
-        out.push_back({{"symbol", symbol},
-                       {"clips", n.clips},
-                       {"confirmed", n.confirmed},
-                       {"in_grammar", InGrammar(symbol)}});
+      for (const ClipStore::SymbolUse& s : *used) {
+        out.push_back({{"symbol", s.symbol},
+                       {"clips", s.clips},
+                       {"confirmed", s.confirmed},
+                       {"in_grammar", InGrammar(s.symbol)}});
       }
       return out;
     });

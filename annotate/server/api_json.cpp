@@ -28,7 +28,8 @@ json EventJson(const Event& e) {
           {"take", e.take_id},
           {"frame", e.frame},
           {"kind", e.kind},
-          {"origin", Nullable(e.origin)}};
+          {"origin", Nullable(e.origin)},
+          {"row_version", e.row_version}};
 }
 
 json RelationJson(const Relation& r) {
@@ -38,6 +39,8 @@ json RelationJson(const Relation& r) {
           {"clip_b", r.clip_b},
           {"event_a", r.event_a ? json(*r.event_a) : json()},
           {"event_b", r.event_b ? json(*r.event_b) : json()},
+          {"frame_a", r.frame_a ? json(*r.frame_a) : json()},
+          {"frame_b", r.frame_b ? json(*r.frame_b) : json()},
           {"dt", r.dt},
           {"rel_x", r.rel_x},
           {"rel_z", r.rel_z},

@@ -181,23 +181,21 @@ void AnnotateServer::Impl::ClipRoutes() {
         expected = trimmed->row_version;
         clip = *trimmed;
       }
-      if (!symbol.empty() && symbol != clip->symbol) {
+      if (confirm && (symbol.empty() || symbol == clip->symbol)) {
+        // A confirm (ClipStore::Confirm keeps the confidence; on a confirmed clip a no-op).
+        auto confirmed = store.Confirm({{*id, expected}});
+        if (!confirmed) return Conflict(store, *id, confirmed.error());
+        clip = confirmed->clips.front();
+      } else if (!symbol.empty()) {  // setting what is there already is a no-op too
         auto labelled = store.Label(*id, symbol, confirm, expected);
         if (!labelled) return Conflict(store, *id, labelled.error());
         clip = *labelled;
-      } else if (confirm) {  // the same symbol: a confirm, a no-op on a confirmed clip
-        if (auto e = CheckVersion(store, *id, expected)) return *e;
-        auto confirmed = store.Confirm({*id});
-        if (!confirmed) return Conflict(store, *id, confirmed.error());
-        clip = confirmed->front();
-      } else if (first < 0) {  // its own symbol again: nothing changes
-        if (auto e = CheckVersion(store, *id, expected)) return *e;
       }
       return ClipJson(*clip);
     });
   });
-  // Confirm: ClipStore::Confirm, after the version check; an already confirmed clip is left as
-  // it is (no new version, no log batch).
+  // Confirm: ClipStore::Confirm, the one confirm rule: a confirmed clip is left as it is (no new
+  // version, no log batch); a stale version is a 409.
   http.Post(R"(/api/clips/(\d+)/confirm)",
             [this](const httplib::Request& req, httplib::Response& res) {
               Handle(res, [&]() -> Reply {
@@ -209,14 +207,14 @@ void AnnotateServer::Impl::ClipRoutes() {
                 if (auto e = std::get<Body>(parsed).Int("row_version", version, 1, INT64_MAX, true))
                   return *e;
                 ClipStore store(library, Who(req));
-                if (auto e = CheckVersion(store, *id, version)) return *e;
-                auto confirmed = store.Confirm({*id});
+                if (auto clip = store.Get(*id); !clip) return FromError(clip.error());
+                auto confirmed = store.Confirm({{*id, version}});
                 if (!confirmed) return Conflict(store, *id, confirmed.error());
-                return ClipJson(confirmed->front());
+                return ClipJson(confirmed->clips.front());
               });
             });
-  // Bulk accept: {clips: [{id, row_version}, …]}, every version checked, then one Confirm (one
-  // transaction, one batch: one undo takes them all back).
+  // Bulk accept: {clips: [{id, row_version}, …]} in one Confirm: all or none, one transaction and
+  // one batch (one undo takes them all back).
   http.Post("/api/clips/confirm", [this](const httplib::Request& req, httplib::Response& res) {
     Handle(res, [&]() -> Reply {
       auto parsed = Body::Parse(req.body);
@@ -224,16 +222,19 @@ void AnnotateServer::Impl::ClipRoutes() {
       std::vector<std::pair<int64_t, int64_t>> wanted;
       if (auto e = std::get<Body>(parsed).IdVersions("clips", wanted)) return *e;
       ClipStore store(library, Who(req));
-      std::vector<int64_t> ids;
-      for (auto [id, version] : wanted) {
-        if (auto e = CheckVersion(store, id, version)) return *e;
-        ids.push_back(id);
+      std::vector<ClipAtVersion> clips;
+      for (auto [id, version] : wanted) clips.push_back({id, version});
+      auto confirmed = store.Confirm(clips);
+      if (!confirmed && confirmed.error().code == ErrorCode::kConflict) {
+        // 409 with the state of the first clip that is not at the version sent.
+        for (auto [id, version] : wanted) {
+          if (auto stale = CheckVersion(store, id, version)) return *stale;
+        }
       }
-      auto confirmed = store.Confirm(ids);
       if (!confirmed) return FromError(confirmed.error());
       json out = json::array();
-      for (const Clip& c : *confirmed) out.push_back(ClipJson(c));
-      return json{{"confirmed", out}};
+      for (const Clip& c : confirmed->clips) out.push_back(ClipJson(c));
+      return json{{"confirmed", out}, {"newly_confirmed", confirmed->newly_confirmed}};
     });
   });
   http.Post(

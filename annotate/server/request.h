@@ -33,6 +33,7 @@ inline HttpError FromError(const Error& error) {
     case ErrorCode::kNotFound:
       return {404, error.message};
     case ErrorCode::kConflict:
+    case ErrorCode::kAlreadyExists:  // a duplicate event or relation
       return {409, error.message};
     default:
       return {500, error.message};

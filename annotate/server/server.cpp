@@ -61,6 +61,20 @@ HttpError AnnotateServer::Impl::Conflict(ClipStore& store, int64_t clip_id, cons
   return e;
 }
 
+HttpError AnnotateServer::Impl::EventConflict(ClipStore& store, int64_t event_id,
+                                              const Error& error) {
+  HttpError e = FromError(error);
+  if (e.status == 409 || e.status == 404) {
+    auto current = store.GetEvent(event_id);
+    e.extra["current_event"] = current ? EventJson(*current) : json();
+    if (!current) {
+      e.status = 409;
+      e.message = "event:" + std::to_string(event_id) + " was removed by someone else";
+    }
+  }
+  return e;
+}
+
 bool AnnotateServer::Impl::InGrammar(const std::string& symbol) const {
   if (!grammar) return false;
   const SymbolId id = grammar->find_symbol(symbol);
@@ -225,12 +239,12 @@ std::vector<std::string> AnnotateServer::SymbolsOutsideGrammar() {
   std::lock_guard lock(impl_->mutex);
   std::vector<std::string> out;
   if (!impl_->grammar) return out;
-  auto counts = impl_->SymbolCounts();
-  if (!counts) return out;
-  for (const auto& [symbol, n] : *counts) {
-    if (!impl_->InGrammar(symbol)) out.push_back(symbol);
+  auto used = ClipStore(impl_->library, impl_->options.who).Symbols();
+  if (!used) return out;
+  for (const ClipStore::SymbolUse& s : *used) {
+    if (!impl_->InGrammar(s.symbol)) out.push_back(s.symbol);
   }
-  return out;  // a map's keys: sorted
+  return out;
 }
 
 int AnnotateServer::port() const {

@@ -3,7 +3,6 @@
 // proposals), annotation_routes.cpp (events, relations, validation, symbols, undo).
 #pragma once
 
-#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -57,12 +56,9 @@ struct AnnotateServer::Impl {
   static std::optional<int64_t> PathId(const httplib::Request& req, size_t index = 1);
   // 409 with the clip's current state (null when it no longer exists).
   HttpError Conflict(ClipStore& store, int64_t clip_id, const Error& error);
+  // The same for an event: "current_event".
+  HttpError EventConflict(ClipStore& store, int64_t event_id, const Error& error);
   bool InGrammar(const std::string& symbol) const;
-  // Clips per symbol in the whole database (the page's palette, the start-up note).
-  struct SymbolCount {
-    size_t clips = 0, confirmed = 0;
-  };
-  Result<std::map<std::string, SymbolCount>> SymbolCounts();
 
   json Info();
   Reply Validation(int64_t take_id);

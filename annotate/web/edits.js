@@ -32,7 +32,9 @@ async function edit(fn, said = () => {}) {
       showConflict(err);
       await hooks.refresh();
     } else {
+      // e.g. a duplicate event, or an event someone else changed (409 with current_event)
       setStatus(err.message, 'error');
+      if (err instanceof ApiError && err.status === 409) await hooks.refresh();
     }
     return null;
   } finally {
@@ -118,7 +120,7 @@ export async function addEvent(kind, frame) {
 }
 
 export async function removeEvent(event) {
-  await edit(() => api('DELETE', `/api/events/${event.id}`), () => {
+  await edit(() => api('DELETE', `/api/events/${event.id}?row_version=${event.row_version}`), () => {
     setStatus(`removed event:${event.id}`);
     toast(`Removed event:${event.id} ${event.kind} at frame ${event.frame}.`);
   });
@@ -132,12 +134,13 @@ export async function changeEvent(event, kind) {
     return;
   }
   S.lastEventKind = kind;
-  await edit(() => api('PATCH', `/api/events/${event.id}`, { kind }), () => setStatus(`event:${event.id} is now ${kind}`));
+  await edit(() => api('PATCH', `/api/events/${event.id}`, { row_version: event.row_version, kind }), () => setStatus(`event:${event.id} is now ${kind}`));
 }
 
 export async function undo() {
   hideToast();
   await edit(() => api('POST', '/api/undo'), (out) => setStatus(`undid ${out.who}'s '${out.command}' (${out.rows} row(s))`));
+  // (nothing of this author's left: the server says so, 404)
 }
 
 export async function relate() {

@@ -501,6 +501,107 @@ TEST_F(ApiTest, PageModulesAndFavicon) {
   EXPECT_TRUE(seen.count("/vendor/OrbitControls.js"));
 }
 
+// Items 9 and 13: events are listed, renamed, moved and removed through the API; the same kind at
+// the same frame twice is a 409 that says so (not a clip conflict); each edit is one undo step.
+TEST_F(ApiTest, EventsListEditRemoveAndRefuseDuplicates) {
+  auto added = Post("/api/events", {{"take", 1}, {"frame", 30}, {"kind", "release"}});
+  ASSERT_EQ(added->status, 201) << added->body;
+  json event = Json(added);
+  EXPECT_EQ(event["row_version"], 1);
+  const std::string path = "/api/events/" + std::to_string(event["id"].get<int64_t>());
+  auto twice = Post("/api/events", {{"take", 1}, {"frame", 30}, {"kind", "release"}});
+  ASSERT_EQ(twice->status, 409) << twice->body;
+  EXPECT_FALSE(Json(twice).contains("current")) << twice->body;  // not a clip's conflict
+  EXPECT_NE(Json(twice)["error"].get<std::string>().find("already has a release event at frame 30"),
+            std::string::npos)
+      << twice->body;
+  auto past = Post("/api/events", {{"take", 1}, {"frame", 9999}, {"kind", "release"}});
+  EXPECT_EQ(Json(past)["error"], "frame 9999 is past the end of take:1 (240 frames)");
+  ASSERT_EQ(Post("/api/events", {{"take", 1}, {"frame", 80}, {"kind", "catch"}})->status, 201);
+  ASSERT_EQ(Post("/api/events", {{"take", 2}, {"frame", 10}, {"kind", "release"}})->status, 201);
+
+  EXPECT_EQ(Get("/api/events?take=1").size(), 2u);
+  EXPECT_EQ(Get("/api/events?kind=release").size(), 2u);
+  EXPECT_EQ(Get("/api/events?take=1&first=50&end=100").size(), 1u);
+  EXPECT_EQ(client_->Get("/api/events?take=x")->status, 400);
+  EXPECT_EQ(client_->Get("/api/events?take=77")->status, 404);
+  EXPECT_EQ(Get(path)["kind"], "release");
+  EXPECT_EQ(client_->Get("/api/events/999")->status, 404);
+
+  // Rename, then a stale rename (409 with the event as it is), then move.
+  auto renamed = Patch(path, {{"row_version", 1}, {"kind", "plant"}});
+  ASSERT_EQ(renamed->status, 200) << renamed->body;
+  EXPECT_EQ(Json(renamed)["kind"], "plant");
+  EXPECT_EQ(Json(renamed)["row_version"], 2);
+  auto stale = Patch(path, {{"row_version", 1}, {"kind", "lift"}});
+  ASSERT_EQ(stale->status, 409) << stale->body;
+  EXPECT_EQ(Json(stale)["current_event"]["kind"], "plant");
+  EXPECT_EQ(Patch(path, {{"row_version", 2}})->status, 400);  // nothing to change
+  EXPECT_EQ(Patch(path, {{"kind", "x"}})->status, 400);       // no version
+  auto clash = Patch(path, {{"row_version", 2}, {"kind", "catch"}, {"frame", 80}});
+  EXPECT_EQ(clash->status, 409) << clash->body;  // a catch is at frame 80 already
+  auto moved = Patch(path, {{"row_version", 2}, {"frame", 31}});
+  ASSERT_EQ(moved->status, 200) << moved->body;
+  EXPECT_EQ(Json(moved)["frame"], 31);
+
+  EXPECT_EQ(client_->Delete(path.c_str())->status, 400);
+  EXPECT_EQ(client_->Delete((path + "?row_version=1").c_str())->status, 409);
+  auto removed = client_->Delete((path + "?row_version=3").c_str());
+  ASSERT_EQ(removed->status, 200) << removed->body;
+  EXPECT_EQ(client_->Get(path.c_str())->status, 404);
+  EXPECT_EQ(Patch(path, {{"row_version", 3}, {"kind", "x"}})->status, 404);
+  // One undo brings back the removal, the next the move.
+  ASSERT_EQ(client_->Post("/api/undo", "", "application/json")->status, 200);
+  EXPECT_EQ(Get(path)["frame"], 31);
+  ASSERT_EQ(client_->Post("/api/undo", "", "application/json")->status, 200);
+  EXPECT_EQ(Get(path)["frame"], 30);
+}
+
+// Item 21: undo is per author by default: one author's Ctrl+Z never reverts another's edit.
+TEST_F(ApiTest, UndoIsPerAuthor) {
+  const httplib::Headers ana = {{"X-Mogra-User", "ana"}}, bo = {{"X-Mogra-User", "bo"}};
+  auto a = client_->Post("/api/clips", ana,
+                         json({{"take", 1}, {"first", 0}, {"end", 20}, {"symbol", "walk"}}).dump(),
+                         "application/json");
+  ASSERT_EQ(a->status, 201);
+  auto b = client_->Post("/api/clips", bo,
+                         json({{"take", 1}, {"first", 20}, {"end", 40}, {"symbol", "run"}}).dump(),
+                         "application/json");
+  ASSERT_EQ(b->status, 201);
+  auto undo = client_->Post("/api/undo", ana, "", "application/json");
+  ASSERT_EQ(undo->status, 200) << undo->body;
+  EXPECT_EQ(Json(undo)["who"], "ana");
+  json left = Get("/api/takes/1/clips");
+  ASSERT_EQ(left.size(), 1u);
+  EXPECT_EQ(left[0]["symbol"], "run");  // bo's clip stays
+  // Nothing more of ana's: 404, and bo's edit is still there.
+  auto none = client_->Post("/api/undo", ana, "", "application/json");
+  EXPECT_EQ(none->status, 404) << none->body;
+  EXPECT_EQ(Get("/api/takes/1/clips").size(), 1u);
+  // {"anyone": true} takes whoever's is latest.
+  auto anyone =
+      client_->Post("/api/undo", ana, json({{"anyone", true}}).dump(), "application/json");
+  ASSERT_EQ(anyone->status, 200) << anyone->body;
+  EXPECT_EQ(Json(anyone)["who"], "bo");
+  EXPECT_TRUE(Get("/api/takes/1/clips").empty());
+  EXPECT_EQ(
+      client_->Post("/api/undo", ana, json({{"anyone", 1}}).dump(), "application/json")->status,
+      400);
+}
+
+// Item 9: the same relation twice is a 409.
+TEST_F(ApiTest, DuplicateRelationIsRefused) {
+  json a = NewClip(0, 60, "pass", 1);
+  json b = NewClip(0, 60, "catch", 2);
+  json body = {{"a", a["id"]}, {"b", b["id"]}, {"kind", "pass->catch"}};
+  ASSERT_EQ(Post("/api/relations", body)->status, 201);
+  auto again = Post("/api/relations", body);
+  EXPECT_EQ(again->status, 409) << again->body;
+  EXPECT_NE(Json(again)["error"].get<std::string>().find("already related"), std::string::npos)
+      << again->body;
+  EXPECT_EQ(Get("/api/clips/" + std::to_string(a["id"].get<int64_t>()))["relations"].size(), 1u);
+}
+
 TEST_F(ApiTest, TokenRequiredWhenSet) {
   StopServer();
   Start("s3cret-token");

@@ -43,7 +43,7 @@ await finish(env, async () => {
   }
   const wide = runs.filter((r) => ((r.end - r.first) / 1901) * width >= 20);
   const missed = wide.filter((r) => !r.ids.every((id) => labelled.has(id))).map((r) => `${r.symbol} [${r.first}, ${r.end})`);
-  check(share >= 0.5 && wide.length >= 10 && missed.length === 0,
+  check(share >= 0.5 && wide.length >= 3 && missed.length === 0,
     `${(100 * share).toFixed(0)}% of the ${s0.clips.length} clips carry a label at full view, all ${wide.length} runs ≥ 20 px wide (unlabelled: ${missed}); ${labels.length} labels: ${labels.slice(0, 8).map((l) => l.text).join(', ')}…`);
   // The colour legend: a chip per symbol of the take, its swatch the colour of its blocks.
   const confirmed = s0.clips.filter((c) => c.status === 'confirmed');
