@@ -72,7 +72,7 @@ await finish(env, async () => {
   await page.keyboard.press('Escape');
 
   // Item 22: palette keys past 9: 0 is the 10th symbol, Shift+1 the 11th.
-  const symbols = await page.evaluate(() => window.__annotator.symbols.map((s) => s.name));
+  const symbols = await page.evaluate(() => (window.__annotator.symbols || []).map((s) => s.name));
   check(symbols.length >= 11, `${symbols.length} symbols on the palette: ${symbols}`);
   const keys = await page.$$eval('#legend .chip', (chips) => chips.map((c) => `${c.querySelector('kbd').textContent}=${c.dataset.symbol}`));
   check(keys[9] === `0=${symbols[9]}` && keys[10] === `⇧1=${symbols[10]}`, `palette keys: ${keys.slice(8, 11)}`);

@@ -31,7 +31,7 @@ await finish(env, async () => {
   // Item 18: labels without zooming: runs of one symbol labelled once, abbreviated to fit.
   // Every block 20 px wide or more (room for any short form) is labelled, and most blocks are;
   // narrower ones have the colour, the legend and the tooltip.
-  const labels = await page.evaluate(() => window.__annotator.drawnLabels);
+  const labels = await page.evaluate(() => window.__annotator.drawnLabels || []);
   const labelled = new Set(labels.flatMap((l) => l.ids));
   const share = labelled.size / s0.clips.length;
   const width = await page.evaluate(() => document.getElementById('timeline').clientWidth);
