@@ -98,6 +98,8 @@ function tick(now) {
 }
 
 // ---------- controls ----------
+// A clicked button gives the keyboard back to the page (space and Enter are shortcuts).
+document.addEventListener('click', (e) => { const b = e.target.closest && e.target.closest('button'); if (b) b.blur(); });
 function blurAfter(fn) { return (e) => { e.currentTarget.blur(); fn(e); }; }
 $('play').onclick = blurAfter(() => togglePlay());
 $('scrub').oninput = (e) => seek(Number(e.target.value));

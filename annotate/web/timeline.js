@@ -125,7 +125,9 @@ export function drawTimeline() {
   // ruler
   ctx.fillStyle = '#888';
   const span = S.view1 - S.view0;
-  const step = Math.max(1, Math.pow(10, Math.ceil(Math.log10(span / 10))));
+  // about ten ticks, at 1, 2 or 5 × 10^k frames
+  const raw = span / 10, unit = Math.pow(10, Math.floor(Math.log10(Math.max(raw, 1))));
+  const step = Math.max(1, [1, 2, 5, 10].map((m) => m * unit).find((v) => v >= raw));
   for (let f = Math.ceil(S.view0 / step) * step; f < S.view1; f += step) {
     ctx.fillRect(fx(f), 0, 1, 6 * dpr);
     ctx.fillText(String(f), fx(f) + 2, 14 * dpr);
