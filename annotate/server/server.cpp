@@ -48,31 +48,37 @@ std::optional<int64_t> AnnotateServer::Impl::PathId(const httplib::Request& req,
   return ParseInt(req.matches[index].str());
 }
 
-HttpError AnnotateServer::Impl::Conflict(ClipStore& store, int64_t clip_id, const Error& error) {
+namespace {
+
+// An edit refused for a stale version, or a row removed meanwhile: 409 with `key` holding the row
+// as it is now (fetch()), or null and "REF was removed by someone else". Other errors as they are.
+template <class Fetch, class ToJson>
+HttpError StaleEdit(const Error& error, const char* key, const std::string& ref, Fetch fetch,
+                    ToJson to_json) {
   HttpError e = FromError(error);
-  if (e.status == 409 || e.status == 404) {
-    auto current = store.Get(clip_id);
-    e.extra["current"] = current ? ClipJson(*current) : json();
-    if (!current) {
-      e.status = 409;
-      e.message = "clip:" + std::to_string(clip_id) + " was removed by someone else";
-    }
+  if (e.status != 409 && e.status != 404) return e;
+  auto current = fetch();
+  e.extra[key] = current ? to_json(*current) : json();
+  if (!current) {
+    e.status = 409;
+    e.message = ref + " was removed by someone else";
   }
   return e;
 }
 
+}  // namespace
+
+HttpError AnnotateServer::Impl::Conflict(ClipStore& store, int64_t clip_id, const Error& error) {
+  return StaleEdit(
+      error, "current", "clip:" + std::to_string(clip_id), [&] { return store.Get(clip_id); },
+      ClipJson);
+}
+
 HttpError AnnotateServer::Impl::EventConflict(ClipStore& store, int64_t event_id,
                                               const Error& error) {
-  HttpError e = FromError(error);
-  if (e.status == 409 || e.status == 404) {
-    auto current = store.GetEvent(event_id);
-    e.extra["current_event"] = current ? EventJson(*current) : json();
-    if (!current) {
-      e.status = 409;
-      e.message = "event:" + std::to_string(event_id) + " was removed by someone else";
-    }
-  }
-  return e;
+  return StaleEdit(
+      error, "current_event", "event:" + std::to_string(event_id),
+      [&] { return store.GetEvent(event_id); }, EventJson);
 }
 
 bool AnnotateServer::Impl::InGrammar(const std::string& symbol) const {
