@@ -39,7 +39,8 @@ export function toggleLoop() {
 // Advances playback to wall-clock time `now` (the take's true frame rate, not render ticks).
 export function advance(now) {
   if (!S.playing) { S.loopRange = S.loop ? loopRange() : null; return; }
-  const elapsed = ((now - S.playStart) / 1000) * S.speed / S.take.frame_time;
+  // (a frame's timestamp can precede the key press that started playback: never run backwards)
+  const elapsed = Math.max(0, ((now - S.playStart) / 1000) * S.speed / S.take.frame_time);
   const r = S.loop ? loopRange() : null;
   S.loopRange = r;
   if (r) {
