@@ -2,6 +2,7 @@ add_executable(mogra
   main.cpp
   context.cpp
   suggest.cpp
+  symbols.cpp
   cmd_events.cpp
   output.cpp
   cmd_takes.cpp

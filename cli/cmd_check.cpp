@@ -20,6 +20,7 @@ const char* KindName(CheckIssue::Kind kind) {
     case CheckIssue::Kind::kMismatch: return "mismatch";
     case CheckIssue::Kind::kOrphanFile: return "orphan-file";
     case CheckIssue::Kind::kInProgress: return "in-progress";
+    case CheckIssue::Kind::kDebris: return "import-debris";
   }
   return "?";
 }

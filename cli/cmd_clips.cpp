@@ -1,4 +1,5 @@
 // clip add|split|merge|trim|rm|show, label, confirm, undo, query, stats, log.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -6,6 +7,8 @@
 
 #include "cli/context.h"
 #include "cli/output.h"
+#include "cli/suggest.h"
+#include "cli/symbols.h"
 #include "db/annotation_log.h"
 #include "db/clips.h"
 
@@ -22,6 +25,7 @@ struct ClipArgs {
   bool confirm = false, json = false, propagate = false, anyone = false;
   uint32_t k = 5;
   std::string reference = "facing";
+  std::string grammar = DefaultGrammarPath();  // whose terminals a label is checked against
 };
 
 Error Usage(const std::string& message) { return UsageError(message); }
@@ -49,7 +53,8 @@ nlohmann::json ClipToJson(const Clip& clip) {
           {"symbol", clip.symbol},
           {"status", clip.status},
           {"confidence", clip.confidence ? nlohmann::json(*clip.confidence) : nlohmann::json()},
-          {"performer", clip.performer ? nlohmann::json(*clip.performer) : nlohmann::json()},
+          {"performer", clip.Performer() ? nlohmann::json(*clip.Performer()) : nlohmann::json()},
+          {"performer_from", clip.performer ? "clip" : clip.take_performer ? "take" : nullptr},
           {"tags", clip.tags},
           {"origin", clip.origin ? nlohmann::json(*clip.origin) : nlohmann::json()},
           {"row_version", clip.row_version},
@@ -95,7 +100,9 @@ int RunAdd(Library& library, const Context& context, const ClipArgs& args) {
   clip.tags = args.tags;
   clip.origin = "manual";
   if (!args.performer.empty()) clip.performer = args.performer;
-  return Report(ClipStore(library, context.Author()).Add(clip), "added");
+  ClipStore store(library, context.Author());
+  WarnUnknownSymbol(store, args.symbol, args.grammar);
+  return Report(store.Add(clip), "added");
 }
 
 int RunSplit(Library& library, const Context& context, const ClipArgs& args) {
@@ -131,25 +138,62 @@ int RunRemove(Library& library, const Context& context, const ClipArgs& args) {
   return kExitOk;
 }
 
+std::string OrDash(const std::optional<std::string>& text) { return text ? *text : "-"; }
+
 int RunShow(Library& library, const Context& context, const ClipArgs& args) {
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
   ClipStore store(library, context.Author());
   auto clip = store.Get(*id);
   if (!clip) return ReportError(clip.error());
+  auto take = library.GetTake(clip->take_id);
   auto events = store.EventsOf(clip->take_id, clip->first, clip->end);
   auto relations = store.RelationsOf(*id);
+  if (!take) return ReportError(take.error());
   if (!events) return ReportError(events.error());
   if (!relations) return ReportError(relations.error());
-  nlohmann::json out = ClipToJson(*clip);
-  out["events"] = nlohmann::json::array();
-  for (const Event& e : *events) out["events"].push_back({{"id", e.id}, {"frame", e.frame}, {"kind", e.kind}});
-  out["relations"] = nlohmann::json::array();
-  for (const Relation& r : *relations) {
-    out["relations"].push_back({{"id", r.id}, {"kind", r.kind}, {"clip_a", r.clip_a}, {"clip_b", r.clip_b},
-                                {"dt", r.dt}, {"rel_x", r.rel_x}, {"rel_z", r.rel_z}, {"rel_heading", r.rel_heading}});
+  if (args.json) {
+    nlohmann::json out = ClipToJson(*clip);
+    out["events"] = nlohmann::json::array();
+    for (const Event& e : *events) {
+      out["events"].push_back({{"id", e.id}, {"frame", e.frame}, {"kind", e.kind}, {"row_version", e.row_version}});
+    }
+    out["relations"] = nlohmann::json::array();
+    for (const Relation& r : *relations) {
+      out["relations"].push_back({{"id", r.id}, {"kind", r.kind}, {"clip_a", r.clip_a}, {"clip_b", r.clip_b},
+                                  {"frame_a", r.frame_a ? nlohmann::json(*r.frame_a) : nlohmann::json()},
+                                  {"frame_b", r.frame_b ? nlohmann::json(*r.frame_b) : nlohmann::json()},
+                                  {"dt", r.dt}, {"rel_x", r.rel_x}, {"rel_z", r.rel_z}, {"rel_heading", r.rel_heading}});
+    }
+    std::printf("%s\n", out.dump(2).c_str());
+    return kExitOk;
   }
-  std::printf("%s\n", out.dump(2).c_str());
+  std::printf("clip:%lld  take:%lld (%s)  frames [%u, %u): %u frames, %s s\n", static_cast<long long>(clip->id),
+              static_cast<long long>(clip->take_id), take->name.c_str(), clip->first, clip->end, clip->frames(),
+              FormatFixed(clip->frames() * take->frame_time, 2).c_str());
+  std::printf("  symbol     %s (%s%s)\n", clip->symbol.c_str(), clip->status.c_str(),
+              clip->confidence ? (", confidence " + FormatFixed(*clip->confidence, 2)).c_str() : "");
+  std::printf("  performer  %s%s\n", OrDash(clip->Performer()).c_str(),
+              !clip->performer && clip->take_performer ? " (the take's)" : "");
+  std::string tags;
+  for (const std::string& tag : clip->tags) tags += (tags.empty() ? "" : ", ") + tag;
+  std::printf("  tags       %s\n", tags.empty() ? "-" : tags.c_str());
+  std::printf("  origin     %s\n", OrDash(clip->origin).c_str());
+  std::printf("  version    %lld (created %s, updated %s)\n", static_cast<long long>(clip->row_version),
+              clip->created_at.c_str(), clip->updated_at.c_str());
+  std::printf("events (%zu)\n", events->size());
+  for (const Event& e : *events) {
+    std::printf("  event:%lld  frame %u  %s\n", static_cast<long long>(e.id), e.frame, e.kind.c_str());
+  }
+  std::printf("relations (%zu)\n", relations->size());
+  for (const Relation& r : *relations) {
+    std::printf("  relation:%lld  %s  clip:%lld (frame %s) -> clip:%lld (frame %s): dt %.3f s, partner x %.3f m, "
+                "z %.3f m, heading %.1f deg\n",
+                static_cast<long long>(r.id), r.kind.c_str(), static_cast<long long>(r.clip_a),
+                r.frame_a ? std::to_string(*r.frame_a).c_str() : "-", static_cast<long long>(r.clip_b),
+                r.frame_b ? std::to_string(*r.frame_b).c_str() : "-", r.dt, r.rel_x, r.rel_z,
+                r.rel_heading * 180.0 / 3.14159265358979323846);
+  }
   return kExitOk;
 }
 
@@ -161,7 +205,13 @@ int RunLabel(Library& library, const Context& context, const ClipArgs& args) {
   if (args.clip.empty() || args.symbol.empty()) return ReportError(Usage("label expects clip:<id> SYMBOL, or --propagate"));
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
-  return Report(ClipStore(library, context.Author()).Label(*id, args.symbol, args.confirm, Expected(args)), "labelled");
+  ClipStore store(library, context.Author());
+  auto before = store.Get(*id);
+  if (!before) return ReportError(before.error());
+  WarnUnknownSymbol(store, args.symbol, args.grammar);
+  auto labelled = store.Label(*id, args.symbol, args.confirm, Expected(args));
+  if (labelled && labelled->row_version == before->row_version) return Report(labelled, "nothing to change:");
+  return Report(labelled, "labelled");
 }
 
 int RunConfirm(Library& library, const Context& context, const ClipArgs& args) {
@@ -208,6 +258,31 @@ int RunUndo(Library& library, const Context& context, bool anyone) {
   return kExitOk;
 }
 
+// Why a query found nothing, when a filter names something no clip has: a note on stderr, with
+// the nearest existing name.
+void NoteEmptyQuery(ClipStore& store, const ClipQuery& query, const std::string& grammar) {
+  auto note = [](const char* what, const std::string& value, const std::vector<std::string>& known) {
+    if (std::find(known.begin(), known.end(), value) != known.end()) return;
+    const auto guess = Nearest(value, known);
+    std::fprintf(stderr, "mogra: note: no clip has %s '%s'%s\n", what, value.c_str(),
+                 guess ? (" (did you mean " + *guess + "?)").c_str() : "");
+  };
+  if (query.symbol) note("symbol", *query.symbol, LoadKnownSymbols(store, grammar).used);
+  auto all = store.Find({});
+  if (!all) return;
+  std::vector<std::string> performers;
+  for (const Clip& clip : *all) {
+    if (clip.Performer()) performers.push_back(*clip.Performer());
+  }
+  if (query.performer) note("performer", *query.performer, performers);
+  auto events = store.FindEvents({});
+  if (query.has_event && events) {
+    std::vector<std::string> kinds;
+    for (const Event& e : *events) kinds.push_back(e.kind);
+    note("an event of kind", *query.has_event, kinds);
+  }
+}
+
 int RunQuery(Library& library, const Context& context, const ClipArgs& args) {
   ClipQuery query;
   if (!args.symbol.empty()) query.symbol = args.symbol;
@@ -220,11 +295,14 @@ int RunQuery(Library& library, const Context& context, const ClipArgs& args) {
   if (!args.take_filter.empty()) {
     auto take = TakeId(args.take_filter);
     if (!take) return ReportError(take.error());
+    if (auto record = library.GetTake(*take); !record) return ReportError(record.error());
     query.take_id = *take;
   }
-  auto clips = ClipStore(library, context.Author()).Find(query);
+  ClipStore store(library, context.Author());
+  auto clips = store.Find(query);
   if (!clips) return ReportError(clips.error());
   PrintClips(*clips, args.json);
+  if (clips->empty()) NoteEmptyQuery(store, query, args.grammar);
   return kExitOk;
 }
 
@@ -315,7 +393,9 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
   add->add_option("symbol", args->symbol, "Terminal symbol, e.g. walk")->required();
   add->add_flag("--confirm", args->confirm, "Add it as confirmed (default: proposed)");
   add->add_option("--tag", args->tags, "Free tag (repeatable)");
-  add->add_option("--performer", args->performer, "Performer");
+  add->add_option("--performer", args->performer, "Performer (default: the take's)");
+  add->add_option("--grammar", args->grammar, "Warn when the symbol is not a terminal of this grammar")
+      ->capture_default_str();
   auto* split = AddCommand(*clip, context, "split", "Split a clip at FRAME into [first, FRAME) and [FRAME, end)",
                            [args, &c](Library& l) { return RunSplit(l, c, *args); });
   split->add_option("clip", args->clip, "clip:<id>")->required();
@@ -335,9 +415,10 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
                         [args, &c](Library& l) { return RunRemove(l, c, *args); });
   rm->add_option("clip", args->clip, "clip:<id>")->required();
   AddVersionOption(rm, *args);
-  auto* show = AddCommand(*clip, context, "show", "Show a clip with its events and relations (JSON)",
+  auto* show = AddCommand(*clip, context, "show", "Show a clip with its events and relations",
                           [args, &c](Library& l) { return RunShow(l, c, *args); });
   show->add_option("clip", args->clip, "clip:<id>")->required();
+  show->add_flag("--json", args->json, "Print JSON");
 
   auto* label = AddCommand(app, context, "label", "Set a clip's symbol, or propagate labels to proposed clips",
                            [args, &c](Library& l) { return RunLabel(l, c, *args); });
@@ -351,6 +432,9 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
       ->check(CLI::IsMember({"facing", "capture-z"}))
       ->capture_default_str();
   label->add_flag("--confirm", args->confirm, "Also confirm it");
+  label->add_option("--grammar", args->grammar,
+                    "Warn when the symbol is neither a terminal of this grammar nor the symbol of a confirmed clip")
+      ->capture_default_str();
   AddVersionOption(label, *args);
   auto* confirm = AddCommand(app, context, "confirm", "Confirm clips, or every proposal at or above a confidence",
                              [args, &c](Library& l) { return RunConfirm(l, c, *args); });

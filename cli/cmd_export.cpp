@@ -66,6 +66,9 @@ int RunExport(const Context& context, const ExportArgs& args) {
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
   // A clip exports as its take restricted to the clip's frames.
+  if (!args.output.empty() && args.output.back() == '/') {
+    return ReportError(CheckOutputFile(args.output, false).error());  // a folder: say so before the format
+  }
   auto format = ExportFormat(args);
   if (!format) return ReportError(format.error());
   std::optional<Clip> clip;

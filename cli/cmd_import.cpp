@@ -1,4 +1,8 @@
 // import FILES|DIRS…
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
 #include <memory>
 
@@ -49,7 +53,8 @@ void PrintJson(const ImportReport& report) {
   const nlohmann::json out = {
       {"imported", report.imported},   {"unchanged", report.unchanged}, {"failed", report.failed},
       {"skipped", report.skipped},     {"bytes", report.bytes},         {"frames", report.frames},
-      {"exr_bytes", report.exr_bytes}, {"seconds", report.seconds},     {"files", files}};
+      {"exr_bytes", report.exr_bytes}, {"seconds", report.seconds},     {"interrupted", report.interrupted},
+      {"debris_removed", report.debris_removed}, {"files", files}};
   std::printf("%s\n", out.dump(2).c_str());
 }
 
@@ -62,16 +67,49 @@ void PrintSummary(const ImportReport& report) {
                   file.path.c_str(), static_cast<long long>(file.take_ids.front()));
     }
   }
-  const double mb = report.bytes / 1e6;
-  std::printf(
-      "imported %zu file(s) as %zu take(s), %llu frames; %zu unchanged, %zu failed%s; %.1f MB in "
-      "%.2f s "
-      "(%.1f MB/s), %s stored\n",
-      report.imported, takes, static_cast<unsigned long long>(report.frames), report.unchanged,
-      report.failed,
-      report.skipped ? (", " + std::to_string(report.skipped) + " skipped").c_str() : "", mb,
-      report.seconds, report.seconds > 0 ? mb / report.seconds : 0.0,
-      FormatBytes(report.exr_bytes).c_str());
+  if (report.debris_removed) {
+    std::printf("note: removed %zu temp file(s) left in takes/ by an import that stopped\n", report.debris_removed);
+  }
+  if (report.interrupted) {
+    std::printf("interrupted: %zu take(s) from %zu file(s) were committed and are kept; %zu file(s) not imported "
+                "(run the same import again to finish: what is in already is skipped)\n",
+                takes, report.imported, report.skipped);
+    return;
+  }
+  std::printf("imported %zu file(s) as %zu take(s), %llu frames; %zu unchanged, %zu failed%s", report.imported,
+              takes, static_cast<unsigned long long>(report.frames), report.unchanged, report.failed,
+              report.skipped ? (", " + std::to_string(report.skipped) + " skipped").c_str() : "");
+  if (report.imported > 0) {  // a rate over files that were not imported would measure nothing
+    const double mb = report.bytes / 1e6;
+    std::printf("; %.1f MB in %.2f s (%.1f MB/s), %s stored", mb, report.seconds,
+                report.seconds > 0 ? mb / report.seconds : 0.0, FormatBytes(report.exr_bytes).c_str());
+  }
+  std::printf("\n");
+}
+
+// Ctrl-C (SIGINT) and SIGTERM during an import: ask it to stop at the next batch boundary. A
+// second Ctrl-C ends the process at once (the default action is back), which is still safe:
+// the commit protocol survives a kill at any moment.
+std::atomic<bool> g_stop_requested{false};
+
+void OnStopSignal(int) {
+  g_stop_requested.store(true);
+  static const char kMessage[] =
+      "\nmogra: stopping after the current batch (Ctrl-C again to quit at once; that is safe too)\n";
+  (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  struct sigaction restore {};
+  restore.sa_handler = SIG_DFL;
+  ::sigaction(SIGINT, &restore, nullptr);
+  ::sigaction(SIGTERM, &restore, nullptr);
+}
+
+void CatchStopSignals() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  action.sa_flags = SA_RESTART;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
 }
 
 int RunImport(const Context& context, const ImportArgs& args) {
@@ -80,10 +118,8 @@ int RunImport(const Context& context, const ImportArgs& args) {
   if (!args.scale.empty()) {
     options.metres_per_unit = ParseLengthUnit(args.scale);
     if (!options.metres_per_unit) {
-      return ReportError(
-          MakeError(ErrorCode::kInvalidInput,
-                    "usage: --scale expects m, cm, mm, in, ft, cmu or metres per unit, found '" +
-                        args.scale + "'"));
+      return ReportError(UsageError("--scale expects m, cm, mm, in, ft, cmu or metres per unit, found '" +
+                                    args.scale + "'"));
     }
   }
   if (!args.performer.empty()) options.performer = args.performer;
@@ -98,6 +134,8 @@ int RunImport(const Context& context, const ImportArgs& args) {
     progress.Update(p.bytes_done, p.bytes_total,
                     std::to_string(p.files_done) + "/" + std::to_string(p.files_total) + " files");
   };
+  options.stop = &g_stop_requested;
+  CatchStopSignals();
   auto report = ImportFiles(*library, options);
   progress.Finish();
   if (!report) return ReportError(report.error());
@@ -110,6 +148,7 @@ int RunImport(const Context& context, const ImportArgs& args) {
   } else {
     PrintSummary(*report);
   }
+  if (report->interrupted) return kExitInterrupted;
   return report->failed > 0 ? kExitFailure : kExitOk;
 }
 
@@ -137,10 +176,9 @@ void RegisterImportCommand(CLI::App& app, Context& context) {
       ->check(CLI::Range(0, 12));
   import->add_flag("--all-or-nothing", args->all_or_nothing, "Import nothing if any file fails");
   import->add_flag("--json", args->json, "Print the per-file report as JSON");
-  import->callback([&context, args] { context.run = [&context, args] { return RunImport(context, *args);
-};
-}  // namespace mogra::cli
-);
+  import->callback([&context, args] {
+    context.run = [&context, args] { return RunImport(context, *args); };
+  });
 }
 
 }  // namespace mogra::cli

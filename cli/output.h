@@ -15,6 +15,7 @@ namespace mogra::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;  // the command ran and something failed
 inline constexpr int kExitUsage = 2;    // bad arguments
+inline constexpr int kExitInterrupted = 130;  // stopped by Ctrl-C (128 + SIGINT, as shells report it)
 
 class Table {
  public:

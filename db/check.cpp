@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include "db/import.h"
 #include "db/sha256.h"
 #include "db/take_store.h"
 
@@ -104,6 +105,7 @@ Status ScanOrphans(Library& library, bool repair, CheckReport& report) {
     if (!*row) break;
     ids.insert(query->Int(0));
   }
+  const std::vector<std::string> debris = FindImportDebris(library.TakesDirectory());
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(library.TakesDirectory(), ec)) {
     const std::string name = entry.path().filename().string();
@@ -114,6 +116,16 @@ Status ScanOrphans(Library& library, bool repair, CheckReport& report) {
     const std::string path = entry.path().string();
     if (IsLockedByImport(path)) {
       Add(report, CheckIssue::Kind::kInProgress, path, "being written by a running import");
+      continue;
+    }
+    if (std::binary_search(debris.begin(), debris.end(), path)) {
+      Add(report, CheckIssue::Kind::kDebris, path,
+          "temp file of an import that stopped (its process is gone); harmless: --repair or the next import "
+          "removes it");
+      if (repair) {
+        std::error_code removed;
+        report.issues.back().repaired = fs::remove(entry.path(), removed) && !removed;
+      }
       continue;
     }
     Add(report, CheckIssue::Kind::kOrphanFile, path,
@@ -132,7 +144,7 @@ Status ScanOrphans(Library& library, bool repair, CheckReport& report) {
 
 bool CheckReport::consistent() const {
   return std::all_of(issues.begin(), issues.end(), [](const CheckIssue& issue) {
-    return issue.kind == CheckIssue::Kind::kInProgress ||
+    return issue.kind == CheckIssue::Kind::kInProgress || issue.kind == CheckIssue::Kind::kDebris ||
            (issue.kind == CheckIssue::Kind::kOrphanFile && issue.repaired);
   });
 }

@@ -11,7 +11,9 @@
 namespace mogra {
 
 struct CheckIssue {
-  enum class Kind { kCatalog, kMissingFile, kMismatch, kOrphanFile, kInProgress } kind;
+  // kDebris: a temp file of an import whose process is gone (FindImportDebris): harmless, not
+  // counted against consistency; --repair or the next import removes it.
+  enum class Kind { kCatalog, kMissingFile, kMismatch, kOrphanFile, kInProgress, kDebris } kind;
   std::string subject;  // "take:3", a file path, …
   std::string message;
   bool repaired = false;
@@ -20,7 +22,7 @@ struct CheckIssue {
 struct CheckReport {
   size_t takes_checked = 0;
   std::vector<CheckIssue> issues;
-  // Consistent: no issue other than in-progress files (and orphans that were repaired).
+  // Consistent: no issue other than in-progress files, import debris, and repaired orphans.
   bool consistent() const;
 };
 

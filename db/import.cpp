@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -172,19 +173,24 @@ class PreparePool {
       if (ready_[i] && !taken_[i]) ReleaseAll(results_[i], true);
     }
   }
-  // Blocks until file i is prepared.
-  PreparedFile& Wait(size_t i) {
+  // Blocks until file i is prepared, or `stop` is set (then nullptr).
+  PreparedFile* Wait(size_t i, const std::atomic<bool>* stop) {
     std::unique_lock lock(mutex_);
-    cv_.wait(lock, [&] { return ready_[i] != 0; });
+    while (!ready_[i]) {
+      if (stop && stop->load()) return nullptr;
+      cv_.wait_for(lock, std::chrono::milliseconds(50));
+    }
     taken_[i] = true;
-    return results_[i];
+    return &results_[i];
   }
+  // A file taken but not committed: its temp files go.
+  void Abandon(size_t i) { ReleaseAll(results_[i], true); }
 
  private:
   void Work() {
     for (;;) {
       const size_t i = next_.fetch_add(1);
-      if (i >= paths_.size() || stop_) return;
+      if (i >= paths_.size() || stop_ || (options_.stop && options_.stop->load())) return;
       PrepareFile(paths_[i], options_, directory_, known_, results_[i]);
       {
         std::lock_guard lock(mutex_);
@@ -343,6 +349,28 @@ void Tally(ImportReport& report) {
 
 }  // namespace
 
+std::vector<std::string> FindImportDebris(const std::string& takes_directory) {
+  std::vector<std::string> debris;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(takes_directory, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".import-", 0) != 0) continue;
+    const size_t dash = name.find('-', 8);
+    const std::string digits = name.substr(8, dash == std::string::npos ? 0 : dash - 8);
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit) || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask)
+    // A reused pid's process might still be… anything: the lock says whether an import holds it.
+    const int fd = ::open(entry.path().c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;
+    const bool free = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    ::close(fd);
+    if (free) debris.push_back(entry.path().string());
+  }
+  std::sort(debris.begin(), debris.end());
+  return debris;
+}
+
 void CrashPoint(const char* point) {
   static const char* wanted = std::getenv("MOGRA_CRASH_AT");
   if (wanted && std::strcmp(wanted, point) == 0) std::raise(SIGKILL);
@@ -377,6 +405,9 @@ Result<ImportReport> ImportFiles(Library& library, const ImportOptions& options)
   if (!known) return known.error();
 
   ImportReport report;
+  for (const std::string& path : FindImportDebris(library.TakesDirectory())) {
+    report.debris_removed += ::unlink(path.c_str()) == 0;
+  }
   report.files.resize(paths->size());
   ImportProgress progress{0, paths->size(), 0, 0};
   for (size_t i = 0; i < paths->size(); ++i) {
@@ -406,7 +437,18 @@ Result<ImportReport> ImportFiles(Library& library, const ImportOptions& options)
   bool any_failed = false;
   auto batch_started = std::chrono::steady_clock::now();
   for (size_t i = 0; i < paths->size(); ++i) {
-    PreparedFile& file = pool.Wait(i);
+    PreparedFile* prepared = pool.Wait(i, options.all_or_nothing ? nullptr : options.stop);
+    if (!prepared || (options.stop && options.stop->load() && !options.all_or_nothing)) {
+      // Interrupted: this file and the rest are not imported; the batch so far still commits.
+      report.interrupted = true;
+      for (size_t k = i; k < paths->size(); ++k) {
+        report.files[k].outcome = ImportOutcome::kSkipped;
+        report.files[k].message = "not imported: interrupted";
+      }
+      if (prepared) pool.Abandon(i);
+      break;
+    }
+    PreparedFile& file = *prepared;
     ImportedFile& entry = report.files[i];
     entry.bytes = file.bytes;
     if (!file.error.empty() || file.known) {
@@ -434,11 +476,17 @@ Result<ImportReport> ImportFiles(Library& library, const ImportOptions& options)
     if (!options.all_or_nothing && batch_done) flush();
   }
   if (options.all_or_nothing) {
+    if (options.stop && options.stop->load()) {
+      report.interrupted = true;
+      any_failed = true;  // nothing is committed: the import was not all done
+    }
     if (any_failed) {
       for (size_t k = 0; k < batch_files.size(); ++k) {
         ReleaseAll(*batch_files[k], true);
         batch_reports[k]->outcome = ImportOutcome::kSkipped;
-        batch_reports[k]->message = "not imported: another file failed and --all-or-nothing is set";
+        batch_reports[k]->message = report.interrupted
+                                        ? "not imported: interrupted, and --all-or-nothing is set"
+                                        : "not imported: another file failed and --all-or-nothing is set";
       }
       batch_files.clear();
     }

@@ -13,9 +13,11 @@
 // never committed), which `mogra check` reports and `check --repair` removes; never a row
 // without its file. A locked file belongs to a running import and is left alone.
 //
-// Re-importing a file whose SHA-256 is already in the catalog does nothing and says so.
+// Re-importing a file whose SHA-256 is already in the catalog does nothing and says so. An
+// import first removes the debris of earlier imports that died (FindImportDebris).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -45,6 +47,10 @@ struct ImportOptions {
   // different channels, so higher levels shrink the corpus by 0.2% at 1.3× the time.
   int zip_level = 1;
   std::function<void(const ImportProgress&)> progress;  // called on the calling thread
+  // When it becomes true (a Ctrl-C), the import stops at the next batch boundary: the batch
+  // already prepared is committed, nothing after it is, the workers' temp files are removed, and
+  // the files not reached are kSkipped ("not imported: interrupted").
+  const std::atomic<bool>* stop = nullptr;
 };
 
 enum class ImportOutcome { kImported, kUnchanged, kFailed, kSkipped };
@@ -65,7 +71,15 @@ struct ImportReport {
   uint64_t frames = 0;      // frames imported
   uint64_t exr_bytes = 0;   // bytes written to the take store
   double seconds = 0.0;
+  bool interrupted = false;      // options.stop was set before the last file
+  size_t debris_removed = 0;     // temp files of earlier imports that died, removed first
 };
+
+// Temp files (takes/.import-<pid>-*.exr) that an import which is no longer running left behind
+// (killed, crashed, power cut): their process is gone and nobody holds their lock. They never got
+// a catalog row; deleting them loses nothing. Files of a running import (locked, or whose process
+// is alive) are not listed.
+std::vector<std::string> FindImportDebris(const std::string& takes_directory);
 
 // Expands directories (recursively, *.bvh in any case, sorted) and keeps files as given.
 Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::string>& inputs);

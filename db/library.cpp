@@ -92,6 +92,17 @@ Result<Library> Library::Open(const std::string& path) {
   std::error_code ec;
   const std::string catalog = path + "/catalog.sqlite";
   if (!fs::is_regular_file(catalog, ec)) {
+    // Suggest `mogra init` only where it would work: a path that is missing or an empty folder.
+    if (fs::exists(path, ec) && !fs::is_directory(path, ec)) {
+      return MakeError(ErrorCode::kNotFound, "no mogra database at '" + path +
+                                                 "': it is a file, not a database directory (--db names the "
+                                                 "directory made by 'mogra init')");
+    }
+    if (fs::is_directory(path, ec) && !fs::is_empty(path, ec)) {
+      return MakeError(ErrorCode::kNotFound, "no mogra database at '" + path +
+                                                 "': the folder holds other files and no catalog.sqlite (--db "
+                                                 "names the directory made by 'mogra init'; is it the right path?)");
+    }
     return MakeError(ErrorCode::kNotFound, "no mogra database at '" + path + "' (run 'mogra init " + path + "')");
   }
   auto connection = sql::Connection::Open(catalog, false);

@@ -30,9 +30,9 @@ struct Outcome {
   std::string out;
 };
 
-// Runs `args` with extra environment entries; kills it after `kill_after` when given.
+// Runs `args` with extra environment entries; sends it `signal` after `kill_after` when given.
 Outcome RunProcess(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
-            std::optional<std::chrono::microseconds> kill_after = std::nullopt) {
+                   std::optional<std::chrono::microseconds> kill_after = std::nullopt, int signal = SIGKILL) {
   const fs::path out_file = fs::temp_directory_path() / ("mogra-crash-out-" + std::to_string(::getpid()));
   std::vector<std::string> environment;
   for (char** e = environ; *e; ++e) environment.emplace_back(*e);
@@ -52,7 +52,7 @@ Outcome RunProcess(const std::vector<std::string>& args, const std::vector<std::
   EXPECT_EQ(spawned, 0) << args[0];
   if (kill_after) {
     std::this_thread::sleep_for(*kill_after);
-    ::kill(pid, SIGKILL);
+    ::kill(pid, signal);
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -81,8 +81,8 @@ class CrashTest : public ::testing::Test {
     return db;
   }
   Outcome Import(const std::string& db, const std::vector<std::string>& env = {},
-                 std::optional<std::chrono::microseconds> kill_after = std::nullopt) {
-    return RunProcess({test::MograBinary(), "--db", db, "import", inputs_, "--jobs", "2"}, env, kill_after);
+                 std::optional<std::chrono::microseconds> kill_after = std::nullopt, int signal = SIGKILL) {
+    return RunProcess({test::MograBinary(), "--db", db, "import", inputs_, "--jobs", "2"}, env, kill_after, signal);
   }
   // After a crash: only orphan files may be wrong, repair removes them, the catalog stays usable.
   void ExpectConsistentAfterCrash(const std::string& db, const std::string& what) {
@@ -90,7 +90,9 @@ class CrashTest : public ::testing::Test {
     ASSERT_TRUE(check.exit_code == 0 || check.exit_code == 1) << what << "\n" << check.out;
     const auto report = nlohmann::json::parse(check.out.substr(check.out.find('{')));
     for (const auto& issue : report["issues"]) {
-      EXPECT_EQ(issue["kind"], "orphan-file") << what << ": " << issue.dump();
+      // A killed import's temp files are debris (its process is gone); a renamed file whose
+      // transaction never committed is an orphan.
+      EXPECT_TRUE(issue["kind"] == "orphan-file" || issue["kind"] == "import-debris") << what << ": " << issue.dump();
     }
     const Outcome repair = RunProcess({test::MograBinary(), "--db", db, "check", "--repair"});
     EXPECT_EQ(repair.exit_code, 0) << what << "\n" << repair.out;
@@ -153,6 +155,75 @@ TEST_F(CrashTest, KillAtRandomMoments) {
     fs::remove_all(db);
   }
   EXPECT_EQ(killed, 20) << "20 imports must be killed mid-way for the test to mean anything";
+}
+
+size_t TempFiles(const std::string& db) {
+  size_t count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(db) / "takes")) {
+    count += entry.path().filename().string().rfind(".import-", 0) == 0;
+  }
+  return count;
+}
+
+// Issue 22 item 3: Ctrl-C during an import of the corpus stops at a batch boundary, removes the
+// process's own temp files, says how many takes were committed and exits 130; `check` is then
+// clean and the same import finishes the job.
+TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
+  const std::string timing_db = NewDatabase("ctrl-c-timing.mogra");
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(Import(timing_db).exit_code, 0);
+  const auto full = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
+  const size_t expected_takes = TakeCount(timing_db);
+  int interrupted = 0;
+  for (int run = 0; run < 12 && interrupted < 3; ++run) {
+    const std::string db = NewDatabase("ctrl-c-" + std::to_string(run) + ".mogra");
+    const auto after = std::chrono::microseconds(full.count() * (2 + run % 6) / 10);
+    const Outcome outcome = Import(db, {}, after, SIGINT);
+    const std::string what = "run " + std::to_string(run) + ", SIGINT after " + std::to_string(after.count()) + " us";
+    if (outcome.exit_code == 0) continue;  // finished before the signal: does not count
+    ++interrupted;
+    EXPECT_EQ(outcome.exit_code, 130) << what << "\n" << outcome.out;
+    EXPECT_NE(outcome.out.find("stopping after the current batch"), std::string::npos) << what << "\n" << outcome.out;
+    const size_t committed = TakeCount(db);
+    EXPECT_NE(outcome.out.find("interrupted: " + std::to_string(committed) + " take(s)"), std::string::npos)
+        << what << "\n" << outcome.out;
+    EXPECT_EQ(TempFiles(db), 0u) << what;
+    const Outcome check = RunProcess({test::MograBinary(), "--db", db, "check"});
+    EXPECT_EQ(check.exit_code, 0) << what << "\n" << check.out;
+    EXPECT_EQ(check.out.find("orphan"), std::string::npos) << what << "\n" << check.out;
+    EXPECT_EQ(Import(db).exit_code, 0) << what;
+    EXPECT_EQ(TakeCount(db), expected_takes) << what;
+    fs::remove_all(db);
+  }
+  EXPECT_GE(interrupted, 3) << "3 imports must be interrupted mid-way for the test to mean anything";
+}
+
+// Issue 22 item 3: what a dead import left (its pid is gone, nothing holds its lock) is debris:
+// `check` passes with a note, and the next import removes it quietly, with a note.
+TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
+  const std::string db = NewDatabase("debris.mogra");
+  // The pid of a process that has exited: a child of this test, reaped.
+  pid_t dead = 0;
+  {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    ::waitpid(child, nullptr, 0);
+    dead = child;
+  }
+  for (int i = 0; i < 3; ++i) {
+    test::WriteTextFile(fs::path(db) / "takes" / (".import-" + std::to_string(dead) + "-debris" + std::to_string(i) + ".exr"),
+                        "partial");
+  }
+  const Outcome check = RunProcess({test::MograBinary(), "--db", db, "check"});
+  EXPECT_EQ(check.exit_code, 0) << check.out;
+  EXPECT_NE(check.out.find("import-debris"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("consistent"), std::string::npos) << check.out;
+  EXPECT_EQ(TempFiles(db), 3u);  // check changes nothing without --repair
+  const Outcome import = Import(db);
+  EXPECT_EQ(import.exit_code, 0) << import.out;
+  EXPECT_NE(import.out.find("removed 3 temp file(s) left in takes/ by an import that stopped"), std::string::npos)
+      << import.out;
+  EXPECT_EQ(TempFiles(db), 0u);
 }
 
 TEST_F(CrashTest, TwoProcessesImportIntoOneDatabaseAtOnce) {
