@@ -54,7 +54,9 @@ nlohmann::json ClipToJson(const Clip& clip) {
           {"status", clip.status},
           {"confidence", clip.confidence ? nlohmann::json(*clip.confidence) : nlohmann::json()},
           {"performer", clip.Performer() ? nlohmann::json(*clip.Performer()) : nlohmann::json()},
-          {"performer_from", clip.performer ? "clip" : clip.take_performer ? "take" : nullptr},
+          {"performer_from", clip.performer        ? nlohmann::json("clip")
+                             : clip.take_performer ? nlohmann::json("take")
+                                                   : nlohmann::json()},
           {"tags", clip.tags},
           {"origin", clip.origin ? nlohmann::json(*clip.origin) : nlohmann::json()},
           {"row_version", clip.row_version},

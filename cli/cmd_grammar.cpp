@@ -354,6 +354,31 @@ int ValidateTakes(const Context& context, const Grammar& g, SymbolId start,
   return invalid == 0 ? kExitOk : kExitFailure;
 }
 
+// suggest's actions: as given, or the symbols of one take's confirmed clips in frame order.
+Result<std::vector<std::string>> SuggestActions(const Context& context, const std::vector<std::string>& positional) {
+  const auto is_take = [](const std::string& a) { return a.rfind("take:", 0) == 0; };
+  if (std::none_of(positional.begin(), positional.end(), is_take)) return positional;
+  if (positional.size() != 1) return UsageError("give actions or one take:<id>, not both");
+  auto id = TakeArg(positional[0]);
+  if (!id) return id.error();
+  auto library = context.OpenLibrary();
+  if (!library) return library.error();
+  auto take = library->GetTake(*id);
+  if (!take) return take.error();
+  ClipStore store(*library, context.Author());
+  auto clips = TakeClips(store, *id);
+  if (!clips) return clips.error();
+  std::vector<std::string> actions;
+  std::string line;
+  for (const ActionClip& clip : *clips) {
+    actions.push_back(clip.symbol);
+    line += " " + clip.symbol;
+  }
+  std::printf("take:%lld %s:%s\n", static_cast<long long>(*id), take->name.c_str(),
+              line.empty() ? " no confirmed clips" : line.c_str());
+  return actions;
+}
+
 struct ValidateArgs {
   std::string grammar, start;
   std::vector<std::string> positional;
@@ -417,12 +442,14 @@ void RegisterGrammarCommands(CLI::App& app, Context& context) {
       "suggest", "The valid next actions after a prefix, and whether it is already complete");
   suggest->add_option("--grammar", suggest_args->grammar, "Grammar file (.mg)")->required();
   suggest->add_option("--start", suggest_args->start, "Start symbol (default: any)");
-  suggest->add_option("actions", suggest_args->positional, "The actions so far (may be none)");
+  suggest->add_option("actions", suggest_args->positional,
+                      "The actions so far (may be none), or one take:<id>: the symbols of its confirmed clips");
   suggest->add_flag("--json", suggest_args->json, "Print the result as JSON");
   suggest->callback([&context, suggest_args] {
-    context.run = [suggest_args] {
-      return RunSuggest(suggest_args->grammar, suggest_args->start, suggest_args->positional,
-                        suggest_args->json);
+    context.run = [&context, suggest_args] {
+      auto actions = SuggestActions(context, suggest_args->positional);
+      if (!actions) return ReportError(actions.error());
+      return RunSuggest(suggest_args->grammar, suggest_args->start, *actions, suggest_args->json);
     };
   });
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "cli/context.h"
@@ -109,8 +110,11 @@ int RunSynth(const Context& context, const SynthArgs& args) {
     std::printf("plausible (positions <= 0.3 m, synchs <= 2 frames, no collision) after %.2f s\n",
                 r.plausible_seconds);
   for (const std::string& note : outcome->notes) std::printf("note: %s\n", note.c_str());
-  std::printf("wrote %s/scene.glb, %zu BVH file(s), report.json, court.svg, state.json\n",
-              args.output.c_str(), problem->characters.size());
+  // "screen/" and "screen" name the same folder: print its files as one path each.
+  const std::string folder = std::filesystem::path(args.output).lexically_normal().string();
+  const std::string in = folder.empty() || folder.back() == '/' ? folder : folder + "/";
+  std::printf("wrote %s: scene.glb, %zu BVH file(s), report.json, court.svg, state.json\n", in.c_str(),
+              problem->characters.size());
   return kExitOk;
 }
 

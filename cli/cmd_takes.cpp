@@ -1,5 +1,6 @@
 // init, takes, info.
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "cli/context.h"
@@ -8,6 +9,14 @@
 #include "db/schema.h"
 
 namespace mogra::cli {
+
+// Frames per second for people and plots, to 6 significant digits: a 0.0083333 s frame time is
+// 120.00048… fps, shown as 120. frame_time stays exact; compute with it.
+double RoundedFps(double frame_time) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", 1.0 / frame_time);
+  return std::strtod(text, nullptr);
+}
 
 nlohmann::json TakeToJson(const TakeRecord& take) {
   auto optional = [](const std::optional<std::string>& value) -> nlohmann::json {
@@ -25,7 +34,7 @@ nlohmann::json TakeToJson(const TakeRecord& take) {
           {"channels", take.channel_count},
           {"frames", take.frames},
           {"frame_time", take.frame_time},
-          {"fps", 1.0 / take.frame_time},
+          {"fps", RoundedFps(take.frame_time)},
           {"duration_s", take.frames * take.frame_time},
           {"unit", take.unit},
           {"unit_scale", take.unit_scale},
@@ -86,8 +95,8 @@ int RunTakes(const Context& context, bool json) {
 }
 
 int RunInfo(const Context& context, const std::string& ref, bool json) {
-  const auto id = ParseTakeRef(ref);
-  if (!id) return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: expected take:<id>, found '" + ref + "'"));
+  const auto id = TakeArg(ref);
+  if (!id) return ReportError(id.error());
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
   auto take = library->GetTake(*id);
@@ -104,8 +113,8 @@ int RunInfo(const Context& context, const std::string& ref, bool json) {
   std::printf("take:%lld  %s\n", static_cast<long long>(take->id), take->name.c_str());
   std::printf("  source       %s (root %u, %s, sha256 %s)\n", take->source_path.c_str(), take->source_root,
               FormatBytes(static_cast<uint64_t>(take->source_bytes)).c_str(), take->sha256.c_str());
-  std::printf("  frames       %u at %.6g s (%.3f fps), %.3f s\n", take->frames, take->frame_time,
-              1.0 / take->frame_time, take->frames * take->frame_time);
+  std::printf("  frames       %u at %.6g s (%.6g fps), %.3f s\n", take->frames, take->frame_time,
+              RoundedFps(take->frame_time), take->frames * take->frame_time);
   std::printf("  unit         %s, %.9g m per file unit (%s)\n", take->unit.c_str(), take->unit_scale,
               take->unit_method.c_str());
   std::printf("  performer    %s\n  session      %s\n", take->performer.value_or("-").c_str(),
@@ -145,7 +154,7 @@ void RegisterTakeCommands(CLI::App& app, Context& context) {
   takes->callback([&context, options] { context.run = [&context, options] { return RunTakes(context, options->takes_json); }; });
 
   auto* info = app.add_subcommand("info", "Show one take: source, units, storage and skeleton");
-  info->add_option("take", options->info_ref, "take:<id>")->required();
+  info->add_option("take", options->info_ref, "take:<id> (or the take's number)")->required();
   info->add_flag("--json", options->info_json, "Print JSON");
   info->callback([&context, options] {
     context.run = [&context, options] { return RunInfo(context, options->info_ref, options->info_json); };

@@ -6,8 +6,8 @@ namespace mogra {
 namespace {
 
 std::string ClipName(const ActionClip& clip) {
-  return "clip:" + std::to_string(clip.clip_id) + " (frames " + std::to_string(clip.first) + "-" +
-         std::to_string(clip.end) + ") '" + clip.symbol + "'";
+  return "clip:" + std::to_string(clip.clip_id) + " (frames [" + std::to_string(clip.first) + ", " +
+         std::to_string(clip.end) + ")) '" + clip.symbol + "'";
 }
 
 bool Contains(const std::vector<std::string>& list, const std::string& value) {

@@ -7,7 +7,7 @@
 #
 # Environment: MOGRA (the binary; default build/release/bin/mogra, else `mogra` on PATH),
 # MOGRA_SAMPLES (the corpus; default ../shared/mocap). Needs python3 (standard library only)
-# to read the label file's events and relations columns.
+# to pick the clips to confirm from `mogra query --json`.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 db="${1:-basketball.mogra}"
@@ -22,36 +22,19 @@ export MOGRA_USER="${MOGRA_USER:-build-library}"
 
 "$mogra" init "$db"
 "$mogra" --db "$db" import "$samples"
+# The label track carries the clips, their events ("events": kind@frame) and relations
+# ("relations": kind>row id); `segment --method labels` applies all three as one command.
 "$mogra" --db "$db" segment --all --method labels --file "$labels"
 
-# Confirm every clip the label track proposed, then add its events and relations.
-python3 - "$mogra" "$db" "$labels" <<'PY'
-import csv, json, subprocess, sys
-mogra, db, labels = sys.argv[1:4]
+# Confirm every clip the label track proposed.
+python3 - "$mogra" "$db" <<'PY'
+import json, subprocess, sys
+mogra, db = sys.argv[1:3]
 def run(*args):
     return subprocess.run([mogra, "--db", db, *args], check=True, capture_output=True, text=True).stdout
-takes = {t["name"]: t["id"] for t in json.loads(run("takes", "--json"))}
-clips = {(c["take"], c["first"], c["end"]): c["id"] for c in json.loads(run("query", "--json"))
-         if c["origin"].startswith("labels:") and c["status"] == "proposed"}
-run("confirm", *[f"clip:{i}" for i in clips.values()])
-lines = [l for l in open(labels, encoding="utf-8") if not l.lstrip().startswith("#")]
-rows = list(csv.DictReader(lines))
-by_id = {}
-events = relations = 0
-for row in rows:
-    take = takes[row["take"]]
-    clip = clips[(take, int(row["first"]), int(row["end"]))]
-    by_id[row["id"]] = clip
-    for event in filter(None, (row.get("events") or "").split(";")):
-        kind, frame = event.split("@")
-        run("event", "add", f"take:{take}", frame, kind)
-        events += 1
-for row in rows:
-    for relation in filter(None, (row.get("relations") or "").split(";")):
-        kind, partner = relation.rsplit(">", 1)
-        print(run("relate", f"clip:{by_id[row['id']]}", f"clip:{by_id[partner]}", kind).strip())
-        relations += 1
-print(f"confirmed {len(clips)} clip(s); added {events} event(s) and {relations} relation(s)")
+clips = [c["id"] for c in json.loads(run("query", "--json"))
+         if (c["origin"] or "").startswith("labels:") and c["status"] == "proposed"]
+print(run("confirm", *[f"clip:{i}" for i in clips]).strip())
 PY
 
 "$mogra" --db "$db" stats

@@ -22,6 +22,7 @@ add_library(mogra_synth
   diagram_compile.cpp
   diagram_roles.cpp
   court_svg.cpp
+  court_svg_labels.cpp
   weights_json.cpp
 )
 target_link_libraries(mogra_synth PUBLIC mogra_db mogra_annotate mogra_grammars)

@@ -11,9 +11,35 @@
 #include <glm/geometric.hpp>
 
 #include "core/file_io.h"
+#include "synth/court_svg_internal.h"
 
 namespace mogra {
+namespace court_svg {
+
+Frame ChooseFrame(const CourtPlot& plot) {
+  double balance = 0.0;
+  const auto add = [&](glm::vec2 p) {
+    if (Finite(p)) balance += p.y - plot.rim.y;
+  };
+  for (const CourtPlayerPath& player : plot.players)
+    std::for_each(player.path.begin(), player.path.end(), add);
+  for (const CourtMark& mark : plot.diagram)
+    std::for_each(mark.points.begin(), mark.points.end(), add);
+  for (const CourtArc& arc : plot.arcs) {
+    add(arc.from);
+    add(arc.to);
+  }
+  return {plot.rim, balance < 0.0 ? -1.0f : 1.0f};
+}
+
+}  // namespace court_svg
+
 namespace {
+
+using court_svg::ChooseFrame;
+using court_svg::Finite;
+using court_svg::Frame;
+using court_svg::kCircleRadius;
 
 // FIBA half court, metres.
 constexpr float kHalfWidth = 7.5f;
@@ -35,7 +61,6 @@ constexpr float kMargin = 0.8f;
 constexpr float kTitleHeight = 0.9f;
 constexpr float kLegendHeight = 1.7f;
 constexpr float kPixelsPerMetre = 40.0f;
-constexpr float kCircleRadius = 0.35f;
 constexpr float kArrowLength = 0.32f;
 constexpr float kArrowHalfWidth = 0.13f;
 constexpr float kZigzagAmplitude = 0.16f;
@@ -52,10 +77,6 @@ constexpr std::array<std::string_view, 5> kOffencePalette = {"#d62728", "#e6550d
                                                              "#e377c2", "#bcbd22"};
 constexpr std::array<std::string_view, 5> kDefencePalette = {"#1f77b4", "#17becf", "#9467bd",
                                                              "#2ca02c", "#7f7f7f"};
-
-bool Finite(glm::vec2 p) {
-  return std::isfinite(p.x) && std::isfinite(p.y);
-}
 
 // Escapes for both text and attribute values; invalid UTF-8 and the control characters XML 1.0
 // forbids become U+FFFD.
@@ -122,29 +143,6 @@ std::string Num(float value) {
   if (!text.empty() && text.back() == '.') text.pop_back();
   if (text == "-0" || text.empty()) text = "0";
   return text;
-}
-
-// World (x, z) → SVG (metres, origin at the rim, a half turn when the court opens towards −z).
-struct Frame {
-  glm::vec2 rim{0.0f};
-  float sign = 1.0f;
-  glm::vec2 operator()(glm::vec2 p) const { return sign * (p - rim); }
-};
-
-Frame ChooseFrame(const CourtPlot& plot) {
-  double balance = 0.0;
-  const auto add = [&](glm::vec2 p) {
-    if (Finite(p)) balance += p.y - plot.rim.y;
-  };
-  for (const CourtPlayerPath& player : plot.players)
-    std::for_each(player.path.begin(), player.path.end(), add);
-  for (const CourtMark& mark : plot.diagram)
-    std::for_each(mark.points.begin(), mark.points.end(), add);
-  for (const CourtArc& arc : plot.arcs) {
-    add(arc.from);
-    add(arc.to);
-  }
-  return {plot.rim, balance < 0.0 ? -1.0f : 1.0f};
 }
 
 std::vector<glm::vec2> Mapped(const Frame& frame, std::span<const glm::vec2> points) {
@@ -373,8 +371,8 @@ void DrawMark(std::string& out, const CourtPlot& plot, const Frame& frame, const
   out += "</g>\n";
 }
 
-void DrawPlayer(std::string& out, const Frame& frame, const CourtPlayerPath& player,
-                std::string_view colour) {
+void DrawPlayer(std::string& out, const Frame& frame, const CourtPlayerPath& player, size_t player_index,
+                std::string_view colour, const std::vector<CourtLabel>& labels) {
   out += "<g class=\"player\" data-player=\"" + Escape(player.id) + "\" data-team=\"" +
          Escape(player.team) + "\">\n";
   const std::vector<glm::vec2> path = Mapped(frame, player.path);
@@ -382,18 +380,26 @@ void DrawPlayer(std::string& out, const Frame& frame, const CourtPlayerPath& pla
     Polyline(out, path, "stroke=\"" + std::string(colour) + "\" stroke-width=\"0.07\"");
     Arrowhead(out, path[path.size() - 2], path.back(), colour);
   }
-  if (!path.empty()) {
-    Circle(out, path.front(), 0.09f, "fill=\"" + std::string(colour) + "\"");
-    Text(out, path.back() + glm::vec2(0.2f, -0.2f), 0.3f, player.id,
-         "font-family=\"sans-serif\" font-weight=\"bold\" fill=\"" + std::string(colour) + "\"");
-  }
+  if (!path.empty()) Circle(out, path.front(), 0.09f, "fill=\"" + std::string(colour) + "\"");
   for (const auto& [index, symbol] : player.labels) {
     if (index >= player.path.size() || !Finite(player.path[index])) continue;
-    const glm::vec2 at = frame(player.path[index]);
-    Circle(out, at, 0.06f,
+    Circle(out, frame(player.path[index]), court_svg::kAnchorDotRadius,
            "fill=\"#ffffff\" stroke=\"" + std::string(colour) + "\" stroke-width=\"0.03\"");
-    Text(out, at + glm::vec2(0.12f, 0.28f), 0.22f, symbol,
-         "font-family=\"sans-serif\" fill=\"" + std::string(colour) + "\"");
+  }
+  // The labels, where LayoutCourtLabels put them, each with its box for tools and tests.
+  for (const CourtLabel& label : labels) {
+    if (label.player_index != player_index) continue;
+    if (label.leader) {
+      const glm::vec2 end = glm::clamp(label.anchor, label.lo, label.hi);
+      Line(out, label.anchor, end,
+           "stroke=\"" + std::string(colour) + "\" stroke-width=\"0.02\" stroke-opacity=\"0.7\"");
+    }
+    const float ascent = label.size * 0.76f;
+    out += "<text class=\"label\" data-box=\"" + Num(label.lo.x) + " " + Num(label.lo.y) + " " +
+           Num(label.hi.x) + " " + Num(label.hi.y) + "\" x=\"" + Num(label.lo.x) + "\" y=\"" +
+           Num(label.lo.y + ascent) + "\" font-size=\"" + Num(label.size) +
+           "\" font-family=\"sans-serif\"" + (label.bold ? " font-weight=\"bold\"" : "") + " fill=\"" +
+           std::string(colour) + "\">" + Escape(label.text) + "</text>\n";
   }
   out += "</g>\n";
 }
@@ -439,6 +445,7 @@ void DrawLegend(std::string& out, glm::vec2 at) {
 
 std::string CourtSvg(const CourtPlot& plot) {
   const Frame frame = ChooseFrame(plot);
+  const std::vector<CourtLabel> labels = LayoutCourtLabels(plot);
 
   // The court and every point given, in SVG coordinates.
   glm::vec2 lo(-kHalfWidth, -kRimFromBaseline), hi(kHalfWidth, kDepth - kRimFromBaseline);
@@ -459,6 +466,10 @@ std::string CourtSvg(const CourtPlot& plot) {
       lo = glm::min(lo, c);
       hi = glm::max(hi, c);
     }
+  }
+  for (const CourtLabel& label : labels) {
+    lo = glm::min(lo, label.lo);
+    hi = glm::max(hi, label.hi);
   }
   lo -= glm::vec2(kMargin, kMargin + kTitleHeight);
   hi += glm::vec2(kMargin, kMargin + kLegendHeight);
@@ -484,11 +495,12 @@ std::string CourtSvg(const CourtPlot& plot) {
 
   out += "<g id=\"synthesis\" fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
   size_t offence = 0, defence = 0;
-  for (const CourtPlayerPath& player : plot.players) {
+  for (size_t p = 0; p < plot.players.size(); ++p) {
+    const CourtPlayerPath& player = plot.players[p];
     const std::string_view colour = player.team == "defense"
                                         ? kDefencePalette[defence++ % kDefencePalette.size()]
                                         : kOffencePalette[offence++ % kOffencePalette.size()];
-    DrawPlayer(out, frame, player, colour);
+    DrawPlayer(out, frame, player, p, colour, labels);
   }
   for (const CourtArc& arc : plot.arcs) DrawArc(out, frame, arc);
   out += "</g>\n";

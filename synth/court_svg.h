@@ -21,11 +21,13 @@
 // the synthesis (group id "synthesis": per player a solid polyline in the player's colour with
 // its action labels, one <g class="player" data-player="ID"> each; per ball flight a dotted
 // quadratic Bézier lifted to the left of its direction, <path class="arc arc-pass|arc-shot">);
-// the legend. Text is escaped (ids may hold <, &, quotes); non-finite points are left out.
+// the legend. Action and player labels are laid out so that no two overlap (LayoutCourtLabels).
+// Text is escaped (ids may hold <, &, quotes); non-finite points are left out.
 #pragma once
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -66,6 +68,35 @@ struct CourtPlot {
   std::vector<CourtMark> diagram;
   std::vector<CourtArc> arcs;
 };
+
+// ---- Labels ----------------------------------------------------------------------------------
+//
+// Each player's id (at the end of its path) and action symbols (at their path points) are placed
+// greedily, ids first, then actions in order: at the first spot around the label's anchor,
+// nearest first (12 directions per ring, rings out to about 2 m), where its box meets no label
+// placed before it, no diagram circle or its id, and no other label's anchor dot. A label put
+// farther than one ring from its anchor is joined to it by a thin leader line. When no spot is
+// free (a crowd), the one overlapping least is taken. Consecutive actions of one symbol within
+// 0.5 m of the first share one label ("idle ×12"). Boxes come from EstimateTextBox.
+
+struct CourtLabel {
+  std::string text;
+  std::string player;              // its player's id…
+  size_t player_index = 0;         // …and place in CourtPlot::players
+  glm::vec2 anchor{0.0f};          // the point labelled (SVG coordinates, metres)
+  glm::vec2 lo{0.0f}, hi{0.0f};    // the text's box: baseline at lo.y + ascent
+  float size = 0.0f;               // font size, metres
+  bool bold = false;
+  bool leader = false;             // drawn with a leader line from the anchor
+};
+
+// The box of `text` in CourtSvg's sans-serif at `size` (metres) whose top-left corner is (0, 0):
+// width from per-character advances (DejaVu Sans/Helvetica-like, rounded up), height ascent +
+// descent. An estimate that errs on the wide side.
+glm::vec2 EstimateTextBox(std::string_view text, float size, bool bold);
+
+// Where CourtSvg draws every label (see above), in SVG coordinates.
+std::vector<CourtLabel> LayoutCourtLabels(const CourtPlot& plot);
 
 // The SVG document (UTF-8; invalid UTF-8 and XML-forbidden control characters in text are
 // replaced by U+FFFD).

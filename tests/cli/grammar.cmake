@@ -77,14 +77,19 @@ mogra_grammar_step(add_dribble CODE 0 MATCH "added clip:2" ARGS clip add take:1 
 mogra_grammar_step(add_shoot CODE 0 MATCH "added clip:3" ARGS clip add take:1 2 3 shoot)
 mogra_grammar_step(confirm CODE 0 MATCH "confirmed 3" ARGS confirm clip:1 clip:2 clip:3)
 mogra_grammar_step(missing_events CODE 1
-  MATCH "take:1 tiny: INVALID, 3 clip\\(s\\): clip:1 \\(frames 0-1\\) 'catch': no 'catch' event.*clip:3 \\(frames 2-3\\) 'shoot': no 'release' event.*0 take\\(s\\) valid, 1 invalid"
+  MATCH "take:1 tiny: INVALID, 3 clip\\(s\\): clip:1 \\(frames .0, 1\\)\\) 'catch': no 'catch' event.*clip:3 \\(frames .2, 3\\)\\) 'shoot': no 'release' event.*0 take\\(s\\) valid, 1 invalid"
   ARGS validate --grammar ${bb} --all)
+# Issue 22 item 15: suggest takes take:<id> like validate: the next actions after its confirmed clips.
+mogra_grammar_step(suggest_take CODE 0 MATCH "take:1 tiny: catch dribble shoot.*next: .*complete: yes"
+  ARGS suggest --grammar ${bb} take:1)
+mogra_grammar_step(suggest_take_and_actions CODE 2 MATCH "give actions or one take:<id>, not both"
+  ARGS suggest --grammar ${bb} take:1 dribble)
 mogra_grammar_step(event_catch CODE 0 MATCH "added event" ARGS event add take:1 0 catch)
 mogra_grammar_step(event_release CODE 0 MATCH "added event" ARGS event add take:1 2 release)
 mogra_grammar_step(valid CODE 0 MATCH "take:1 tiny: valid, 3 clip\\(s\\).*1 take\\(s\\) valid, 0 invalid" ARGS validate --grammar ${bb} --all)
 mogra_grammar_step(relabel CODE 0 MATCH "labelled clip:2" ARGS label clip:2 hold --confirm)
 mogra_grammar_step(violation CODE 1
-  MATCH "take:1 tiny: INVALID, 3 clip\\(s\\): clip:2 \\(frames 1-2\\) 'hold': action 2 'hold' cannot follow 'catch'. expected one of: pass, pivot_left, pivot_right, dribble, layup, shoot"
+  MATCH "take:1 tiny: INVALID, 3 clip\\(s\\): clip:2 \\(frames .1, 2\\)\\) 'hold': action 2 'hold' cannot follow 'catch'. expected one of: pass, pivot_left, pivot_right, dribble, layup, shoot"
   ARGS validate --grammar ${bb} take:1)
 mogra_grammar_step(violation_json CODE 1 MATCH "\"violation\": {.*\"clip\": \"clip:2\",.*\"first\": 1,.*\"position\": 1"
   ARGS validate --grammar ${bb} --all --json)

@@ -23,6 +23,10 @@ mogra_test(synth_diagram_test SOURCES diagram_test.cpp LIBS mogra_synth mogra_gr
 target_compile_definitions(synth_diagram_test PRIVATE
   MOGRA_GRAMMARS_DIR="${PROJECT_SOURCE_DIR}/grammars" MOGRA_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/diagrams")
 mogra_test(synth_court_svg_test SOURCES court_svg_test.cpp LIBS mogra_synth)
+# Issue 22 item 16: court.svg of every shipped diagram, synthesised from the curated library.
+mogra_test(synth_court_svg_diagrams_test SOURCES court_svg_diagrams_test.cpp LIBS mogra_synth mogra_grammars
+           LABELS integration)
+target_compile_definitions(synth_court_svg_diagrams_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mogra_test(synth_weights_test SOURCES weights_json_test.cpp LIBS mogra_synth nlohmann_json::nlohmann_json)
 # Synthesis end to end on the curated library (builds it with scripts/build-library.sh).
 mogra_test(synth_synthesis_test SOURCES synthesis_test.cpp LIBS mogra_synth mogra_grammars LABELS integration)

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "tests/support/test_support.h"
 
@@ -319,6 +322,121 @@ TEST(CourtSvg, EmptyPlotAndDegenerateInput) {
   EXPECT_EQ(svg.find("nan"), std::string::npos);
   EXPECT_EQ(svg.find("beyond the path"), std::string::npos);
   EXPECT_NE(svg.find("one point"), std::string::npos);
+}
+
+// The label boxes court.svg reports (data-box="lo.x lo.y hi.x hi.y" on every <text class="label">).
+struct LabelBox {
+  std::string text;
+  float x0, y0, x1, y1;
+};
+std::vector<LabelBox> LabelBoxes(const std::string& svg) {
+  std::vector<LabelBox> boxes;
+  for (size_t at = svg.find("<text class=\"label\""); at != std::string::npos;
+       at = svg.find("<text class=\"label\"", at + 1)) {
+    LabelBox box;
+    const size_t data = svg.find("data-box=\"", at) + 10;
+    std::istringstream(svg.substr(data, 80)) >> box.x0 >> box.y0 >> box.x1 >> box.y1;
+    const size_t open = svg.find('>', at) + 1;
+    box.text = svg.substr(open, svg.find("</text>", open) - open);
+    boxes.push_back(box);
+  }
+  return boxes;
+}
+bool Intersect(const LabelBox& a, const LabelBox& b) {
+  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
+// Issue 22 item 16: Screen's crowd — A1 passing, catching and shooting where it stands, and A2,
+// A3 and D2 meeting at the screen — gets labels that do not overlap one another or the diagram's
+// circles, with leader lines to the ones moved away.
+CourtPlot Crowd() {
+  CourtPlot plot;
+  plot.title = "Screen";
+  plot.rim = {0.0f, 0.0f};
+  CourtPlayerPath a1{"A1", "offense", {}, {{0, "idle"}, {1, "pass"}, {2, "catch"}, {3, "shoot"}, {4, "idle"}}};
+  for (int f = 0; f < 5; ++f) a1.path.emplace_back(0.0f + 0.02f * f, 7.5f);
+  CourtPlayerPath a2{"A2", "offense", {}, {{0, "walk"}, {9, "screen"}}};
+  CourtPlayerPath a3{"A3", "offense", {}, {{0, "run"}, {9, "run"}}};
+  CourtPlayerPath d2{"D2", "defense", {}, {{0, "guard"}, {9, "push"}}};
+  for (int f = 0; f < 10; ++f) {
+    const float s = static_cast<float>(f) / 9.0f;
+    a2.path.emplace_back(3.0f - 0.6f * s, 4.0f - 0.2f * s);
+    a3.path.emplace_back(2.0f + 0.45f * s, 4.5f - 0.7f * s);
+    d2.path.emplace_back(2.7f - 0.2f * s, 3.3f + 0.4f * s);
+  }
+  plot.players = {a1, a2, a3, d2};
+  using Kind = CourtMark::Kind;
+  plot.diagram = {{Kind::kCircle, "A1", {{0.0f, 7.5f}}}, {Kind::kCircle, "A2", {{3.0f, 4.0f}}},
+                  {Kind::kCircle, "A3", {{2.0f, 4.5f}}}, {Kind::kCircle, "D2", {{2.7f, 3.3f}}}};
+  return plot;
+}
+
+TEST(CourtSvg, LabelsDoNotOverlap) {
+  const CourtPlot plot = Crowd();
+  const std::vector<CourtLabel> labels = LayoutCourtLabels(plot);
+  ASSERT_EQ(labels.size(), 4u + 5u + 2u + 2u + 2u);  // 4 ids, 11 actions
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const CourtLabel& a = labels[i];
+    const glm::vec2 extent = EstimateTextBox(a.text, a.size, a.bold);
+    EXPECT_NEAR(a.hi.x - a.lo.x, extent.x, 1e-4f) << a.text;
+    for (size_t j = i + 1; j < labels.size(); ++j) {
+      const CourtLabel& b = labels[j];
+      const bool meet = a.lo.x < b.hi.x && b.lo.x < a.hi.x && a.lo.y < b.hi.y && b.lo.y < a.hi.y;
+      EXPECT_FALSE(meet) << a.player << " '" << a.text << "' and " << b.player << " '" << b.text << "'";
+    }
+    for (const CourtMark& mark : plot.diagram) {  // no label hides a diagram circle
+      const glm::vec2 c = mark.points[0];
+      const glm::vec2 nearest = glm::clamp(c, a.lo, a.hi);
+      EXPECT_GT(glm::length(nearest - c), 0.35f) << a.text << " covers " << mark.player << "'s circle";
+    }
+  }
+  // A1's five actions at one spot cannot all sit next to it: some are led out on lines.
+  EXPECT_GE(std::count_if(labels.begin(), labels.end(), [](const CourtLabel& l) { return l.leader; }), 2);
+  // The SVG draws each label at its box, and a line to the ones led out.
+  const std::string svg = CourtSvg(plot);
+  EXPECT_EQ(CheckXml(svg), "");
+  const std::vector<LabelBox> boxes = LabelBoxes(svg);
+  ASSERT_EQ(boxes.size(), labels.size());
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    for (size_t j = i + 1; j < boxes.size(); ++j) {
+      EXPECT_FALSE(Intersect(boxes[i], boxes[j])) << boxes[i].text << " / " << boxes[j].text;
+    }
+  }
+  // The viewBox holds every label.
+  const ViewBox view = ReadViewBox(svg);
+  for (const LabelBox& box : boxes) {
+    EXPECT_TRUE(view.Contains({box.x0, box.y0}) && view.Contains({box.x1, box.y1})) << box.text;
+  }
+}
+
+// A player idling in place: one label for the run of idles, not a starburst.
+TEST(CourtSvg, RepeatedActionsInPlaceShareALabel) {
+  CourtPlot plot;
+  plot.rim = {0.0f, 0.0f};
+  CourtPlayerPath a{"A1", "offense", {}, {}};
+  for (int f = 0; f < 12; ++f) {
+    a.path.emplace_back(0.01f * f, 6.0f);
+    a.labels.push_back({static_cast<size_t>(f), f < 10 ? "idle" : "run"});
+  }
+  a.path.emplace_back(3.0f, 6.0f);
+  a.labels.push_back({12, "run"});  // far from the other runs: its own label
+  plot.players = {a};
+  std::vector<std::string> texts;
+  for (const CourtLabel& label : LayoutCourtLabels(plot)) texts.push_back(label.text);
+  EXPECT_EQ(texts, (std::vector<std::string>{"A1", "idle \u00d710", "run \u00d72", "run"}));
+  EXPECT_NE(CourtSvg(plot).find(">idle \u00d710</text>"), std::string::npos);
+}
+
+// Without a crowd, labels stay beside their points, as before: no leader lines.
+TEST(CourtSvg, LonelyLabelsSitNextToTheirPoint) {
+  CourtPlot plot;
+  plot.rim = {0.0f, 0.0f};
+  plot.players = {{"A1", "offense", {{-3.0f, 6.0f}, {-1.0f, 5.0f}, {1.0f, 4.0f}}, {{0, "walk"}, {2, "shoot"}}}};
+  for (const CourtLabel& label : LayoutCourtLabels(plot)) {
+    EXPECT_FALSE(label.leader) << label.text;
+    const glm::vec2 nearest = glm::clamp(label.anchor, label.lo, label.hi);
+    EXPECT_LT(glm::length(nearest - label.anchor), 0.2f) << label.text;
+  }
 }
 
 TEST(CourtSvg, WritesTheFile) {
