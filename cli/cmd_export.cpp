@@ -40,8 +40,8 @@ Result<std::string> ExportFormat(const ExportArgs& args) {
                       "': end it in .bvh, .glb, .gltf or .csv, or give --format bvh|gltf|csv");
   }
   if (!named.empty() && !implied.empty() && named != implied) {
-    return UsageError("--format " + args.format + " does not fit '" + args.output + "', a ." + implied +
-                      " name: change one of them");
+    return UsageError("--format " + args.format + " does not fit '" + args.output + "' (a " + implied +
+                      " file name): change one of them");
   }
   return named.empty() ? implied : named;
 }

@@ -169,8 +169,9 @@ int RunTransitions(const Context& context, const IndexArgs& args) {
   if (args.matrix && args.output.empty()) return ReportError(Usage("--matrix needs -o FILE.exr"));
   std::optional<int64_t> clip_id;
   if (!args.matrix) {
-    clip_id = ParseClipRef(args.clip);
-    if (!clip_id) return ReportError(Usage("expected clip:<id>, found '" + args.clip + "'"));
+    auto id = ClipArg(args.clip);
+    if (!id) return ReportError(id.error());
+    clip_id = *id;
   }
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
@@ -217,7 +218,7 @@ int RunTransitions(const Context& context, const IndexArgs& args) {
                             .c_str());
     return kExitOk;
   }
-  std::printf("clip:%lld (%s, take:%lld frames %u..%u): the %zu best clips to %s it%s%s\n",
+  std::printf("clip:%lld (%s, take:%lld frames [%u, %u)): the %zu best clips to %s it%s%s\n",
               static_cast<long long>(*clip_id), self_symbol.c_str(),
               static_cast<long long>(self.take_id), self.first, self.end, out.size(),
               args.prev ? "precede" : "follow",
@@ -229,7 +230,7 @@ int RunTransitions(const Context& context, const IndexArgs& args) {
     table.AddRow(
         {std::to_string(i + 1), "clip:" + std::to_string(c.clip_id), index.symbols()[c.symbol],
          c.confirmed ? kConfirmed : kProposed, "take:" + std::to_string(c.take_id),
-         std::to_string(c.first) + ".." + std::to_string(c.end), FormatFixed(out[i].cost, 4)});
+         "[" + std::to_string(c.first) + ", " + std::to_string(c.end) + ")", FormatFixed(out[i].cost, 4)});
   }
   std::printf("%s", table.Render({0, 6}).c_str());
   return kExitOk;

@@ -27,12 +27,16 @@ if(NOT code EQUAL 0)
   message(FATAL_ERROR "build-library.sh failed (${code}):\n${out}\n${err}")
 endif()
 execute_process(COMMAND "${TOOL}" --db "${db}" synth "${SOURCE}/examples/diagrams/pass_and_shoot.json"
-                        -o "${OUT_DIR}/scene" --grammar "${SOURCE}/grammars/basketball.mg"
+                        -o "${OUT_DIR}/scene/" --grammar "${SOURCE}/grammars/basketball.mg"
                         --seed 1 --chains 2 --iterations 2000 --time-limit 0
                 RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
 if(NOT code EQUAL 0)
   message(FATAL_ERROR "mogra synth failed (${code}):\n${err}")
+endif()
+# -o with a trailing '/' names the same folder: each file once, never "scene//scene.glb".
+if(out MATCHES "//" OR NOT out MATCHES "wrote [^\n]*/scene/: scene\\.glb")
+  message(FATAL_ERROR "mogra synth printed its output paths oddly:\n${out}")
 endif()
 foreach(file scene.glb report.json court.svg state.json A1.bvh A2.bvh D1.bvh D2.bvh)
   if(NOT EXISTS "${OUT_DIR}/scene/${file}")

@@ -1,0 +1,15 @@
+# Checks that FILE is a text .gltf (JSON) with its buffer embedded as a base64 data URI.
+#   cmake -DFILE=walk.gltf -P gltf_text_check.cmake
+file(READ "${FILE}" text LIMIT 200000)
+string(STRIP "${text}" text)
+string(SUBSTRING "${text}" 0 1 first)
+if(NOT first STREQUAL "{")
+  message(FATAL_ERROR "${FILE} does not start with '{': not a text glTF")
+endif()
+if(NOT text MATCHES "\"uri\": \"data:application/octet-stream;base64,")
+  message(FATAL_ERROR "${FILE} has no embedded buffer")
+endif()
+if(NOT text MATCHES "\"version\": \"2.0\"")
+  message(FATAL_ERROR "${FILE} is not glTF 2.0")
+endif()
+message(STATUS "ok: ${FILE} is a text glTF with an embedded buffer")
