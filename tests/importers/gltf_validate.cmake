@@ -1,4 +1,4 @@
-# CTest driver: exports sample BVH files as .glb and runs the Khronos glTF validator on them.
+# CTest driver: exports sample BVH files as .glb and .gltf and runs the Khronos glTF validator on them.
 # Fails on any validator error; warnings and infos are printed but allowed.
 #
 #   cmake -DTOOL=mogra -DSAMPLES=dir -DINPUTS=a.bvh,b.bvh -DOUT_DIR=dir
@@ -23,9 +23,12 @@ file(MAKE_DIRECTORY "${OUT_DIR}")
 set(glbs)
 foreach(relative IN LISTS inputs)
   get_filename_component(stem "${relative}" NAME_WE)
-  set(glb "${OUT_DIR}/${stem}.glb")
-  export_sample("${TOOL}" "${SAMPLES}/${relative}" gltf "${glb}" take)
-  list(APPEND glbs "${glb}")
+  # Both containers: binary .glb, and text .gltf with the buffer embedded (issue 22).
+  foreach(extension glb gltf)
+    set(glb "${OUT_DIR}/${stem}.${extension}")
+    export_sample("${TOOL}" "${SAMPLES}/${relative}" gltf "${glb}" take)
+    list(APPEND glbs "${glb}")
+  endforeach()
 endforeach()
 
 execute_process(COMMAND "${NODE}" "${VALIDATOR}" ${glbs} RESULT_VARIABLE status)
