@@ -53,6 +53,13 @@ Result<int64_t> InsertEvent(ClipEdit& edit, int64_t take_id, uint32_t frame, con
   return id;
 }
 
+Status CheckVersion(const Event& event, std::optional<int64_t> expected_version) {
+  if (!expected_version || *expected_version == event.row_version) return Status::Ok();
+  return MakeError(ErrorCode::kConflict, EventRef(event.id) + " was changed by someone else (it is at version " +
+                                             std::to_string(event.row_version) + ", you edited version " +
+                                             std::to_string(*expected_version) + "): reload it and retry");
+}
+
 Result<std::vector<int64_t>> RelationsAnchoredAt(sql::Connection& db, int64_t event_id) {
   auto query = db.Prepare("SELECT id FROM relations WHERE event_a = ?1 OR event_b = ?1 ORDER BY id");
   if (!query) return query.error();
@@ -121,11 +128,7 @@ Result<Event> ClipStore::EditEvent(int64_t event_id, const EventEdit& change,
   if (!edit) return edit.error();
   auto event = GetEvent(event_id);
   if (!event) return event.error();
-  if (expected_version && *expected_version != event->row_version) {
-    return MakeError(ErrorCode::kConflict, EventRef(event_id) + " was changed by someone else (it is at version " +
-                                               std::to_string(event->row_version) + ", you edited version " +
-                                               std::to_string(*expected_version) + "): reload it and retry");
-  }
+  MOGRA_TRY(CheckVersion(*event, expected_version));
   const std::string kind = change.kind.value_or(event->kind);
   const uint32_t frame = change.frame.value_or(event->frame);
   if (kind == event->kind && frame == event->frame) return event;  // nothing to change
@@ -153,11 +156,7 @@ Status ClipStore::RemoveEvent(int64_t event_id, std::optional<int64_t> expected_
   if (!edit) return edit.error();
   auto event = GetEvent(event_id);
   if (!event) return event.error();
-  if (expected_version && *expected_version != event->row_version) {
-    return MakeError(ErrorCode::kConflict, EventRef(event_id) + " was changed by someone else (it is at version " +
-                                               std::to_string(event->row_version) + ", you edited version " +
-                                               std::to_string(*expected_version) + "): reload it and retry");
-  }
+  MOGRA_TRY(CheckVersion(*event, expected_version));
   // The foreign key would set the relations' links to NULL behind the log's back: do it logged,
   // keeping the frame the relation was measured at.
   auto anchored = RelationsAnchoredAt(edit->db(), event_id);

@@ -401,19 +401,15 @@ Status CheckCharacter(const Skeleton& skeleton, const Motion& motion) {
   return Status::Ok();
 }
 
-Result<std::string> SerializeGlb(tinygltf::Model& model) {
-  std::vector<unsigned char>& data = model.buffers[0].data;
-  data.resize((data.size() + 3) & ~size_t{3}, 0);
-  // GLB chunk lengths are 32-bit; leave room for the JSON chunk and headers.
-  if (data.size() > std::numeric_limits<uint32_t>::max() / 2) {
-    return MakeError(ErrorCode::kUnsupported, "glTF export: the take is too large for a .glb");
-  }
-  // tinygltf reports failures through nlohmann::json exceptions; none may leave this module.
+namespace {
+
+// tinygltf reports failures through nlohmann::json exceptions; none may leave this module.
+Result<std::string> Serialize(tinygltf::Model& model, bool binary) {
   try {
     std::ostringstream stream(std::ios::out | std::ios::binary);
     tinygltf::TinyGLTF writer;
-    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/false,
-                                       /*writeBinary=*/true) ||
+    // To a stream, tinygltf writes a text file's buffers as data: URIs: one self-contained .gltf.
+    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/!binary, /*writeBinary=*/binary) ||
         !stream) {
       return MakeError(ErrorCode::kInternal, "glTF export: tinygltf could not write the model");
     }
@@ -423,21 +419,19 @@ Result<std::string> SerializeGlb(tinygltf::Model& model) {
   }
 }
 
-Result<std::string> SerializeEmbeddedGltf(tinygltf::Model& model) {
-  try {
-    std::ostringstream stream(std::ios::out | std::ios::binary);
-    tinygltf::TinyGLTF writer;
-    // To a stream, tinygltf writes every buffer as a data: URI: one self-contained .gltf file.
-    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/true,
-                                       /*writeBinary=*/false) ||
-        !stream) {
-      return MakeError(ErrorCode::kInternal, "glTF export: tinygltf could not write the model");
-    }
-    return std::move(stream).str();
-  } catch (const std::exception& e) {
-    return MakeError(ErrorCode::kInternal, std::string("glTF export: ") + e.what());
+}  // namespace
+
+Result<std::string> SerializeGlb(tinygltf::Model& model) {
+  std::vector<unsigned char>& data = model.buffers[0].data;
+  data.resize((data.size() + 3) & ~size_t{3}, 0);
+  // GLB chunk lengths are 32-bit; leave room for the JSON chunk and headers.
+  if (data.size() > std::numeric_limits<uint32_t>::max() / 2) {
+    return MakeError(ErrorCode::kUnsupported, "glTF export: the take is too large for a .glb");
   }
+  return Serialize(model, true);
 }
+
+Result<std::string> SerializeEmbeddedGltf(tinygltf::Model& model) { return Serialize(model, false); }
 
 }  // namespace mogra::gltf
 

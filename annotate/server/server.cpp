@@ -755,9 +755,11 @@ void AnnotateServer::Impl::Routes() {
                 ClipStore store(library, Who(req));
                 auto clip = store.Get(*id);
                 if (!clip) return FromError(clip.error());
-                auto labelled = store.Label(*id, clip->symbol, true, version);
-                if (!labelled) return Conflict(store, *id, labelled.error());
-                return ClipJson(*labelled);
+                // The library's confirm rule: a confirmed clip is left as it is (no new version,
+                // nothing logged), as `mogra confirm` does.
+                auto confirmed = store.Confirm({{*id, version}});
+                if (!confirmed) return Conflict(store, *id, confirmed.error());
+                return ClipJson(confirmed->clips.front());
               });
             });
   http.Post(

@@ -120,7 +120,7 @@ try {
   const clip = clips[0] || {};
   check(clip.first === start && clip.end === start + 31 && clip.symbol === symbol && clip.status === 'confirmed',
     `the clip is [${clip.first}, ${clip.end}) ${clip.symbol} ${clip.status}; expected [${start}, ${start + 31}) ${symbol} confirmed`);
-  const shown = JSON.parse(run('clip', 'show', `clip:${clip.id}`));
+  const shown = JSON.parse(run('clip', 'show', `clip:${clip.id}`, '--json'));
   check(shown.events.length === 1 && shown.events[0].frame === start + 30 && shown.events[0].kind === 'plant',
     `its event: ${JSON.stringify(shown.events)}`);
 
@@ -156,7 +156,7 @@ try {
   await page.evaluate(() => document.activeElement.blur());
   await page.keyboard.press('r');
   await page.waitForFunction(() => /relation:\d+/.test(document.getElementById('rel-result').textContent));
-  const relation = JSON.parse(run('clip', 'show', `clip:${clip.id}`)).relations;
+  const relation = JSON.parse(run('clip', 'show', `clip:${clip.id}`, '--json')).relations;
   check(relation.length === 1 && relation[0].clip_b === b2.id && relation[0].kind === 'pass->catch',
     `relation across takes: ${await page.textContent('#rel-result')}`);
 
@@ -168,7 +168,7 @@ try {
   const proposal = await page.evaluate(() => window.__annotator.proposals[0]);
   await page.keyboard.press('a');
   await page.waitForFunction((id) => window.__annotator.clips.some((c) => c.id === id && c.status === 'confirmed'), proposal.id);
-  const accepted = JSON.parse(run('clip', 'show', `clip:${proposal.id}`));
+  const accepted = JSON.parse(run('clip', 'show', `clip:${proposal.id}`, '--json'));
   check(accepted.status === 'confirmed' && accepted.symbol === proposal.symbol,
     `proposal clip:${proposal.id} ${proposal.symbol} accepted: ${accepted.status}`);
 

@@ -3,40 +3,21 @@
 // corpus) and its court.svg is read back: no two label boxes intersect.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
 
 #include "grammars/mg_reader.h"
 #include "synth/diagram.h"
 #include "synth/synthesis.h"
 #include "tests/support/test_support.h"
+#include "tests/synth/court_svg_label_boxes.h"
 
 namespace mogra {
 namespace {
 
 namespace fs = std::filesystem;
 const std::string kSource = MOGRA_SOURCE_DIR;
-
-struct Box {
-  std::string text;
-  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-};
-
-// The boxes court.svg gives its labels: data-box="lo.x lo.y hi.x hi.y" on <text class="label">.
-std::vector<Box> LabelBoxes(const std::string& svg) {
-  std::vector<Box> boxes;
-  const std::string tag = "<text class=\"label\"";
-  for (size_t at = svg.find(tag); at != std::string::npos; at = svg.find(tag, at + 1)) {
-    Box box;
-    const size_t data = svg.find("data-box=\"", at) + 10;
-    std::istringstream(svg.substr(data, 80)) >> box.x0 >> box.y0 >> box.x1 >> box.y1;
-    const size_t open = svg.find('>', at) + 1;
-    box.text = svg.substr(open, svg.find("</text>", open) - open);
-    boxes.push_back(box);
-  }
-  return boxes;
-}
 
 TEST(CourtSvgDiagrams, NoTwoLabelsOverlapOnAnyShippedDiagram) {
   if (test::SampleBvhFiles().empty()) GTEST_SKIP() << "no sample corpus";
@@ -73,13 +54,11 @@ TEST(CourtSvgDiagrams, NoTwoLabelsOverlapOnAnyShippedDiagram) {
     outcome->diagram_marks = DiagramMarks(diagram.value());
     const fs::path out = dir.path() / file.stem();
     ASSERT_TRUE(WriteSynthesis(out.string(), *grammar, outcome.value()).ok());
-    const std::vector<Box> boxes = LabelBoxes(test::ReadTextFile(out / "court.svg"));
+    const std::vector<test::SvgLabelBox> boxes = test::SvgLabelBoxes(test::ReadTextFile(out / "court.svg"));
     EXPECT_GE(boxes.size(), problem->characters.size());  // at least every player's id
     for (size_t i = 0; i < boxes.size(); ++i) {
       for (size_t j = i + 1; j < boxes.size(); ++j) {
-        const Box &a = boxes[i], &b = boxes[j];
-        EXPECT_FALSE(a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1)
-            << "'" << a.text << "' and '" << b.text << "' overlap";
+        EXPECT_FALSE(boxes[i].Intersects(boxes[j])) << "'" << boxes[i].text << "' and '" << boxes[j].text << "' overlap";
       }
     }
     ++diagrams;

@@ -16,6 +16,7 @@
 #include <glm/geometric.hpp>
 
 #include "tests/support/test_support.h"
+#include "tests/synth/court_svg_label_boxes.h"
 
 namespace mogra {
 namespace {
@@ -324,28 +325,6 @@ TEST(CourtSvg, EmptyPlotAndDegenerateInput) {
   EXPECT_NE(svg.find("one point"), std::string::npos);
 }
 
-// The label boxes court.svg reports (data-box="lo.x lo.y hi.x hi.y" on every <text class="label">).
-struct LabelBox {
-  std::string text;
-  float x0, y0, x1, y1;
-};
-std::vector<LabelBox> LabelBoxes(const std::string& svg) {
-  std::vector<LabelBox> boxes;
-  for (size_t at = svg.find("<text class=\"label\""); at != std::string::npos;
-       at = svg.find("<text class=\"label\"", at + 1)) {
-    LabelBox box;
-    const size_t data = svg.find("data-box=\"", at) + 10;
-    std::istringstream(svg.substr(data, 80)) >> box.x0 >> box.y0 >> box.x1 >> box.y1;
-    const size_t open = svg.find('>', at) + 1;
-    box.text = svg.substr(open, svg.find("</text>", open) - open);
-    boxes.push_back(box);
-  }
-  return boxes;
-}
-bool Intersect(const LabelBox& a, const LabelBox& b) {
-  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
-}
-
 // Issue 22 item 16: Screen's crowd — A1 passing, catching and shooting where it stands, and A2,
 // A3 and D2 meeting at the screen — gets labels that do not overlap one another or the diagram's
 // circles, with leader lines to the ones moved away.
@@ -395,16 +374,16 @@ TEST(CourtSvg, LabelsDoNotOverlap) {
   // The SVG draws each label at its box, and a line to the ones led out.
   const std::string svg = CourtSvg(plot);
   EXPECT_EQ(CheckXml(svg), "");
-  const std::vector<LabelBox> boxes = LabelBoxes(svg);
+  const std::vector<test::SvgLabelBox> boxes = test::SvgLabelBoxes(svg);
   ASSERT_EQ(boxes.size(), labels.size());
   for (size_t i = 0; i < boxes.size(); ++i) {
     for (size_t j = i + 1; j < boxes.size(); ++j) {
-      EXPECT_FALSE(Intersect(boxes[i], boxes[j])) << boxes[i].text << " / " << boxes[j].text;
+      EXPECT_FALSE(boxes[i].Intersects(boxes[j])) << boxes[i].text << " / " << boxes[j].text;
     }
   }
   // The viewBox holds every label.
   const ViewBox view = ReadViewBox(svg);
-  for (const LabelBox& box : boxes) {
+  for (const test::SvgLabelBox& box : boxes) {
     EXPECT_TRUE(view.Contains({box.x0, box.y0}) && view.Contains({box.x1, box.y1})) << box.text;
   }
 }
