@@ -23,7 +23,7 @@ endif
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test test-asan fuzz-build fuzz bench format clean annotate
+.PHONY: all deps test-deps configure build demo test test-asan fuzz-build fuzz soak bench format clean annotate
 
 all: build
 
@@ -71,14 +71,22 @@ fuzz-build: test-deps
 	  -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) $(CMAKE_FLAGS) > $(FUZZ_DIR).configure.log 2>&1 || \
 	  { cat $(FUZZ_DIR).configure.log; exit 1; }
 	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target mogra_fuzz_bvh mogra_fuzz_grammar \
-	  mogra_fuzz_diagram mogra_fuzz_label_track mogra_fuzz_weights
+	  mogra_fuzz_diagram mogra_fuzz_label_track mogra_fuzz_weights mogra_fuzz_api
 
 fuzz: fuzz-build
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(FUZZ_DIR)
 
-# The annotator on the demo database (make demo first): http://127.0.0.1:8080/
+# The annotator under load for a minute (16 clients on loopback; tests/annotate_server/load_test.cpp):
+# throughput, p50/p99 latency and the server's memory are printed.
+soak: build
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target annotate_load_test
+	@MOGRA_LOAD_SECONDS=$${MOGRA_LOAD_SECONDS:-60} MOGRA_BIN=$(abspath $(BUILD_DIR))/bin/mogra \
+	  $(BUILD_DIR)/bin/annotate_load_test --gtest_filter='AnnotatorLoad.ConcurrentClients*'
+
+# The annotator on the demo database (make demo first): http://127.0.0.1:8080/. The demo's takes
+# are locomotion, labelled by `mogra segment`: the locomotion grammar has those labels.
 annotate: build
-	@$(BUILD_DIR)/bin/mogra --db demo.mogra annotate
+	@$(BUILD_DIR)/bin/mogra --db demo.mogra annotate --grammar grammars/locomotion.mg
 
 bench: build
 	@$(BUILD_DIR)/bin/mogra_bench_import --samples $(MOGRA_SAMPLES)

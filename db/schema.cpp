@@ -171,7 +171,17 @@ const std::vector<const char*>& Migrations() {
         BEGIN UPDATE catalog_state SET value = value + 1 WHERE key = 'revision'; END;
       )sql",
 
-      // 5: what `mogra import --lenient` accepted in a take's source file (frame-count mismatch,
+      // 5: the take frames a relation was measured at (A's and B's events), so that a label track
+      // can carry it and re-apply it exactly even where no event marks the frame. Rows from
+      // version 4 keep NULL: their frames are their events' (rewriting them here would bypass
+      // the annotation log).
+      R"sql(
+      ALTER TABLE relations ADD COLUMN frame_a INTEGER CHECK (frame_a IS NULL OR frame_a >= 0);
+      ALTER TABLE relations ADD COLUMN frame_b INTEGER CHECK (frame_b IS NULL OR frame_b >= 0);
+      CREATE INDEX events_by_take_kind ON events(take_id, kind, frame);
+      )sql",
+
+      // 6: what `mogra import --lenient` accepted in a take's source file (frame-count mismatch,
       // trailing text), one row per warning, kept with the take.
       R"sql(
       CREATE TABLE take_warnings (

@@ -3,6 +3,7 @@ mogra_test(db_schema_test SOURCES schema_test.cpp LIBS mogra_db)
 mogra_test(db_library_test SOURCES library_test.cpp LIBS mogra_db mogra_importers)
 mogra_test(db_crash_test SOURCES crash_test.cpp LIBS mogra_db nlohmann_json::nlohmann_json LABELS integration)
 mogra_test(db_clips_test SOURCES clips_test.cpp LIBS mogra_db)
+mogra_test(db_annotation_rules_test SOURCES annotation_rules_test.cpp LIBS mogra_db mogra_annotate)
 # kill -9 during segment, propagate, index, relate and synth; full disk and read-only database.
 # One CTest test for the whole binary: its sample databases are built once per process.
 add_executable(db_hostile_conditions_test operations_crash_test.cpp storage_failure_test.cpp

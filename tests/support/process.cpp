@@ -71,7 +71,7 @@ Outcome RunProcess(const std::vector<std::string>& args, const ProcessOptions& o
   const int pid = Spawn(args, options.env, out_file, options.file_size_limit);
   if (options.kill_after) {
     std::this_thread::sleep_for(*options.kill_after);
-    ::kill(pid, SIGKILL);
+    ::kill(pid, options.kill_signal);
   }
   int status = 0;
   ::waitpid(pid, &status, 0);

@@ -1,8 +1,9 @@
 // Child processes for the crash, load and full-disk tests: run `mogra` (or anything), optionally
-// kill it with SIGKILL after a delay, and collect its exit and output.
+// signal it (SIGKILL unless told) after a delay, and collect its exit and output.
 #pragma once
 
 #include <chrono>
+#include <csignal>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,8 +19,9 @@ struct Outcome {
 
 struct ProcessOptions {
   std::vector<std::string> env;                        // extra NAME=value entries
-  std::optional<std::chrono::microseconds> kill_after;  // SIGKILL after this long
+  std::optional<std::chrono::microseconds> kill_after;  // `kill_signal` after this long
   std::optional<long> file_size_limit;                 // RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
+  int kill_signal = SIGKILL;                           // SIGINT or SIGTERM: a clean stop
 };
 
 Outcome RunProcess(const std::vector<std::string>& args, const ProcessOptions& options = {});
