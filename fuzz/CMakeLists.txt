@@ -8,13 +8,15 @@ add_library(mogra_fuzz_targets STATIC
   diagram_fuzz.cpp
   label_track_fuzz.cpp
   weights_fuzz.cpp
+  api_fuzz.cpp
 )
 target_link_libraries(mogra_fuzz_targets PUBLIC mogra_options mogra_core mogra_importers
-                      mogra_grammars mogra_annotate mogra_synth nlohmann_json::nlohmann_json)
+                      mogra_grammars mogra_annotate mogra_annotate_server mogra_synth mogra_db
+                      nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
 target_compile_definitions(mogra_fuzz_targets PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(MOGRA_FUZZ)
-  foreach(target Bvh Grammar Diagram LabelTrack Weights)
+  foreach(target Bvh Grammar Diagram LabelTrack Weights Api)
     string(REGEX REPLACE "([a-z])([A-Z])" "\\1_\\2" name "${target}")
     string(TOLOWER "${name}" name)
     add_executable(mogra_fuzz_${name} libfuzzer_main.cpp)

@@ -8,7 +8,7 @@ namespace mogra::fuzz {
 std::span<const Target> Targets() {
   static constexpr Target kTargets[] = {
       {"bvh", Bvh}, {"grammar", Grammar}, {"diagram", Diagram}, {"label_track", LabelTrack},
-      {"weights", Weights},
+      {"weights", Weights}, {"api", Api},
   };
   return kTargets;
 }

@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/json_nesting.h"
 #include "core/result.h"
 
 namespace mogra::annotate_http {
@@ -44,6 +45,9 @@ inline HttpError FromError(const Error& error) {
 class Body {
  public:
   static std::variant<Body, HttpError> Parse(const std::string& text) {
+    // Deeper than any request needs: refused before parsing (core/json_nesting.h).
+    if (Status nesting = CheckJsonNesting(text, "request body"); !nesting.ok())
+      return HttpError{400, nesting.error().message};
     json value = json::parse(text, nullptr, false);
     if (value.is_discarded()) return HttpError{400, "request body is not valid JSON"};
     if (!value.is_object()) return HttpError{400, "request body must be a JSON object"};

@@ -17,3 +17,14 @@ foreach(case IN ITEMS "no_token|2|--token|annotate|--bind|0.0.0.0"
                    "-DEXPECT_MATCH=${match}" -P ${PROJECT_SOURCE_DIR}/tests/cli/run_cli.cmake)
   set_tests_properties(cli_annotate_${name} PROPERTIES LABELS "unit;cli" ENVIRONMENT "MOGRA_DB=")
 endforeach()
+
+# The annotator under load, killed under load, on a full and a read-only disk: a `mogra annotate`
+# process and 16 HTTP clients (tests/annotate_server/load_test.cpp). make test runs 5 s of load
+# and 20 kills; make soak runs MOGRA_LOAD_SECONDS=60.
+add_executable(annotate_load_test load_test.cpp)
+target_link_libraries(annotate_load_test PRIVATE mogra_test_support mogra_db nlohmann_json::nlohmann_json
+                      PkgConfig::HTTPLIB Threads::Threads GTest::gtest_main)
+add_dependencies(annotate_load_test mogra)
+gtest_discover_tests(annotate_load_test
+  PROPERTIES ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}" LABELS "integration;annotate" TIMEOUT 900
+  DISCOVERY_TIMEOUT 60)

@@ -206,6 +206,12 @@ TEST_F(ApiTest, CreateClipAndBadRequests) {
   auto oversize = client_->Post("/api/clips", std::string(10000, ' '), "application/json");
   ASSERT_TRUE(oversize);
   EXPECT_EQ(oversize->status, 413);
+  // Nested deeper than any request needs (within the size limit): a 400 with the position.
+  auto deep = client_->Post("/api/clips", std::string(2000, '[') + std::string(2000, ']'), "application/json");
+  ASSERT_TRUE(deep);
+  EXPECT_EQ(deep->status, 400);
+  EXPECT_EQ(Json(deep)["error"], "request body:1:65: JSON nested deeper than 64 levels of arrays and objects "
+                                  "(expected at most 64, found more)");
 
   json listed = Json(client_->Get("/api/takes/1/clips"));
   ASSERT_EQ(listed.size(), 1u);

@@ -18,6 +18,14 @@ std::string CatalogAtVersion(const test::TempDir& dir, int version) {
   return db;
 }
 
+// A skeleton and a 120-frame take, in the columns every version has.
+constexpr const char* kOldTake =
+    "INSERT INTO skeletons (id, hash, root_name, joint_count, channel_count, definition) "
+    "VALUES (1, 'h', 'Hips', 1, 6, '{}');"
+    "INSERT INTO takes (name, source_path, sha256, source_bytes, skeleton_id, frames, frame_time, unit, "
+    "unit_scale, unit_method, data_sha256, exr_bytes) "
+    "VALUES ('old', '/x.bvh', 's', 10, 1, 120, 0.01, 'cm', 0.01, 'test', 'd', 0)";
+
 int64_t Count(sql::Connection& connection, const std::string& query) {
   auto statement = connection.Prepare(query);
   EXPECT_TRUE(statement.ok()) << query;
@@ -43,12 +51,7 @@ TEST(Schema, VersionOneCatalogMigratesKeepingItsRows) {
     auto connection = sql::Connection::Open(db + "/catalog.sqlite", false);
     ASSERT_TRUE(connection.ok());
     EXPECT_EQ(*ReadSchemaVersion(*connection), 1);
-    ASSERT_TRUE(connection->Exec(
-        "INSERT INTO skeletons (id, hash, root_name, joint_count, channel_count, definition) "
-        "VALUES (1, 'h', 'Hips', 1, 6, '{}');"
-        "INSERT INTO takes (name, source_path, sha256, source_bytes, skeleton_id, frames, frame_time, unit, "
-        "unit_scale, unit_method, data_sha256, exr_bytes) "
-        "VALUES ('old', '/x.bvh', 's', 10, 1, 120, 0.01, 'cm', 0.01, 'test', 'd', 0)").ok());
+    ASSERT_TRUE(connection->Exec(kOldTake).ok());
     // Version 1 has no clips table yet.
     EXPECT_FALSE(connection->Exec("SELECT * FROM clips").ok());
   }
@@ -74,6 +77,44 @@ TEST(Schema, VersionOneCatalogMigratesKeepingItsRows) {
   // Foreign keys are enforced.
   EXPECT_FALSE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (99, 0, 5, 'walk')").ok());
   EXPECT_EQ(Count(connection, "SELECT count(*) FROM clips"), 1);
+}
+
+// Version 5 (relation frames, from main) and 6 (take_warnings, import --lenient) were written on
+// two branches: catalogs at 4 and at 5 both reach the latest version with their rows and gain
+// both.
+TEST(Schema, VersionFourAndFiveCatalogsGainRelationFramesAndTakeWarnings) {
+  for (int version : {4, 5}) {
+    SCOPED_TRACE("from version " + std::to_string(version));
+    test::TempDir dir;
+    const std::string db = CatalogAtVersion(dir, version);
+    {
+      auto connection = sql::Connection::Open(db + "/catalog.sqlite", false);
+      ASSERT_TRUE(connection.ok());
+      ASSERT_TRUE(connection->Exec(std::string(kOldTake) + ";"
+          "INSERT INTO clips (id, take_id, first_frame, end_frame, symbol) VALUES (1, 1, 0, 60, 'walk');"
+          "INSERT INTO clips (id, take_id, first_frame, end_frame, symbol) VALUES (2, 1, 60, 120, 'run');"
+          "INSERT INTO relations (kind, clip_a, clip_b, dt, rel_x, rel_z, rel_heading) "
+          "VALUES ('pass', 1, 2, 0.5, 1, 2, 0)").ok());
+      EXPECT_FALSE(connection->Exec("SELECT * FROM take_warnings").ok());
+      EXPECT_EQ(connection->Exec("SELECT frame_a FROM relations").ok(), version >= 5);
+    }
+    auto library = Library::Open(db);
+    ASSERT_TRUE(library.ok()) << library.error().message;
+    auto& connection = library->connection();
+    EXPECT_EQ(*ReadSchemaVersion(connection), LatestSchemaVersion());
+    EXPECT_EQ(Count(connection, "SELECT count(*) FROM schema_version"), LatestSchemaVersion());
+    EXPECT_EQ(Count(connection, "SELECT count(*) FROM clips"), 2);
+    // The v4 row keeps NULL frames; new rows can carry them.
+    EXPECT_EQ(Count(connection, "SELECT count(*) FROM relations WHERE frame_a IS NULL AND frame_b IS NULL"), 1);
+    ASSERT_TRUE(connection.Exec("INSERT INTO relations (kind, clip_a, clip_b, dt, rel_x, rel_z, rel_heading, "
+                                "frame_a, frame_b) VALUES ('catch', 2, 1, 0.4, 0, 1, 0, 70, 30)").ok());
+    ASSERT_TRUE(connection.Exec("INSERT INTO take_warnings (take_id, line, message) "
+                                "VALUES (1, 9, 'x.bvh:9:1: trailing text ignored')").ok());
+    EXPECT_EQ(Count(connection, "SELECT count(*) FROM take_warnings"), 1);
+    // A warning goes with its take.
+    ASSERT_TRUE(connection.Exec("DELETE FROM relations; DELETE FROM clips; DELETE FROM takes").ok());
+    EXPECT_EQ(Count(connection, "SELECT count(*) FROM take_warnings"), 0);
+  }
 }
 
 TEST(Schema, NewerCatalogIsRefused) {

@@ -19,6 +19,7 @@
 
 #include "tests/db/sample_databases.h"
 #include "tests/support/process.h"
+#include "tests/support/tmpfs.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
@@ -26,53 +27,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test::Tmpfs;
 using test::Mogra;
 const std::string kSource = MOGRA_SOURCE_DIR;
-
-// A tmpfs of a given size on a fresh directory, unmounted when the object dies.
-class Tmpfs {
- public:
-  explicit Tmpfs(size_t bytes) : path_(dir_.path() / "mnt") {
-    fs::create_directories(path_);
-    const std::string options = "size=" + std::to_string(bytes);
-    if (::mount("tmpfs", path_.c_str(), "tmpfs", 0, options.c_str()) != 0) {
-      why_ = std::string("cannot mount a tmpfs (") + std::strerror(errno) + "): needs root";
-      return;
-    }
-    mounted_ = true;
-  }
-  ~Tmpfs() {
-    if (mounted_) ::umount2(path_.c_str(), MNT_DETACH);
-  }
-  bool ok() const { return mounted_; }
-  const std::string& why() const { return why_; }
-  const fs::path& path() const { return path_; }
-
-  bool SetReadOnly(bool read_only) {
-    const unsigned long flags = MS_REMOUNT | (read_only ? MS_RDONLY : 0);
-    return ::mount(nullptr, path_.c_str(), nullptr, flags, nullptr) == 0;
-  }
-  size_t Free() const {
-    struct statvfs s {};
-    ::statvfs(path_.c_str(), &s);
-    return static_cast<size_t>(s.f_bavail) * s.f_frsize;
-  }
-  // Takes all the free space but `leave` bytes.
-  void Fill(size_t leave) {
-    const size_t free = Free();
-    std::ofstream filler(path_ / "filler", std::ios::binary | std::ios::app);
-    const std::string block(4096, 'x');
-    for (size_t written = 0; written + leave + block.size() <= free && filler; written += block.size())
-      filler.write(block.data(), static_cast<std::streamsize>(block.size()));
-  }
-  void Unfill() { fs::remove(path_ / "filler"); }
-
- private:
-  test::TempDir dir_;
-  fs::path path_;
-  bool mounted_ = false;
-  std::string why_;
-};
 
 size_t TakeCount(const std::string& db) {
   const json takes = json::parse(Mogra(db, {"takes", "--json"}).out, nullptr, false);
