@@ -92,8 +92,9 @@ class OperationsCrash : public ::testing::Test {
   std::mt19937 random_{20261220};
 };
 
-// segment --all replaces each take's proposals in one transaction: after a kill, every take has
-// its old proposals or its new ones, confirmed clips are untouched, and a rerun finishes the job.
+// segment --all replaces the proposals of every take in one transaction (one command, one batch):
+// after a kill, all takes have their old proposals or all their new ones, confirmed clips are
+// untouched, and a rerun finishes the job.
 TEST_F(OperationsCrash, SegmentAll) {
   const std::vector<std::string> command{"segment", "--all", "--method", "contacts"};
   const auto before = Clips(small_, "proposed");
@@ -103,7 +104,7 @@ TEST_F(OperationsCrash, SegmentAll) {
   const auto after = Clips(reference, "proposed");
   ASSERT_NE(before, after) << "the contacts segmenter must change the speed segmenter's clips";
   std::uniform_int_distribution<int64_t> delay(0, full.count());
-  int killed = 0, mixed = 0;
+  int killed = 0, committed = 0;
   for (int run = 0; run < kMaxRuns && killed < kKills; ++run) {
     const std::string db = Fresh(small_, "segment.mogra");
     const microseconds at(delay(random_));
@@ -113,32 +114,17 @@ TEST_F(OperationsCrash, SegmentAll) {
     const std::string what = "segment killed after " + std::to_string(at.count()) + " us";
     ExpectCheckPasses(db, what);
     EXPECT_EQ(Clips(db, "confirmed"), confirmed) << what;
+    // One command is one transaction (issue 22): every take keeps its old proposals, or every
+    // take has its new ones.
     const auto now = Clips(db, "proposed");
-    bool some_old = false, some_new = false;
-    const std::set<ClipKey> none;
-    const auto of = [&none](const auto& clips, int64_t take) -> const std::set<ClipKey>& {
-      const auto it = clips.find(take);
-      return it == clips.end() ? none : it->second;
-    };
-    std::set<int64_t> takes;
-    for (const auto* state : {&before, &after, &now})
-      for (const auto& [take, clips] : *state) takes.insert(take);
-    for (int64_t take : takes) {
-      const bool is_old = of(now, take) == of(before, take), is_new = of(now, take) == of(after, take);
-      EXPECT_TRUE(is_old || is_new) << what << ": take:" << take << " is half segmented: "
-                                    << of(now, take).size() << " proposals, " << of(before, take).size()
-                                    << " before, " << of(after, take).size() << " after";
-      some_old |= is_old && !is_new;
-      some_new |= is_new && !is_old;
-    }
-    mixed += some_old && some_new;
+    EXPECT_TRUE(now == before || now == after) << what << ": half segmented";
+    committed += now == after;
     ASSERT_EQ(Mogra(db, command).exit_code, 0) << what;  // the rerun completes the work
     EXPECT_EQ(Clips(db, "proposed"), after) << what;
     ExpectCheckPasses(db, what + ", then rerun");
   }
   EXPECT_EQ(killed, kKills) << "runs must be killed mid-way for the test to mean anything";
-  EXPECT_GT(mixed, 0) << "no kill landed between two takes";
-  std::printf("segment --all: %d kills (%d between takes), full run %.2f s\n", killed, mixed, full.count() / 1e6);
+  std::printf("segment --all: %d kills (%d after the commit), full run %.2f s\n", killed, committed, full.count() / 1e6);
 }
 
 // label --propagate relabels every proposal in one transaction: all or nothing.
@@ -216,7 +202,7 @@ TEST_F(OperationsCrash, Relate) {
   const microseconds full = Time([&] { first = Mogra(db0, command); });
   ASSERT_EQ(first.exit_code, 0) << first.out;
   const auto relations = [&](const std::string& db) {
-    const json shown = json::parse(Mogra(db, {"clip", "show", "clip:" + std::to_string(a)}).out, nullptr, false);
+    const json shown = json::parse(Mogra(db, {"clip", "show", "clip:" + std::to_string(a), "--json"}).out, nullptr, false);
     return shown.is_object() ? shown["relations"].size() : size_t{99};
   };
   std::uniform_int_distribution<int64_t> delay(0, full.count());
