@@ -1,5 +1,6 @@
 add_library(mogra_core
   skeleton.cpp
+  skeleton_tree.cpp
   fk.cpp
   units.cpp
   file_io.cpp

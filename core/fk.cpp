@@ -7,45 +7,47 @@
 namespace mogra {
 namespace {
 
-constexpr float kHalfDegreeToRadian = 0.5f * 3.14159265358979323846f / 180.0f;
-
 // Quaternion of a rotation about one coordinate axis; cheaper than glm::angleAxis.
-glm::quat AxisRotation(uint8_t axis, float degrees) {
-  const float half = degrees * kHalfDegreeToRadian;
-  const float s = std::sin(half);
-  glm::quat q(std::cos(half), 0.0f, 0.0f, 0.0f);
+template <typename Real>
+glm::qua<Real> AxisRotation(uint8_t axis, Real degrees) {
+  constexpr Real kHalfDegreeToRadian = Real(0.5) * Real(3.14159265358979323846) / Real(180);
+  const Real half = degrees * kHalfDegreeToRadian;
+  const Real s = std::sin(half);
+  glm::qua<Real> q(std::cos(half), Real(0), Real(0), Real(0));
   q[axis] = s;  // glm::quat indexes x, y, z, w
   return q;
 }
 
-}  // namespace
-
-glm::quat LocalRotation(const Skeleton& skeleton, uint32_t joint, std::span<const float> frame) {
+template <typename Real>
+glm::qua<Real> Rotation(const Skeleton& skeleton, uint32_t joint, std::span<const float> frame) {
   const JointChannels& c = skeleton.channels(joint);
-  glm::quat q(1.0f, 0.0f, 0.0f, 0.0f);
+  glm::qua<Real> q(Real(1), Real(0), Real(0), Real(0));
   for (uint8_t k = 0; k < c.rotation_count; ++k) {
-    q = q * AxisRotation(c.rotation_axis[k], frame[c.first + c.rotation_column[k]]);
+    q = q * AxisRotation<Real>(c.rotation_axis[k], frame[c.first + c.rotation_column[k]]);
   }
   return q;
 }
 
-glm::vec3 LocalTranslation(const Skeleton& skeleton, uint32_t joint, std::span<const float> frame) {
+template <typename Real>
+glm::vec<3, Real> Translation(const Skeleton& skeleton, uint32_t joint,
+                              std::span<const float> frame) {
   const JointChannels& c = skeleton.channels(joint);
-  glm::vec3 t = skeleton.offset(joint);
+  glm::vec<3, Real> t(skeleton.offset(joint));
   for (int axis = 0; axis < 3; ++axis) {
     if (c.position[axis] >= 0) t[axis] = frame[c.first + c.position[axis]];
   }
   return t;
 }
 
-void ComputeGlobalPose(const Skeleton& skeleton, std::span<const float> frame,
-                       std::span<glm::vec3> positions, std::span<glm::quat> rotations) {
+template <typename Real>
+void GlobalPose(const Skeleton& skeleton, std::span<const float> frame,
+                std::span<glm::vec<3, Real>> positions, std::span<glm::qua<Real>> rotations) {
   const uint32_t n = skeleton.joint_count();
   assert(positions.size() >= n && rotations.size() >= n);
   assert(frame.size() >= skeleton.channel_count());
   for (uint32_t j = 0; j < n; ++j) {
-    const glm::quat local_rotation = LocalRotation(skeleton, j, frame);
-    const glm::vec3 local_translation = LocalTranslation(skeleton, j, frame);
+    const glm::qua<Real> local_rotation = Rotation<Real>(skeleton, j, frame);
+    const glm::vec<3, Real> local_translation = Translation<Real>(skeleton, j, frame);
     const int32_t p = skeleton.parent(j);
     if (p < 0) {
       positions[j] = local_translation;
@@ -55,6 +57,37 @@ void ComputeGlobalPose(const Skeleton& skeleton, std::span<const float> frame,
       rotations[j] = rotations[p] * local_rotation;
     }
   }
+}
+
+}  // namespace
+
+template <typename Real>
+glm::qua<Real> LocalRotation(const Skeleton& skeleton, uint32_t joint,
+                             std::span<const float> frame) {
+  return Rotation<Real>(skeleton, joint, frame);
+}
+
+template <typename Real>
+glm::vec<3, Real> LocalTranslation(const Skeleton& skeleton, uint32_t joint,
+                                   std::span<const float> frame) {
+  return Translation<Real>(skeleton, joint, frame);
+}
+
+template glm::qua<float> LocalRotation<float>(const Skeleton&, uint32_t, std::span<const float>);
+template glm::qua<double> LocalRotation<double>(const Skeleton&, uint32_t, std::span<const float>);
+template glm::vec<3, float> LocalTranslation<float>(const Skeleton&, uint32_t,
+                                                    std::span<const float>);
+template glm::vec<3, double> LocalTranslation<double>(const Skeleton&, uint32_t,
+                                                      std::span<const float>);
+
+void ComputeGlobalPose(const Skeleton& skeleton, std::span<const float> frame,
+                       std::span<glm::vec3> positions, std::span<glm::quat> rotations) {
+  GlobalPose<float>(skeleton, frame, positions, rotations);
+}
+
+void ComputeGlobalPose(const Skeleton& skeleton, std::span<const float> frame,
+                       std::span<glm::dvec3> positions, std::span<glm::dquat> rotations) {
+  GlobalPose<double>(skeleton, frame, positions, rotations);
 }
 
 void ComputeGlobalPoses(const Skeleton& skeleton, const Motion& motion, uint32_t first,

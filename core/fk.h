@@ -9,6 +9,11 @@
 //
 // Units: positions come out in the skeleton's units (metres for a built take), rotations as
 // unit quaternions. All functions write into caller-owned buffers and never allocate.
+//
+// Precision: one implementation, instantiated for float (the hot path: import checks, export,
+// contacts, label features) and for double (boundary features, whose takes may stand far from
+// the origin). Channel values are read as float either way; the double form only keeps the
+// accumulation down the hierarchy exact to double rounding.
 #pragma once
 
 #include <cstdint>
@@ -22,14 +27,21 @@
 
 namespace mogra {
 
-// Local rotation of `joint` from its rotation channels (degrees) in `frame`.
-glm::quat LocalRotation(const Skeleton& skeleton, uint32_t joint, std::span<const float> frame);
+// Local rotation of `joint` from its rotation channels (degrees) in `frame`
+// (LocalRotation<double> for double precision).
+template <typename Real = float>
+glm::qua<Real> LocalRotation(const Skeleton& skeleton, uint32_t joint,
+                             std::span<const float> frame);
 // Local translation of `joint`: OFFSET with position channels substituted.
-glm::vec3 LocalTranslation(const Skeleton& skeleton, uint32_t joint, std::span<const float> frame);
+template <typename Real = float>
+glm::vec<3, Real> LocalTranslation(const Skeleton& skeleton, uint32_t joint,
+                                   std::span<const float> frame);
 
 // One frame. `positions` and `rotations` must hold skeleton.joint_count() elements.
 void ComputeGlobalPose(const Skeleton& skeleton, std::span<const float> frame,
                        std::span<glm::vec3> positions, std::span<glm::quat> rotations);
+void ComputeGlobalPose(const Skeleton& skeleton, std::span<const float> frame,
+                       std::span<glm::dvec3> positions, std::span<glm::dquat> rotations);
 
 // Frames [first, end) of `motion`, frame-major: element (f - first) * joint_count + j.
 // Both spans must hold (end - first) * joint_count elements; `rotations` may be empty when only
@@ -42,5 +54,14 @@ void ComputeGlobalPoses(const Skeleton& skeleton, const Motion& motion, uint32_t
 // `out` must hold skeleton.end_sites().size() elements.
 void ComputeEndSitePositions(const Skeleton& skeleton, std::span<const glm::vec3> positions,
                              std::span<const glm::quat> rotations, std::span<glm::vec3> out);
+
+extern template glm::qua<float> LocalRotation<float>(const Skeleton&, uint32_t,
+                                                     std::span<const float>);
+extern template glm::qua<double> LocalRotation<double>(const Skeleton&, uint32_t,
+                                                       std::span<const float>);
+extern template glm::vec<3, float> LocalTranslation<float>(const Skeleton&, uint32_t,
+                                                           std::span<const float>);
+extern template glm::vec<3, double> LocalTranslation<double>(const Skeleton&, uint32_t,
+                                                             std::span<const float>);
 
 }  // namespace mogra

@@ -1,5 +1,5 @@
 # tests for core
-mogra_test(core_skeleton_test SOURCES skeleton_test.cpp LIBS mogra_core)
+mogra_test(core_skeleton_test SOURCES skeleton_test.cpp skeleton_tree_test.cpp LIBS mogra_core)
 mogra_test(core_fk_test SOURCES fk_test.cpp LIBS mogra_core)
 mogra_test(core_units_test SOURCES units_test.cpp LIBS mogra_core mogra_importers)
 mogra_test(core_euler_test SOURCES euler_test.cpp LIBS mogra_core)

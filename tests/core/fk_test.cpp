@@ -384,6 +384,54 @@ TEST(Fk, RandomSkeletonsMatchReference) {
   EXPECT_GT(coverage.gimbal, 50);
 }
 
+// The double instantiation: the reference to double rounding, also with the root 100 km from the
+// origin, where the float form is off by millimetres (why boundary features use double). The
+// raw offsets are rounded to float first, as Skeleton stores them, so that both sides start from
+// the same numbers.
+TEST(Fk, DoublePrecisionMatchesReferenceFarFromTheOrigin) {
+  std::mt19937 rng(5);
+  Coverage coverage;
+  double worst_double = 0.0, worst_float = 0.0;
+  int far = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    RandomCase c = MakeRandomCase(rng, coverage, 20, 2);
+    for (RawJoint& joint : c.raw.joints) joint.offset = glm::dvec3(glm::vec3(joint.offset));
+    const RawJoint& root = c.raw.joints[0];
+    for (auto& frame : c.frames) {
+      for (size_t k = 0; k < root.channels.size(); ++k) {
+        if (IsPosition(root.channels[k])) frame[k] += 1e5f;
+      }
+    }
+    far += std::any_of(root.channels.begin(), root.channels.end(), IsPosition);
+    auto skeleton = Skeleton::Build(c.raw);
+    ASSERT_TRUE(skeleton.ok());
+    const uint32_t n = skeleton->joint_count();
+    std::vector<glm::dvec3> positions(n);
+    std::vector<glm::dquat> rotations(n);
+    std::vector<glm::vec3> float_positions(n);
+    std::vector<glm::quat> float_rotations(n);
+    for (const auto& frame : c.frames) {
+      ComputeGlobalPose(*skeleton, frame, positions, rotations);
+      ComputeGlobalPose(*skeleton, frame, float_positions, float_rotations);
+      const std::vector<Mat4> expected = ReferencePose(c.raw, frame);
+      for (uint32_t j = 0; j < n; ++j) {
+        const glm::dvec3 want = TransformPoint(expected[j], {0, 0, 0});
+        worst_double = std::max(worst_double, glm::length(positions[j] - want));
+        worst_float = std::max(worst_float, glm::length(glm::dvec3(float_positions[j]) - want));
+        const glm::dquat local = LocalRotation<double>(*skeleton, j, frame);
+        EXPECT_NEAR(glm::length(local), 1.0, 1e-12);
+        const Mat4 got = QuaternionMatrix(glm::quat(rotations[j]));
+        for (int r = 0; r < 3; ++r) {
+          for (int k = 0; k < 3; ++k) EXPECT_NEAR(got.m[r][k], expected[j].m[r][k], 1e-5);
+        }
+      }
+    }
+  }
+  EXPECT_GT(far, 20);
+  EXPECT_LT(worst_double, 1e-7);  // metres, at 100 km
+  EXPECT_GT(worst_float, 1e-3);
+}
+
 TEST(Fk, LocalRotationMatchesReference) {
   std::mt19937 rng(7);
   Coverage coverage;
