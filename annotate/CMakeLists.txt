@@ -1,7 +1,6 @@
 # annotate: Take → foot joints, contacts, clip boundaries and label proposals (issue 3).
 add_library(mogra_annotate
   foot_joints.cpp
-  pose_stream.cpp
   contacts.cpp
   segment.cpp
   rules.cpp

@@ -19,8 +19,8 @@
 
 #include <glm/vec2.hpp>
 
-#include "annotate/clip_range.h"
 #include "annotate/foot_joints.h"
+#include "core/clip_range.h"
 #include "core/result.h"
 #include "core/take.h"
 

@@ -40,9 +40,9 @@
 #include <string_view>
 #include <vector>
 
-#include "annotate/clip_range.h"
 #include "annotate/foot_joints.h"
 #include "annotate/rules.h"
+#include "core/clip_range.h"
 #include "core/result.h"
 #include "core/skeleton.h"
 #include "core/take.h"

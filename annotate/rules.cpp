@@ -5,7 +5,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "annotate/pose_stream.h"
+#include "core/pose_stream.h"
 
 namespace mogra {
 namespace {

@@ -18,9 +18,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "annotate/clip_range.h"
 #include "annotate/contacts.h"
 #include "annotate/foot_joints.h"
+#include "core/clip_range.h"
 #include "core/result.h"
 #include "core/take.h"
 

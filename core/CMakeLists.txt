@@ -2,6 +2,7 @@ add_library(mogra_core
   skeleton.cpp
   skeleton_tree.cpp
   fk.cpp
+  pose_stream.cpp
   units.cpp
   file_io.cpp
   euler.cpp

@@ -45,9 +45,9 @@
 #include <span>
 #include <string_view>
 
-#include "annotate/clip_range.h"
 #include "annotate/foot_joints.h"
 #include "annotate/knn_labels.h"
+#include "core/clip_range.h"
 #include "core/result.h"
 #include "core/skeleton.h"
 #include "core/take.h"

@@ -1,8 +1,8 @@
 // PoseStream: forward kinematics of a whole take in fixed-size chunks of frames.
 //
-// The annotators need global positions of every frame, but a long take at 120 fps would need
-// tens of megabytes at once. A PoseStream sizes its buffers once (chunk × joints) and refills
-// them chunk by chunk, so passes over a take allocate nothing per frame.
+// Contacts, segmenters and label rules need global positions of every frame, but a long take at
+// 120 fps would need tens of megabytes at once. A PoseStream sizes its buffers once (chunk ×
+// joints) and refills them chunk by chunk, so passes over a take allocate nothing per frame.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "annotate/pose_stream.h"
+#include "core/pose_stream.h"
 
 #include <algorithm>
 #include <cassert>
