@@ -47,6 +47,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(Deflate REQUIRED IMPORTED_TARGET libdeflate)
 
 add_subdirectory(core)
+add_subdirectory(body)
 add_subdirectory(importers)
 add_subdirectory(db)
 add_subdirectory(annotate)

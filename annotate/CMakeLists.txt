@@ -1,14 +1,12 @@
-# annotate: Take → foot joints, contacts, clip boundaries and label proposals (issue 3).
+# annotate: Take → clip boundaries and label proposals (issue 3), on body's joints and contacts.
 add_library(mogra_annotate
-  foot_joints.cpp
-  contacts.cpp
   segment.cpp
   rules.cpp
   label_track.cpp
   partner_pose.cpp
   knn_labels.cpp
 )
-target_link_libraries(mogra_annotate PUBLIC mogra_core)
+target_link_libraries(mogra_annotate PUBLIC mogra_body mogra_core)
 # label_track.cpp reads JSON label tracks; nlohmann stays out of the public headers.
 target_link_libraries(mogra_annotate PRIVATE nlohmann_json::nlohmann_json)
 # knn_labels.cpp indexes clip features with FLANN (header-based C++ API; libflann-dev).

@@ -1,9 +1,6 @@
 #include "annotate/knn_labels.h"
 
-#include "core/text.h"
-
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <exception>
 #include <string>
@@ -12,115 +9,16 @@
 #include <flann/flann.hpp>
 #include <glm/geometric.hpp>
 
+#include "body/facing.h"
 #include "core/fk.h"
 
 namespace mogra {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// Key joints
-
-// Lower case, without a namespace prefix ("mixamorig:") and without separators.
-std::string NameCore(std::string_view raw) {
-  const size_t colon = raw.find_last_of(":|");
-  if (colon != std::string_view::npos) raw = raw.substr(colon + 1);
-  std::string out;
-  for (char c : raw) {
-    if (c == '_' || c == '.' || c == '-' || c == ' ') continue;
-    out += AsciiLower(c);
-  }
-  return out;
-}
-
-enum class Side { kNone, kLeft, kRight };
-
-// The side of a name made only of a side affix and `part` ("lefthand", "handl", "lwrist"), or
-// kNone: anything else in the name (a finger's "index1") means it is not that part.
-Side SideOf(const std::string& core, std::string_view part) {
-  const size_t at = core.find(part);
-  if (at == std::string::npos) return Side::kNone;
-  const std::string rest = core.substr(0, at) + core.substr(at + part.size());
-  if (rest == "left" || rest == "l") return Side::kLeft;
-  if (rest == "right" || rest == "r") return Side::kRight;
-  return Side::kNone;
-}
-
-bool IsBelow(const Skeleton& skeleton, int32_t joint, int32_t ancestor) {
-  for (int32_t j = joint; j >= 0; j = skeleton.parent(static_cast<uint32_t>(j))) {
-    if (j == ancestor) return true;
-  }
-  return false;
-}
-
-// Rest-pose positions: offsets accumulated down the hierarchy (parents precede children).
-std::vector<glm::vec3> RestPositions(const Skeleton& skeleton) {
-  std::vector<glm::vec3> rest(skeleton.joint_count());
-  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
-    const int32_t parent = skeleton.parent(j);
-    rest[j] = skeleton.offset(j) + (parent >= 0 ? rest[static_cast<size_t>(parent)] : glm::vec3(0));
-  }
-  return rest;
-}
-
-// Joints of the upper body: neither a leg joint (below a hip) nor the pelvis or its ancestors.
-std::vector<int32_t> UpperBody(const Skeleton& skeleton, const FootJoints& feet) {
-  std::vector<int32_t> upper;
-  for (uint32_t u = 0; u < skeleton.joint_count(); ++u) {
-    const auto j = static_cast<int32_t>(u);
-    if (IsBelow(skeleton, feet.pelvis, j)) continue;  // the pelvis or above it
-    if (IsBelow(skeleton, j, feet.left.hip) || IsBelow(skeleton, j, feet.right.hip)) continue;
-    upper.push_back(j);
-  }
-  return upper;
-}
-
-void FindByNames(const Skeleton& skeleton, const std::vector<int32_t>& upper, KeyJoints& key) {
-  for (int32_t j : upper) {
-    const std::string core = NameCore(skeleton.name(static_cast<uint32_t>(j)));
-    if (key.head < 0 && core == "head") key.head = j;
-    for (std::string_view part : {"hand", "wrist"}) {
-      const Side side = SideOf(core, part);
-      // The first match in index order is the one nearest the body ("LeftHand" before a Vicon
-      // "LWrist" child, parents first).
-      if (side == Side::kLeft && key.left_hand < 0) key.left_hand = j;
-      if (side == Side::kRight && key.right_hand < 0) key.right_hand = j;
-    }
-  }
-}
-
-// The fallbacks: lateral extremes (+X is the rest pose's left) and the highest joint.
-void FindByRestPose(const Skeleton& skeleton, const std::vector<int32_t>& upper,
-                    const FootJoints& feet, KeyJoints& key) {
-  const std::vector<glm::vec3> rest = RestPositions(skeleton);
-  const glm::vec3 pelvis = rest[static_cast<size_t>(feet.pelvis)];
-  const auto at = [&](int32_t j) { return rest[static_cast<size_t>(j)] - pelvis; };
-  if (key.left_hand < 0 || key.right_hand < 0) {
-    key.hands_from_names = false;
-    key.left_hand = key.right_hand = upper.front();
-    for (int32_t j : upper) {
-      if (at(j).x > at(key.left_hand).x) key.left_hand = j;
-      if (at(j).x < at(key.right_hand).x) key.right_hand = j;
-    }
-  }
-  if (key.head < 0) {
-    key.head_from_name = false;
-    key.head = upper.front();
-    for (int32_t j : upper) {
-      if (at(j).y > at(key.head).y) key.head = j;
-    }
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
 // Features
 
 constexpr uint32_t kPoseJoints = 5;  // left foot, right foot, left hand, right hand, head
-
-// Lateral (positive to the left), up and forward components of `v` for a body facing `facing`
-// (x, z). Facing +Z, the left is +X (the BVH rest pose).
-glm::vec3 InFacingFrame(glm::vec3 v, glm::vec2 facing) {
-  return {v.x * facing.y - v.z * facing.x, v.y, v.x * facing.x + v.z * facing.y};
-}
 
 // Global positions of the frames [first, last] of one clip, frame-major.
 struct ClipPoses {
@@ -197,26 +95,6 @@ Error Invalid(std::string message) {
 }
 
 }  // namespace
-
-Result<KeyJoints> FindKeyJoints(const Skeleton& skeleton, const FootJoints& feet) {
-  const auto valid = [&](int32_t j) { return j >= 0 && uint32_t(j) < skeleton.joint_count(); };
-  if (!valid(feet.pelvis) || !valid(feet.left.hip) || !valid(feet.right.hip) ||
-      !valid(feet.left.foot) || !valid(feet.right.foot)) {
-    return Invalid("pelvis, hip and foot joints do not belong to the skeleton");
-  }
-  const std::vector<int32_t> upper = UpperBody(skeleton, feet);
-  if (upper.empty()) {
-    return MakeError(ErrorCode::kUnsupported,
-                     "the skeleton has no joints above the pelvis (no hands or head to track)");
-  }
-  KeyJoints key;
-  key.pelvis = feet.pelvis;
-  key.left_foot = feet.left.foot;
-  key.right_foot = feet.right.foot;
-  FindByNames(skeleton, upper, key);
-  FindByRestPose(skeleton, upper, feet, key);
-  return key;
-}
 
 std::vector<FeatureBlock> KnnFeatureBlocks(const KnnFeatureOptions& options) {
   const uint32_t n = options.samples;

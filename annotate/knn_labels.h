@@ -15,16 +15,16 @@
 //   heading   2     only with DirectionReference::kCaptureZ: the clip's facing in the capture
 //                   frame (x, z), unit length
 //
-// "Pelvis" is FootJoints::pelvis, not the BVH root (Bandai Namco's root joint stands still while
-// its child Hips moves). The clip's facing frame is the mean over the clip's frames of
-// FacingDirection (hip line), not its first frame: a half cycle starts at a heel strike, when the
-// pelvis is rotated towards the leading leg by 5-10°, and the mean cancels that sway. Forward is
-// that facing, up is +Y, lateral is positive to the body's left. Everything is relative to the
-// pelvis and rotated into that frame, so the feature does not change when the take is moved or
-// turned about the vertical (except the heading block, which exists to name world directions:
-// Bandai Namco dataset 1's walk-left/right are forward walks towards ±X). Positions at a
-// fractional frame are linearly interpolated; the last sample is the frame `end` when it lies in
-// the take (the half cycle's closing strike) and end - 1 otherwise.
+// The joints are FindKeyJoints' (body/body_joints.h). "Pelvis" is FootJoints::pelvis, not the BVH
+// root (Bandai Namco's root joint stands still while its child Hips moves). The clip's facing frame
+// is the mean over the clip's frames of FacingDirection (hip line), not its first frame: a half
+// cycle starts at a heel strike, when the pelvis is rotated towards the leading leg by 5-10°, and
+// the mean cancels that sway. Forward is that facing, up is +Y, lateral is positive to the body's
+// left. Everything is relative to the pelvis and rotated into that frame, so the feature does not
+// change when the take is moved or turned about the vertical (except the heading block, which
+// exists to name world directions: Bandai Namco dataset 1's walk-left/right are forward walks
+// towards ±X). Positions at a fractional frame are linearly interpolated; the last sample is the
+// frame `end` when it lies in the take (the half cycle's closing strike) and end - 1 otherwise.
 //
 // The dimension depends only on the options, never on the skeleton: KnnFeatureDimension.
 // Features are raw (physical units); LabelPropagator::Build normalises each dimension by its
@@ -40,32 +40,14 @@
 #include <string_view>
 #include <vector>
 
-#include "annotate/foot_joints.h"
 #include "annotate/rules.h"
+#include "body/body_joints.h"
 #include "core/clip_range.h"
 #include "core/result.h"
 #include "core/skeleton.h"
 #include "core/take.h"
 
 namespace mogra {
-
-// The joints whose positions make the pose block, as skeleton indices.
-struct KeyJoints {
-  int32_t pelvis = -1;
-  int32_t left_foot = -1, right_foot = -1;  // FootJoints' ankles
-  int32_t left_hand = -1, right_hand = -1;
-  int32_t head = -1;
-  bool hands_from_names = true;  // false: the rest pose's lateral extremes were used
-  bool head_from_name = true;    // false: the rest pose's highest upper-body joint was used
-};
-
-// Hands are the joints named exactly side + "hand"/"wrist" ("LeftHand", "Hand_L", "hand.L",
-// "HandLeft", "LWrist", namespace prefixes ignored; "LeftHandIndex1" is a finger, not a hand);
-// otherwise the upper-body joints (not below either hip) farthest to each side of the pelvis in
-// the rest pose (the arms of a T or A pose). The head is the joint named "head", otherwise the
-// highest upper-body joint in the rest pose. Fails (kUnsupported) when the skeleton has no
-// upper body, and (kInvalidInput) when `feet` does not belong to it.
-Result<KeyJoints> FindKeyJoints(const Skeleton& skeleton, const FootJoints& feet);
 
 struct KnnFeatureOptions {
   // Samples per profile (N above), >= 2. 8 resolves a half cycle's phases (strike, mid-stance,

@@ -4,9 +4,10 @@
 #include <string>
 #include <vector>
 
-#include "annotate/foot_joints.h"
 #include <glm/geometric.hpp>
 
+#include "body/body_joints.h"
+#include "body/facing.h"
 #include "core/fk.h"
 
 namespace mogra {

@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "body/facing.h"
 #include "core/pose_stream.h"
 
 namespace mogra {

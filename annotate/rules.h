@@ -22,8 +22,8 @@
 
 #include <glm/vec2.hpp>
 
-#include "annotate/contacts.h"
-#include "annotate/foot_joints.h"
+#include "body/body_joints.h"
+#include "body/contacts.h"
 #include "core/clip_range.h"
 #include "core/result.h"
 #include "core/take.h"

@@ -18,8 +18,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "annotate/contacts.h"
-#include "annotate/foot_joints.h"
+#include "body/body_joints.h"
+#include "body/contacts.h"
 #include "core/clip_range.h"
 #include "core/result.h"
 #include "core/take.h"

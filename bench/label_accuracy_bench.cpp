@@ -30,11 +30,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "annotate/contacts.h"
-#include "annotate/foot_joints.h"
 #include "annotate/knn_labels.h"
 #include "annotate/rules.h"
 #include "annotate/segment.h"
+#include "body/body_joints.h"
+#include "body/contacts.h"
 #include "importers/bvh_import.h"
 #include "importers/bvh_reader.h"
 

@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <map>
 
-#include "annotate/foot_joints.h"
 #include "annotate/knn_labels.h"
+#include "body/body_joints.h"
 #include "cli/context.h"
 #include "cli/output.h"
 #include "db/clips.h"

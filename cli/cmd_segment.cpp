@@ -3,11 +3,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "annotate/contacts.h"
-#include "annotate/foot_joints.h"
 #include "annotate/label_track.h"
 #include "annotate/rules.h"
 #include "annotate/segment.h"
+#include "body/body_joints.h"
+#include "body/contacts.h"
 #include "cli/context.h"
 #include "cli/output.h"
 #include "core/file_io.h"

@@ -14,6 +14,7 @@
 
 #include "core/file_io.h"
 #include "core/fk.h"
+#include "core/skeleton_tree.h"
 #include "importers/gltf_internal.h"
 
 namespace mogra::gltf {
@@ -26,16 +27,6 @@ constexpr float kMaxThickness = 0.06f;   // metres
 constexpr float kTipTaper = 0.5f;        // tip width / base width: shows which way a bone points
 constexpr float kMinBoneLength = 1e-6f;  // metres; coincident joints get no box
 constexpr float kLoneBoxSize = 0.02f;    // metres; the box of a skeleton without bones
-
-// Rest pose = offsets only, so a joint's global rest transform is a pure translation.
-std::vector<glm::vec3> RestPositions(const Skeleton& skeleton) {
-  std::vector<glm::vec3> rest(skeleton.joint_count());
-  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
-    const int32_t p = skeleton.parent(j);
-    rest[j] = (p < 0 ? glm::vec3(0.0f) : rest[p]) + skeleton.offset(j);
-  }
-  return rest;
-}
 
 void AddJointNodes(tinygltf::Model& model, const Skeleton& skeleton, std::string_view prefix) {
   const auto first = static_cast<int>(model.nodes.size());
@@ -305,7 +296,8 @@ CharacterNodes AddCharacter(tinygltf::Model& model, const Skeleton& skeleton,
   CharacterNodes nodes;
   nodes.first_joint = static_cast<int>(model.nodes.size());
   AddJointNodes(model, skeleton, prefix);
-  const std::vector<glm::vec3> rest = RestPositions(skeleton);
+  // Rest pose = offsets only, so a joint's global rest transform is a pure translation.
+  const std::vector<glm::vec3> rest = RestPositions<float>(skeleton);
   const int mesh =
       AddMesh(model, Prefixed(prefix, "bones"), BuildBoneMesh(skeleton, rest), material);
 

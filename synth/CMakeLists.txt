@@ -24,6 +24,6 @@ add_library(mogra_synth
   court_svg.cpp
   weights_json.cpp
 )
-target_link_libraries(mogra_synth PUBLIC mogra_db mogra_annotate mogra_grammars)
+target_link_libraries(mogra_synth PUBLIC mogra_db mogra_body mogra_grammars)
 find_package(flann REQUIRED)
 target_link_libraries(mogra_synth PRIVATE flann::flann_cpp OpenEXR::OpenEXR nlohmann_json::nlohmann_json)

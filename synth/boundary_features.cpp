@@ -9,40 +9,11 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "body/facing.h"
+#include "core/fk.h"
+
 namespace mogra {
 namespace {
-
-// Rotation about one coordinate axis, in double precision (core/fk.cpp's convention).
-glm::dquat AxisRotation(uint8_t axis, double degrees) {
-  const double half = degrees * (0.5 * 3.14159265358979323846 / 180.0);
-  glm::dquat q(std::cos(half), 0.0, 0.0, 0.0);
-  q[axis] = std::sin(half);  // glm::quat indexes x, y, z, w
-  return q;
-}
-
-// Global joint positions of one frame in double precision; buffers hold joint_count elements.
-void GlobalPositions(const Skeleton& skeleton, std::span<const float> frame,
-                     std::span<glm::dvec3> positions, std::span<glm::dquat> rotations) {
-  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
-    const JointChannels& c = skeleton.channels(j);
-    glm::dquat local(1.0, 0.0, 0.0, 0.0);
-    for (uint8_t k = 0; k < c.rotation_count; ++k) {
-      local = local * AxisRotation(c.rotation_axis[k], frame[c.first + c.rotation_column[k]]);
-    }
-    glm::dvec3 t = glm::dvec3(skeleton.offset(j));
-    for (int axis = 0; axis < 3; ++axis) {
-      if (c.position[axis] >= 0) t[axis] = frame[c.first + static_cast<uint32_t>(c.position[axis])];
-    }
-    const int32_t p = skeleton.parent(j);
-    if (p < 0) {
-      positions[j] = t;
-      rotations[j] = local;
-    } else {
-      positions[j] = positions[size_t(p)] + rotations[size_t(p)] * t;
-      rotations[j] = rotations[size_t(p)] * local;
-    }
-  }
-}
 
 // One frame's key joints relative to the pelvis, and its facing direction.
 struct FrameState {
@@ -53,7 +24,7 @@ struct FrameState {
 
 class FrameSampler {
  public:
-  FrameSampler(const Take& take, const BoundaryJoints& joints)
+  FrameSampler(const Take& take, const BodyJoints& joints)
       : take_(take),
         joints_(joints),
         positions_(take.skeleton.joint_count()),
@@ -61,7 +32,7 @@ class FrameSampler {
         relative_(take.skeleton.joint_count()) {}
 
   FrameState At(uint32_t frame) {
-    GlobalPositions(take_.skeleton, take_.motion.frame(frame), positions_, rotations_);
+    ComputeGlobalPose(take_.skeleton, take_.motion.frame(frame), positions_, rotations_);
     FrameState state;
     state.pelvis = positions_[size_t(joints_.key.pelvis)];
     const int32_t ids[kBoundaryJointCount] = {joints_.key.left_foot, joints_.key.right_foot,
@@ -85,16 +56,11 @@ class FrameSampler {
 
  private:
   const Take& take_;
-  const BoundaryJoints& joints_;
+  const BodyJoints& joints_;
   std::vector<glm::dvec3> positions_;
   std::vector<glm::dquat> rotations_;
   std::vector<glm::vec3> relative_;  // only the hips are filled
 };
-
-// Lateral (positive to the left), up and forward components of `v` for a body facing `f`.
-glm::dvec3 InFacingFrame(glm::dvec3 v, glm::dvec2 f) {
-  return {v.x * f.y - v.z * f.x, v.y, v.x * f.x + v.z * f.y};
-}
 
 // The feature of boundary frame `b` with window [w0, w1] (w0 <= b <= w1).
 void WriteFeature(const FrameState& at_b, const FrameState& s0, const FrameState& s1,
@@ -131,21 +97,13 @@ BoundaryBlockInfo BoundaryBlockOf(BoundaryBlock block) {
   return {};
 }
 
-Result<BoundaryJoints> FindBoundaryJoints(const Skeleton& skeleton) {
-  auto feet = FindFootJoints(skeleton);
-  if (!feet) return feet.error();
-  auto key = FindKeyJoints(skeleton, *feet);
-  if (!key) return key.error();
-  return BoundaryJoints{*feet, *key};
-}
-
 uint32_t BoundaryWindowFrames(double frame_time, const BoundaryFeatureOptions& options) {
   if (!(frame_time > 0.0)) return 1;
   const double frames = std::round(options.window_seconds / frame_time);
   return frames < 1.0 ? 1u : static_cast<uint32_t>(std::min(frames, 1e6));
 }
 
-Status ComputeBoundaryFeatures(const Take& take, const BoundaryJoints& joints,
+Status ComputeBoundaryFeatures(const Take& take, const BodyJoints& joints,
                                std::span<const ClipRange> ranges,
                                const BoundaryFeatureOptions& options, std::span<float> starts,
                                std::span<float> ends) {

@@ -31,12 +31,14 @@
 // into its take, which is the motion the clip was cut from. So for clips A = [a, b) and
 // B = [b, c) of one take, A's end and B's start are the same state and cost 0.
 //
-// Key joints are found by role, not by name, through annotate's FindFootJoints and FindKeyJoints
-// (any skeleton the importer maps works); "pelvis" is FootJoints::pelvis, not the BVH root. The
-// facing at a frame is annotate's FacingDirection (perpendicular to the hip line). Everything is
-// relative to the pelvis and rotated into its facing frame, so features do not change when a take
-// is moved or turned about the vertical. Forward kinematics here runs in double precision, so that
-// a take moved kilometres away still gives the same features to float rounding.
+// Key joints are found by role, not by name, through body's FindBodyJoints (body/body_joints.h:
+// any skeleton of a known dialect, or whose names or hierarchy say which joint is which);
+// "pelvis" is FootJoints::pelvis, not the BVH root. The facing at a frame is body's
+// FacingDirection (perpendicular to the hip line). Everything is relative to the pelvis and
+// rotated into its facing frame (InFacingFrame, body/facing.h), so features do not change when a
+// take is moved or turned about the vertical. Forward kinematics here runs in double precision
+// (core/fk.h), so that a take moved kilometres away still gives the same features to float
+// rounding.
 //
 // Features are raw, in physical units; TransitionNormaliser (transition_cost.h) weighs them.
 #pragma once
@@ -45,8 +47,8 @@
 #include <span>
 #include <string_view>
 
-#include "annotate/foot_joints.h"
 #include "annotate/knn_labels.h"
+#include "body/body_joints.h"
 #include "core/clip_range.h"
 #include "core/result.h"
 #include "core/skeleton.h"
@@ -74,14 +76,6 @@ struct BoundaryFeatureOptions {
   double window_seconds = 0.1;
 };
 
-// The joints a boundary feature reads, found once per skeleton.
-struct BoundaryJoints {
-  FootJoints feet;
-  KeyJoints key;
-};
-// FindFootJoints then FindKeyJoints; their errors (kUnsupported: no legs, no upper body) pass.
-Result<BoundaryJoints> FindBoundaryJoints(const Skeleton& skeleton);
-
 // The window length in frames for a take's frame time (>= 1).
 uint32_t BoundaryWindowFrames(double frame_time, const BoundaryFeatureOptions& options);
 
@@ -89,7 +83,8 @@ uint32_t BoundaryWindowFrames(double frame_time, const BoundaryFeatureOptions& o
 // ranges.size() * kBoundaryDimension floats. Fails (kInvalidInput) for an empty range or one
 // outside the take (nothing is written then); a take of one frame gives zero velocities.
 // Allocates two frames of FK buffers per call, nothing per range.
-Status ComputeBoundaryFeatures(const Take& take, const BoundaryJoints& joints,
+// `joints` are the take skeleton's (FindBodyJoints), found once per skeleton.
+Status ComputeBoundaryFeatures(const Take& take, const BodyJoints& joints,
                                std::span<const ClipRange> ranges,
                                const BoundaryFeatureOptions& options, std::span<float> starts,
                                std::span<float> ends);

@@ -19,15 +19,18 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 
-#include "annotate/foot_joints.h"
+#include "body/body_joints.h"
+#include "body/joint_maps.h"
 #include "core/euler.h"
 #include "core/fk.h"
+#include "core/skeleton_tree.h"
 #include "db/clips.h"
 
 namespace mogra {
@@ -63,16 +66,6 @@ double LegLength(const Skeleton& skeleton) {
     ++legs;
   }
   return legs ? total / legs : 0.0;
-}
-
-// Rest-pose global positions (every rotation zero, so they are sums of offsets).
-std::vector<glm::dvec3> RestPositions(const Skeleton& s) {
-  std::vector<glm::dvec3> p(s.joint_count());
-  for (uint32_t j = 0; j < s.joint_count(); ++j) {
-    const glm::dvec3 o(s.offset(j));
-    p[j] = s.parent(j) < 0 ? o : p[static_cast<uint32_t>(s.parent(j))] + o;
-  }
-  return p;
 }
 
 // Shortest-arc rotation taking unit vector a to unit vector b.
@@ -120,9 +113,8 @@ struct Plan {
 
 // The first mapped joint on the way down from `joint` through child `child` whose rest
 // position is at least 5 cm from `joint` (else the deepest mapped one, else -1).
-int32_t BranchEnd(const Skeleton& s, const std::vector<std::vector<uint32_t>>& children,
-                  const std::vector<glm::dvec3>& rest, const std::vector<int32_t>& source_of,
-                  uint32_t joint, uint32_t child) {
+int32_t BranchEnd(const JointChildren& children, const std::vector<glm::dvec3>& rest,
+                  const std::vector<int32_t>& source_of, uint32_t joint, uint32_t child) {
   int32_t found = -1;
   uint32_t j = child;
   while (true) {
@@ -132,14 +124,14 @@ int32_t BranchEnd(const Skeleton& s, const std::vector<std::vector<uint32_t>>& c
     }
     // Follow the child that leads to a mapped joint (the first such child).
     int32_t next = -1;
-    for (uint32_t c : children[j]) {
+    for (uint32_t c : children.of(j)) {
       std::vector<uint32_t> stack{c};
       bool mapped = false;
       while (!stack.empty() && !mapped) {
         const uint32_t x = stack.back();
         stack.pop_back();
         if (source_of[x] >= 0) mapped = true;
-        for (uint32_t y : children[x]) stack.push_back(y);
+        for (uint32_t y : children.of(x)) stack.push_back(y);
       }
       if (mapped) {
         next = static_cast<int32_t>(c);
@@ -149,22 +141,18 @@ int32_t BranchEnd(const Skeleton& s, const std::vector<std::vector<uint32_t>>& c
     if (next < 0) return found;
     j = static_cast<uint32_t>(next);
   }
-  (void)s;
 }
 
 void PlanAim(const Skeleton& character, Plan& plan) {
   const uint32_t n = character.joint_count();
-  std::vector<std::vector<uint32_t>> children(n);
-  for (uint32_t j = 1; j < n; ++j) {
-    if (character.parent(j) >= 0) children[static_cast<uint32_t>(character.parent(j))].push_back(j);
-  }
-  const std::vector<glm::dvec3> rest = RestPositions(character);
+  const JointChildren children(character);
+  const std::vector<glm::dvec3> rest = RestPositions<double>(character);
   plan.solves.assign(n, {});
   for (uint32_t j = 0; j < n; ++j) {
     if (plan.source_of[j] < 0) continue;
     std::vector<uint32_t> ends;
-    for (uint32_t c : children[j]) {
-      const int32_t e = BranchEnd(character, children, rest, plan.source_of, j, c);
+    for (uint32_t c : children.of(j)) {
+      const int32_t e = BranchEnd(children, rest, plan.source_of, j, c);
       if (e >= 0) ends.push_back(static_cast<uint32_t>(e));
     }
     JointSolve& s = plan.solves[j];
@@ -217,7 +205,7 @@ std::string Fixed(double v, int digits = 3) {
 }
 
 Plan MakePlan(const Skeleton& character, double character_leg, const Skeleton& source,
-              const TakeRecord& take, const std::vector<JointMap>& maps) {
+              const TakeRecord& take, const std::vector<JointMap>& maps, bool use_dialects) {
   Plan plan;
   const double leg = LegLength(source);
   if (leg <= 0.0 || character_leg <= 0.0) {
@@ -243,11 +231,17 @@ Plan MakePlan(const Skeleton& character, double character_leg, const Skeleton& s
     plan.note = "same topology: rotations copied, " + scale;
     return plan;
   }
+  // The options' maps first, then (use_builtin_joint_maps) the one between the source's and the
+  // character's dialects.
+  const std::optional<DialectMatch> dialect = JointNaming::Builtin().Identify(source);
+  const std::string dialect_name =
+      dialect ? "dialect:" + JointNaming::Builtin().dialects()[dialect->dialect].name : "";
   const JointMap* map = nullptr;
   for (const JointMap& m : maps) {
     const bool prefix = !m.source_skeleton.empty() && take.name.rfind(m.source_skeleton, 0) == 0;
     const bool id = m.source_skeleton == "skeleton:" + std::to_string(take.skeleton_id);
-    if (!prefix && !id) continue;
+    const bool of_dialect = dialect && m.source_skeleton == dialect_name;
+    if (!prefix && !id && !of_dialect) continue;
     bool usable = true;
     for (const auto& [from, to] : m.joints) {
       usable = usable && source.FindJoint(from) >= 0 && character.FindJoint(to) >= 0;
@@ -257,6 +251,9 @@ Plan MakePlan(const Skeleton& character, double character_leg, const Skeleton& s
       break;
     }
   }
+  const std::optional<JointMap> between =
+      map || !use_dialects ? std::nullopt : JointMapBetween(source, character);
+  if (between) map = &*between;
   if (!map) {
     plan.reason = "topology differs from the character (" + std::to_string(source.joint_count()) +
                   " joints, " + source.name(0) + " root) and no joint map applies to take " +
@@ -378,66 +375,6 @@ uint32_t SourceFrame(uint32_t out_frame, double source_time, double target_time,
 
 }  // namespace
 
-std::vector<JointMap> BuiltinJointMaps() {
-  std::vector<JointMap> maps;
-  // Bandai Namco Research Motion Dataset 1 (22 joints, bones along local X) → CMU (31 joints).
-  JointMap bandai;
-  bandai.source_skeleton = "dataset-1_";
-  bandai.joints = {{"Hips", "Hips"},
-                   {"Spine", "Spine"},
-                   {"Chest", "Spine1"},
-                   {"Neck", "Neck"},
-                   {"Head", "Head"}};
-  for (const auto& [b, c] :
-       std::vector<std::pair<std::string, std::string>>{{"L", "Left"}, {"R", "Right"}}) {
-    bandai.joints.push_back({"Shoulder_" + b, c + "Shoulder"});
-    bandai.joints.push_back({"UpperArm_" + b, c + "Arm"});
-    bandai.joints.push_back({"LowerArm_" + b, c + "ForeArm"});
-    bandai.joints.push_back({"Hand_" + b, c + "Hand"});
-    bandai.joints.push_back({"UpperLeg_" + b, c + "UpLeg"});
-    bandai.joints.push_back({"LowerLeg_" + b, c + "Leg"});
-    bandai.joints.push_back({"Foot_" + b, c + "Foot"});
-    bandai.joints.push_back({"Toes_" + b, c + "ToeBase"});
-  }
-  maps.push_back(std::move(bandai));
-  // CMU's 3dsMax-friendly conversion (subject 131): the same 31 joints under other names.
-  JointMap max;
-  max.source_skeleton = "131_";
-  max.joints = {{"Hips", "Hips"},
-                {"LHipJoint", "LHipJoint"},
-                {"LeftHip", "LeftUpLeg"},
-                {"LeftKnee", "LeftLeg"},
-                {"LeftAnkle", "LeftFoot"},
-                {"LeftToe", "LeftToeBase"},
-                {"RHipJoint", "RHipJoint"},
-                {"RightHip", "RightUpLeg"},
-                {"RightKnee", "RightLeg"},
-                {"RightAnkle", "RightFoot"},
-                {"RightToe", "RightToeBase"},
-                {"lowerback", "LowerBack"},
-                {"Chest", "Spine"},
-                {"Chest2", "Spine1"},
-                {"lowerneck", "Neck"},
-                {"Neck", "Neck1"},
-                {"Head", "Head"},
-                {"LeftCollar", "LeftShoulder"},
-                {"LeftShoulder", "LeftArm"},
-                {"LeftElbow", "LeftForeArm"},
-                {"LeftWrist", "LeftHand"},
-                {"lhand", "LeftFingerBase"},
-                {"LFingers", "LeftHandIndex1"},
-                {"LThumb", "LThumb"},
-                {"RightCollar", "RightShoulder"},
-                {"RightShoulder", "RightArm"},
-                {"RightElbow", "RightForeArm"},
-                {"RightWrist", "RightHand"},
-                {"rhand", "RightFingerBase"},
-                {"RFingers", "RightHandIndex1"},
-                {"RThumb", "RThumb"}};
-  maps.push_back(std::move(max));
-  return maps;
-}
-
 Result<ClipLibrary> LoadClipLibrary(Library& library, const Grammar& grammar,
                                     const ClipLibraryOptions& options) {
   if (!(options.frame_rate > 0.0)) {
@@ -520,11 +457,6 @@ Result<ClipLibrary> LoadClipLibrary(Library& library, const Grammar& grammar,
                         " confirmed clip(s) skipped: symbol not a terminal of the grammar");
   }
 
-  std::vector<JointMap> maps = options.joint_maps;
-  if (options.use_builtin_joint_maps) {
-    for (JointMap& m : BuiltinJointMaps()) maps.push_back(std::move(m));
-  }
-
   // Plans per source skeleton, and the output size, before any pose is written.
   struct SourceSkeleton {
     Skeleton skeleton;
@@ -541,7 +473,8 @@ Result<ClipLibrary> LoadClipLibrary(Library& library, const Grammar& grammar,
       auto skeleton = library.LoadSkeleton(take.skeleton_id);
       if (!skeleton.ok()) return skeleton.error();
       SourceSkeleton s;
-      s.plan = MakePlan(out.character, character_leg, *skeleton, take, maps);
+      s.plan = MakePlan(out.character, character_leg, *skeleton, take, options.joint_maps,
+                        options.use_builtin_joint_maps);
       s.skeleton = std::move(*skeleton);
       it = sources.emplace(take.skeleton_id, std::move(s)).first;
     }

@@ -4,8 +4,8 @@
 //
 // Same-topology clips (same joint names and parents as the character) are retargeted by copying
 // joint rotations and scaling the root translation by the ratio of leg lengths; other
-// topologies go through an explicit joint map (ClipLibraryOptions::joint_maps) or are excluded
-// and listed in `excluded` with the reason.
+// topologies go through a joint map (ClipLibraryOptions::joint_maps, or the one between the
+// skeletons' dialects) or are excluded and listed in `excluded` with the reason.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +16,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "body/joint_maps.h"
 #include "core/result.h"
 #include "core/skeleton.h"
 #include "db/library.h"
@@ -59,11 +60,6 @@ struct ClipLibrary {
   }
 };
 
-struct JointMap {
-  std::string source_skeleton;  // take name prefix or skeleton fingerprint it applies to
-  std::vector<std::pair<std::string, std::string>> joints;  // source joint → character joint
-};
-
 struct ClipLibraryOptions {
   // The take ("take:12" or a name) whose skeleton becomes the character; empty = the skeleton
   // whose confirmed clips cover the most terminals (ties: the most clips), so that most actions
@@ -72,10 +68,13 @@ struct ClipLibraryOptions {
   // retarget onto a 22-joint body.)
   std::string character_take;
   double frame_rate = 30.0;  // clips are resampled to this rate (nearest source frame)
-  // Tried in order, before the built-in maps. A map applies to takes whose name starts with
-  // source_skeleton, or to "skeleton:<id>", when all its joints exist on both sides.
+  // Tried in order, before the built-in maps. A map (body/joint_maps.h) applies to takes whose
+  // name starts with source_skeleton, to "skeleton:<id>" or to "dialect:<name>", when all its
+  // joints exist on both sides; its targets are character joints.
   std::vector<JointMap> joint_maps;
-  // Also try BuiltinJointMaps() (Bandai Namco dataset 1 and CMU-3dsMax → CMU names).
+  // Then map a source of a known dialect onto the character's dialect part by part
+  // (JointMapBetween, body/dialects.h): Bandai Namco dataset 1 and CMU-3dsMax onto CMU in the
+  // curated library, and Biovision, Mixamo, Unreal, Daz Genesis and Biped skeletons.
   bool use_builtin_joint_maps = true;
   // Waiting actions that may last less than their clip (AddTrimmedVariants): a player who must
   // catch a pass on time waits for as long as it takes, which whole clips of 0.6-0.7 s cannot
@@ -84,11 +83,6 @@ struct ClipLibraryOptions {
   uint32_t trim_min_frames = 6;   // shortest variant (0.2 s at 30 fps)
   uint32_t trim_step_frames = 2;  // variant lengths: min, min + step, … below the clip's own
 };
-
-// Joint maps onto the CMU 31-joint skeleton: "dataset-1_" (Bandai Namco Research Motion
-// Dataset 1, 22 joints; 21 mapped, joint_Root dropped) and "131_" (CMU's 3dsMax-friendly
-// conversion, the same 31 joints under other names).
-std::vector<JointMap> BuiltinJointMaps();
 
 // Adds, for every event-free clip of a trim symbol, its prefixes of trim_min_frames,
 // trim_min_frames + trim_step_frames, … frames (below its own length) as clips of the same

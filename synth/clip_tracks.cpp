@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "annotate/foot_joints.h"
+#include "body/body_joints.h"
+#include "body/facing.h"
 #include "core/fk.h"
 
 namespace mogra {

@@ -6,8 +6,8 @@
 
 #include <glm/gtc/quaternion.hpp>
 
-#include "annotate/contacts.h"
-#include "annotate/foot_joints.h"
+#include "body/body_joints.h"
+#include "body/contacts.h"
 #include "core/euler.h"
 #include "core/fk.h"
 #include "core/take.h"

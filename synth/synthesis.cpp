@@ -5,8 +5,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "annotate/foot_joints.h"
-#include "annotate/knn_labels.h"
+#include "body/body_joints.h"
 #include "core/fk.h"
 #include "synth/index_store.h"
 
@@ -25,16 +24,14 @@ constexpr float kRimHeight = 3.05f;
 std::vector<std::vector<glm::vec3>> HandTracks(const Skeleton& skeleton,
                                                const std::vector<Motion>& motions) {
   std::vector<std::vector<glm::vec3>> hands(motions.size());
-  auto feet = FindFootJoints(skeleton);
-  if (!feet.ok()) return hands;
-  auto keys = FindKeyJoints(skeleton, feet.value());
-  if (!keys.ok()) return hands;
+  auto body = FindBodyJoints(skeleton);
+  if (!body.ok()) return hands;
   std::vector<glm::vec3> positions(skeleton.joint_count());
   std::vector<glm::quat> rotations(skeleton.joint_count());
   for (size_t p = 0; p < motions.size(); ++p) {
     for (uint32_t f = 0; f < motions[p].frame_count(); ++f) {
       ComputeGlobalPose(skeleton, motions[p].frame(f), positions, rotations);
-      hands[p].push_back(positions[static_cast<uint32_t>(keys->right_hand)]);
+      hands[p].push_back(positions[static_cast<uint32_t>(body->key.right_hand)]);
     }
   }
   return hands;

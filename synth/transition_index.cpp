@@ -92,7 +92,7 @@ Result<BoundarySet> CollectBoundaries(Library& library, const BoundaryFeatureOpt
     if (progress) progress(done++, per_take.size());
     auto take = library.LoadTake(take_id);
     if (!take) return take.error();
-    auto joints = FindBoundaryJoints(take->skeleton);
+    auto joints = FindBodyJoints(take->skeleton);
     if (!joints) {
       for (const Clip* clip : take_clips)
         set.skipped.emplace_back(clip->id, joints.error().message);

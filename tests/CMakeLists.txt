@@ -25,10 +25,12 @@ function(mogra_test name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-add_library(mogra_test_support STATIC support/test_support.cpp support/reference_fk.cpp)
+add_library(mogra_test_support STATIC support/test_support.cpp support/reference_fk.cpp
+                                      support/sample_takes.cpp)
 target_link_libraries(mogra_test_support PUBLIC mogra_options mogra_core mogra_importers GTest::gtest)
 
 add_subdirectory(core)
+add_subdirectory(body)
 add_subdirectory(parser)
 add_subdirectory(importers)
 add_subdirectory(db)

@@ -17,9 +17,9 @@
 #include <httplib.h>
 #pragma GCC diagnostic pop
 
-#include "annotate/foot_joints.h"
 #include "annotate/partner_pose.h"
 #include "annotate/server/web_assets.h"
+#include "body/body_joints.h"
 #include "core/fk.h"
 #include "db/annotation_log.h"
 #include "db/clips.h"

@@ -15,61 +15,13 @@
 
 #include <glm/geometric.hpp>
 
-#include "annotate/contacts.h"
 #include "annotate/segment.h"
-#include "importers/bvh_import.h"
-#include "importers/bvh_reader.h"
+#include "body/contacts.h"
+#include "tests/support/sample_takes.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
 namespace {
-
-Result<Take> Load(const std::string& relative) {
-  const std::filesystem::path path = test::SamplesDir() / relative;
-  auto raw = ReadBvhFile(path.string());
-  if (!raw) return raw.error();
-  auto takes = BuildTakes(std::move(*raw), path.stem().string());
-  if (!takes) return takes.error();
-  if (takes->empty()) return MakeError(ErrorCode::kInvalidInput, relative + ": no take");
-  return std::move(takes->front());
-}
-
-#define LOAD_OR_SKIP(var, relative)                                             \
-  auto var = Load(relative);                                                    \
-  if (!var.ok() && !std::filesystem::exists(test::SamplesDir() / (relative))) { \
-    GTEST_SKIP() << "sample missing: " << (relative);                           \
-  }                                                                             \
-  ASSERT_TRUE(var.ok()) << var.error().message
-
-// The take under a new root joint "World" that turns it by `yaw_degrees` about +Y and moves it
-// by `shift`. A new root works for every skeleton: Bandai Namco's moving joint is Hips under a
-// still joint_Root, and composing a yaw into a root's own Euler channels would need a
-// decomposition per channel order.
-Take MovedAndTurned(const Take& take, glm::vec3 shift, float yaw_degrees) {
-  RawSkeleton raw = take.skeleton.ToRaw();
-  for (RawJoint& joint : raw.joints) ++joint.parent;  // the old root's -1 becomes 0
-  RawJoint world;
-  world.name = "World";
-  world.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition,
-                    ChannelType::kYrotation};
-  raw.joints.insert(raw.joints.begin(), world);
-  Take out;
-  out.name = take.name + "-moved";
-  auto skeleton = Skeleton::Build(raw);
-  EXPECT_TRUE(skeleton.ok());
-  if (!skeleton.ok()) return out;
-  out.skeleton = std::move(*skeleton);
-  const Motion& m = take.motion;
-  std::vector<float> values;
-  values.reserve(size_t{m.frame_count()} * (m.channel_count() + 4));
-  for (uint32_t f = 0; f < m.frame_count(); ++f) {
-    values.insert(values.end(), {shift.x, shift.y, shift.z, yaw_degrees});
-    const auto frame = m.frame(f);
-    values.insert(values.end(), frame.begin(), frame.end());
-  }
-  out.motion = Motion(m.frame_count(), m.channel_count() + 4, m.frame_time(), std::move(values));
-  return out;
-}
 
 std::vector<ClipRange> HalfCycleRanges(const Take& take, const FootJoints& feet) {
   auto contacts = DetectContacts(take, feet);
@@ -93,7 +45,7 @@ void ExpectInvariant(const Take& take) {
   auto reference = ClipFeatures(take, *feet, ranges, options);
   ASSERT_TRUE(reference.ok()) << reference.error().message;
   for (float yaw : {137.0f, -90.0f}) {
-    const Take moved = MovedAndTurned(take, {3.2f, 0.15f, -5.7f}, yaw);
+    const Take moved = test::MovedAndTurned(take, {3.2f, 0.15f, -5.7f}, yaw);
     auto moved_feet = FindFootJoints(moved.skeleton);
     ASSERT_TRUE(moved_feet.ok());
     EXPECT_EQ(moved_feet->pelvis, feet->pelvis + 1);
@@ -109,25 +61,25 @@ void ExpectInvariant(const Take& take) {
 }
 
 TEST(KnnFeatures, InvariantToPositionAndHeadingBandai) {
-  LOAD_OR_SKIP(take, "bandai1/dataset-1_walk-left_normal_001.bvh");
+  MOGRA_LOAD_SAMPLE_OR_SKIP(take, "bandai1/dataset-1_walk-left_normal_001.bvh");
   ExpectInvariant(*take);
 }
 
 TEST(KnnFeatures, InvariantToPositionAndHeadingCmu) {
-  LOAD_OR_SKIP(take, "cmu/06_03.bvh");
+  MOGRA_LOAD_SAMPLE_OR_SKIP(take, "cmu/06_03.bvh");
   ExpectInvariant(*take);
 }
 
 // With kCaptureZ the heading block is the facing in the capture frame: it turns with the take.
 TEST(KnnFeatures, CaptureHeadingTurnsWithTheTake) {
-  LOAD_OR_SKIP(take, "bandai1/dataset-1_walk_normal_001.bvh");
+  MOGRA_LOAD_SAMPLE_OR_SKIP(take, "bandai1/dataset-1_walk_normal_001.bvh");
   auto feet = FindFootJoints(take->skeleton);
   ASSERT_TRUE(feet.ok());
   KnnFeatureOptions options;
   options.reference = DirectionReference::kCaptureZ;
   const ClipRange range{30, 60};
   auto a = ClipFeature(*take, *feet, range, options);
-  const Take moved = MovedAndTurned(*take, {1.0f, 0.0f, 2.0f}, 90.0f);
+  const Take moved = test::MovedAndTurned(*take, {1.0f, 0.0f, 2.0f}, 90.0f);
   auto moved_feet = FindFootJoints(moved.skeleton);
   ASSERT_TRUE(moved_feet.ok());
   auto b = ClipFeature(moved, *moved_feet, range, options);
@@ -148,7 +100,7 @@ TEST(KnnFeatures, DimensionDoesNotDependOnTheSkeleton) {
     options.samples = samples;
     EXPECT_EQ(KnnFeatureDimension(options), 1 + 3 * samples + 15 * samples);
     for (const std::string& file : files) {
-      LOAD_OR_SKIP(take, file);
+      MOGRA_LOAD_SAMPLE_OR_SKIP(take, file);
       joint_counts.insert(take->skeleton.joint_count());
       auto feet = FindFootJoints(take->skeleton);
       ASSERT_TRUE(feet.ok()) << file;
@@ -163,35 +115,8 @@ TEST(KnnFeatures, DimensionDoesNotDependOnTheSkeleton) {
   EXPECT_GE(joint_counts.size(), 3u);  // the skeletons really differ (22, 31, 19 joints)
 }
 
-TEST(KnnFeatures, KeyJointsFallBackToTheRestPose) {
-  LOAD_OR_SKIP(take, "cmu/06_03.bvh");
-  RawSkeleton raw = take->skeleton.ToRaw();
-  for (RawJoint& joint : raw.joints) {
-    if (joint.name == "LeftHand") joint.name = "PawL1";
-    if (joint.name == "Head") joint.name = "Skull";
-  }
-  auto skeleton = Skeleton::Build(raw);
-  ASSERT_TRUE(skeleton.ok());
-  auto feet = FindFootJoints(*skeleton);
-  ASSERT_TRUE(feet.ok());
-  auto key = FindKeyJoints(*skeleton, *feet);
-  ASSERT_TRUE(key.ok());
-  EXPECT_FALSE(key->hands_from_names);
-  EXPECT_FALSE(key->head_from_name);
-  // CMU's rest pose is a T pose: the lateral extremes are in the hands, the top is the head.
-  const auto below = [&](int32_t j, const char* name) {
-    for (; j >= 0; j = skeleton->parent(static_cast<uint32_t>(j))) {
-      if (skeleton->name(static_cast<uint32_t>(j)) == name) return true;
-    }
-    return false;
-  };
-  EXPECT_TRUE(below(key->left_hand, "PawL1")) << skeleton->name(key->left_hand);
-  EXPECT_TRUE(below(key->right_hand, "RightHand")) << skeleton->name(key->right_hand);
-  EXPECT_EQ(skeleton->name(static_cast<uint32_t>(key->head)), "Skull");
-}
-
 TEST(KnnFeatures, BadRangesAndOptionsAreErrors) {
-  LOAD_OR_SKIP(take, "bandai1/dataset-1_walk_normal_001.bvh");
+  MOGRA_LOAD_SAMPLE_OR_SKIP(take, "bandai1/dataset-1_walk_normal_001.bvh");
   auto feet = FindFootJoints(take->skeleton);
   ASSERT_TRUE(feet.ok());
   const uint32_t frames = take->motion.frame_count();
@@ -346,11 +271,9 @@ std::pair<std::string, std::string> ContentAndStyle(const std::string& stem) {
 
 void AddFile(const std::filesystem::path& file, const KnnFeatureOptions& options,
              StyleClips& clips) {
-  auto raw = ReadBvhFile(file.string());
-  ASSERT_TRUE(raw.ok()) << file;
-  auto takes = BuildTakes(std::move(*raw), file.stem().string());
-  ASSERT_TRUE(takes.ok() && !takes->empty()) << file;
-  const Take& take = takes->front();
+  auto loaded = test::LoadTake(file);
+  ASSERT_TRUE(loaded.ok()) << file;
+  const Take& take = *loaded;
   auto feet = FindFootJoints(take.skeleton);
   ASSERT_TRUE(feet.ok()) << file;
   auto contacts = DetectContacts(take, *feet);

@@ -3,10 +3,11 @@
 
 #include <cmath>
 
-#include "annotate/foot_joints.h"
 #include "annotate/partner_pose.h"
+#include "body/body_joints.h"
+#include "body/facing.h"
 #include "core/fk.h"
-#include "tests/annotate/annotate_test_support.h"
+#include "tests/support/sample_takes.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {

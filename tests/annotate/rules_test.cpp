@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "annotate/segment.h"
-#include "tests/annotate/annotate_test_support.h"
+#include "tests/support/sample_takes.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tests/annotate/annotate_test_support.h"
+#include "tests/support/sample_takes.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {

@@ -14,8 +14,8 @@ mogra_test(synth_sampler_allocation_test SOURCES sampler_allocation_test.cpp
 mogra_test(synth_action_alignment_test SOURCES action_alignment_test.cpp LIBS mogra_synth)
 # The curated basketball library (examples/basketball_library.csv) and LoadClipLibrary: imports
 # the corpus with the mogra binary, so integration.
-mogra_test(synth_clip_library_test SOURCES clip_library_test.cpp LIBS mogra_synth mogra_grammars
-           LABELS integration)
+mogra_test(synth_clip_library_test SOURCES clip_library_test.cpp
+           LIBS mogra_synth mogra_grammars mogra_annotate LABELS integration)
 target_compile_definitions(synth_clip_library_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Tactics diagrams: the shipped examples, every infeasible example's reason, reader errors, fuzz.
 mogra_test(synth_diagram_test SOURCES diagram_test.cpp LIBS mogra_synth mogra_grammars

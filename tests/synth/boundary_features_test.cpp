@@ -12,53 +12,11 @@
 
 #include "importers/bvh_import.h"
 #include "importers/bvh_reader.h"
+#include "tests/support/sample_takes.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
 namespace {
-
-Result<Take> Load(const std::string& relative) {
-  const std::filesystem::path path = test::SamplesDir() / relative;
-  auto raw = ReadBvhFile(path.string());
-  if (!raw) return raw.error();
-  auto takes = BuildTakes(std::move(*raw), path.stem().string());
-  if (!takes) return takes.error();
-  if (takes->empty()) return MakeError(ErrorCode::kInvalidInput, relative + ": no take");
-  return std::move(takes->front());
-}
-
-#define LOAD_OR_SKIP(var, relative)                                             \
-  auto var = Load(relative);                                                    \
-  if (!var.ok() && !std::filesystem::exists(test::SamplesDir() / (relative))) { \
-    GTEST_SKIP() << "sample missing: " << (relative);                           \
-  }                                                                             \
-  ASSERT_TRUE(var.ok()) << var.error().message
-
-// The take under a new root "World" that turns it by `yaw_degrees` about +Y and moves it by
-// `shift` (works for any skeleton, whatever its root's channel order).
-Take MovedAndTurned(const Take& take, glm::vec3 shift, float yaw_degrees) {
-  RawSkeleton raw = take.skeleton.ToRaw();
-  for (RawJoint& joint : raw.joints) ++joint.parent;
-  RawJoint world;
-  world.name = "World";
-  world.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition,
-                    ChannelType::kYrotation};
-  raw.joints.insert(raw.joints.begin(), world);
-  Take out;
-  auto skeleton = Skeleton::Build(raw);
-  EXPECT_TRUE(skeleton.ok());
-  if (!skeleton.ok()) return out;
-  out.skeleton = std::move(*skeleton);
-  const Motion& m = take.motion;
-  std::vector<float> values;
-  for (uint32_t f = 0; f < m.frame_count(); ++f) {
-    values.insert(values.end(), {shift.x, shift.y, shift.z, yaw_degrees});
-    const auto frame = m.frame(f);
-    values.insert(values.end(), frame.begin(), frame.end());
-  }
-  out.motion = Motion(m.frame_count(), m.channel_count() + 4, m.frame_time(), std::move(values));
-  return out;
-}
 
 // Consecutive ranges covering the take in steps of `step` frames, plus one ending the take.
 std::vector<ClipRange> Ranges(const Take& take, uint32_t step) {
@@ -71,15 +29,15 @@ std::vector<ClipRange> Ranges(const Take& take, uint32_t step) {
 }
 
 void ExpectInvariant(const Take& take) {
-  auto joints = FindBoundaryJoints(take.skeleton);
+  auto joints = FindBodyJoints(take.skeleton);
   ASSERT_TRUE(joints.ok()) << joints.error().message;
   const std::vector<ClipRange> ranges = Ranges(take, 17);
   const size_t n = ranges.size() * kBoundaryDimension;
   std::vector<float> starts(n), ends(n);
   ASSERT_TRUE(ComputeBoundaryFeatures(take, *joints, ranges, {}, starts, ends).ok());
   for (float yaw : {137.0f, -90.0f, 12.5f}) {
-    const Take moved = MovedAndTurned(take, {31.2f, 0.15f, -57.7f}, yaw);
-    auto moved_joints = FindBoundaryJoints(moved.skeleton);
+    const Take moved = test::MovedAndTurned(take, {31.2f, 0.15f, -57.7f}, yaw);
+    auto moved_joints = FindBodyJoints(moved.skeleton);
     ASSERT_TRUE(moved_joints.ok()) << moved_joints.error().message;
     std::vector<float> moved_starts(n), moved_ends(n);
     ASSERT_TRUE(
@@ -96,18 +54,18 @@ void ExpectInvariant(const Take& take) {
 }
 
 TEST(BoundaryFeatures, InvariantToPositionAndHeadingBandai) {
-  LOAD_OR_SKIP(take, "bandai1/dataset-1_walk_normal_001.bvh");
+  MOGRA_LOAD_SAMPLE_OR_SKIP(take, "bandai1/dataset-1_walk_normal_001.bvh");
   ExpectInvariant(*take);
 }
 
 TEST(BoundaryFeatures, InvariantToPositionAndHeadingCmu) {
-  LOAD_OR_SKIP(take, "cmu/06_03.bvh");
+  MOGRA_LOAD_SAMPLE_OR_SKIP(take, "cmu/06_03.bvh");
   ExpectInvariant(*take);
 }
 
 TEST(BoundaryFeatures, ConsecutiveClipsShareTheSeamState) {
-  LOAD_OR_SKIP(take, "bandai1/dataset-1_walk_normal_001.bvh");
-  auto joints = FindBoundaryJoints(take->skeleton);
+  MOGRA_LOAD_SAMPLE_OR_SKIP(take, "bandai1/dataset-1_walk_normal_001.bvh");
+  auto joints = FindBodyJoints(take->skeleton);
   ASSERT_TRUE(joints.ok());
   const std::vector<ClipRange> ranges = {{30, 60}, {60, 85}};
   std::vector<float> starts(2 * kBoundaryDimension), ends(2 * kBoundaryDimension);
@@ -140,7 +98,7 @@ TEST(BoundaryFeatures, BadRangesAreErrors) {
   auto takes = BuildTakes(std::move(*raw), "tiny");
   ASSERT_TRUE(takes.ok());
   const Take& take = takes->front();
-  auto joints = FindBoundaryJoints(take.skeleton);
+  auto joints = FindBodyJoints(take.skeleton);
   ASSERT_TRUE(joints.ok()) << joints.error().message;
   std::vector<float> starts(kBoundaryDimension, 7.0f), ends(kBoundaryDimension, 7.0f);
   for (ClipRange bad : {ClipRange{5, 5}, ClipRange{10, 21}}) {

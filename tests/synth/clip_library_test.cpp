@@ -15,8 +15,8 @@
 #include <set>
 #include <string>
 
-#include "annotate/foot_joints.h"
 #include "annotate/label_track.h"
+#include "body/body_joints.h"
 #include "core/fk.h"
 #include "db/clips.h"
 #include "grammars/mg_reader.h"

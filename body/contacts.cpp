@@ -1,4 +1,4 @@
-#include "annotate/contacts.h"
+#include "body/contacts.h"
 
 #include <algorithm>
 #include <cmath>

@@ -19,7 +19,7 @@
 
 #include <glm/vec2.hpp>
 
-#include "annotate/foot_joints.h"
+#include "body/body_joints.h"
 #include "core/clip_range.h"
 #include "core/result.h"
 #include "core/take.h"

@@ -1,13 +1,13 @@
 // Foot contacts: hysteresis, minimum durations and gap filling on hand-made signals, and the
 // steps of two real walks, counted by a person from the foot signals and written down here.
-#include "annotate/contacts.h"
+#include "body/contacts.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstdlib>
 
-#include "tests/annotate/annotate_test_support.h"
+#include "tests/support/sample_takes.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {

@@ -1,6 +1,7 @@
-// Foot joint detection: every skeleton of the sample corpus by name, the naming schemes of other
-// exporters on hand-built skeletons, the hierarchy fallback, and the facing direction.
-#include "annotate/foot_joints.h"
+// Body joints: the legs of every skeleton of the sample corpus by name, the naming schemes of
+// other exporters on hand-built skeletons, the hierarchy fallback, the rest-pose fallback of the
+// hands and head, and the facing direction.
+#include "body/body_joints.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "body/facing.h"
 #include "core/fk.h"
-#include "tests/annotate/annotate_test_support.h"
+#include "tests/support/sample_takes.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
@@ -207,6 +209,34 @@ TEST(FootJoints, NoLegsIsAnErrorNamingWhatIsMissing) {
   EXPECT_NE(feet.error().message.find("left hip LeftUpLeg"), std::string::npos)
       << feet.error().message;
   EXPECT_NE(feet.error().message.find("right hip (none)"), std::string::npos);
+}
+
+TEST(KeyJoints, FallBackToTheRestPose) {
+  auto take = test::LoadTake(test::SamplePath("cmu/06_03.bvh"));
+  if (!take.ok()) GTEST_SKIP() << "sample missing: cmu/06_03.bvh";
+  RawSkeleton raw = take->skeleton.ToRaw();
+  for (RawJoint& joint : raw.joints) {
+    if (joint.name == "LeftHand") joint.name = "PawL1";
+    if (joint.name == "Head") joint.name = "Skull";
+  }
+  auto skeleton = Skeleton::Build(raw);
+  ASSERT_TRUE(skeleton.ok());
+  auto feet = FindFootJoints(*skeleton);
+  ASSERT_TRUE(feet.ok());
+  auto key = FindKeyJoints(*skeleton, *feet);
+  ASSERT_TRUE(key.ok());
+  EXPECT_FALSE(key->hands_from_names);
+  EXPECT_FALSE(key->head_from_name);
+  // CMU's rest pose is a T pose: the lateral extremes are in the hands, the top is the head.
+  const auto below = [&](int32_t j, const char* name) {
+    for (; j >= 0; j = skeleton->parent(static_cast<uint32_t>(j))) {
+      if (skeleton->name(static_cast<uint32_t>(j)) == name) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(below(key->left_hand, "PawL1")) << skeleton->name(key->left_hand);
+  EXPECT_TRUE(below(key->right_hand, "RightHand")) << skeleton->name(key->right_hand);
+  EXPECT_EQ(skeleton->name(static_cast<uint32_t>(key->head)), "Skull");
 }
 
 TEST(FootJoints, FacingIsPlusZInTheRestPoseAndTurnsWithTheHips) {

@@ -1,0 +1,12 @@
+# body: what a skeleton's joints are as parts of a human body (dialects, the joint-name
+# normaliser, pelvis/legs/hands/head), facing, foot contacts and joint maps between dialects.
+# Below annotate and synth; depends on core only.
+add_library(mogra_body
+  joint_names.cpp
+  dialects.cpp
+  body_joints.cpp
+  facing.cpp
+  contacts.cpp
+  joint_maps.cpp
+)
+target_link_libraries(mogra_body PUBLIC mogra_core)

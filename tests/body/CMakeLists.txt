@@ -1,0 +1,8 @@
+# tests for body (joint names, dialects, body joints, facing, contacts, joint maps); the corpus
+# parts skip when the sample corpus is missing.
+add_library(mogra_body_test_support STATIC humanoid.cpp)
+target_link_libraries(mogra_body_test_support PUBLIC mogra_test_support mogra_body)
+
+mogra_test(body_test SOURCES joint_names_test.cpp dialects_test.cpp body_joints_test.cpp
+                             contacts_test.cpp
+           LIBS mogra_body_test_support)
