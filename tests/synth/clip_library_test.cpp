@@ -17,9 +17,12 @@
 
 #include "annotate/label_track.h"
 #include "body/body_joints.h"
+#include "body/dialects.h"
 #include "core/fk.h"
 #include "db/clips.h"
 #include "grammars/mg_reader.h"
+#include "importers/bvh_writer.h"
+#include "tests/support/sample_takes.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
@@ -386,6 +389,92 @@ TEST_F(CuratedLibrary, RetargetedClipsKeepTheirFeetOnTheGround) {
     EXPECT_NEAR(range.first, by_source["cmu"].first, 0.06) << source;
     EXPECT_LT(range.second, 0.35) << source;
   }
+}
+
+// A skeleton of another dialect (CMU 06_14 renamed joint by joint into Daz Genesis 8 names, with
+// nothing else changed) is retargeted onto the CMU character through the map between the two
+// dialects, with no map given: its clip reproduces the original clip's pelvis-relative hands
+// and head, and its feet up to what the joints Daz has no name for carry.
+TEST(ClipLibrary, AnotherDialectRetargetsThroughItsDialectMap) {
+  auto cmu = test::LoadTake(test::SamplePath("cmu/06_14.bvh"));
+  if (!cmu.ok()) GTEST_SKIP() << "sample missing: cmu/06_14.bvh";
+  const JointDialect& daz = *JointNaming::Builtin().Find("daz-genesis");
+  const auto match = JointNaming::Builtin().Identify(cmu->skeleton);
+  ASSERT_TRUE(match.has_value());
+  RawSkeleton raw = cmu->skeleton.ToRaw();
+  for (const auto& [part, name] : daz.joints) {
+    for (const Side side : {Side::kLeft, Side::kRight}) {
+      const Side named = IsSided(part) ? side : Side::kNone;
+      const int32_t j = match->joint(part, named);
+      if (j >= 0) raw.joints[static_cast<size_t>(j)].name = ExpandDialectName(daz, name, named);
+    }
+  }
+  auto renamed = Skeleton::Build(raw);
+  ASSERT_TRUE(renamed.ok());
+  test::TempDir dir;
+  const std::string path = (dir / "two.mogra").string(), mogra = test::MograBinary();
+  ASSERT_TRUE(WriteBvhFile((dir / "daz_06_14.bvh").string(), *renamed, cmu->motion,
+                           cmu->units.metres_per_unit)
+                  .ok());
+  ASSERT_EQ(std::system((mogra + " init " + path + " > /dev/null").c_str()), 0);
+  for (const std::string& file :
+       {test::SamplePath("cmu/06_14.bvh").string(), (dir / "daz_06_14.bvh").string()}) {
+    ASSERT_EQ(std::system((mogra + " --db " + path + " import " + file + " > /dev/null").c_str()),
+              0);
+  }
+  auto grammar = LoadGrammar(kSource + "/grammars/basketball.mg");
+  ASSERT_TRUE(grammar.ok());
+  auto library = Library::Open(path);
+  ASSERT_TRUE(library.ok());
+  auto takes = library->ListTakes();
+  ASSERT_TRUE(takes.ok() && takes->size() == 2);
+  ClipStore store(*library, "test");
+  for (const TakeRecord& take : *takes) {
+    NewClip clip;
+    clip.take_id = take.id;
+    clip.first = 4;
+    clip.end = 79;
+    clip.symbol = "dribble";
+    clip.status = kConfirmed;
+    ASSERT_TRUE(store.Add(clip).ok());
+  }
+  ClipLibraryOptions options;
+  options.character_take = "06_14";
+  options.trim_symbols.clear();
+  auto lib = LoadClipLibrary(*library, *grammar, options);
+  ASSERT_TRUE(lib.ok()) << lib.error().message;
+  ASSERT_EQ(lib->clips.size(), 2u);
+  ASSERT_TRUE(lib->excluded.empty()) << lib->excluded.front().second;
+  EXPECT_TRUE(std::any_of(lib->notes.begin(), lib->notes.end(), [](const std::string& note) {
+    return note.find("joint map 'dialect:daz-genesis' (23 of 31") != std::string::npos;
+  }));
+  auto body = FindBodyJoints(lib->character);
+  ASSERT_TRUE(body.ok());
+  const KeyJoints& key = body->key;
+  const uint32_t n = lib->character.joint_count();
+  std::vector<glm::vec3> a(n), b(n);
+  std::vector<glm::quat> ra(n), rb(n);
+  const int32_t joints[] = {key.left_foot, key.right_foot, key.left_hand, key.right_hand, key.head};
+  float worst[5] = {0, 0, 0, 0, 0};
+  for (uint32_t f = 0; f < lib->clips[0].frames; ++f) {
+    ComputeGlobalPose(lib->character, lib->frame(lib->clips[0], f), a, ra);
+    ComputeGlobalPose(lib->character, lib->frame(lib->clips[1], f), b, rb);
+    for (int i = 0; i < 5; ++i) {
+      const auto j = static_cast<uint32_t>(joints[i]);
+      const glm::vec3 da = a[j] - a[static_cast<uint32_t>(key.pelvis)];
+      const glm::vec3 db = b[j] - b[static_cast<uint32_t>(key.pelvis)];
+      worst[i] = std::max(worst[i], glm::length(da - db));
+    }
+  }
+  std::printf(
+      "Daz Genesis → CMU, worst pelvis-relative difference (m): feet %.4f %.4f, hands "
+      "%.4f %.4f, head %.4f\n",
+      worst[0], worst[1], worst[2], worst[3], worst[4]);
+  // Hands and head to the millimetre. The feet hang from CMU's LHipJoint/RHipJoint, which Daz
+  // does not name: unmapped, they keep their rest rotation while 06_14 turns them, which moves
+  // the thigh root (measured: left 4.4 cm, right 0.7 cm).
+  for (int i = 0; i < 2; ++i) EXPECT_LT(worst[i], 0.05f);
+  for (int i = 2; i < 5; ++i) EXPECT_LT(worst[i], 0.001f);
 }
 
 }  // namespace
