@@ -36,7 +36,7 @@ struct ContactOptions {
   float exit_height = 0.14f;
   // Speed of the contact point, m/s. A planted foot's lowest point moves below ~0.3 m/s (marker
   // noise, heel-toe roll; up to 0.5 m/s in the slides of CMU 131_01); a swinging foot moves at
-  // 2–8 m/s. Measured on the corpus (tests/annotate/contacts_test.cpp); the bounds sit in the gap.
+  // 2–8 m/s. Measured on the corpus (tests/body/contacts_test.cpp); the bounds sit in the gap.
   float enter_speed = 0.5f;
   float exit_speed = 0.8f;
   // The ground at frame f is the lowest point of either foot over a window of this length

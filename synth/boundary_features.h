@@ -47,7 +47,6 @@
 #include <span>
 #include <string_view>
 
-#include "annotate/knn_labels.h"
 #include "body/body_joints.h"
 #include "core/clip_range.h"
 #include "core/result.h"

@@ -14,7 +14,7 @@
 // of Σ|d''|² that hits every constraint exactly), held constant before the first and after the
 // last. Applied to the root joint's translation, so the whole body follows.
 //
-// Foot locking: during each foot contact (annotate/contacts.h on the final motion) the ankle is
+// Foot locking: during each foot contact (body/contacts.h on the final motion) the ankle is
 // pinned at its mean ground position over the contact, and the leg's hip-knee-ankle chain is
 // solved by analytic two-bone IK. Sliding (cm of ankle travel per contact frame) is measured
 // before and after.
