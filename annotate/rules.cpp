@@ -5,7 +5,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "annotate/pose_stream.h"
+#include "body/facing.h"
+#include "core/pose_stream.h"
 
 namespace mogra {
 namespace {

@@ -26,10 +26,11 @@ function(mogra_test name)
 endfunction()
 
 add_library(mogra_test_support STATIC support/test_support.cpp support/reference_fk.cpp
-                                      support/process.cpp)
+                                      support/process.cpp support/sample_takes.cpp)
 target_link_libraries(mogra_test_support PUBLIC mogra_options mogra_core mogra_importers GTest::gtest)
 
 add_subdirectory(core)
+add_subdirectory(body)
 add_subdirectory(parser)
 add_subdirectory(importers)
 add_subdirectory(db)

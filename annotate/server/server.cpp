@@ -4,10 +4,10 @@
 #include <cctype>
 #include <string>
 
-#include "annotate/foot_joints.h"
 #include "annotate/server/api_json.h"
 #include "annotate/server/server_impl.h"
 #include "annotate/server/web_assets.h"
+#include "body/body_joints.h"
 #include "grammars/mg_reader.h"
 
 namespace mogra {
