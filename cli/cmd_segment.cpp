@@ -105,7 +105,7 @@ const char* FormatTitle(LabelFormat format) {
 }
 
 // "…, 5 earlier proposal(s) replaced, 2 kept (…)": what a run did to a take's clips.
-std::string Summary(const SegmentResult& r, const SegmentArgs& args) {
+std::string Summary(const SegmentResult& r) {
   std::string text = std::to_string(r.added) + " clip(s) added";
   if (r.updated) text += ", " + std::to_string(r.updated) + " updated";
   if (r.unchanged) text += ", " + std::to_string(r.unchanged) + " already there";
@@ -118,18 +118,7 @@ std::string Summary(const SegmentResult& r, const SegmentArgs& args) {
   if (r.skipped_overlapping) {
     text += " (" + std::to_string(r.skipped_overlapping) + " new clip(s) skipped: they overlap a confirmed clip)";
   }
-  (void)args;
   return text;
-}
-
-void Add(SegmentResult& total, const SegmentResult& r) {
-  total.added += r.added;
-  total.updated += r.updated;
-  total.unchanged += r.unchanged;
-  total.removed_proposed += r.removed_proposed;
-  total.kept_proposed += r.kept_proposed;
-  total.kept_confirmed += r.kept_confirmed;
-  total.skipped_overlapping += r.skipped_overlapping;
 }
 
 std::string CommandLine(const SegmentArgs& args) {
@@ -180,10 +169,10 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
     if (!events) return ReportError(events.error());
     auto result = store.ReplaceProposed(record->id, segmentation.clips, command, Mode(args));
     if (!result) return ReportError(result.error());
-    Add(total, *result);
+    total += *result;
   }
   if (Status committed = open->Commit(); !committed) return ReportError(committed.error());
-  std::printf("segmented %zu take(s) with %s: %s%s\n", done.size(), args.method.c_str(), Summary(total, args).c_str(),
+  std::printf("segmented %zu take(s) with %s: %s%s\n", done.size(), args.method.c_str(), Summary(total).c_str(),
               failed ? (", " + std::to_string(failed) + " take(s) failed").c_str() : "");
   return failed ? kExitFailure : kExitOk;
 }
@@ -210,7 +199,7 @@ int RunLabelTrack(Library& library, const Context& context, const SegmentArgs& a
   auto report = ApplyLabelRows(store, *rows, args.file, Mode(args), CommandLine(args));
   if (!report) return ReportError(report.error());  // nothing applied
   std::printf("applied %zu label row(s) from %s (%s) to %zu take(s): %s\n", rows->size(), args.file.c_str(),
-              FormatTitle(*format), report->takes, Summary(report->clips, args).c_str());
+              FormatTitle(*format), report->takes, Summary(report->clips).c_str());
   if (report->events_added || report->events_present || report->relations_added || report->relations_present ||
       report->relations_skipped) {
     std::printf("events: %zu added, %zu already there; relations: %zu added, %zu already there", report->events_added,

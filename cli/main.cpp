@@ -20,19 +20,26 @@ namespace {
 // settings, so its --help lists them too.
 void AddGlobalOptions(CLI::App& app, Context& context) {
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
-    command->add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)")
-        ->group("Global options");
-    command->add_option("--who", context.who_option,
-                        "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
-        ->group("Global options");
+    // A subcommand with an option of its own by that name keeps it.
+    if (!command->get_option_no_throw("--db")) {
+      command->add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)")
+          ->group("Global options");
+    }
+    if (!command->get_option_no_throw("--who")) {
+      command->add_option("--who", context.who_option,
+                          "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
+          ->group("Global options");
+    }
     AddGlobalOptions(*command, context);
   }
 }
 
-std::vector<std::string> SubcommandNames(CLI::App& app) {
+// The names a typo is matched against include the aliases; a list for people does not.
+std::vector<std::string> SubcommandNames(CLI::App& app, bool with_aliases = true) {
   std::vector<std::string> names;
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
     names.push_back(command->get_name());
+    if (!with_aliases) continue;
     for (const std::string& alias : command->get_aliases()) names.push_back(alias);
   }
   return names;
@@ -138,7 +145,16 @@ int main(int argc, char** argv) {
     return ReportUnexpected(app, e);
   } catch (const CLI::RequiredError& e) {
     // `mogra clip shwo clip:1`: the missing subcommand is the word that was not understood.
-    if (!Innermost(app)->remaining(false).empty()) return ReportUnexpected(app, e);
+    CLI::App* where = Innermost(app);
+    if (!where->remaining(false).empty()) return ReportUnexpected(app, e);
+    const auto parsed = [](CLI::App* command) { return command->parsed(); };
+    if (where != &app && !where->get_subcommands({}).empty() && where->get_subcommands(parsed).empty()) {
+      std::string names;
+      for (const std::string& name : SubcommandNames(*where, false)) names += (names.empty() ? "" : ", ") + name;
+      std::fprintf(stderr, "mogra: error: mogra %s needs one of: %s (mogra %s --help)\n", where->get_name().c_str(),
+                   names.c_str(), where->get_name().c_str());
+      return kExitUsage;
+    }
     app.exit(e);
     return kExitUsage;
   } catch (const CLI::ParseError& e) {

@@ -60,32 +60,32 @@ Result<ClipEdit> ClipEdit::Begin(ClipStore& store, const std::string& command) {
   if (store.command_) {
     auto savepoint = sql::Savepoint::Begin(db);
     if (!savepoint) return savepoint.error();
-    return ClipEdit(store, std::nullopt, std::nullopt, std::move(*savepoint),
+    return ClipEdit(store, sql::Transaction(), std::nullopt, std::move(*savepoint),
                     store.command_->batch.entries());
   }
   auto transaction = sql::Transaction::Begin(db);
   if (!transaction) return transaction.error();
   auto batch = EditBatch::Begin(db, store.who_, command);
   if (!batch) return batch.error();
-  return ClipEdit(store, std::move(*transaction), std::move(*batch), std::nullopt, 0);
+  return ClipEdit(store, std::move(*transaction), *batch, sql::Savepoint(), 0);
 }
 
 ClipEdit::~ClipEdit() {
   if (done_) return;
   // Rolled back (the savepoint's or transaction's destructor does it): what it logged is gone.
-  if (savepoint_ && store_->command_) store_->command_->batch.ForgetEntriesAfter(entries_before_);
+  if (savepoint_.held() && store_->command_) store_->command_->batch.ForgetEntriesAfter(entries_before_);
 }
 
 EditBatch& ClipEdit::batch() { return own_batch_ ? *own_batch_ : store_->command_->batch; }
 
 Status ClipEdit::Commit() {
   done_ = true;
-  if (savepoint_) {
+  if (savepoint_.held()) {
     if (batch().entries() == entries_before_) return Status::Ok();  // nothing: rolled back with it
-    return savepoint_->Release();
+    return savepoint_.Release();
   }
   if (own_batch_->entries() == 0) return Status::Ok();  // nothing changed: no batch is left
-  return transaction_->Commit();
+  return transaction_.Commit();
 }
 
 std::string ClipEdit::UpdateSql(Entity entity, const std::string& assignments) {

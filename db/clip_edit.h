@@ -30,7 +30,7 @@ class ClipEdit {
   ClipEdit(ClipEdit&& other) noexcept
       : store_(other.store_),
         transaction_(std::move(other.transaction_)),
-        own_batch_(std::move(other.own_batch_)),
+        own_batch_(other.own_batch_),
         savepoint_(std::move(other.savepoint_)),
         entries_before_(other.entries_before_),
         done_(std::exchange(other.done_, true)) {}
@@ -73,21 +73,20 @@ class ClipEdit {
   Status Commit();
 
  private:
-  ClipEdit(ClipStore& store, std::optional<sql::Transaction> transaction,
-           std::optional<EditBatch> batch, std::optional<sql::Savepoint> savepoint,
-           size_t entries_before)
+  ClipEdit(ClipStore& store, sql::Transaction transaction, std::optional<EditBatch> batch,
+           sql::Savepoint savepoint, size_t entries_before)
       : store_(&store),
         transaction_(std::move(transaction)),
-        own_batch_(std::move(batch)),
+        own_batch_(batch),
         savepoint_(std::move(savepoint)),
         entries_before_(entries_before) {}
   static std::string UpdateSql(Entity entity, const std::string& assignments);
 
   ClipStore* store_;
-  std::optional<sql::Transaction> transaction_;  // alone: the call's own transaction…
-  std::optional<EditBatch> own_batch_;           // …and batch
-  std::optional<sql::Savepoint> savepoint_;      // inside a Command
-  size_t entries_before_ = 0;                    // the command batch's entries at the start
+  sql::Transaction transaction_;        // alone: the call's own transaction…
+  std::optional<EditBatch> own_batch_;  // …and batch
+  sql::Savepoint savepoint_;            // inside a Command (held)
+  size_t entries_before_ = 0;           // the command batch's entries at the start
   bool done_ = false;
 };
 

@@ -128,6 +128,18 @@ struct SegmentResult {
   size_t unchanged = 0;            // identical to a clip already there: nothing to do
   size_t kept_confirmed = 0;       // confirmed clips left alone
   size_t skipped_overlapping = 0;  // new clips that would overlap a confirmed one
+
+  // Totals over several takes.
+  SegmentResult& operator+=(const SegmentResult& o) {
+    removed_proposed += o.removed_proposed;
+    kept_proposed += o.kept_proposed;
+    added += o.added;
+    updated += o.updated;
+    unchanged += o.unchanged;
+    kept_confirmed += o.kept_confirmed;
+    skipped_overlapping += o.skipped_overlapping;
+    return *this;
+  }
 };
 
 class ClipStore {
@@ -146,7 +158,8 @@ class ClipStore {
   // mutating calls of this store join one transaction and one batch of the annotation log, so one
   // undo reverts the whole command. Each call stays atomic inside it (a savepoint): a call that
   // fails leaves nothing behind and the command can go on. Destroying an uncommitted Command
-  // rolls all of it back. A command that changed nothing leaves no batch.
+  // rolls all of it back. A command that changed nothing leaves no batch. The store must not be
+  // moved while a Command is open (the Command points at it).
   class Command {
    public:
     Command(Command&& other) noexcept;

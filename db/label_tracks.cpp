@@ -260,14 +260,7 @@ Result<LabelApplyReport> ApplyLabelRows(ClipStore& store, const std::vector<Labe
   for (const auto& [take_id, clips] : per_take) {
     auto result = store.ReplaceProposed(take_id, clips, command, mode);
     if (!result) return result.error();
-    SegmentResult& sum = report.clips;
-    sum.removed_proposed += result->removed_proposed;
-    sum.kept_proposed += result->kept_proposed;
-    sum.added += result->added;
-    sum.updated += result->updated;
-    sum.unchanged += result->unchanged;
-    sum.kept_confirmed += result->kept_confirmed;
-    sum.skipped_overlapping += result->skipped_overlapping;
+    report.clips += *result;
   }
   report.takes = per_take.size();
   for (const ParsedRow& p : *parsed) {

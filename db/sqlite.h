@@ -79,6 +79,7 @@ class Connection {
 class Transaction {
  public:
   static Result<Transaction> Begin(Connection& connection);
+  Transaction() = default;  // holds nothing
   Transaction(Transaction&& other) noexcept : connection_(other.connection_) { other.connection_ = nullptr; }
   Transaction(const Transaction&) = delete;
   Transaction& operator=(const Transaction&) = delete;
@@ -88,7 +89,7 @@ class Transaction {
 
  private:
   explicit Transaction(Connection* connection) : connection_(connection) {}
-  Connection* connection_;
+  Connection* connection_ = nullptr;
 };
 
 // SAVEPOINT … RELEASE inside an open transaction: a step that can fail on its own without
@@ -97,6 +98,8 @@ class Transaction {
 class Savepoint {
  public:
   static Result<Savepoint> Begin(Connection& connection);
+  Savepoint() = default;  // holds nothing
+  bool held() const { return connection_ != nullptr; }
   Savepoint(Savepoint&& other) noexcept : connection_(other.connection_) { other.connection_ = nullptr; }
   Savepoint(const Savepoint&) = delete;
   Savepoint& operator=(const Savepoint&) = delete;
@@ -106,7 +109,7 @@ class Savepoint {
 
  private:
   explicit Savepoint(Connection* connection) : connection_(connection) {}
-  Connection* connection_;
+  Connection* connection_ = nullptr;
 };
 
 }  // namespace mogra::sql

@@ -75,4 +75,4 @@ mogra_cli_test(diagram_missing STANDALONE CODE 2 MATCH "cannot open '/nonexisten
 mogra_cli_test(diagram_bad_grammar STANDALONE CODE 2 MATCH "undefined.mg:2:8"
   ARGS diagram check --grammar ${bad_grammars}/undefined.mg ${diagrams}/screen.json)
 mogra_cli_test(diagram_needs_file STANDALONE CODE 2 MATCH "file is required" ARGS diagram check)
-mogra_cli_test(diagram_needs_subcommand STANDALONE CODE 2 MATCH "A subcommand is required" ARGS diagram)
+mogra_cli_test(diagram_needs_subcommand STANDALONE CODE 2 MATCH "mogra diagram needs one of: check" ARGS diagram)

@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 
 struct Outcome {
   bool killed = false;  // ended by SIGKILL
+  int signal = 0;       // the signal that ended it, if one did
   int exit_code = -1;
   std::string out;
 };
@@ -57,7 +58,8 @@ Outcome RunProcess(const std::vector<std::string>& args, const std::vector<std::
   int status = 0;
   ::waitpid(pid, &status, 0);
   Outcome outcome;
-  outcome.killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+  outcome.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  outcome.killed = outcome.signal == SIGKILL;
   outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   outcome.out = test::ReadTextFile(out_file);
   fs::remove(out_file);
@@ -181,6 +183,9 @@ TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
     const Outcome outcome = Import(db, {}, after, SIGINT);
     const std::string what = "run " + std::to_string(run) + ", SIGINT after " + std::to_string(after.count()) + " us";
     if (outcome.exit_code == 0) continue;  // finished before the signal: does not count
+    // Before main() has installed its handler (a loaded machine, a small corpus) SIGINT ends the
+    // process at once; that is not mid-import and does not count, but only with nothing committed.
+    if (outcome.signal == SIGINT && TakeCount(db) == 0 && outcome.out.empty()) continue;
     ++interrupted;
     EXPECT_EQ(outcome.exit_code, 130) << what << "\n" << outcome.out;
     EXPECT_NE(outcome.out.find("stopping after the current batch"), std::string::npos) << what << "\n" << outcome.out;

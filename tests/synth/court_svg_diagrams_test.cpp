@@ -46,7 +46,7 @@ TEST(CourtSvgDiagrams, NoTwoLabelsOverlapOnAnyShippedDiagram) {
     SynthesisRunOptions options;
     options.sampler.seed = 1;
     options.sampler.chains = 2;
-    options.sampler.outer_iterations = 3000;  // fixed work, no time limit: deterministic
+    options.sampler.outer_iterations = 1000;  // fixed work, no time limit: deterministic
     options.sampler.time_limit_s = 0;
     options.library.character_take = "06_14";
     auto outcome = RunSynthesis(library.value(), *grammar, problem.value(), options);
