@@ -1,7 +1,10 @@
 // check [--repair]
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <string>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -47,9 +50,20 @@ int RunCheck(const Context& context, bool repair, bool json) {
                                        {"index", {{"state", IndexStateName(index->state)}, {"expected", index->expected}, {"message", index->message}}},
                                        {"issues", issues}}.dump(2).c_str());
   } else {
+    // A dead import can leave dozens of temp files: the same finding is printed for the first few
+    // and then counted (--json lists every one).
+    constexpr size_t kShownAlike = 3;
+    std::map<std::tuple<CheckIssue::Kind, std::string, bool>, size_t> alike;
     for (const CheckIssue& issue : report->issues) {
+      const size_t seen = ++alike[{issue.kind, issue.message, issue.repaired}];
+      if (seen > kShownAlike) continue;
       std::printf("%s: %s: %s%s\n", KindName(issue.kind), issue.subject.c_str(), issue.message.c_str(),
                   issue.repaired ? " (removed)" : "");
+    }
+    for (const auto& [key, count] : alike) {
+      if (count <= kShownAlike) continue;
+      std::printf("%s: … and %zu more like these%s (check --json lists them all)\n", KindName(std::get<0>(key)),
+                  count - kShownAlike, std::get<2>(key) ? ", removed" : "");
     }
     const size_t orphans = static_cast<size_t>(std::count_if(report->issues.begin(), report->issues.end(), [](const CheckIssue& i) {
       return i.kind == CheckIssue::Kind::kOrphanFile && !i.repaired;

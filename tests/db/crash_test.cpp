@@ -204,7 +204,8 @@ TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
 }
 
 // Issue 22 item 3: what a dead import left (its pid is gone, nothing holds its lock) is debris:
-// `check` passes with a note, and the next import removes it quietly, with a note.
+// `check` passes with a note (a few named, the rest counted), and the next import removes it
+// quietly, with a note.
 TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
   const std::string db = NewDatabase("debris.mogra");
   // The pid of a process that has exited: a child of this test, reaped.
@@ -215,7 +216,7 @@ TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
     ::waitpid(child, nullptr, 0);
     dead = child;
   }
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 5; ++i) {
     test::WriteTextFile(fs::path(db) / "takes" / (".import-" + std::to_string(dead) + "-debris" + std::to_string(i) + ".exr"),
                         "partial");
   }
@@ -223,10 +224,11 @@ TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
   EXPECT_EQ(check.exit_code, 0) << check.out;
   EXPECT_NE(check.out.find("import-debris"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("consistent"), std::string::npos) << check.out;
-  EXPECT_EQ(TempFiles(db), 3u);  // check changes nothing without --repair
+  EXPECT_NE(check.out.find("import-debris: … and 2 more like these"), std::string::npos) << check.out;
+  EXPECT_EQ(TempFiles(db), 5u);  // check changes nothing without --repair
   const Outcome import = Import(db);
   EXPECT_EQ(import.exit_code, 0) << import.out;
-  EXPECT_NE(import.out.find("removed 3 temp file(s) left in takes/ by an import that stopped"), std::string::npos)
+  EXPECT_NE(import.out.find("removed 5 temp file(s) left in takes/ by an import that stopped"), std::string::npos)
       << import.out;
   EXPECT_EQ(TempFiles(db), 0u);
 }
