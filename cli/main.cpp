@@ -61,6 +61,22 @@ CLI::App* Innermost(CLI::App& app) {
   return &app;
 }
 
+// "mogra clip add": the words that name a (sub)command.
+std::string CommandPath(const CLI::App* where) {
+  std::string path;
+  for (const CLI::App* command = where; command; command = command->get_parent()) {
+    path = path.empty() ? command->get_name() : command->get_name() + " " + path;
+  }
+  return path;
+}
+
+// A parse error in the same form as every other error: what, and where its --help is.
+int ReportParseError(CLI::App& app, const CLI::ParseError& error) {
+  const std::string path = CommandPath(Innermost(app));
+  std::fprintf(stderr, "mogra: error: %s (%s --help)\n", error.what(), path.c_str());
+  return kExitUsage;
+}
+
 // Bare `mogra`: every command, from what is registered (so nothing can be left out).
 int ListCommands(CLI::App& app) {
   std::fprintf(stderr, "mogra: error: a command is required. The commands:\n");
@@ -83,7 +99,7 @@ int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
   const std::string word = extras.empty() ? std::string() : extras.front();
   const bool option = word.rfind("-", 0) == 0;
   const std::vector<std::string> known = option ? OptionNames(*where) : SubcommandNames(*where);
-  const std::string path = where == &app ? "mogra" : "mogra " + where->get_name();
+  const std::string path = CommandPath(where);
   if (auto guess = word.empty() ? std::nullopt : Nearest(word.substr(0, word.find('=')), known)) {
     std::fprintf(stderr, "mogra: error: %s '%s' is not known to %s: did you mean %s? (%s --help)\n",
                  option ? "option" : where->get_subcommands({}).empty() ? "argument" : "command", word.c_str(),
@@ -95,8 +111,7 @@ int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
                  word.c_str());
     return kExitUsage;
   }
-  std::fprintf(stderr, "mogra: error: %s (%s --help)\n", error.what(), path.c_str());
-  return kExitUsage;
+  return ReportParseError(app, error);
 }
 
 }  // namespace
@@ -151,15 +166,14 @@ int main(int argc, char** argv) {
     if (where != &app && !where->get_subcommands({}).empty() && where->get_subcommands(parsed).empty()) {
       std::string names;
       for (const std::string& name : SubcommandNames(*where, false)) names += (names.empty() ? "" : ", ") + name;
-      std::fprintf(stderr, "mogra: error: mogra %s needs one of: %s (mogra %s --help)\n", where->get_name().c_str(),
-                   names.c_str(), where->get_name().c_str());
+      const std::string path = CommandPath(where);
+      std::fprintf(stderr, "mogra: error: %s needs one of: %s (%s --help)\n", path.c_str(), names.c_str(),
+                   path.c_str());
       return kExitUsage;
     }
-    app.exit(e);
-    return kExitUsage;
+    return ReportParseError(app, e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return kExitUsage;
+    return ReportParseError(app, e);
   }
   if (!context.run) return ListCommands(app);
   return context.run();

@@ -41,6 +41,7 @@ mogra_cli_test(typo_command STANDALONE CODE 2 MATCH "'tkaes' is not known to mog
 mogra_cli_test(typo_subcommand STANDALONE CODE 2 MATCH "'shwo' is not known to mogra clip: did you mean show\\?"
                ARGS clip shwo clip:1)
 mogra_cli_test(missing_subcommand STANDALONE CODE 2 MATCH "mogra clip needs one of: add, split, merge, trim, rm, show" ARGS clip)
+mogra_cli_test(missing_argument STANDALONE CODE 2 MATCH "mogra: error: first is required \\(mogra clip add --help\\)" ARGS clip add take:1)
 mogra_cli_test(typo_option STANDALONE CODE 2 MATCH "option '--jsno' is not known to mogra takes: did you mean --json\\?"
                ARGS takes --jsno)
 mogra_cli_test(version STANDALONE CODE 0 MATCH "mogra 0\\.1\\.0" ARGS --version)

@@ -46,7 +46,7 @@ mogra_cli_test(validate_incomplete STANDALONE CODE 1 MATCH "incomplete: after 'c
 mogra_cli_test(validate_bad_start STANDALONE CODE 2 MATCH "--start 'Moves' is not a start symbol of the grammar \\(SA, SD\\)"
   ARGS validate --grammar ${bb} --start Moves run)
 mogra_cli_test(validate_bad_grammar STANDALONE CODE 2 MATCH "undefined.mg:2:8" ARGS validate --grammar ${bad_grammars}/undefined.mg a)
-mogra_cli_test(validate_needs_grammar STANDALONE CODE 2 MATCH "--grammar is required" ARGS validate run)
+mogra_cli_test(validate_needs_grammar STANDALONE CODE 2 MATCH "mogra: error: --grammar is required \\(mogra validate --help\\)" ARGS validate run)
 mogra_cli_test(suggest_after_dribble STANDALONE CODE 0 MATCH "next: pass pivot_left pivot_right dribble layup shoot.complete: no"
   ARGS suggest --grammar ${bb} --start SA catch dribble)
 mogra_cli_test(suggest_complete STANDALONE CODE 0 MATCH "next: \\(none\\).complete: yes" ARGS suggest --grammar ${bb} --start SA walk catch shoot)
