@@ -188,14 +188,7 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
     std::printf("  event:%lld  frame %u  %s\n", static_cast<long long>(e.id), e.frame, e.kind.c_str());
   }
   std::printf("relations (%zu)\n", relations->size());
-  for (const Relation& r : *relations) {
-    std::printf("  relation:%lld  %s  clip:%lld (frame %s) -> clip:%lld (frame %s): dt %.3f s, partner x %.3f m, "
-                "z %.3f m, heading %.1f deg\n",
-                static_cast<long long>(r.id), r.kind.c_str(), static_cast<long long>(r.clip_a),
-                r.frame_a ? std::to_string(*r.frame_a).c_str() : "-", static_cast<long long>(r.clip_b),
-                r.frame_b ? std::to_string(*r.frame_b).c_str() : "-", r.dt, r.rel_x, r.rel_z,
-                r.rel_heading * 180.0 / 3.14159265358979323846);
-  }
+  for (const Relation& r : *relations) std::printf("  %s\n", FormatRelation(r).c_str());
   return kExitOk;
 }
 

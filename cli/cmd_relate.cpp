@@ -27,12 +27,7 @@ int RunRelate(Library& library, const Context& context, const RelateArgs& args) 
   if (args.frame_b >= 0) request.frame_b = static_cast<uint32_t>(args.frame_b);
   auto stored = RelateClips(store, request);
   if (!stored) return ReportError(stored.error());
-  std::printf(
-      "relation:%lld %s clip:%lld (frame %u) -> clip:%lld (frame %u): dt %.3f s, partner at x %.3f m (left), "
-      "z %.3f m (ahead), heading %.1f deg\n",
-      static_cast<long long>(stored->id), args.kind.c_str(), static_cast<long long>(stored->clip_a),
-      stored->frame_a.value_or(0), static_cast<long long>(stored->clip_b), stored->frame_b.value_or(0), stored->dt,
-      stored->rel_x, stored->rel_z, stored->rel_heading * 180.0 / M_PI);
+  std::printf("%s\n", FormatRelation(*stored).c_str());
   return kExitOk;
 }
 

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "core/file_io.h"
 
@@ -103,7 +105,17 @@ std::string FormatBytes(uint64_t bytes) {
 std::string FormatFixed(double value, int decimals) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  // printf keeps the sign of a negative value that rounds to zero: "-0.000".
+  if (buffer[0] == '-' && std::strspn(buffer + 1, "0.") == std::strlen(buffer + 1)) return buffer + 1;
   return buffer;
+}
+
+std::string FormatRelation(const Relation& r) {
+  const auto frame = [](const std::optional<uint32_t>& f) { return f ? std::to_string(*f) : std::string("-"); };
+  return "relation:" + std::to_string(r.id) + " " + r.kind + " clip:" + std::to_string(r.clip_a) + " (frame " +
+         frame(r.frame_a) + ") -> clip:" + std::to_string(r.clip_b) + " (frame " + frame(r.frame_b) +
+         "): dt " + FormatFixed(r.dt, 3) + " s, partner at x " + FormatFixed(r.rel_x, 3) + " m (left), z " +
+         FormatFixed(r.rel_z, 3) + " m (ahead), heading " + FormatFixed(r.rel_heading * 180.0 / M_PI, 1) + " deg";
 }
 
 }  // namespace mogra::cli

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/result.h"
+#include "db/clips.h"
 
 namespace mogra::cli {
 
@@ -57,6 +58,11 @@ Status WriteOutputFile(const std::string& path, std::string_view contents, bool 
 
 // Sizes in MB (10^6 bytes) everywhere: what `ls -l --si`, file managers and the import summary show.
 std::string FormatBytes(uint64_t bytes);
+// Fixed decimals; a value that rounds to zero prints as 0 (never "-0.000").
 std::string FormatFixed(double value, int decimals);
+
+// "relation:1 pass->catch clip:8 (frame 30) -> clip:9 (frame 37): dt 0.233 s, partner at x 0.680 m
+// (left), z -0.970 m (ahead), heading 54.2 deg": one form for `relate` and `clip show`.
+std::string FormatRelation(const Relation& relation);
 
 }  // namespace mogra::cli

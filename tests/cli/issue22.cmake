@@ -92,7 +92,7 @@ mogra_i22_step(event_again CODE 0 MATCH "added event:2 release at take:1 frame 3
 # 5 and 9: relations: never a clip with itself (in words), never twice.
 mogra_i22_step(relate_self CODE 1 MATCH "clip:7 cannot be related to itself" NO_MATCH "constraint|query failed"
   ARGS --db ${i22_db} relate clip:7 clip:7 pass->catch)
-mogra_i22_step(relate CODE 0 MATCH "relation:1 pass->catch clip:8 \\(frame 30\\) -> clip:9 \\(frame 37\\)"
+mogra_i22_step(relate CODE 0 MATCH "relation:1 pass->catch clip:8 \\(frame 30\\) -> clip:9 \\(frame 37\\)" NO_MATCH "-0\\.0"
   ARGS --db ${i22_db} relate clip:8 clip:9 pass->catch)
 mogra_i22_step(relate_twice CODE 1 MATCH "clip:8 and clip:9 are already related by pass->catch \\(relation:1\\)"
   ARGS --db ${i22_db} relate clip:8 clip:9 pass->catch)
