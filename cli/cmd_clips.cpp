@@ -11,6 +11,7 @@
 #include "cli/symbols.h"
 #include "db/annotation_log.h"
 #include "db/clips.h"
+#include "db/records_json.h"
 
 namespace mogra::cli {
 namespace {
@@ -43,31 +44,10 @@ std::optional<int64_t> Expected(const ClipArgs& args) {
   return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
 }
 
-nlohmann::json ClipToJson(const Clip& clip) {
-  return {{"id", clip.id},
-          {"ref", "clip:" + std::to_string(clip.id)},
-          {"take", clip.take_id},
-          {"first", clip.first},
-          {"end", clip.end},
-          {"frames", clip.frames()},
-          {"symbol", clip.symbol},
-          {"status", clip.status},
-          {"confidence", clip.confidence ? nlohmann::json(*clip.confidence) : nlohmann::json()},
-          {"performer", clip.Performer() ? nlohmann::json(*clip.Performer()) : nlohmann::json()},
-          {"performer_from", clip.performer        ? nlohmann::json("clip")
-                             : clip.take_performer ? nlohmann::json("take")
-                                                   : nlohmann::json()},
-          {"tags", clip.tags},
-          {"origin", clip.origin ? nlohmann::json(*clip.origin) : nlohmann::json()},
-          {"row_version", clip.row_version},
-          {"created_at", clip.created_at},
-          {"updated_at", clip.updated_at}};
-}
-
 void PrintClips(const std::vector<Clip>& clips, bool json) {
   if (json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const Clip& clip : clips) out.push_back(ClipToJson(clip));
+    for (const Clip& clip : clips) out.push_back(ClipJson(clip));
     std::printf("%s\n", out.dump(2).c_str());
     return;
   }
@@ -155,18 +135,11 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
   if (!events) return ReportError(events.error());
   if (!relations) return ReportError(relations.error());
   if (args.json) {
-    nlohmann::json out = ClipToJson(*clip);
+    nlohmann::json out = ClipJson(*clip);
     out["events"] = nlohmann::json::array();
-    for (const Event& e : *events) {
-      out["events"].push_back({{"id", e.id}, {"frame", e.frame}, {"kind", e.kind}, {"row_version", e.row_version}});
-    }
+    for (const Event& e : *events) out["events"].push_back(EventJson(e));
     out["relations"] = nlohmann::json::array();
-    for (const Relation& r : *relations) {
-      out["relations"].push_back({{"id", r.id}, {"kind", r.kind}, {"clip_a", r.clip_a}, {"clip_b", r.clip_b},
-                                  {"frame_a", r.frame_a ? nlohmann::json(*r.frame_a) : nlohmann::json()},
-                                  {"frame_b", r.frame_b ? nlohmann::json(*r.frame_b) : nlohmann::json()},
-                                  {"dt", r.dt}, {"rel_x", r.rel_x}, {"rel_z", r.rel_z}, {"rel_heading", r.rel_heading}});
-    }
+    for (const Relation& r : *relations) out["relations"].push_back(RelationJson(r));
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
   }

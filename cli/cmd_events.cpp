@@ -6,6 +6,7 @@
 #include "cli/context.h"
 #include "cli/output.h"
 #include "db/clips.h"
+#include "db/records_json.h"
 
 namespace mogra::cli {
 namespace {
@@ -56,13 +57,7 @@ int RunList(Library& library, const Context& context, const EventArgs& args) {
   if (args.json) {
     nlohmann::json out = nlohmann::json::array();
     for (const Event& e : *events) {
-      out.push_back({{"id", e.id},
-                     {"ref", "event:" + std::to_string(e.id)},
-                     {"take", e.take_id},
-                     {"frame", e.frame},
-                     {"kind", e.kind},
-                     {"origin", e.origin ? nlohmann::json(*e.origin) : nlohmann::json()},
-                     {"row_version", e.row_version}});
+      out.push_back(EventJson(e));
     }
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;

@@ -1,4 +1,4 @@
-// JSON forms of catalog records, shared by every command that takes --json.
+// JSON forms the CLI adds to the catalog rows' (db/records_json.h).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -8,7 +8,6 @@
 
 namespace mogra::cli {
 
-nlohmann::json TakeToJson(const TakeRecord& take);
 nlohmann::json SkeletonJointsToJson(const Skeleton& skeleton);
 
 }  // namespace mogra::cli

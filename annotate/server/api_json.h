@@ -1,18 +1,18 @@
-// The API's JSON forms of the db rows (docs/annotator.md): one vocabulary for every endpoint.
+// The API's JSON forms of the db rows (docs/annotator.md): the db's (db/records_json.h), so the
+// API and the CLI's --json speak one vocabulary.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
-#include "db/clips.h"
-#include "db/library.h"
+#include "db/records_json.h"
 
 namespace mogra::annotate_http {
 
 using json = nlohmann::json;
 
-json ClipJson(const Clip& clip);
-json EventJson(const Event& event);
-json RelationJson(const Relation& relation);
-json TakeJson(const TakeRecord& take);
+using mogra::ClipJson;
+using mogra::EventJson;
+using mogra::RelationJson;
+using mogra::TakeJson;
 
 }  // namespace mogra::annotate_http

@@ -40,6 +40,7 @@ class ApiTest : public ::testing::Test {
       ImportOptions options;
       options.inputs = {(dir_ / "a.bvh").string(), (dir_ / "b.bvh").string()};
       options.session = "s1";
+      options.performer = "Ana";
       options.jobs = 1;
       auto report = ImportFiles(*library, options);
       ASSERT_TRUE(report.ok());
@@ -172,6 +173,23 @@ TEST_F(ApiTest, FramesWholeQueryAndRange) {
   auto unsatisfiable = client_->Get("/api/takes/1/frames", {{"Range", "bytes=999999-1000000"}});
   ASSERT_TRUE(unsatisfiable);
   EXPECT_EQ(unsatisfiable->status, 416);
+}
+
+// Issue 22 items 4 and 15: the API's rows are the CLI's --json rows (db/records_json.h): refs,
+// the performer with where it came from, fps rounded (1 / 0.0333333 s is 30.00003…).
+TEST_F(ApiTest, RowsHaveTheCliJsonForm) {
+  json take = Json(client_->Get("/api/takes/1"));
+  EXPECT_EQ(take["ref"], "take:1");
+  EXPECT_EQ(take["fps"], 30.0);
+  EXPECT_DOUBLE_EQ(take["frame_time"].get<double>(), 0.0333333);
+  json clip = NewClip(0, 60);
+  EXPECT_EQ(clip["ref"], "clip:" + std::to_string(clip["id"].get<int64_t>()));
+  ASSERT_TRUE(clip.contains("performer_from"));
+  EXPECT_EQ(clip["performer"], "Ana");  // the take's: the clip has none of its own
+  EXPECT_EQ(clip["performer_from"], "take");
+  auto event = Post("/api/events", {{"take", 1}, {"frame", 5}, {"kind", "plant"}});
+  ASSERT_EQ(event->status, 201) << event->body;
+  EXPECT_EQ(Json(event)["ref"], "event:" + std::to_string(Json(event)["id"].get<int64_t>()));
 }
 
 TEST_F(ApiTest, CreateClipAndBadRequests) {
