@@ -144,6 +144,9 @@ TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
     const Outcome outcome = Import(db, {}, after, SIGINT);
     const std::string what = "run " + std::to_string(run) + ", SIGINT after " + std::to_string(after.count()) + " us";
     if (outcome.exit_code == 0) continue;  // finished before the signal: does not count
+    // Before main() has installed its handler (a loaded machine, a small corpus) SIGINT ends the
+    // process at once; that is not mid-import and does not count, but only with nothing committed.
+    if (outcome.signal == SIGINT && TakeCount(db) == 0 && outcome.out.empty()) continue;
     ++interrupted;
     EXPECT_EQ(outcome.exit_code, 130) << what << "\n" << outcome.out;
     EXPECT_NE(outcome.out.find("stopping after the current batch"), std::string::npos) << what << "\n" << outcome.out;
@@ -162,7 +165,8 @@ TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
 }
 
 // Issue 22 item 3: what a dead import left (its pid is gone, nothing holds its lock) is debris:
-// `check` passes with a note, and the next import removes it quietly, with a note.
+// `check` passes with a note (a few named, the rest counted), and the next import removes it
+// quietly, with a note.
 TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
   const std::string db = NewDatabase("debris.mogra");
   // The pid of a process that has exited: a child of this test, reaped.
@@ -173,7 +177,7 @@ TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
     ::waitpid(child, nullptr, 0);
     dead = child;
   }
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 5; ++i) {
     test::WriteTextFile(fs::path(db) / "takes" / (".import-" + std::to_string(dead) + "-debris" + std::to_string(i) + ".exr"),
                         "partial");
   }
@@ -181,10 +185,11 @@ TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
   EXPECT_EQ(check.exit_code, 0) << check.out;
   EXPECT_NE(check.out.find("import-debris"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("consistent"), std::string::npos) << check.out;
-  EXPECT_EQ(TempFiles(db), 3u);  // check changes nothing without --repair
+  EXPECT_NE(check.out.find("import-debris: … and 2 more like these"), std::string::npos) << check.out;
+  EXPECT_EQ(TempFiles(db), 5u);  // check changes nothing without --repair
   const Outcome import = Import(db);
   EXPECT_EQ(import.exit_code, 0) << import.out;
-  EXPECT_NE(import.out.find("removed 3 temp file(s) left in takes/ by an import that stopped"), std::string::npos)
+  EXPECT_NE(import.out.find("removed 5 temp file(s) left in takes/ by an import that stopped"), std::string::npos)
       << import.out;
   EXPECT_EQ(TempFiles(db), 0u);
 }
