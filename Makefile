@@ -23,7 +23,7 @@ endif
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test test-asan fuzz-build fuzz soak bench format clean annotate
+.PHONY: all deps test-deps configure build demo test test-asan fuzz-build fuzz soak bench format format-check tidy clean annotate
 
 all: build
 
@@ -47,10 +47,12 @@ demo: build
 	@MOGRA=$(BUILD_DIR)/bin/mogra scripts/demo.sh
 
 test: test-deps
+	@$(MAKE) --no-print-directory format-check
 	@mkdir -p $(dir $(BUILD_DIR))
 	@$(MAKE) --no-print-directory configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
+	@$(MAKE) --no-print-directory tidy
 	@$(MAKE) --no-print-directory test-asan
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(FUZZ_TEST_SECONDS)
 
@@ -62,16 +64,18 @@ test-asan:
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
 
-# The libFuzzer targets (fuzz/): clang, ASan + UBSan, coverage. `make fuzz` runs each for
+# The libFuzzer targets (fuzz/): clang, ASan + UBSan, coverage. This build is also the project's
+# second compiler: every library and the `mogra` CLI are compiled by clang with the same warnings
+# (errors in CI) as the GCC builds. `make fuzz` runs each for
 # FUZZ_SECONDS (one at a time; FUZZ_NICE=19 for low priority); any crash, hang or failed check
 # fails it (scripts/fuzz.sh says where the input is).
 fuzz-build: test-deps
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
 	  -DCMAKE_CXX_COMPILER=clang++ -DMOGRA_FUZZ=ON -DMOGRA_BUILD_TESTS=OFF -DMOGRA_BUILD_BENCH=OFF \
-	  -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) $(CMAKE_FLAGS) > $(FUZZ_DIR).configure.log 2>&1 || \
+	  -DMOGRA_WERROR=$(WERROR) -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) $(CMAKE_FLAGS) > $(FUZZ_DIR).configure.log 2>&1 || \
 	  { cat $(FUZZ_DIR).configure.log; exit 1; }
 	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target mogra_fuzz_bvh mogra_fuzz_grammar \
-	  mogra_fuzz_diagram mogra_fuzz_label_track mogra_fuzz_weights mogra_fuzz_api
+	  mogra_fuzz_diagram mogra_fuzz_label_track mogra_fuzz_weights mogra_fuzz_api mogra
 
 fuzz: fuzz-build
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(FUZZ_DIR)
@@ -91,8 +95,18 @@ annotate: build
 bench: build
 	@$(BUILD_DIR)/bin/mogra_bench_import --samples $(MOGRA_SAMPLES)
 
+# Style and static analysis, both run by `make test`: .clang-format over every C++ file, and
+# .clang-tidy (its checks and the reasons for the narrowed ones are in the file) over every
+# non-test source, on the Release build's compile_commands.json. Any finding fails.
 format:
 	@git ls-files '*.cpp' '*.h' | xargs clang-format -i
+
+format-check:
+	@git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror && echo "format-check: clean"
+
+tidy:
+	@git ls-files '*.cpp' | grep -v '^tests/' | xargs -P $(JOBS) -n 6 clang-tidy -p $(BUILD_DIR) --quiet \
+	  --extra-arg=-Wno-unknown-warning-option 2>/dev/null && echo "tidy: no findings"
 
 clean:
 	rm -rf build demo.mogra demo-out

@@ -20,6 +20,7 @@ test_packages=(
   chromium      # the annotator's end-to-end tests (headless, driven by playwright-core)
   clang libclang-rt-14-dev  # the libFuzzer targets (fuzz/, make fuzz): clang's fuzzer and sanitizer runtimes
   llvm-14       # llvm-symbolizer: fuzz findings with file:line stacks
+  clang-format clang-tidy  # make format-check and make tidy (both part of make test)
 )
 
 packages=("${build_packages[@]}")
