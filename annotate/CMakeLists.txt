@@ -1,8 +1,13 @@
 # annotate: Take → clip boundaries and label proposals (issue 3), on body's joints and contacts.
 add_library(mogra_annotate
   segment.cpp
+  segment_take.cpp
   rules.cpp
   label_track.cpp
+  label_track_csv.cpp
+  label_track_json.cpp
+  label_track_babel.cpp
+  label_track_writers.cpp
   partner_pose.cpp
   knn_labels.cpp
 )

@@ -32,7 +32,7 @@
 
 #include "annotate/knn_labels.h"
 #include "annotate/rules.h"
-#include "annotate/segment.h"
+#include "annotate/segment_take.h"
 #include "body/body_joints.h"
 #include "body/contacts.h"
 #include "importers/bvh_import.h"
@@ -181,32 +181,17 @@ struct Dataset {
   uint32_t dim = 0;
 };
 
-Result<std::vector<ClipRange>> Segment(const Take& take, const FootJoints& feet,
-                                       const Contacts& contacts, const std::string& segmenter) {
-  if (segmenter == "speed") return SegmentBySpeed(take, feet);
-  std::vector<ClipRange> ranges;
-  for (const HalfCycle& half : SegmentHalfCycles(contacts, take.motion.frame_time())) {
-    ranges.push_back(half.range);
-  }
-  return ranges;
-}
-
 Status AddTake(const std::vector<TakeFile>& corpus, size_t t, const KnnFeatureOptions& features,
                Dataset& data) {
   const Take& take = corpus[t].take;
-  auto feet = FindFootJoints(take.skeleton);
-  if (!feet) return feet.error();
-  auto contacts = DetectContacts(take, *feet);
-  if (!contacts) return contacts.error();
-  auto ranges = Segment(take, *feet, *contacts, data.segmenter);
-  if (!ranges) return ranges.error();
-  auto track = ComputeBodyTrack(take, *feet);
-  if (!track) return track.error();
-  RuleOptions rules;
-  rules.reference = DirectionReference::kCaptureZ;
-  auto rows = ClipFeatures(take, *feet, *ranges, features);
+  SegmentTakeOptions options;
+  options.method = *SegmentMethodFromName(data.segmenter);
+  options.rules.reference = DirectionReference::kCaptureZ;
+  auto segmentation = SegmentTake(take, options);
+  if (!segmentation) return segmentation.error();
+  auto rows = ClipFeatures(take, segmentation->feet, segmentation->ranges, features);
   if (!rows) return rows.error();
-  for (const LabelProposal& p : ProposeLabels(*track, *contacts, *ranges, rules)) {
+  for (const LabelProposal& p : segmentation->proposals) {
     data.clips.push_back({t, p.range, p.symbol, p.confidence, {}, 0.0f, {}});
   }
   if (data.clips.size() * data.dim != data.features.size() + rows->size()) {

@@ -109,9 +109,8 @@ void RegisterAnnotateCommand(CLI::App& app, Context& context) {
   cmd->add_option("--token", args->token,
                   "Secret every API request must carry (Bearer header or ?token=)");
   cmd->add_option("--grammar", args->grammar,
-                  "Grammar for terminals, validation and suggestions (default: "
-                  "grammars/basketball.mg; grammars/locomotion.mg suits locomotion takes; \"\" for "
-                  "none: any symbol, no validation)");
+                  "Grammar for terminals, validation and suggestions (" + DefaultGrammarHelp() +
+                      "; grammars/locomotion.mg suits locomotion takes; \"\" for none: any symbol, no validation)");
   cmd->add_option("--max-body", args->max_body, "Largest request body accepted, bytes")
       ->capture_default_str();
   cmd->callback(

@@ -9,6 +9,7 @@
 #include "cli/output.h"
 #include "cli/suggest.h"
 #include "cli/symbols.h"
+#include "db/catalog_json.h"
 #include "db/annotation_log.h"
 #include "db/clips.h"
 
@@ -43,31 +44,10 @@ std::optional<int64_t> Expected(const ClipArgs& args) {
   return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
 }
 
-nlohmann::json ClipToJson(const Clip& clip) {
-  return {{"id", clip.id},
-          {"ref", "clip:" + std::to_string(clip.id)},
-          {"take", clip.take_id},
-          {"first", clip.first},
-          {"end", clip.end},
-          {"frames", clip.frames()},
-          {"symbol", clip.symbol},
-          {"status", clip.status},
-          {"confidence", clip.confidence ? nlohmann::json(*clip.confidence) : nlohmann::json()},
-          {"performer", clip.Performer() ? nlohmann::json(*clip.Performer()) : nlohmann::json()},
-          {"performer_from", clip.performer        ? nlohmann::json("clip")
-                             : clip.take_performer ? nlohmann::json("take")
-                                                   : nlohmann::json()},
-          {"tags", clip.tags},
-          {"origin", clip.origin ? nlohmann::json(*clip.origin) : nlohmann::json()},
-          {"row_version", clip.row_version},
-          {"created_at", clip.created_at},
-          {"updated_at", clip.updated_at}};
-}
-
 void PrintClips(const std::vector<Clip>& clips, bool json) {
   if (json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const Clip& clip : clips) out.push_back(ClipToJson(clip));
+    for (const Clip& clip : clips) out.push_back(ClipJson(clip));
     std::printf("%s\n", out.dump(2).c_str());
     return;
   }
@@ -155,18 +135,11 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
   if (!events) return ReportError(events.error());
   if (!relations) return ReportError(relations.error());
   if (args.json) {
-    nlohmann::json out = ClipToJson(*clip);
+    nlohmann::json out = ClipJson(*clip);
     out["events"] = nlohmann::json::array();
-    for (const Event& e : *events) {
-      out["events"].push_back({{"id", e.id}, {"frame", e.frame}, {"kind", e.kind}, {"row_version", e.row_version}});
-    }
+    for (const Event& e : *events) out["events"].push_back(EventJson(e));
     out["relations"] = nlohmann::json::array();
-    for (const Relation& r : *relations) {
-      out["relations"].push_back({{"id", r.id}, {"kind", r.kind}, {"clip_a", r.clip_a}, {"clip_b", r.clip_b},
-                                  {"frame_a", r.frame_a ? nlohmann::json(*r.frame_a) : nlohmann::json()},
-                                  {"frame_b", r.frame_b ? nlohmann::json(*r.frame_b) : nlohmann::json()},
-                                  {"dt", r.dt}, {"rel_x", r.rel_x}, {"rel_z", r.rel_z}, {"rel_heading", r.rel_heading}});
-    }
+    for (const Relation& r : *relations) out["relations"].push_back(RelationJson(r));
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
   }
@@ -253,7 +226,7 @@ int RunConfirm(Library& library, const Context& context, const ClipArgs& args) {
 }
 
 int RunUndo(Library& library, const Context& context, bool anyone) {
-  auto undone = UndoLastBatch(library.connection(), context.Author(), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
+  auto undone = UndoLastBatch(library, context.Author(), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
   if (!undone) return ReportError(undone.error());
   std::printf("undid '%s' by %s at %s (%zu row(s) restored)\n", undone->command.c_str(), undone->who.c_str(),
               undone->at.c_str(), undone->rows);
@@ -349,13 +322,14 @@ int RunStats(Library& library, const Context& context, bool json) {
 }
 
 int RunLog(Library& library, const ClipArgs& args) {
-  auto entries = ReadAnnotationLog(library.connection(), args.limit);
+  auto entries = ReadAnnotationLog(library, args.limit);
   if (!entries) return ReportError(entries.error());
   if (args.json) {
     nlohmann::json out = nlohmann::json::array();
     for (const LogEntry& e : *entries) {
       out.push_back({{"batch", e.batch}, {"at", e.at}, {"who", e.who}, {"command", e.command},
-                     {"entity", e.entity}, {"entity_id", e.entity_id}, {"action", e.action},
+                     {"entity", e.entity}, {"entity_id", e.entity_id}, {"ref", RecordRef(e.entity, e.entity_id)},
+                     {"action", e.action},
                      {"old", e.old_value ? nlohmann::json::parse(*e.old_value) : nlohmann::json()},
                      {"new", e.new_value ? nlohmann::json::parse(*e.new_value) : nlohmann::json()}});
     }
@@ -396,8 +370,8 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
   add->add_flag("--confirm", args->confirm, "Add it as confirmed (default: proposed)");
   add->add_option("--tag", args->tags, "Free tag (repeatable)");
   add->add_option("--performer", args->performer, "Performer (default: the take's)");
-  add->add_option("--grammar", args->grammar, "Warn when the symbol is not a terminal of this grammar")
-      ->capture_default_str();
+  add->add_option("--grammar", args->grammar,
+                  "Warn when the symbol is not a terminal of this grammar (" + DefaultGrammarHelp() + ")");
   auto* split = AddCommand(*clip, context, "split", "Split a clip at FRAME into [first, FRAME) and [FRAME, end)",
                            [args, &c](Library& l) { return RunSplit(l, c, *args); });
   split->add_option("clip", args->clip, "clip:<id>")->required();
@@ -435,8 +409,8 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
       ->capture_default_str();
   label->add_flag("--confirm", args->confirm, "Also confirm it");
   label->add_option("--grammar", args->grammar,
-                    "Warn when the symbol is neither a terminal of this grammar nor the symbol of a confirmed clip")
-      ->capture_default_str();
+                    "Warn when the symbol is neither a terminal of this grammar nor the symbol of a confirmed clip (" +
+                        DefaultGrammarHelp() + ")");
   AddVersionOption(label, *args);
   auto* confirm = AddCommand(app, context, "confirm", "Confirm clips, or every proposal at or above a confidence",
                              [args, &c](Library& l) { return RunConfirm(l, c, *args); });

@@ -5,6 +5,7 @@
 
 #include "cli/context.h"
 #include "cli/output.h"
+#include "db/catalog_json.h"
 #include "db/clips.h"
 
 namespace mogra::cli {
@@ -55,15 +56,7 @@ int RunList(Library& library, const Context& context, const EventArgs& args) {
   if (!events) return ReportError(events.error());
   if (args.json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const Event& e : *events) {
-      out.push_back({{"id", e.id},
-                     {"ref", "event:" + std::to_string(e.id)},
-                     {"take", e.take_id},
-                     {"frame", e.frame},
-                     {"kind", e.kind},
-                     {"origin", e.origin ? nlohmann::json(*e.origin) : nlohmann::json()},
-                     {"row_version", e.row_version}});
-    }
+    for (const Event& e : *events) out.push_back(EventJson(e));
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
   }

@@ -10,6 +10,7 @@
 #include "cli/context.h"
 #include "cli/output.h"
 #include "db/clips.h"
+#include "db/take_actions.h"
 #include "grammars/determinism.h"
 #include "grammars/earley.h"
 #include "grammars/mg_reader.h"
@@ -244,31 +245,6 @@ int RunSuggest(const std::string& path, const std::string& start_name,
 
 // --- validate takes
 
-Result<std::vector<ActionClip>> TakeClips(ClipStore& store, int64_t take_id) {
-  ClipQuery query;
-  query.take_id = take_id;
-  query.status = kConfirmed;
-  auto clips = store.Find(query);
-  if (!clips.ok()) return clips.error();
-  std::sort(clips->begin(), clips->end(), [](const Clip& a, const Clip& b) {
-    return a.first != b.first ? a.first < b.first : a.id < b.id;
-  });
-  auto events = store.EventsOf(take_id);
-  if (!events.ok()) return events.error();
-  std::vector<ActionClip> out;
-  for (const Clip& clip : clips.value()) {
-    ActionClip action{clip.id, clip.first, clip.end, clip.symbol, {}, {}};
-    for (const Event& e : events.value()) {
-      if (e.frame >= clip.first && e.frame < clip.end) action.events.push_back(e.kind);
-    }
-    auto relations = store.RelationsOf(clip.id);
-    if (!relations.ok()) return relations.error();
-    for (const Relation& r : relations.value()) action.relations.push_back(r.kind);
-    out.push_back(std::move(action));
-  }
-  return out;
-}
-
 int ValidateTakes(const Context& context, const Grammar& g, SymbolId start,
                   const std::vector<std::string>& refs, bool all, bool json_output) {
   auto library = context.OpenLibrary();
@@ -294,7 +270,7 @@ int ValidateTakes(const Context& context, const Grammar& g, SymbolId start,
   size_t valid = 0, invalid = 0, empty = 0;
   json results = json::array();
   for (const TakeRecord& take : takes) {
-    auto clips = TakeClips(store, take.id);
+    auto clips = TakeActions(store, take.id);
     if (!clips) return ReportError(clips.error());
     if (clips->empty()) {
       ++empty;
@@ -366,7 +342,7 @@ Result<std::vector<std::string>> SuggestActions(const Context& context, const st
   auto take = library->GetTake(*id);
   if (!take) return take.error();
   ClipStore store(*library, context.Author());
-  auto clips = TakeClips(store, *id);
+  auto clips = TakeActions(store, *id);
   if (!clips) return clips.error();
   std::vector<std::string> actions;
   std::string line;

@@ -1,4 +1,5 @@
 // import FILES|DIRS…
+#include <malloc.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include "cli/context.h"
 #include "cli/output.h"
 #include "core/units.h"
+#include "db/catalog_json.h"
 #include "db/import.h"
 
 namespace mogra::cli {
@@ -42,9 +44,11 @@ const char* OutcomeName(ImportOutcome outcome) {
 void PrintJson(const ImportReport& report) {
   nlohmann::json files = nlohmann::json::array();
   for (const ImportedFile& file : report.files) {
+    nlohmann::json takes = nlohmann::json::array();
+    for (int64_t id : file.take_ids) takes.push_back(RecordRef("take", id));
     nlohmann::json entry = {{"path", file.path},
                             {"outcome", OutcomeName(file.outcome)},
-                            {"takes", file.take_ids},
+                            {"takes", takes},
                             {"bytes", file.bytes},
                             {"frames", file.frames}};
     if (!file.message.empty()) entry["error"] = file.message;
@@ -113,6 +117,12 @@ void CatchStopSignals() {
 }
 
 int RunImport(const Context& context, const ImportArgs& args) {
+  // Import allocates and frees file-sized buffers per take. glibc would hand each one back to the
+  // kernel (mmap/munmap) and fault it in again; keeping them in the heap is faster (measured in
+  // docs/benchmarks.md, "import and malloc"). Only here: the server and synthesis were not
+  // measured with it, and a long-running server should give memory back.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   ImportOptions options;
   options.inputs = args.inputs;
   if (!args.scale.empty()) {

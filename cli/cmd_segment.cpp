@@ -5,14 +5,13 @@
 
 #include "annotate/label_track.h"
 #include "annotate/rules.h"
-#include "annotate/segment.h"
-#include "body/body_joints.h"
-#include "body/contacts.h"
+#include "annotate/segment_take.h"
 #include "cli/context.h"
 #include "cli/output.h"
 #include "core/file_io.h"
 #include "db/clips.h"
 #include "db/label_tracks.h"
+#include "db/segmentation.h"
 
 namespace mogra::cli {
 namespace {
@@ -41,58 +40,15 @@ Result<std::vector<TakeRecord>> SelectTakes(Library& library, const SegmentArgs&
   return chosen;
 }
 
-// Contact starts and ends as keyframe events; re-detection replaces them.
-std::vector<Event> ContactEvents(int64_t take_id, const Contacts& contacts) {
-  std::vector<Event> events;
-  for (const auto& [foot, side] : {std::pair{&contacts.left, "left"}, std::pair{&contacts.right, "right"}}) {
-    for (const ClipRange& interval : foot->intervals) {
-      events.push_back({0, take_id, interval.first, std::string("contact_") + side, "contacts"});
-      if (interval.end < foot->in_contact.size()) {
-        events.push_back({0, take_id, interval.end, std::string("lift_") + side, "contacts"});
-      }
-    }
-  }
-  return events;
-}
-
-struct TakeSegmentation {
-  std::vector<NewClip> clips;
-  std::vector<Event> events;
-};
-
-Result<TakeSegmentation> SegmentTake(const Take& take, int64_t take_id, const SegmentArgs& args) {
-  auto feet = FindFootJoints(take.skeleton);
-  if (!feet) return feet.error();
-  auto contacts = DetectContacts(take, *feet);
-  if (!contacts) return contacts.error();
-  std::vector<ClipRange> ranges;
-  if (args.method == "contacts") {
-    for (const HalfCycle& half : SegmentHalfCycles(*contacts, take.motion.frame_time())) ranges.push_back(half.range);
-  } else {
-    SpeedSegmentOptions options;
-    options.min_seconds = args.min_seconds;
-    options.max_seconds = args.max_seconds;
-    auto cut = SegmentBySpeed(take, *feet, options);
-    if (!cut) return cut.error();
-    ranges = std::move(*cut);
-  }
-  auto track = ComputeBodyTrack(take, *feet);
-  if (!track) return track.error();
-  RuleOptions rules = args.rules;
-  rules.reference = args.reference == "capture-z" ? DirectionReference::kCaptureZ : DirectionReference::kFacing;
-  TakeSegmentation out;
-  for (const LabelProposal& proposal : ProposeLabels(*track, *contacts, ranges, rules)) {
-    NewClip clip;
-    clip.take_id = take_id;
-    clip.first = proposal.range.first;
-    clip.end = proposal.range.end;
-    clip.symbol = proposal.symbol;
-    clip.confidence = proposal.confidence;
-    clip.origin = "segment:" + args.method;
-    if (clip.end > clip.first) out.clips.push_back(std::move(clip));
-  }
-  out.events = ContactEvents(take_id, *contacts);
-  return out;
+SegmentTakeOptions SegmentOptions(const SegmentArgs& args) {
+  SegmentTakeOptions options;
+  options.method = SegmentMethodFromName(args.method).value_or(SegmentMethod::kContacts);
+  options.speed.min_seconds = args.min_seconds;
+  options.speed.max_seconds = args.max_seconds;
+  options.rules = args.rules;
+  options.rules.reference =
+      args.reference == "capture-z" ? DirectionReference::kCaptureZ : DirectionReference::kFacing;
+  return options;
 }
 
 const char* FormatTitle(LabelFormat format) {
@@ -152,13 +108,14 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
   // Compute every take first, then write them all as one command (one batch: one undo reverts
   // it), so the write lock is held for the writes only, not for the motion analysis.
   Progress progress("segmenting");
-  std::vector<std::pair<const TakeRecord*, TakeSegmentation>> done;
+  std::vector<SegmentedTake> done;
+  const SegmentTakeOptions options = SegmentOptions(args);
   size_t failed = 0, seen = 0;
   for (const TakeRecord& record : *takes) {
     progress.Update(++seen, takes->size(), record.name);
     auto take = library.LoadTake(record.id);
     if (!take) return ReportError(take.error());
-    auto segmentation = SegmentTake(*take, record.id, args);
+    auto segmentation = SegmentTake(*take, options);
     if (!segmentation) {
       progress.Finish();
       std::fprintf(stderr, "mogra: error: take:%lld (%s): %s\n", static_cast<long long>(record.id),
@@ -166,7 +123,7 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
       ++failed;
       continue;
     }
-    done.emplace_back(&record, std::move(*segmentation));
+    done.push_back(ToSegmentedTake(record.id, *segmentation, options.method));
   }
   progress.Finish();
   ClipStore store(library, context.Author());
@@ -174,11 +131,8 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
   auto open = store.BeginCommand(command);
   if (!open) return ReportError(open.error());
   SegmentResult total;
-  for (const auto& [record, segmentation] : done) {
-    auto events = store.ReplaceEvents(record->id, {"contact_left", "contact_right", "lift_left", "lift_right"},
-                                      segmentation.events, command);
-    if (!events) return ReportError(events.error());
-    auto result = store.ReplaceProposed(record->id, segmentation.clips, command, Mode(args));
+  for (const SegmentedTake& segmented : done) {
+    auto result = StoreSegmentation(store, segmented, command, Mode(args));
     if (!result) return ReportError(result.error());
     Add(total, *result);
   }

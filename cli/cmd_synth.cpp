@@ -127,7 +127,7 @@ void RegisterSynthCommand(CLI::App& app, Context& context) {
       "Synthesise a multi-character scene from a tactics-board diagram (multi-level MCMC)");
   synth->add_option("diagram", args->diagram, "Diagram file (JSON, docs/diagram-format.md)")
       ->required();
-  synth->add_option("--grammar", args->grammar, "Grammar file (default grammars/basketball.mg)");
+  synth->add_option("--grammar", args->grammar, "Grammar file (.mg; " + DefaultGrammarHelp() + ")");
   synth->add_option("-o,--output", args->output, "Output directory")->required();
   synth->add_option("--seed", args->seed,
                     "Random seed (the result is deterministic for a seed and chain count)");

@@ -5,6 +5,7 @@
 
 #include "cli/context.h"
 #include "cli/json_output.h"
+#include "db/catalog_json.h"
 #include "cli/output.h"
 #include "db/schema.h"
 
@@ -12,40 +13,6 @@ namespace mogra::cli {
 
 // Frames per second for people and plots, to 6 significant digits: a 0.0083333 s frame time is
 // 120.00048… fps, shown as 120. frame_time stays exact; compute with it.
-double RoundedFps(double frame_time) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", 1.0 / frame_time);
-  return std::strtod(text, nullptr);
-}
-
-nlohmann::json TakeToJson(const TakeRecord& take) {
-  auto optional = [](const std::optional<std::string>& value) -> nlohmann::json {
-    return value ? nlohmann::json(*value) : nlohmann::json();
-  };
-  return {{"id", take.id},
-          {"ref", "take:" + std::to_string(take.id)},
-          {"name", take.name},
-          {"source_path", take.source_path},
-          {"source_root", take.source_root},
-          {"sha256", take.sha256},
-          {"source_bytes", take.source_bytes},
-          {"skeleton_id", take.skeleton_id},
-          {"joints", take.joint_count},
-          {"channels", take.channel_count},
-          {"frames", take.frames},
-          {"frame_time", take.frame_time},
-          {"fps", RoundedFps(take.frame_time)},
-          {"duration_s", take.frames * take.frame_time},
-          {"unit", take.unit},
-          {"unit_scale", take.unit_scale},
-          {"unit_method", take.unit_method},
-          {"performer", optional(take.performer)},
-          {"session", optional(take.session)},
-          {"data_sha256", take.data_sha256},
-          {"exr_bytes", take.exr_bytes},
-          {"imported_at", take.imported_at}};
-}
-
 nlohmann::json SkeletonJointsToJson(const Skeleton& skeleton) {
   nlohmann::json joints = nlohmann::json::array();
   for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
@@ -78,7 +45,7 @@ int RunTakes(const Context& context, bool json) {
   if (!takes) return ReportError(takes.error());
   if (json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const TakeRecord& take : *takes) out.push_back(TakeToJson(take));
+    for (const TakeRecord& take : *takes) out.push_back(TakeJson(take));
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
   }
@@ -104,7 +71,7 @@ int RunInfo(const Context& context, const std::string& ref, bool json) {
   auto skeleton = library->LoadSkeleton(take->skeleton_id);
   if (!skeleton) return ReportError(skeleton.error());
   if (json) {
-    nlohmann::json out = TakeToJson(*take);
+    nlohmann::json out = TakeJson(*take);
     out["exr_path"] = library->TakeFilePath(*id);
     out["skeleton"] = SkeletonJointsToJson(*skeleton);
     std::printf("%s\n", out.dump(2).c_str());

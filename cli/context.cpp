@@ -26,6 +26,12 @@ std::string DefaultGrammarPath() {
   return std::string(MOGRA_SOURCE_DIR) + "/" + local;
 }
 
+std::string DefaultGrammarHelp() {
+  return "default: grammars/basketball.mg in the working directory when it is there, else the copy in the "
+         "source tree this mogra was built from, " +
+         std::string(MOGRA_SOURCE_DIR) + "/grammars/basketball.mg";
+}
+
 Result<Library> Context::OpenLibrary() const {
   return Library::Open(DatabasePath());
 }

@@ -37,6 +37,9 @@ CLI::App* AddDatabaseCommand(CLI::App& parent, Context& context, const std::stri
 // The grammar used when --grammar is not given: grammars/basketball.mg in the working directory
 // when it is there, else the one in the source tree mogra was built from.
 std::string DefaultGrammarPath();
+// That rule in words, for --help: "default: grammars/basketball.mg in the working directory when
+// it is there, else <source tree>/grammars/basketball.mg".
+std::string DefaultGrammarHelp();
 
 // Each file registers its subcommands; the callback stores what to run in `context.run`.
 void RegisterTakeCommands(CLI::App& app, Context& context);    // init, takes, info

@@ -8,7 +8,6 @@
 
 namespace mogra::cli {
 
-nlohmann::json TakeToJson(const TakeRecord& take);
 nlohmann::json SkeletonJointsToJson(const Skeleton& skeleton);
 
 }  // namespace mogra::cli

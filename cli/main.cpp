@@ -1,6 +1,5 @@
 // mogra: the command-line front end. Argument parsing and output only; behaviour lives in the
 // modules.
-#include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -97,10 +96,6 @@ int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
 
 int main(int argc, char** argv) {
   using namespace mogra::cli;
-  // Import allocates and frees file-sized buffers per take. glibc would hand each one back to the
-  // kernel (mmap/munmap) and fault it in again; keeping them in the heap saves ~15% of the time.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{
       "mogra: motion-capture database, annotation and synthesis (Motion Grammars, EG 2016)",
       "mogra"};

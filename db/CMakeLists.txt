@@ -15,7 +15,10 @@ add_library(mogra_db
   relations.cpp
   relate.cpp
   label_tracks.cpp
+  take_actions.cpp
+  segmentation.cpp
+  catalog_json.cpp
 )
 target_link_libraries(mogra_db
-  PUBLIC mogra_core mogra_importers mogra_annotate
-  PRIVATE SQLite::SQLite3 OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::Deflate OpenSSL::Crypto nlohmann_json::nlohmann_json Threads::Threads)
+  PUBLIC mogra_core mogra_importers mogra_annotate mogra_grammars nlohmann_json::nlohmann_json
+  PRIVATE SQLite::SQLite3 OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::Deflate OpenSSL::Crypto Threads::Threads)

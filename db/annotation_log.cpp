@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "db/library.h"
+
 namespace mogra {
 namespace {
 
@@ -340,6 +342,14 @@ Result<std::vector<LogEntry>> ReadAnnotationLog(sql::Connection& db, size_t limi
     entry.new_value = query->OptionalText(9);
     entries.push_back(std::move(entry));
   }
+}
+
+Result<UndoReport> UndoLastBatch(Library& library, const std::string& who, UndoScope scope) {
+  return UndoLastBatch(library.connection(), who, scope);
+}
+
+Result<std::vector<LogEntry>> ReadAnnotationLog(Library& library, size_t limit) {
+  return ReadAnnotationLog(library.connection(), limit);
 }
 
 }  // namespace mogra

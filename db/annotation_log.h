@@ -17,6 +17,9 @@
 
 namespace mogra {
 
+class Library;
+
+
 enum class Entity { kClip, kEvent, kRelation };
 const char* EntityName(Entity entity);  // "clip", "event", "relation"
 
@@ -67,6 +70,8 @@ enum class UndoScope { kOwn, kAnyone };
 // command (nothing is reverted then).
 Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who,
                                  UndoScope scope = UndoScope::kOwn);
+// The same on a library's catalog (front ends: `mogra undo`, the annotator's POST /api/undo).
+Result<UndoReport> UndoLastBatch(Library& library, const std::string& who, UndoScope scope = UndoScope::kOwn);
 
 struct LogEntry {
   int64_t batch = 0;
@@ -79,5 +84,6 @@ struct LogEntry {
 
 // The last `limit` entries, newest first.
 Result<std::vector<LogEntry>> ReadAnnotationLog(sql::Connection& db, size_t limit);
+Result<std::vector<LogEntry>> ReadAnnotationLog(Library& library, size_t limit);
 
 }  // namespace mogra

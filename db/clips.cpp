@@ -83,6 +83,14 @@ NewClip CopyLabels(const Clip& clip, uint32_t first, uint32_t end) {
 
 }  // namespace
 
+Result<bool> HasLabelledClips(Library& library) {
+  auto query = library.connection().Prepare("SELECT EXISTS (SELECT 1 FROM clips WHERE symbol <> '')");
+  if (!query) return query.error();
+  auto row = query->Step();
+  if (!row) return row.error();
+  return *row && query->Int(0) != 0;
+}
+
 std::optional<int64_t> ParseClipRef(const std::string& text) {
   std::string_view digits = text;
   if (digits.rfind("clip:", 0) == 0) digits.remove_prefix(5);

@@ -231,8 +231,9 @@ class ClipStore {
                                const std::vector<Event>& events, const std::string& command);
 
   // ---- relations (db/relations.cpp) ----
-  // kInvalidInput for a clip related to itself; kNotFound for a clip or event that does not
-  // exist; kAlreadyExists when the two clips already have a relation of this kind.
+  // kInvalidInput for a clip related to itself, or for clips of two takes that do not share a
+  // session (only takes captured together are on one clock); kNotFound for a clip or event that
+  // does not exist; kAlreadyExists when the two clips already have a relation of this kind.
   Result<Relation> AddRelation(const Relation& relation);
   Result<Relation> GetRelation(int64_t relation_id);
   Result<std::vector<Relation>> RelationsOf(int64_t clip_id);
@@ -253,6 +254,16 @@ class ClipStore {
 Result<std::pair<uint32_t, std::optional<int64_t>>> RelationEventFrame(ClipStore& store,
                                                                        const Clip& clip,
                                                                        int64_t given);
+
+// The session rule of relations: frames of two takes are on one clock only when the takes were
+// captured together, so a relation links clips of one take, or of two takes of one session (a
+// pass measured across two unrelated recordings would store a meaningless dt and pose).
+// kInvalidInput "clips of different takes must belong to one session: …" otherwise. AddRelation
+// applies it; RelateClips checks it before it loads any motion.
+Status CheckRelationTakes(Library& library, const Clip& a, const Clip& b);
+
+// Whether any clip of the library has a symbol (the transition index is then expected to exist).
+Result<bool> HasLabelledClips(Library& library);
 
 // "clip:12" or "12" → 12.
 std::optional<int64_t> ParseClipRef(const std::string& text);

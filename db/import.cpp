@@ -95,8 +95,13 @@ Status WriteLockedTemp(const std::string& directory, const std::string& bytes, P
   return Status::Ok();
 }
 
+// The protocol step hook of ImportOptions, when one is set (the crash tests').
+void ReachedStep(const ImportOptions& options, const char* step) {
+  if (options.on_protocol_step) options.on_protocol_step(step);
+}
+
 Status PrepareTake(const Take& take, const std::string& source_sha, const std::string& directory,
-                   int zip_level, PreparedTake& out) {
+                   const ImportOptions& options, PreparedTake& out) {
   out.name = take.name;
   out.root_name = take.root_name;
   out.source_root = take.source_root;
@@ -109,10 +114,10 @@ Status PrepareTake(const Take& take, const std::string& source_sha, const std::s
   out.skeleton_hash = Sha256Hex(out.skeleton_json);
   out.data_sha256 = Sha256Hex(take.motion.values());
   const TakeFileHeader header{take.motion.frame_time(), take.units.metres_per_unit, source_sha, out.skeleton_json};
-  auto encoded = EncodeTakeExr(take.skeleton, take.motion, header, zip_level);
+  auto encoded = EncodeTakeExr(take.skeleton, take.motion, header, options.zip_level);
   if (!encoded) return encoded.error();
   MOGRA_TRY(WriteLockedTemp(directory, *encoded, out));
-  CrashPoint("exr-written");
+  ReachedStep(options, "exr-written");
   return Status::Ok();
 }
 
@@ -147,7 +152,7 @@ void PrepareFile(const std::string& path, const ImportOptions& options, const st
   }
   out.takes.resize(takes->size());
   for (size_t i = 0; i < takes->size(); ++i) {
-    if (Status status = PrepareTake((*takes)[i], out.sha256, directory, options.zip_level, out.takes[i]); !status) {
+    if (Status status = PrepareTake((*takes)[i], out.sha256, directory, options, out.takes[i]); !status) {
       out.error = status.error().message;
       ReleaseAll(out, true);
       out.takes.clear();
@@ -296,7 +301,7 @@ Status StageFile(Library& library, PreparedFile& file, const ImportOptions& opti
     }
     take.temp_path.clear();
     renamed.push_back(final_path);
-    CrashPoint("renamed");
+    ReachedStep(options, "renamed");
     report.take_ids.push_back(*take_id);
     report.frames += take.frames;
   }
@@ -328,9 +333,9 @@ Status CommitBatch(Library& library, std::vector<PreparedFile*>& files, std::vec
     }
   }
   if (Status synced = SyncDirectory(library.TakesDirectory()); !synced) return fail(synced.error());
-  CrashPoint("before-commit");
+  ReachedStep(options, "before-commit");
   if (Status committed = transaction->Commit(); !committed) return fail(committed.error());
-  CrashPoint("after-commit");
+  ReachedStep(options, "after-commit");
   for (PreparedFile* file : files) ReleaseAll(*file, false);
   return Status::Ok();
 }
@@ -369,11 +374,6 @@ std::vector<std::string> FindImportDebris(const std::string& takes_directory) {
   }
   std::sort(debris.begin(), debris.end());
   return debris;
-}
-
-void CrashPoint(const char* point) {
-  static const char* wanted = std::getenv("MOGRA_CRASH_AT");
-  if (wanted && std::strcmp(wanted, point) == 0) std::raise(SIGKILL);
 }
 
 Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::string>& inputs) {

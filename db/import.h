@@ -51,6 +51,11 @@ struct ImportOptions {
   // already prepared is committed, nothing after it is, the workers' temp files are removed, and
   // the files not reached are kSkipped ("not imported: interrupted").
   const std::atomic<bool>* stop = nullptr;
+  // Called at each step of the crash-safety protocol above: "exr-written" (step 1, on a worker
+  // thread), "renamed" (3, once per take), "before-commit" (4, after the directory fsync) and
+  // "after-commit". The crash tests kill the process there (tests/db/crash_import.cpp); null
+  // otherwise.
+  std::function<void(const char* step)> on_protocol_step;
 };
 
 enum class ImportOutcome { kImported, kUnchanged, kFailed, kSkipped };
@@ -86,8 +91,5 @@ Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::strin
 
 // Fails as a whole only when the database cannot be used; per-file failures are in the report.
 Result<ImportReport> ImportFiles(Library& library, const ImportOptions& options);
-
-// Test hook: when $MOGRA_CRASH_AT names `point`, the process kills itself (SIGKILL) there.
-void CrashPoint(const char* point);
 
 }  // namespace mogra

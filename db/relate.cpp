@@ -16,6 +16,7 @@ Result<Relation> RelateClips(ClipStore& store, const RelateRequest& request) {
   if (!a) return a.error();
   auto b = store.Get(request.clip_b);
   if (!b) return b.error();
+  MOGRA_TRY(CheckRelationTakes(store.library(), *a, *b));
   auto anchor_a = RelationEventFrame(store, *a, request.frame_a ? int64_t{*request.frame_a} : -1);
   if (!anchor_a) return anchor_a.error();
   auto anchor_b = RelationEventFrame(store, *b, request.frame_b ? int64_t{*request.frame_b} : -1);

@@ -65,6 +65,7 @@ Result<Relation> ClipStore::AddRelation(const Relation& relation) {
   if (!a) return a.error();
   auto b = Get(relation.clip_b);
   if (!b) return b.error();
+  MOGRA_TRY(CheckRelationTakes(library_, *a, *b));
   Relation out = relation;
   auto frame_a = AnchorFrame(*this, *a, relation.event_a, relation.frame_a);
   if (!frame_a) return frame_a.error();
@@ -124,6 +125,23 @@ Status ClipStore::RemoveRelation(int64_t relation_id) {
   if (auto relation = GetRelation(relation_id); !relation) return relation.error();
   MOGRA_TRY(edit->Delete(Entity::kRelation, relation_id));
   return edit->Commit();
+}
+
+Status CheckRelationTakes(Library& library, const Clip& a, const Clip& b) {
+  if (a.take_id == b.take_id) return {};
+  auto take_a = library.GetTake(a.take_id);
+  if (!take_a) return take_a.error();
+  auto take_b = library.GetTake(b.take_id);
+  if (!take_b) return take_b.error();
+  if (take_a->session && take_a->session == take_b->session) return {};
+  auto session_of = [](const TakeRecord& take) {
+    return take.session ? "session '" + *take.session + "'" : std::string("no session");
+  };
+  return MakeError(ErrorCode::kInvalidInput,
+                   "clips of different takes must belong to one session: clip:" + std::to_string(a.id) +
+                       " is in take:" + std::to_string(a.take_id) + " (" + session_of(*take_a) + "), clip:" +
+                       std::to_string(b.id) + " in take:" + std::to_string(b.take_id) + " (" +
+                       session_of(*take_b) + ")");
 }
 
 Result<std::pair<uint32_t, std::optional<int64_t>>> RelationEventFrame(ClipStore& store, const Clip& clip,

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "db/clips.h"
 #include "db/sha256.h"
 
 namespace mogra {
@@ -244,15 +245,6 @@ class DirectoryLock {
  private:
   int fd_;
 };
-
-Result<bool> HasLabelledClips(Library& library) {
-  auto query =
-      library.connection().Prepare("SELECT EXISTS (SELECT 1 FROM clips WHERE symbol <> '')");
-  if (!query) return query.error();
-  auto row = query->Step();
-  if (!row) return row.error();
-  return *row && query->Int(0) != 0;
-}
 
 }  // namespace
 

@@ -22,6 +22,6 @@ add_custom_command(
   VERBATIM)
 
 add_library(mogra_annotate_server server.cpp frames.cpp clip_routes.cpp annotation_routes.cpp
-            api_json.cpp "${web_cpp}")
+            "${web_cpp}")
 target_link_libraries(mogra_annotate_server PUBLIC mogra_db mogra_grammars mogra_annotate mogra_core
                       PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)

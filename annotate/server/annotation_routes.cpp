@@ -6,10 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "annotate/server/api_json.h"
 #include "annotate/server/server_impl.h"
+#include "db/catalog_json.h"
 #include "db/annotation_log.h"
 #include "db/relate.h"
+#include "db/take_actions.h"
 #include "grammars/take_validation.h"
 
 namespace mogra {
@@ -18,31 +19,13 @@ using namespace annotate_http;
 
 AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(int64_t take_id) {
   ClipStore store(library, options.who);
-  if (auto take = library.GetTake(take_id); !take) return FromError(take.error());
-  ClipQuery query;
-  query.take_id = take_id;
-  query.status = kConfirmed;
-  auto clips = store.Find(query);
-  if (!clips) return FromError(clips.error());
-  std::sort(clips->begin(), clips->end(),
-            [](const Clip& a, const Clip& b) { return a.first < b.first; });
-  auto events = store.EventsOf(take_id);
-  if (!events) return FromError(events.error());
-  std::vector<ActionClip> actions;
-  for (const Clip& clip : *clips) {
-    ActionClip action{clip.id, clip.first, clip.end, clip.symbol, {}, {}};
-    for (const Event& e : *events) {
-      if (e.frame >= clip.first && e.frame < clip.end) action.events.push_back(e.kind);
-    }
-    auto relations = store.RelationsOf(clip.id);
-    if (!relations) return FromError(relations.error());
-    for (const Relation& r : *relations) action.relations.push_back(r.kind);
-    actions.push_back(std::move(action));
-  }
+  auto listed = TakeActions(store, take_id);
+  if (!listed) return FromError(listed.error());
+  const std::vector<ActionClip>& actions = *listed;
   json actions_json = json::array();
   for (const ActionClip& a : actions) actions_json.push_back(a.symbol);
   if (!grammar) {  // the action string only
-    return json{{"take", take_id},
+    return json{{"take", RecordRef("take", take_id)},
                 {"valid", json()},
                 {"parses", json()},
                 {"message", "no grammar"},
@@ -54,17 +37,17 @@ AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(int64_t take_id) {
   }
   TakeValidation v = ValidateClips(*parser, actions, kNoSymbol);
   json out = {
-      {"take", take_id}, {"valid", v.valid()}, {"parses", v.parses}, {"message", v.message}};
+      {"take", RecordRef("take", take_id)}, {"valid", v.valid()}, {"parses", v.parses}, {"message", v.message}};
   out["actions"] = actions_json;
   out["violation"] = json();
   if (!v.parses && v.violating_clip < actions.size()) {
     const ActionClip& c = actions[v.violating_clip];
     out["violation"] = {
-        {"clip", c.clip_id}, {"index", v.violating_clip}, {"first", c.first}, {"end", c.end}};
+        {"clip", RecordRef("clip", c.clip_id)}, {"index", v.violating_clip}, {"first", c.first}, {"end", c.end}};
   }
   json requirements = json::array();
   for (const RequirementViolation& r : v.requirements) {
-    requirements.push_back({{"clip", actions[r.clip_index].clip_id}, {"message", r.message}});
+    requirements.push_back({{"clip", RecordRef("clip", actions[r.clip_index].clip_id)}, {"message", r.message}});
   }
   out["requirements"] = requirements;
   // Suggestions: what may follow the longest valid prefix.
@@ -129,7 +112,12 @@ void AnnotateServer::Impl::AnnotationRoutes() {
               400, std::string(key) + " must be an integer in [0, " + std::to_string(max) + "]"};
         return v;
       };
-      auto take = param("take", INT64_MAX);
+      std::variant<std::optional<int64_t>, HttpError> take = std::optional<int64_t>();
+      if (req.has_param("take")) {
+        auto id = ParseTakeRef(req.get_param_value("take"));
+        if (id) take = id;
+        else take = HttpError{400, "take must be a take reference (take:N or N)"};
+      }
       auto first = param("first", kMaxFrame);
       auto end = param("end", kMaxFrame);
       for (auto* p : {&take, &first, &end}) {
@@ -168,7 +156,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
           const Body& body = std::get<Body>(parsed);
           int64_t take = 0, frame = 0;
           std::string kind;
-          if (auto e = body.Int("take", take, 1, INT64_MAX, true)) return *e;
+          if (auto e = body.Ref("take", "take", take, true)) return *e;
           if (auto e = body.Int("frame", frame, 0, kMaxFrame, true)) return *e;
           if (auto e = body.String("kind", kind, true)) return *e;
           auto event = ClipStore(library, Who(req))
@@ -216,7 +204,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       return json{{"removed", *id}};
     });
   });
-  // A relation (RelateClips, as `mogra relate`); B in A's take or a take of the same session.
+  // A relation (RelateClips, as `mogra relate`: B in A's take or a take of the same session).
   http.Post("/api/relations", [this](const httplib::Request& req, httplib::Response& res) {
     Handle(
         res,
@@ -226,8 +214,8 @@ void AnnotateServer::Impl::AnnotationRoutes() {
           const Body& body = std::get<Body>(parsed);
           int64_t a_id = 0, b_id = 0, frame_a = -1, frame_b = -1;
           RelateRequest request;
-          if (auto e = body.Int("a", a_id, 1, INT64_MAX, true)) return *e;
-          if (auto e = body.Int("b", b_id, 1, INT64_MAX, true)) return *e;
+          if (auto e = body.Ref("a", "clip", a_id, true)) return *e;
+          if (auto e = body.Ref("b", "clip", b_id, true)) return *e;
           if (auto e = body.String("kind", request.kind, true)) return *e;
           if (auto e = body.Int("frame_a", frame_a, 0, kMaxFrame, false)) return *e;
           if (auto e = body.Int("frame_b", frame_b, 0, kMaxFrame, false)) return *e;
@@ -236,26 +224,9 @@ void AnnotateServer::Impl::AnnotationRoutes() {
           if (frame_a >= 0) request.frame_a = static_cast<uint32_t>(frame_a);
           if (frame_b >= 0) request.frame_b = static_cast<uint32_t>(frame_b);
           ClipStore store(library, Who(req));
-          if (a_id != b_id) {
-            auto a = store.Get(a_id);
-            auto b = store.Get(b_id);
-            if (!a) return FromError(a.error());
-            if (!b) return FromError(b.error());
-            if (a->take_id != b->take_id) {
-              auto ta = library.GetTake(a->take_id);
-              auto tb = library.GetTake(b->take_id);
-              if (!ta) return FromError(ta.error());
-              if (!tb) return FromError(tb.error());
-              if (!ta->session || ta->session != tb->session) {
-                return HttpError{400, "clips of different takes must belong to one session"};
-              }
-            }
-          }
           auto stored = RelateClips(store, request);
           if (!stored) return FromError(stored.error());
-          json out = RelationJson(*stored);
-          out["rel_heading_deg"] = stored->rel_heading * 180.0 / M_PI;
-          return out;
+          return RelationJson(*stored);
         },
         201);
   });
@@ -269,7 +240,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
         if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
         if (auto e = std::get<Body>(parsed).Bool("anyone", anyone)) return *e;
       }
-      auto undone = UndoLastBatch(library.connection(), Who(req),
+      auto undone = UndoLastBatch(library, Who(req),
                                   anyone ? UndoScope::kAnyone : UndoScope::kOwn);
       if (!undone) return FromError(undone.error());
       return json{{"undone_batch", undone->undone_batch},

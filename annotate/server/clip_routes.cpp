@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "annotate/server/api_json.h"
 #include "annotate/server/server_impl.h"
+#include "db/catalog_json.h"
 
 namespace mogra {
 
@@ -49,8 +49,8 @@ void AnnotateServer::Impl::ClipRoutes() {
     Handle(res, [&]() -> Reply {
       ClipQuery query;
       if (req.has_param("take")) {
-        auto take = ParseInt(req.get_param_value("take"));
-        if (!take) return HttpError{400, "take must be an integer"};
+        auto take = ParseTakeRef(req.get_param_value("take"));
+        if (!take) return HttpError{400, "take must be a take reference (take:N or N)"};
         query.take_id = *take;
       }
       if (req.has_param("symbol")) query.symbol = req.get_param_value("symbol");
@@ -81,8 +81,8 @@ void AnnotateServer::Impl::ClipRoutes() {
       ClipQuery query;
       query.status = kProposed;
       if (req.has_param("take")) {
-        auto take = ParseInt(req.get_param_value("take"));
-        if (!take) return HttpError{400, "take must be an integer"};
+        auto take = ParseTakeRef(req.get_param_value("take"));
+        if (!take) return HttpError{400, "take must be a take reference (take:N or N)"};
         query.take_id = *take;
       }
       auto clips = ClipStore(library, options.who).Find(query);
@@ -127,7 +127,7 @@ void AnnotateServer::Impl::ClipRoutes() {
           std::string symbol, status = kProposed;
           bool confirm = false;
           std::optional<double> confidence;
-          if (auto e = body.Int("take", take, 1, INT64_MAX, true)) return *e;
+          if (auto e = body.Ref("take", "take", take, true)) return *e;
           if (auto e = body.Int("first", first, 0, kMaxFrame, true)) return *e;
           if (auto e = body.Int("end", end, 0, kMaxFrame, true)) return *e;
           if (auto e = body.String("symbol", symbol, true)) return *e;
@@ -265,8 +265,8 @@ void AnnotateServer::Impl::ClipRoutes() {
       if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
       const Body& body = std::get<Body>(parsed);
       int64_t a = 0, b = 0, va = 0, vb = 0;
-      if (auto e = body.Int("a", a, 1, INT64_MAX, true)) return *e;
-      if (auto e = body.Int("b", b, 1, INT64_MAX, true)) return *e;
+      if (auto e = body.Ref("a", "clip", a, true)) return *e;
+      if (auto e = body.Ref("b", "clip", b, true)) return *e;
       if (auto e = body.Int("row_version_a", va, 1, INT64_MAX, true)) return *e;
       if (auto e = body.Int("row_version_b", vb, 1, INT64_MAX, true)) return *e;
       ClipStore store(library, Who(req));

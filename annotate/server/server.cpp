@@ -4,8 +4,8 @@
 #include <cctype>
 #include <string>
 
-#include "annotate/server/api_json.h"
 #include "annotate/server/server_impl.h"
+#include "db/catalog_json.h"
 #include "annotate/server/web_assets.h"
 #include "body/body_joints.h"
 #include "grammars/mg_reader.h"
@@ -197,7 +197,7 @@ void AnnotateServer::Impl::Routes() {
                               {"parent", skeleton->parent(j)},
                               {"offset", {o.x, o.y, o.z}}});
           }
-          json out = {{"take", *id}, {"joints", joints}, {"channels", skeleton->channel_count()}};
+          json out = {{"take", RecordRef("take", *id)}, {"joints", joints}, {"channels", skeleton->channel_count()}};
           out["feet"] = json();
           if (auto feet = FindFootJoints(*skeleton)) {
             out["feet"] = {

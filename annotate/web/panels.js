@@ -151,7 +151,7 @@ export async function refreshRelationTargets() {
   sel.innerHTML = '';
   for (const c of clips) {
     if (c.id === S.selected) continue;
-    sel.appendChild(el('option', { value: c.id, textContent: `clip:${c.id} take:${c.take} ${c.symbol} [${c.first}, ${c.end})` }));
+    sel.appendChild(el('option', { value: c.id, textContent: `${c.ref} ${c.take} ${c.symbol} [${c.first}, ${c.end})` }));
   }
   if (prev && [...sel.options].some((o) => o.value === prev)) sel.value = prev;
 }

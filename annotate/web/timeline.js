@@ -140,7 +140,7 @@ export function drawTimeline() {
   }
   // clips
   const y0 = lane.clipTop * dpr, h = lane.clipHeight * dpr;
-  const bad = S.validation && S.validation.violation ? S.validation.violation.clip : null;
+  const bad = S.validation && S.validation.violation ? S.validation.violation.clip : null;  // "clip:N" (docs/json.md)
   for (const c of S.clips) {
     const a = fx(c.first), b = fx(c.end);
     if (b < 0 || a > W) continue;
@@ -150,7 +150,7 @@ export function drawTimeline() {
     ctx.fillRect(a, y0, w, h);
     if (c.status !== 'confirmed') { ctx.fillStyle = hatch; ctx.fillRect(a, y0, w, h); }
     ctx.globalAlpha = 1;
-    if (c.id === bad) { ctx.strokeStyle = '#ff3030'; ctx.lineWidth = 3 * dpr; ctx.strokeRect(a + 2, y0 + 2, w - 4, h - 4); }
+    if (c.ref === bad) { ctx.strokeStyle = '#ff3030'; ctx.lineWidth = 3 * dpr; ctx.strokeRect(a + 2, y0 + 2, w - 4, h - 4); }
   }
   const sel = S.clips.find((c) => c.id === S.selected);
   if (sel) {

@@ -602,6 +602,57 @@ TEST_F(ApiTest, DuplicateRelationIsRefused) {
   EXPECT_EQ(Get("/api/clips/" + std::to_string(a["id"].get<int64_t>()))["relations"].size(), 1u);
 }
 
+// Issue 12: the session rule is the library's (ClipStore::AddRelation); the route only maps it
+// to a 400 with the library's sentence.
+TEST_F(ApiTest, RelationsAcrossSessionsAreRefused) {
+  {
+    auto library = Library::Open(db_);
+    ASSERT_TRUE(library.ok()) << library.error().message;
+    test::WriteTextFile(dir_ / "c.bvh", test::TinyBvh(90));
+    ImportOptions options;
+    options.inputs = {(dir_ / "c.bvh").string()};  // no session
+    auto report = ImportFiles(*library, options);
+    ASSERT_TRUE(report.ok() && report->imported == 1u);
+  }
+  json a = NewClip(0, 60, "pass", 1);
+  json c = NewClip(0, 60, "catch", 3);
+  auto refused = Post("/api/relations", {{"a", a["id"]}, {"b", c["id"]}, {"kind", "pass->catch"}});
+  ASSERT_EQ(refused->status, 400) << refused->body;
+  EXPECT_EQ(Json(refused)["error"],
+            "clips of different takes must belong to one session: clip:1 is in take:1 (session 's1'), clip:2 in "
+            "take:3 (no session)");
+  EXPECT_TRUE(Get("/api/clips/" + std::to_string(a["id"].get<int64_t>()))["relations"].empty());
+}
+
+// Issue 12: one JSON vocabulary (docs/json.md): a record's "id" and "ref", references to other
+// records as "take:N"/"clip:N" strings; input takes the reference or the bare number.
+TEST_F(ApiTest, ReferencesAreStringsAndInputTakesBothForms) {
+  json take = Get("/api/takes/1");
+  EXPECT_EQ(take["id"], 1);
+  EXPECT_EQ(take["ref"], "take:1");
+  auto by_ref = Post("/api/clips", {{"take", "take:1"}, {"first", 0}, {"end", 30}, {"symbol", "pass"}});
+  ASSERT_EQ(by_ref->status, 201) << by_ref->body;
+  json a = Json(by_ref);
+  EXPECT_EQ(a["take"], "take:1");
+  EXPECT_EQ(a["ref"], "clip:" + std::to_string(a["id"].get<int64_t>()));
+  json b = NewClip(0, 30, "catch", 2);
+  EXPECT_EQ(b["take"], "take:2");
+  auto relation = Post("/api/relations", {{"a", a["ref"]}, {"b", b["id"]}, {"kind", "pass->catch"}});
+  ASSERT_EQ(relation->status, 201) << relation->body;
+  EXPECT_EQ(Json(relation)["clip_a"], a["ref"]);
+  EXPECT_EQ(Json(relation)["clip_b"], b["ref"]);
+  EXPECT_EQ(Json(relation)["ref"], "relation:1");
+  auto event = Post("/api/events", {{"take", "take:2"}, {"frame", 10}, {"kind", "catch"}});
+  ASSERT_EQ(event->status, 201) << event->body;
+  EXPECT_EQ(Json(event)["take"], "take:2");
+  EXPECT_EQ(Get("/api/clips?take=take:2").size(), 1u);
+  EXPECT_EQ(Get("/api/events?take=take:2").size(), 1u);
+  EXPECT_EQ(Get("/api/takes/1/validation")["take"], "take:1");
+  auto wrong_kind = Post("/api/clips", {{"take", "clip:1"}, {"first", 0}, {"end", 5}, {"symbol", "walk"}});
+  EXPECT_EQ(wrong_kind->status, 400);
+  EXPECT_EQ(Json(wrong_kind)["error"], "field 'take' must be a take reference (\"take:N\" or N)");
+}
+
 TEST_F(ApiTest, TokenRequiredWhenSet) {
   StopServer();
   Start("s3cret-token");

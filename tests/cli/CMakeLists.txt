@@ -18,7 +18,7 @@ function(mogra_cli_test name)
     list(APPEND defines "-DEXPECT_NO_MATCH=${ARG_NO_MATCH}")
   endif()
   add_test(NAME cli_${name} COMMAND ${CMAKE_COMMAND} ${defines} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
-  set_tests_properties(cli_${name} PROPERTIES LABELS "unit;cli" ENVIRONMENT "MOGRA_DB=;MOGRA_CRASH_AT=")
+  set_tests_properties(cli_${name} PROPERTIES LABELS "unit;cli" ENVIRONMENT "MOGRA_DB=")
   if(ARG_SETUP)
     set_tests_properties(cli_${name} PROPERTIES FIXTURES_SETUP cli_db FIXTURES_REQUIRED cli_clean)
   elseif(NOT ARG_STANDALONE)
@@ -42,6 +42,10 @@ mogra_cli_test(typo_subcommand STANDALONE CODE 2 MATCH "'shwo' is not known to m
                ARGS clip shwo clip:1)
 mogra_cli_test(typo_option STANDALONE CODE 2 MATCH "option '--jsno' is not known to mogra takes: did you mean --json\\?"
                ARGS takes --jsno)
+# Issue 12: --help says where the default grammar comes from.
+mogra_cli_test(help_default_grammar STANDALONE CODE 0
+               MATCH "grammars/basketball.mg in the working directory when it is there, else the copy in the source tree"
+               ARGS synth --help)
 mogra_cli_test(version STANDALONE CODE 0 MATCH "mogra 0\\.1\\.0" ARGS --version)
 mogra_cli_test(no_database STANDALONE CODE 1 MATCH "no mogra database at '/nonexistent/x.mogra'"
                ARGS --db /nonexistent/x.mogra takes)
@@ -117,6 +121,8 @@ mogra_clip_step(label_conflict CODE 1 MATCH "clip:2 was changed by someone else 
                 ARGS label clip:2 dash --expect-version 1)
 mogra_clip_step(query CODE 0 MATCH "clip:2 +take:1 +1 +2 +1 +run +confirmed.*1 clip\\(s\\)" ARGS query --status confirmed)
 mogra_clip_step(query_json CODE 0 MATCH "\"symbol\": \"walk\"" ARGS query --symbol walk --json)
+# Issue 12: references are "take:N"/"clip:N" strings in every --json output (docs/json.md).
+mogra_clip_step(query_json_refs CODE 0 MATCH "\"ref\": \"clip:1\",.*\"take\": \"take:1\"" ARGS query --symbol walk --json)
 mogra_clip_step(stats CODE 0 MATCH "run +1 +1 +0\\.0.*walk +1 +0.*confirmed fraction: 50\\.0% of 2 clip\\(s\\)" ARGS stats)
 mogra_clip_step(log CODE 0 MATCH "ana +label clip:2 run --confirm +update clip:2" ARGS log)
 mogra_clip_step(undo CODE 0 MATCH "undid 'label clip:2 run --confirm' by ana" ARGS undo)

@@ -135,6 +135,32 @@ add_test(NAME cli_i22_login_name_logged
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:mogra>|--db|${i22_db}|log|--limit|1" -DEXPECT_CODE=0
                  "-DEXPECT_MATCH=${login} +clip add take:1 0 5 idle" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
 set_tests_properties(cli_i22_login_name cli_i22_login_name_logged PROPERTIES LABELS "unit;cli" FIXTURES_REQUIRED cli_i22
-                     RESOURCE_LOCK cli_i22 ENVIRONMENT "MOGRA_DB=;MOGRA_CRASH_AT=")
+                     RESOURCE_LOCK cli_i22 ENVIRONMENT "MOGRA_DB=")
 set_tests_properties(cli_i22_login_name PROPERTIES DEPENDS cli_i22_gltf_is_text)
 set_tests_properties(cli_i22_login_name_logged PROPERTIES DEPENDS cli_i22_login_name)
+
+# Issue 12: the session rule of relations is the library's, so `mogra relate` refuses clips of
+# takes that were not captured together (the annotator and label tracks refuse them too).
+set(i12_db "${CMAKE_CURRENT_BINARY_DIR}/i12-relate.mogra")
+set(previous "")
+function(mogra_i12_step name)
+  cmake_parse_arguments(ARG "" "CODE;MATCH" "ARGS" ${ARGN})
+  mogra_cli_test(i12_${name} STANDALONE CODE ${ARG_CODE} MATCH "${ARG_MATCH}" ARGS ${ARG_ARGS})
+  set_tests_properties(cli_i12_${name} PROPERTIES RESOURCE_LOCK cli_i12)
+  if(previous)
+    set_tests_properties(cli_i12_${name} PROPERTIES DEPENDS ${previous})
+  endif()
+  set(previous cli_i12_${name} PARENT_SCOPE)
+endfunction()
+add_test(NAME cli_i12_setup COMMAND ${CMAKE_COMMAND} -E rm -rf ${i12_db})
+set_tests_properties(cli_i12_setup PROPERTIES LABELS "unit;cli" RESOURCE_LOCK cli_i12)
+set(previous cli_i12_setup)
+mogra_i12_step(init CODE 0 MATCH "created" ARGS init ${i12_db})
+mogra_i12_step(import_a CODE 0 MATCH "imported 1 file" ARGS --db ${i12_db} import ${cli_data}/walker.bvh --session court)
+mogra_i12_step(import_b CODE 0 MATCH "imported 1 file" ARGS --db ${i12_db} import ${cli_data}/tiny.bvh)
+mogra_i12_step(clip_a CODE 0 MATCH "added clip:1" ARGS --db ${i12_db} clip add take:1 0 45 pass)
+mogra_i12_step(clip_b CODE 0 MATCH "added clip:2" ARGS --db ${i12_db} clip add take:2 0 2 catch)
+mogra_i12_step(relate_across CODE 1
+  MATCH "clips of different takes must belong to one session: clip:1 is in take:1 \\(session 'court'\\), clip:2 in take:2 \\(no session\\)"
+  ARGS --db ${i12_db} relate clip:1 clip:2 pass->catch)
+mogra_i12_step(nothing_stored CODE 0 MATCH "relations \\(0\\)|relations: none|\"relations\": \\[\\]" ARGS --db ${i12_db} clip show clip:1 --json)

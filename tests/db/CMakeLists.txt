@@ -1,6 +1,10 @@
 mogra_test(db_take_store_test SOURCES take_store_test.cpp LIBS mogra_db mogra_importers)
 mogra_test(db_schema_test SOURCES schema_test.cpp LIBS mogra_db)
 mogra_test(db_library_test SOURCES library_test.cpp LIBS mogra_db mogra_importers)
+# The crash points are the test's: a test-only importer kills itself at a named protocol step.
+add_executable(mogra_crash_import crash_import.cpp)
+target_link_libraries(mogra_crash_import PRIVATE mogra_options mogra_db)
 mogra_test(db_crash_test SOURCES crash_test.cpp LIBS mogra_db nlohmann_json::nlohmann_json LABELS integration)
+add_dependencies(db_crash_test mogra_crash_import)
 mogra_test(db_clips_test SOURCES clips_test.cpp LIBS mogra_db)
 mogra_test(db_annotation_rules_test SOURCES annotation_rules_test.cpp LIBS mogra_db mogra_annotate)

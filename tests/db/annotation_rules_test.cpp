@@ -11,6 +11,7 @@
 #include "db/label_tracks.h"
 #include "db/library.h"
 #include "db/relate.h"
+#include "db/take_actions.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
@@ -130,6 +131,91 @@ TEST_F(AnnotationRules, DuplicateEventsAndRelationsAreRefused) {
   EXPECT_EQ(again.error().message, "clip:1 and clip:2 are already related by pass->catch (relation:1)");
   EXPECT_EQ(Count(*library_, "SELECT count(*) FROM relations"), 1);
   EXPECT_EQ(Count(*library_, "SELECT count(*) FROM events"), 2);
+}
+
+// Issue 12: the session rule is the library's, so `mogra relate`, label tracks and the annotator
+// all refuse a relation between clips of two takes that were not captured together.
+TEST_F(AnnotationRules, RelationsAcrossTakesNeedOneSession) {
+  auto import = [&](const char* name, int frames, std::optional<std::string> session) {
+    test::WriteTextFile(dir_ / name, test::TinyBvh(frames));
+    ImportOptions options;
+    options.inputs = {(dir_ / name).string()};
+    options.session = std::move(session);
+    auto report = ImportFiles(*library_, options);
+    EXPECT_TRUE(report.ok() && report->imported == 1);
+    return report->files[0].take_ids[0];
+  };
+  const int64_t court_1 = import("court1.bvh", 101, "court");
+  const int64_t court_2 = import("court2.bvh", 102, "court");
+  const int64_t other = import("other.bvh", 103, "gym");
+  ClipStore store(*library_, "ana");
+  auto clip_in = [&](int64_t take) {
+    NewClip clip = Clip(10, 40, "pass");
+    clip.take_id = take;
+    return store.Add(clip)->id;
+  };
+  const int64_t lone = clip_in(take_), a = clip_in(court_1), b = clip_in(court_2), c = clip_in(other);
+  // Two takes of one session: measured and stored.
+  auto same = RelateClips(store, {a, b, "pass->catch", std::nullopt, std::nullopt});
+  ASSERT_TRUE(same.ok()) << same.error().message;
+  // A take without a session, and two sessions: refused, nothing stored, no batch.
+  const int64_t batches = Batches();
+  auto no_session = RelateClips(store, {lone, a, "pass->catch", std::nullopt, std::nullopt});
+  ASSERT_FALSE(no_session.ok());
+  EXPECT_EQ(no_session.error().code, ErrorCode::kInvalidInput);
+  EXPECT_EQ(no_session.error().message,
+            "clips of different takes must belong to one session: clip:1 is in take:1 (no session), clip:2 in "
+            "take:2 (session 'court')");
+  Relation direct;  // the store's own entry point keeps the rule too
+  direct.kind = "pass->catch";
+  direct.clip_a = b;
+  direct.clip_b = c;
+  auto two_sessions = store.AddRelation(direct);
+  ASSERT_FALSE(two_sessions.ok());
+  EXPECT_EQ(two_sessions.error().message,
+            "clips of different takes must belong to one session: clip:3 is in take:3 (session 'court'), clip:4 "
+            "in take:4 (session 'gym')");
+  EXPECT_EQ(Count(*library_, "SELECT count(*) FROM relations"), 1);
+  EXPECT_EQ(Batches(), batches);
+  // A label track relating rows of takes without a common session fails at the row, and the
+  // whole apply leaves nothing behind.
+  LabelRow pass{take_, 50, 70, "pass", {{"id", "p"}, {"relations", "pass->catch>c"}}, 2};
+  LabelRow catch_row{other, 50, 70, "catch", {{"id", "c"}}, 3};
+  auto applied = ApplyLabelRows(store, {pass, catch_row}, "track.csv", SegmentMode::kKeepUncovered, "labels apply");
+  ASSERT_FALSE(applied.ok());
+  EXPECT_NE(applied.error().message.find("track.csv:2: relation pass->catch: clips of different takes must belong to "
+                                         "one session"),
+            std::string::npos)
+      << applied.error().message;
+  EXPECT_EQ(Count(*library_, "SELECT count(*) FROM clips"), 4);
+  EXPECT_EQ(Batches(), batches);
+}
+
+// Issue 12: a take's action string is one function (TakeActions) for `mogra validate`, `mogra
+// suggest` and the annotator: confirmed clips by first frame, then by id; proposals left out;
+// each with the kinds of the events inside it and of its relations.
+TEST_F(AnnotationRules, TakeActionsAreConfirmedClipsByFirstFrameThenId) {
+  ClipStore store(*library_, "ana");
+  const int64_t late = store.Add(Clip(50, 80, "shoot", kConfirmed))->id;
+  const int64_t tie_1 = store.Add(Clip(10, 30, "pass", kConfirmed))->id;
+  const int64_t tie_2 = store.Add(Clip(10, 40, "dribble", kConfirmed))->id;
+  ASSERT_TRUE(store.Add(Clip(0, 10, "walk")).ok());  // a proposal: not an action
+  ASSERT_TRUE(store.AddEvent(take_, 20, "release").ok());
+  ASSERT_TRUE(store.AddEvent(take_, 60, "impact").ok());
+  ASSERT_TRUE(RelateClips(store, {tie_1, late, "pass->catch", std::nullopt, std::nullopt}).ok());
+  auto actions = TakeActions(store, take_);
+  ASSERT_TRUE(actions.ok()) << actions.error().message;
+  ASSERT_EQ(actions->size(), 3u);
+  EXPECT_EQ((*actions)[0].clip_id, tie_1);
+  EXPECT_EQ((*actions)[1].clip_id, tie_2);
+  EXPECT_EQ((*actions)[2].clip_id, late);
+  EXPECT_EQ((*actions)[0].events, std::vector<std::string>{"release"});
+  EXPECT_EQ((*actions)[1].events, std::vector<std::string>{"release"});
+  EXPECT_EQ((*actions)[2].events, std::vector<std::string>{"impact"});
+  EXPECT_EQ((*actions)[0].relations, std::vector<std::string>{"pass->catch"});
+  EXPECT_EQ((*actions)[2].relations, std::vector<std::string>{"pass->catch"});
+  EXPECT_TRUE((*actions)[1].relations.empty());
+  EXPECT_EQ(TakeActions(store, 99).error().code, ErrorCode::kNotFound);
 }
 
 // Item 5: every catalog rule a labeller can break is a sentence, not "CHECK constraint failed".

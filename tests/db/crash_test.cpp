@@ -1,6 +1,7 @@
 // Crash consistency and concurrency, with real `mogra` processes.
 //
-// An import is killed (SIGKILL) at each named step of the commit protocol and at random moments;
+// An import is killed (SIGKILL) at each named step of the commit protocol (by the test-only
+// importer tests/db/crash_import.cpp) and at random moments;
 // afterwards `mogra check` must find nothing but orphan files, `check --repair` must clean them,
 // and a new import must complete. Two imports into one database at once must both succeed.
 #include <gtest/gtest.h>
@@ -84,6 +85,10 @@ class CrashTest : public ::testing::Test {
                  std::optional<std::chrono::microseconds> kill_after = std::nullopt, int signal = SIGKILL) {
     return RunProcess({test::MograBinary(), "--db", db, "import", inputs_, "--jobs", "2"}, env, kill_after, signal);
   }
+  // tests/db/crash_import.cpp, next to mogra in the build's bin/.
+  static std::string CrashImporter() {
+    return (fs::path(test::MograBinary()).parent_path() / "mogra_crash_import").string();
+  }
   // After a crash: only orphan files may be wrong, repair removes them, the catalog stays usable.
   void ExpectConsistentAfterCrash(const std::string& db, const std::string& what) {
     const Outcome check = RunProcess({test::MograBinary(), "--db", db, "check", "--json"});
@@ -119,7 +124,7 @@ TEST_F(CrashTest, KillAtEveryStepOfTheCommitProtocol) {
   }
   for (const char* point : {"exr-written", "renamed", "before-commit", "after-commit"}) {
     const std::string db = NewDatabase(std::string("at-") + point + ".mogra");
-    const Outcome crashed = Import(db, {std::string("MOGRA_CRASH_AT=") + point});
+    const Outcome crashed = RunProcess({CrashImporter(), db, inputs_, point});
     ASSERT_TRUE(crashed.killed) << point << ": the crash point was not reached\n" << crashed.out;
     ExpectConsistentAfterCrash(db, point);
     // The interrupted import resumes: what committed stays, the rest is imported now.

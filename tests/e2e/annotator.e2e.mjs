@@ -85,7 +85,7 @@ await finish(env, async () => {
   await page.keyboard.press('r');
   await page.waitForFunction(() => /relation:\d+/.test(document.getElementById('rel-result').textContent));
   const relation = (await apiGet(url, `/api/clips/${clip.id}`)).relations;
-  check(relation.length === 1 && relation[0].clip_b === b2.id && relation[0].kind === 'pass->catch',
+  check(relation.length === 1 && relation[0].clip_b === b2.ref && relation[0].kind === 'pass->catch',
     `relation across takes: ${await page.textContent('#rel-result')}`);
 
   // Proposals: segment the take from the CLI, accept the most confident proposal with A.

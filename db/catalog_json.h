@@ -1,0 +1,35 @@
+// The JSON forms of catalog records: one vocabulary for every `--json` output and the HTTP API
+// (docs/json.md). A record's own number is "id" (an integer) and its reference "ref" ("clip:12");
+// a field that names another record holds that record's reference string ("take": "take:3",
+// "clip_a": "clip:6"); input accepts the reference or the bare number.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "db/clips.h"
+#include "db/library.h"
+
+namespace mogra {
+
+// "take:3", "clip:12", "event:4", "relation:2".
+std::string RecordRef(std::string_view kind, int64_t id);
+
+// A reference read as input: "kind:N", "N", or the integer N (N >= 1); nullopt otherwise (another
+// kind's reference, a fraction, zero, …).
+std::optional<int64_t> RefFromJson(const nlohmann::json& value, std::string_view kind);
+
+// 1 / frame_time rounded to 6 significant digits (1 / 0.0333333 s reads 30, not 30.00003).
+double RoundedFps(double frame_time);
+
+nlohmann::json TakeJson(const TakeRecord& take);
+// "performer" is the clip's own or its take's; "performer_from" says which ("clip", "take", null).
+nlohmann::json ClipJson(const Clip& clip);
+nlohmann::json EventJson(const Event& event);
+// rel_heading in radians, rel_heading_deg the same in degrees.
+nlohmann::json RelationJson(const Relation& relation);
+
+}  // namespace mogra
