@@ -26,7 +26,6 @@ namespace mogra::label_track_internal {
 using Json = nlohmann::ordered_json;
 
 inline constexpr double kFrameLimit = 4294967296.0;  // frames are uint32_t
-inline constexpr size_t kMaxJsonDepth = 64;          // label files need 5 levels
 
 inline bool IsBlank(char c) {
   return c == ' ' || c == '\t';

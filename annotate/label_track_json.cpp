@@ -5,24 +5,19 @@
 #include <exception>
 #include <string>
 
+#include "core/json_nesting.h"
 #include "core/text.h"
 
 namespace mogra::label_track_internal {
 
-// Deep nesting is refused before nlohmann builds it: no label file needs it, and it would only
-// cost memory and time.
+// Deep nesting is refused before nlohmann builds it (core/json_nesting.h): no label file needs
+// it, and copies and dump() of deep documents recurse.
 Status CheckNesting(const Context& ctx) {
-  size_t depth = 0;
-  for (size_t i = 0; i < ctx.text.size(); ++i) {
-    const char c = ctx.text[i];
-    if (c == '"') i = SkipString(ctx.text, i) - 1;
-    if (c == ']' || c == '}') depth -= depth > 0;
-    if ((c == '[' || c == '{') && ++depth > kMaxJsonDepth) {
-      return ctx.problems.Fatal(i, "expected at most " + std::to_string(kMaxJsonDepth) +
-                                       " levels of nesting, found more");
-    }
-  }
-  return Status::Ok();
+  const size_t at = FindJsonNestingBeyond(ctx.text);
+  if (at == std::string_view::npos) return Status::Ok();
+  return ctx.problems.Fatal(at, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                    " levels of arrays and objects (expected at most " +
+                                    std::to_string(kMaxJsonDepth) + ", found more)");
 }
 
 Result<Json> ParseJson(const Context& ctx) {

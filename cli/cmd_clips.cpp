@@ -9,9 +9,10 @@
 #include "cli/output.h"
 #include "cli/suggest.h"
 #include "cli/symbols.h"
-#include "db/catalog_json.h"
+#include "core/json_nesting.h"
 #include "db/annotation_log.h"
 #include "db/clips.h"
+#include "db/records_json.h"
 
 namespace mogra::cli {
 namespace {
@@ -42,6 +43,16 @@ Result<int64_t> TakeId(const std::string& ref) { return TakeArg(ref); }
 
 std::optional<int64_t> Expected(const ClipArgs& args) {
   return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
+}
+
+// A row of the annotation log as JSON (it is SQLite's json_object text); text that is not
+// JSON, or nests too deep, is shown as the string it is.
+nlohmann::json LoggedRow(const std::optional<std::string>& text) {
+  if (!text) return nlohmann::json();
+  nlohmann::json row = CheckJsonNesting(*text, "annotation log").ok()
+                           ? nlohmann::json::parse(*text, nullptr, false)
+                           : nlohmann::json(nlohmann::json::value_t::discarded);
+  return row.is_discarded() ? nlohmann::json(*text) : row;
 }
 
 void PrintClips(const std::vector<Clip>& clips, bool json) {
@@ -161,14 +172,7 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
     std::printf("  event:%lld  frame %u  %s\n", static_cast<long long>(e.id), e.frame, e.kind.c_str());
   }
   std::printf("relations (%zu)\n", relations->size());
-  for (const Relation& r : *relations) {
-    std::printf("  relation:%lld  %s  clip:%lld (frame %s) -> clip:%lld (frame %s): dt %.3f s, partner x %.3f m, "
-                "z %.3f m, heading %.1f deg\n",
-                static_cast<long long>(r.id), r.kind.c_str(), static_cast<long long>(r.clip_a),
-                r.frame_a ? std::to_string(*r.frame_a).c_str() : "-", static_cast<long long>(r.clip_b),
-                r.frame_b ? std::to_string(*r.frame_b).c_str() : "-", r.dt, r.rel_x, r.rel_z,
-                r.rel_heading * 180.0 / 3.14159265358979323846);
-  }
+  for (const Relation& r : *relations) std::printf("  %s\n", FormatRelation(r).c_str());
   return kExitOk;
 }
 
@@ -328,10 +332,10 @@ int RunLog(Library& library, const ClipArgs& args) {
     nlohmann::json out = nlohmann::json::array();
     for (const LogEntry& e : *entries) {
       out.push_back({{"batch", e.batch}, {"at", e.at}, {"who", e.who}, {"command", e.command},
-                     {"entity", e.entity}, {"entity_id", e.entity_id}, {"ref", RecordRef(e.entity, e.entity_id)},
-                     {"action", e.action},
-                     {"old", e.old_value ? nlohmann::json::parse(*e.old_value) : nlohmann::json()},
-                     {"new", e.new_value ? nlohmann::json::parse(*e.new_value) : nlohmann::json()}});
+                     {"entity", e.entity}, {"entity_id", e.entity_id},
+                     {"ref", RecordRef(e.entity, e.entity_id)}, {"action", e.action},
+                     {"old", LoggedRow(e.old_value)},
+                     {"new", LoggedRow(e.new_value)}});
     }
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;

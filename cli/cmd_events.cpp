@@ -5,8 +5,8 @@
 
 #include "cli/context.h"
 #include "cli/output.h"
-#include "db/catalog_json.h"
 #include "db/clips.h"
+#include "db/records_json.h"
 
 namespace mogra::cli {
 namespace {

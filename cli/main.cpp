@@ -19,19 +19,26 @@ namespace {
 // settings, so its --help lists them too.
 void AddGlobalOptions(CLI::App& app, Context& context) {
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
-    command->add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)")
-        ->group("Global options");
-    command->add_option("--who", context.who_option,
-                        "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
-        ->group("Global options");
+    // A subcommand with an option of its own by that name keeps it.
+    if (!command->get_option_no_throw("--db")) {
+      command->add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)")
+          ->group("Global options");
+    }
+    if (!command->get_option_no_throw("--who")) {
+      command->add_option("--who", context.who_option,
+                          "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
+          ->group("Global options");
+    }
     AddGlobalOptions(*command, context);
   }
 }
 
-std::vector<std::string> SubcommandNames(CLI::App& app) {
+// The names a typo is matched against include the aliases; a list for people does not.
+std::vector<std::string> SubcommandNames(CLI::App& app, bool with_aliases = true) {
   std::vector<std::string> names;
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
     names.push_back(command->get_name());
+    if (!with_aliases) continue;
     for (const std::string& alias : command->get_aliases()) names.push_back(alias);
   }
   return names;
@@ -51,6 +58,22 @@ CLI::App* Innermost(CLI::App& app) {
     if (command->parsed()) return Innermost(*command);
   }
   return &app;
+}
+
+// "mogra clip add": the words that name a (sub)command.
+std::string CommandPath(const CLI::App* where) {
+  std::string path;
+  for (const CLI::App* command = where; command; command = command->get_parent()) {
+    path = path.empty() ? command->get_name() : command->get_name() + " " + path;
+  }
+  return path;
+}
+
+// A parse error in the same form as every other error: what, and where its --help is.
+int ReportParseError(CLI::App& app, const CLI::ParseError& error) {
+  const std::string path = CommandPath(Innermost(app));
+  std::fprintf(stderr, "mogra: error: %s (%s --help)\n", error.what(), path.c_str());
+  return kExitUsage;
 }
 
 // Bare `mogra`: every command, from what is registered (so nothing can be left out).
@@ -75,7 +98,7 @@ int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
   const std::string word = extras.empty() ? std::string() : extras.front();
   const bool option = word.rfind("-", 0) == 0;
   const std::vector<std::string> known = option ? OptionNames(*where) : SubcommandNames(*where);
-  const std::string path = where == &app ? "mogra" : "mogra " + where->get_name();
+  const std::string path = CommandPath(where);
   if (auto guess = word.empty() ? std::nullopt : Nearest(word.substr(0, word.find('=')), known)) {
     std::fprintf(stderr, "mogra: error: %s '%s' is not known to %s: did you mean %s? (%s --help)\n",
                  option ? "option" : where->get_subcommands({}).empty() ? "argument" : "command", word.c_str(),
@@ -87,8 +110,7 @@ int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
                  word.c_str());
     return kExitUsage;
   }
-  std::fprintf(stderr, "mogra: error: %s (%s --help)\n", error.what(), path.c_str());
-  return kExitUsage;
+  return ReportParseError(app, error);
 }
 
 }  // namespace
@@ -133,12 +155,20 @@ int main(int argc, char** argv) {
     return ReportUnexpected(app, e);
   } catch (const CLI::RequiredError& e) {
     // `mogra clip shwo clip:1`: the missing subcommand is the word that was not understood.
-    if (!Innermost(app)->remaining(false).empty()) return ReportUnexpected(app, e);
-    app.exit(e);
-    return kExitUsage;
+    CLI::App* where = Innermost(app);
+    if (!where->remaining(false).empty()) return ReportUnexpected(app, e);
+    const auto parsed = [](CLI::App* command) { return command->parsed(); };
+    if (where != &app && !where->get_subcommands({}).empty() && where->get_subcommands(parsed).empty()) {
+      std::string names;
+      for (const std::string& name : SubcommandNames(*where, false)) names += (names.empty() ? "" : ", ") + name;
+      const std::string path = CommandPath(where);
+      std::fprintf(stderr, "mogra: error: %s needs one of: %s (%s --help)\n", path.c_str(), names.c_str(),
+                   path.c_str());
+      return kExitUsage;
+    }
+    return ReportParseError(app, e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return kExitUsage;
+    return ReportParseError(app, e);
   }
   if (!context.run) return ListCommands(app);
   return context.run();

@@ -9,6 +9,7 @@ add_library(mogra_db
   import.cpp
   check.cpp
   annotation_log.cpp
+  log_replay.cpp
   clip_edit.cpp
   clips.cpp
   events.cpp
@@ -17,7 +18,7 @@ add_library(mogra_db
   label_tracks.cpp
   take_actions.cpp
   segmentation.cpp
-  catalog_json.cpp
+  records_json.cpp
 )
 target_link_libraries(mogra_db
   PUBLIC mogra_core mogra_importers mogra_annotate mogra_grammars nlohmann_json::nlohmann_json

@@ -1,14 +1,31 @@
 #include "db/sqlite.h"
 
 #include <sqlite3.h>
+#include <sys/statvfs.h>
 
+#include <cstring>
+#include <filesystem>
 #include <utility>
 
 namespace mogra::sql {
 namespace {
 
+// Failures of the file system under the catalog (full disk, read-only directory, I/O error)
+// name the catalog's file and the system's reason, so the message says where to look.
 Error SqlError(sqlite3* db, std::string_view what) {
-  return MakeError(ErrorCode::kDatabase, std::string(what) + ": " + (db ? sqlite3_errmsg(db) : "no connection"));
+  if (!db) return MakeError(ErrorCode::kDatabase, std::string(what) + ": no connection");
+  std::string message = std::string(what) + ": " + sqlite3_errmsg(db);
+  const int code = sqlite3_errcode(db) & 0xff;
+  if (code == SQLITE_FULL || code == SQLITE_READONLY || code == SQLITE_IOERR || code == SQLITE_CANTOPEN ||
+      code == SQLITE_PERM) {
+    const char* file = sqlite3_db_filename(db, "main");
+    if (file && *file) message += std::string(" ('") + file + "'";
+    const int system = sqlite3_system_errno(db);
+    if (system != 0) message += std::string(file && *file ? ": " : " (") + std::strerror(system);
+    if ((file && *file) || system != 0) message += ")";
+    return MakeError(ErrorCode::kIo, message);
+  }
+  return MakeError(ErrorCode::kDatabase, message);
 }
 
 // Ten minutes: a long import in another process commits in short batches, so waiting is fine.
@@ -120,9 +137,20 @@ Result<Connection> Connection::Open(const std::string& path, bool create) {
   }
   sqlite3_busy_timeout(connection.db_, kBusyTimeoutMs);
   sqlite3_extended_result_codes(connection.db_, 1);
-  MOGRA_TRY(connection.Exec("PRAGMA journal_mode=WAL"));
-  MOGRA_TRY(connection.Exec("PRAGMA synchronous=FULL"));
-  MOGRA_TRY(connection.Exec("PRAGMA foreign_keys=ON"));
+  for (const char* pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"}) {
+    if (Status set = connection.Exec(pragma); !set) {
+      // The first statement reads the file and sets up the WAL journal beside it, which needs a
+      // writable directory even to read.
+      const std::string directory = std::filesystem::path(path).parent_path().string();
+      struct statvfs fs {};
+      if (::statvfs(directory.empty() ? "." : directory.c_str(), &fs) == 0 && (fs.f_flag & ST_RDONLY)) {
+        return MakeError(ErrorCode::kIo, "cannot open catalog '" + path + "': '" + directory +
+                                             "' is on a read-only file system, and mogra writes its journal "
+                                             "there even to read (mount it read-write)");
+      }
+      return MakeError(set.error().code, "cannot open catalog '" + path + "': " + set.error().message);
+    }
+  }
   return connection;
 }
 
@@ -130,9 +158,8 @@ Status Connection::Exec(std::string_view sql) {
   char* message = nullptr;
   const std::string text(sql);
   if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
-    std::string what = message ? message : sqlite3_errmsg(db_);
     sqlite3_free(message);
-    return MakeError(ErrorCode::kDatabase, "SQL failed: " + what);
+    return SqlError(db_, "SQL failed");
   }
   return Status::Ok();
 }

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "annotate/server/server_impl.h"
-#include "db/catalog_json.h"
+#include "db/records_json.h"
 #include "db/annotation_log.h"
 #include "db/relate.h"
 #include "db/take_actions.h"

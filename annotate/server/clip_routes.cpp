@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "annotate/server/server_impl.h"
-#include "db/catalog_json.h"
+#include "db/records_json.h"
 
 namespace mogra {
 

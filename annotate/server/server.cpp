@@ -5,7 +5,7 @@
 #include <string>
 
 #include "annotate/server/server_impl.h"
-#include "db/catalog_json.h"
+#include "db/records_json.h"
 #include "annotate/server/web_assets.h"
 #include "body/body_joints.h"
 #include "grammars/mg_reader.h"

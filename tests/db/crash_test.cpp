@@ -5,64 +5,27 @@
 // afterwards `mogra check` must find nothing but orphan files, `check --repair` must clean them,
 // and a new import must complete. Two imports into one database at once must both succeed.
 #include <gtest/gtest.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
 
+#include "tests/support/process.h"
 #include "tests/support/test_support.h"
-
-extern char** environ;
 
 namespace mogra {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  bool killed = false;  // ended by SIGKILL
-  int exit_code = -1;
-  std::string out;
-};
+using test::Outcome;
 
 // Runs `args` with extra environment entries; sends it `signal` after `kill_after` when given.
 Outcome RunProcess(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
                    std::optional<std::chrono::microseconds> kill_after = std::nullopt, int signal = SIGKILL) {
-  const fs::path out_file = fs::temp_directory_path() / ("mogra-crash-out-" + std::to_string(::getpid()));
-  std::vector<std::string> environment;
-  for (char** e = environ; *e; ++e) environment.emplace_back(*e);
-  environment.insert(environment.end(), env.begin(), env.end());
-  std::vector<char*> argv, envp;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  for (const auto& e : environment) envp.push_back(const_cast<char*>(e.c_str()));
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  EXPECT_EQ(spawned, 0) << args[0];
-  if (kill_after) {
-    std::this_thread::sleep_for(*kill_after);
-    ::kill(pid, signal);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Outcome outcome;
-  outcome.killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  outcome.out = test::ReadTextFile(out_file);
-  fs::remove(out_file);
-  return outcome;
+  return test::RunProcess(args, test::ProcessOptions{env, kill_after, std::nullopt, signal});
 }
 
 class CrashTest : public ::testing::Test {
@@ -186,6 +149,9 @@ TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
     const Outcome outcome = Import(db, {}, after, SIGINT);
     const std::string what = "run " + std::to_string(run) + ", SIGINT after " + std::to_string(after.count()) + " us";
     if (outcome.exit_code == 0) continue;  // finished before the signal: does not count
+    // Before main() has installed its handler (a loaded machine, a small corpus) SIGINT ends the
+    // process at once; that is not mid-import and does not count, but only with nothing committed.
+    if (outcome.signal == SIGINT && TakeCount(db) == 0 && outcome.out.empty()) continue;
     ++interrupted;
     EXPECT_EQ(outcome.exit_code, 130) << what << "\n" << outcome.out;
     EXPECT_NE(outcome.out.find("stopping after the current batch"), std::string::npos) << what << "\n" << outcome.out;
@@ -204,7 +170,8 @@ TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
 }
 
 // Issue 22 item 3: what a dead import left (its pid is gone, nothing holds its lock) is debris:
-// `check` passes with a note, and the next import removes it quietly, with a note.
+// `check` passes with a note (a few named, the rest counted), and the next import removes it
+// quietly, with a note.
 TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
   const std::string db = NewDatabase("debris.mogra");
   // The pid of a process that has exited: a child of this test, reaped.
@@ -215,7 +182,7 @@ TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
     ::waitpid(child, nullptr, 0);
     dead = child;
   }
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 5; ++i) {
     test::WriteTextFile(fs::path(db) / "takes" / (".import-" + std::to_string(dead) + "-debris" + std::to_string(i) + ".exr"),
                         "partial");
   }
@@ -223,10 +190,11 @@ TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
   EXPECT_EQ(check.exit_code, 0) << check.out;
   EXPECT_NE(check.out.find("import-debris"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("consistent"), std::string::npos) << check.out;
-  EXPECT_EQ(TempFiles(db), 3u);  // check changes nothing without --repair
+  EXPECT_NE(check.out.find("import-debris: … and 2 more like these"), std::string::npos) << check.out;
+  EXPECT_EQ(TempFiles(db), 5u);  // check changes nothing without --repair
   const Outcome import = Import(db);
   EXPECT_EQ(import.exit_code, 0) << import.out;
-  EXPECT_NE(import.out.find("removed 3 temp file(s) left in takes/ by an import that stopped"), std::string::npos)
+  EXPECT_NE(import.out.find("removed 5 temp file(s) left in takes/ by an import that stopped"), std::string::npos)
       << import.out;
   EXPECT_EQ(TempFiles(db), 0u);
 }

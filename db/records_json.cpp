@@ -1,4 +1,4 @@
-#include "db/catalog_json.h"
+#include "db/records_json.h"
 
 #include <charconv>
 #include <cmath>

@@ -1,7 +1,8 @@
-// The JSON forms of catalog records: one vocabulary for every `--json` output and the HTTP API
-// (docs/json.md). A record's own number is "id" (an integer) and its reference "ref" ("clip:12");
-// a field that names another record holds that record's reference string ("take": "take:3",
-// "clip_a": "clip:6"); input accepts the reference or the bare number.
+// The JSON forms of the catalog's rows (takes, clips, events, relations): one vocabulary for every
+// `--json` output and the HTTP API (docs/json.md). Every row carries its own number "id" (an
+// integer) and its reference "ref" ("clip:12"); a field that names another record holds that
+// record's reference string ("take": "take:3", "clip_a": "clip:6"); input accepts the reference
+// or the bare number. Ranges are [first, end) frames, lengths metres, angles radians.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +23,8 @@ std::string RecordRef(std::string_view kind, int64_t id);
 // kind's reference, a fraction, zero, …).
 std::optional<int64_t> RefFromJson(const nlohmann::json& value, std::string_view kind);
 
-// 1 / frame_time rounded to 6 significant digits (1 / 0.0333333 s reads 30, not 30.00003).
+// Frames per second for people and plots, to 6 significant digits: a 0.0083333 s frame time is
+// 120.00048… fps, given as 120. frame_time stays exact; compute with it.
 double RoundedFps(double frame_time);
 
 nlohmann::json TakeJson(const TakeRecord& take);
