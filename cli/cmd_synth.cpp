@@ -2,12 +2,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 
 #include "cli/context.h"
 #include "cli/output.h"
 #include "grammars/mg_reader.h"
+#include "synth/contact_sheet.h"
 #include "synth/diagram.h"
 #include "synth/synthesis.h"
 #include "synth/weights_json.h"
@@ -22,10 +24,16 @@ struct SynthArgs {
   uint32_t chains = 2, iterations = 20000, inner = 40,
            restart_after = SamplerOptions{}.restart_after;
   double time_limit = 10.0;
-  bool no_foot_lock = false, until_plausible = false;
+  bool no_foot_lock = false, until_plausible = false, preview = false;
 };
 
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
 int RunSynth(const Context& context, const SynthArgs& args) {
+  const auto wall_start = Clock::now();
   auto grammar = LoadGrammar(args.grammar);
   if (!grammar.ok()) {
     std::fprintf(stderr, "mogra: error: %s\n", grammar.error().message.c_str());
@@ -50,6 +58,7 @@ int RunSynth(const Context& context, const SynthArgs& args) {
   }
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
+  const double setup_seconds = Seconds(wall_start);
   options.sampler.seed = args.seed;
   options.sampler.chains = args.chains;
   options.sampler.outer_iterations = args.iterations;
@@ -74,16 +83,43 @@ int RunSynth(const Context& context, const SynthArgs& args) {
   if (tty) std::fprintf(stderr, "\n");
   if (!outcome.ok()) return ReportError(outcome.error());
   outcome->diagram_marks = DiagramMarks(diagram.value());
+  auto t0 = Clock::now();
   if (Status s = WriteSynthesis(args.output, grammar.value(), outcome.value()); !s.ok())
     return ReportError(s.error());
+  const double write_seconds = Seconds(t0);
+  t0 = Clock::now();
+  const std::string preview = args.output + "/contact_sheet.png";
+  if (args.preview) {
+    ContactSheetOptions sheet;
+    sheet.subtitle = args.diagram + ", seed " + std::to_string(args.seed) + ", " +
+                     std::to_string(args.chains) + " chain(s)";
+    if (Status s = WriteContactSheet(preview, outcome.value(), sheet); !s.ok())
+      return ReportError(s.error());
+  }
+  const double preview_seconds = Seconds(t0);
 
   const SamplerResult& r = outcome->result;
   const ConstraintErrors& e = outcome->errors_before_post;
+  const SynthesisOutcome& o = outcome.value();
   std::printf(
-      "synthesised %s: %zu player(s), %u iteration(s) on %u chain(s), %u restart(s), in %.2f s "
-      "(bootstrap %.2f s, outer %.2f s, inner %.2f s)\n",
-      problem->name.c_str(), problem->characters.size(), r.iterations, args.chains, r.restarts,
-      r.total_seconds, r.bootstrap_seconds, r.outer_seconds, r.inner_seconds);
+      "synthesised %s: %zu player(s), %u frames (%.2f s), %u iteration(s) on %u chain(s), "
+      "%u restart(s)\n",
+      problem->name.c_str(), problem->characters.size(), o.scene_frames,
+      o.scene_frames * o.library.frame_time, r.iterations, args.chains, r.restarts);
+  // Every phase of the wall time, so that they add up (the rest is process start and exit).
+  const double wall = Seconds(wall_start);
+  const double accounted = setup_seconds + o.seconds_library + o.seconds_index + o.seconds_tracks +
+                           r.total_seconds + o.seconds_post + o.seconds_ball + write_seconds +
+                           preview_seconds;
+  std::printf(
+      "time %.2f s: setup %.2f, library %.2f, index %.2f, tracks %.2f, sampler %.2f (bootstrap "
+      "%.2f, outer %.2f, inner %.2f, coordination %.2f [restarts %.2f, checks %.2f], barrier "
+      "wait %.2f, final %.2f), post-processing %.2f, ball and measures %.2f, writing %.2f, "
+      "preview %.2f; unaccounted %.2f\n",
+      wall, setup_seconds, o.seconds_library, o.seconds_index, o.seconds_tracks, r.total_seconds,
+      r.bootstrap_seconds, r.outer_seconds, r.inner_seconds, r.coordinate_seconds,
+      r.restart_seconds, r.check_seconds, r.wait_seconds, r.final_seconds, o.seconds_post,
+      o.seconds_ball, write_seconds, preview_seconds, wall - accounted);
   std::printf("-log P: %.3f at the start, %.3f at the end\n", r.initial.total(),
               r.final_terms.total());
   for (uint32_t c = 0; c < r.best.characters.size(); ++c) {
@@ -91,26 +127,46 @@ int RunSynth(const Context& context, const SynthArgs& args) {
     for (SymbolId a : r.best.characters[c].actions)
       actions += (actions.empty() ? "" : " ") + grammar->symbol_name(a);
     const PostProcessReport& post = outcome->post[c];
+    const PlayerMeasures& m = o.measures.players[c];
     std::printf(
-        "  %-4s %-8s X = %s\n       %u frames; root targets off by %.2f m before post-processing, "
-        "%.3f m after; foot sliding %.2f -> %.2f cm per contact frame\n",
+        "  %-4s %-8s X = %s\n       %u frames%s; root targets off by %.2f m before "
+        "post-processing, %.3f m after (adding at most %.2f m/s); foot sliding %.2f -> %.2f cm "
+        "per contact frame; frozen %.0f%%",
         problem->characters[c].id.c_str(), problem->characters[c].team.c_str(), actions.c_str(),
-        r.best.characters[c].total_frames, post.max_target_error_before_m,
-        post.max_target_error_after_m, post.sliding_before_cm, post.sliding_after_cm);
+        r.best.characters[c].total_frames,
+        o.settles[c].frames ? (" + " + std::to_string(o.settles[c].frames) + " settling (" +
+                               o.settles[c].reason + ")")
+                                  .c_str()
+                            : "",
+        post.max_target_error_before_m, post.max_target_error_after_m, post.max_added_speed_mps,
+        post.sliding_before_cm, post.sliding_after_cm, 100.0 * m.frozen_fraction);
+    if (m.coverage >= 0) std::printf("; covers its mark %.0f%% of the time", 100.0 * m.coverage);
+    std::printf("\n");
   }
   double worst_position = 0, worst_synch = 0;
   for (double d : e.position_m) worst_position = std::max(worst_position, d);
   for (double d : e.synch_frames) worst_synch = std::max(worst_synch, d);
   std::printf(
-      "constraints (sampler output): worst position %.2f m, worst synch %.1f frames, %u colliding "
-      "frame(s), %u role symbol(s) missing\n",
-      worst_position, worst_synch, e.collision_frames, e.missing_role_symbols);
+      "constraints (sampler output): worst position %.2f m, worst synch %.1f frames, bodies "
+      "overlap by %.1f cm at most, %u role symbol(s) missing\n",
+      worst_position, worst_synch, 100.0 * e.max_penetration_m, e.missing_role_symbols);
+  std::printf(
+      "scene: deepest body overlap %.1f cm%s; ball %.0f cm from the hand at most at releases and "
+      "catches, %u flight(s), %zu event(s), overlapping a body by %.1f cm at most%s\n",
+      100.0 * o.measures.max_penetration_m,
+      o.measures.max_penetration_m > 0 ? (" (" + o.measures.penetration_where + ")").c_str() : "",
+      100.0 * o.ball.max_hand_distance_m, static_cast<unsigned>(o.ball.flights.size()),
+      o.ball.events.size(), 100.0 * o.ball.max_body_penetration_m,
+      o.ball.max_body_penetration_m > 0 ? (" (" + o.ball.penetration_where + ")").c_str() : "");
   if (r.plausible_seconds >= 0)
-    std::printf("plausible (positions <= 0.3 m, synchs <= 2 frames, no collision) after %.2f s\n",
-                r.plausible_seconds);
+    std::printf(
+        "plausible (positions <= 0.3 m, synchs <= 2 frames, every player acting to the end, bodies "
+        "overlapping <= 2 cm) after %.2f s\n",
+        r.plausible_seconds);
   for (const std::string& note : outcome->notes) std::printf("note: %s\n", note.c_str());
-  std::printf("wrote %s/scene.glb, %zu BVH file(s), report.json, court.svg, state.json\n",
-              args.output.c_str(), problem->characters.size());
+  std::printf("wrote %s/scene.glb, %zu BVH file(s), report.json, court.svg, state.json%s\n",
+              args.output.c_str(), problem->characters.size(),
+              args.preview ? ", contact_sheet.png" : "");
   return kExitOk;
 }
 
@@ -145,6 +201,9 @@ void RegisterSynthCommand(CLI::App& app, Context& context) {
   synth->add_flag("--until-plausible", args->until_plausible,
                   "Stop as soon as the scene is plausible");
   synth->add_flag("--no-foot-lock", args->no_foot_lock, "Skip foot locking in post-processing");
+  synth->add_flag("--preview", args->preview,
+                  "Also write OUTDIR/contact_sheet.png: a few moments of the scene from half court "
+                  "and from the sideline");
   synth->callback(
       [&context, args] { context.run = [&context, args] { return RunSynth(context, *args); }; });
 }

@@ -8,16 +8,24 @@ add_library(mogra_synth
   cost_matrix.cpp
   clip_library.cpp
   clip_trims.cpp
+  clip_variants.cpp
   clip_tracks.cpp
+  body_capsules.cpp
   scene.cpp
+  scene_energy.cpp
   scene_errors.cpp
   action_alignment.cpp
   sampler.cpp
   sampler_bootstrap.cpp
   sampler_run.cpp
   scene_motion.cpp
+  scene_bodies.cpp
+  ball_track.cpp
+  scene_measures.cpp
   synthesis.cpp
   synthesis_output.cpp
+  raster.cpp
+  contact_sheet.cpp
   diagram_reader.cpp
   diagram_compile.cpp
   diagram_roles.cpp

@@ -297,16 +297,6 @@ struct Scratch {
 };
 
 // Keeps each rotation channel within 180° of the previous frame's value.
-void Unwrap(const Skeleton& character, std::span<float> frame, std::span<const float> previous) {
-  for (uint32_t c = 0; c < character.channel_count(); ++c) {
-    if (IsPosition(character.ChannelTypeAt(c))) continue;
-    float v = frame[c];
-    while (v - previous[c] > 180.0f) v -= 360.0f;
-    while (v - previous[c] < -180.0f) v += 360.0f;
-    frame[c] = v;
-  }
-}
-
 void ConvertFrame(const Skeleton& character, const Skeleton& source, const Plan& plan,
                   std::span<const float> in, std::span<float> out, Scratch& scratch) {
   const uint32_t n = character.joint_count();
@@ -598,7 +588,7 @@ Result<ClipLibrary> LoadClipLibrary(Library& library, const Grammar& grammar,
       std::span<float> dst(out.channels.data() + offset + static_cast<size_t>(f) * channels,
                            channels);
       ConvertFrame(out.character, source.skeleton, source.plan, motion.frame(sf), dst, scratch);
-      if (f > 0) Unwrap(out.character, dst, {dst.data() - channels, channels});
+      if (f > 0) UnwrapEulerChannels(out.character, dst, {dst.data() - channels, channels});
     }
     auto events = store.EventsOf(clip.take_id, clip.first, clip.end);
     if (!events.ok()) return events.error();
@@ -618,8 +608,21 @@ Result<ClipLibrary> LoadClipLibrary(Library& library, const Grammar& grammar,
     return MakeError(ErrorCode::kNotFound, "clip library: every confirmed clip was excluded (" +
                                                out.excluded.front().second + ")");
   }
+  AddMirroredVariants(options, out);
+  AddBorrowedClips(options, out, grammar);
   AddTrimmedVariants(options, out);
   return out;
+}
+
+void UnwrapEulerChannels(const Skeleton& character, std::span<float> frame,
+                         std::span<const float> previous) {
+  for (uint32_t c = 0; c < character.channel_count(); ++c) {
+    if (IsPosition(character.ChannelTypeAt(c))) continue;
+    float v = frame[c];
+    while (v - previous[c] > 180.0f) v -= 360.0f;
+    while (v - previous[c] < -180.0f) v += 360.0f;
+    frame[c] = v;
+  }
 }
 
 }  // namespace mogra

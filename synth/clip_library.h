@@ -41,6 +41,10 @@ struct LibraryClip {
   // A trimmed variant (AddTrimmedVariants): the library index of the full clip whose first
   // `frames` frames it plays, sharing its poses and its clip_id; -1 for a full clip.
   int32_t trimmed_from = -1;
+  bool mirrored = false;  // AddMirroredVariants: left and right swapped (its own poses)
+  // AddBorrowedClips: a clip of another terminal that this one also plays (sharing its poses
+  // and clip_id); its name, else empty.
+  std::string borrowed_from;
 };
 
 struct ClipLibrary {
@@ -80,9 +84,17 @@ struct ClipLibraryOptions {
   // Waiting actions that may last less than their clip (AddTrimmedVariants): a player who must
   // catch a pass on time waits for as long as it takes, which whole clips of 0.6-0.7 s cannot
   // time to the 2 frames a synch allows.
-  std::vector<std::string> trim_symbols = {"idle", "hold"};
+  std::vector<std::string> trim_symbols = {"idle", "hold", "guard"};
   uint32_t trim_min_frames = 6;   // shortest variant (0.2 s at 30 fps)
   uint32_t trim_step_frames = 2;  // variant lengths: min, min + step, … below the clip's own
+  // Terminals whose clips are also played mirrored (left and right swapped, AddMirroredVariants):
+  // the corpus's only defensive shuffle moves to the defender's right; mirrored, it also moves
+  // to the left.
+  std::vector<std::string> mirror_symbols = {"guard"};
+  // (terminal, other terminal): the first also plays the second's clips (AddBorrowedClips). A
+  // defender waits in front of its mark with guard, the grammar's only waiting move for
+  // defence, and the corpus has no captured defensive stance: standing (idle) stands in.
+  std::vector<std::pair<std::string, std::string>> borrow = {{"guard", "idle"}};
 };
 
 // Joint maps onto the CMU 31-joint skeleton: "dataset-1_" (Bandai Namco Research Motion
@@ -96,6 +108,23 @@ std::vector<JointMap> BuiltinJointMaps();
 // cost of a prefix is taken as the full clip's: standing still ends in the pose it passes
 // through). LoadClipLibrary calls it; it appends a note saying what it added.
 void AddTrimmedVariants(const ClipLibraryOptions& options, ClipLibrary& library);
+
+// Adds, for every full clip of a mirror symbol, its mirror image across the character's
+// sagittal plane: each joint takes the rotation of its left/right partner (names with Left/Right,
+// L/R, _L/_R swapped) reflected (quaternion (w, x, y, z) → (w, x, −y, −z)), the root's
+// translation x negated; events are kept. Its own poses, the clip_id (and so the index row) of
+// the original. Appends a note.
+void AddMirroredVariants(const ClipLibraryOptions& options, ClipLibrary& library);
+
+// Adds, for every (terminal, other) pair of options.borrow, the other terminal's full clips as
+// clips of the terminal (same poses, clip_id and events). Appends a note.
+void AddBorrowedClips(const ClipLibraryOptions& options, ClipLibrary& library,
+                      const Grammar& grammar);
+
+// Moves each Euler channel of `frame` by whole turns to within 180° of `previous`, so that
+// channels stay continuous from frame to frame.
+void UnwrapEulerChannels(const Skeleton& character, std::span<float> frame,
+                         std::span<const float> previous);
 
 // Loads every confirmed clip whose symbol is a terminal of `grammar`. Fails when the database
 // has no such clip; terminals without clips are allowed here (the caller reports coverage).

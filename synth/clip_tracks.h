@@ -17,7 +17,10 @@
 
 #include <glm/vec2.hpp>
 
+#include <glm/vec3.hpp>
+
 #include "core/result.h"
+#include "synth/body_capsules.h"
 #include "synth/clip_library.h"
 
 namespace mogra {
@@ -27,9 +30,19 @@ struct ClipTracks {
   std::vector<glm::vec2> position;
   std::vector<float> heading;
   std::vector<uint32_t> key_frame;  // per clip
+  // The body (body_capsules.h) at each of those frames, so that collisions need no FK: per
+  // frame, `body_points` points relative to the pelvis on the ground (x − pelvis.x, y,
+  // z − pelvis.z) in the clip's capture frame, and the body's horizontal reach (HorizontalReach).
+  // A placement moves them rigidly: world = placed pelvis + R(yaw)·(x, z), y unchanged.
+  BodyModel body;
+  uint32_t body_points = 0;
+  std::vector<glm::vec3> body_relative;  // position.size() × body_points
+  std::vector<GroupBound> group_bounds;  // position.size() × kBodyGroups, relative likewise
+  std::vector<float> reach;              // per entry of `position`
 };
 
-// Fails (kUnsupported) when the character skeleton has no legs (no pelvis, no facing).
+// Fails (kUnsupported) when the character skeleton has no legs (no pelvis, no facing) or no upper
+// body (BuildBodyModel).
 Result<ClipTracks> ComputeClipTracks(const ClipLibrary& library);
 
 // A planar similarity: p' = scale · R(yaw) p + translation, with R(θ) mapping +z to (sin θ, cos θ).
@@ -41,12 +54,17 @@ struct PlanarTransform {
   glm::vec2 translation{0.0f};
   // scale·cos(yaw) and scale·sin(yaw), cached: Apply runs in the sampler's inner loop.
   float scaled_cos = 1.0f, scaled_sin = 0.0f;
+  float cos_yaw = 1.0f, sin_yaw = 0.0f;  // unscaled: for the body around the pelvis
   void Set(float yaw_radians, float stride_scale);
   glm::vec2 Apply(glm::vec2 p) const {
     return {p.x * scaled_cos + p.y * scaled_sin + translation.x,
             -p.x * scaled_sin + p.y * scaled_cos + translation.y};
   }
   float ApplyHeading(float heading) const { return heading + yaw; }
+  // A body point relative to the pelvis (ClipTracks::body_relative) placed around `pelvis`.
+  glm::vec3 ApplyRelative(const glm::vec3& r, glm::vec2 pelvis) const {
+    return {pelvis.x + r.x * cos_yaw + r.z * sin_yaw, r.y, pelvis.y - r.x * sin_yaw + r.z * cos_yaw};
+  }
 };
 
 glm::vec2 RotatePlanar(glm::vec2 p, float yaw);

@@ -49,7 +49,7 @@ Chain::Chain(const SynthesisProblem& problem, const Grammar& grammar, const Clip
 
 void Chain::Reset(const Scene& scene) {
   scene_ = scene;
-  for (uint32_t c = 0; c < scene_.characters.size(); ++c) evaluator_.Instantiate(scene_, c);
+  evaluator_.InstantiateAll(scene_);
   energy_ = evaluator_.Evaluate(scene_, &errors_).total();
 }
 
@@ -284,7 +284,7 @@ bool Chain::AcceptProposal(double log_ratio, double proposed_energy, MoveStats& 
     ++stats.accepted;
     return true;
   }
-  evaluator_.Evaluate(scene_);  // the evaluator's cache describes the proposal: back to scene_
+  evaluator_.Rollback();  // the evaluator's cache describes the proposal: back to scene_
   return false;
 }
 
@@ -341,7 +341,8 @@ bool Chain::SubtreeStep() {
   const double log_inst_old =
       TimedClips(s.actions, old_node.begin, old_node.end, new_frames, keep_old_, false, old_clips);
   evaluator_.Instantiate(proposal_, c);
-  const double proposed = evaluator_.Evaluate(proposal_, &proposal_errors_).total();
+  // Only c changed (and the defenders marking it): the incremental update, undone on rejection.
+  const double proposed = evaluator_.EvaluateChanged(proposal_, c, &proposal_errors_).total();
   const double new_total = NodeWeights(proposal_, proposal_errors_, false, proposal_weights_);
   const double new_weight = proposal_weights_[c][node];
   const LengthBounds reverse = Slack(new_length, options_.length_slack, max_length);
@@ -426,7 +427,8 @@ bool Chain::ProductionStep() {
   }
   if (!std::isfinite(log_reverse)) return false;
   evaluator_.Instantiate(proposal_, c);
-  const double proposed = evaluator_.Evaluate(proposal_, &proposal_errors_).total();
+  // Only c changed (and the defenders marking it): the incremental update, undone on rejection.
+  const double proposed = evaluator_.EvaluateChanged(proposal_, c, &proposal_errors_).total();
   const double new_total = NodeWeights(proposal_, proposal_errors_, true, proposal_weights_);
   const double log_ratio = -(proposed - energy_) / temperature_ +
                            std::log(proposal_weights_[c][node] / new_total) + log_reverse -

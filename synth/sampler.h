@@ -77,10 +77,16 @@ struct SamplerOptions {
   uint32_t bootstrap_iterations = 20000;
   uint32_t bootstrap_polish = 3000;  // structure-only iterations after X first contains X̂
   // Stop early once a chain's current scene meets these (the benchmark's "plausible"), and
-  // return that scene rather than the lowest-energy one; 0 disables.
+  // return that scene rather than the lowest-energy one; 0 disables. A plausible scene also has
+  // no missing role symbol, no player who could go on stopping more than kTailToleranceFrames
+  // before the end, and no two bodies overlapping by more than plausible_penetration_m.
   double plausible_position_m = 0.0, plausible_synch_frames = 0.0;
+  double plausible_penetration_m = 0.02;
   // Called from the coordinating thread after each outer iteration.
   std::function<void(uint32_t iteration, double best_energy)> progress;
+  // Checked after each outer iteration: true stops the run (SamplerResult::cancelled), which
+  // returns the best scene so far (a tactics board whose diagram changed drops it).
+  std::function<bool()> cancel;
 };
 
 struct MoveStats {
@@ -98,7 +104,15 @@ struct SamplerResult {
   std::vector<ChainStats> chains;
   uint32_t iterations = 0;
   uint32_t restarts = 0;
-  double outer_seconds = 0, inner_seconds = 0, bootstrap_seconds = 0, total_seconds = 0;
+  bool cancelled = false;
+  // Wall time, in phases that add up to total_seconds: bootstrap (the first), then the loop —
+  // the main thread's structure steps (outer) and clip steps (inner), the coordination between
+  // iterations (swaps, plausibility checks, best-scene copies, restarts with their bootstraps:
+  // coordinate, of which restart and check), and the main thread waiting at the barrier for the
+  // other chains (wait) — then scoring the result (final).
+  double bootstrap_seconds = 0, outer_seconds = 0, inner_seconds = 0, coordinate_seconds = 0,
+         restart_seconds = 0, check_seconds = 0, wait_seconds = 0, final_seconds = 0,
+         total_seconds = 0;
   double plausible_seconds = -1;  // when a scene first met the plausibility thresholds
   std::vector<std::pair<double, double>> curve;  // (seconds, best energy) after each iteration
 };

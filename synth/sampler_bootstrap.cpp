@@ -21,9 +21,9 @@ using sampler_moves::UniformIndex;
 // B(X) of a tree, in buffers reused from call to call.
 class BootstrapScore {
  public:
-  BootstrapScore(const CharacterProblem& problem, const Grammar& grammar,
+  BootstrapScore(uint32_t c, const CharacterProblem& problem, const Grammar& grammar,
                  const SceneEvaluator& evaluator)
-      : role_(RoleIds(grammar, problem.role)), evaluator_(evaluator) {}
+      : c_(c), role_(RoleIds(grammar, problem.role)), evaluator_(evaluator) {}
 
   double operator()(const ParseTree& tree, uint32_t& lcs) {
     tree.Leaves(leaves_);
@@ -32,7 +32,7 @@ class BootstrapScore {
     for (int32_t m : match_) {
       if (m >= 0) matched_[static_cast<size_t>(m)] = 1;
     }
-    evaluator_.MarkExtraActions(leaves_, matched_, extra_);
+    evaluator_.MarkExtraActions(c_, leaves_, matched_, extra_);
     double extra = 0.0;
     for (uint8_t flag : extra_) extra += flag * evaluator_.weights().extra_action;
     const double missing = static_cast<double>(role_.size() - lcs);
@@ -40,6 +40,7 @@ class BootstrapScore {
   }
 
  private:
+  uint32_t c_;
   std::vector<SymbolId> role_, leaves_;
   const SceneEvaluator& evaluator_;
   std::vector<int32_t> match_;
@@ -47,7 +48,7 @@ class BootstrapScore {
   std::vector<uint8_t> matched_, extra_;
 };
 
-Result<ParseTree> BootstrapTree(const CharacterProblem& problem, SymbolId start,
+Result<ParseTree> BootstrapTree(uint32_t c, const CharacterProblem& problem, SymbolId start,
                                 const Grammar& grammar, const RandomDeriver& deriver,
                                 const ClipLibrary& library, const SceneEvaluator& evaluator,
                                 const SamplerOptions& options, std::mt19937_64& rng) {
@@ -59,7 +60,7 @@ Result<ParseTree> BootstrapTree(const CharacterProblem& problem, SymbolId start,
     derived = deriver.Derive(start, first, rng);
   }
   if (!derived.ok()) return derived.error();
-  BootstrapScore score(problem, grammar, evaluator);
+  BootstrapScore score(c, problem, grammar, evaluator);
   ParseTree tree = std::move(derived.value()), next;
   RandomDeriver::Scratch scratch;
   std::vector<uint32_t> inner;
@@ -130,7 +131,7 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
                                                        "', which has no clip in the library");
       }
     }
-    auto tree = BootstrapTree(p, start, grammar, deriver, library, evaluator, options, rng);
+    auto tree = BootstrapTree(c, p, start, grammar, deriver, library, evaluator, options, rng);
     if (!tree.ok())
       return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": " + tree.error().message);
     CharacterState state;
@@ -147,7 +148,7 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
     }
     scene.characters.push_back(std::move(state));
   }
-  for (uint32_t c = 0; c < scene.characters.size(); ++c) evaluator.Instantiate(scene, c);
+  evaluator.InstantiateAll(scene);
   return scene;
 }
 

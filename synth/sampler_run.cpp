@@ -20,6 +20,9 @@ double Seconds(Clock::time_point since) {
 
 bool PlausibleWithoutCollisions(const ConstraintErrors& e, const SamplerOptions& o) {
   if (e.missing_role_symbols > 0) return false;
+  for (size_t c = 0; c < e.tail_frames.size(); ++c) {
+    if (e.can_continue[c] && e.tail_frames[c] > kTailToleranceFrames) return false;
+  }
   for (double d : e.position_m) {
     if (d > o.plausible_position_m) return false;
   }
@@ -37,7 +40,7 @@ bool Plausible(SceneEvaluator& evaluator, const Scene& scene, const SamplerOptio
   evaluator.Errors(scene, errors, false);
   if (!PlausibleWithoutCollisions(errors, o)) return false;
   evaluator.AddCollisions(scene, errors);
-  return errors.collision_frames == 0;
+  return errors.max_penetration_m <= o.plausible_penetration_m;
 }
 
 struct ChainTimes {
@@ -68,18 +71,19 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
   };
   auto initial = start_scene(0);
   if (!initial.ok()) return initial.error();
-  result.bootstrap_seconds = Seconds(start_time);
   for (auto& chain : chains) chain->Reset(initial.value());
   result.initial = chains[0]->terms();
   result.best = chains[0]->scene();
   double best = chains[0]->energy();
-  const auto loop_start = Clock::now();
   result.curve.emplace_back(Seconds(start_time), best);
   ConstraintErrors errors;
   if (Plausible(chains[0]->evaluator(), result.best, options, errors))
     result.plausible_seconds = Seconds(start_time);
+  result.bootstrap_seconds = Seconds(start_time);  // with the chains' set-up and first check
+  const auto loop_start = Clock::now();
 
   std::vector<ChainTimes> times(k);
+  double coordinate_seconds = 0, restart_seconds = 0, check_seconds = 0;
   std::mt19937_64 swap_rng(options.seed ^ 0x5bd1e995ULL);
   std::vector<MoveStats> swaps(k);
   std::atomic<bool> stop{false};
@@ -95,7 +99,9 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
       run_gain_at = iteration;
     }
     if (options.restart_after == 0 || iteration - run_gain_at < options.restart_after) return;
+    const auto restart_start = Clock::now();
     auto scene = start_scene(result.restarts + 1);
+    restart_seconds += Seconds(restart_start);
     if (!scene.ok()) return;  // the first bootstrap succeeded, so a later one only fails alike
     ++result.restarts;
     for (auto& chain : chains) chain->Reset(scene.value());
@@ -105,6 +111,7 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
   // Runs on one thread while the others wait: swaps, best scene, restarts, stopping rules,
   // progress.
   auto coordinate = [&]() noexcept {
+    const auto coordinate_start = Clock::now();
     ++iteration;
     for (uint32_t n = iteration % 2; n + 1 < k; n += 2) {
       Chain& a = *chains[n];
@@ -129,7 +136,10 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
     // bought by a missed path end), so every chain's scene is checked, not only a new best.
     for (auto& chain : chains) {
       if (result.plausible_seconds >= 0) break;
-      if (Plausible(chain->evaluator(), chain->scene(), options, errors)) {
+      const auto check_start = Clock::now();
+      const bool plausible = Plausible(chain->evaluator(), chain->scene(), options, errors);
+      check_seconds += Seconds(check_start);
+      if (plausible) {
         result.best = chain->scene();
         best = std::min(best, chain->energy());
         result.plausible_seconds = Seconds(start_time);
@@ -144,6 +154,11 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
     if (iteration >= options.outer_iterations) stop = true;
     if (options.time_limit_s > 0 && Seconds(start_time) >= options.time_limit_s) stop = true;
     if (result.plausible_seconds >= 0 && options.plausible_position_m > 0) stop = true;
+    if (options.cancel && options.cancel()) {
+      result.cancelled = true;
+      stop = true;
+    }
+    coordinate_seconds += Seconds(coordinate_start);
   };
   std::barrier sync(static_cast<std::ptrdiff_t>(k), coordinate);
   auto work = [&](uint32_t slot_hint) {
@@ -166,6 +181,7 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
   for (uint32_t n = 1; n < k; ++n) threads.emplace_back(work, n);
   work(0);
   for (std::thread& t : threads) t.join();
+  const double loop_seconds = Seconds(loop_start);
 
   result.iterations = iteration;
   for (uint32_t n = 0; n < k; ++n) {
@@ -173,14 +189,21 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
     stats.temperature = chains[n]->temperature();
     stats.swap = swaps[n];
     result.chains.push_back(stats);
-    result.outer_seconds = std::max(result.outer_seconds, times[n].outer);
-    result.inner_seconds = std::max(result.inner_seconds, times[n].inner);
   }
-  (void)loop_start;
+  // The main thread's own steps; the rest of the loop is coordination and barrier waits.
+  result.outer_seconds = times[0].outer;
+  result.inner_seconds = times[0].inner;
+  result.coordinate_seconds = coordinate_seconds;
+  result.restart_seconds = restart_seconds;
+  result.check_seconds = check_seconds;
+  result.wait_seconds =
+      std::max(0.0, loop_seconds - result.outer_seconds - result.inner_seconds - coordinate_seconds);
+  const auto final_start = Clock::now();
   Chain scorer(problem, grammar, library, tracks, index, weights, options, 0, 1.0);
   scorer.Reset(result.best);
   result.final_terms = scorer.terms();
   result.best = scorer.scene();
+  result.final_seconds = Seconds(final_start);
   result.total_seconds = Seconds(start_time);
   return result;
 }

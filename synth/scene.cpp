@@ -3,42 +3,21 @@
 #include <algorithm>
 #include <cmath>
 
+#include "synth/ball_track.h"
+#include "synth/scene_geometry.h"
+
 namespace mogra {
+
+using scene_geometry::AngleBetween;
+using scene_geometry::DistanceToSegment;
+using scene_geometry::kPi;
+using scene_geometry::Length;
+using scene_geometry::OutsideBand;
+
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-// sqrt(x² + y²) without std::hypot's overflow guards, which cost more than the sampler can
-// afford in its inner loop (distances here are metres on a court).
-inline float Length(float x, float y) {
-  return std::sqrt(x * x + y * y);
-}
 
 // Clips whose root moves less than this are not steered or warped (catch, idle, shots).
 constexpr float kMovingClipMetres = 0.2f;
-
-double AngleBetween(float heading, glm::vec2 direction) {
-  if (direction.x == 0.0f && direction.y == 0.0f) return 0.0;
-  double d = std::atan2(direction.x, direction.y) - heading;
-  d = std::fmod(d + kPi, 2 * kPi);
-  if (d < 0) d += 2 * kPi;
-  return std::abs(d - kPi);
-}
-
-double DistanceToSegment(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
-  const glm::vec2 ab = b - a;
-  const float length2 = ab.x * ab.x + ab.y * ab.y;
-  float t = length2 > 0 ? ((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / length2 : 0.0f;
-  t = std::clamp(t, 0.0f, 1.0f);
-  const glm::vec2 q = a + t * ab;
-  return Length(p.x - q.x, p.y - q.y);
-}
-
-double OutsideBand(double d, double near, double far) {
-  if (d < near) return near - d;
-  if (d > far) return d - far;
-  return 0.0;
-}
 
 }  // namespace
 
@@ -48,7 +27,22 @@ std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::strin
   return ids;
 }
 
-void SceneEvaluator::MarkExtraActions(std::span<const SymbolId> actions,
+bool IsShotSymbol(const std::string& name) {
+  return name == "shoot" || name == "layup";
+}
+
+bool CanContinue(EarleyParser& parser, std::span<const SymbolId> actions, SymbolId start) {
+  const uint32_t consumed = parser.BuildChart(actions, start, true);
+  if (consumed != actions.size()) return false;
+  const Grammar& grammar = parser.grammar();
+  for (const EarleyParser::Item& item : parser.set(consumed)) {
+    const SymbolId next = parser.dotted_next(item.dotted);
+    if (next != kNoSymbol && grammar.is_terminal(next)) return true;
+  }
+  return false;
+}
+
+void SceneEvaluator::MarkExtraActions(uint32_t c, std::span<const SymbolId> actions,
                                       std::span<const uint8_t> matched,
                                       std::vector<uint8_t>& extra) const {
   // Right to left: an unmatched action that repeats the matched action after it ("dribble
@@ -64,10 +58,20 @@ void SceneEvaluator::MarkExtraActions(std::span<const SymbolId> actions,
     repeating = kNoSymbol;
     extra[a] = 1;
   }
+  // The player who starts with the ball holds it until its first role action (hold): moving
+  // before it would carry the ball (travelling); only standing (a free move that stays put,
+  // idle) is free there.
+  if (c < problem_.characters.size() && problem_.characters[c].has_ball) {
+    for (size_t a = 0; a < actions.size() && !(a < matched.size() && matched[a]); ++a) {
+      if (!standing_symbol_[actions[a]]) extra[a] = 1;
+    }
+  }
 }
 
 float StartHeading(const CharacterProblem& p) {
-  if (p.heading_fixed) return p.start_heading;
+  // A marking defender starts facing its mark (the diagram's default heading), whatever its
+  // first path: it defends before it moves.
+  if (p.heading_fixed || p.marks != kNoCharacter) return p.start_heading;
   const ActionConstraint* first = nullptr;
   for (const ActionConstraint& k : p.constraints) {
     if (k.kind != ActionConstraint::Kind::kPosition || (k.at_start && k.role_index == 0)) continue;
@@ -144,6 +148,37 @@ SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& g
       if (reads) readers_[c].push_back(k);
     }
   }
+  // dependents_[m]: the marking defenders, whose splicing turns them towards m. Marks are
+  // spliced first.
+  dependents_.assign(n, {});
+  for (uint32_t c = 0; c < n; ++c) {
+    const uint32_t m = problem.characters[c].marks;
+    if (m != kNoCharacter && m < n && m != c) dependents_[m].push_back(c);
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    for (uint32_t c = 0; c < n; ++c) {
+      const bool marks = problem.characters[c].marks != kNoCharacter;
+      if (marks == (pass == 1)) instantiation_order_.push_back(c);
+    }
+  }
+  shot_symbol_.assign(grammar.terminal_count(), 0);
+  steer_to_mark_.assign(grammar.terminal_count(), 0);
+  for (SymbolId t = 0; t < grammar.terminal_count(); ++t) {
+    shot_symbol_[t] = IsShotSymbol(grammar.symbol_name(t));
+    // Clips that turn to face the mark: waiting and moving about (the free symbols) and those
+    // with a dir(opponent) rule (run†, walk†, block); a push faces the screener instead.
+    bool faces = free_symbol_[t] != 0;
+    for (const SemanticRule& rule : grammar.terminal_info(t).rules)
+      faces |= rule.function == RuleFunction::kDir && rule.target == "opponent";
+    steer_to_mark_[t] = faces;
+  }
+  standing_symbol_.assign(grammar.terminal_count(), 0);
+  if (const SymbolId idle = grammar.find_symbol("idle"); idle != kNoSymbol && grammar.is_terminal(idle))
+    standing_symbol_[idle] = 1;
+  changed_.assign(n, 0);
+  body_a_.resize(tracks.body_points);
+  body_b_.resize(tracks.body_points);
+  parser_ = std::make_unique<EarleyParser>(grammar);
   rows_.assign(library.clips.size(), -1);
   for (size_t i = 0; i < library.clips.size(); ++i) {
     if (library.clips[i].index_row >= 0) {
@@ -160,10 +195,30 @@ double SceneEvaluator::SeamCost(uint32_t clip_a, uint32_t clip_b) const {
 }
 
 void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) const {
+  Splice(scene, c, match_role);
+  for (uint32_t d : dependents_[c]) {
+    const CharacterState& s = scene.characters[d];
+    // Only a defender already spliced once (InstantiateAll splices marks first).
+    if (s.placement.size() == s.clips.size() && s.steer_target.size() == s.clips.size())
+      Splice(scene, d, false);
+  }
+}
+
+void SceneEvaluator::InstantiateAll(Scene& scene) const {
+  for (uint32_t c : instantiation_order_) Splice(scene, c, true);
+}
+
+bool SceneEvaluator::SteersToMark(uint32_t c, SymbolId terminal) const {
+  const uint32_t m = problem_.characters[c].marks;
+  return m != kNoCharacter && m != c && steer_to_mark_[terminal];
+}
+
+void SceneEvaluator::Splice(Scene& scene, uint32_t c, bool match_role) const {
   CharacterState& s = scene.characters[c];
   const CharacterProblem& p = problem_.characters[c];
   const size_t n = s.clips.size();
   if (match_role) {
+    s.can_continue = CanContinue(*parser_, s.actions, grammar_.find_symbol(p.start_symbol));
     s.lcs = MatchRole(s.actions, role_ids_[c], s.role_match, lcs_table_);
     s.leaf_nodes.clear();
     for (uint32_t node = 0; node < s.tree.nodes.size(); ++node) {
@@ -199,7 +254,9 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
   glm::vec2 position = p.start_position;
   float heading = StartHeading(p);
   const float max_turn = weights_.steer_degrees * 0.0174532925f;
+  const float max_defend_turn = weights_.defend_turn_degrees * 0.0174532925f;
   const float max_warp = weights_.stride_warp;
+  const uint32_t mark = p.marks;
   uint32_t frame = 0;
   for (size_t a = 0; a < n; ++a) {
     const uint32_t clip = s.clips[a];
@@ -227,6 +284,19 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
         if (max_warp > 0.0f && s.steer_travel[a] > 0.0f) {
           stride = std::clamp(distance / s.steer_travel[a], 1.0f - max_warp, 1.0f + max_warp);
         }
+      }
+    } else if (max_defend_turn > 0.0f && SteersToMark(c, s.actions[a])) {
+      // A defender with no path end to reach turns to face its mark at the clip's key frame.
+      const uint32_t key = tracks_.key_frame[clip];
+      const PlanarTransform g = PlaceClip(tracks_, clip, position, heading, 1.0f);
+      const glm::vec2 here = g.Apply(tracks_.position[first + key]);
+      const glm::vec2 there = PositionAt(scene.characters[mark], mark, frame + key);
+      const glm::vec2 to_mark = there - here;
+      if (Length(to_mark.x, to_mark.y) > 0.05f) {
+        const float facing = g.ApplyHeading(tracks_.heading[first + key]);
+        const float turn =
+            std::remainder(std::atan2(to_mark.x, to_mark.y) - facing, 6.28318531f);
+        heading += std::clamp(turn, -max_defend_turn, max_defend_turn);
       }
     }
     s.placement[a] = PlaceClip(tracks_, clip, position, heading, stride);
@@ -275,10 +345,41 @@ glm::vec2 SceneEvaluator::PositionAt(const CharacterState& s, uint32_t c, uint32
   return s.placement[a].Apply(tracks_.position[tracks_.offset[s.clips[a]] + f]);
 }
 
-void SceneEvaluator::SampleTrack(const CharacterState& s, uint32_t c, uint32_t step, uint32_t count,
-                                 glm::vec2* out) const {
+namespace {
+
+SceneEvaluator::TrackSample MakeSample(const ClipTracks& tracks, const PlanarTransform& g,
+                                       uint32_t entry, uint32_t action) {
+  SceneEvaluator::TrackSample out;
+  out.pelvis = g.Apply(tracks.position[entry]);
+  out.heading = g.ApplyHeading(tracks.heading[entry]);
+  out.cos_yaw = g.cos_yaw;
+  out.sin_yaw = g.sin_yaw;
+  out.reach = tracks.reach[entry];
+  out.body = entry * tracks.body_points;
+  out.action = action;
+  return out;
+}
+
+}  // namespace
+
+SceneEvaluator::TrackSample SceneEvaluator::SampleAt(const CharacterState& s, uint32_t c,
+                                                     uint32_t frame) const {
   if (s.clips.empty()) {
-    std::fill(out, out + count, problem_.characters[c].start_position);
+    TrackSample out;
+    out.pelvis = problem_.characters[c].start_position;
+    out.heading = problem_.characters[c].start_heading;
+    out.reach = -1.0f;  // no body
+    return out;
+  }
+  const auto [a, f] = Locate(s, frame);
+  return MakeSample(tracks_, s.placement[a], tracks_.offset[s.clips[a]] + f,
+                    static_cast<uint32_t>(a));
+}
+
+void SceneEvaluator::SampleTrack(const CharacterState& s, uint32_t c, uint32_t step, uint32_t count,
+                                 TrackSample* out) const {
+  if (s.clips.empty()) {
+    std::fill(out, out + count, SampleAt(s, c, 0));
     return;
   }
   size_t a = 0;
@@ -287,8 +388,59 @@ void SceneEvaluator::SampleTrack(const CharacterState& s, uint32_t c, uint32_t s
     while (a + 1 < s.clips.size() && s.start_frame[a + 1] <= frame) ++a;
     const uint32_t clip = s.clips[a];
     const uint32_t f = std::min(frame - s.start_frame[a], library_.clips[clip].frames);
-    out[k] = s.placement[a].Apply(tracks_.position[tracks_.offset[clip] + f]);
+    out[k] = MakeSample(tracks_, s.placement[a], tracks_.offset[clip] + f, static_cast<uint32_t>(a));
   }
+}
+
+void SceneEvaluator::PlaceBody(const TrackSample& sample, std::span<glm::vec3> out) const {
+  const glm::vec3* relative = tracks_.body_relative.data() + sample.body;
+  for (uint32_t i = 0; i < tracks_.body_points; ++i) {
+    const glm::vec3& r = relative[i];
+    out[i] = {sample.pelvis.x + r.x * sample.cos_yaw + r.z * sample.sin_yaw, r.y,
+              sample.pelvis.y - r.x * sample.sin_yaw + r.z * sample.cos_yaw};
+  }
+}
+
+// Three tests, each exact: the bodies' reach around their pelvises, then the bounds of their
+// capsule groups, then the capsules of the groups that meet.
+float SceneEvaluator::SamplePenetration(const TrackSample& a, const TrackSample& b) const {
+  if (a.reach < 0.0f || b.reach < 0.0f) return 0.0f;
+  const float dx = a.pelvis.x - b.pelvis.x, dy = a.pelvis.y - b.pelvis.y;
+  const float reach = a.reach + b.reach;
+  if (dx * dx + dy * dy >= reach * reach) return 0.0f;
+  GroupBound bounds_a[kBodyGroups], bounds_b[kBodyGroups];
+  auto place = [&](const TrackSample& s, GroupBound* out) {
+    const GroupBound* relative =
+        tracks_.group_bounds.data() + (s.body / tracks_.body_points) * kBodyGroups;
+    auto at = [&](const glm::vec3& r) {
+      return glm::vec3(s.pelvis.x + r.x * s.cos_yaw + r.z * s.sin_yaw, r.y,
+                       s.pelvis.y - r.x * s.sin_yaw + r.z * s.cos_yaw);
+    };
+    for (int g = 0; g < kBodyGroups; ++g)
+      out[g] = {at(relative[g].a), at(relative[g].b), relative[g].radius};
+  };
+  place(a, bounds_a);
+  place(b, bounds_b);
+  uint8_t meets[kBodyGroups];
+  MeetingGroups(bounds_a, bounds_b, meets);
+  bool any = false;
+  for (uint8_t m : meets) any |= m != 0;
+  if (!any) return 0.0f;
+  PlaceBody(a, body_a_);
+  PlaceBody(b, body_b_);
+  return GroupedPenetration(tracks_.body, body_a_, body_b_, meets).depth;
+}
+
+// Metres of the defender outside its place (off the segment from the mark to the rim, plus
+// outside 0.6-1.8 m of the mark) and radians of facing beyond 25° from the mark.
+std::pair<double, double> SceneEvaluator::DefendError(const TrackSample& d,
+                                                      const TrackSample& m) const {
+  constexpr double kNear = 0.6, kFar = 1.8, kFacingTolerance = 25.0 * kPi / 180.0;
+  const glm::vec2 to_mark = m.pelvis - d.pelvis;
+  const double off = DistanceToSegment(d.pelvis, m.pelvis, problem_.rim) +
+                     OutsideBand(Length(to_mark.x, to_mark.y), kNear, kFar);
+  const double facing = std::max(0.0, AngleBetween(d.heading, to_mark) - kFacingTolerance);
+  return {off, facing};
 }
 
 float SceneEvaluator::HeadingAt(const CharacterState& s, uint32_t c, uint32_t frame) const {
@@ -425,192 +577,6 @@ double SceneEvaluator::RuleErrors(const Scene& scene, uint32_t c, uint32_t a) co
     }
   }
   return error;
-}
-
-void SceneEvaluator::OwnTerms(const Scene& scene, uint32_t c) {
-  const CharacterState& s = scene.characters[c];
-  const CharacterProblem& p = problem_.characters[c];
-  CharacterTerms& t = own_[c];
-  t = CharacterTerms{};
-  std::vector<double>& errors = own_errors_[c];
-  errors.assign(s.clips.size(), 0.0);
-  t.user = (p.role.size() - s.lcs) / weights_.w_user;
-  MarkExtraActions(s.actions, s.matched, scratch_extra_);
-  for (uint32_t a = 0; a < s.clips.size(); ++a) {
-    if (a < scratch_extra_.size() && scratch_extra_[a]) {
-      t.extra += weights_.extra_action;
-      errors[a] += weights_.extra_action;
-    }
-    const double rules = RuleErrors(scene, c, a);
-    t.rules += rules;
-    errors[a] += rules;
-    if (a + 1 < s.clips.size()) {
-      const double seam = SeamCost(s.clips[a], s.clips[a + 1]) / weights_.w_smooth;
-      t.smooth += seam;
-      errors[a] += 0.5 * seam;
-      errors[a + 1] += 0.5 * seam;
-    }
-  }
-  for (const ActionConstraint& k : p.constraints) {
-    const double e = k.weight * ConstraintError(scene, c, k);
-    t.rules += e;
-    if (k.role_index < s.role_match.size() && s.role_match[k.role_index] >= 0) {
-      errors[static_cast<size_t>(s.role_match[k.role_index])] += e;
-    }
-  }
-  t.effort = s.total_frames * library_.frame_time / weights_.w_effort;
-}
-
-void SceneEvaluator::SynchTerms(const Scene& scene) {
-  const size_t n = problem_.synchs.size();
-  synch_value_.assign(n, 0.0);
-  synch_action_a_.assign(n, -1);
-  synch_action_b_.assign(n, -1);
-  for (size_t k = 0; k < n; ++k) {
-    int32_t a = -1, b = -1;
-    const double frames = SynchFrames(scene, k, a, b);
-    if (a < 0) continue;
-    synch_value_[k] = problem_.synchs[k].weight * weights_.synch * frames;
-    synch_action_a_[k] = a;
-    synch_action_b_[k] = b;
-  }
-}
-
-// |(t_b − t_a) − Δt| in frames for synch k, and the matched actions (a = -1: a role action of
-// either side is unmatched, and the synch cannot be measured).
-double SceneEvaluator::SynchFrames(const Scene& scene, size_t k, int32_t& a, int32_t& b) const {
-  const SynchConstraint& sy = problem_.synchs[k];
-  const CharacterState& sa = scene.characters[sy.character_a];
-  const CharacterState& sb = scene.characters[sy.character_b];
-  a = sy.role_index_a < sa.role_match.size() ? sa.role_match[sy.role_index_a] : -1;
-  b = sy.role_index_b < sb.role_match.size() ? sb.role_match[sy.role_index_b] : -1;
-  if (a < 0 || b < 0) {
-    a = b = -1;
-    return 0.0;
-  }
-  const uint32_t ta = EventFrame(sa, static_cast<uint32_t>(a), sy.event_a, true);
-  const uint32_t tb = EventFrame(sb, static_cast<uint32_t>(b), sy.event_b, false);
-  double offset = sy.offset_s;
-  if (sy.flight_time) {
-    const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
-                    pb = PositionAt(sb, sy.character_b, tb);
-    offset = Length(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
-  }
-  return std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
-         library_.frame_time;
-}
-
-double SceneEvaluator::PairCollision(uint32_t i, uint32_t j) const {
-  const float reach = 2.0f * weights_.collision_radius, reach2 = reach * reach;
-  const glm::vec2* a = &track_[i * samples_];
-  const glm::vec2* b = &track_[j * samples_];
-  double sum = 0.0;
-  for (uint32_t k = 0; k < samples_; ++k) {
-    const float dx = a[k].x - b[k].x, dy = a[k].y - b[k].y, d2 = dx * dx + dy * dy;
-    if (d2 < reach2) sum += (reach - std::sqrt(d2)) / weights_.w_collision;
-  }
-  return sum;
-}
-
-// Tracks of all characters (when the longest motion's sample count changed) or of one.
-bool SceneEvaluator::SampleTracks(const Scene& scene, uint32_t only) {
-  const uint32_t step = std::max(1u, weights_.collision_step);
-  uint32_t longest = 0;
-  for (const CharacterState& s : scene.characters) longest = std::max(longest, s.total_frames);
-  const uint32_t samples = longest / step + 1;
-  const size_t n = scene.characters.size();
-  const bool all = samples != samples_ || track_.size() != n * samples || only == kNoCharacter;
-  samples_ = samples;
-  track_.resize(n * samples);
-  for (uint32_t c = 0; c < n; ++c) {
-    if (all || c == only) SampleTrack(scene.characters[c], c, step, samples, &track_[c * samples]);
-  }
-  return all;
-}
-
-EnergyTerms SceneEvaluator::Sum(std::vector<std::vector<double>>& errors) const {
-  EnergyTerms terms;
-  const size_t n = own_.size();
-  errors.resize(n);
-  for (size_t c = 0; c < n; ++c) {
-    terms.user += own_[c].user;
-    terms.extra += own_[c].extra;
-    terms.rules += own_[c].rules;
-    terms.smooth += own_[c].smooth;
-    terms.effort += own_[c].effort;
-    errors[c].assign(own_errors_[c].begin(), own_errors_[c].end());
-    for (size_t j = c + 1; j < n; ++j) terms.collision += pair_[c * n + j];
-  }
-  for (size_t k = 0; k < synch_value_.size(); ++k) {
-    if (synch_action_a_[k] < 0) continue;
-    terms.synch += synch_value_[k];
-    errors[problem_.synchs[k].character_a][static_cast<size_t>(synch_action_a_[k])] +=
-        0.5 * synch_value_[k];
-    errors[problem_.synchs[k].character_b][static_cast<size_t>(synch_action_b_[k])] +=
-        0.5 * synch_value_[k];
-  }
-  return terms;
-}
-
-EnergyTerms SceneEvaluator::Evaluate(const Scene& scene,
-                                     std::vector<std::vector<double>>* clip_errors) {
-  const size_t n = scene.characters.size();
-  own_.resize(n);
-  own_errors_.resize(n);
-  for (uint32_t c = 0; c < n; ++c) OwnTerms(scene, c);
-  SynchTerms(scene);
-  SampleTracks(scene, kNoCharacter);
-  pair_.assign(n * n, 0.0);
-  for (uint32_t i = 0; i < n; ++i) {
-    for (uint32_t j = i + 1; j < n; ++j) pair_[i * n + j] = PairCollision(i, j);
-  }
-  return Sum(clip_errors ? *clip_errors : scratch_errors_);
-}
-
-// Only what character `changed` touches: its own terms, those of the characters whose rules read
-// its position (readers_), its collision pairs (every pair when the scene's length changed), and
-// the synchs (a handful). The previous values are kept for Rollback.
-EnergyTerms SceneEvaluator::EvaluateChanged(const Scene& scene, uint32_t changed,
-                                            std::vector<std::vector<double>>* clip_errors) {
-  const size_t n = scene.characters.size();
-  backup_own_.assign(own_.begin(), own_.end());
-  backup_pair_.assign(pair_.begin(), pair_.end());
-  backup_synch_value_.assign(synch_value_.begin(), synch_value_.end());
-  backup_synch_a_.assign(synch_action_a_.begin(), synch_action_a_.end());
-  backup_synch_b_.assign(synch_action_b_.begin(), synch_action_b_.end());
-  backup_track_.assign(track_.begin(), track_.end());
-  backup_samples_ = samples_;
-  backup_errors_.resize(n);
-  backup_dirty_.assign(n, 0);
-  auto recompute = [&](uint32_t c) {
-    if (backup_dirty_[c]) return;
-    backup_dirty_[c] = 1;
-    backup_errors_[c].assign(own_errors_[c].begin(), own_errors_[c].end());
-    OwnTerms(scene, c);
-  };
-  recompute(changed);
-  for (uint32_t reader : readers_[changed]) recompute(reader);
-  SynchTerms(scene);
-  const bool all = SampleTracks(scene, changed);
-  for (uint32_t i = 0; i < n; ++i) {
-    for (uint32_t j = i + 1; j < n; ++j) {
-      if (all || i == changed || j == changed) pair_[i * n + j] = PairCollision(i, j);
-    }
-  }
-  return Sum(clip_errors ? *clip_errors : scratch_errors_);
-}
-
-void SceneEvaluator::Rollback() {
-  own_.swap(backup_own_);
-  pair_.swap(backup_pair_);
-  synch_value_.swap(backup_synch_value_);
-  synch_action_a_.swap(backup_synch_a_);
-  synch_action_b_.swap(backup_synch_b_);
-  track_.swap(backup_track_);
-  samples_ = backup_samples_;
-  for (size_t c = 0; c < backup_dirty_.size(); ++c) {
-    if (backup_dirty_[c]) own_errors_[c].swap(backup_errors_[c]);
-  }
 }
 
 }  // namespace mogra

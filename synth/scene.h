@@ -17,8 +17,16 @@
 //   f_line       metres from the root to the segment
 //   f_synch      frames of |(t_b − t_a) − Δt|, Δt the ball's flight time at `ball_speed`
 //   g_smooth     Σ transition cost (synth/transition_cost.h) over consecutive clips
-//   g_collision  Σ over sampled frames and character pairs of the overlap of their cylinders, m
+//   g_collision  Σ over sampled frames and character pairs of the penetration depth of their
+//                bodies (one capsule per bone, body_capsules.h), metres
 //   g_effort     total seconds of motion
+//   g_tail       seconds each player stands before the scene's end (its last motion, or a shot's
+//                ball reaching the rim), beyond a 2-frame tolerance: every player acts until
+//                the end (an extension, issue 13)
+//   g_defend     per sampled second of a defender who marks an attacker: metres off the segment
+//                from the mark to the rim and outside 0.6-1.8 m of the mark, and radians of
+//                facing beyond 25° from the mark (the paper's line(opponent, rim) and
+//                dir(opponent) of run† and walk†, applied to every frame, waiting included)
 //   g_extra      actions that match no role symbol, are not free moves and do not repeat the
 //                role action after them (an extension: the
 //                paper's g_user only counts missing symbols, so nothing stopped an extra shot)
@@ -31,6 +39,9 @@
 #include <span>
 #include <vector>
 
+#include <memory>
+
+#include "grammars/earley.h"
 #include "grammars/grammar.h"
 #include "grammars/parse_tree.h"
 #include "synth/clip_library.h"
@@ -62,13 +73,25 @@ struct SynthesisWeights {
   // towards a path end cover its distance (stride warping, as in Unreal's Animation Warping; the
   // feet are re-planted by post-processing's foot locking). 0 disables.
   float stride_warp = 0.15f;
-  float collision_radius = 0.22f;  // m, per character cylinder
-  uint32_t collision_step = 2;     // frames between collision samples
+  uint32_t collision_step = 4;  // frames between samples of collisions and of g_defend
+  // g_tail, per second a player stops before the scene's end (beyond kTailToleranceFrames).
+  // Above the 1 per second of g_effort that waiting costs, so that waiting pays for itself, and
+  // below a missed path end (20 per metre).
+  float tail = 10.0f;
+  // g_defend: per metre·second off the line or band, per radian·second beyond the tolerance.
+  float defend_position = 2.0f;
+  float defend_facing = 1.0f;
+  // Splicing turns each clip of a marking defender (that no path end steers) by up to this many
+  // degrees so that it faces its mark at the clip's key frame (orientation warping).
+  float defend_turn_degrees = 45.0f;
   // g_extra: each action of X that matches no role symbol costs `extra_action`, except these
   // (moving about, guarding): an unplanned catch, pass or shot would need a second ball.
   float extra_action = 5.0f;
   std::vector<std::string> free_symbols = {"run", "walk", "idle", "guard"};
 };
+
+// Frames a player may stop before the scene's end and still count as acting to the end.
+inline constexpr uint32_t kTailToleranceFrames = 2;
 
 struct CharacterState {
   ParseTree tree;
@@ -84,6 +107,7 @@ struct CharacterState {
   std::vector<int32_t> steer_target;  // per action: the constraint it steers towards, or -1
   std::vector<float> steer_travel;    // per action: see SceneEvaluator::MeasureSteerTravel
   uint32_t lcs = 0;
+  bool can_continue = true;  // the grammar allows another action after X (CanContinue)
 };
 
 struct Scene {
@@ -92,16 +116,22 @@ struct Scene {
 
 struct EnergyTerms {
   double user = 0, extra = 0, rules = 0, synch = 0, smooth = 0, collision = 0, effort = 0;
-  double total() const { return user + extra + rules + synch + smooth + collision + effort; }
+  double tail = 0, defend = 0;
+  double total() const {
+    return user + extra + rules + synch + smooth + collision + effort + tail + defend;
+  }
 };
 
 // Raw constraint errors, for reports and the "plausible" test (issue 6's benchmark).
 struct ConstraintErrors {
   std::vector<double> position_m;  // every positional constraint
   std::vector<double> synch_frames;
-  double collision_overlap = 0;  // summed metres (0: no collision)
-  uint32_t collision_frames = 0;
+  double max_penetration_m = 0;   // the deepest body overlap of two players at any frame
+  uint32_t collision_frames = 0;  // frames where two players' bodies overlap at all
   uint32_t missing_role_symbols = 0;
+  uint32_t scene_frames = 0;         // the scene's end (SceneEvaluator::SceneEnd)
+  std::vector<uint32_t> tail_frames;  // per character: frames it stops before the end
+  std::vector<uint8_t> can_continue;  // per character: whether the grammar lets X go on
 };
 
 class SceneEvaluator {
@@ -112,21 +142,32 @@ class SceneEvaluator {
                  const SynthesisWeights& weights);
 
   // Splices character `c`'s clips and, when `match_role`, matches its role string (LCS; needed
-  // after X changed — clip substitutions keep X and skip it, and then allocate nothing).
+  // after X changed — clip substitutions keep X and skip it, and then allocate nothing). The
+  // defenders marking `c` (Dependents) are spliced again too: their clips turn to face it.
   void Instantiate(Scene& scene, uint32_t c, bool match_role = true) const;
+  // Every character, marks before the defenders who mark them.
+  void InstantiateAll(Scene& scene) const;
+  // The defenders whose splicing reads character c (they mark it).
+  std::span<const uint32_t> Dependents(uint32_t c) const { return dependents_[c]; }
+  // The scene's end: the last frame of any player's motion, or a shot's ball reaching the rim.
+  uint32_t SceneEnd(const Scene& scene) const;
+  // The frame at which character c's shot (its first action of a shot symbol) reaches the rim,
+  // or 0 without a shot.
+  uint32_t ShotArrival(const CharacterState& state, uint32_t c) const;
   // −log P(Z) by term. `clip_errors`, when given, receives per character per action the error
   // attributed to that clip (its rules, half of each adjacent seam, its synchs and collisions),
   // the weights Q_I picks clips by. Allocation-free after the first call with a scene shape.
   EnergyTerms Evaluate(const Scene& scene, std::vector<std::vector<double>>* clip_errors = nullptr);
-  // The same after only character `changed`'s clips changed (X and T unchanged) since the last
-  // Evaluate or EvaluateChanged on this scene: re-evaluates only the terms that read it. Rollback
-  // undoes the last EvaluateChanged (the caller rejected the move and restored the scene).
+  // The same after only character `changed` changed (its clips, or X and T too) since the last
+  // Evaluate or EvaluateChanged (on this scene, or on a copy differing in that character only):
+  // re-evaluates only the terms that read it. Rollback undoes the last EvaluateChanged (the
+  // caller rejected the move and kept the scene before it).
   EnergyTerms EvaluateChanged(const Scene& scene, uint32_t changed,
                               std::vector<std::vector<double>>* clip_errors = nullptr);
   void Rollback();
   ConstraintErrors Errors(const Scene& scene);
   // The same into `out` (its buffers reused); without `collisions`, collision_frames and
-  // collision_overlap stay 0 and the frame-by-frame collision sweep, most of the cost, is
+  // max_penetration_m stay 0 and the frame-by-frame collision sweep, most of the cost, is
   // skipped. AddCollisions runs that sweep alone, filling in the collision fields.
   void Errors(const Scene& scene, ConstraintErrors& out, bool collisions = true);
   void AddCollisions(const Scene& scene, ConstraintErrors& out) const;
@@ -135,27 +176,50 @@ class SceneEvaluator {
   // frame at its start, after its last frame where its motion ended.
   glm::vec2 PositionAt(const CharacterState& state, uint32_t c, uint32_t frame) const;
   float HeadingAt(const CharacterState& state, uint32_t c, uint32_t frame) const;
-  // PositionAt at frames 0, step, 2·step, … (count of them), in one pass over the clips.
+  // Where character c is at a scene frame: the pelvis on the ground, the facing, the clip
+  // frame's body (ClipTracks::body_relative) and how to place it.
+  struct TrackSample {
+    glm::vec2 pelvis{0.0f};
+    float heading = 0.0f;
+    float cos_yaw = 1.0f, sin_yaw = 0.0f;
+    float reach = 0.0f;  // ClipTracks::reach
+    uint32_t body = 0;   // index of the first body point in ClipTracks::body_relative
+    uint32_t action = 0;
+  };
+  TrackSample SampleAt(const CharacterState& state, uint32_t c, uint32_t frame) const;
+  // SampleAt at frames 0, step, 2·step, … (count of them), in one pass over the clips.
   void SampleTrack(const CharacterState& state, uint32_t c, uint32_t step, uint32_t count,
-                   glm::vec2* out) const;
+                   TrackSample* out) const;
+  // The world body points of a sample (ClipTracks::body_points of them).
+  void PlaceBody(const TrackSample& sample, std::span<glm::vec3> out) const;
+  // Penetration depth of two characters' bodies at their samples (0 when apart).
+  float SamplePenetration(const TrackSample& a, const TrackSample& b) const;
+  // g_defend's error at one sample of defender `d` and its mark `m` (before the weights' time
+  // factor): metres off, radians off.
+  std::pair<double, double> DefendError(const TrackSample& d, const TrackSample& m) const;
   // The scene frame of `event` in action `a` (its first event of that kind; the clip's end when
   // the kind is empty or absent and `at_end`, else its start).
   uint32_t EventFrame(const CharacterState& state, uint32_t a, const std::string& event,
                       bool at_end) const;
 
   const SynthesisWeights& weights() const { return weights_; }
+  const ClipTracks& tracks() const { return tracks_; }
   // Whether unmatched occurrences of `terminal` are free (SynthesisWeights::free_symbols).
   bool IsFree(SymbolId terminal) const { return free_symbol_[terminal] != 0; }
   // extra[a] = 1 for each action that g_extra charges: unmatched, not a free move, and not a
   // repeat of the matched action that follows it.
-  void MarkExtraActions(std::span<const SymbolId> actions, std::span<const uint8_t> matched,
-                        std::vector<uint8_t>& extra) const;
+  // For character c: the initial ball holder's moves before its first role action (it would
+  // run with the ball) are extra too, except idle.
+  void MarkExtraActions(uint32_t c, std::span<const SymbolId> actions,
+                        std::span<const uint8_t> matched, std::vector<uint8_t>& extra) const;
   // Index row of a library clip, or -1.
   int32_t Row(uint32_t clip) const { return rows_[clip]; }
   double SeamCost(uint32_t clip_a, uint32_t clip_b) const;
 
  private:
   void MeasureSteerTravel(CharacterState& state) const;
+  void Splice(Scene& scene, uint32_t c, bool match_role) const;
+  bool SteersToMark(uint32_t c, SymbolId terminal) const;
   std::pair<size_t, uint32_t> Locate(const CharacterState& state, uint32_t frame) const;
   double ConstraintError(const Scene& scene, uint32_t c, const ActionConstraint& k) const;
   double RuleErrors(const Scene& scene, uint32_t c, uint32_t a) const;
@@ -171,16 +235,25 @@ class SceneEvaluator {
   std::vector<int32_t> rows_;
   std::vector<uint8_t> free_symbol_;  // per terminal
   struct CharacterTerms {
-    double user = 0, extra = 0, rules = 0, smooth = 0, effort = 0;
+    double user = 0, extra = 0, rules = 0, smooth = 0, effort = 0, defend = 0;
+    uint32_t end = 0;  // max(total frames, shot arrival)
   };
   void OwnTerms(const Scene& scene, uint32_t c);
+  void DefendTerms(const Scene& scene, uint32_t c, CharacterTerms& t, std::vector<double>& errors);
   void SynchTerms(const Scene& scene);
   double SynchFrames(const Scene& scene, size_t k, int32_t& a, int32_t& b) const;
-  bool SampleTracks(const Scene& scene, uint32_t only);
-  double PairCollision(uint32_t i, uint32_t j) const;
-  EnergyTerms Sum(std::vector<std::vector<double>>& errors) const;
+  bool SampleTracks(const Scene& scene, std::span<const uint8_t> changed);
+  double PairCollision(uint32_t i, uint32_t j, uint32_t from);
+  EnergyTerms Sum(const Scene& scene, std::vector<std::vector<double>>& errors) const;
 
   std::vector<std::vector<uint32_t>> readers_;
+  std::vector<std::vector<uint32_t>> dependents_;
+  std::vector<uint32_t> instantiation_order_;
+  std::vector<uint8_t> shot_symbol_, steer_to_mark_, standing_symbol_;  // per terminal
+  std::vector<uint8_t> changed_;                      // EvaluateChanged's scratch
+  mutable std::vector<glm::vec3> body_a_, body_b_;    // SamplePenetration's scratch
+  mutable std::vector<TrackSample> frame_samples_;    // AddCollisions' scratch
+  mutable std::unique_ptr<EarleyParser> parser_;      // CanContinue (one evaluator per chain)
   std::vector<std::vector<SymbolId>> role_ids_;  // X̂ per character
   mutable std::vector<uint16_t> lcs_table_;      // Instantiate's scratch (one evaluator per chain)
   std::vector<uint8_t> scratch_extra_;
@@ -191,7 +264,11 @@ class SceneEvaluator {
   std::vector<uint8_t> backup_dirty_;
   std::vector<double> pair_, backup_pair_, synch_value_, backup_synch_value_;
   std::vector<int32_t> synch_action_a_, synch_action_b_, backup_synch_a_, backup_synch_b_;
-  std::vector<glm::vec2> track_, backup_track_;  // characters × samples_
+  std::vector<TrackSample> track_, backup_track_;  // characters × samples_
+  // Per pair (i · n + j, i < j) and sample, the bodies' penetration depth; and, after
+  // SampleTracks, the first sample of each character that changed (samples_: none).
+  std::vector<float> depth_, backup_depth_;
+  std::vector<uint32_t> first_changed_;
   uint32_t samples_ = 0, backup_samples_ = 0;
 };
 
@@ -207,6 +284,13 @@ uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
 // no allocation once it has grown).
 uint32_t MatchRole(std::span<const SymbolId> actions, std::span<const SymbolId> role,
                    std::vector<int32_t>& match, std::vector<uint16_t>& table);
+// Whether the grammar lets `actions` (a valid string of `start`) go on with another action: a
+// shooter's string ends with the shot. Allocation-free after the parser's first calls.
+bool CanContinue(EarleyParser& parser, std::span<const SymbolId> actions, SymbolId start);
+
+// The symbols of shots, whose ball flies to the rim (shoot, layup).
+bool IsShotSymbol(const std::string& name);
+
 // X̂'s terminal ids (kNoSymbol for a name the grammar lacks).
 std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::string> role);
 

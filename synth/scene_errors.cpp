@@ -16,11 +16,16 @@ ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
 void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool collisions) {
   out.position_m.clear();
   out.synch_frames.clear();
-  out.collision_overlap = 0;
+  out.max_penetration_m = 0;
   out.collision_frames = 0;
   out.missing_role_symbols = 0;
+  out.scene_frames = SceneEnd(scene);
+  out.tail_frames.clear();
+  out.can_continue.clear();
   for (uint32_t c = 0; c < scene.characters.size(); ++c) {
     const CharacterState& s = scene.characters[c];
+    out.tail_frames.push_back(out.scene_frames - std::min(out.scene_frames, s.total_frames));
+    out.can_continue.push_back(s.can_continue);
     out.missing_role_symbols += static_cast<uint32_t>(problem_.characters[c].role.size() - s.lcs);
     for (const ActionConstraint& k : problem_.characters[c].constraints) {
       if (k.kind != ActionConstraint::Kind::kPosition) continue;
@@ -36,20 +41,24 @@ void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool coll
   if (collisions) AddCollisions(scene, out);
 }
 
+// Every frame up to the scene's end, every pair: the bodies of the clips' own frames, placed.
 void SceneEvaluator::AddCollisions(const Scene& scene, ConstraintErrors& out) const {
-  out.collision_overlap = 0;
+  out.max_penetration_m = 0;
   out.collision_frames = 0;
   uint32_t longest = 0;
   for (const CharacterState& s : scene.characters) longest = std::max(longest, s.total_frames);
-  const float reach = 2.0f * weights_.collision_radius;
+  const size_t n = scene.characters.size();
+  std::vector<TrackSample>& samples = frame_samples_;
+  samples.resize(n);
   for (uint32_t f = 0; f <= longest; ++f) {
+    for (uint32_t c = 0; c < n; ++c) samples[c] = SampleAt(scene.characters[c], c, f);
     bool colliding = false;
-    for (uint32_t i = 0; i < scene.characters.size(); ++i) {
-      for (uint32_t j = i + 1; j < scene.characters.size(); ++j) {
-        const glm::vec2 pi = PositionAt(scene.characters[i], i, f),
-                        pj = PositionAt(scene.characters[j], j, f);
-        const double d = std::sqrt((pi.x - pj.x) * (pi.x - pj.x) + (pi.y - pj.y) * (pi.y - pj.y));
-        if (d < reach) out.collision_overlap += reach - d, colliding = true;
+    for (uint32_t i = 0; i < n; ++i) {
+      for (uint32_t j = i + 1; j < n; ++j) {
+        const double depth = SamplePenetration(samples[i], samples[j]);
+        if (depth <= 0.0) continue;
+        colliding = true;
+        out.max_penetration_m = std::max(out.max_penetration_m, depth);
       }
     }
     out.collision_frames += colliding;

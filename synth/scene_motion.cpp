@@ -107,31 +107,81 @@ Motion SpliceCharacter(const ClipLibrary& library, const CharacterState& state,
   std::vector<glm::quat> offsets(skeleton.joint_count());
   for (size_t a = 1; a < state.clips.size(); ++a) {
     const uint32_t seam = state.start_frame[a];
-    const uint32_t frames = library.clips[state.clips[a]].frames;
     if (seam == 0 || seam >= motion.frame_count()) continue;
-    std::span<const float> before = motion.frame(seam - 1), after = motion.frame(seam);
-    for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
-      offsets[j] =
-          ShortestOffset(LocalRotation(skeleton, j, before), LocalRotation(skeleton, j, after));
-    }
-    const float height =
-        LocalTranslation(skeleton, 0, before).y - LocalTranslation(skeleton, 0, after).y;
-    const uint32_t n = std::min(options.blend_frames, frames);
-    for (uint32_t i = 0; i < n; ++i) {
-      const float w = SmoothDecay(i, n);
-      std::span<float> frame = motion.frame(seam + i);
-      for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
-        if (skeleton.channels(j).rotation_count != 3) continue;
-        const glm::quat q =
-            glm::slerp(glm::quat(1, 0, 0, 0), offsets[j], w) * LocalRotation(skeleton, j, frame);
-        SetLocalRotation(skeleton, j, q, frame);
-      }
-      glm::vec3 t = LocalTranslation(skeleton, 0, frame);
-      t.y += w * height;
-      SetLocalTranslation(skeleton, 0, t, frame);
-    }
+    BlendSeam(skeleton, seam, std::min(options.blend_frames, library.clips[state.clips[a]].frames),
+              offsets, motion);
   }
   return motion;
+}
+
+void BlendSeam(const Skeleton& skeleton, uint32_t seam, uint32_t n, std::vector<glm::quat>& offsets,
+               Motion& motion) {
+  offsets.resize(skeleton.joint_count());
+  std::span<const float> before = motion.frame(seam - 1), after = motion.frame(seam);
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+    offsets[j] =
+        ShortestOffset(LocalRotation(skeleton, j, before), LocalRotation(skeleton, j, after));
+  }
+  const float height =
+      LocalTranslation(skeleton, 0, before).y - LocalTranslation(skeleton, 0, after).y;
+  n = std::min(n, motion.frame_count() - seam);
+  for (uint32_t i = 0; i < n; ++i) {
+    const float w = SmoothDecay(i, n);
+    std::span<float> frame = motion.frame(seam + i);
+    for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+      if (skeleton.channels(j).rotation_count != 3) continue;
+      const glm::quat q =
+          glm::slerp(glm::quat(1, 0, 0, 0), offsets[j], w) * LocalRotation(skeleton, j, frame);
+      SetLocalRotation(skeleton, j, q, frame);
+    }
+    glm::vec3 t = LocalTranslation(skeleton, 0, frame);
+    t.y += w * height;
+    SetLocalTranslation(skeleton, 0, t, frame);
+  }
+}
+
+int32_t SettleClip(const ClipLibrary& library, const Grammar& grammar) {
+  const SymbolId idle = grammar.find_symbol("idle");
+  if (idle == kNoSymbol || idle >= library.clips_of_symbol.size()) return -1;
+  int32_t best = -1;
+  for (uint32_t clip : library.clips_of_symbol[idle]) {
+    const LibraryClip& c = library.clips[clip];
+    if (c.trimmed_from >= 0 || c.frames < 2) continue;
+    if (best < 0 || c.frames > library.clips[static_cast<uint32_t>(best)].frames)
+      best = static_cast<int32_t>(clip);
+  }
+  return best;
+}
+
+void AppendSettle(const ClipLibrary& library, const ClipTracks& tracks, uint32_t clip,
+                  glm::vec2 position, float heading, uint32_t frames, Motion& motion,
+                  const SpliceOptions& options) {
+  if (frames == 0) return;
+  const Skeleton& skeleton = library.character;
+  const uint32_t channels = skeleton.channel_count(), before = motion.frame_count();
+  std::vector<float> values(static_cast<size_t>(before + frames) * channels);
+  std::copy(motion.values().begin(), motion.values().end(), values.begin());
+  motion = Motion(before + frames, channels, library.frame_time, std::move(values));
+  const LibraryClip& settle = library.clips[clip];
+  const PlanarTransform g = PlaceClip(tracks, clip, position, heading);
+  const glm::quat yaw = glm::angleAxis(g.yaw, kUp);
+  const uint32_t period = 2 * (settle.frames - 1);  // forward, then back
+  for (uint32_t i = 0; i < frames; ++i) {
+    const uint32_t k = period > 0 ? i % period : 0;
+    const uint32_t f = k < settle.frames ? k : period - k;
+    std::span<const float> source = library.frame(settle, f);
+    std::span<float> target = motion.frame(before + i);
+    std::copy(source.begin(), source.end(), target.begin());
+    glm::vec3 t = yaw * LocalTranslation(skeleton, 0, source);
+    t.x += g.translation.x;
+    t.z += g.translation.y;
+    SetLocalTranslation(skeleton, 0, t, target);
+    SetLocalRotation(skeleton, 0, yaw * LocalRotation(skeleton, 0, source), target);
+  }
+  if (before > 0) {
+    std::vector<glm::quat> offsets;
+    BlendSeam(skeleton, before, 2 * options.blend_frames, offsets, motion);
+  }
 }
 
 std::vector<RootTarget> RootTargets(const SynthesisProblem& problem,
@@ -216,6 +266,29 @@ std::vector<glm::vec2> SplineDisplacement(
   return d;
 }
 
+Result<double> FootSliding(const Skeleton& skeleton, const Motion& motion,
+                           uint32_t* contact_frames) {
+  auto feet = FindFootJoints(skeleton);
+  if (!feet.ok()) return feet.error();
+  Take take;
+  take.skeleton = skeleton;
+  take.motion = motion;
+  auto contacts = DetectContacts(take, feet.value());
+  if (!contacts.ok()) return contacts.error();
+  std::vector<glm::vec3> positions(skeleton.joint_count());
+  std::vector<glm::quat> rotations(skeleton.joint_count());
+  std::vector<glm::vec3> left(motion.frame_count()), right(motion.frame_count());
+  for (uint32_t f = 0; f < motion.frame_count(); ++f) {
+    ComputeGlobalPose(skeleton, motion.frame(f), positions, rotations);
+    left[f] = positions[static_cast<uint32_t>(feet->left.foot)];
+    right[f] = positions[static_cast<uint32_t>(feet->right.foot)];
+  }
+  uint32_t frames = 0;
+  const double cm = SlidingCm(left, contacts->left, frames) + SlidingCm(right, contacts->right, frames);
+  if (contact_frames) *contact_frames = frames;
+  return frames ? cm / frames : 0.0;
+}
+
 Result<PostProcessReport> PostProcess(const Skeleton& skeleton, Motion& motion,
                                       const std::vector<RootTarget>& targets, bool lock_feet) {
   auto feet = FindFootJoints(skeleton);
@@ -239,6 +312,10 @@ Result<PostProcessReport> PostProcess(const Skeleton& skeleton, Motion& motion,
     residuals.emplace_back(target.frame, r);
   }
   const std::vector<glm::vec2> d = SplineDisplacement(frames, residuals);
+  for (uint32_t f = 1; f < frames && !residuals.empty(); ++f) {
+    report.max_added_speed_mps = std::max<double>(
+        report.max_added_speed_mps, glm::length(d[f] - d[f - 1]) / motion.frame_time());
+  }
   for (uint32_t f = 0; f < frames && !residuals.empty(); ++f) {
     glm::vec3 t = LocalTranslation(skeleton, 0, motion.frame(f));
     t.x += d[f].x;

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/gtc/quaternion.hpp>
 #include <glm/vec2.hpp>
 
 #include "core/motion.h"
@@ -41,6 +42,24 @@ struct SpliceOptions {
 Motion SpliceCharacter(const ClipLibrary& library, const CharacterState& state,
                        const SpliceOptions& options = {});
 
+// Decays the pose difference between frames seam − 1 and seam over the `frames` frames from
+// seam (joint rotations and root height); `offsets` is scratch.
+void BlendSeam(const Skeleton& skeleton, uint32_t seam, uint32_t frames,
+               std::vector<glm::quat>& offsets, Motion& motion);
+
+// The clip a player settles into after its last action: the library's longest idle clip, or -1
+// when it has none.
+int32_t SettleClip(const ClipLibrary& library, const Grammar& grammar);
+
+// Extends `motion` by `frames` frames of `clip` (SettleClip), placed where the motion ends
+// (`position`, the pelvis on the ground, and `heading`), played forward and back as long as
+// needed, its seam blended over twice a clip seam's frames: a player whom the grammar gives no
+// further action (a shooter after the shot), or who ends within the 2-frame tolerance, stands
+// on instead of freezing.
+void AppendSettle(const ClipLibrary& library, const ClipTracks& tracks, uint32_t clip,
+                  glm::vec2 position, float heading, uint32_t frames, Motion& motion,
+                  const SpliceOptions& options = {});
+
 struct RootTarget {
   uint32_t frame = 0;
   glm::vec2 position{0.0f};  // where the pelvis (on the ground) must be at that frame
@@ -55,7 +74,15 @@ struct PostProcessReport {
   double max_target_error_before_m = 0, max_target_error_after_m = 0;
   double sliding_before_cm = 0, sliding_after_cm = 0;  // per contact frame, both feet
   uint32_t contact_frames = 0;
+  // The largest speed the root-path correction adds to the motion at any frame, m/s.
+  double max_added_speed_mps = 0;
 };
+
+// Ankle travel on the ground during the foot contacts that annotate/contacts.h finds in
+// `motion`, cm per contact frame over both feet (`contact_frames` receives their number). Fails
+// (kUnsupported) when the skeleton has no legs.
+Result<double> FootSliding(const Skeleton& skeleton, const Motion& motion,
+                           uint32_t* contact_frames = nullptr);
 
 // Corrects the root path to hit `targets` exactly and locks the feet during contacts.
 // Fails (kUnsupported) when the skeleton has no legs.

@@ -5,9 +5,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "annotate/foot_joints.h"
-#include "annotate/knn_labels.h"
-#include "core/fk.h"
 #include "synth/index_store.h"
 
 namespace mogra {
@@ -16,112 +13,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
-constexpr float kGravity = 9.81f;
-constexpr float kRimHeight = 3.05f;
-
-// The right hand of every player at every frame (the ball rides there while held).
-std::vector<std::vector<glm::vec3>> HandTracks(const Skeleton& skeleton,
-                                               const std::vector<Motion>& motions) {
-  std::vector<std::vector<glm::vec3>> hands(motions.size());
-  auto feet = FindFootJoints(skeleton);
-  if (!feet.ok()) return hands;
-  auto keys = FindKeyJoints(skeleton, feet.value());
-  if (!keys.ok()) return hands;
-  std::vector<glm::vec3> positions(skeleton.joint_count());
-  std::vector<glm::quat> rotations(skeleton.joint_count());
-  for (size_t p = 0; p < motions.size(); ++p) {
-    for (uint32_t f = 0; f < motions[p].frame_count(); ++f) {
-      ComputeGlobalPose(skeleton, motions[p].frame(f), positions, rotations);
-      hands[p].push_back(positions[static_cast<uint32_t>(keys->right_hand)]);
-    }
-  }
-  return hands;
-}
-
-glm::vec3 HandAt(const std::vector<std::vector<glm::vec3>>& hands, uint32_t player,
-                 uint32_t frame) {
-  const std::vector<glm::vec3>& track = hands[player];
-  if (track.empty()) return glm::vec3(0.0f, 1.0f, 0.0f);
-  return track[std::min<size_t>(frame, track.size() - 1)];
-}
-
-// Ball: in the holder's hand, along a ballistic arc for each pass (release → catch) and shot
-// (release → rim, flight at the pass speed), then dropping under the rim.
-void BallTrack(const SynthesisProblem& problem, SceneEvaluator& evaluator, const Scene& scene,
-               const std::vector<Motion>& motions, const Skeleton& skeleton, const Grammar& grammar,
-               double frame_time, SynthesisOutcome& out) {
-  const auto hands = HandTracks(skeleton, motions);
-  uint32_t frames = 0;
-  for (const Motion& m : motions) frames = std::max(frames, m.frame_count());
-  struct Change {
-    uint32_t release, arrive;
-    uint32_t from, to;  // to = kNoCharacter: the rim
-  };
-  std::vector<Change> changes;
-  for (const SynchConstraint& s : problem.synchs) {
-    if (!s.flight_time) continue;
-    const CharacterState& a = scene.characters[s.character_a];
-    const CharacterState& b = scene.characters[s.character_b];
-    const int32_t ia = s.role_index_a < a.role_match.size() ? a.role_match[s.role_index_a] : -1;
-    const int32_t ib = s.role_index_b < b.role_match.size() ? b.role_match[s.role_index_b] : -1;
-    if (ia < 0 || ib < 0) continue;
-    const uint32_t release = evaluator.EventFrame(a, static_cast<uint32_t>(ia), s.event_a, true);
-    const uint32_t arrive = evaluator.EventFrame(b, static_cast<uint32_t>(ib), s.event_b, false);
-    changes.push_back({release, std::max(arrive, release + 1), s.character_a, s.character_b});
-  }
-  const SymbolId shoot = grammar.find_symbol("shoot"), layup = grammar.find_symbol("layup");
-  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
-    const CharacterState& s = scene.characters[c];
-    for (uint32_t a = 0; a < s.actions.size(); ++a) {
-      if (s.actions[a] != shoot && s.actions[a] != layup) continue;
-      const uint32_t release = evaluator.EventFrame(s, a, "release", true);
-      const glm::vec3 from = HandAt(hands, c, release);
-      const float distance = std::hypot(from.x - problem.rim.x, from.z - problem.rim.y);
-      const uint32_t flight =
-          std::max<uint32_t>(8, static_cast<uint32_t>(distance / 7.0f / frame_time));
-      changes.push_back({release, release + flight, c, kNoCharacter});
-    }
-  }
-  std::sort(changes.begin(), changes.end(),
-            [](const Change& x, const Change& y) { return x.release < y.release; });
-  uint32_t holder = kNoCharacter;
-  for (uint32_t c = 0; c < problem.characters.size(); ++c) {
-    if (problem.characters[c].has_ball) holder = c;
-  }
-  out.ball.assign(frames, glm::vec3(problem.rim.x, 0.12f, problem.rim.y));
-  size_t next = 0;
-  const glm::vec3 rim(problem.rim.x, kRimHeight, problem.rim.y);
-  glm::vec3 resting = holder != kNoCharacter ? HandAt(hands, holder, 0) : rim;
-  for (uint32_t f = 0; f < frames;) {
-    if (next < changes.size() && f >= changes[next].release) {
-      const Change& c = changes[next++];
-      const glm::vec3 start = HandAt(hands, c.from, c.release);
-      const glm::vec3 end = c.to == kNoCharacter ? rim : HandAt(hands, c.to, c.arrive);
-      const float duration = (c.arrive - c.release) * static_cast<float>(frame_time);
-      const float apex =
-          kGravity * duration * duration / 8.0f;  // height above the chord at mid-flight
-      for (uint32_t g = c.release; g < c.arrive && g < frames; ++g) {
-        const float u = static_cast<float>(g - c.release) / (c.arrive - c.release);
-        out.ball[g] = glm::mix(start, end, u) + glm::vec3(0.0f, 4.0f * apex * u * (1.0f - u), 0.0f);
-      }
-      out.flights.push_back({c.release, c.arrive, problem.characters[c.from].id,
-                             c.to == kNoCharacter ? "rim" : problem.characters[c.to].id, start,
-                             end});
-      holder = c.to;
-      resting = end;
-      f = std::max(f, c.arrive);
-      continue;
-    }
-    if (holder != kNoCharacter) {
-      out.ball[f] = HandAt(hands, holder, f);
-    } else {  // after a shot: drop from the rim to the floor, then rest
-      resting.y = std::max(0.12f, resting.y - kGravity * static_cast<float>(frame_time) * 0.5f);
-      out.ball[f] = resting;
-    }
-    ++f;
-  }
 }
 
 }  // namespace
@@ -143,6 +34,7 @@ Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
   auto index = EnsureTransitionIndex(library);
   if (!index.ok()) return index.error();
   out.seconds_index = Seconds(t0);
+  t0 = Clock::now();
   auto tracks = ComputeClipTracks(out.library);
   if (!tracks.ok()) return tracks.error();
   SceneEvaluator evaluator(problem, grammar, out.library, tracks.value(), &index->index,
@@ -158,32 +50,67 @@ Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
     if (!previous.ok()) return previous.error();
     initial = std::move(scene.value());
     for (uint32_t c : restored) initial.characters[c] = previous->characters[c];
-    for (uint32_t c = 0; c < initial.characters.size(); ++c) evaluator.Instantiate(initial, c);
+    evaluator.InstantiateAll(initial);
     out.notes.push_back("restarted from " + options.from_directory + ": " +
                         std::to_string(restored.size()) + " of " +
                         std::to_string(problem.characters.size()) + " player(s) restored");
     from = &initial;
   }
+  out.seconds_tracks = Seconds(t0);  // with --from, reading the earlier scene
   auto result = Synthesize(problem, grammar, out.library, tracks.value(), &index->index,
                            options.weights, options.sampler, from);
   if (!result.ok()) return result.error();
   out.result = std::move(result.value());
-  Scene& best = out.result.best;
-  for (uint32_t c = 0; c < best.characters.size(); ++c) evaluator.Instantiate(best, c);
-  out.errors_before_post = evaluator.Errors(best);
   t0 = Clock::now();
+  Scene& best = out.result.best;
+  evaluator.InstantiateAll(best);
+  out.errors_before_post = evaluator.Errors(best);
+  // Every motion runs to the scene's end: a player who stops early (a shooter, whom the grammar
+  // gives nothing after the shot, or one within the 2-frame tolerance) settles into an idle clip.
+  out.scene_frames = evaluator.SceneEnd(best);
+  const int32_t settle = SettleClip(out.library, grammar);
   for (uint32_t c = 0; c < best.characters.size(); ++c) {
-    Motion motion = SpliceCharacter(out.library, best.characters[c]);
+    const CharacterState& s = best.characters[c];
+    Motion motion = SpliceCharacter(out.library, s);
+    PlayerSettle ending;
+    if (out.scene_frames > s.total_frames && !s.actions.empty()) {
+      ending.frames = out.scene_frames - s.total_frames;
+      const std::string last = grammar.symbol_name(s.actions.back());
+      ending.reason = !s.can_continue
+                          ? "the grammar allows no action after '" + last + "'"
+                          : ending.frames <= kTailToleranceFrames
+                                ? "within the " + std::to_string(kTailToleranceFrames) +
+                                      "-frame tolerance of the scene's end"
+                                : "stopped " + std::to_string(ending.frames) +
+                                      " frames before the scene's end";
+      if (settle >= 0) {
+        AppendSettle(out.library, tracks.value(), static_cast<uint32_t>(settle),
+                     evaluator.PositionAt(s, c, s.total_frames),
+                     evaluator.HeadingAt(s, c, s.total_frames), ending.frames, motion);
+      } else {
+        ending.reason += "; no idle clip to settle into: the last pose is held";
+        std::vector<float> values(motion.values().begin(), motion.values().end());
+        const uint32_t channels = motion.channel_count();
+        const std::vector<float> held(values.end() - channels, values.end());
+        for (uint32_t f = 0; f < ending.frames; ++f) values.insert(values.end(), held.begin(), held.end());
+        motion = Motion(out.scene_frames, channels, motion.frame_time(), std::move(values));
+      }
+    }
     auto post =
         PostProcess(out.library.character, motion,
                     RootTargets(problem, evaluator, out.library, best, c), options.lock_feet);
     if (!post.ok()) return post.error();
     out.post.push_back(post.value());
+    out.settles.push_back(ending);
     out.motions.push_back(std::move(motion));
   }
-  BallTrack(problem, evaluator, best, out.motions, out.library.character, grammar,
-            out.library.frame_time, out);
   out.seconds_post = Seconds(t0);
+  t0 = Clock::now();
+  out.bodies = ComputeSceneBodies(tracks->body, out.library.character, out.motions);
+  out.ball = ComputeBallTrack(problem, grammar, evaluator, best, out.bodies, out.library.frame_time);
+  out.measures =
+      MeasureScene(problem, out.bodies, out.motions, out.post, out.ball, out.library.character);
+  out.seconds_ball = Seconds(t0);
   return out;
 }
 

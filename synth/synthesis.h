@@ -2,7 +2,10 @@
 //
 //   RunSynthesis   loads the clip library (clip_library.h) and the transition index
 //                  (index_store.h, rebuilt when stale), runs the sampler (sampler.h), splices and
-//                  post-processes every player (scene_motion.h) and computes the ball's track;
+//                  post-processes every player (scene_motion.h) to the scene's end (settling
+//                  those who stop early), computes the ball's track (ball_track.h) and measures
+//                  the result (scene_measures.h). A library function: the CLI, the bench and a
+//                  server call it alike, with SamplerOptions::progress and ::cancel;
 //   WriteSynthesis writes OUTDIR/scene.glb, one BVH per player, report.json, court.svg and
 //                  state.json (what `--from` restarts from). Every file is written atomically.
 #pragma once
@@ -16,11 +19,14 @@
 #include "core/result.h"
 #include "db/library.h"
 #include "grammars/grammar.h"
+#include "synth/ball_track.h"
 #include "synth/clip_library.h"
 #include "synth/court_svg.h"
 #include "synth/diagram.h"
 #include "synth/problem.h"
 #include "synth/sampler.h"
+#include "synth/scene_bodies.h"
+#include "synth/scene_measures.h"
 #include "synth/scene_motion.h"
 
 namespace mogra {
@@ -33,10 +39,10 @@ struct SynthesisRunOptions {
   bool lock_feet = true;
 };
 
-struct BallFlight {
-  uint32_t release_frame = 0, catch_frame = 0;
-  std::string from, to;  // player ids; `to` is "rim" for a shot
-  glm::vec3 start{0.0f}, end{0.0f};
+// How a player's motion ends: frames of the settle clip after its last action, and why.
+struct PlayerSettle {
+  uint32_t frames = 0;
+  std::string reason;  // "" without a settle
 };
 
 struct SynthesisOutcome {
@@ -44,14 +50,21 @@ struct SynthesisOutcome {
   SynthesisWeights weights;  // what −log P was computed with
   ClipLibrary library;
   SamplerResult result;
-  std::vector<Motion> motions;  // per player, post-processed
+  uint32_t scene_frames = 0;    // every motion's length: SceneEvaluator::SceneEnd
+  std::vector<Motion> motions;  // per player, post-processed, scene_frames each
   std::vector<PostProcessReport> post;
+  std::vector<PlayerSettle> settles;
   ConstraintErrors errors_before_post;
-  std::vector<glm::vec3> ball;  // per scene frame
-  std::vector<BallFlight> flights;
+  SceneBodies bodies;  // the motions' bodies, per frame
+  BallTrack ball;
+  SceneMeasures measures;
   std::vector<std::string> notes;        // library exclusions, restarts, …
   std::vector<CourtMark> diagram_marks;  // the diagram as drawn, for court.svg (DiagramMarks)
-  double seconds_library = 0, seconds_index = 0, seconds_post = 0;
+  // Wall time of the phases outside the sampler (whose own are in result): loading the library,
+  // the index, the clips' tracks (and, with from_directory, the earlier scene); splicing and
+  // post-processing; the bodies, the ball and the measures.
+  double seconds_library = 0, seconds_index = 0, seconds_tracks = 0, seconds_post = 0,
+         seconds_ball = 0;
 };
 
 Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,

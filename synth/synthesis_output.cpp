@@ -1,4 +1,5 @@
 // WriteSynthesis and ReadSynthesisState: the files of a synthesis run.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -23,12 +24,60 @@ using nlohmann::json;
 
 json TermsJson(const EnergyTerms& t) {
   return {{"g_user", t.user},
+          {"g_extra", t.extra},
           {"rules", t.rules},
           {"synch", t.synch},
           {"g_smooth", t.smooth},
           {"g_collision", t.collision},
           {"g_effort", t.effort},
+          {"g_tail", t.tail},
+          {"g_defend", t.defend},
           {"total_neg_log_p", t.total()}};
+}
+
+// Millimetres are plenty for a ball position; halves the size of report.json.
+double Millimetres(float metres) {
+  return std::round(metres * 1000.0) / 1000.0;
+}
+
+json FlightsJson(const std::vector<BallFlight>& flights) {
+  json out = json::array();
+  for (const BallFlight& f : flights) {
+    json flight = {{"from", f.from},
+                   {"to", f.to},
+                   {"release_frame", f.release_frame},
+                   {"arrive_frame", f.catch_frame}};
+    if (f.bounce_frame >= 0) flight["bounce_frame"] = f.bounce_frame;
+    out.push_back(flight);
+  }
+  return out;
+}
+
+json BallEventsJson(const std::vector<BallEvent>& events) {
+  json out = json::array();
+  for (const BallEvent& e : events) {
+    json event = {{"kind", e.kind}, {"frame", e.frame}};
+    if (!e.player.empty()) event["player"] = e.player;
+    if (e.hand_distance_m >= 0) event["hand_distance_m"] = e.hand_distance_m;
+    out.push_back(event);
+  }
+  return out;
+}
+
+json BallJson(const BallTrack& ball, const std::vector<CharacterProblem>& players) {
+  json track = json::array(), holder = json::array();
+  for (const glm::vec3& p : ball.position)
+    track.push_back({Millimetres(p.x), Millimetres(p.y), Millimetres(p.z)});
+  for (int32_t h : ball.holder)
+    holder.push_back(h >= 0 ? json(players[static_cast<size_t>(h)].id) : json(nullptr));
+  return {{"radius_m", kBallRadius},
+          {"flights", FlightsJson(ball.flights)},
+          {"events", BallEventsJson(ball.events)},
+          {"max_hand_distance_m", ball.max_hand_distance_m},
+          {"max_body_penetration_m", ball.max_body_penetration_m},
+          {"body_penetration_at", ball.penetration_where},
+          {"position", track},
+          {"holder", holder}};
 }
 
 json MoveJson(const MoveStats& m) {
@@ -80,6 +129,14 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
           {{"source", k.source}, {"target", {k.point.x, k.point.y}}, {"error_m", e}});
     }
     const PostProcessReport& post = o.post[c];
+    const PlayerMeasures& m = o.measures.players[c];
+    json ending = {{"can_continue", s.can_continue},
+                   {"settle_frames", o.settles[c].frames}};
+    if (!o.settles[c].reason.empty()) ending["settle_reason"] = o.settles[c].reason;
+    json measures = {{"frozen_fraction", m.frozen_fraction},
+                     {"foot_contact_speed_mps", m.foot_contact_speed_mps},
+                     {"added_root_speed_mps", m.added_root_speed_mps}};
+    if (m.coverage >= 0) measures["coverage"] = m.coverage;
     players.push_back(
         {{"id", p.id},
          {"team", p.team},
@@ -94,7 +151,10 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
            {"max_target_error_after_m", post.max_target_error_after_m},
            {"foot_sliding_cm_per_contact_frame_before", post.sliding_before_cm},
            {"foot_sliding_cm_per_contact_frame_after", post.sliding_after_cm},
-           {"contact_frames", post.contact_frames}}}});
+           {"contact_frames", post.contact_frames},
+           {"max_added_root_speed_mps", post.max_added_speed_mps}}},
+         {"ending", ending},
+         {"measures", measures}});
   }
   json chains = json::array();
   for (const ChainStats& c : r.chains) {
@@ -104,38 +164,51 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
                       {"production_change", MoveJson(c.production)},
                       {"swap_with_next", MoveJson(c.swap)}});
   }
-  json flights = json::array();
-  for (const BallFlight& f : o.flights) {
-    flights.push_back({{"from", f.from},
-                       {"to", f.to},
-                       {"release_frame", f.release_frame},
-                       {"arrive_frame", f.catch_frame}});
-  }
   const ConstraintErrors& e = o.errors_before_post;
+  const SceneMeasures& m = o.measures;
+  json measures = {{"max_frozen_fraction", m.max_frozen_fraction},
+                   {"max_penetration_m", m.max_penetration_m},
+                   {"penetration_at", m.penetration_where},
+                   {"max_hand_ball_m", m.max_hand_ball_m},
+                   {"max_ball_penetration_m", m.max_ball_penetration_m},
+                   {"max_added_root_speed_mps", m.max_added_root_speed_mps},
+                   {"foot_contact_speed_mps", m.foot_contact_speed_mps}};
+  if (m.min_coverage >= 0) measures["min_coverage"] = m.min_coverage;
   return {{"diagram", o.problem.name},
           {"frame_time", o.library.frame_time},
+          {"scene_frames", o.scene_frames},
           {"iterations", r.iterations},
           {"restarts", r.restarts},
+          {"cancelled", r.cancelled},
           {"weights", SynthesisWeightsJson(o.weights)},
           {"terms", {{"start", TermsJson(r.initial)}, {"end", TermsJson(r.final_terms)}}},
           {"constraint_errors",
            {{"position_m", e.position_m},
             {"synch_frames", e.synch_frames},
             {"collision_frames", e.collision_frames},
-            {"collision_overlap_m", e.collision_overlap},
+            {"max_penetration_m", e.max_penetration_m},
+            {"tail_frames", e.tail_frames},
             {"missing_role_symbols", e.missing_role_symbols}}},
+          {"measures", measures},
           {"chains", chains},
           {"times_s",
-           {{"bootstrap", r.bootstrap_seconds},
+           {{"library", o.seconds_library},
+            {"index", o.seconds_index},
+            {"tracks", o.seconds_tracks},
+            {"bootstrap", r.bootstrap_seconds},
             {"outer_loop", r.outer_seconds},
             {"inner_loop", r.inner_seconds},
+            {"coordination", r.coordinate_seconds},
+            {"restarts", r.restart_seconds},
+            {"plausibility_checks", r.check_seconds},
+            {"barrier_wait", r.wait_seconds},
+            {"final_scoring", r.final_seconds},
             {"sampler_total", r.total_seconds},
             {"plausible_at", r.plausible_seconds},
-            {"library", o.seconds_library},
-            {"index", o.seconds_index},
-            {"post_processing", o.seconds_post}}},
+            {"post_processing", o.seconds_post},
+            {"ball_and_measures", o.seconds_ball}}},
           {"players", players},
-          {"ball_flights", flights},
+          {"ball", BallJson(o.ball, o.problem.characters)},
           {"library",
            {{"clips", o.library.clips.size()},
             {"excluded", o.library.excluded.size()},
@@ -161,7 +234,7 @@ CourtPlot Plot(const Grammar& grammar, const SynthesisOutcome& o) {
     plot.players.push_back(std::move(path));
   }
   plot.diagram = o.diagram_marks;
-  for (const BallFlight& f : o.flights) {
+  for (const BallFlight& f : o.ball.flights) {
     plot.arcs.push_back(CourtArc{{f.start.x, f.start.z}, {f.end.x, f.end.z}, f.to == "rim"});
   }
   return plot;
@@ -224,14 +297,10 @@ Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
         GltfCharacter{id, &o.library.character, &o.motions[c], PlayerExtras(grammar, o, c)});
   }
   std::vector<GltfProp> props;
-  if (!o.ball.empty()) {
-    json flights = json::array();
-    for (const BallFlight& f : o.flights)
-      flights.push_back({{"from", f.from},
-                         {"to", f.to},
-                         {"release_frame", f.release_frame},
-                         {"arrive_frame", f.catch_frame}});
-    props.push_back(GltfProp{"ball", 0.12f, o.ball, json{{"flights", flights}}.dump()});
+  if (!o.ball.position.empty()) {
+    const json extras = {{"flights", FlightsJson(o.ball.flights)},
+                         {"events", BallEventsJson(o.ball.events)}};
+    props.push_back(GltfProp{"ball", kBallRadius, o.ball.position, extras.dump()});
   }
   GltfSceneOptions scene;
   scene.name = o.problem.name.empty() ? "scene" : o.problem.name;

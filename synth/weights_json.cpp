@@ -31,8 +31,11 @@ constexpr FloatWeight kFloatWeights[] = {
     {"ball_speed", &SynthesisWeights::ball_speed, true},
     {"steer_degrees", &SynthesisWeights::steer_degrees, false, 180.0},
     {"stride_warp", &SynthesisWeights::stride_warp, false, 0.5},
-    {"collision_radius", &SynthesisWeights::collision_radius, false},
     {"extra_action", &SynthesisWeights::extra_action, false},
+    {"tail", &SynthesisWeights::tail, false},
+    {"defend_position", &SynthesisWeights::defend_position, false},
+    {"defend_facing", &SynthesisWeights::defend_facing, false},
+    {"defend_turn_degrees", &SynthesisWeights::defend_turn_degrees, false, 180.0},
 };
 
 std::string KnownKeys() {

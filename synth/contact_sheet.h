@@ -1,0 +1,35 @@
+// `mogra synth --preview`: a contact sheet PNG of a synthesised scene (issue 13). A few moments,
+// evenly spaced from the first frame to the last, each seen from half court (above and behind
+// the play) and from the sideline (at eye height): every player as its body capsules
+// (scene_bodies.h, the same FK of the same motions that scene.glb holds), the ball (ball_track.h,
+// the same track as scene.glb's ball node), the court lines, the basket, players' ids.
+// Rendered by the software renderer in raster.h.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "synth/synthesis.h"
+
+namespace mogra {
+
+struct ContactSheetOptions {
+  uint32_t moments = 6;
+  int panel_width = 320, panel_height = 240;
+  std::string subtitle;  // under the title, e.g. "seed 1, 2 chains"
+};
+
+// The frames a contact sheet shows (evenly spaced, first and last included).
+std::vector<uint32_t> ContactSheetFrames(uint32_t scene_frames, uint32_t moments);
+
+// The PNG file's bytes.
+Result<std::string> RenderContactSheet(const SynthesisOutcome& outcome,
+                                       const ContactSheetOptions& options = {});
+
+// RenderContactSheet written atomically to `path`.
+Status WriteContactSheet(const std::string& path, const SynthesisOutcome& outcome,
+                         const ContactSheetOptions& options = {});
+
+}  // namespace mogra
