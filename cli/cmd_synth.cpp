@@ -25,6 +25,8 @@ struct SynthArgs {
            restart_after = SamplerOptions{}.restart_after;
   double time_limit = 10.0;
   bool no_foot_lock = false, until_plausible = false, preview = false;
+  std::vector<uint32_t> preview_frames;
+  std::vector<int> preview_size;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -93,6 +95,11 @@ int RunSynth(const Context& context, const SynthArgs& args) {
     ContactSheetOptions sheet;
     sheet.subtitle = args.diagram + ", seed " + std::to_string(args.seed) + ", " +
                      std::to_string(args.chains) + " chain(s)";
+    sheet.frames = args.preview_frames;
+    if (args.preview_size.size() == 2) {
+      sheet.panel_width = args.preview_size[0];
+      sheet.panel_height = args.preview_size[1];
+    }
     if (Status s = WriteContactSheet(preview, outcome.value(), sheet); !s.ok())
       return ReportError(s.error());
   }
@@ -204,6 +211,14 @@ void RegisterSynthCommand(CLI::App& app, Context& context) {
   synth->add_flag("--preview", args->preview,
                   "Also write OUTDIR/contact_sheet.png: a few moments of the scene from half court "
                   "and from the sideline");
+  synth->add_option("--preview-frames", args->preview_frames,
+                    "The moments of the contact sheet (scene frames; default: six evenly spaced)")
+      ->delimiter(',');
+  synth->add_option("--preview-size", args->preview_size,
+                    "Width and height of each picture of the contact sheet, pixels (default 480,360)")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(CLI::Range(64, 4096));
   synth->callback(
       [&context, args] { context.run = [&context, args] { return RunSynth(context, *args); }; });
 }

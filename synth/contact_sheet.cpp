@@ -182,12 +182,40 @@ Scene3d SceneAt(const SynthesisOutcome& o, uint32_t frame) {
   return scene;
 }
 
-// The two views: from half court above and behind the play, and from the sideline.
-Camera CourtView(glm::vec2 rim) {
-  return {{rim.x, 8.0f, rim.y + 16.0f}, {rim.x, 0.6f, rim.y + 4.0f}, 44.0f};
+// The two views, framed on where the play happens (every player's pelvis at every frame, the
+// ball, the rim): from half court, above and behind the play, and from the sideline.
+struct Framing {
+  glm::vec2 lo{1e9f}, hi{-1e9f};
+  void Add(glm::vec2 p) { lo = glm::min(lo, p), hi = glm::max(hi, p); }
+};
+
+Framing FrameScene(const SynthesisOutcome& o) {
+  Framing f;
+  f.Add(o.problem.rim);
+  for (uint32_t c = 0; c < o.bodies.players; ++c) {
+    for (uint32_t k = 0; k < o.bodies.frames; ++k) f.Add(o.bodies.pelvis(c, k));
+  }
+  for (const glm::vec3& b : o.ball.position) f.Add({b.x, b.z});
+  return f;
 }
-Camera SideView(glm::vec2 rim) {
-  return {{rim.x + 14.0f, 2.4f, rim.y + 4.2f}, {rim.x, 1.2f, rim.y + 4.2f}, 40.0f};
+
+Camera CourtView(const Framing& f) {
+  const glm::vec2 centre = 0.5f * (f.lo + f.hi);
+  const float radius = 0.5f * glm::length(f.hi - f.lo) + 1.2f;
+  const float fov = 40.0f, elevation = 0.62f;  // radians, about 35°
+  const float distance = radius / std::tan(fov * 3.14159265f / 360.0f);
+  const glm::vec3 target(centre.x, 0.6f, centre.y);
+  return {target + distance * glm::vec3(0.0f, std::sin(elevation), std::cos(elevation)), target, fov};
+}
+
+Camera SideView(const Framing& f) {
+  const glm::vec2 centre = 0.5f * (f.lo + f.hi);
+  // The sideline camera sees the play's extent along z (and the rim's height).
+  const float half = std::max(0.5f * (f.hi.y - f.lo.y) + 1.0f, 2.6f);
+  const float fov = 36.0f, elevation = 0.12f;
+  const float distance = 1.1f * half / std::tan(fov * 3.14159265f / 360.0f) / (4.0f / 3.0f) + (f.hi.x - centre.x);
+  const glm::vec3 target(centre.x, 1.3f, centre.y);
+  return {target + distance * glm::vec3(std::cos(elevation), std::sin(elevation), 0.0f), target, fov};
 }
 
 }  // namespace
@@ -208,11 +236,21 @@ Result<std::string> RenderContactSheet(const SynthesisOutcome& o, const ContactS
   if (o.bodies.frames == 0 || o.bodies.players == 0) {
     return MakeError(ErrorCode::kInvalidInput, "contact sheet: the scene has no motion");
   }
-  const std::vector<uint32_t> frames = ContactSheetFrames(o.bodies.frames, options.moments);
+  const std::vector<uint32_t> frames =
+      options.frames.empty() ? ContactSheetFrames(o.bodies.frames, options.moments) : options.frames;
+  for (uint32_t f : frames) {
+    if (f >= o.bodies.frames) {
+      return MakeError(ErrorCode::kInvalidInput,
+                       "contact sheet: frame " + std::to_string(f) + " is past the scene's last (" +
+                           std::to_string(o.bodies.frames - 1) + ")");
+    }
+  }
   const int pw = std::max(64, options.panel_width), ph = std::max(48, options.panel_height);
-  const int columns = static_cast<int>(frames.size());
+  const int moments = static_cast<int>(frames.size());
+  const int columns = std::max(1, std::min(static_cast<int>(options.columns), moments));
+  const int groups = (moments + columns - 1) / columns;  // each: a court row and a side row
   const int width = kRowLabelWidth + columns * pw + (columns + 1) * kGap;
-  const int height = kTitleHeight + 2 * ph + 3 * kGap + 22;
+  const int height = kTitleHeight + 2 * groups * (ph + kGap) + kGap + 22;
   Image image(width, height, glm::vec3(0.12f));
   const double ft = o.library.frame_time;
   char title[256];
@@ -221,13 +259,15 @@ Result<std::string> RenderContactSheet(const SynthesisOutcome& o, const ContactS
                 o.bodies.frames, o.bodies.frames * ft);
   image.Text(kGap + 2, 6, title, glm::vec3(1.0f), 3);
   if (!options.subtitle.empty()) image.Text(kGap + 2, 30, options.subtitle, glm::vec3(0.75f), 1);
-  const Camera views[2] = {CourtView(o.problem.rim), SideView(o.problem.rim)};
-  for (int column = 0; column < columns; ++column) {
-    const uint32_t frame = frames[static_cast<size_t>(column)];
+  const Framing framing = FrameScene(o);
+  const Camera views[2] = {CourtView(framing), SideView(framing)};
+  for (int moment = 0; moment < moments; ++moment) {
+    const uint32_t frame = frames[static_cast<size_t>(moment)];
     const Scene3d scene = SceneAt(o, frame);
+    const int column = moment % columns, group = moment / columns;
     for (int row = 0; row < 2; ++row) {
       const int x = kRowLabelWidth + kGap + column * (pw + kGap);
-      const int y = kTitleHeight + kGap + row * (ph + kGap);
+      const int y = kTitleHeight + kGap + (2 * group + row) * (ph + kGap);
       image.Render(scene, views[row], x, y, pw, ph);
       char label[64];
       std::snprintf(label, sizeof label, "%.2f s  frame %u", frame * ft, frame);
@@ -247,10 +287,11 @@ Result<std::string> RenderContactSheet(const SynthesisOutcome& o, const ContactS
       }
     }
   }
-  const int legend_y = kTitleHeight + 2 * ph + 3 * kGap + 4;
+  const int legend_y = kTitleHeight + 2 * groups * (ph + kGap) + kGap + 4;
   image.Text(kGap + 2, legend_y,
-             "top: from half court; bottom: from the sideline. Bodies are the collision capsules of "
-             "the motions in scene.glb; orange: the ball.",
+             "Each moment from half court (above) and from the sideline (below). Bodies: the "
+             "collision capsules of the motions in scene.glb; red: offence, blue: defence; orange: "
+             "the ball.",
              glm::vec3(0.75f), 1);
   return image.EncodePng();
 }

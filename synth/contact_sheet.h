@@ -1,6 +1,6 @@
-// `mogra synth --preview`: a contact sheet PNG of a synthesised scene (issue 13). A few moments,
-// evenly spaced from the first frame to the last, each seen from half court (above and behind
-// the play) and from the sideline (at eye height): every player as its body capsules
+// `mogra synth --preview`: a contact sheet PNG of a synthesised scene (issue 13). A few moments
+// (evenly spaced from the first frame to the last, or chosen), each seen from half court (above
+// and behind the play) and from the sideline (at eye height), both framed on the play: every player as its body capsules
 // (scene_bodies.h, the same FK of the same motions that scene.glb holds), the ball (ball_track.h,
 // the same track as scene.glb's ball node), the court lines, the basket, players' ids.
 // Rendered by the software renderer in raster.h.
@@ -16,8 +16,10 @@
 namespace mogra {
 
 struct ContactSheetOptions {
-  uint32_t moments = 6;
-  int panel_width = 320, panel_height = 240;
+  uint32_t moments = 6;          // evenly spaced, when `frames` is empty
+  std::vector<uint32_t> frames;  // the moments to show, scene frames
+  uint32_t columns = 3;          // moments per row (each row: the court view over the side view)
+  int panel_width = 480, panel_height = 360;
   std::string subtitle;  // under the title, e.g. "seed 1, 2 chains"
 };
 

@@ -318,16 +318,20 @@ Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
   json state = json::array();
   for (uint32_t c = 0; c < o.result.best.characters.size(); ++c) {
     const CharacterState& s = o.result.best.characters[c];
-    json actions = json::array(), clips = json::array(), frames = json::array();
+    json actions = json::array(), clips = json::array(), frames = json::array(),
+         mirrored = json::array();
     for (size_t a = 0; a < s.actions.size(); ++a) {
+      const LibraryClip& clip = o.library.clips[s.clips[a]];
       actions.push_back(grammar.symbol_name(s.actions[a]));
-      clips.push_back(o.library.clips[s.clips[a]].clip_id);
-      frames.push_back(o.library.clips[s.clips[a]].frames);  // tells trimmed variants apart
+      clips.push_back(clip.clip_id);
+      frames.push_back(clip.frames);  // tells trimmed variants apart
+      mirrored.push_back(clip.mirrored);
     }
     state.push_back({{"id", o.problem.characters[c].id},
                      {"actions", actions},
                      {"clips", clips},
-                     {"frames", frames}});
+                     {"frames", frames},
+                     {"mirrored", mirrored}});
   }
   return WriteFileAtomically(directory + "/state.json", json{{"players", state}}.dump(2) + "\n");
 }
@@ -371,10 +375,14 @@ Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& gr
                                    player["frames"][a].is_number_unsigned()
                                ? &player["frames"][a]
                                : nullptr;
+      const bool mirrored = player.contains("mirrored") && player["mirrored"].is_array() &&
+                            a < player["mirrored"].size() && player["mirrored"][a].is_boolean() &&
+                            player["mirrored"][a].get<bool>();
       uint32_t found = UINT32_MAX;
-      for (uint32_t k = 0; k < library.clips.size(); ++k) {
+      for (uint32_t k = 0; k < library.clips.size() && found == UINT32_MAX; ++k) {
         const LibraryClip& clip = library.clips[k];
-        if (clip.clip_id != id || clip.symbol_name != names.back()) continue;
+        if (clip.clip_id != id || clip.symbol_name != names.back() || clip.mirrored != mirrored)
+          continue;
         const bool wanted = frames ? clip.frames == frames->get<uint32_t>() : clip.trimmed_from < 0;
         if (wanted) found = k;
       }

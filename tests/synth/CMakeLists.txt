@@ -12,6 +12,8 @@ mogra_test(synth_sampler_test SOURCES sampler_test.cpp LIBS mogra_tiny_library)
 mogra_test(synth_sampler_allocation_test SOURCES sampler_allocation_test.cpp
            ../support/allocation_counter.cpp LIBS mogra_tiny_library)
 mogra_test(synth_action_alignment_test SOURCES action_alignment_test.cpp LIBS mogra_synth)
+# The collision model against brute force.
+mogra_test(synth_body_capsules_test SOURCES body_capsules_test.cpp LIBS mogra_synth mogra_importers)
 # The curated basketball library (examples/basketball_library.csv) and LoadClipLibrary: imports
 # the corpus with the mogra binary, so integration.
 mogra_test(synth_clip_library_test SOURCES clip_library_test.cpp LIBS mogra_synth mogra_grammars

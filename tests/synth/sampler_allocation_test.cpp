@@ -21,7 +21,7 @@ class SamplerAllocation : public ::testing::Test {
     weights_.w_effort = 2.0f;
     weights_.position = 3.0f;
     weights_.w_smooth = 0.5f;
-    weights_.collision_radius = 0.4f;
+    weights_.collision_step = 1;
     options_.max_actions = 8;
     options_.candidates = 1;
   }

@@ -30,8 +30,26 @@ class TinySampler : public ::testing::Test {
   }
   std::string Key(const Scene& scene) const {
     std::string key;
-    for (uint32_t clip : scene.characters[0].clips) key += std::to_string(clip) + ",";
+    for (const CharacterState& c : scene.characters) {
+      for (uint32_t clip : c.clips) key += std::to_string(clip) + ",";
+      key += "|";
+    }
     return key;
+  }
+  // Every pair of one-character scenes (A's and D's), both of at most `max_length` actions.
+  std::vector<Scene> EnumeratePairs(size_t max_length) {
+    std::vector<Scene> singles, pairs;
+    for (const Scene& s : Enumerate()) {
+      if (s.characters[0].actions.size() <= max_length) singles.push_back(s);
+    }
+    for (const Scene& a : singles) {
+      for (const Scene& d : singles) {
+        Scene scene;
+        scene.characters = {a.characters[0], d.characters[0]};
+        pairs.push_back(scene);
+      }
+    }
+    return pairs;
   }
   // Every scene: X ∈ {a, a b, a b b}, with every clip choice.
   std::vector<Scene> Enumerate() {
@@ -236,12 +254,46 @@ TEST_F(TinySampler, IndexGuidedClipSubstitutionTargetsP) {
   EXPECT_LT(ChiSquared(all, ClipAndSubtreeSteps, 150000, 37, &index), 52.6);
 }
 
+// Two characters that read each other, with every term of −log P at work: a defender marking
+// the attacker (g_defend, and its clips turn to face it: its splicing depends on the other's),
+// a synch, collisions between their bodies, g_tail (their lengths differ), seams from an index.
+// X ∈ {a, a b} each: 8 × 8 = 64 scenes; all three moves on both characters target P.
+TEST_F(TinySampler, TwoPlayersWithEveryTermTargetP) {
+  problem_ = test::TinyDuelProblem();
+  problem_.characters[1].start_position = {0.25f, 0.15f};
+  weights_.w_collision = 0.5f;
+  weights_.collision_step = 1;
+  weights_.tail = 3.0f;
+  weights_.defend_position = 1.0f;
+  weights_.defend_facing = 1.0f;
+  max_actions_ = 2;
+  const TransitionIndex index = test::RandomBoundaryIndex(library_, 3);
+  weights_.w_smooth = 0.5f;
+  const std::vector<Scene> space = EnumeratePairs(2);
+  ASSERT_EQ(space.size(), 64u);
+  // Every new term is non-zero somewhere in the space, and the energies differ.
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, &index, weights_);
+  double tail = 0, defend = 0, collision = 0;
+  for (Scene scene : space) {
+    evaluator.InstantiateAll(scene);
+    const EnergyTerms t = evaluator.Evaluate(scene);
+    tail += t.tail, defend += t.defend, collision += t.collision;
+  }
+  EXPECT_GT(tail, 0.0);
+  EXPECT_GT(defend, 0.0);
+  EXPECT_GT(collision, 0.0);
+  const double chi2 = ChiSquared(space, AllSteps, 200000, 59, &index);
+  EXPECT_LT(chi2, 103.4) << "63 degrees of freedom, p = 0.001";
+}
+
 // Incremental evaluation: after every accepted or rejected clip move, the chain's energy equals a
 // full evaluation of its scene, with two characters that read each other (a marking defender,
 // a synch, collisions) and seams from an index.
 TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
   problem_ = test::TinyDuelProblem();
-  weights_.collision_radius = 0.4f;
+  weights_.collision_step = 1;
+  weights_.w_collision = 5.0f;  // cheap enough that the chain stays in colliding scenes often
+  problem_.characters[1].start_position = {0.2f, 0.1f};  // close: their bodies touch
   SamplerOptions options;
   options.max_actions = 8;
   Chain chain(problem_, grammar_, library_, tracks_, nullptr, weights_, options, 41, 1.0);
@@ -249,7 +301,7 @@ TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
   start.characters = {Enumerate()[25].characters[0], Enumerate()[10].characters[0]};
   chain.Reset(start);
   SceneEvaluator reference(problem_, grammar_, library_, tracks_, nullptr, weights_);
-  uint32_t accepted = 0;
+  uint32_t accepted = 0, colliding = 0, defending = 0;
   for (int step = 0; step < 3000; ++step) {
     if (step % 7 == 0) {
       accepted += chain.SubtreeStep();
@@ -259,10 +311,16 @@ TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
       accepted += chain.ClipStep();
     }
     Scene copy = chain.scene();
-    for (uint32_t c = 0; c < copy.characters.size(); ++c) reference.Instantiate(copy, c);
-    ASSERT_NEAR(chain.energy(), reference.Evaluate(copy).total(), 1e-6) << "step " << step;
+    reference.InstantiateAll(copy);
+    const EnergyTerms terms = reference.Evaluate(copy);
+    ASSERT_NEAR(chain.energy(), terms.total(), 1e-6) << "step " << step;
+    colliding += terms.collision > 0.0;
+    defending += terms.defend > 0.0;
   }
   EXPECT_GT(accepted, 100u);
+  // The terms that read two characters were there to get wrong.
+  EXPECT_GT(colliding, 100u);
+  EXPECT_GT(defending, 100u);
 }
 
 TEST_F(TinySampler, SynthesizeIsDeterministicAndImproves) {

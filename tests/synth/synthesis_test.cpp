@@ -3,8 +3,11 @@
 // synthesised pass is synchronised, the outputs are written, and a restart from them works.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+
+#include <glm/geometric.hpp>
 
 #include "grammars/earley.h"
 #include "grammars/mg_reader.h"
@@ -101,8 +104,99 @@ TEST_F(Synthesis, PassAndShootParsesContainsTheRolesAndSynchronisesThePass) {
     EXPECT_LE(post.sliding_after_cm, post.sliding_before_cm + 1e-9);
   }
   // The ball has a position at every frame, and one flight per pass and shot.
-  EXPECT_EQ(outcome->flights.size(), 2u);
-  EXPECT_FALSE(outcome->ball.empty());
+  EXPECT_EQ(outcome->ball.flights.size(), 2u);
+  EXPECT_EQ(outcome->ball.position.size(), outcome->scene_frames);
+}
+
+// Every player acts until the scene's end: every motion is the scene's length, and none ends
+// in a held pose (no run of frozen frames at its end; a shooter settles into an idle clip).
+TEST_F(Synthesis, NoPlayerFreezesBeforeTheEnd) {
+  for (const char* diagram : {"pass_and_shoot.json", "give_and_go.json"}) {
+    auto outcome = Run(diagram, 1);
+    ASSERT_TRUE(outcome.ok()) << outcome.error().message;
+    const SceneBodies& bodies = outcome->bodies;
+    ASSERT_EQ(bodies.frames, outcome->scene_frames);
+    for (uint32_t c = 0; c < outcome->motions.size(); ++c) {
+      const std::string& id = outcome->problem.characters[c].id;
+      EXPECT_EQ(outcome->motions[c].frame_count(), outcome->scene_frames) << diagram << " " << id;
+      // The last frames move: a held pose would move by nothing at all.
+      uint32_t still_at_end = 0;
+      for (uint32_t f = bodies.frames - 1; f > 0; --f) {
+        float moved = 0.0f;
+        for (uint32_t i = 0; i < bodies.points; ++i)
+          moved = std::max(moved, glm::length(bodies.at(c, f)[i] - bodies.at(c, f - 1)[i]));
+        if (moved >= kFrozenMetres) break;
+        ++still_at_end;
+      }
+      EXPECT_LE(still_at_end, 1u) << diagram << " " << id;
+      EXPECT_LE(outcome->measures.players[c].frozen_fraction, 0.02) << diagram << " " << id;
+      // A player the grammar lets go on ends within the tolerance; a settle says why.
+      const PlayerSettle& settle = outcome->settles[c];
+      if (outcome->result.best.characters[c].can_continue) {
+        EXPECT_LE(settle.frames, kTailToleranceFrames) << diagram << " " << id;
+      } else {
+        EXPECT_NE(settle.reason.find("allows no action after"), std::string::npos) << id;
+      }
+    }
+  }
+}
+
+// The ball leaves from and arrives at a hand (its centre within 15 cm of the palm at every
+// release and catch), a shot reaches the rim, and a dribble bounces it on the floor.
+TEST_F(Synthesis, TheBallIsPlayed) {
+  auto outcome = Run("double_team.json", 2);
+  ASSERT_TRUE(outcome.ok()) << outcome.error().message;
+  const BallTrack& ball = outcome->ball;
+  uint32_t releases = 0, catches = 0, bounces = 0;
+  for (const BallEvent& e : ball.events) {
+    if (e.kind == "release" || e.kind == "catch") {
+      EXPECT_GE(e.hand_distance_m, 0.0) << e.kind << " at " << e.frame;
+      EXPECT_LE(e.hand_distance_m, 0.15) << e.kind << " of " << e.player << " at " << e.frame;
+      releases += e.kind == "release";
+      catches += e.kind == "catch";
+    }
+    if (e.kind == "bounce") {
+      ++bounces;
+      EXPECT_LE(ball.position[e.frame].y, kBallRadius + 0.15f) << "bounce at " << e.frame;
+    }
+    if (e.kind == "rim" && e.frame < ball.position.size()) {
+      const glm::vec3 rim(outcome->problem.rim.x, kRimHeight, outcome->problem.rim.y);
+      EXPECT_LT(glm::length(ball.position[e.frame] - rim), 0.05f);
+    }
+  }
+  EXPECT_GE(releases, 2u);  // the pass, the shot (and the dribble's)
+  EXPECT_GE(catches, 1u);
+  EXPECT_GE(bounces, 2u) << "A1 dribbles to the corner";
+  // The floor: some frame of the dribble has the ball on it.
+  float lowest = 1e9f;
+  for (const glm::vec3& p : ball.position) lowest = std::min(lowest, p.y);
+  EXPECT_LT(lowest, kBallRadius + 0.02f);
+  EXPECT_LE(ball.max_hand_distance_m, 0.15);
+}
+
+// A defender who marks an attacker and has no other instruction stays between it and the rim,
+// facing it: Pass and Shoot's D1 guards A1, who holds the ball and passes.
+TEST_F(Synthesis, TheDefenderStaysBetweenItsMarkAndTheRim) {
+  auto outcome = Run("pass_and_shoot.json", 1);
+  ASSERT_TRUE(outcome.ok()) << outcome.error().message;
+  const SynthesisProblem& problem = outcome->problem;
+  uint32_t d1 = 0;
+  while (d1 < problem.characters.size() && problem.characters[d1].id != "D1") ++d1;
+  ASSERT_LT(d1, problem.characters.size());
+  const uint32_t a1 = problem.characters[d1].marks;
+  ASSERT_NE(a1, kNoCharacter);
+  const SceneBodies& bodies = outcome->bodies;
+  uint32_t between = 0;
+  for (uint32_t f = 0; f < bodies.frames; ++f) {
+    const glm::vec2 d = bodies.pelvis(d1, f), a = bodies.pelvis(a1, f), rim = problem.rim;
+    // On the rim's side of the mark, within 0.6 m of the segment from the mark to the rim.
+    const glm::vec2 axis = glm::normalize(rim - a);
+    const float along = glm::dot(d - a, axis);
+    const float off = std::abs(axis.x * (d - a).y - axis.y * (d - a).x);
+    between += along > 0.3f && along < 2.5f && off < 0.6f;
+  }
+  EXPECT_GE(between, bodies.frames * 9 / 10) << between << " of " << bodies.frames;
+  EXPECT_GE(outcome->measures.players[d1].coverage, 0.9);
 }
 
 TEST_F(Synthesis, SameSeedSameScene) {
