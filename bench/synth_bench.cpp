@@ -32,6 +32,7 @@
 #include "core/file_io.h"
 #include "db/library.h"
 #include "grammars/mg_reader.h"
+#include "synth/contact_sheet.h"
 #include "synth/diagram.h"
 #include "synth/synthesis.h"
 #include "synth/weights_json.h"
@@ -101,6 +102,10 @@ struct Run {
   double library_s = 0;
   uint32_t collisions = 0, missing = 0, frames = 0, instances = 0, iterations = 0;
   uint32_t restarts = 0;
+  // Issue 13's measures of the final scene (scene_measures.h).
+  double frozen_max = 0, frozen_all = 0;  // largest of any player; share of all player-frames
+  double coverage = -1, hand_ball_m = 0, penetration_m = 0, ball_body_m = 0, foot_mps = 0;
+  double added_mps = 0;
   // Allocations and outer iterations counted after the first outer iteration, all threads.
   uint64_t allocations = 0;
   uint32_t counted_iterations = 0;
@@ -167,11 +172,53 @@ Run Summarise(const SynthesisOutcome& outcome, uint64_t seed) {
   run.library_s = outcome.seconds_library + outcome.seconds_index;
   run.iterations = r.iterations;
   run.restarts = r.restarts;
-  for (const CharacterState& c : r.best.characters) {
-    run.frames = std::max(run.frames, c.total_frames);
+  for (const CharacterState& c : r.best.characters)
     run.instances += static_cast<uint32_t>(c.actions.size());
-  }
+  run.frames = outcome.scene_frames;
+  const SceneMeasures& m = outcome.measures;
+  run.frozen_max = m.max_frozen_fraction;
+  for (const PlayerMeasures& p : m.players) run.frozen_all += p.frozen_fraction / m.players.size();
+  run.coverage = m.min_coverage;
+  run.hand_ball_m = m.max_hand_ball_m;
+  run.penetration_m = m.max_penetration_m;
+  run.ball_body_m = m.max_ball_penetration_m;
+  run.foot_mps = m.foot_contact_speed_mps;
+  run.added_mps = m.max_added_root_speed_mps;
   return run;
+}
+
+double Max(const std::vector<double>& v) {
+  double out = -kInf;
+  for (double x : v) out = std::max(out, x);
+  return out;
+}
+
+double Min(const std::vector<double>& v) {
+  double out = kInf;
+  for (double x : v) out = std::min(out, x);
+  return out;
+}
+
+// Issue 13's baseline: the share of frozen player-frames per diagram before it (a player held
+// its last pose while the others went on), measured on seed 1 with 2 chains.
+struct FrozenBaseline {
+  const char* name;
+  double frozen;
+};
+constexpr FrozenBaseline kFrozenBaseline[] = {
+    {"Pass and Shoot", 0.08}, {"Screen", 0.28},         {"Backdoor", 0.44}, {"Give and Go", 0.55},
+    {"Double Team", 0.11},    {"Passing Drills", 0.26}, {"Weave Pass", 0.03},
+};
+
+double BaselineFrozen(const std::string& name) {
+  for (const FrozenBaseline& b : kFrozenBaseline) {
+    if (name == b.name) return b.frozen;
+  }
+  return std::nan("");
+}
+
+std::string FileStem(const std::string& path) {
+  return fs::path(path).stem().string();
 }
 
 // Best energy at or before `t` on a (seconds, best) curve.
@@ -306,6 +353,7 @@ int Main(int argc, char** argv) {
   std::string db, diagrams_dir = std::string(MOGRA_BENCH_SOURCE_DIR) + "/examples/diagrams";
   std::string svg_path =
       (fs::path(SelfDirectory()).parent_path() / "synth_convergence.svg").string();
+  std::string sheets_dir = fs::path(SelfDirectory()).parent_path().string();
   uint32_t seeds = 5, chains = 2, restart_after = SamplerOptions{}.restart_after;
   double time_limit = 10.0;
   std::string weights_path;
@@ -320,6 +368,9 @@ int Main(int argc, char** argv) {
   app.add_option("--svg", svg_path,
                  "Convergence plot (default: synth_convergence.svg in the build dir)");
   app.add_flag("--json", json, "Also print the results as JSON");
+  app.add_option("--sheets", sheets_dir,
+                 "Directory for one contact sheet per diagram, seed 1 (default: the build dir; "
+                 "'' for none)");
   app.add_option("--weights", weights_path,
                  "JSON file overriding plausibility weights (as mogra synth)");
   app.add_option("--restart-after", restart_after,
@@ -407,6 +458,13 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "bench: %s\n", library.error().message.c_str());
     return 1;
   }
+  ClipLibraryOptions library_options;
+  library_options.character_take = "06_14";
+  auto clip_library = LoadClipLibrary(*library, grammar.value(), library_options);
+  if (!clip_library) {
+    std::fprintf(stderr, "bench: %s\n", clip_library.error().message.c_str());
+    return 1;
+  }
 
   std::printf(
       "synthesis benchmark: %zu diagram(s) x %u seed(s), %u chain(s), time limit %.1f s, restart "
@@ -438,17 +496,31 @@ int Main(int argc, char** argv) {
       run.allocations = probe.at_last - probe.at_first;
       run.counted_iterations = probe.last_iteration - probe.first_iteration;
       d.runs.push_back(run);
+      if (s == 1 && !sheets_dir.empty()) {
+        const std::string sheet = sheets_dir + "/synth_" + FileStem(d.path) + ".png";
+        ContactSheetOptions options_sheet;
+        options_sheet.subtitle = "mogra_bench_synth, seed 1, " + std::to_string(chains) + " chains";
+        if (Status st = WriteContactSheet(sheet, outcome.value(), options_sheet); !st.ok()) {
+          std::fprintf(stderr, "bench: %s\n", st.error().message.c_str());
+          return 1;
+        }
+        std::fprintf(stderr, "  wrote %s\n", sheet.c_str());
+      }
       std::fprintf(
           stderr,
-          "  %-15s seed %u: -log P %8.3f  pos %.2f m  synch %s fr  coll %u  missing %u "
-          " plausible %s  (%u iterations, %u restart(s), %.1f allocations/iteration, %.2f s; "
-          "library+index load %.2f s)\n",
+          "  %-15s seed %u: -log P %8.3f  pos %.2f m  synch %s fr  missing %u  plausible %s  "
+          "(%u iterations, %u restart(s), %.1f allocations/iteration, %.2f s; library+index "
+          "load %.2f s); frozen %.0f%%, coverage %s, hand-ball %.0f cm, penetration %.1f cm, "
+          "ball in a body %.1f cm, feet %.2f m/s, added %.2f m/s\n",
           d.name.c_str(), s, run.energy, run.position_m,
           // A synch on a missing role symbol is reported as 1e9 frames by Errors().
           run.synch_frames >= 1e8 ? "unmatched" : Fmt("%.1f", run.synch_frames).c_str(),
-          run.collisions, run.missing,
-          run.plausible_s >= 0 ? Fmt("%.2f s", run.plausible_s).c_str() : "no", run.iterations,
-          run.restarts, run.AllocationsPerIteration(), run.total_s, run.library_s);
+          run.missing, run.plausible_s >= 0 ? Fmt("%.2f s", run.plausible_s).c_str() : "no",
+          run.iterations, run.restarts, run.AllocationsPerIteration(), run.total_s, run.library_s,
+          100.0 * run.frozen_max,
+          run.coverage >= 0 ? Fmt("%.0f%%", 100.0 * run.coverage).c_str() : "-",
+          100.0 * run.hand_ball_m, 100.0 * run.penetration_m, 100.0 * run.ball_body_m,
+          run.foot_mps, run.added_mps);
     }
   }
 
@@ -456,12 +528,12 @@ int Main(int argc, char** argv) {
               ("ours: median over seeds (" + std::to_string(chains) + " chains, limit " +
                Fmt("%.0f", time_limit) + " s)")
                   .c_str());
-  std::printf("%-15s %7s | %5s %5s %6s %5s %5s | %5s %6s %8s %6s %6s %5s %9s %11s\n", "diagram",
-              "players", "chars", "inst", "frames", "out s", "in s", "inst", "frames", "-log P",
-              "pos m", "synch", "coll", "plausible", "t plaus s");
+  std::printf("%-15s %7s | %5s %5s %6s %5s %5s | %5s %6s %8s %6s %6s %9s %9s %9s %7s\n",
+              "diagram", "players", "chars", "inst", "frames", "out s", "in s", "inst", "frames",
+              "-log P", "pos m", "synch", "plausible", "t plaus s", "t max s", "iter");
   int plausible_diagrams = 0;
   for (const DiagramEntry& d : diagrams) {
-    std::vector<double> inst, frames, energy, pos, synch, coll, t_plaus;
+    std::vector<double> inst, frames, energy, pos, synch, t_plaus, iterations;
     int plausible = 0;
     for (const Run& r : d.runs) {
       inst.push_back(r.instances);
@@ -469,8 +541,8 @@ int Main(int argc, char** argv) {
       energy.push_back(r.energy);
       pos.push_back(r.position_m);
       synch.push_back(r.synch_frames);
-      coll.push_back(r.collisions);
       t_plaus.push_back(r.plausible_s >= 0 ? r.plausible_s : kInf);
+      iterations.push_back(r.iterations);
       plausible += r.plausible_s >= 0;
     }
     plausible_diagrams += plausible == static_cast<int>(d.runs.size());
@@ -483,10 +555,45 @@ int Main(int argc, char** argv) {
       paper = buffer;
     }
     const std::string k = std::to_string(plausible) + "/" + std::to_string(d.runs.size());
-    std::printf("%-15s %7zu | %s | %5.0f %6.0f %8.2f %6.2f %6.1f %5.0f %9s %11s\n", d.name.c_str(),
-                d.problem.characters.size(), paper.c_str(), Median(inst), Median(frames),
-                Median(energy), Median(pos), Median(synch), Median(coll), k.c_str(),
-                Cell(Median(t_plaus), "%.2f").c_str());
+    std::printf("%-15s %7zu | %s | %5.0f %6.0f %8.2f %6.2f %6.1f %9s %9s %9s %7.0f\n",
+                d.name.c_str(), d.problem.characters.size(), paper.c_str(), Median(inst),
+                Median(frames), Median(energy), Median(pos), Median(synch), k.c_str(),
+                Cell(Median(t_plaus), "%.2f").c_str(), Cell(Max(t_plaus), "%.2f").c_str(),
+                Median(iterations));
+  }
+  std::printf(
+      "%d of %zu diagram(s) plausible on every seed within %.1f s (t plaus: median, t max: the "
+      "slowest seed; a seed that never got there counts as infinite, '\xe2\x80\x94')\n",
+      plausible_diagrams, diagrams.size(), time_limit);
+
+  // Issue 13: what a person watching sees, on the final (post-processed) scenes, worst over
+  // the seeds; the frozen share of player-frames beside the baseline before it.
+  std::printf(
+      "\n%-15s | %-8s %-8s %-8s | %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n", "", "frozen",
+      "frozen", "largest", "coverage", "hand-ball", "penetr.", "ball in", "feet m/s", "captures",
+      "added");
+  std::printf("%-15s | %-8s %-8s %-8s | %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n", "diagram",
+              "before", "now", "player", "min", "max cm", "max cm", "body cm", "median", "m/s",
+              "max m/s");
+  const double source_feet = SourceFootContactSpeed(*clip_library);
+  for (const DiagramEntry& d : diagrams) {
+    std::vector<double> frozen_all, frozen_max, coverage, hand, penetration, ball, feet, added;
+    for (const Run& r : d.runs) {
+      frozen_all.push_back(r.frozen_all);
+      frozen_max.push_back(r.frozen_max);
+      if (r.coverage >= 0) coverage.push_back(r.coverage);
+      hand.push_back(r.hand_ball_m);
+      penetration.push_back(r.penetration_m);
+      ball.push_back(r.ball_body_m);
+      feet.push_back(r.foot_mps);
+      added.push_back(r.added_mps);
+    }
+    std::printf("%-15s | %7.0f%% %7.1f%% %7.1f%% | %9s | %9.1f %9.1f %9.1f | %9.3f %9.3f | %9.2f\n",
+                d.name.c_str(), 100.0 * BaselineFrozen(d.name), 100.0 * Max(frozen_all),
+                100.0 * Max(frozen_max),
+                coverage.empty() ? "-" : Fmt("%.0f%%", 100.0 * Min(coverage)).c_str(),
+                100.0 * Max(hand), 100.0 * Max(penetration), 100.0 * Max(ball), Median(feet),
+                source_feet, Max(added));
     nlohmann::json& j = report["diagrams"][d.name];
     j["players"] = d.problem.characters.size();
     if (d.paper < kPaperRows) {
@@ -497,6 +604,7 @@ int Main(int argc, char** argv) {
                     {"outer_s", p.outer_s},
                     {"inner_s", p.inner_s}};
     }
+    j["frozen_before"] = BaselineFrozen(d.name);
     for (const Run& r : d.runs) {
       j["runs"].push_back({{"seed", r.seed},
                            {"neg_log_p", r.energy},
@@ -511,13 +619,26 @@ int Main(int argc, char** argv) {
                            {"iterations", r.iterations},
                            {"restarts", r.restarts},
                            {"allocations_per_iteration", r.AllocationsPerIteration()},
-                           {"seconds", r.total_s}});
+                           {"seconds", r.total_s},
+                           {"frozen_player_frames", r.frozen_all},
+                           {"largest_frozen_fraction", r.frozen_max},
+                           {"min_coverage", r.coverage >= 0 ? nlohmann::json(r.coverage)
+                                                            : nlohmann::json(nullptr)},
+                           {"max_hand_ball_m", r.hand_ball_m},
+                           {"max_penetration_m", r.penetration_m},
+                           {"max_ball_in_body_m", r.ball_body_m},
+                           {"foot_contact_speed_mps", r.foot_mps},
+                           {"max_added_root_speed_mps", r.added_mps}});
     }
   }
+  report["source_foot_contact_speed_mps"] = source_feet;
   std::printf(
-      "%d of %zu diagram(s) plausible on every seed within %.1f s (t plaus: median, a seed that "
-      "never got there counts as infinite; '\xe2\x80\x94' = median not reached)\n",
-      plausible_diagrams, diagrams.size(), time_limit);
+      "frozen: player-frames whose body did not move 1 mm (before: issue 13's baseline); "
+      "coverage: frames a marking defender is within %.1f m of its mark facing it within %.0f "
+      "degrees; penetration: deepest overlap of two players' capsules; feet: ankle speed during "
+      "foot contacts (captures: the same on the library's source clips); added: root speed "
+      "post-processing adds\n",
+      kCoverageMetres, kCoverageDegrees);
   // Short runs are dominated by their first iterations' buffer growth and best-scene copies,
   // so the figure is the total over every run divided by the total iterations.
   uint64_t allocations = 0, iterations = 0;

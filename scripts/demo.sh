@@ -105,9 +105,18 @@ step "scripts/build-library.sh $library   (curated clips for the 17 terminals; c
 MOGRA="$mogra" MOGRA_SAMPLES="$samples" scripts/build-library.sh "$library" > "$out/build-library.log"
 grep -A 20 '^SYMBOL' "$out/build-library.log" | head -n 20
 
-step "mogra --db $library synth examples/diagrams/pass_and_shoot.json -o $out/pass_and_shoot --seed 1 --chains 2"
+# Every player acts to the end, the ball is dribbled, passed and shot from the hands, and
+# contact_sheet.png shows six moments of the scene from half court and from the sideline.
+step "mogra --db $library synth examples/diagrams/pass_and_shoot.json -o $out/pass_and_shoot --seed 1 --chains 2 --until-plausible --preview"
 "$mogra" --db "$library" synth examples/diagrams/pass_and_shoot.json -o "$out/pass_and_shoot" --seed 1 --chains 2 \
-  --time-limit 10
+  --time-limit 20 --until-plausible --preview
 ls -l "$out/pass_and_shoot"
+
+# A dribble: Double Team's A1 dribbles to the corner (the ball bounces at each low point of the
+# dribbling hand).
+step "mogra --db $library synth examples/diagrams/double_team.json -o $out/double_team --seed 1 --chains 2 --until-plausible --preview"
+"$mogra" --db "$library" synth examples/diagrams/double_team.json -o "$out/double_team" --seed 1 --chains 2 \
+  --time-limit 20 --until-plausible --preview
+ls -l "$out/double_team"
 
 ls -l "$out"

@@ -20,6 +20,7 @@ add_library(mogra_synth
   sampler_run.cpp
   scene_motion.cpp
   scene_bodies.cpp
+  body_separation.cpp
   ball_track.cpp
   scene_measures.cpp
   synthesis.cpp

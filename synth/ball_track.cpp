@@ -20,13 +20,21 @@ constexpr float kNetSpeed = 1.5f;            // m/s down out of the net
 constexpr float kRollSpeed = 0.4f;           // m/s away from the basket after the net
 constexpr uint32_t kContactFrames = 2;       // arms touch the ball this close to an event
 
-// One hand: 11 cm beyond the palm along the arm (shoulder → palm), so that the ball lies in
-// front of an outstretched hand and under a hand that dribbles.
+// One hand: 11 cm beyond the palm, along the arm (shoulder → palm) turned away from the body
+// (the horizontal direction from the pelvis to the palm), so that the ball lies in front of an
+// outstretched hand, under and outside a hand that dribbles, beside a hand that hangs.
 glm::vec3 OneHand(const SceneBodies& bodies, uint32_t p, uint32_t f, int side) {
   const glm::vec3 palm = bodies.palm(p, f, side);
-  const glm::vec3 arm = palm - bodies.shoulder(p, f, side);
+  glm::vec3 arm = palm - bodies.shoulder(p, f, side);
   const float length = glm::length(arm);
-  return length > 1e-4f ? palm + arm * (kPalmToCentre / length) : palm;
+  if (length > 1e-4f) arm /= length;
+  const glm::vec2 pelvis = bodies.pelvis(p, f);
+  glm::vec3 out(palm.x - pelvis.x, 0.0f, palm.z - pelvis.y);
+  const float reach = glm::length(out);
+  if (reach > 1e-4f) out /= reach;
+  glm::vec3 direction = arm + out;
+  const float d = glm::length(direction);
+  return d > 1e-4f ? palm + direction * (kPalmToCentre / d) : palm;
 }
 
 // The ball in player p's hands at frame f; `side` carries the hand chosen at the previous frame

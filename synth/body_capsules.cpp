@@ -241,6 +241,39 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
   return std::move(b.model);
 }
 
+BodyModel CoarseBodyModel(const BodyModel& fine) {
+  BodyModel coarse = fine;
+  coarse.capsules.clear();
+  const std::vector<BodyCapsule>& in = fine.capsules;
+  auto merged = [&](BodyPart first, BodyPart last, int side, BodyPart as, float radius) {
+    int32_t a = -1, b = -1;
+    uint8_t group = 0;
+    for (const BodyCapsule& c : in) {
+      if (c.side != side) continue;
+      if (c.part == first && a < 0) a = c.a, group = c.group;
+      if (c.part == last) b = c.b;
+    }
+    if (a >= 0 && b >= 0) {
+      coarse.capsules.push_back({static_cast<uint16_t>(a), static_cast<uint16_t>(b), radius, as,
+                                 static_cast<int8_t>(side), group});
+    }
+  };
+  for (const BodyCapsule& c : in) {
+    if (c.part == BodyPart::kPelvis || c.part == BodyPart::kHead) coarse.capsules.push_back(c);
+  }
+  merged(BodyPart::kTorso, BodyPart::kTorso, 0, BodyPart::kTorso, kTorsoRadius);
+  for (int side : {-1, 1}) {
+    for (const BodyCapsule& c : in) {
+      if (c.side == side && (c.part == BodyPart::kUpperArm || c.part == BodyPart::kThigh ||
+                             c.part == BodyPart::kShin))
+        coarse.capsules.push_back(c);
+    }
+    merged(BodyPart::kForearm, BodyPart::kHand, side, BodyPart::kForearm, kHandRadius);
+    merged(BodyPart::kFoot, BodyPart::kFoot, side, BodyPart::kFoot, kFootRadius);
+  }
+  return coarse;
+}
+
 void ComputeBodyPoints(const BodyModel& model, std::span<const glm::vec3> positions,
                        std::span<const glm::quat> rotations, std::span<glm::vec3> out) {
   for (size_t i = 0; i < model.points.size(); ++i) {

@@ -76,6 +76,13 @@ struct BodyModel {
 // FindKeyJoints).
 Result<BodyModel> BuildBodyModel(const Skeleton& skeleton);
 
+// The same body in fewer capsules, for the sampler's many tests (13 instead of about 22 on the
+// CMU skeleton): the torso in one capsule from the pelvis to the top of the chest, the head
+// without the neck, each arm as the upper arm and one capsule from the elbow to the fingertips
+// (no collarbone: inside the torso), each leg as the thigh, the shin and one capsule from the
+// ankle to the toe tip. Same points as `fine`.
+BodyModel CoarseBodyModel(const BodyModel& fine);
+
 // The body points of one frame from its FK result (ComputeGlobalPose). `out` holds
 // model.points.size() elements.
 void ComputeBodyPoints(const BodyModel& model, std::span<const glm::vec3> positions,

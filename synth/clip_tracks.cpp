@@ -41,6 +41,7 @@ Result<ClipTracks> ComputeClipTracks(const ClipLibrary& library) {
   std::vector<glm::quat> rotations(joints);
   ClipTracks tracks;
   tracks.body = std::move(body.value());
+  tracks.collision_body = CoarseBodyModel(tracks.body);
   tracks.body_points = static_cast<uint32_t>(tracks.body.points.size());
   std::vector<glm::vec3> points(tracks.body_points);
   GroupBound bounds[kBodyGroups];
@@ -53,9 +54,9 @@ Result<ClipTracks> ComputeClipTracks(const ClipLibrary& library) {
       ComputeBodyPoints(tracks.body, positions, rotations, points);
       for (glm::vec3& p : points) p -= glm::vec3(pelvis.x, 0.0f, pelvis.z);
       tracks.body_relative.insert(tracks.body_relative.end(), points.begin(), points.end());
-      GroupBounds(tracks.body, points, bounds);
+      GroupBounds(tracks.collision_body, points, bounds);
       tracks.group_bounds.insert(tracks.group_bounds.end(), bounds, bounds + kBodyGroups);
-      tracks.reach.push_back(HorizontalReach(tracks.body, points));
+      tracks.reach.push_back(HorizontalReach(tracks.collision_body, points));
       glm::vec2 facing = FacingDirection(positions, feet.value());
       float heading = std::atan2(facing.x, facing.y);
       if (facing.x == 0.0f && facing.y == 0.0f) heading = previous;

@@ -35,9 +35,10 @@ struct ClipTracks {
   // z − pelvis.z) in the clip's capture frame, and the body's horizontal reach (HorizontalReach).
   // A placement moves them rigidly: world = placed pelvis + R(yaw)·(x, z), y unchanged.
   BodyModel body;
+  BodyModel collision_body;  // CoarseBodyModel(body): what the sampler tests
   uint32_t body_points = 0;
   std::vector<glm::vec3> body_relative;  // position.size() × body_points
-  std::vector<GroupBound> group_bounds;  // position.size() × kBodyGroups, relative likewise
+  std::vector<GroupBound> group_bounds;  // of collision_body: position.size() × kBodyGroups
   std::vector<float> reach;              // per entry of `position`
 };
 

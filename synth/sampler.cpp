@@ -93,6 +93,13 @@ void Chain::CandidatesFor(uint32_t c, uint32_t a, std::vector<uint32_t>& out) {
 // S the terminal's clips, N the index candidates (independent of y). The reverse move picks the
 // same (c, a) in the new state with p' = w(e'_ca) / W' and proposes y with q(y | y') by the same
 // formula. Hastings: log r = −(E' − E)/T + log p' − log p + log q(y | y') − log q(y' | y).
+//
+// A player's last action mixes in a third way (g_tail: every player acts until the scene's
+// end): with probability γ = tail_mix its clip is drawn by length, weights
+// t(y') = exp(−|L* − len(y')| / τ) over S, L* = len(y) + E_o − F_c the length that ends the
+// player when the others' latest end E_o comes (F_c: its frames), τ = timed_frames:
+//   q(y' | y) = γ·t(y')/Σ_S t + (1 − γ)·(α·[y' ∈ N]/|N| + (1 − α)/|S|).
+// The move changes neither E_o nor F_c − len(y), so the reverse move has the same L*.
 bool Chain::ClipStep() {
   double total = 0.0;
   for (const auto& row : errors_) {
@@ -125,12 +132,39 @@ bool Chain::ClipStep() {
   CandidatesFor(c, a, candidates_);
   const double alpha = candidates_.empty() ? 0.0 : options_.neighbour_mix;
   const uint32_t old_clip = s.clips[a];
-  const uint32_t new_clip = Uniform01(rng_) < alpha
-                                ? candidates_[UniformIndex(rng_, candidates_.size())]
-                                : pool[UniformIndex(rng_, pool.size())];
+  // The length-targeted draw for the last action (see above).
+  const bool last = a + 1 == s.clips.size();
+  const double gamma = last && s.clips.size() > 0 ? options_.tail_mix : 0.0;
+  double length_total = 0.0;
+  if (gamma > 0.0) {
+    const double target = static_cast<double>(library_.clips[old_clip].frames) +
+                          evaluator_.OthersEnd(c) - static_cast<double>(s.total_frames);
+    const double tau = std::max(1e-3f, options_.timed_frames);
+    timed_weights_.resize(pool.size());
+    for (size_t k = 0; k < pool.size(); ++k) {
+      timed_weights_[k] = std::exp(-std::abs(target - library_.clips[pool[k]].frames) / tau);
+      length_total += timed_weights_[k];
+    }
+  }
+  uint32_t new_clip = 0;
+  if (gamma > 0.0 && length_total > 0.0 && Uniform01(rng_) < gamma) {
+    double u = Uniform01(rng_) * length_total;
+    size_t k = 0;
+    for (; k + 1 < pool.size(); ++k) {
+      u -= timed_weights_[k];
+      if (u <= 0.0) break;
+    }
+    new_clip = pool[k];
+  } else {
+    new_clip = Uniform01(rng_) < alpha ? candidates_[UniformIndex(rng_, candidates_.size())]
+                                       : pool[UniformIndex(rng_, pool.size())];
+  }
   auto q = [&](uint32_t clip) {
     const bool in_n = std::find(candidates_.begin(), candidates_.end(), clip) != candidates_.end();
-    return (in_n ? alpha / candidates_.size() : 0.0) + (1.0 - alpha) / pool.size();
+    const double drawn = (in_n ? alpha / candidates_.size() : 0.0) + (1.0 - alpha) / pool.size();
+    if (gamma <= 0.0 || length_total <= 0.0) return drawn;
+    const size_t k = static_cast<size_t>(std::find(pool.begin(), pool.end(), clip) - pool.begin());
+    return gamma * timed_weights_[k] / length_total + (1.0 - gamma) * drawn;
   };
   const double log_pick = std::log(PickWeight(errors_[c][a]) / total);
   s.clips[a] = new_clip;

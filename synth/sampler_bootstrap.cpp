@@ -34,7 +34,7 @@ class BootstrapScore {
     }
     evaluator_.MarkExtraActions(c_, leaves_, matched_, extra_);
     double extra = 0.0;
-    for (uint8_t flag : extra_) extra += flag * evaluator_.weights().extra_action;
+    for (uint8_t flag : extra_) extra += evaluator_.ExtraCost(flag);
     const double missing = static_cast<double>(role_.size() - lcs);
     return missing / evaluator_.weights().w_user + extra + 0.5 * leaves_.size();
   }

@@ -110,10 +110,15 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
   };
   // Runs on one thread while the others wait: swaps, best scene, restarts, stopping rules,
   // progress.
+  // With several chains, each runs `sweeps` outer iterations between two meetings at the
+  // barrier: a meeting wakes every thread, which on a loaded machine costs a scheduler slice.
+  const uint32_t sweeps = k > 1 ? std::max<uint32_t>(1, options.sweeps_per_meeting) : 1;
+  uint32_t meetings = 0;
   auto coordinate = [&]() noexcept {
     const auto coordinate_start = Clock::now();
-    ++iteration;
-    for (uint32_t n = iteration % 2; n + 1 < k; n += 2) {
+    iteration += sweeps;
+    ++meetings;
+    for (uint32_t n = meetings % 2; n + 1 < k; n += 2) {
       Chain& a = *chains[n];
       Chain& b = *chains[n + 1];
       const double log_ratio =
@@ -166,13 +171,15 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
     while (!stop.load()) {
       // Each thread advances the chain in its slot; slots are only permuted at the barrier.
       Chain& chain = *chains[slot_hint];
-      auto t0 = Clock::now();
-      chain.SubtreeStep();
-      chain.ProductionStep();
-      auto t1 = Clock::now();
-      for (uint32_t j = 0; j < options.inner_iterations; ++j) chain.ClipStep();
-      times[slot_hint].outer += std::chrono::duration<double>(t1 - t0).count();
-      times[slot_hint].inner += Seconds(t1);
+      for (uint32_t sweep = 0; sweep < sweeps; ++sweep) {
+        auto t0 = Clock::now();
+        chain.SubtreeStep();
+        chain.ProductionStep();
+        auto t1 = Clock::now();
+        for (uint32_t j = 0; j < options.inner_iterations; ++j) chain.ClipStep();
+        times[slot_hint].outer += std::chrono::duration<double>(t1 - t0).count();
+        times[slot_hint].inner += Seconds(t1);
+      }
       sync.arrive_and_wait();
     }
   };
@@ -190,6 +197,7 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
     stats.swap = swaps[n];
     result.chains.push_back(stats);
   }
+  for (const ChainTimes& t : times) result.thread_seconds.push_back(t.outer + t.inner);
   // The main thread's own steps; the rest of the loop is coordination and barrier waits.
   result.outer_seconds = times[0].outer;
   result.inner_seconds = times[0].inner;

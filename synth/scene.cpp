@@ -56,14 +56,14 @@ void SceneEvaluator::MarkExtraActions(uint32_t c, std::span<const SymbolId> acti
     }
     if (actions[a] == repeating || free_symbol_[actions[a]]) continue;
     repeating = kNoSymbol;
-    extra[a] = 1;
+    extra[a] = ball_symbol_[actions[a]] ? 2 : 1;
   }
   // The player who starts with the ball holds it until its first role action (hold): moving
   // before it would carry the ball (travelling); only standing (a free move that stays put,
   // idle) is free there.
   if (c < problem_.characters.size() && problem_.characters[c].has_ball) {
     for (size_t a = 0; a < actions.size() && !(a < matched.size() && matched[a]); ++a) {
-      if (!standing_symbol_[actions[a]]) extra[a] = 1;
+      if (!standing_symbol_[actions[a]]) extra[a] = std::max<uint8_t>(extra[a], 1);
     }
   }
 }
@@ -171,6 +171,11 @@ SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& g
     for (const SemanticRule& rule : grammar.terminal_info(t).rules)
       faces |= rule.function == RuleFunction::kDir && rule.target == "opponent";
     steer_to_mark_[t] = faces;
+  }
+  ball_symbol_.assign(grammar.terminal_count(), 0);
+  for (const std::string& name : weights.ball_symbols) {
+    const SymbolId t = grammar.find_symbol(name);
+    if (t != kNoSymbol && grammar.is_terminal(t)) ball_symbol_[t] = 1;
   }
   standing_symbol_.assign(grammar.terminal_count(), 0);
   if (const SymbolId idle = grammar.find_symbol("idle"); idle != kNoSymbol && grammar.is_terminal(idle))
@@ -428,7 +433,7 @@ float SceneEvaluator::SamplePenetration(const TrackSample& a, const TrackSample&
   if (!any) return 0.0f;
   PlaceBody(a, body_a_);
   PlaceBody(b, body_b_);
-  return GroupedPenetration(tracks_.body, body_a_, body_b_, meets).depth;
+  return GroupedPenetration(tracks_.collision_body, body_a_, body_b_, meets).depth;
 }
 
 // Metres of the defender outside its place (off the segment from the mark to the rim, plus

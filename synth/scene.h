@@ -35,11 +35,11 @@
 // diagram's synchs (SynthesisProblem::synchs) name the partner and the action precisely.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
-
-#include <memory>
 
 #include "grammars/earley.h"
 #include "grammars/grammar.h"
@@ -88,6 +88,11 @@ struct SynthesisWeights {
   // (moving about, guarding): an unplanned catch, pass or shot would need a second ball.
   float extra_action = 5.0f;
   std::vector<std::string> free_symbols = {"run", "walk", "idle", "guard"};
+  // ... and an unmatched action that takes, holds, passes or shoots the ball costs this much:
+  // the one ball follows the diagram's passes, so such an action would mime a pass without it
+  // (a holder "passing" twice to wait for its receiver).
+  float extra_ball_action = 100.0f;
+  std::vector<std::string> ball_symbols = {"hold", "catch", "pass", "shoot", "layup"};
 };
 
 // Frames a player may stop before the scene's end and still count as acting to the end.
@@ -151,6 +156,15 @@ class SceneEvaluator {
   std::span<const uint32_t> Dependents(uint32_t c) const { return dependents_[c]; }
   // The scene's end: the last frame of any player's motion, or a shot's ball reaching the rim.
   uint32_t SceneEnd(const Scene& scene) const;
+  // The latest end (motion or shot) of the characters other than c, in the scene last
+  // evaluated.
+  uint32_t OthersEnd(uint32_t c) const {
+    uint32_t end = 0;
+    for (size_t k = 0; k < own_.size(); ++k) {
+      if (k != c) end = std::max(end, own_[k].end);
+    }
+    return end;
+  }
   // The frame at which character c's shot (its first action of a shot symbol) reaches the rim,
   // or 0 without a shot.
   uint32_t ShotArrival(const CharacterState& state, uint32_t c) const;
@@ -209,9 +223,13 @@ class SceneEvaluator {
   // extra[a] = 1 for each action that g_extra charges: unmatched, not a free move, and not a
   // repeat of the matched action that follows it.
   // For character c: the initial ball holder's moves before its first role action (it would
-  // run with the ball) are extra too, except idle.
+  // run with the ball) are extra too, except idle. extra[a] = 2 for a ball action
+  // (SynthesisWeights::ball_symbols), whose cost is ExtraCost(2).
   void MarkExtraActions(uint32_t c, std::span<const SymbolId> actions,
                         std::span<const uint8_t> matched, std::vector<uint8_t>& extra) const;
+  double ExtraCost(uint8_t mark) const {
+    return mark == 2 ? weights_.extra_ball_action : mark ? weights_.extra_action : 0.0;
+  }
   // Index row of a library clip, or -1.
   int32_t Row(uint32_t clip) const { return rows_[clip]; }
   double SeamCost(uint32_t clip_a, uint32_t clip_b) const;
@@ -249,7 +267,7 @@ class SceneEvaluator {
   std::vector<std::vector<uint32_t>> readers_;
   std::vector<std::vector<uint32_t>> dependents_;
   std::vector<uint32_t> instantiation_order_;
-  std::vector<uint8_t> shot_symbol_, steer_to_mark_, standing_symbol_;  // per terminal
+  std::vector<uint8_t> shot_symbol_, steer_to_mark_, standing_symbol_, ball_symbol_;  // per terminal
   std::vector<uint8_t> changed_;                      // EvaluateChanged's scratch
   mutable std::vector<glm::vec3> body_a_, body_b_;    // SamplePenetration's scratch
   mutable std::vector<TrackSample> frame_samples_;    // AddCollisions' scratch

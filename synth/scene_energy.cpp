@@ -42,8 +42,8 @@ void SceneEvaluator::OwnTerms(const Scene& scene, uint32_t c) {
   MarkExtraActions(c, s.actions, s.matched, scratch_extra_);
   for (uint32_t a = 0; a < s.clips.size(); ++a) {
     if (a < scratch_extra_.size() && scratch_extra_[a]) {
-      t.extra += weights_.extra_action;
-      errors[a] += weights_.extra_action;
+      t.extra += ExtraCost(scratch_extra_[a]);
+      errors[a] += ExtraCost(scratch_extra_[a]);
     }
     const double rules = RuleErrors(scene, c, a);
     t.rules += rules;

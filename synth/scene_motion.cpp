@@ -291,6 +291,33 @@ Result<double> FootSliding(const Skeleton& skeleton, const Motion& motion,
 
 Result<PostProcessReport> PostProcess(const Skeleton& skeleton, Motion& motion,
                                       const std::vector<RootTarget>& targets, bool lock_feet) {
+  auto report = CorrectRootPath(skeleton, motion, targets);
+  if (!report.ok()) return report.error();
+  if (Status s = LockFeet(skeleton, motion, lock_feet, report.value()); !s.ok()) return s.error();
+  return report;
+}
+
+void AddRootDisplacement(const Skeleton& skeleton, std::span<const glm::vec2> d, Motion& motion,
+                         PostProcessReport& report) {
+  const uint32_t frames = std::min<uint32_t>(motion.frame_count(), static_cast<uint32_t>(d.size()));
+  report.added.resize(motion.frame_count(), glm::vec2(0.0f));
+  for (uint32_t f = 0; f < frames; ++f) {
+    glm::vec3 t = LocalTranslation(skeleton, 0, motion.frame(f));
+    t.x += d[f].x;
+    t.z += d[f].y;
+    SetLocalTranslation(skeleton, 0, t, motion.frame(f));
+    report.added[f] += d[f];
+  }
+  report.max_added_speed_mps = 0.0;
+  for (uint32_t f = 1; f < report.added.size(); ++f) {
+    report.max_added_speed_mps =
+        std::max<double>(report.max_added_speed_mps,
+                         glm::length(report.added[f] - report.added[f - 1]) / motion.frame_time());
+  }
+}
+
+Result<PostProcessReport> CorrectRootPath(const Skeleton& skeleton, Motion& motion,
+                                          const std::vector<RootTarget>& targets) {
   auto feet = FindFootJoints(skeleton);
   if (!feet.ok()) return feet.error();
   PostProcessReport report;
@@ -311,23 +338,23 @@ Result<PostProcessReport> PostProcess(const Skeleton& skeleton, Motion& motion,
         std::max<double>(report.max_target_error_before_m, glm::length(r));
     residuals.emplace_back(target.frame, r);
   }
-  const std::vector<glm::vec2> d = SplineDisplacement(frames, residuals);
-  for (uint32_t f = 1; f < frames && !residuals.empty(); ++f) {
-    report.max_added_speed_mps = std::max<double>(
-        report.max_added_speed_mps, glm::length(d[f] - d[f - 1]) / motion.frame_time());
-  }
-  for (uint32_t f = 0; f < frames && !residuals.empty(); ++f) {
-    glm::vec3 t = LocalTranslation(skeleton, 0, motion.frame(f));
-    t.x += d[f].x;
-    t.z += d[f].y;
-    SetLocalTranslation(skeleton, 0, t, motion.frame(f));
-  }
+  AddRootDisplacement(skeleton, SplineDisplacement(frames, residuals), motion, report);
   for (const RootTarget& target : targets) {
     if (target.frame >= frames) continue;
     report.max_target_error_after_m = std::max<double>(
         report.max_target_error_after_m, glm::length(target.position - pelvis_at(target.frame)));
   }
-  // 2. Feet: pin each contact and solve the legs.
+  return report;
+}
+
+Status LockFeet(const Skeleton& skeleton, Motion& motion, bool lock_feet,
+                PostProcessReport& report) {
+  auto feet = FindFootJoints(skeleton);
+  if (!feet.ok()) return feet.error();
+  const uint32_t joints = skeleton.joint_count(), frames = motion.frame_count();
+  std::vector<glm::vec3> positions(joints);
+  std::vector<glm::quat> rotations(joints);
+  // Feet: pin each contact and solve the legs.
   Leg legs[2];
   const LegJoints* sides[2] = {&feet->left, &feet->right};
   for (int s = 0; s < 2; ++s) {
@@ -339,7 +366,7 @@ Result<PostProcessReport> PostProcess(const Skeleton& skeleton, Motion& motion,
   take.skeleton = skeleton;
   take.motion = motion;
   auto contacts = DetectContacts(take, feet.value());
-  if (!contacts.ok() || frames < 2) return report;
+  if (!contacts.ok() || frames < 2) return Status::Ok();
   const FootContacts* per_side[2] = {&contacts->left, &contacts->right};
   auto ankle_track = [&](int s) {
     std::vector<glm::vec3> track(frames);
@@ -358,7 +385,7 @@ Result<PostProcessReport> PostProcess(const Skeleton& skeleton, Motion& motion,
   report.sliding_before_cm = counted ? before / counted : 0.0;
   if (!lock_feet) {
     report.sliding_after_cm = report.sliding_before_cm;
-    return report;
+    return Status::Ok();
   }
   for (int s = 0; s < 2; ++s) {
     const Leg& leg = legs[s];
@@ -408,7 +435,7 @@ Result<PostProcessReport> PostProcess(const Skeleton& skeleton, Motion& motion,
     if (legs[s].hip >= 0) after += SlidingCm(ankle_track(s), *per_side[s], counted);
   }
   report.sliding_after_cm = counted ? after / counted : 0.0;
-  return report;
+  return Status::Ok();
 }
 
 }  // namespace mogra

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
@@ -74,7 +75,9 @@ struct PostProcessReport {
   double max_target_error_before_m = 0, max_target_error_after_m = 0;
   double sliding_before_cm = 0, sliding_after_cm = 0;  // per contact frame, both feet
   uint32_t contact_frames = 0;
-  // The largest speed the root-path correction adds to the motion at any frame, m/s.
+  // The root displacement post-processing added at each frame (root-path correction, bodies
+  // pushed apart), and the largest speed it adds at any frame, m/s.
+  std::vector<glm::vec2> added;
   double max_added_speed_mps = 0;
 };
 
@@ -84,11 +87,21 @@ struct PostProcessReport {
 Result<double> FootSliding(const Skeleton& skeleton, const Motion& motion,
                            uint32_t* contact_frames = nullptr);
 
-// Corrects the root path to hit `targets` exactly and locks the feet during contacts.
-// Fails (kUnsupported) when the skeleton has no legs.
+// Corrects the root path to hit `targets` exactly and locks the feet during contacts:
+// CorrectRootPath then LockFeet. Fails (kUnsupported) when the skeleton has no legs.
 Result<PostProcessReport> PostProcess(const Skeleton& skeleton, Motion& motion,
                                       const std::vector<RootTarget>& targets,
                                       bool lock_feet = true);
+// The root path through `targets` (the spline below); fills the target errors and `added`.
+Result<PostProcessReport> CorrectRootPath(const Skeleton& skeleton, Motion& motion,
+                                          const std::vector<RootTarget>& targets);
+// Pins the feet during their contacts (with `lock_feet`; without, only measures the sliding).
+Status LockFeet(const Skeleton& skeleton, Motion& motion, bool lock_feet,
+                PostProcessReport& report);
+// Adds d[f] to the root's ground position at every frame, recording it in report.added and
+// updating report.max_added_speed_mps.
+void AddRootDisplacement(const Skeleton& skeleton, std::span<const glm::vec2> d, Motion& motion,
+                         PostProcessReport& report);
 
 // The displacement field of the root correction (exposed for tests): d at every frame.
 std::vector<glm::vec2> SplineDisplacement(

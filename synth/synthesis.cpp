@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "synth/body_separation.h"
 #include "synth/index_store.h"
 
 namespace mogra {
@@ -96,13 +97,20 @@ Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
         motion = Motion(out.scene_frames, channels, motion.frame_time(), std::move(values));
       }
     }
-    auto post =
-        PostProcess(out.library.character, motion,
-                    RootTargets(problem, evaluator, out.library, best, c), options.lock_feet);
+    auto post = CorrectRootPath(out.library.character, motion,
+                                RootTargets(problem, evaluator, out.library, best, c));
     if (!post.ok()) return post.error();
     out.post.push_back(post.value());
     out.settles.push_back(ending);
     out.motions.push_back(std::move(motion));
+  }
+  // Bodies that the blends and corrections made overlap are pushed apart, then the feet are
+  // planted on the final root paths.
+  SeparateBodies(tracks->body, out.library.character, out.motions, out.post);
+  for (uint32_t c = 0; c < out.motions.size(); ++c) {
+    if (Status s = LockFeet(out.library.character, out.motions[c], options.lock_feet, out.post[c]);
+        !s.ok())
+      return s.error();
   }
   out.seconds_post = Seconds(t0);
   t0 = Clock::now();

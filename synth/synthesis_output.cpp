@@ -202,6 +202,7 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
             {"restarts", r.restart_seconds},
             {"plausibility_checks", r.check_seconds},
             {"barrier_wait", r.wait_seconds},
+            {"chain_threads", r.thread_seconds},
             {"final_scoring", r.final_seconds},
             {"sampler_total", r.total_seconds},
             {"plausible_at", r.plausible_seconds},

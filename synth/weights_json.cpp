@@ -32,6 +32,7 @@ constexpr FloatWeight kFloatWeights[] = {
     {"steer_degrees", &SynthesisWeights::steer_degrees, false, 180.0},
     {"stride_warp", &SynthesisWeights::stride_warp, false, 0.5},
     {"extra_action", &SynthesisWeights::extra_action, false},
+    {"extra_ball_action", &SynthesisWeights::extra_ball_action, false},
     {"tail", &SynthesisWeights::tail, false},
     {"defend_position", &SynthesisWeights::defend_position, false},
     {"defend_facing", &SynthesisWeights::defend_facing, false},
@@ -41,7 +42,7 @@ constexpr FloatWeight kFloatWeights[] = {
 std::string KnownKeys() {
   std::string keys;
   for (const FloatWeight& w : kFloatWeights) keys += std::string(keys.empty() ? "" : ", ") + w.name;
-  return keys + ", collision_step, free_symbols";
+  return keys + ", collision_step, free_symbols, ball_symbols";
 }
 
 std::string FormatNumber(double v) {
@@ -76,14 +77,14 @@ Status ApplyOne(const std::string& where, const std::string& key, const nlohmann
     weights.collision_step = value.get<uint32_t>();
     return Status::Ok();
   }
-  if (key == "free_symbols") {
+  if (key == "free_symbols" || key == "ball_symbols") {
     if (!value.is_array()) return BadValue(where, key, "an array of terminal names", value);
     std::vector<std::string> symbols;
     for (const nlohmann::json& symbol : value) {
       if (!symbol.is_string()) return BadValue(where, key, "an array of terminal names", value);
       symbols.push_back(symbol.get<std::string>());
     }
-    weights.free_symbols = std::move(symbols);
+    (key == "free_symbols" ? weights.free_symbols : weights.ball_symbols) = std::move(symbols);
     return Status::Ok();
   }
   return MakeError(ErrorCode::kInvalidInput,
@@ -124,6 +125,7 @@ nlohmann::json SynthesisWeightsJson(const SynthesisWeights& weights) {
   for (const FloatWeight& w : kFloatWeights) out[w.name] = weights.*w.member;
   out["collision_step"] = weights.collision_step;
   out["free_symbols"] = weights.free_symbols;
+  out["ball_symbols"] = weights.ball_symbols;
   return out;
 }
 

@@ -192,6 +192,7 @@ class BodyPoses : public ::testing::Test {
     auto model = BuildBodyModel(skeleton_);
     ASSERT_TRUE(model.ok()) << model.error().message;
     model_ = model.value();
+    coarse_ = CoarseBodyModel(model_);
   }
   // The body points of a random pose: every joint turned by up to `spread` degrees per axis,
   // the pelvis at `at`, facing `yaw` degrees.
@@ -211,7 +212,7 @@ class BodyPoses : public ::testing::Test {
     return points;
   }
   Skeleton skeleton_ = BodySkeleton();
-  BodyModel model_;
+  BodyModel model_, coarse_;
   std::mt19937_64 rng_{11};
 };
 
@@ -231,6 +232,10 @@ TEST_F(BodyPoses, TheModelHasEveryPart) {
   const std::vector<glm::vec3> rest = Pose(glm::vec3(0.0f, 0.95f, 0.0f), 0.0f, 0.0f);
   EXPECT_GE(glm::length(rest[model_.left_fingers] - rest[model_.left_hand]), 0.099f);
   EXPECT_EQ(model_.CapsuleName(0), "pelvis");
+  // The coarse model: pelvis, head, torso; per arm the upper arm and elbow to fingertips; per
+  // leg thigh, shin, foot.
+  EXPECT_EQ(coarse_.capsules.size(), 13u);
+  EXPECT_EQ(coarse_.points.size(), model_.points.size());
 }
 
 // Two bodies at random distances and poses: the pruned tests find exactly the deepest pair
@@ -253,6 +258,13 @@ TEST_F(BodyPoses, PenetrationMatchesBruteForce) {
     const Penetration grouped = GroupedPenetration(model_, a, b, meets);
     EXPECT_FLOAT_EQ(boxed.depth, all.depth) << k;
     EXPECT_FLOAT_EQ(grouped.depth, all.depth) << k;
+    // The sampler's coarse model, pruned the same way, against its own every-pair test.
+    GroupBounds(coarse_, a, bounds_a);
+    GroupBounds(coarse_, b, bounds_b);
+    MeetingGroups(bounds_a, bounds_b, meets);
+    EXPECT_FLOAT_EQ(GroupedPenetration(coarse_, a, b, meets).depth,
+                    BodyPenetrationAllPairs(coarse_, a, b).depth)
+        << k;
     if (all.depth <= 0.0f) continue;
     ++touching;
     const BodyCapsule& ca = model_.capsules[all.capsule_a];
