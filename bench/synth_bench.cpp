@@ -104,7 +104,8 @@ struct Run {
   uint32_t restarts = 0;
   // Issue 13's measures of the final scene (scene_measures.h).
   double frozen_max = 0, frozen_all = 0;  // largest of any player; share of all player-frames
-  double coverage = -1, hand_ball_m = 0, penetration_m = 0, ball_body_m = 0, foot_mps = 0;
+  double coverage = -1, coverage_all = -1, hand_ball_m = 0, penetration_m = 0, ball_body_m = 0,
+         foot_mps = 0;
   double added_mps = 0;
   // Allocations and outer iterations counted after the first outer iteration, all threads.
   uint64_t allocations = 0;
@@ -179,6 +180,7 @@ Run Summarise(const SynthesisOutcome& outcome, uint64_t seed) {
   run.frozen_max = m.max_frozen_fraction;
   for (const PlayerMeasures& p : m.players) run.frozen_all += p.frozen_fraction / m.players.size();
   run.coverage = m.min_coverage;
+  run.coverage_all = m.min_coverage_all;
   run.hand_ball_m = m.max_hand_ball_m;
   run.penetration_m = m.max_penetration_m;
   run.ball_body_m = m.max_ball_penetration_m;
@@ -569,29 +571,33 @@ int Main(int argc, char** argv) {
   // Issue 13: what a person watching sees, on the final (post-processed) scenes, worst over
   // the seeds; the frozen share of player-frames beside the baseline before it.
   std::printf(
-      "\n%-15s | %-8s %-8s %-8s | %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n", "", "frozen",
-      "frozen", "largest", "coverage", "hand-ball", "penetr.", "ball in", "feet m/s", "captures",
-      "added");
-  std::printf("%-15s | %-8s %-8s %-8s | %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n", "diagram",
-              "before", "now", "player", "min", "max cm", "max cm", "body cm", "median", "m/s",
-              "max m/s");
+      "\n%-15s | %-8s %-8s %-8s | %-9s %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n", "",
+      "frozen", "frozen", "largest", "coverage", "coverage", "hand-ball", "penetr.", "ball in",
+      "feet m/s", "captures", "added");
+  std::printf("%-15s | %-8s %-8s %-8s | %-9s %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n",
+              "diagram", "before", "now", "player", "free min", "all min", "max cm", "max cm",
+              "body cm", "median", "m/s", "max m/s");
   const double source_feet = SourceFootContactSpeed(*clip_library);
   for (const DiagramEntry& d : diagrams) {
-    std::vector<double> frozen_all, frozen_max, coverage, hand, penetration, ball, feet, added;
+    std::vector<double> frozen_all, frozen_max, coverage, coverage_all, hand, penetration, ball,
+        feet, added;
     for (const Run& r : d.runs) {
       frozen_all.push_back(r.frozen_all);
       frozen_max.push_back(r.frozen_max);
       if (r.coverage >= 0) coverage.push_back(r.coverage);
+      if (r.coverage_all >= 0) coverage_all.push_back(r.coverage_all);
       hand.push_back(r.hand_ball_m);
       penetration.push_back(r.penetration_m);
       ball.push_back(r.ball_body_m);
       feet.push_back(r.foot_mps);
       added.push_back(r.added_mps);
     }
-    std::printf("%-15s | %7.0f%% %7.1f%% %7.1f%% | %9s | %9.1f %9.1f %9.1f | %9.3f %9.3f | %9.2f\n",
+    std::printf(
+        "%-15s | %7.0f%% %7.1f%% %7.1f%% | %9s %9s | %9.1f %9.1f %9.1f | %9.3f %9.3f | %9.2f\n",
                 d.name.c_str(), 100.0 * BaselineFrozen(d.name), 100.0 * Max(frozen_all),
                 100.0 * Max(frozen_max),
                 coverage.empty() ? "-" : Fmt("%.0f%%", 100.0 * Min(coverage)).c_str(),
+                coverage_all.empty() ? "-" : Fmt("%.0f%%", 100.0 * Min(coverage_all)).c_str(),
                 100.0 * Max(hand), 100.0 * Max(penetration), 100.0 * Max(ball), Median(feet),
                 source_feet, Max(added));
     nlohmann::json& j = report["diagrams"][d.name];
@@ -624,6 +630,9 @@ int Main(int argc, char** argv) {
                            {"largest_frozen_fraction", r.frozen_max},
                            {"min_coverage", r.coverage >= 0 ? nlohmann::json(r.coverage)
                                                             : nlohmann::json(nullptr)},
+                           {"min_coverage_all_frames", r.coverage_all >= 0
+                                                           ? nlohmann::json(r.coverage_all)
+                                                           : nlohmann::json(nullptr)},
                            {"max_hand_ball_m", r.hand_ball_m},
                            {"max_penetration_m", r.penetration_m},
                            {"max_ball_in_body_m", r.ball_body_m},
@@ -635,7 +644,8 @@ int Main(int argc, char** argv) {
   std::printf(
       "frozen: player-frames whose body did not move 1 mm (before: issue 13's baseline); "
       "coverage: frames a marking defender is within %.1f m of its mark facing it within %.0f "
-      "degrees; penetration: deepest overlap of two players' capsules; feet: ankle speed during "
+      "degrees, over the frames before its first diagram instruction (free) and over all; "
+      "penetration: deepest overlap of two players' capsules; feet: ankle speed during "
       "foot contacts (captures: the same on the library's source clips); added: root speed "
       "post-processing adds\n",
       kCoverageMetres, kCoverageDegrees);

@@ -147,7 +147,12 @@ int RunSynth(const Context& context, const SynthArgs& args) {
                             : "",
         post.max_target_error_before_m, post.max_target_error_after_m, post.max_added_speed_mps,
         post.sliding_before_cm, post.sliding_after_cm, 100.0 * m.frozen_fraction);
-    if (m.coverage >= 0) std::printf("; covers its mark %.0f%% of the time", 100.0 * m.coverage);
+    if (m.coverage >= 0 && m.coverage_all >= 0 && m.coverage != m.coverage_all) {
+      std::printf("; covers its mark %.0f%% of the time it has no other instruction (%.0f%% of all)",
+                  100.0 * m.coverage, 100.0 * m.coverage_all);
+    } else if (m.coverage_all >= 0) {
+      std::printf("; covers its mark %.0f%% of the time", 100.0 * m.coverage_all);
+    }
     std::printf("\n");
   }
   double worst_position = 0, worst_synch = 0;

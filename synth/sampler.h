@@ -88,6 +88,9 @@ struct SamplerOptions {
   // before the end, and no two bodies overlapping by more than plausible_penetration_m.
   double plausible_position_m = 0.0, plausible_synch_frames = 0.0;
   double plausible_penetration_m = 0.02;
+  // ... and no player needing post-processing to add more root speed than this (issue 13: at
+  // most 1 m/s, less a margin for SeparateBodies).
+  double plausible_correction_speed_mps = 0.8;
   // Called from the coordinating thread after each outer iteration.
   std::function<void(uint32_t iteration, double best_energy)> progress;
   // Checked after each outer iteration: true stops the run (SamplerResult::cancelled), which

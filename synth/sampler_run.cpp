@@ -23,6 +23,7 @@ bool PlausibleWithoutCollisions(const ConstraintErrors& e, const SamplerOptions&
   for (size_t c = 0; c < e.tail_frames.size(); ++c) {
     if (e.can_continue[c] && e.tail_frames[c] > kTailToleranceFrames) return false;
   }
+  if (e.max_correction_speed_mps > o.plausible_correction_speed_mps) return false;
   for (double d : e.position_m) {
     if (d > o.plausible_position_m) return false;
   }

@@ -137,6 +137,9 @@ struct ConstraintErrors {
   uint32_t scene_frames = 0;         // the scene's end (SceneEvaluator::SceneEnd)
   std::vector<uint32_t> tail_frames;  // per character: frames it stops before the end
   std::vector<uint8_t> can_continue;  // per character: whether the grammar lets X go on
+  // The largest root speed that post-processing's path correction (the spline through the
+  // position residuals, scene_motion.h) would add to any player, m/s.
+  double max_correction_speed_mps = 0;
 };
 
 class SceneEvaluator {
@@ -168,6 +171,11 @@ class SceneEvaluator {
   // The frame at which character c's shot (its first action of a shot symbol) reaches the rim,
   // or 0 without a shot.
   uint32_t ShotArrival(const CharacterState& state, uint32_t c) const;
+  // Until which frame a marking defender has no other instruction from the diagram: the start
+  // of the action matched to its second role symbol (the first is the guard every marking
+  // defender starts with; the others are paths, blocks, pushes), else never (UINT32_MAX).
+  // g_defend applies before it.
+  uint32_t DefendUntil(const CharacterState& state, uint32_t c) const;
   // −log P(Z) by term. `clip_errors`, when given, receives per character per action the error
   // attributed to that clip (its rules, half of each adjacent seam, its synchs and collisions),
   // the weights Q_I picks clips by. Allocation-free after the first call with a scene shape.

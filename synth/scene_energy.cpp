@@ -22,6 +22,12 @@ uint32_t SceneEvaluator::ShotArrival(const CharacterState& s, uint32_t c) const 
   return 0;
 }
 
+uint32_t SceneEvaluator::DefendUntil(const CharacterState& s, uint32_t c) const {
+  (void)c;
+  if (s.role_match.size() < 2 || s.role_match[1] < 0) return UINT32_MAX;
+  return s.start_frame[static_cast<size_t>(s.role_match[1])];
+}
+
 uint32_t SceneEvaluator::SceneEnd(const Scene& scene) const {
   uint32_t end = 0;
   for (uint32_t c = 0; c < scene.characters.size(); ++c) {
@@ -74,10 +80,12 @@ void SceneEvaluator::DefendTerms(const Scene& scene, uint32_t c, CharacterTerms&
   const uint32_t m = problem_.characters[c].marks;
   if (m == kNoCharacter || m == c || scene.characters[c].clips.empty()) return;
   if (weights_.defend_position <= 0.0f && weights_.defend_facing <= 0.0f) return;
-  const double seconds = std::max(1u, weights_.collision_step) * library_.frame_time;
+  const uint32_t step = std::max(1u, weights_.collision_step);
+  const double seconds = step * library_.frame_time;
   const TrackSample* d = &track_[c * samples_];
   const TrackSample* mark = &track_[m * samples_];
-  for (uint32_t k = 0; k < samples_; ++k) {
+  const uint32_t until = DefendUntil(scene.characters[c], c);
+  for (uint32_t k = 0; k < samples_ && k * step < until; ++k) {
     const auto [off, facing] = DefendError(d[k], mark[k]);
     const double e = seconds * (weights_.defend_position * off + weights_.defend_facing * facing);
     t.defend += e;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "synth/scene.h"
+#include "synth/scene_motion.h"
 
 namespace mogra {
 
@@ -37,6 +38,19 @@ void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool coll
     int32_t a = -1, b = -1;
     const double frames = SynchFrames(scene, k, a, b);
     out.synch_frames.push_back(a < 0 ? 1e9 : frames);
+  }
+  out.max_correction_speed_mps = 0;
+  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
+    const CharacterState& s = scene.characters[c];
+    if (s.total_frames < 2) continue;
+    std::vector<std::pair<uint32_t, glm::vec2>> residuals;
+    for (const RootTarget& t : RootTargets(problem_, *this, library_, scene, c))
+      residuals.emplace_back(t.frame, t.position - PositionAt(s, c, t.frame));
+    const std::vector<glm::vec2> d = SplineDisplacement(s.total_frames, residuals);
+    for (size_t f = 1; f < d.size(); ++f) {
+      out.max_correction_speed_mps = std::max<double>(
+          out.max_correction_speed_mps, glm::length(d[f] - d[f - 1]) / library_.frame_time);
+    }
   }
   if (collisions) AddCollisions(scene, out);
 }

@@ -40,7 +40,8 @@ double SourceFootContactSpeed(const ClipLibrary& library) {
 
 SceneMeasures MeasureScene(const SynthesisProblem& problem, const SceneBodies& bodies,
                            std::span<const Motion> motions, std::span<const PostProcessReport> post,
-                           const BallTrack& ball, const Skeleton& skeleton) {
+                           const BallTrack& ball, const Skeleton& skeleton,
+                           std::span<const uint32_t> defend_until) {
   SceneMeasures out;
   const uint32_t n = bodies.players;
   out.players.resize(n);
@@ -63,15 +64,23 @@ SceneMeasures MeasureScene(const SynthesisProblem& problem, const SceneBodies& b
     }
     const uint32_t mark = problem.characters[p].marks;
     if (mark == kNoCharacter || mark >= n || bodies.frames == 0) continue;
-    uint32_t covered = 0;
+    const uint32_t until = p < defend_until.size() ? std::min(defend_until[p], bodies.frames)
+                                                   : bodies.frames;
+    uint32_t covered = 0, covered_free = 0;
     for (uint32_t f = 0; f < bodies.frames; ++f) {
       const glm::vec2 here = bodies.pelvis(p, f), there = bodies.pelvis(mark, f);
       const glm::vec2 d = there - here;
       const double angle = scene_geometry::AngleBetween(bodies.heading(p, f), d);
-      covered += glm::length(d) <= kCoverageMetres &&
-                 angle <= kCoverageDegrees * scene_geometry::kPi / 180.0;
+      const bool covers = glm::length(d) <= kCoverageMetres &&
+                          angle <= kCoverageDegrees * scene_geometry::kPi / 180.0;
+      covered += covers;
+      covered_free += covers && f < until;
     }
-    m.coverage = static_cast<double>(covered) / bodies.frames;
+    m.coverage_all = static_cast<double>(covered) / bodies.frames;
+    out.min_coverage_all = out.min_coverage_all < 0 ? m.coverage_all
+                                                    : std::min(out.min_coverage_all, m.coverage_all);
+    if (until == 0) continue;
+    m.coverage = static_cast<double>(covered_free) / until;
     out.min_coverage = out.min_coverage < 0 ? m.coverage : std::min(out.min_coverage, m.coverage);
   }
   if (contact_frames > 0 && !motions.empty())

@@ -116,8 +116,11 @@ Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
   t0 = Clock::now();
   out.bodies = ComputeSceneBodies(tracks->body, out.library.character, out.motions);
   out.ball = ComputeBallTrack(problem, grammar, evaluator, best, out.bodies, out.library.frame_time);
-  out.measures =
-      MeasureScene(problem, out.bodies, out.motions, out.post, out.ball, out.library.character);
+  std::vector<uint32_t> defend_until;
+  for (uint32_t c = 0; c < best.characters.size(); ++c)
+    defend_until.push_back(evaluator.DefendUntil(best.characters[c], c));
+  out.measures = MeasureScene(problem, out.bodies, out.motions, out.post, out.ball,
+                              out.library.character, defend_until);
   out.seconds_ball = Seconds(t0);
   return out;
 }

@@ -137,6 +137,7 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
                      {"foot_contact_speed_mps", m.foot_contact_speed_mps},
                      {"added_root_speed_mps", m.added_root_speed_mps}};
     if (m.coverage >= 0) measures["coverage"] = m.coverage;
+    if (m.coverage_all >= 0) measures["coverage_all_frames"] = m.coverage_all;
     players.push_back(
         {{"id", p.id},
          {"team", p.team},
@@ -174,6 +175,7 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
                    {"max_added_root_speed_mps", m.max_added_root_speed_mps},
                    {"foot_contact_speed_mps", m.foot_contact_speed_mps}};
   if (m.min_coverage >= 0) measures["min_coverage"] = m.min_coverage;
+  if (m.min_coverage_all >= 0) measures["min_coverage_all_frames"] = m.min_coverage_all;
   return {{"diagram", o.problem.name},
           {"frame_time", o.library.frame_time},
           {"scene_frames", o.scene_frames},
