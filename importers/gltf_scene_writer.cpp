@@ -258,6 +258,22 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
   }
   model.scenes.push_back(std::move(scene));
   model.defaultScene = 0;
+  if (!options.hold_shorter) {
+    for (const GltfCharacter& c : characters) {
+      if (c.motion->frame_count() != frames) {
+        return SceneError("character '" + c.name + "' has " +
+                          std::to_string(c.motion->frame_count()) + " frames, the scene " +
+                          std::to_string(frames) + ": its last pose would be held");
+      }
+    }
+    for (const GltfProp& p : props) {
+      if (p.positions.size() != frames) {
+        return SceneError("prop '" + p.name + "' has " + std::to_string(p.positions.size()) +
+                          " positions, the scene " + std::to_string(frames) +
+                          " frames: its last position would be held");
+      }
+    }
+  }
 
   if (frames > 0) {
     Result<int> times = gltf::AddTimes(model, frames, frame_time);

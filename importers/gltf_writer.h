@@ -61,7 +61,7 @@ Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Mo
 // One animation named GltfSceneOptions::name; every channel shares one time accessor of F keys,
 // F = the longest of the character motions and prop tracks, at f × frame_time seconds. Shorter
 // motions and tracks hold their last frame until F (so every viewer agrees on the pose after
-// a character's end). Characters get the channels WriteGlb writes; props a translation channel.
+// a character's end), unless options.hold_shorter is false, which refuses them. Characters get the channels WriteGlb writes; props a translation channel.
 // A character whose motion has no frames keeps its rest pose (no channels). The scene (named
 // options.name) carries options.extras_json.
 //
@@ -84,6 +84,9 @@ struct GltfProp {  // e.g. the ball: a sphere mesh node with a translation track
 struct GltfSceneOptions {
   std::string name = "scene";  // scene and animation name
   std::string extras_json;     // JSON object stored as the scene's extras; may be empty
+  // false: every motion and prop track must have F frames (kInvalidInput otherwise), so that no
+  // held last pose is written (a synthesised scene has every player act to its end).
+  bool hold_shorter = true;
 };
 
 // The .glb bytes. kInvalidInput for: no characters and no props, frame_time not positive and

@@ -77,7 +77,7 @@ struct SamplerOptions {
   // uphill structure moves (a wait added at the root, a feint dropped) to leave. 0 disables.
   // 1500 against 3000: both 35 of 35 plausible in the benchmark, the slowest run 3.5 s against
   // 5.3 s (docs/benchmarks.md).
-  uint32_t restart_after = 1500;
+  uint32_t restart_after = 400;
   double restart_gain = 1.0;
   uint32_t max_actions = 48;  // per character
   uint32_t bootstrap_iterations = 20000;

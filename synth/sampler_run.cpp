@@ -23,7 +23,7 @@ bool PlausibleWithoutCollisions(const ConstraintErrors& e, const SamplerOptions&
   for (size_t c = 0; c < e.tail_frames.size(); ++c) {
     if (e.can_continue[c] && e.tail_frames[c] > kTailToleranceFrames) return false;
   }
-  if (e.max_correction_speed_mps > o.plausible_correction_speed_mps) return false;
+
   for (double d : e.position_m) {
     if (d > o.plausible_position_m) return false;
   }
@@ -40,6 +40,8 @@ bool Plausible(SceneEvaluator& evaluator, const Scene& scene, const SamplerOptio
   if (o.plausible_position_m <= 0.0) return false;
   evaluator.Errors(scene, errors, false);
   if (!PlausibleWithoutCollisions(errors, o)) return false;
+  evaluator.AddCorrectionSpeed(scene, errors);
+  if (errors.max_correction_speed_mps > o.plausible_correction_speed_mps) return false;
   evaluator.AddCollisions(scene, errors);
   return errors.max_penetration_m <= o.plausible_penetration_m;
 }

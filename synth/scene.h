@@ -188,11 +188,14 @@ class SceneEvaluator {
                               std::vector<std::vector<double>>* clip_errors = nullptr);
   void Rollback();
   ConstraintErrors Errors(const Scene& scene);
-  // The same into `out` (its buffers reused); without `collisions`, collision_frames and
-  // max_penetration_m stay 0 and the frame-by-frame collision sweep, most of the cost, is
-  // skipped. AddCollisions runs that sweep alone, filling in the collision fields.
+  // The same into `out` (its buffers reused); without `collisions`, collision_frames,
+  // max_penetration_m and max_correction_speed_mps stay 0 and the frame-by-frame collision
+  // sweep, most of the cost, is skipped. AddCollisions runs that sweep alone, filling in the
+  // collision fields.
   void Errors(const Scene& scene, ConstraintErrors& out, bool collisions = true);
   void AddCollisions(const Scene& scene, ConstraintErrors& out) const;
+  // max_correction_speed_mps alone (it allocates: the coordinator's checks, not the steps).
+  void AddCorrectionSpeed(const Scene& scene, ConstraintErrors& out) const;
 
   // Where character `c` is (pelvis on the ground) and faces at scene frame t; before its first
   // frame at its start, after its last frame where its motion ended.

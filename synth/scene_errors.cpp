@@ -39,6 +39,15 @@ void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool coll
     const double frames = SynchFrames(scene, k, a, b);
     out.synch_frames.push_back(a < 0 ? 1e9 : frames);
   }
+  if (collisions) {
+    AddCorrectionSpeed(scene, out);
+    AddCollisions(scene, out);
+  }
+}
+
+// The spline of each player's position residuals (what CorrectRootPath will add), its largest
+// frame-to-frame speed.
+void SceneEvaluator::AddCorrectionSpeed(const Scene& scene, ConstraintErrors& out) const {
   out.max_correction_speed_mps = 0;
   for (uint32_t c = 0; c < scene.characters.size(); ++c) {
     const CharacterState& s = scene.characters[c];
@@ -52,7 +61,6 @@ void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool coll
           out.max_correction_speed_mps, glm::length(d[f] - d[f - 1]) / library_.frame_time);
     }
   }
-  if (collisions) AddCollisions(scene, out);
 }
 
 // Every frame up to the scene's end, every pair: the bodies of the clips' own frames, placed.

@@ -307,6 +307,7 @@ Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
   }
   GltfSceneOptions scene;
   scene.name = o.problem.name.empty() ? "scene" : o.problem.name;
+  scene.hold_shorter = false;  // every player acts until the end (RunSynthesis)
   scene.extras_json =
       json{{"generator", "mogra synth"}, {"frame_time", o.library.frame_time}}.dump();
   if (Status s = WriteSceneGltfFile(directory + "/scene.glb", characters, props,

@@ -229,6 +229,17 @@ TEST(GltfScene, ShorterMotionsHoldTheirLastPose) {
   EXPECT_FLOAT_EQ(values[0], 3.0f);  // the displacement made it through
 }
 
+// A synthesised scene asks for equal lengths: a shorter motion would be a held last pose.
+TEST(GltfScene, EqualLengthsRefuseAHeldLastPose) {
+  Fixture fx;
+  GltfSceneOptions options;
+  options.hold_shorter = false;
+  auto glb = WriteSceneGlb(fx.characters, fx.props, fx.frame_time(), options);
+  ASSERT_FALSE(glb.ok());
+  EXPECT_NE(glb.error().message.find("its last pose would be held"), std::string::npos)
+      << glb.error().message;
+}
+
 TEST(GltfScene, ExtrasRoundTrip) {
   Fixture fx;
   const std::string scene_extras =
