@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "cli/context.h"
@@ -176,9 +177,11 @@ int RunSynth(const Context& context, const SynthArgs& args) {
         "overlapping <= 2 cm) after %.2f s\n",
         r.plausible_seconds);
   for (const std::string& note : outcome->notes) std::printf("note: %s\n", note.c_str());
-  std::printf("wrote %s/scene.glb, %zu BVH file(s), report.json, court.svg, state.json%s\n",
-              args.output.c_str(), problem->characters.size(),
-              args.preview ? ", contact_sheet.png" : "");
+  // "screen/" and "screen" name the same folder: print its files as one path each.
+  const std::string folder = std::filesystem::path(args.output).lexically_normal().string();
+  const std::string in = folder.empty() || folder.back() == '/' ? folder : folder + "/";
+  std::printf("wrote %s: scene.glb, %zu BVH file(s), report.json, court.svg, state.json%s\n",
+              in.c_str(), problem->characters.size(), args.preview ? ", contact_sheet.png" : "");
   return kExitOk;
 }
 

@@ -1,0 +1,300 @@
+// The annotator's annotation routes beside the clips: events, relations, the take's grammar
+// verdict, the symbols in use, and undo (docs/annotator.md).
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "annotate/server/api_json.h"
+#include "annotate/server/server_impl.h"
+#include "db/annotation_log.h"
+#include "db/relate.h"
+#include "grammars/take_validation.h"
+
+namespace mogra {
+
+using namespace annotate_http;
+
+AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(int64_t take_id) {
+  ClipStore store(library, options.who);
+  if (auto take = library.GetTake(take_id); !take) return FromError(take.error());
+  ClipQuery query;
+  query.take_id = take_id;
+  query.status = kConfirmed;
+  auto clips = store.Find(query);
+  if (!clips) return FromError(clips.error());
+  std::sort(clips->begin(), clips->end(),
+            [](const Clip& a, const Clip& b) { return a.first < b.first; });
+  auto events = store.EventsOf(take_id);
+  if (!events) return FromError(events.error());
+  std::vector<ActionClip> actions;
+  for (const Clip& clip : *clips) {
+    ActionClip action{clip.id, clip.first, clip.end, clip.symbol, {}, {}};
+    for (const Event& e : *events) {
+      if (e.frame >= clip.first && e.frame < clip.end) action.events.push_back(e.kind);
+    }
+    auto relations = store.RelationsOf(clip.id);
+    if (!relations) return FromError(relations.error());
+    for (const Relation& r : *relations) action.relations.push_back(r.kind);
+    actions.push_back(std::move(action));
+  }
+  json actions_json = json::array();
+  for (const ActionClip& a : actions) actions_json.push_back(a.symbol);
+  if (!grammar) {  // the action string only
+    return json{{"take", take_id},
+                {"valid", json()},
+                {"parses", json()},
+                {"message", "no grammar"},
+                {"actions", actions_json},
+                {"violation", json()},
+                {"requirements", json::array()},
+                {"suggestions", json::array()},
+                {"complete", json()}};
+  }
+  TakeValidation v = ValidateClips(*parser, actions, kNoSymbol);
+  json out = {
+      {"take", take_id}, {"valid", v.valid()}, {"parses", v.parses}, {"message", v.message}};
+  out["actions"] = actions_json;
+  out["violation"] = json();
+  if (!v.parses && v.violating_clip < actions.size()) {
+    const ActionClip& c = actions[v.violating_clip];
+    out["violation"] = {
+        {"clip", c.clip_id}, {"index", v.violating_clip}, {"first", c.first}, {"end", c.end}};
+  }
+  json requirements = json::array();
+  for (const RequirementViolation& r : v.requirements) {
+    requirements.push_back({{"clip", actions[r.clip_index].clip_id}, {"message", r.message}});
+  }
+  out["requirements"] = requirements;
+  // Suggestions: what may follow the longest valid prefix.
+  std::vector<std::string> names;
+  for (const ActionClip& a : actions) names.push_back(a.symbol);
+  std::vector<SymbolId> ids = ActionIds(*grammar, names);
+  size_t prefix = v.parses ? ids.size() : std::min<size_t>(v.diagnostic.position, ids.size());
+  Suggestion s = parser->Suggest(std::span<const SymbolId>(ids.data(), prefix), kNoSymbol);
+  json next = json::array();
+  for (SymbolId id : s.next) next.push_back(grammar->symbol_name(id));
+  out["suggestions"] = next;
+  out["complete"] = s.complete;
+  return out;
+}
+
+// The event's id from the path and its row_version from the body or the query (required: an
+// edit names the version it saw).
+namespace {
+std::optional<HttpError> EventVersion(const httplib::Request& req, const Body* body,
+                                      int64_t& version) {
+  if (body) return body->Int("row_version", version, 1, INT64_MAX, true);
+  if (!req.has_param("row_version")) return HttpError{400, "missing query parameter 'row_version'"};
+  auto v = ParseInt(req.get_param_value("row_version"));
+  if (!v || *v < 1) return HttpError{400, "row_version must be a positive integer"};
+  version = *v;
+  return std::nullopt;
+}
+}  // namespace
+
+void AnnotateServer::Impl::AnnotationRoutes() {
+  http.Get(R"(/api/takes/(\d+)/events)",
+           [this](const httplib::Request& req, httplib::Response& res) {
+             Handle(res, [&]() -> Reply {
+               auto id = PathId(req);
+               if (!id) return HttpError{404, "no such take"};
+               if (auto take = library.GetTake(*id); !take) return FromError(take.error());
+               auto events = ClipStore(library, options.who).EventsOf(*id);
+               if (!events) return FromError(events.error());
+               json out = json::array();
+               for (const Event& e : *events) out.push_back(EventJson(e));
+               return out;
+             });
+           });
+  http.Get(R"(/api/takes/(\d+)/validation)",
+           [this](const httplib::Request& req, httplib::Response& res) {
+             Handle(res, [&]() -> Reply {
+               auto id = PathId(req);
+               if (!id) return HttpError{404, "no such take"};
+               return Validation(*id);
+             });
+           });
+  // Events of a take (or of every take) by kind and frame range: ?take=&kind=&first=&end=.
+  http.Get("/api/events", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      EventQuery query;
+      auto param = [&](const char* key,
+                       int64_t max) -> std::variant<std::optional<int64_t>, HttpError> {
+        if (!req.has_param(key)) return std::optional<int64_t>();
+        auto v = ParseInt(req.get_param_value(key));
+        if (!v || *v < 0 || *v > max)
+          return HttpError{
+              400, std::string(key) + " must be an integer in [0, " + std::to_string(max) + "]"};
+        return v;
+      };
+      auto take = param("take", INT64_MAX);
+      auto first = param("first", kMaxFrame);
+      auto end = param("end", kMaxFrame);
+      for (auto* p : {&take, &first, &end}) {
+        if (auto* e = std::get_if<HttpError>(p)) return *e;
+      }
+      query.take_id = std::get<0>(take);
+      if (auto f = std::get<0>(first)) query.first = static_cast<uint32_t>(*f);
+      if (auto e = std::get<0>(end)) query.end = static_cast<uint32_t>(*e);
+      if (req.has_param("kind")) query.kind = req.get_param_value("kind");
+      if (query.take_id) {
+        if (auto record = library.GetTake(*query.take_id); !record) return FromError(record.error());
+      }
+      auto events = ClipStore(library, options.who).FindEvents(query);
+      if (!events) return FromError(events.error());
+      json out = json::array();
+      for (const Event& e : *events) out.push_back(EventJson(e));
+      return out;
+    });
+  });
+  http.Get(R"(/api/events/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      auto id = PathId(req);
+      if (!id) return HttpError{404, "no such event"};
+      auto event = ClipStore(library, options.who).GetEvent(*id);
+      if (!event) return FromError(event.error());
+      return EventJson(*event);
+    });
+  });
+  // A new event; the same kind at the same frame of the take is a 409 (ClipStore::AddEvent).
+  http.Post("/api/events", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(
+        res,
+        [&]() -> Reply {
+          auto parsed = Body::Parse(req.body);
+          if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+          const Body& body = std::get<Body>(parsed);
+          int64_t take = 0, frame = 0;
+          std::string kind;
+          if (auto e = body.Int("take", take, 1, INT64_MAX, true)) return *e;
+          if (auto e = body.Int("frame", frame, 0, kMaxFrame, true)) return *e;
+          if (auto e = body.String("kind", kind, true)) return *e;
+          auto event = ClipStore(library, Who(req))
+                           .AddEvent(take, static_cast<uint32_t>(frame), kind, "annotator");
+          if (!event) return FromError(event.error());
+          return EventJson(*event);
+        },
+        201);
+  });
+  // Rename and/or move an event: {row_version, kind?, frame?} (ClipStore::EditEvent).
+  http.Patch(R"(/api/events/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      auto id = PathId(req);
+      if (!id) return HttpError{404, "no such event"};
+      auto parsed = Body::Parse(req.body);
+      if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+      const Body& body = std::get<Body>(parsed);
+      int64_t version = 0, frame = -1;
+      std::string kind;
+      if (auto e = EventVersion(req, &body, version)) return *e;
+      if (auto e = body.String("kind", kind, false)) return *e;
+      if (auto e = body.Int("frame", frame, 0, kMaxFrame, false)) return *e;
+      if (body.has("kind") && kind.empty()) return HttpError{400, "field 'kind' must not be empty"};
+      if (kind.empty() && frame < 0) return HttpError{400, "nothing to change: give kind or frame"};
+      ClipStore store(library, Who(req));
+      if (auto event = store.GetEvent(*id); !event) return FromError(event.error());
+      EventEdit edit;
+      if (!kind.empty()) edit.kind = kind;
+      if (frame >= 0) edit.frame = static_cast<uint32_t>(frame);
+      auto edited = store.EditEvent(*id, edit, version);
+      if (!edited) return EventConflict(store, *id, edited.error());
+      return EventJson(*edited);
+    });
+  });
+  http.Delete(R"(/api/events/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      auto id = PathId(req);
+      if (!id) return HttpError{404, "no such event"};
+      int64_t version = 0;
+      if (auto e = EventVersion(req, nullptr, version)) return *e;
+      ClipStore store(library, Who(req));
+      if (auto event = store.GetEvent(*id); !event) return FromError(event.error());
+      if (Status removed = store.RemoveEvent(*id, version); !removed)
+        return EventConflict(store, *id, removed.error());
+      return json{{"removed", *id}};
+    });
+  });
+  // A relation (RelateClips, as `mogra relate`); B in A's take or a take of the same session.
+  http.Post("/api/relations", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(
+        res,
+        [&]() -> Reply {
+          auto parsed = Body::Parse(req.body);
+          if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+          const Body& body = std::get<Body>(parsed);
+          int64_t a_id = 0, b_id = 0, frame_a = -1, frame_b = -1;
+          RelateRequest request;
+          if (auto e = body.Int("a", a_id, 1, INT64_MAX, true)) return *e;
+          if (auto e = body.Int("b", b_id, 1, INT64_MAX, true)) return *e;
+          if (auto e = body.String("kind", request.kind, true)) return *e;
+          if (auto e = body.Int("frame_a", frame_a, 0, kMaxFrame, false)) return *e;
+          if (auto e = body.Int("frame_b", frame_b, 0, kMaxFrame, false)) return *e;
+          request.clip_a = a_id;
+          request.clip_b = b_id;
+          if (frame_a >= 0) request.frame_a = static_cast<uint32_t>(frame_a);
+          if (frame_b >= 0) request.frame_b = static_cast<uint32_t>(frame_b);
+          ClipStore store(library, Who(req));
+          if (a_id != b_id) {
+            auto a = store.Get(a_id);
+            auto b = store.Get(b_id);
+            if (!a) return FromError(a.error());
+            if (!b) return FromError(b.error());
+            if (a->take_id != b->take_id) {
+              auto ta = library.GetTake(a->take_id);
+              auto tb = library.GetTake(b->take_id);
+              if (!ta) return FromError(ta.error());
+              if (!tb) return FromError(tb.error());
+              if (!ta->session || ta->session != tb->session) {
+                return HttpError{400, "clips of different takes must belong to one session"};
+              }
+            }
+          }
+          auto stored = RelateClips(store, request);
+          if (!stored) return FromError(stored.error());
+          json out = RelationJson(*stored);
+          out["rel_heading_deg"] = stored->rel_heading * 180.0 / M_PI;
+          return out;
+        },
+        201);
+  });
+  // Undo the author's own latest batch (as `mogra undo`); {"anyone": true} takes whoever's is
+  // latest (`mogra undo --anyone`).
+  http.Post("/api/undo", [this](const httplib::Request& req, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      bool anyone = false;
+      if (!req.body.empty()) {
+        auto parsed = Body::Parse(req.body);
+        if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+        if (auto e = std::get<Body>(parsed).Bool("anyone", anyone)) return *e;
+      }
+      auto undone = UndoLastBatch(library.connection(), Who(req),
+                                  anyone ? UndoScope::kAnyone : UndoScope::kOwn);
+      if (!undone) return FromError(undone.error());
+      return json{{"undone_batch", undone->undone_batch},
+                  {"command", undone->command},
+                  {"who", undone->who},
+                  {"at", undone->at},
+                  {"rows", undone->rows}};
+    });
+  });
+  // Every symbol clips use, with its counts and whether the grammar has it: the page offers
+  // them beside the grammar's terminals.
+  http.Get("/api/symbols", [this](const httplib::Request&, httplib::Response& res) {
+    Handle(res, [&]() -> Reply {
+      auto used = ClipStore(library, options.who).Symbols();
+      if (!used) return FromError(used.error());
+      json out = json::array();
+      for (const ClipStore::SymbolUse& s : *used) {
+        out.push_back({{"symbol", s.symbol},
+                       {"clips", s.clips},
+                       {"confirmed", s.confirmed},
+                       {"in_grammar", InGrammar(s.symbol)}});
+      }
+      return out;
+    });
+  });
+}
+
+}  // namespace mogra
