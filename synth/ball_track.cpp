@@ -103,35 +103,74 @@ float BallPenetration(const SceneBodies& bodies, const glm::vec3& ball, uint32_t
   return best;
 }
 
+// A ball held in one hand of a clip captured without a ball (a pivot, a hold with the hands
+// hanging) can lie in the holder's hip or thigh: push it out of the holder's own body, the
+// hands and forearms excepted, along the deepest capsule's normal (a few passes: clearing one
+// capsule can enter its neighbour).
+void KeepClearOfHolder(const SceneBodies& bodies, uint32_t p, uint32_t f, glm::vec3& ball) {
+  const uint64_t arms = ArmCapsules(bodies.model, -1) | ArmCapsules(bodies.model, 1);
+  const std::span<const glm::vec3> body = bodies.at(p, f);
+  for (int pass = 0; pass < 4; ++pass) {
+    uint16_t which = 0;
+    const float depth = SpherePenetration(bodies.model, body, ball, kBallRadius, arms, &which);
+    if (depth <= 0.0f) return;
+    const BodyCapsule& c = bodies.model.capsules[which];
+    const glm::vec3 a = body[c.a], axis = body[c.b] - a;
+    const float length2 = glm::dot(axis, axis);
+    const float t = length2 > 1e-8f ? std::clamp(glm::dot(ball - a, axis) / length2, 0.0f, 1.0f)
+                                    : 0.0f;
+    glm::vec3 normal = ball - (a + t * axis);
+    if (glm::length(normal) < 1e-4f) {  // on the axis: out horizontally from the pelvis
+      const glm::vec2 pelvis = bodies.pelvis(p, f);
+      normal = glm::vec3(ball.x - pelvis.x, 0.0f, ball.z - pelvis.y);
+      if (glm::length(normal) < 1e-4f) normal = glm::vec3(1.0f, 0.0f, 0.0f);
+    }
+    ball += glm::normalize(normal) * (depth + 0.005f);
+  }
+}
+
 // Dribbling: player p holds the ball over [begin, end) and dribbles it (see the header).
 void Dribble(const SceneBodies& bodies, const SynthesisProblem& problem, uint32_t p,
              uint32_t begin, uint32_t end, double frame_time, BallTrack& out) {
   if (end <= begin + 2 * kDribbleWindow) return;
   const uint32_t n = end - begin;
-  std::vector<float> low(n);
-  std::vector<int> low_side(n);
-  for (uint32_t i = 0; i < n; ++i) {
-    const float l = bodies.palm(p, begin + i, -1).y, r = bodies.palm(p, begin + i, 1).y;
-    low[i] = std::min(l, r);
-    low_side[i] = l < r ? -1 : 1;
-  }
-  // Low points: the lowest palm at a local minimum at least kDribbleProminence below the
-  // highest point on either side within the window, kDribbleSpacing frames apart.
-  std::vector<uint32_t> lows;
-  for (uint32_t i = 1; i + 1 < n; ++i) {
-    const uint32_t a = i > kDribbleWindow ? i - kDribbleWindow : 0;
-    const uint32_t b = std::min(n - 1, i + kDribbleWindow);
-    float before = low[i], after = low[i];
-    bool minimum = true;
-    for (uint32_t k = a; k <= b; ++k) {
-      if (low[k] < low[i] || (low[k] == low[i] && k < i)) minimum = false;
-      if (k < i) before = std::max(before, low[k]);
-      if (k > i) after = std::max(after, low[k]);
+  // Low points, per hand (the other hand may hang lower and still): a local minimum of that
+  // palm's height at least kDribbleProminence below its highest point on either side within
+  // the window; of two low points closer than kDribbleSpacing frames the lower one stays.
+  struct Low {
+    uint32_t frame;
+    int side;
+    float height;
+  };
+  std::vector<Low> candidates;
+  for (int side : {-1, 1}) {
+    for (uint32_t i = 1; i + 1 < n; ++i) {
+      const float y = bodies.palm(p, begin + i, side).y;
+      const uint32_t a = i > kDribbleWindow ? i - kDribbleWindow : 0;
+      const uint32_t b = std::min(n - 1, i + kDribbleWindow);
+      float before = y, after = y;
+      bool minimum = true;
+      for (uint32_t k = a; k <= b; ++k) {
+        const float yk = bodies.palm(p, begin + k, side).y;
+        if (yk < y || (yk == y && k < i)) minimum = false;
+        if (k < i) before = std::max(before, yk);
+        if (k > i) after = std::max(after, yk);
+      }
+      if (minimum && before - y >= kDribbleProminence && after - y >= kDribbleProminence)
+        candidates.push_back({i, side, y});
     }
-    if (!minimum || before - low[i] < kDribbleProminence || after - low[i] < kDribbleProminence)
-      continue;
-    if (!lows.empty() && i - lows.back() < kDribbleSpacing) continue;
-    lows.push_back(i);
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Low& x, const Low& y) { return x.frame < y.frame; });
+  std::vector<uint32_t> lows;
+  std::vector<int> low_side(n, 1);
+  for (const Low& c : candidates) {
+    if (!lows.empty() && c.frame - lows.back() < kDribbleSpacing) {
+      if (c.height >= bodies.palm(p, begin + lows.back(), low_side[lows.back()]).y) continue;
+      lows.pop_back();
+    }
+    lows.push_back(c.frame);
+    low_side[c.frame] = c.side;
   }
   if (lows.empty()) return;
   const std::string& id = problem.characters[p].id;
@@ -154,7 +193,12 @@ void Dribble(const SceneBodies& bodies, const SynthesisProblem& problem, uint32_
     const glm::vec3 start = out.position[begin + release];
     const glm::vec3 finish = OneHand(bodies, p, begin + grab, catcher);
     const float duration = static_cast<float>((grab - release) * frame_time);
-    const float bounce = kDribbleBounceAt * duration;
+    // The floor contact on a frame (a viewer interpolating between keys then shows the ball
+    // on the floor), at least one frame after the release and before the catch.
+    const float bounce = static_cast<float>(
+        std::clamp<double>(std::round(kDribbleBounceAt * (grab - release)), 1.0,
+                           static_cast<double>(std::max<uint32_t>(grab - release, 2) - 1)) *
+        frame_time);
     for (uint32_t i = release + 1; i < grab; ++i) {
       out.position[begin + i] =
           BounceArc(start, finish, duration, bounce, static_cast<float>((i - release) * frame_time));
@@ -329,8 +373,20 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
       a = b + 1;
     }
   }
+  for (uint32_t g = 0; g < frames; ++g) {
+    if (out.holder[g] >= 0)
+      KeepClearOfHolder(bodies, static_cast<uint32_t>(out.holder[g]), g, out.position[g]);
+  }
   std::sort(out.events.begin(), out.events.end(),
             [](const BallEvent& x, const BallEvent& y) { return x.frame < y.frame; });
+  // The hand at each release and catch, measured on the final track.
+  for (BallEvent& e : out.events) {
+    if (e.kind != "release" && e.kind != "catch") continue;
+    for (uint32_t c = 0; c < problem.characters.size(); ++c) {
+      if (problem.characters[c].id == e.player && e.frame < frames)
+        e.hand_distance_m = NearestPalm(bodies, c, e.frame, out.position[e.frame]);
+    }
+  }
   for (const BallEvent& e : out.events)
     out.max_hand_distance_m = std::max(out.max_hand_distance_m, e.hand_distance_m);
   // The ball against every body: the holder's arms, and those of a player at one of its events,

@@ -4,9 +4,10 @@
 //   held      in the holder's hands: between both palms when they are within 30 cm of each
 //             other, else 11 cm beyond the palm along the arm (shoulder → palm);
 //   dribbled  during the holder's dribble actions, per cycle of the dribbling hand: caught at
-//             the hand's high point, pushed down with it, released at its low point, bounced on
-//             the floor (the "bounce" event) and caught again at the next high point, on two
-//             free-fall parabolas; a crossover's low and high points belong to either hand;
+//             the hand's high point, pushed down with it, released at its low point (found
+//             per hand: the other may hang lower), bounced on the floor (the "bounce" event, on
+//             a frame) and caught again at the next high point, on two free-fall parabolas; a
+//             crossover's low and high points belong to either hand;
 //   passed    from the passer's hand at its clip's release event to the receiver's hand at the
 //             catch event, on the free-fall parabola of that duration; when that arc runs
 //             through a body, as a bounce pass (floor contact at 60 % of the way) when that

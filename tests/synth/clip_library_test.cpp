@@ -29,7 +29,9 @@ namespace {
 size_t FullClips(const ClipLibrary& library) {
   return static_cast<size_t>(
       std::count_if(library.clips.begin(), library.clips.end(),
-                    [](const LibraryClip& c) { return c.trimmed_from < 0; }));
+                    [](const LibraryClip& c) {
+                      return c.trimmed_from < 0 && !c.mirrored && c.borrowed_from.empty();
+                    }));
 }
 
 const std::string kSource = MOGRA_SOURCE_DIR;
@@ -213,17 +215,49 @@ TEST_F(CuratedLibrary, LoadsClipsForEveryTerminalWithConsistentLayout) {
   EXPECT_EQ(FullClips(*lib) + lib->excluded.size(), rows_.size());
   const size_t n = lib->character.channel_count();
   size_t offset = 0;
-  size_t variants = 0;
+  size_t variants = 0, mirrored = 0, borrowed = 0;
   for (const LibraryClip& clip : lib->clips) {
     if (clip.trimmed_from >= 0) {
-      // A trimmed variant (idle, hold) plays the first frames of its full clip.
+      // A trimmed variant (idle, hold, guard) plays the first frames of its full clip.
       const LibraryClip& full = lib->clips[static_cast<size_t>(clip.trimmed_from)];
-      EXPECT_TRUE(clip.symbol_name == "idle" || clip.symbol_name == "hold") << clip.symbol_name;
+      EXPECT_TRUE(clip.symbol_name == "idle" || clip.symbol_name == "hold" ||
+                  clip.symbol_name == "guard")
+          << clip.symbol_name;
       EXPECT_EQ(clip.pose_offset, full.pose_offset);
       EXPECT_EQ(clip.clip_id, full.clip_id);
+      EXPECT_EQ(clip.symbol, full.symbol);
       EXPECT_LT(clip.frames, full.frames);
       EXPECT_EQ(clip.frames % 2, 0u);
       ++variants;
+      continue;
+    }
+    if (!clip.borrowed_from.empty()) {
+      // guard also plays the idle clips: the same poses, clip id and length as an idle clip.
+      EXPECT_EQ(clip.symbol_name, "guard");
+      EXPECT_EQ(clip.borrowed_from, "idle");
+      bool found = false;
+      for (const LibraryClip& other : lib->clips) {
+        found = found || (other.symbol_name == "idle" && other.trimmed_from < 0 &&
+                          other.clip_id == clip.clip_id && other.pose_offset == clip.pose_offset &&
+                          other.frames == clip.frames);
+      }
+      EXPECT_TRUE(found) << "clip:" << clip.clip_id;
+      ++borrowed;
+      continue;
+    }
+    if (clip.mirrored) {
+      // guard mirrored: its own poses (after the captured clips'), as long as its original.
+      EXPECT_EQ(clip.symbol_name, "guard");
+      EXPECT_EQ(clip.pose_offset, offset);
+      bool found = false;
+      for (const LibraryClip& other : lib->clips) {
+        found = found || (!other.mirrored && other.trimmed_from < 0 &&
+                          other.borrowed_from.empty() && other.clip_id == clip.clip_id &&
+                          other.frames == clip.frames && other.pose_offset != clip.pose_offset);
+      }
+      EXPECT_TRUE(found) << "clip:" << clip.clip_id;
+      offset += clip.frames * n;
+      ++mirrored;
       continue;
     }
     EXPECT_EQ(clip.pose_offset, offset);
@@ -247,6 +281,8 @@ TEST_F(CuratedLibrary, LoadsClipsForEveryTerminalWithConsistentLayout) {
   }
   EXPECT_EQ(lib->channels.size(), offset);
   EXPECT_GT(variants, 0u);
+  EXPECT_GT(mirrored, 0u);
+  EXPECT_GT(borrowed, 0u);
 }
 
 TEST_F(CuratedLibrary, SameTopologyClipKeepsRotationsAndScalesTheRoot) {

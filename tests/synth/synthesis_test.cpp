@@ -44,8 +44,10 @@ class Synthesis : public ::testing::Test {
     ASSERT_TRUE(grammar.ok()) << grammar.error().message;
     grammar_ = std::make_unique<Grammar>(std::move(grammar.value()));
   }
+  // until_plausible: stop at the first plausible scene, as `mogra synth --until-plausible`
+  // (positions within 0.3 m, synchs within 2 frames, every player acting to the end, …).
   Result<SynthesisOutcome> Run(const std::string& diagram_name, uint64_t seed,
-                               const std::string& from = {}) {
+                               const std::string& from = {}, bool until_plausible = false) {
     auto diagram = ReadDiagram(kSource + "/examples/diagrams/" + diagram_name);
     if (!diagram.ok()) return diagram.error();
     auto problem = CompileDiagram(diagram.value(), *grammar_);
@@ -57,6 +59,10 @@ class Synthesis : public ::testing::Test {
     options.sampler.chains = 2;
     options.sampler.outer_iterations = 3000;  // fixed work, no time limit: deterministic
     options.sampler.time_limit_s = 0;
+    if (until_plausible) {
+      options.sampler.plausible_position_m = 0.3;
+      options.sampler.plausible_synch_frames = 2.0;
+    }
     options.library.character_take = "06_14";
     options.from_directory = from;
     auto outcome = RunSynthesis(library.value(), *grammar_, problem.value(), options);
@@ -86,7 +92,9 @@ TEST_F(Synthesis, PassAndShootParsesContainsTheRolesAndSynchronisesThePass) {
         << p.id << ": " << JoinActions(*grammar_, s.actions);  // g_parse = 1
     std::vector<int32_t> match;
     EXPECT_EQ(MatchRole(*grammar_, s.actions, p.role, match), p.role.size()) << p.id;  // X ⊇ X̂
-    EXPECT_EQ(outcome->motions[c].frame_count(), s.total_frames);
+    // The motion: the sampler's frames, then the settle to the scene's end.
+    EXPECT_EQ(outcome->motions[c].frame_count(), s.total_frames + outcome->settles[c].frames);
+    EXPECT_EQ(outcome->motions[c].frame_count(), outcome->scene_frames);
   }
   // The pass: the receiver's catch within 2 frames of the release plus the flight time.
   size_t passes = 0;
@@ -109,11 +117,13 @@ TEST_F(Synthesis, PassAndShootParsesContainsTheRolesAndSynchronisesThePass) {
 }
 
 // Every player acts until the scene's end: every motion is the scene's length, and none ends
-// in a held pose (no run of frozen frames at its end; a shooter settles into an idle clip).
+// in a held pose (no run of frozen frames at its end; a shooter settles into an idle clip). A
+// plausible scene has every player whom the grammar lets go on ending within 2 frames.
 TEST_F(Synthesis, NoPlayerFreezesBeforeTheEnd) {
   for (const char* diagram : {"pass_and_shoot.json", "give_and_go.json"}) {
-    auto outcome = Run(diagram, 1);
+    auto outcome = Run(diagram, 1, {}, true);
     ASSERT_TRUE(outcome.ok()) << outcome.error().message;
+    ASSERT_GE(outcome->result.plausible_seconds, 0.0) << diagram << ": no plausible scene";
     const SceneBodies& bodies = outcome->bodies;
     ASSERT_EQ(bodies.frames, outcome->scene_frames);
     for (uint32_t c = 0; c < outcome->motions.size(); ++c) {
