@@ -4,8 +4,8 @@
 //                     [--chains 2] [--quick] [--svg out.svg] [--json]
 //
 // For each diagram and seed, RunSynthesis (synth/synthesis.h) with the plausibility stop on
-// (every positional constraint within 0.3 m, every synch within 2 frames, no collision, no
-// missing role symbol): the sampler stops at the first plausible scene, so the time to plausible
+// (every positional constraint within 0.3 m, every synch within 2 frames, bodies overlapping by
+// at most 2 cm, every player the grammar lets go on acting to the end, no missing role symbol): the sampler stops at the first plausible scene, so the time to plausible
 // is measured and the −log P and constraint errors reported are those of that (stopped) run, on
 // the sampler's scene before post-processing. One table gives the median over seeds beside the
 // paper's Table 2. Then Pass and Shoot runs for the whole time limit (no plausibility stop) on
@@ -475,13 +475,23 @@ int Main(int argc, char** argv) {
       std::thread::hardware_concurrency(), LoadAverage().c_str());
   std::printf(
       "each run stops at the first plausible scene (positions <= %.1f m, synchs <= %.0f frames, "
-      "no collision, no missing role symbol); -log P and errors are those of that run's scene "
+      "bodies overlapping <= 2 cm, every player acting to the end, no missing role symbol); "
+      "-log P and errors are those of that run's scene "
       "(sampler output, before post-processing)\n",
       kPlausiblePositionM, kPlausibleSynchFrames);
   nlohmann::json report;
   report["time_limit_s"] = time_limit;
   report["chains"] = chains;
   report["seeds"] = seeds;
+  if (!sheets_dir.empty()) {
+    std::error_code error;
+    fs::create_directories(sheets_dir, error);
+    if (error) {
+      std::fprintf(stderr, "bench: cannot create '%s' for the contact sheets: %s\n",
+                   sheets_dir.c_str(), error.message().c_str());
+      return 1;
+    }
+  }
   for (DiagramEntry& d : diagrams) {
     for (uint32_t s = 1; s <= seeds; ++s) {
       SynthesisRunOptions options =

@@ -75,8 +75,9 @@ struct SamplerOptions {
   // all runs is kept. Within a run each kernel still targets P; restarts only cut the heavy tail
   // of the time to a plausible scene, where a chain sits in a local minimum that needs several
   // uphill structure moves (a wait added at the root, a feint dropped) to leave. 0 disables.
-  // 1500 against 3000: both 35 of 35 plausible in the benchmark, the slowest run 3.5 s against
-  // 5.3 s (docs/benchmarks.md).
+  // Before issue 13, 1500 against 3000: both 35 of 35 plausible in the benchmark, the slowest
+  // run 3.5 s against 5.3 s. With issue 13's stricter plausibility 400 (not yet compared with
+  // 1500 on an idle machine; docs/benchmarks.md).
   uint32_t restart_after = 400;
   double restart_gain = 1.0;
   uint32_t max_actions = 48;  // per character
