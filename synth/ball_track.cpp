@@ -19,6 +19,7 @@ constexpr float kRestitution = 0.6f;         // the ball under the basket after 
 constexpr float kNetSpeed = 1.5f;            // m/s down out of the net
 constexpr float kRollSpeed = 0.4f;           // m/s away from the basket after the net
 constexpr uint32_t kContactFrames = 2;       // arms touch the ball this close to an event
+constexpr uint32_t kFlightEndFrames = 4;     // a flight's frames kept clear of its two players
 
 // One hand: 11 cm beyond the palm, along the arm (shoulder → palm) turned away from the body
 // (the horizontal direction from the pelvis to the palm), so that the ball lies in front of an
@@ -376,6 +377,26 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
   for (uint32_t g = 0; g < frames; ++g) {
     if (out.holder[g] >= 0)
       KeepClearOfHolder(bodies, static_cast<uint32_t>(out.holder[g]), g, out.position[g]);
+  }
+  // A flight's first and last frames: a release or catch across the body (the hand beside the
+  // hip, the target on the other side) would start or end the arc through the thrower's or the
+  // catcher's own trunk; the ball goes round it instead.
+  auto index_of = [&](const std::string& id) {
+    for (uint32_t c = 0; c < problem.characters.size(); ++c) {
+      if (problem.characters[c].id == id) return c;
+    }
+    return kNoCharacter;
+  };
+  for (const BallFlight& flight : out.flights) {
+    const uint32_t from = index_of(flight.from), to = index_of(flight.to);
+    for (uint32_t k = 1; k <= kFlightEndFrames; ++k) {
+      const uint32_t leave = flight.release_frame + k, arrive = flight.catch_frame - k;
+      if (from != kNoCharacter && leave < flight.catch_frame && leave < frames)
+        KeepClearOfHolder(bodies, from, leave, out.position[leave]);
+      if (to != kNoCharacter && flight.catch_frame >= k && arrive > flight.release_frame &&
+          arrive < frames)
+        KeepClearOfHolder(bodies, to, arrive, out.position[arrive]);
+    }
   }
   std::sort(out.events.begin(), out.events.end(),
             [](const BallEvent& x, const BallEvent& y) { return x.frame < y.frame; });
