@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "annotate/foot_joints.h"
+#include "body/body_joints.h"
 #include "annotate/knn_labels.h"
 
 namespace mogra {

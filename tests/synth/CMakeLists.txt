@@ -16,8 +16,8 @@ mogra_test(synth_action_alignment_test SOURCES action_alignment_test.cpp LIBS mo
 mogra_test(synth_body_capsules_test SOURCES body_capsules_test.cpp LIBS mogra_synth mogra_importers)
 # The curated basketball library (examples/basketball_library.csv) and LoadClipLibrary: imports
 # the corpus with the mogra binary, so integration.
-mogra_test(synth_clip_library_test SOURCES clip_library_test.cpp LIBS mogra_synth mogra_grammars
-           LABELS integration)
+mogra_test(synth_clip_library_test SOURCES clip_library_test.cpp
+           LIBS mogra_synth mogra_grammars mogra_annotate LABELS integration)
 target_compile_definitions(synth_clip_library_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Tactics diagrams: the shipped examples, every infeasible example's reason, reader errors, fuzz.
 mogra_test(synth_diagram_test SOURCES diagram_test.cpp LIBS mogra_synth mogra_grammars

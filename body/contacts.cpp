@@ -1,4 +1,4 @@
-#include "annotate/contacts.h"
+#include "body/contacts.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "annotate/pose_stream.h"
+#include "core/pose_stream.h"
 
 namespace mogra {
 namespace {
