@@ -50,18 +50,18 @@ struct Builder {
     return static_cast<uint16_t>(model.points.size() - 1);
   }
 
-  void Capsule(uint16_t a, uint16_t b, float radius, BodyPart part, int8_t side) {
+  void Capsule(uint16_t a, uint16_t b, float radius, CapsulePart part, int8_t side) {
     uint8_t group = kTrunk;
     switch (part) {
-      case BodyPart::kClavicle:
-      case BodyPart::kUpperArm:
-      case BodyPart::kForearm:
-      case BodyPart::kHand:
+      case CapsulePart::kClavicle:
+      case CapsulePart::kUpperArm:
+      case CapsulePart::kForearm:
+      case CapsulePart::kHand:
         group = side < 0 ? kLeftArm : kRightArm;
         break;
-      case BodyPart::kThigh:
-      case BodyPart::kShin:
-      case BodyPart::kFoot:
+      case CapsulePart::kThigh:
+      case CapsulePart::kShin:
+      case CapsulePart::kFoot:
         group = side < 0 ? kLeftLeg : kRightLeg;
         break;
       default:
@@ -124,19 +124,19 @@ struct Builder {
 
 }  // namespace
 
-const char* BodyPartName(BodyPart part) {
+const char* CapsulePartName(CapsulePart part) {
   switch (part) {
-    case BodyPart::kPelvis: return "pelvis";
-    case BodyPart::kTorso: return "torso";
-    case BodyPart::kNeck: return "neck";
-    case BodyPart::kHead: return "head";
-    case BodyPart::kClavicle: return "shoulder";
-    case BodyPart::kUpperArm: return "upper arm";
-    case BodyPart::kForearm: return "forearm";
-    case BodyPart::kHand: return "hand";
-    case BodyPart::kThigh: return "thigh";
-    case BodyPart::kShin: return "shin";
-    case BodyPart::kFoot: return "foot";
+    case CapsulePart::kPelvis: return "pelvis";
+    case CapsulePart::kTorso: return "torso";
+    case CapsulePart::kNeck: return "neck";
+    case CapsulePart::kHead: return "head";
+    case CapsulePart::kClavicle: return "shoulder";
+    case CapsulePart::kUpperArm: return "upper arm";
+    case CapsulePart::kForearm: return "forearm";
+    case CapsulePart::kHand: return "hand";
+    case CapsulePart::kThigh: return "thigh";
+    case CapsulePart::kShin: return "shin";
+    case CapsulePart::kFoot: return "foot";
   }
   return "?";
 }
@@ -144,7 +144,7 @@ const char* BodyPartName(BodyPart part) {
 std::string BodyModel::CapsuleName(uint32_t capsule) const {
   const BodyCapsule& c = capsules[capsule];
   const std::string side = c.side < 0 ? "left " : c.side > 0 ? "right " : "";
-  return side + BodyPartName(c.part);
+  return side + CapsulePartName(c.part);
 }
 
 Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
@@ -157,7 +157,7 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
   b.model.pelvis = b.Point(static_cast<uint32_t>(pelvis));
   // Pelvis: across the hips.
   b.Capsule(b.Point(static_cast<uint32_t>(feet->left.hip)),
-            b.Point(static_cast<uint32_t>(feet->right.hip)), kPelvisRadius, BodyPart::kPelvis, 0);
+            b.Point(static_cast<uint32_t>(feet->right.hip)), kPelvisRadius, CapsulePart::kPelvis, 0);
   // Spine: pelvis → arm branch (torso), branch → head (upper chest, neck).
   const int32_t head = keys->head;
   const int32_t branch = b.CommonAncestor(keys->left_hand, keys->right_hand);
@@ -171,18 +171,18 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
   for (size_t i = 0; i + 1 < spine.size(); ++i) {
     const uint16_t p = b.Point(spine[i]), q = b.Point(spine[i + 1]);
     if (i < branch_index) {
-      b.Capsule(p, q, kTorsoRadius, BodyPart::kTorso, 0);
+      b.Capsule(p, q, kTorsoRadius, CapsulePart::kTorso, 0);
     } else if (i + 2 < spine.size()) {
-      b.Capsule(p, q, kUpperChestRadius, BodyPart::kTorso, 0);
+      b.Capsule(p, q, kUpperChestRadius, CapsulePart::kTorso, 0);
     } else {
-      b.Capsule(p, q, kNeckRadius, BodyPart::kNeck, 0);
+      b.Capsule(p, q, kNeckRadius, CapsulePart::kNeck, 0);
     }
   }
   b.model.head = b.Point(static_cast<uint32_t>(head));
   const glm::vec3 crown = b.TipOffset(static_cast<uint32_t>(head), glm::vec3(0.0f, 0.2f, 0.0f));
   const glm::vec3 up = glm::normalize(crown);
   b.Capsule(b.Point(static_cast<uint32_t>(head), up * kHeadAxisFrom),
-            b.Point(static_cast<uint32_t>(head), up * kHeadAxisTo), kHeadRadius, BodyPart::kHead,
+            b.Point(static_cast<uint32_t>(head), up * kHeadAxisTo), kHeadRadius, CapsulePart::kHead,
             0);
   // Arms: branch → shoulder → elbow → wrist → fingertips.
   const int32_t arm_root = branch_on_spine ? branch : static_cast<int32_t>(spine.back());
@@ -191,9 +191,9 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
     const std::vector<uint32_t> arm = b.Chain(arm_root, hand);
     for (size_t i = 0; i + 1 < arm.size(); ++i) {
       const size_t from_end = arm.size() - 2 - i;  // 0: the bone ending at the wrist
-      const BodyPart part = from_end == 0   ? BodyPart::kForearm
-                            : from_end == 1 ? BodyPart::kUpperArm
-                                            : BodyPart::kClavicle;
+      const CapsulePart part = from_end == 0   ? CapsulePart::kForearm
+                            : from_end == 1 ? CapsulePart::kUpperArm
+                                            : CapsulePart::kClavicle;
       const float radius = from_end == 0   ? kForearmRadius
                            : from_end == 1 ? kUpperArmRadius
                                            : kClavicleRadius;
@@ -203,7 +203,7 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
     glm::vec3 tip = b.TipOffset(wrist, glm::vec3(side * kMinHandLength, 0.0f, 0.0f));
     if (glm::length(tip) < kMinHandLength) tip *= kMinHandLength / glm::length(tip);
     const uint16_t w = b.Point(wrist), f = b.Point(wrist, tip);
-    b.Capsule(w, f, kHandRadius, BodyPart::kHand, static_cast<int8_t>(side));
+    b.Capsule(w, f, kHandRadius, CapsulePart::kHand, static_cast<int8_t>(side));
     (side < 0 ? b.model.left_hand : b.model.right_hand) = w;
     (side < 0 ? b.model.left_fingers : b.model.right_fingers) = f;
   }
@@ -214,22 +214,22 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
     for (size_t i = 0; i + 1 < chain.size(); ++i) {
       const bool shin = i + 2 == chain.size();
       b.Capsule(b.Point(chain[i]), b.Point(chain[i + 1]), shin ? kShinRadius : kThighRadius,
-                shin ? BodyPart::kShin : BodyPart::kThigh, static_cast<int8_t>(side));
+                shin ? CapsulePart::kShin : CapsulePart::kThigh, static_cast<int8_t>(side));
     }
     const uint32_t ankle = static_cast<uint32_t>(leg.foot);
     uint16_t from = b.Point(ankle);
     if (leg.toe >= 0) {
       const uint16_t toe = b.Point(static_cast<uint32_t>(leg.toe));
-      b.Capsule(from, toe, kFootRadius, BodyPart::kFoot, static_cast<int8_t>(side));
+      b.Capsule(from, toe, kFootRadius, CapsulePart::kFoot, static_cast<int8_t>(side));
       from = toe;
       const glm::vec3 tip = b.TipOffset(static_cast<uint32_t>(leg.toe), glm::vec3(0.0f));
       if (glm::length(tip) > kMinBone) {
         b.Capsule(from, b.Point(static_cast<uint32_t>(leg.toe), tip), kFootRadius,
-                  BodyPart::kFoot, static_cast<int8_t>(side));
+                  CapsulePart::kFoot, static_cast<int8_t>(side));
       }
     } else {
       const glm::vec3 tip = b.TipOffset(ankle, glm::vec3(0.0f, 0.0f, 0.15f));
-      b.Capsule(from, b.Point(ankle, tip), kFootRadius, BodyPart::kFoot,
+      b.Capsule(from, b.Point(ankle, tip), kFootRadius, CapsulePart::kFoot,
                 static_cast<int8_t>(side));
     }
   }
@@ -245,7 +245,7 @@ BodyModel CoarseBodyModel(const BodyModel& fine) {
   BodyModel coarse = fine;
   coarse.capsules.clear();
   const std::vector<BodyCapsule>& in = fine.capsules;
-  auto merged = [&](BodyPart first, BodyPart last, int side, BodyPart as, float radius) {
+  auto merged = [&](CapsulePart first, CapsulePart last, int side, CapsulePart as, float radius) {
     int32_t a = -1, b = -1;
     uint8_t group = 0;
     for (const BodyCapsule& c : in) {
@@ -259,17 +259,17 @@ BodyModel CoarseBodyModel(const BodyModel& fine) {
     }
   };
   for (const BodyCapsule& c : in) {
-    if (c.part == BodyPart::kPelvis || c.part == BodyPart::kHead) coarse.capsules.push_back(c);
+    if (c.part == CapsulePart::kPelvis || c.part == CapsulePart::kHead) coarse.capsules.push_back(c);
   }
-  merged(BodyPart::kTorso, BodyPart::kTorso, 0, BodyPart::kTorso, kTorsoRadius);
+  merged(CapsulePart::kTorso, CapsulePart::kTorso, 0, CapsulePart::kTorso, kTorsoRadius);
   for (int side : {-1, 1}) {
     for (const BodyCapsule& c : in) {
-      if (c.side == side && (c.part == BodyPart::kUpperArm || c.part == BodyPart::kThigh ||
-                             c.part == BodyPart::kShin))
+      if (c.side == side && (c.part == CapsulePart::kUpperArm || c.part == CapsulePart::kThigh ||
+                             c.part == CapsulePart::kShin))
         coarse.capsules.push_back(c);
     }
-    merged(BodyPart::kForearm, BodyPart::kHand, side, BodyPart::kForearm, kHandRadius);
-    merged(BodyPart::kFoot, BodyPart::kFoot, side, BodyPart::kFoot, kFootRadius);
+    merged(CapsulePart::kForearm, CapsulePart::kHand, side, CapsulePart::kForearm, kHandRadius);
+    merged(CapsulePart::kFoot, CapsulePart::kFoot, side, CapsulePart::kFoot, kFootRadius);
   }
   return coarse;
 }
@@ -484,7 +484,7 @@ uint64_t ArmCapsules(const BodyModel& model, int side) {
   uint64_t bits = 0;
   for (size_t i = 0; i < model.capsules.size(); ++i) {
     const BodyCapsule& c = model.capsules[i];
-    if (c.side == side && (c.part == BodyPart::kHand || c.part == BodyPart::kForearm))
+    if (c.side == side && (c.part == CapsulePart::kHand || c.part == CapsulePart::kForearm))
       bits |= uint64_t{1} << i;
   }
   return bits;

@@ -29,7 +29,8 @@
 
 namespace mogra {
 
-enum class BodyPart : uint8_t {
+// What a capsule covers (not body/dialects.h's BodyPart, which names joints).
+enum class CapsulePart : uint8_t {
   kPelvis,
   kTorso,
   kNeck,
@@ -43,7 +44,7 @@ enum class BodyPart : uint8_t {
   kFoot,
 };
 
-const char* BodyPartName(BodyPart part);
+const char* CapsulePartName(CapsulePart part);
 
 struct BodyPoint {
   uint32_t joint = 0;
@@ -53,7 +54,7 @@ struct BodyPoint {
 struct BodyCapsule {
   uint16_t a = 0, b = 0;  // indices into BodyModel::points
   float radius = 0.0f;
-  BodyPart part = BodyPart::kTorso;
+  CapsulePart part = CapsulePart::kTorso;
   int8_t side = 0;     // -1 left, +1 right, 0 centre
   uint8_t group = 0;  // kTrunk, kLeftArm, kRightArm, kLeftLeg, kRightLeg
 };

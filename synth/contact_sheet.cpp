@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/file_io.h"
+#include "synth/court_dimensions.h"
 #include "synth/raster.h"
 
 namespace mogra {
@@ -15,17 +16,17 @@ using raster::Image;
 using raster::Scene3d;
 
 // A half court around the rim at the origin (metres; FIBA-like lines, as court.svg draws).
-constexpr float kHalfWidth = 7.5f;
-constexpr float kRimFromBaseline = 1.575f;
-constexpr float kDepth = 14.0f;
-constexpr float kKeyHalfWidth = 2.45f;
-constexpr float kKeyDepth = 5.8f;
-constexpr float kThreeRadius = 6.75f;
-constexpr float kThreeSide = 6.6f;
-constexpr float kFreeThrowRadius = 1.8f;
-constexpr float kRestrictedRadius = 1.25f;
-constexpr float kRimRadius = 0.225f;
-constexpr float kBackboardFromBaseline = 1.2f;
+using court::kHalfWidth;
+using court::kRimFromBaseline;
+using court::kDepth;
+using court::kKeyHalfWidth;
+using court::kKeyDepth;
+using court::kThreeRadius;
+using court::kThreeSide;
+using court::kFreeThrowRadius;
+using court::kRestrictedRadius;
+using court::kRimRadius;
+using court::kBackboardFromBaseline;
 constexpr float kLineHalfWidth = 0.03f;
 
 constexpr int kTitleHeight = 44;
@@ -137,18 +138,18 @@ void AddBasket(Scene3d& scene, glm::vec2 rim) {
                             glm::vec3(0.95f, 0.35f, 0.05f)});
 }
 
-glm::vec3 PartColour(BodyPart part, glm::vec3 jersey) {
+glm::vec3 PartColour(CapsulePart part, glm::vec3 jersey) {
   switch (part) {
-    case BodyPart::kHead:
-    case BodyPart::kNeck:
-    case BodyPart::kForearm:
-    case BodyPart::kHand:
-    case BodyPart::kShin:
+    case CapsulePart::kHead:
+    case CapsulePart::kNeck:
+    case CapsulePart::kForearm:
+    case CapsulePart::kHand:
+    case CapsulePart::kShin:
       return kSkin;
-    case BodyPart::kFoot:
+    case CapsulePart::kFoot:
       return kShoe;
-    case BodyPart::kThigh:
-    case BodyPart::kPelvis:
+    case CapsulePart::kThigh:
+    case CapsulePart::kPelvis:
       return jersey * 0.72f;  // shorts
     default:
       return jersey;

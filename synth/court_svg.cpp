@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/file_io.h"
+#include "synth/court_dimensions.h"
 #include "synth/court_svg_internal.h"
 
 namespace mogra {
@@ -42,17 +43,17 @@ using court_svg::Frame;
 using court_svg::kCircleRadius;
 
 // FIBA half court, metres.
-constexpr float kHalfWidth = 7.5f;
-constexpr float kDepth = 14.0f;
-constexpr float kRimFromBaseline = 1.575f;
-constexpr float kKeyHalfWidth = 2.45f;
-constexpr float kKeyDepth = 5.8f;
-constexpr float kThreeRadius = 6.75f;
-constexpr float kThreeSide = 6.6f;  // the straight parts, 0.9 m inside the sidelines
-constexpr float kFreeThrowRadius = 1.8f;
-constexpr float kRestrictedRadius = 1.25f;
-constexpr float kRimRadius = 0.225f;
-constexpr float kBackboardFromBaseline = 1.2f;
+using court::kHalfWidth;
+using court::kDepth;
+using court::kRimFromBaseline;
+using court::kKeyHalfWidth;
+using court::kKeyDepth;
+using court::kThreeRadius;
+using court::kThreeSide;
+using court::kFreeThrowRadius;
+using court::kRestrictedRadius;
+using court::kRimRadius;
+using court::kBackboardFromBaseline;
 constexpr float kBackboardHalfWidth = 0.9f;
 constexpr float kCentreRadius = 1.8f;
 

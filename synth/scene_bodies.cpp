@@ -26,7 +26,7 @@ glm::vec3 SceneBodies::palm(uint32_t player, uint32_t frame, int side) const {
 glm::vec3 SceneBodies::shoulder(uint32_t player, uint32_t frame, int side) const {
   const std::span<const glm::vec3> body = at(player, frame);
   for (const BodyCapsule& c : model.capsules) {
-    if (c.part == BodyPart::kUpperArm && c.side == side) return body[c.a];
+    if (c.part == CapsulePart::kUpperArm && c.side == side) return body[c.a];
   }
   return body[model.head];
 }

@@ -219,15 +219,15 @@ class BodyPoses : public ::testing::Test {
 TEST_F(BodyPoses, TheModelHasEveryPart) {
   uint32_t parts[11] = {};
   for (const BodyCapsule& c : model_.capsules) ++parts[static_cast<int>(c.part)];
-  EXPECT_EQ(parts[static_cast<int>(BodyPart::kPelvis)], 1u);
-  EXPECT_GE(parts[static_cast<int>(BodyPart::kTorso)], 2u);
-  EXPECT_EQ(parts[static_cast<int>(BodyPart::kHead)], 1u);
-  EXPECT_EQ(parts[static_cast<int>(BodyPart::kUpperArm)], 2u);
-  EXPECT_EQ(parts[static_cast<int>(BodyPart::kForearm)], 2u);
-  EXPECT_EQ(parts[static_cast<int>(BodyPart::kHand)], 2u);
-  EXPECT_EQ(parts[static_cast<int>(BodyPart::kThigh)], 2u);
-  EXPECT_EQ(parts[static_cast<int>(BodyPart::kShin)], 2u);
-  EXPECT_GE(parts[static_cast<int>(BodyPart::kFoot)], 2u);
+  EXPECT_EQ(parts[static_cast<int>(CapsulePart::kPelvis)], 1u);
+  EXPECT_GE(parts[static_cast<int>(CapsulePart::kTorso)], 2u);
+  EXPECT_EQ(parts[static_cast<int>(CapsulePart::kHead)], 1u);
+  EXPECT_EQ(parts[static_cast<int>(CapsulePart::kUpperArm)], 2u);
+  EXPECT_EQ(parts[static_cast<int>(CapsulePart::kForearm)], 2u);
+  EXPECT_EQ(parts[static_cast<int>(CapsulePart::kHand)], 2u);
+  EXPECT_EQ(parts[static_cast<int>(CapsulePart::kThigh)], 2u);
+  EXPECT_EQ(parts[static_cast<int>(CapsulePart::kShin)], 2u);
+  EXPECT_GE(parts[static_cast<int>(CapsulePart::kFoot)], 2u);
   // The hands' capsules reach the fingertips: at least 10 cm past the wrist.
   const std::vector<glm::vec3> rest = Pose(glm::vec3(0.0f, 0.95f, 0.0f), 0.0f, 0.0f);
   EXPECT_GE(glm::length(rest[model_.left_fingers] - rest[model_.left_hand]), 0.099f);
