@@ -38,6 +38,16 @@ int RunPropagate(Library& library, const std::string& who, uint32_t k, const std
 
 namespace {
 
+// A row of the annotation log as JSON (it is SQLite's json_object text); text that is not
+// JSON, or nests too deep, is shown as the string it is.
+nlohmann::json LoggedRow(const std::optional<std::string>& text) {
+  if (!text) return nlohmann::json();
+  nlohmann::json row = CheckJsonNesting(*text, "annotation log").ok()
+                           ? nlohmann::json::parse(*text, nullptr, false)
+                           : nlohmann::json(nlohmann::json::value_t::discarded);
+  return row.is_discarded() ? nlohmann::json(*text) : row;
+}
+
 Result<int64_t> ClipId(const std::string& ref) { return ClipArg(ref); }
 Result<int64_t> TakeId(const std::string& ref) { return TakeArg(ref); }
 
