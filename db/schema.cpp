@@ -180,6 +180,18 @@ const std::vector<const char*>& Migrations() {
       ALTER TABLE relations ADD COLUMN frame_b INTEGER CHECK (frame_b IS NULL OR frame_b >= 0);
       CREATE INDEX events_by_take_kind ON events(take_id, kind, frame);
       )sql",
+
+      // 6: what `mogra import --lenient` accepted in a take's source file (frame-count mismatch,
+      // trailing text), one row per warning, kept with the take.
+      R"sql(
+      CREATE TABLE take_warnings (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        take_id       INTEGER NOT NULL REFERENCES takes(id) ON DELETE CASCADE,
+        line          INTEGER NOT NULL CHECK (line >= 0),  -- of the source file
+        message       TEXT NOT NULL                        -- "file:line:column: …"
+      );
+      CREATE INDEX take_warnings_by_take ON take_warnings(take_id);
+      )sql",
   };
   return migrations;
 }

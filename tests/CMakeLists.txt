@@ -26,7 +26,7 @@ function(mogra_test name)
 endfunction()
 
 add_library(mogra_test_support STATIC support/test_support.cpp support/reference_fk.cpp
-                                      support/sample_takes.cpp)
+                                      support/process.cpp support/sample_takes.cpp)
 target_link_libraries(mogra_test_support PUBLIC mogra_options mogra_core mogra_importers GTest::gtest)
 
 add_subdirectory(core)
@@ -41,3 +41,4 @@ add_subdirectory(grammars)
 add_subdirectory(synth)
 add_subdirectory(annotate_server)
 add_subdirectory(e2e)
+add_subdirectory(fuzz)

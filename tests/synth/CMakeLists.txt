@@ -30,6 +30,7 @@ mogra_test(synth_court_svg_diagrams_test SOURCES court_svg_diagrams_test.cpp LIB
            LABELS integration)
 target_compile_definitions(synth_court_svg_diagrams_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mogra_test(synth_weights_test SOURCES weights_json_test.cpp LIBS mogra_synth nlohmann_json::nlohmann_json)
+target_compile_definitions(synth_weights_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Synthesis end to end on the curated library (builds it with scripts/build-library.sh).
 mogra_test(synth_synthesis_test SOURCES synthesis_test.cpp LIBS mogra_synth mogra_grammars LABELS integration)
 target_compile_definitions(synth_synthesis_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
