@@ -53,6 +53,7 @@ add_subdirectory(annotate)
 add_subdirectory(annotate/server)
 add_subdirectory(grammars)
 add_subdirectory(synth)
+add_subdirectory(board)
 add_subdirectory(cli)
 
 if(MOGRA_BUILD_TESTS)

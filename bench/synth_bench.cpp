@@ -142,7 +142,8 @@ SynthesisRunOptions MakeOptions(uint64_t seed, uint32_t chains, double time_limi
 }
 
 void AttachProbe(SynthesisRunOptions& options, AllocationProbe& probe) {
-  options.sampler.progress = [&probe](uint32_t iteration, double) {
+  options.sampler.progress = [&probe](const SamplerProgress& progress) {
+    const uint32_t iteration = progress.iteration;
     probe.last_iteration = iteration;
     probe.at_last = test::AllocationCount();
     if (probe.first_iteration == 0) {

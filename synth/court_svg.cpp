@@ -15,20 +15,21 @@
 namespace mogra {
 namespace {
 
-// FIBA half court, metres.
-constexpr float kHalfWidth = 7.5f;
-constexpr float kDepth = 14.0f;
-constexpr float kRimFromBaseline = 1.575f;
-constexpr float kKeyHalfWidth = 2.45f;
-constexpr float kKeyDepth = 5.8f;
-constexpr float kThreeRadius = 6.75f;
-constexpr float kThreeSide = 6.6f;  // the straight parts, 0.9 m inside the sidelines
-constexpr float kFreeThrowRadius = 1.8f;
-constexpr float kRestrictedRadius = 1.25f;
-constexpr float kRimRadius = 0.225f;
-constexpr float kBackboardFromBaseline = 1.2f;
-constexpr float kBackboardHalfWidth = 0.9f;
-constexpr float kCentreRadius = 1.8f;
+// FIBA half court, metres (court_svg.h).
+constexpr FibaHalfCourt kCourt{};
+constexpr float kHalfWidth = kCourt.half_width;
+constexpr float kDepth = kCourt.depth;
+constexpr float kRimFromBaseline = kCourt.rim_from_baseline;
+constexpr float kKeyHalfWidth = kCourt.key_half_width;
+constexpr float kKeyDepth = kCourt.key_depth;
+constexpr float kThreeRadius = kCourt.three_radius;
+constexpr float kThreeSide = kCourt.three_side;
+constexpr float kFreeThrowRadius = kCourt.free_throw_radius;
+constexpr float kRestrictedRadius = kCourt.restricted_radius;
+constexpr float kRimRadius = kCourt.rim_radius;
+constexpr float kBackboardFromBaseline = kCourt.backboard_from_baseline;
+constexpr float kBackboardHalfWidth = kCourt.backboard_half_width;
+constexpr float kCentreRadius = kCourt.centre_radius;
 
 // Drawing, metres (SVG user units).
 constexpr float kMargin = 0.8f;

@@ -35,6 +35,24 @@
 
 namespace mogra {
 
+// FIBA half-court dimensions, metres: the one home of the numbers court.svg and the tactics
+// board (GET /api/board/info) draw the court from.
+struct FibaHalfCourt {
+  float half_width = 7.5f;
+  float depth = 14.0f;  // baseline to the midcourt line
+  float rim_from_baseline = 1.575f;
+  float key_half_width = 2.45f;
+  float key_depth = 5.8f;  // baseline to the free-throw line
+  float three_radius = 6.75f;
+  float three_side = 6.6f;  // the straight parts, 0.9 m inside the sidelines
+  float free_throw_radius = 1.8f;
+  float restricted_radius = 1.25f;
+  float rim_radius = 0.225f;
+  float backboard_from_baseline = 1.2f;
+  float backboard_half_width = 0.9f;
+  float centre_radius = 1.8f;
+};
+
 struct CourtPlayerPath {
   std::string id;
   std::string team;             // "offense" | "defense"

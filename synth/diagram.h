@@ -108,8 +108,17 @@ class RoleChecker {
   std::unique_ptr<State> state_;
 };
 
+// Where an infeasible diagram is at fault, for a board that marks it: the element (0-based,
+// -1 when the reason is about players only) and the players the reason names.
+struct DiagramFault {
+  int32_t element = -1;
+  std::vector<std::string> players;
+};
+
 // Derives the synthesis problem and checks feasibility against `grammar` (basketball.mg: SA for
-// offence, SD for defence). Errors (kInvalidInput) are the reasons of docs/diagram-format.md.
-Result<SynthesisProblem> CompileDiagram(const Diagram& diagram, const Grammar& grammar);
+// offence, SD for defence). Errors (kInvalidInput) are the reasons of docs/diagram-format.md;
+// `fault`, when given, receives where (reset on success).
+Result<SynthesisProblem> CompileDiagram(const Diagram& diagram, const Grammar& grammar,
+                                        DiagramFault* fault = nullptr);
 
 }  // namespace mogra

@@ -2,6 +2,7 @@
 // grammar check of every role. The rules are documented in docs/diagram-format.md; every
 // rejection message there comes from this file.
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <unordered_map>
 
@@ -39,7 +40,7 @@ const char* Verb(const DiagramElement& e) {
 
 class Compiler {
  public:
-  Compiler(const Diagram& d, const Grammar& g) : d_(d), g_(g) {}
+  Compiler(const Diagram& d, const Grammar& g, DiagramFault* fault) : d_(d), g_(g), fault_(fault) {}
 
   Result<SynthesisProblem> Run() {
     for (const char* start : {kOffenseStart, kDefenseStart}) {
@@ -61,8 +62,21 @@ class Compiler {
   static Error Reject(std::string message) {
     return MakeError(ErrorCode::kInvalidInput, std::move(message));
   }
+  // A rejection that names the players (and element) at fault, for DiagramFault.
+  Error RejectOf(std::vector<std::string> players, std::string message,
+                 size_t element = SIZE_MAX) const {
+    if (fault_) {
+      fault_->element = element == SIZE_MAX ? -1 : static_cast<int32_t>(element);
+      fault_->players = std::move(players);
+    }
+    return Reject(std::move(message));
+  }
   Error RejectAt(size_t element, const std::string& why) const {
-    return Reject(DescribeElement(d_, element) + ": " + why);
+    const DiagramElement& e = d_.elements[element];
+    std::vector<std::string> players{e.player};
+    for (const std::string* other : {&e.receiver, &e.defender, &e.blocked_by})
+      if (!other->empty()) players.push_back(*other);
+    return RejectOf(std::move(players), DescribeElement(d_, element) + ": " + why, element);
   }
   bool Offense(uint32_t c) const { return d_.players[c].team == DiagramTeam::kOffense; }
   const std::string& Id(uint32_t c) const { return d_.players[c].id; }
@@ -87,35 +101,36 @@ class Compiler {
       const DiagramPlayer& p = d_.players[c];
       auto [it, added] = index_.emplace(p.id, c);
       if (!added) {
-        return Reject("players " + std::to_string(it->second + 1) + " and " +
-                      std::to_string(c + 1) + " are both named '" + p.id + "'");
+        return RejectOf({p.id}, "players " + std::to_string(it->second + 1) + " and " +
+                                    std::to_string(c + 1) + " are both named '" + p.id + "'");
       }
     }
     for (uint32_t c = 0; c < d_.players.size(); ++c) {
       const DiagramPlayer& p = d_.players[c];
       if (!p.marks.empty()) {
         if (Offense(c)) {
-          return Reject("player " + p.id + " is an attacker: only defenders mark (\"marks\": \"" +
-                        p.marks + "\")");
+          return RejectOf({p.id}, "player " + p.id +
+                                      " is an attacker: only defenders mark (\"marks\": \"" +
+                                      p.marks + "\")");
         }
         auto it = index_.find(p.marks);
         if (it == index_.end()) {
-          return Reject("player " + p.id + " marks unknown player '" + p.marks +
-                        "' (players: " + PlayerList() + ")");
+          return RejectOf({p.id}, "player " + p.id + " marks unknown player '" + p.marks +
+                                      "' (players: " + PlayerList() + ")");
         }
         if (!Offense(it->second)) {
-          return Reject("player " + p.id + " marks " + p.marks +
-                        ", a defender: defenders mark attackers");
+          return RejectOf({p.id, p.marks}, "player " + p.id + " marks " + p.marks +
+                                               ", a defender: defenders mark attackers");
         }
       }
       if (p.ball) {
         if (!Offense(c)) {
-          return Reject("player " + p.id +
-                        " is a defender: only an attacker can start with the ball");
+          return RejectOf({p.id}, "player " + p.id +
+                                      " is a defender: only an attacker can start with the ball");
         }
         if (ball != kNoCharacter) {
-          return Reject("two ball holders: " + Id(ball) + " and " + p.id +
-                        " both start with the ball (\"ball\": true)");
+          return RejectOf({Id(ball), p.id}, "two ball holders: " + Id(ball) + " and " + p.id +
+                                                 " both start with the ball (\"ball\": true)");
         }
         ball = c;
       }
@@ -202,9 +217,12 @@ class Compiler {
       break;
     }
     if (stated_holder_ != kNoCharacter && origin != kNoCharacter && origin != stated_holder_) {
-      return Reject("two ball holders: " + Id(stated_holder_) +
-                    " starts with the ball (\"ball\": true), but the ball traced backward from " +
-                    DescribeElement(d_, traced_from) + " starts with " + Id(origin));
+      return RejectOf({Id(stated_holder_), Id(origin)},
+                      "two ball holders: " + Id(stated_holder_) +
+                          " starts with the ball (\"ball\": true), but the ball traced backward "
+                          "from " +
+                          DescribeElement(d_, traced_from) + " starts with " + Id(origin),
+                      traced_from);
     }
     initial_holder_ = stated_holder_ != kNoCharacter ? stated_holder_ : origin;
 
@@ -465,13 +483,14 @@ class Compiler {
                                  ? role_elements_[c][check.failed_at]
                                  : d_.elements.size();
       if (element < d_.elements.size()) return RejectAt(element, why);
-      return Reject(why);
+      return RejectOf({ch.id}, why);
     }
     return Status::Ok();
   }
 
   const Diagram& d_;
   const Grammar& g_;
+  DiagramFault* fault_;
   SynthesisProblem out_;
   std::unordered_map<std::string, uint32_t> index_;
   uint32_t stated_holder_ = kNoCharacter, initial_holder_ = kNoCharacter;
@@ -481,8 +500,10 @@ class Compiler {
 
 }  // namespace
 
-Result<SynthesisProblem> CompileDiagram(const Diagram& diagram, const Grammar& grammar) {
-  return Compiler(diagram, grammar).Run();
+Result<SynthesisProblem> CompileDiagram(const Diagram& diagram, const Grammar& grammar,
+                                        DiagramFault* fault) {
+  if (fault) *fault = DiagramFault{};
+  return Compiler(diagram, grammar, fault).Run();
 }
 
 }  // namespace mogra

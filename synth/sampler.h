@@ -27,6 +27,7 @@
 // (SamplerOptions::restart_after); the best scene over all runs is the result.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -37,6 +38,15 @@
 #include "synth/scene.h"
 
 namespace mogra {
+
+// What the progress callback sees after each outer iteration.
+struct SamplerProgress {
+  uint32_t iteration = 0;
+  uint32_t restarts = 0;
+  double best_energy = 0;  // −log P of the best scene so far
+  bool plausible = false;  // a scene met the plausibility thresholds (when they are set)
+  double seconds = 0;      // since Synthesize started
+};
 
 struct SamplerOptions {
   uint64_t seed = 1;
@@ -80,7 +90,11 @@ struct SamplerOptions {
   // return that scene rather than the lowest-energy one; 0 disables.
   double plausible_position_m = 0.0, plausible_synch_frames = 0.0;
   // Called from the coordinating thread after each outer iteration.
-  std::function<void(uint32_t iteration, double best_energy)> progress;
+  std::function<void(const SamplerProgress&)> progress;
+  // When set and true, the run stops after the current outer iteration (checked there and before
+  // the first), and the result is the best scene so far with SamplerResult::cancelled set. The
+  // board's newer edits cancel older runs this way.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct MoveStats {
@@ -98,6 +112,7 @@ struct SamplerResult {
   std::vector<ChainStats> chains;
   uint32_t iterations = 0;
   uint32_t restarts = 0;
+  bool cancelled = false;  // SamplerOptions::cancel stopped the run
   double outer_seconds = 0, inner_seconds = 0, bootstrap_seconds = 0, total_seconds = 0;
   double plausible_seconds = -1;  // when a scene first met the plausibility thresholds
   std::vector<std::pair<double, double>> curve;  // (seconds, best energy) after each iteration

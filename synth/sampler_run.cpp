@@ -140,7 +140,14 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
     }
     restart_if_stuck();
     result.curve.emplace_back(Seconds(start_time), best);
-    if (options.progress) options.progress(iteration, best);
+    if (options.progress) {
+      options.progress({iteration, result.restarts, best, result.plausible_seconds >= 0,
+                        Seconds(start_time)});
+    }
+    if (options.cancel && options.cancel->load()) {
+      result.cancelled = true;
+      stop = true;
+    }
     if (iteration >= options.outer_iterations) stop = true;
     if (options.time_limit_s > 0 && Seconds(start_time) >= options.time_limit_s) stop = true;
     if (result.plausible_seconds >= 0 && options.plausible_position_m > 0) stop = true;
@@ -162,6 +169,7 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
     }
   };
   if (options.outer_iterations == 0) stop = true;
+  if (options.cancel && options.cancel->load()) result.cancelled = stop = true;
   std::vector<std::thread> threads;
   for (uint32_t n = 1; n < k; ++n) threads.emplace_back(work, n);
   work(0);

@@ -126,52 +126,79 @@ void BallTrack(const SynthesisProblem& problem, SceneEvaluator& evaluator, const
 
 }  // namespace
 
+Result<SynthesisResources> LoadSynthesisResources(Library& library, const Grammar& grammar,
+                                                  const ClipLibraryOptions& options) {
+  SynthesisResources out;
+  auto revision = library.CatalogRevision();
+  if (!revision.ok()) return revision.error();
+  out.catalog_revision = revision.value();
+  auto t0 = Clock::now();
+  auto clips = LoadClipLibrary(library, grammar, options);
+  if (!clips.ok()) return clips.error();
+  out.library = std::move(clips.value());
+  out.seconds_library = Seconds(t0);
+  t0 = Clock::now();
+  auto index = EnsureTransitionIndex(library);
+  if (!index.ok()) return index.error();
+  out.index = std::move(index->index);
+  out.seconds_index = Seconds(t0);
+  auto tracks = ComputeClipTracks(out.library);
+  if (!tracks.ok()) return tracks.error();
+  out.tracks = std::move(tracks.value());
+  return out;
+}
+
 Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
+                                      const SynthesisProblem& problem,
+                                      const SynthesisRunOptions& options) {
+  auto resources = LoadSynthesisResources(library, grammar, options.library);
+  if (!resources.ok()) return resources.error();
+  return RunSynthesis(resources.value(), grammar, problem, options);
+}
+
+Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const Grammar& grammar,
                                       const SynthesisProblem& problem,
                                       const SynthesisRunOptions& options) {
   SynthesisOutcome out;
   out.problem = problem;
   out.weights = options.weights;
-  auto t0 = Clock::now();
-  auto clips = LoadClipLibrary(library, grammar, options.library);
-  if (!clips.ok()) return clips.error();
-  out.library = std::move(clips.value());
+  out.library = resources.library;
   for (const auto& [clip, why] : out.library.excluded)
     out.notes.push_back("clip:" + std::to_string(clip) + " excluded: " + why);
-  out.seconds_library = Seconds(t0);
-  t0 = Clock::now();
-  auto index = EnsureTransitionIndex(library);
-  if (!index.ok()) return index.error();
-  out.seconds_index = Seconds(t0);
-  auto tracks = ComputeClipTracks(out.library);
-  if (!tracks.ok()) return tracks.error();
-  SceneEvaluator evaluator(problem, grammar, out.library, tracks.value(), &index->index,
-                           options.weights);
+  out.seconds_library = resources.seconds_library;
+  out.seconds_index = resources.seconds_index;
+  const ClipTracks& tracks = resources.tracks;
+  const TransitionIndex* index = &resources.index;
+  SceneEvaluator evaluator(problem, grammar, out.library, tracks, index, options.weights);
   Scene initial;
   const Scene* from = nullptr;
-  if (!options.from_directory.empty()) {
+  if (!options.from_directory.empty() || !options.from_state.empty()) {
     auto scene = InitialScene(problem, grammar, out.library, evaluator, options.sampler);
     if (!scene.ok()) return scene.error();
-    std::vector<uint32_t> restored;
+    const bool file = !options.from_directory.empty();
     auto previous =
-        ReadSynthesisState(options.from_directory, grammar, out.library, problem, restored);
+        file ? ReadSynthesisState(options.from_directory, grammar, out.library, problem,
+                                  out.restored)
+             : ParseSynthesisState(options.from_state, "the previous state", grammar, out.library,
+                                   problem, out.restored);
     if (!previous.ok()) return previous.error();
     initial = std::move(scene.value());
-    for (uint32_t c : restored) initial.characters[c] = previous->characters[c];
+    for (uint32_t c : out.restored) initial.characters[c] = previous->characters[c];
     for (uint32_t c = 0; c < initial.characters.size(); ++c) evaluator.Instantiate(initial, c);
-    out.notes.push_back("restarted from " + options.from_directory + ": " +
-                        std::to_string(restored.size()) + " of " +
+    out.notes.push_back("restarted from " +
+                        (file ? options.from_directory : std::string("the previous state")) +
+                        ": " + std::to_string(out.restored.size()) + " of " +
                         std::to_string(problem.characters.size()) + " player(s) restored");
     from = &initial;
   }
-  auto result = Synthesize(problem, grammar, out.library, tracks.value(), &index->index,
-                           options.weights, options.sampler, from);
+  auto result = Synthesize(problem, grammar, out.library, tracks, index, options.weights,
+                           options.sampler, from);
   if (!result.ok()) return result.error();
   out.result = std::move(result.value());
   Scene& best = out.result.best;
   for (uint32_t c = 0; c < best.characters.size(); ++c) evaluator.Instantiate(best, c);
   out.errors_before_post = evaluator.Errors(best);
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   for (uint32_t c = 0; c < best.characters.size(); ++c) {
     Motion motion = SpliceCharacter(out.library, best.characters[c]);
     auto post =

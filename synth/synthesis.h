@@ -1,12 +1,16 @@
 // The whole of `mogra synth`: a compiled diagram and a database in, a synthesised scene out.
 //
-//   RunSynthesis   loads the clip library (clip_library.h) and the transition index
-//                  (index_store.h, rebuilt when stale), runs the sampler (sampler.h), splices and
-//                  post-processes every player (scene_motion.h) and computes the ball's track;
+//   LoadSynthesisResources  the clip library (clip_library.h), its tracks and the transition
+//                  index (index_store.h, rebuilt when stale): what every run over one database
+//                  shares (the tactics board keeps them loaded between runs);
+//   RunSynthesis   runs the sampler (sampler.h) on them, splices and post-processes every player
+//                  (scene_motion.h) and computes the ball's track;
 //   WriteSynthesis writes OUTDIR/scene.glb, one BVH per player, report.json, court.svg and
-//                  state.json (what `--from` restarts from). Every file is written atomically.
+//                  state.json (what `--from` restarts from). Every file is written atomically;
+//                  SynthesisFileBytes gives any one of them in memory, byte for byte the same.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,11 +21,13 @@
 #include "db/library.h"
 #include "grammars/grammar.h"
 #include "synth/clip_library.h"
+#include "synth/clip_tracks.h"
 #include "synth/court_svg.h"
 #include "synth/diagram.h"
 #include "synth/problem.h"
 #include "synth/sampler.h"
 #include "synth/scene_motion.h"
+#include "synth/transition_index.h"
 
 namespace mogra {
 
@@ -30,8 +36,24 @@ struct SynthesisRunOptions {
   SynthesisWeights weights;
   ClipLibraryOptions library;
   std::string from_directory;  // an earlier OUTDIR: restart from its state.json
+  // Or the text of such a state.json (SynthesisFileBytes("state.json", …) of an earlier run):
+  // the same restart without a file. Used when from_directory is empty.
+  std::string from_state;
   bool lock_feet = true;
 };
+
+// What every run over one database shares. Immutable once loaded; several runs may read one
+// concurrently.
+struct SynthesisResources {
+  ClipLibrary library;
+  ClipTracks tracks;
+  TransitionIndex index;
+  int64_t catalog_revision = -1;  // Library::CatalogRevision when loaded (reload when it moves)
+  double seconds_library = 0, seconds_index = 0;
+};
+
+Result<SynthesisResources> LoadSynthesisResources(Library& library, const Grammar& grammar,
+                                                  const ClipLibraryOptions& options);
 
 struct BallFlight {
   uint32_t release_frame = 0, catch_frame = 0;
@@ -51,10 +73,17 @@ struct SynthesisOutcome {
   std::vector<BallFlight> flights;
   std::vector<std::string> notes;        // library exclusions, restarts, …
   std::vector<CourtMark> diagram_marks;  // the diagram as drawn, for court.svg (DiagramMarks)
+  std::vector<uint32_t> restored;        // players restarted from the earlier state (--from)
   double seconds_library = 0, seconds_index = 0, seconds_post = 0;
 };
 
+// LoadSynthesisResources, then RunSynthesis on them (`mogra synth`).
 Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
+                                      const SynthesisProblem& problem,
+                                      const SynthesisRunOptions& options);
+// A run on resources already loaded (options.library is not used: it was applied at loading).
+// The outcome's seconds_library and seconds_index are the resources'.
+Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const Grammar& grammar,
                                       const SynthesisProblem& problem,
                                       const SynthesisRunOptions& options);
 
@@ -64,10 +93,22 @@ std::vector<CourtMark> DiagramMarks(const Diagram& diagram);
 Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
                       const SynthesisOutcome& outcome);
 
+// The files WriteSynthesis writes, in its order: one <id>.bvh per player, scene.glb,
+// report.json, court.svg, state.json.
+std::vector<std::string> SynthesisFileNames(const SynthesisOutcome& outcome);
+// One of them, byte for byte as WriteSynthesis writes it; kNotFound for any other name.
+Result<std::string> SynthesisFileBytes(const std::string& name, const Grammar& grammar,
+                                       const SynthesisOutcome& outcome);
+
 // state.json of an earlier run → a scene for `problem` (players matched by id; players not in the
 // state, or whose clips are gone, are left out of the returned list of indices).
 Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& grammar,
                                  const ClipLibrary& library, const SynthesisProblem& problem,
                                  std::vector<uint32_t>& restored);
+// The same from the file's text; `source` names it in messages.
+Result<Scene> ParseSynthesisState(const std::string& text, const std::string& source,
+                                  const Grammar& grammar, const ClipLibrary& library,
+                                  const SynthesisProblem& problem,
+                                  std::vector<uint32_t>& restored);
 
 }  // namespace mogra

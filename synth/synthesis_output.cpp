@@ -209,58 +209,75 @@ std::vector<CourtMark> DiagramMarks(const Diagram& diagram) {
   return marks;
 }
 
+std::vector<std::string> SynthesisFileNames(const SynthesisOutcome& o) {
+  std::vector<std::string> names;
+  for (uint32_t c = 0; c < o.motions.size(); ++c) names.push_back(o.problem.characters[c].id + ".bvh");
+  for (const char* name : {"scene.glb", "report.json", "court.svg", "state.json"}) names.push_back(name);
+  return names;
+}
+
+Result<std::string> SynthesisFileBytes(const std::string& name, const Grammar& grammar,
+                                       const SynthesisOutcome& o) {
+  for (uint32_t c = 0; c < o.motions.size(); ++c) {
+    if (name == o.problem.characters[c].id + ".bvh") return WriteBvh(o.library.character, o.motions[c]);
+  }
+  if (name == "scene.glb") {
+    std::vector<GltfCharacter> characters;
+    for (uint32_t c = 0; c < o.motions.size(); ++c) {
+      characters.push_back(GltfCharacter{o.problem.characters[c].id, &o.library.character,
+                                         &o.motions[c], PlayerExtras(grammar, o, c)});
+    }
+    std::vector<GltfProp> props;
+    if (!o.ball.empty()) {
+      json flights = json::array();
+      for (const BallFlight& f : o.flights)
+        flights.push_back({{"from", f.from},
+                           {"to", f.to},
+                           {"release_frame", f.release_frame},
+                           {"arrive_frame", f.catch_frame}});
+      props.push_back(GltfProp{"ball", 0.12f, o.ball, json{{"flights", flights}}.dump()});
+    }
+    GltfSceneOptions scene;
+    scene.name = o.problem.name.empty() ? "scene" : o.problem.name;
+    scene.extras_json =
+        json{{"generator", "mogra synth"}, {"frame_time", o.library.frame_time}}.dump();
+    auto glb = WriteSceneGlb(characters, props, o.library.frame_time, scene);
+    if (!glb.ok()) return glb.error();
+    return std::string(glb->begin(), glb->end());
+  }
+  if (name == "report.json") return ReportJson(grammar, o).dump(2) + "\n";
+  if (name == "court.svg") return CourtSvg(Plot(grammar, o));
+  if (name == "state.json") {
+    json state = json::array();
+    for (uint32_t c = 0; c < o.result.best.characters.size(); ++c) {
+      const CharacterState& s = o.result.best.characters[c];
+      json actions = json::array(), clips = json::array(), frames = json::array();
+      for (size_t a = 0; a < s.actions.size(); ++a) {
+        actions.push_back(grammar.symbol_name(s.actions[a]));
+        clips.push_back(o.library.clips[s.clips[a]].clip_id);
+        frames.push_back(o.library.clips[s.clips[a]].frames);  // tells trimmed variants apart
+      }
+      state.push_back({{"id", o.problem.characters[c].id},
+                       {"actions", actions},
+                       {"clips", clips},
+                       {"frames", frames}});
+    }
+    return json{{"players", state}}.dump(2) + "\n";
+  }
+  return MakeError(ErrorCode::kNotFound, "no synthesis output named '" + name + "'");
+}
+
 Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
                       const SynthesisOutcome& o) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec) return MakeError(ErrorCode::kIo, "cannot create '" + directory + "': " + ec.message());
-  std::vector<GltfCharacter> characters;
-  for (uint32_t c = 0; c < o.motions.size(); ++c) {
-    const std::string id = o.problem.characters[c].id;
-    if (Status s = WriteBvhFile(directory + "/" + id + ".bvh", o.library.character, o.motions[c]);
-        !s.ok())
-      return s;
-    characters.push_back(
-        GltfCharacter{id, &o.library.character, &o.motions[c], PlayerExtras(grammar, o, c)});
+  for (const std::string& name : SynthesisFileNames(o)) {
+    auto bytes = SynthesisFileBytes(name, grammar, o);
+    if (!bytes.ok()) return bytes.error();
+    if (Status s = WriteFileAtomically(directory + "/" + name, bytes.value()); !s.ok()) return s;
   }
-  std::vector<GltfProp> props;
-  if (!o.ball.empty()) {
-    json flights = json::array();
-    for (const BallFlight& f : o.flights)
-      flights.push_back({{"from", f.from},
-                         {"to", f.to},
-                         {"release_frame", f.release_frame},
-                         {"arrive_frame", f.catch_frame}});
-    props.push_back(GltfProp{"ball", 0.12f, o.ball, json{{"flights", flights}}.dump()});
-  }
-  GltfSceneOptions scene;
-  scene.name = o.problem.name.empty() ? "scene" : o.problem.name;
-  scene.extras_json =
-      json{{"generator", "mogra synth"}, {"frame_time", o.library.frame_time}}.dump();
-  if (Status s = WriteSceneGltfFile(directory + "/scene.glb", characters, props,
-                                    o.library.frame_time, scene);
-      !s.ok())
-    return s;
-  if (Status s =
-          WriteFileAtomically(directory + "/report.json", ReportJson(grammar, o).dump(2) + "\n");
-      !s.ok())
-    return s;
-  if (Status s = WriteCourtSvg(directory + "/court.svg", Plot(grammar, o)); !s.ok()) return s;
-  json state = json::array();
-  for (uint32_t c = 0; c < o.result.best.characters.size(); ++c) {
-    const CharacterState& s = o.result.best.characters[c];
-    json actions = json::array(), clips = json::array(), frames = json::array();
-    for (size_t a = 0; a < s.actions.size(); ++a) {
-      actions.push_back(grammar.symbol_name(s.actions[a]));
-      clips.push_back(o.library.clips[s.clips[a]].clip_id);
-      frames.push_back(o.library.clips[s.clips[a]].frames);  // tells trimmed variants apart
-    }
-    state.push_back({{"id", o.problem.characters[c].id},
-                     {"actions", actions},
-                     {"clips", clips},
-                     {"frames", frames}});
-  }
-  return WriteFileAtomically(directory + "/state.json", json{{"players", state}}.dump(2) + "\n");
+  return Status::Ok();
 }
 
 Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& grammar,
@@ -269,10 +286,18 @@ Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& gr
   const std::string path = directory + "/state.json";
   auto text = ReadWholeFile(path);
   if (!text.ok()) return text.error();
-  json state = json::parse(text.value(), nullptr, false);
-  if (state.is_discarded() || !state.contains("players") || !state["players"].is_array()) {
+  return ParseSynthesisState(text.value(), path, grammar, library, problem, restored);
+}
+
+Result<Scene> ParseSynthesisState(const std::string& text, const std::string& source,
+                                  const Grammar& grammar, const ClipLibrary& library,
+                                  const SynthesisProblem& problem,
+                                  std::vector<uint32_t>& restored) {
+  json state = json::parse(text, nullptr, false);
+  if (state.is_discarded() || !state.is_object() || !state.contains("players") ||
+      !state["players"].is_array()) {
     return MakeError(ErrorCode::kInvalidInput,
-                     path + ": expected {\"players\": [...]} written by mogra synth");
+                     source + ": expected {\"players\": [...]} written by mogra synth");
   }
   Scene scene;
   scene.characters.resize(problem.characters.size());

@@ -4,7 +4,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 set(web_dir "${PROJECT_SOURCE_DIR}/annotate/web")
-set(web_files index.html app.js style.css vendor/three.module.min.js vendor/OrbitControls.js)
+set(web_files index.html app.js style.css vendor/three.module.min.js vendor/OrbitControls.js
+              board.html board.css board.js board-court.js board-editor.js board-view3d.js
+              vendor/loaders/GLTFLoader.js vendor/utils/BufferGeometryUtils.js)
 set(web_sources "")
 foreach(file IN LISTS web_files)
   list(APPEND web_sources "${web_dir}/${file}")
@@ -18,6 +20,6 @@ add_custom_command(
   COMMENT "Embedding the annotator web app"
   VERBATIM)
 
-add_library(mogra_annotate_server server.cpp "${web_cpp}")
-target_link_libraries(mogra_annotate_server PUBLIC mogra_db mogra_grammars mogra_annotate mogra_core
+add_library(mogra_annotate_server server.cpp board_routes.cpp "${web_cpp}")
+target_link_libraries(mogra_annotate_server PUBLIC mogra_db mogra_grammars mogra_annotate mogra_core mogra_board
                       PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)

@@ -19,6 +19,7 @@
 
 #include "annotate/foot_joints.h"
 #include "annotate/partner_pose.h"
+#include "annotate/server/board_routes.h"
 #include "annotate/server/web_assets.h"
 #include "core/fk.h"
 #include "db/annotation_log.h"
@@ -193,6 +194,7 @@ struct AnnotateServer::Impl {
   std::unique_ptr<EarleyParser> parser;
   std::mutex mutex;  // the library and the parser
   httplib::Server http;
+  std::unique_ptr<BoardRoutes> board;  // the tactics board's /api/board/ group
   int port = 0;
 
   Impl(AnnotateOptions o, Library l, Grammar g)
@@ -513,6 +515,7 @@ void AnnotateServer::Impl::Routes() {
     SendError(res, {404, "no such file: " + req.path});
   };
   http.Get(R"(/(?!api/).*)", serve_static);
+  board->Register(http);
 
   http.Get("/api/info", [this](const httplib::Request&, httplib::Response& res) {
     Handle(res, [&]() -> std::variant<json, HttpError> { return Info(); });
@@ -931,6 +934,9 @@ Result<std::unique_ptr<AnnotateServer>> AnnotateServer::Create(const AnnotateOpt
   auto grammar = LoadGrammar(options.grammar_path);
   if (!grammar) return grammar.error();
   auto impl = std::make_unique<Impl>(options, std::move(*library), std::move(*grammar));
+  auto board = BoardRoutes::Create(options.db_path, options.grammar_path);
+  if (!board) return board.error();
+  impl->board = std::move(*board);
   impl->Routes();
   if (options.port == 0) {
     impl->port = impl->http.bind_to_any_port(options.bind);
@@ -954,6 +960,7 @@ void AnnotateServer::Run() {
   impl_->http.listen_after_bind();
 }
 void AnnotateServer::Stop() {
+  impl_->board->Stop();  // ends the board's runs and progress streams
   impl_->http.stop();
 }
 

@@ -6,4 +6,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 three="$here/../../tools/node_modules/three"
 cp "$three/build/three.module.min.js" "$here/vendor/three.module.min.js"
 cp "$three/examples/jsm/controls/OrbitControls.js" "$here/vendor/OrbitControls.js"
+# The tactics board loads scene.glb with three's own loader (relative import kept: loaders/, utils/).
+mkdir -p "$here/vendor/loaders" "$here/vendor/utils"
+cp "$three/examples/jsm/loaders/GLTFLoader.js" "$here/vendor/loaders/GLTFLoader.js"
+cp "$three/examples/jsm/utils/BufferGeometryUtils.js" "$here/vendor/utils/BufferGeometryUtils.js"
 echo "vendor/: three $(node -p "require('$three/package.json').version")"
