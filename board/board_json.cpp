@@ -1,6 +1,7 @@
 #include "board/board_json.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "board/board_files.h"
 #include "synth/court_svg.h"
@@ -130,21 +131,28 @@ json SnapshotJson(const BoardSnapshot& snapshot, const Grammar& grammar,
           {"result", snapshot.result ? ResultJson(*snapshot.result, grammar, options) : json()}};
 }
 
+namespace {
+// Metres to the millimetre, so that 1.2f reads 1.2 rather than 1.2000000476837158.
+double Millimetres(float metres) {
+  return std::round(static_cast<double>(metres) * 1000.0) / 1000.0;
+}
+}  // namespace
+
 json CourtJson() {
   const FibaHalfCourt c;
-  return {{"half_width", c.half_width},
-          {"depth", c.depth},
-          {"rim_from_baseline", c.rim_from_baseline},
-          {"key_half_width", c.key_half_width},
-          {"key_depth", c.key_depth},
-          {"three_radius", c.three_radius},
-          {"three_side", c.three_side},
-          {"free_throw_radius", c.free_throw_radius},
-          {"restricted_radius", c.restricted_radius},
-          {"rim_radius", c.rim_radius},
-          {"backboard_from_baseline", c.backboard_from_baseline},
-          {"backboard_half_width", c.backboard_half_width},
-          {"centre_radius", c.centre_radius}};
+  return {{"half_width", Millimetres(c.half_width)},
+          {"depth", Millimetres(c.depth)},
+          {"rim_from_baseline", Millimetres(c.rim_from_baseline)},
+          {"key_half_width", Millimetres(c.key_half_width)},
+          {"key_depth", Millimetres(c.key_depth)},
+          {"three_radius", Millimetres(c.three_radius)},
+          {"three_side", Millimetres(c.three_side)},
+          {"free_throw_radius", Millimetres(c.free_throw_radius)},
+          {"restricted_radius", Millimetres(c.restricted_radius)},
+          {"rim_radius", Millimetres(c.rim_radius)},
+          {"backboard_from_baseline", Millimetres(c.backboard_from_baseline)},
+          {"backboard_half_width", Millimetres(c.backboard_half_width)},
+          {"centre_radius", Millimetres(c.centre_radius)}};
 }
 
 }  // namespace mogra

@@ -30,6 +30,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -120,10 +121,12 @@ struct SamplerResult {
 
 // The initial structure (bootstrapped to g_user = 0 when reachable) and a random instantiation.
 // Fails (kInvalidInput) when a character's start symbol is not in the grammar or a terminal of
-// its role has no clip in the library.
+// its role has no clip in the library. Characters listed in `supplied` are checked but left
+// empty, for the caller to fill (an incremental update restores them from the earlier state;
+// bootstrapping them too cost 0.1-0.3 s per edit).
 Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& grammar,
                            const ClipLibrary& library, const SceneEvaluator& evaluator,
-                           const SamplerOptions& options);
+                           const SamplerOptions& options, std::span<const uint32_t> supplied = {});
 
 Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar& grammar,
                                  const ClipLibrary& library, const ClipTracks& tracks,

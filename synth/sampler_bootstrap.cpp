@@ -111,7 +111,10 @@ Result<ParseTree> BootstrapTree(const CharacterProblem& problem, SymbolId start,
 
 Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& grammar,
                            const ClipLibrary& library, const SceneEvaluator& evaluator,
-                           const SamplerOptions& options) {
+                           const SamplerOptions& options, std::span<const uint32_t> supplied) {
+  auto is_supplied = [&](uint32_t c) {
+    return std::find(supplied.begin(), supplied.end(), c) != supplied.end();
+  };
   Scene scene;
   RandomDeriver deriver(grammar, options.max_actions);
   std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -130,6 +133,10 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
                                                        "', which has no clip in the library");
       }
     }
+    if (is_supplied(c)) {  // the caller restores it (an incremental update): no bootstrap
+      scene.characters.emplace_back();
+      continue;
+    }
     auto tree = BootstrapTree(p, start, grammar, deriver, library, evaluator, options, rng);
     if (!tree.ok())
       return MakeError(ErrorCode::kInvalidInput, "character " + p.id + ": " + tree.error().message);
@@ -147,7 +154,9 @@ Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& gramm
     }
     scene.characters.push_back(std::move(state));
   }
-  for (uint32_t c = 0; c < scene.characters.size(); ++c) evaluator.Instantiate(scene, c);
+  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
+    if (!is_supplied(c)) evaluator.Instantiate(scene, c);
+  }
   return scene;
 }
 

@@ -173,8 +173,6 @@ Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const
   Scene initial;
   const Scene* from = nullptr;
   if (!options.from_directory.empty() || !options.from_state.empty()) {
-    auto scene = InitialScene(problem, grammar, out.library, evaluator, options.sampler);
-    if (!scene.ok()) return scene.error();
     const bool file = !options.from_directory.empty();
     auto previous =
         file ? ReadSynthesisState(options.from_directory, grammar, out.library, problem,
@@ -182,6 +180,9 @@ Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const
              : ParseSynthesisState(options.from_state, "the previous state", grammar, out.library,
                                    problem, out.restored);
     if (!previous.ok()) return previous.error();
+    // Only the players not restored are bootstrapped.
+    auto scene = InitialScene(problem, grammar, out.library, evaluator, options.sampler, out.restored);
+    if (!scene.ok()) return scene.error();
     initial = std::move(scene.value());
     for (uint32_t c : out.restored) initial.characters[c] = previous->characters[c];
     for (uint32_t c = 0; c < initial.characters.size(); ++c) evaluator.Instantiate(initial, c);
