@@ -599,6 +599,7 @@ $('skip-button').onclick = () => { S.proposalIndex = (S.proposalIndex + 1) % Mat
 $('take-select').onchange = (e) => openTake(Number(e.target.value));
 
 async function main() {
+  if (token) $('board-link').href = `/board.html?token=${encodeURIComponent(token)}`;
   resize();
   requestAnimationFrame(tick);
   try {
@@ -616,6 +617,10 @@ async function main() {
     const wanted = Number(params.get('take')) || S.takes[0].id;
     sel.value = String(wanted);
     await openTake(wanted);
+    // A link from the tactics board names the clip an action came from: select it and go there.
+    const clip = Number(params.get('clip')), frame = Number(params.get('frame'));
+    if (clip && S.clips.some((c) => c.id === clip)) { S.selected = clip; renderPanels(); }
+    if (params.has('frame') && frame >= 0) seek(frame);
   } catch (err) {
     setStatus(err.message, 'error');
   }
