@@ -189,8 +189,22 @@ struct BoardService::Impl {
         it->second.progress.state = RunState::kRunning;
         Changed(it->second);
       }
-      Run(*job);
+      try {
+        Run(*job);
+      } catch (const std::exception& e) {  // a bug, but never a dead server
+        Fail(*job, std::string("internal error: ") + e.what());
+      }
     }
+  }
+
+  void Fail(const Job& job, const std::string& error) {
+    std::lock_guard lock(mutex);
+    auto it = boards.find(job.board);
+    if (it == boards.end() || it->second.progress.run != job.run) return;
+    if (it->second.job.get() == &job) it->second.job.reset();
+    it->second.progress.state = RunState::kFailed;
+    it->second.progress.error = error;
+    Changed(it->second);
   }
 
   void Run(Job& job) {
@@ -245,18 +259,16 @@ struct BoardService::Impl {
         }
       }
     }
+    if (!error.empty()) {
+      if (!job.superseded.load()) Fail(job, error);
+      return;
+    }
     std::lock_guard lock(mutex);
     auto it = boards.find(job.board);
     if (it == boards.end() || it->second.progress.run != job.run) return;
     Board& board = it->second;
     if (it->second.job.get() == &job) board.job.reset();
     if (job.superseded.load()) return;
-    if (!error.empty()) {
-      board.progress.state = RunState::kFailed;
-      board.progress.error = error;
-      Changed(board);
-      return;
-    }
     const SamplerResult& r = result->outcome.result;
     result->run = job.run;
     result->settings = job.settings;

@@ -30,6 +30,11 @@ Result<std::string> ZipArchive(std::span<const ZipEntry> entries, std::time_t mo
     if (e.name.empty() || !names.insert(e.name).second)
       return MakeError(ErrorCode::kInvalidInput, "zip: empty or repeated entry name '" + e.name + "'");
   }
+  if (entries.empty()) {  // libzip writes nothing for an empty archive: its end record alone
+    std::string end_record = "PK\x05\x06";
+    end_record.append(18, '\0');
+    return end_record;
+  }
   LocalError local;
   // The archive is written into this buffer source; kept past zip_close to read it back.
   std::unique_ptr<zip_source_t, SourceFree> buffer(

@@ -30,9 +30,15 @@ constexpr auto kKeepAlive = std::chrono::seconds(15);
 constexpr auto kStreamLifetime = std::chrono::minutes(30);
 constexpr uint64_t kMaxSeed = (uint64_t{1} << 53);  // exact in a JSON number
 
+// Messages may quote the request (a reader error's "found …"), cut inside a UTF-8 sequence:
+// replaced, never a dump() exception.
+std::string Dump(const json& value, int indent = -1) {
+  return value.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
 void Send(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(Dump(body), "application/json");
 }
 
 void SendError(httplib::Response& res, int status, const std::string& message,
@@ -229,7 +235,7 @@ void BoardRoutes::Register(httplib::Server& http) {
                   return SendError(res, 400, "field 'from_previous' must be true or false");
                 settings.from_previous = (*body)["from_previous"].get<bool>();
               }
-              const std::string text = (*body)["diagram"].dump(2) + "\n";
+              const std::string text = Dump((*body)["diagram"], 2) + "\n";
               const std::string id = Match(req);
               if (!board.HasBoard(id)) return SendError(res, 404, "no board " + id);
               DiagramCheck check = board.Check(text);
@@ -293,7 +299,7 @@ void BoardRoutes::Register(httplib::Server& http) {
           if (!with_result) snapshot->result.reset();
           json body = SnapshotJson(snapshot.value(), board.grammar(), board.options());
           body["result_included"] = with_result;
-          const std::string event = "event: board\ndata: " + body.dump() + "\n\n";
+          const std::string event = "event: board\ndata: " + Dump(body) + "\n\n";
           return sink.write(event.data(), event.size());
         });
   });
