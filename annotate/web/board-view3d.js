@@ -75,6 +75,8 @@ export class View3D {
     new ResizeObserver(() => this.resize()).observe(el);
     this.resize();
     this.last = performance.now();
+    this.dirty = true;  // draw only when something changed: a software rasteriser pays per frame
+    this.controls.addEventListener('change', () => { this.dirty = true; });
     const loop = (now) => { this.tick(now); requestAnimationFrame(loop); };
     requestAnimationFrame(loop);
   }
@@ -115,24 +117,41 @@ export class View3D {
   resize() {
     const w = this.el.clientWidth, h = this.el.clientHeight;
     if (!w || !h) return;
+    this.dirty = true;
     if (this.renderer) this.renderer.setSize(w, h);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
   }
 
+  // The part of the court the play uses (court points [x, z]): the cameras frame it.
+  setFocus(points) {
+    const pts = points.length ? points : [[this.bounds.x0, this.bounds.z0], [this.bounds.x1, this.bounds.z1]];
+    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+    for (const [x, z] of pts) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); z0 = Math.min(z0, z); z1 = Math.max(z1, z); }
+    this.focus = { x: (x0 + x1) / 2, z: (z0 + z1) / 2, r: Math.max(3, Math.hypot(x1 - x0, z1 - z0) / 2 + 0.5) };
+    if (this.cameraMode !== 'free' && this.cameraMode !== 'follow') this.setCamera(this.cameraMode);
+  }
+
   setCamera(mode) {
     this.cameraMode = mode;
-    const cx = (this.bounds.x0 + this.bounds.x1) / 2, cz = this.bounds.z0 + 5.5;
-    if (mode === 'broadcast') {  // from the sideline, raised, as on television
-      this.camera.position.set(cx + 12.5, 6.5, cz + 0.5);
-      this.controls.target.set(cx - 0.5, 0.9, cz - 1.5);
+    const f = this.focus || { x: 0, z: 4.5, r: 7 };
+    // The focus circle fits the narrower of the two fields of view; seen at a slant, the ground
+    // looks shorter, so the broadcast view comes closer than a sphere fit.
+    const halfV = THREE.MathUtils.degToRad(this.camera.fov) / 2;
+    const halfH = Math.atan(Math.tan(halfV) * this.camera.aspect);
+    const distance = f.r / Math.sin(Math.min(halfV, halfH));
+    if (mode === 'broadcast') {  // from the sideline, raised ~28°, as on television
+      const dir = new THREE.Vector3(1, 0.55, 0.12).normalize();
+      this.controls.target.set(f.x, 0.9, f.z);
+      this.camera.position.copy(this.controls.target).addScaledVector(dir, distance * 0.78);
     } else if (mode === 'top') {
-      this.camera.position.set(cx, 23, cz + 0.01);
-      this.controls.target.set(cx, 0, cz);
+      this.controls.target.set(f.x, 0, f.z);
+      this.camera.position.set(f.x, distance * 0.95, f.z + 0.01);
     } else if (mode === 'follow') {
       this.followAt = null;
     }
     this.controls.update();
+    this.dirty = true;
   }
 
   clear() {
@@ -156,9 +175,11 @@ export class View3D {
           const team = extras.team === 'defense' ? 'defense' : 'offense';
           const palette = team === 'offense' ? OFFENCE : DEFENCE;
           const color = palette[counts[team]++ % palette.length];
-          const mesh = this.root.getObjectByName(`${extras.player}:bones`);
+          // GLTFLoader names objects as three sanitises them ("A1:bones" becomes "A1bones").
+          const named = (n) => this.root.getObjectByName(THREE.PropertyBinding.sanitizeNodeName(n));
+          const mesh = named(`${extras.player}:bones`);
           if (mesh) mesh.traverse((o) => { if (o.isMesh) o.material = new THREE.MeshStandardMaterial({ color, roughness: 0.6 }); });
-          const head = this.root.getObjectByName(`${extras.player}:Head`) || child.children[0] || child;
+          const head = named(`${extras.player}:Head`) || child.children[0] || child;
           const label = labelSprite(extras.player, `#${color.toString(16).padStart(6, '0')}`);
           this.scene.add(label);
           const skinned = [];
@@ -180,6 +201,7 @@ export class View3D {
   }
 
   apply() {
+    this.dirty = true;
     if (this.mixer) this.mixer.setTime(this.time);
     this.root && this.root.updateMatrixWorld(true);
     const v = new THREE.Vector3();
@@ -212,6 +234,8 @@ export class View3D {
       this.camera.position.set(this.followAt.x + 6.5, this.followAt.y + 4.2, this.followAt.z + 6.5);
     }
     this.controls.update();
+    if (!this.dirty && this.cameraMode !== 'follow') return;
+    this.dirty = false;
     if (this.renderer) this.renderer.render(this.scene, this.camera);
     const waiters = this.frameWaiters;
     this.frameWaiters = [];

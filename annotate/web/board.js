@@ -52,6 +52,10 @@ function showCheck(check) {
 
 async function checkDiagram(diagram) {
   const seq = ++B.checkSeq;
+  if (!diagram.players.length) {  // the format needs a player: say what to do, ask nothing
+    showCheck({ feasible: false, readable: true, message: 'place a player: Attacker (A) or Defender (D), then click the court', fault: null, players: [] });
+    return null;
+  }
   try {
     const check = await api('POST', '/api/board/check', diagram);
     if (seq === B.checkSeq) showCheck(check);
@@ -80,8 +84,16 @@ async function synthesise({ fromPrevious = true, editAt = performance.now() } = 
   }
 }
 
+function focusPoints(diagram) {
+  const pts = [diagram.court.rim];
+  for (const p of diagram.players) pts.push(p.start);
+  for (const e of diagram.elements) for (const q of e.path || []) pts.push(q);
+  return pts;
+}
+
 function onEdit(diagram, meta) {
   $('play-name').value = diagram.name || '';
+  if (meta.label === 'load') B.view.setFocus(focusPoints(diagram));
   renderElements();
   renderInspector();
   if ($('live').checked && B.synthesised && meta.label !== 'rename') synthesise({ fromPrevious: meta.label !== 'load', editAt: meta.editAt });
@@ -130,6 +142,7 @@ async function loadResult(result) {
   try { t2 = await B.view.load(buffer); } catch (err) { setStatus(`scene.glb: ${err.message}`, 'error'); return; }
   B.shownRun = result.run;
   B.result = result;
+  if (result.run === 1 || !B.view.focus) B.view.setFocus(focusPoints(B.editor.diagram));
   $('view-note').classList.add('hidden');
   const editAt = B.editAtOfRun.get(result.run);
   if (editAt !== undefined) {
@@ -235,7 +248,7 @@ function renderInspector() {
     const e = d.elements[s.index];
     if (!e) { el.textContent = 'nothing selected'; return; }
     html += `<div class="row"><label>element</label><b>${esc(describeElement(e, s.index))}</b></div>`;
-    html += `<div class="row"><label>step</label><input id="ins-step" type="number" min="1" value="${e.step}" style="width:5em"> <span class="dim">[ ] change it; equal steps are simultaneous</span></div>`;
+    html += `<div class="row"><label>step</label><button id="ins-step-down" title="[">−</button><input id="ins-step" type="number" min="1" value="${e.step}" style="width:4em"><button id="ins-step-up" title="]">+</button> <span class="dim">equal steps are simultaneous</span></div>`;
     if (e.type === 'move' || e.type === 'screen') {
       const styles = e.type === 'move' ? ['auto', 'run', 'walk', 'dribble'] : ['auto', 'run', 'walk'];
       html += `<div class="row"><label>style</label><select id="ins-style">${styles.map((v) => option(v, v, (e.style || 'auto') === v)).join('')}</select></div>`;
@@ -262,6 +275,10 @@ function renderInspector() {
   on('ins-block', (x) => ed.setField('blocked_by', x.value || undefined));
   on('ins-pivot', (x) => ed.setField('pivot', x.value === 'left' ? undefined : x.value));
   $('ins-delete').onclick = () => { ed.removeSelection(); $('court').focus(); };
+  if (s.kind === 'element') {
+    $('ins-step-down').onclick = () => { ed.setStep(s.index, d.elements[s.index].step - 1); $('court').focus(); };
+    $('ins-step-up').onclick = () => { ed.setStep(s.index, d.elements[s.index].step + 1); $('court').focus(); };
+  }
 }
 
 function renderTools() {

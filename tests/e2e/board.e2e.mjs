@@ -1,0 +1,233 @@
+// End-to-end tests of the tactics board (issue 14) in real headless Chromium (Debian's
+// /usr/bin/chromium, driven by playwright-core), on the curated basketball library
+// (scripts/build-library.sh over $MOGRA_SAMPLES):
+//   1. mouse: Pass and Shoot drawn from an empty board, synthesised until plausible; every
+//      player's joints move from frame to frame to the end of the scene; no console error;
+//      scene.glb downloaded and passed through the Khronos validator; a path end dragged, a new
+//      scene arrives and the page records its edit → first frame latency; a screenshot;
+//   2. keyboard only: two attackers placed, a pass drawn, undo/redo, a run drawn and its end
+//      moved with G and the arrows.
+//   node board.e2e.mjs   env: MOGRA_BIN, MOGRA_SAMPLES, E2E_OUT (artefacts), NODE_TOOLS, SOURCE_DIR
+// Exit 77 (CTest: skipped) when the corpus, Chromium or playwright-core is missing.
+import { spawn, execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+
+const SKIP = 77;
+const samples = process.env.MOGRA_SAMPLES || '';
+const mogra = process.env.MOGRA_BIN;
+const source = process.env.SOURCE_DIR || path.resolve(path.dirname(new URL(import.meta.url).pathname), '../..');
+const out = process.env.E2E_OUT || fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-e2e-out-'));
+const tools = process.env.NODE_TOOLS || path.join(source, 'tools');
+const chromiumPath = '/usr/bin/chromium';
+
+function skip(why) { console.log(`SKIP: ${why}`); process.exit(SKIP); }
+if (!samples || !fs.existsSync(path.join(samples, 'README.md'))) skip(`no corpus under MOGRA_SAMPLES='${samples}'`);
+if (!fs.existsSync(chromiumPath)) skip(`${chromiumPath} missing (scripts/install-deps.sh --test installs it)`);
+let chromium;
+try {
+  ({ chromium } = await import(path.join(tools, 'node_modules/playwright-core/index.mjs')));
+} catch (err) {
+  skip(`playwright-core missing in ${tools}/node_modules (scripts/install-node-tools.sh): ${err.message}`);
+}
+
+const failures = [];
+function check(cond, what) {
+  console.log(`${cond ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!cond) failures.push(what);
+}
+
+// ---------- database and server ----------
+fs.mkdirSync(out, { recursive: true });
+const work = fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-board-e2e-'));
+const db = path.join(work, 'basketball.mogra');
+execFileSync('bash', [path.join(source, 'scripts/build-library.sh'), db], {
+  env: { ...process.env, MOGRA: mogra, MOGRA_SAMPLES: samples }, stdio: ['ignore', 'ignore', 'inherit'],
+});
+const server = spawn(mogra, ['--db', db, 'annotate', '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+const base = await new Promise((resolve, reject) => {
+  let text = '';
+  const timer = setTimeout(() => reject(new Error(`server did not start: ${text}`)), 30000);
+  server.stdout.on('data', (d) => {
+    text += d;
+    const m = text.match(/on (http:\/\/\S+)/);
+    if (m) { clearTimeout(timer); resolve(m[1]); }
+  });
+  server.on('exit', (code) => reject(new Error(`server exited ${code}: ${text}`)));
+});
+const boardUrl = `${base}board.html`;
+console.log(`board at ${boardUrl}`);
+
+const flags = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+const contexts = [];
+async function openBoard() {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-chromium-'));  // a fresh user-data dir
+  const context = await chromium.launchPersistentContext(dir, {
+    executablePath: chromiumPath, headless: true, args: flags, viewport: { width: 1500, height: 880 }, acceptDownloads: true,
+  });
+  contexts.push({ context, dir });
+  const page = context.pages()[0] || await context.newPage();
+  const errors = [];
+  page.on('pageerror', (err) => errors.push(`page error: ${err.message}`));
+  page.on('console', (msg) => { if (msg.type() === 'error') errors.push(`console error: ${msg.text()}`); });
+  await page.goto(boardUrl);
+  await page.waitForSelector('body[data-ready="1"]', { timeout: 60000 });
+  await page.waitForSelector('body[data-library="ready"]', { timeout: 120000 });
+  return { page, errors };
+}
+// A mouse click on the court at diagram point p (metres).
+async function clickAt(page, p) {
+  const s = await page.evaluate((q) => window.__board.editor.toScreen(q), p);
+  await page.mouse.click(s.x, s.y);
+}
+const diagramOf = (page) => page.evaluate(() => JSON.parse(JSON.stringify(window.__board.editor.diagram)));
+const near = (a, b, tolerance = 0.06) => Math.abs(a[0] - b[0]) <= tolerance && Math.abs(a[1] - b[1]) <= tolerance;
+async function waitShownRun(page, after, timeout = 60000) {
+  await page.waitForFunction((n) => Number(document.body.dataset.shownRun || 0) > n, after, { timeout, polling: 50 });
+  return page.evaluate(() => Number(document.body.dataset.shownRun));
+}
+
+try {
+  // ======== 1. the mouse ========
+  const { page, errors } = await openBoard();
+  const example = JSON.parse(fs.readFileSync(path.join(source, 'examples/diagrams/pass_and_shoot.json'), 'utf8'));
+  const tool = (name) => page.click(`#tools button[data-tool="${name}"]`);
+  await tool('offense');
+  await clickAt(page, [0, 7.5]);
+  await clickAt(page, [4.5, 4.0]);
+  await tool('defense');
+  await clickAt(page, [0, 6.6]);   // marks the nearest free attacker: A1
+  await clickAt(page, [3.9, 3.3]); // A2
+  await tool('run');
+  for (const p of [[4.5, 4.0], [3.6, 4.6], [2.6, 5.0], [2.6, 5.0]]) await clickAt(page, p);
+  await tool('move');
+  for (const p of [[3.9, 3.3], [2.2, 4.2], [2.2, 4.2]]) await clickAt(page, p);
+  await page.click('#ins-step-down');  // D2 moves in step 1 too, with A2
+  await tool('pass');
+  await clickAt(page, [0, 7.5]);
+  await clickAt(page, [4.5, 4.0]);
+  await tool('shoot');
+  await clickAt(page, [4.5, 4.0]);
+  await page.selectOption('#ins-block', 'D2');
+  const drawn = await diagramOf(page);
+  check(drawn.players.length === 4 && example.players.every((p, i) => drawn.players[i] && drawn.players[i].id === p.id
+    && drawn.players[i].team === p.team && near(drawn.players[i].start, p.start) && (drawn.players[i].marks || null) === (p.marks || null)),
+  `players drawn: ${drawn.players.map((p) => `${p.id} ${p.start} ${p.marks || ''}`).join('; ')}`);
+  const sameElement = (a, b) => a && a.type === b.type && a.step === b.step && (a.player || a.from) === (b.player || b.from)
+    && (a.to || null) === (b.to || null) && (a.style || null) === (b.style || null) && (a.blocked_by || null) === (b.blocked_by || null)
+    && (a.path || []).length === (b.path || []).length && (b.path || []).every((q, k) => near(a.path[k], q));
+  check(drawn.elements.length === 4 && example.elements.every((e, i) => sameElement(drawn.elements[i], e)),
+    `elements drawn as the shipped Pass and Shoot: ${JSON.stringify(drawn.elements)}`);
+  await page.waitForFunction(() => document.body.dataset.feasible === '1');
+  check((await page.textContent('#check')).trim() === 'feasible', 'the live check says feasible');
+
+  await page.click('#synth-button');
+  const first = await waitShownRun(page, 0, 90000);
+  const result = await page.evaluate(() => window.__board.result);
+  check(result.plausible === true, `run ${first} is plausible (−log P ${result.neg_log_p.toFixed(1)}, ${result.iterations} iterations)`);
+  const progress = await page.textContent('#progress');
+  check(/iteration \d+/.test(progress) && /−log P/.test(progress) && /plausible/.test(progress), `progress shown: ${progress}`);
+  const actionLinks = await page.$$eval('#actions a.act', (as) => as.map((a) => a.getAttribute('href')));
+  check(actionLinks.length >= 8 && actionLinks.every((h) => /^\/\?take=\d+&frame=\d+&clip=\d+/.test(h)),
+    `${actionLinks.length} actions linked to their takes in the annotator (${actionLinks[0]})`);
+
+  // Every player's joints move from each frame to the next, to the end of the scene.
+  const motion = await page.evaluate(() => {
+    const v = window.__board.view;
+    const dt = window.__board.result.frame_time;
+    const times = [];
+    for (let t = 0; t <= v.duration + 1e-6; t += dt) times.push(Math.min(t, v.duration));
+    const samples = v.samplePlayers(times);
+    const ids = v.players.map((p) => p.id);
+    const still = ids.map(() => []);
+    for (let f = 1; f < samples.length; ++f) {
+      samples[f].forEach((joints, p) => {
+        let moved = 0;
+        for (let k = 0; k < joints.length; ++k) moved = Math.max(moved, Math.abs(joints[k] - samples[f - 1][p][k]));
+        if (moved < 1e-4) still[p].push(f);
+      });
+    }
+    return { ids, frames: samples.length, joints: samples[0].map((j) => j.length / 3), still };
+  });
+  check(motion.ids.length === 4 && motion.joints.every((n) => n > 20), `4 skinned players (${motion.ids.join(', ')}) of ${motion.joints.join('/')} joints over ${motion.frames} frames`);
+  motion.ids.forEach((id, p) => check(motion.still[p].length === 0,
+    `${id}'s joints change from every frame to the next (still at ${motion.still[p].length} of ${motion.frames - 1} frames${motion.still[p].length ? `, first ${motion.still[p][0]}` : ''})`));
+
+  // scene.glb as downloaded, through the Khronos validator.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#downloads a[data-file="scene.glb"]')]);
+  const glb = path.join(out, 'board-scene.glb');
+  await download.saveAs(glb);
+  let validator = '';
+  let valid = false;
+  try { validator = execFileSync('node', [path.join(source, 'tools/validate_gltf.mjs'), glb], { encoding: 'utf8' }); valid = true; }
+  catch (err) { validator = `${err.stdout || ''}${err.stderr || ''}`; }
+  check(valid, `the downloaded scene.glb passes the Khronos validator: ${validator.split('\n')[0]}`);
+
+  // Drag A2's path end by 0.5 m: a new scene, restarted from the previous one, and its latency.
+  const from = await page.evaluate(() => window.__board.editor.toScreen([2.6, 5.0]));
+  const to = await page.evaluate(() => window.__board.editor.toScreen([2.9, 5.4]));
+  await tool('select');
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move((from.x + to.x) / 2, (from.y + to.y) / 2, { steps: 3 });
+  await page.mouse.move(to.x, to.y, { steps: 3 });
+  await page.mouse.up();
+  const moved = (await diagramOf(page)).elements[0].path[1];
+  check(near(moved, [2.9, 5.4]), `path end dragged to ${moved}`);
+  const second = await waitShownRun(page, first, 60000);
+  const latency = await page.evaluate((run) => window.__board.latencies.find((l) => l.run === run), second);
+  check(latency && latency.from_previous && latency.edit_to_frame_ms > 0,
+    `run ${second} arrived from the previous scene: edit → first frame ${latency && latency.edit_to_frame_ms.toFixed(0)} ms (server ${latency && latency.server_ms.toFixed(0)} ms, sampler ${latency && latency.sampler_ms.toFixed(0)} ms, fetch ${latency && latency.fetch_ms.toFixed(0)} ms, load ${latency && latency.load_ms.toFixed(0)} ms)`);
+  check(/edit → first frame \d+ ms/.test(await page.textContent('#latency')), 'the page shows the latency');
+  await page.waitForTimeout(600);
+  const shot = path.join(out, 'board.png');
+  await page.screenshot({ path: shot });
+  check(fs.statSync(shot).size > 20000, `screenshot saved: ${shot}`);
+  check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join(' | ')}` : ''}`);
+
+  // ======== 2. the keyboard only ========
+  const kb = await openBoard();
+  const keys = async (...list) => { for (const k of list) await kb.page.keyboard.press(k); };
+  await keys('a', 'Shift+ArrowDown', 'Shift+ArrowDown', 'ArrowDown', 'ArrowDown', 'Enter');  // A1 at (0, 6.5)
+  await keys('Shift+ArrowRight', 'Shift+ArrowRight', 'Shift+ArrowRight', 'Shift+ArrowRight', 'Shift+ArrowUp', 'Shift+ArrowUp', 'Enter');  // A2 at (4, 4.5)
+  await keys('p', 'Tab', 'Enter', 'Tab', 'Enter');  // pass: A1, then A2
+  let d = await diagramOf(kb.page);
+  check(d.players.length === 2 && near(d.players[0].start, [0, 6.5], 0.001) && near(d.players[1].start, [4, 4.5], 0.001),
+    `keyboard: players at ${d.players.map((p) => `${p.id} (${p.start})`).join(', ')}`);
+  check(d.elements.length === 1 && d.elements[0].type === 'pass' && d.elements[0].from === 'A1' && d.elements[0].to === 'A2',
+    `keyboard: a pass drawn: ${JSON.stringify(d.elements)}`);
+  await kb.page.waitForFunction(() => document.body.dataset.feasible === '1');
+  const roles = await kb.page.textContent('#roles');
+  check(/A1\s*hold pass/.test(roles) && /A2\s*catch/.test(roles), `keyboard: the check derives the roles: ${roles}`);
+  await keys('Control+z');
+  check((await diagramOf(kb.page)).elements.length === 0, 'keyboard: Ctrl+Z undoes the pass');
+  await keys('Control+y');
+  check((await diagramOf(kb.page)).elements.length === 1, 'keyboard: Ctrl+Y redoes it');
+  // A2 runs after the catch, then its path end moves with G and the arrows.
+  await keys('r', 'Tab', 'Tab', 'Enter', 'Shift+ArrowLeft', 'Shift+ArrowLeft', 'Enter', 'Enter');
+  d = await diagramOf(kb.page);
+  const run = d.elements[1];
+  check(run && run.type === 'move' && run.style === 'run' && run.player === 'A2' && run.step === 2 && near(run.path[0], [2, 4.5], 0.001),
+    `keyboard: a run drawn: ${JSON.stringify(run)}`);
+  await keys('v', 'e', 'e', 'g', 'ArrowUp', 'ArrowUp', 'Enter');
+  d = await diagramOf(kb.page);
+  check(near(d.elements[1].path[0], [2, 4.0], 0.001), `keyboard: G moved the path end to ${d.elements[1].path[0]}`);
+  check(kb.errors.length === 0, `keyboard: no console errors${kb.errors.length ? `: ${kb.errors.join(' | ')}` : ''}`);
+  await kb.page.screenshot({ path: path.join(out, 'board-keyboard.png') });
+} catch (err) {
+  console.log(`FAIL ${err.stack || err}`);
+  failures.push(String(err));
+} finally {
+  for (const c of contexts) {
+    await c.context.close().catch(() => {});
+    fs.rmSync(c.dir, { recursive: true, force: true });
+  }
+  server.kill('SIGTERM');
+  const code = await new Promise((resolve) => server.on('exit', (c) => resolve(c)));
+  check(code === 0, `server stopped on SIGTERM with exit ${code}`);
+  fs.rmSync(work, { recursive: true, force: true });
+}
+console.log(failures.length ? `${failures.length} failure(s)` : 'all board end-to-end checks passed');
+process.exit(failures.length ? 1 : 0);
