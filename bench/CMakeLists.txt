@@ -78,3 +78,22 @@ if(_mogra_bench_smoke)
     set_property(TEST bench_synth_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
   endif()
 endif()
+
+# The tactics board (issue 14): from-scratch and path-end-edit latency through the server, and
+# other API requests while syntheses run. The page's own latency: bench/board_latency.mjs.
+add_executable(mogra_bench_board board_bench.cpp)
+target_link_libraries(mogra_bench_board PRIVATE mogra_annotate_server mogra_core CLI11::CLI11
+                                                nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+add_dependencies(mogra_bench_board mogra)
+target_compile_definitions(mogra_bench_board PRIVATE MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(_mogra_bench_smoke)
+  add_test(NAME bench_board_smoke COMMAND mogra_bench_board --edits 1)
+  set_tests_properties(bench_board_smoke PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT 900
+    LABELS integration
+    PASS_REGULAR_EXPRESSION "path-end edits \\(7\\): sampler median")
+  if(DEFINED MOGRA_SAMPLES)
+    set_property(TEST bench_board_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
+  endif()
+endif()

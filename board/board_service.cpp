@@ -415,7 +415,10 @@ Result<uint64_t> BoardService::Submit(const std::string& id, const std::string& 
     board.job->superseded = true;
     board.job->cancel = true;
   }
-  if (settings.from_previous && board.result) {
+  // Restart from the last scene only when it was plausible: the sampler's restarts return to the
+  // scene it started from, so an implausible one would trap every restart of the new run too
+  // (Passing Drills under load: 8 of 8 edits implausible after 10 s, against 8 of 8 plausible).
+  if (settings.from_previous && board.result && board.result->plausible) {
     auto state = SynthesisFileBytes("state.json", impl_->grammar, board.result->outcome);
     if (state.ok()) job->from_state = std::move(state.value());
   }

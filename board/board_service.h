@@ -44,7 +44,9 @@ const char* RunStateName(RunState state);  // "idle", "queued", …
 
 struct RunSettings {
   uint64_t seed = 1;
-  bool from_previous = true;  // restart from the board's last result (when it has one)
+  // Restart from the board's last result, as `mogra synth --from` does, when there is one and it
+  // was plausible (else the run starts from scratch).
+  bool from_previous = true;
 };
 
 // A finished run: what the page shows and what every download is made of.
