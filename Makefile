@@ -19,7 +19,7 @@ endif
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test test-asan bench format clean annotate
+.PHONY: all deps test-deps configure build demo test test-asan bench format clean annotate board
 
 all: build
 
@@ -60,6 +60,11 @@ test-asan:
 # The annotator on the demo database (make demo first): http://127.0.0.1:8080/
 annotate: build
 	@$(BUILD_DIR)/bin/mogra --db demo.mogra annotate
+
+# The tactics board on the demo's curated library (make demo first): http://127.0.0.1:8080/board.html
+board: build
+	@echo "tactics board: http://127.0.0.1:8080/board.html"
+	@$(BUILD_DIR)/bin/mogra --db demo-out/basketball.mogra annotate
 
 bench: build
 	@$(BUILD_DIR)/bin/mogra_bench_import --samples $(MOGRA_SAMPLES)

@@ -111,3 +111,9 @@ step "mogra --db $library synth examples/diagrams/pass_and_shoot.json -o $out/pa
 ls -l "$out/pass_and_shoot"
 
 ls -l "$out"
+
+# The tactics board (issue 14): the same server as the annotator, on the curated library.
+step "the tactics board: draw a play, watch it animated, edit it"
+echo "run:  $mogra --db $library annotate --port 8080"
+echo "open: http://127.0.0.1:8080/board.html   (the annotator is http://127.0.0.1:8080/)"
+echo "(or: make board)"

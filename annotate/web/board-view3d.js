@@ -146,7 +146,7 @@ export class View3D {
       this.camera.position.copy(this.controls.target).addScaledVector(dir, distance * 0.78);
     } else if (mode === 'top') {
       this.controls.target.set(f.x, 0, f.z);
-      this.camera.position.set(f.x, distance * 0.95, f.z + 0.01);
+      this.camera.position.set(f.x, (distance + 2) * 0.95, f.z + 0.01);  // + room for the defence
     } else if (mode === 'follow') {
       this.followAt = null;
     }
