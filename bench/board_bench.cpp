@@ -50,8 +50,8 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-const char* kDiagrams[] = {"pass_and_shoot", "screen", "backdoor", "give_and_go",
-                           "double_team", "passing_drills", "weave_pass"};
+const char* kDiagrams[] = {"pass_and_shoot", "screen",         "backdoor",  "give_and_go",
+                           "double_team",    "passing_drills", "weave_pass"};
 
 std::string SelfDirectory() {
   std::error_code ec;
@@ -78,7 +78,9 @@ Stats Summarise(std::vector<double> v) {
   s.n = v.size();
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
-  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1)]; };
+  auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1)];
+  };
   s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
   s.p90 = at(0.90);
   s.p99 = at(0.99);
@@ -141,8 +143,10 @@ int Main(int argc, char** argv) {
   int edits = 8;
   double max_move = 1.0;
   app.add_option("--db", db, "Curated database (default: built by scripts/build-library.sh)");
-  app.add_option("--edits", edits, "Path-end edits per diagram (7 diagrams)")->check(CLI::Range(1, 1000));
-  app.add_option("--max-move", max_move, "Largest path-end move, metres")->check(CLI::Range(0.1, 5.0));
+  app.add_option("--edits", edits, "Path-end edits per diagram (7 diagrams)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--max-move", max_move, "Largest path-end move, metres")
+      ->check(CLI::Range(0.1, 5.0));
   app.add_option("--json", json_out, "Also write every measurement to this JSON file");
   CLI11_PARSE(app, argc, argv);
 
@@ -158,10 +162,10 @@ int Main(int argc, char** argv) {
     fs::remove_all(temp);
     fs::create_directories(temp);
     db = (temp / "basketball.mogra").string();
-    const std::string command = "MOGRA=" + Quote(SelfDirectory() + "/mogra") + " MOGRA_SAMPLES=" +
-                                Quote(samples) + " bash " + Quote(source + "/scripts/build-library.sh") +
-                                " " + Quote(db) + " > " + Quote((temp / "build-library.log").string()) +
-                                " 2>&1";
+    const std::string command = "MOGRA=" + Quote(SelfDirectory() + "/mogra") +
+                                " MOGRA_SAMPLES=" + Quote(samples) + " bash " +
+                                Quote(source + "/scripts/build-library.sh") + " " + Quote(db) +
+                                " > " + Quote((temp / "build-library.log").string()) + " 2>&1";
     if (std::system(command.c_str()) != 0) {
       std::fprintf(stderr, "bench: build-library.sh failed (log in %s)\n", temp.c_str());
       return 1;
@@ -222,9 +226,10 @@ int Main(int argc, char** argv) {
     }
   });
 
-  std::printf("mogra_bench_board: %d path-end edit(s) of up to %.2f m per diagram, 2 chains, "
-              "until plausible (10 s limit), load %s\n\n",
-              edits, max_move, LoadAverage().c_str());
+  std::printf(
+      "mogra_bench_board: %d path-end edit(s) of up to %.2f m per diagram, 2 chains, "
+      "until plausible (10 s limit), load %s\n\n",
+      edits, max_move, LoadAverage().c_str());
   std::printf("%-15s | %9s %9s %5s | %5s %11s %11s %10s %10s\n", "diagram", "scratch s",
               "sampler s", "ok", "edits", "sampler med", "sampler p90", "server med", "plausible");
   std::vector<double> scratch_server, scratch_sampler, edit_sampler, edit_server;
@@ -251,7 +256,9 @@ int Main(int argc, char** argv) {
     const json& r0 = first["result"];
     scratch_server.push_back(r0["times_s"]["server"]);
     scratch_sampler.push_back(r0["times_s"]["sampler"]);
-    measurements.push_back({{"diagram", name}, {"kind", "scratch"}, {"times_s", r0["times_s"]},
+    measurements.push_back({{"diagram", name},
+                            {"kind", "scratch"},
+                            {"times_s", r0["times_s"]},
                             {"plausible", r0["plausible"]}});
     std::vector<double> sampler, server_s;
     size_t plausible = 0;
@@ -265,9 +272,13 @@ int Main(int argc, char** argv) {
       plausible += r["plausible"].get<bool>();
       size_t restored = 0;
       for (const json& p : r["players"]) restored += p["restored"].get<bool>();
-      measurements.push_back({{"diagram", name}, {"kind", "path end"}, {"edit", what},
-                              {"times_s", r["times_s"]}, {"plausible", r["plausible"]},
-                              {"restored", restored}, {"players", r["players"].size()}});
+      measurements.push_back({{"diagram", name},
+                              {"kind", "path end"},
+                              {"edit", what},
+                              {"times_s", r["times_s"]},
+                              {"plausible", r["plausible"]},
+                              {"restored", restored},
+                              {"players", r["players"].size()}});
     }
     edit_sampler.insert(edit_sampler.end(), sampler.begin(), sampler.end());
     edit_server.insert(edit_server.end(), server_s.begin(), server_s.end());
@@ -285,22 +296,29 @@ int Main(int argc, char** argv) {
   (*server)->Stop();
   serving.join();
 
-  const Stats ss = Summarise(scratch_server), sm = Summarise(edit_sampler), sv = Summarise(edit_server);
+  const Stats ss = Summarise(scratch_server), sm = Summarise(edit_sampler),
+              sv = Summarise(edit_server);
   const Stats pr = Summarise(probe_ms);
-  std::printf("\nfrom scratch, submit -> scene.glb ready (7 diagrams): median %.3f s, p90 %.3f s, max %.3f s (target < 2 s)\n",
-              ss.median, ss.p90, ss.max);
-  std::printf("path-end edits (%zu): sampler median %.1f ms, p90 %.1f ms (target median < 100 ms); "
-              "server (submit -> scene.glb) median %.1f ms, p90 %.1f ms; plausible %zu/%zu\n",
-              sm.n, sm.median, sm.p90, sv.median, sv.p90, plausible_edits, total_edits);
-  std::printf("other API requests during the runs (%zu): median %.1f ms, p99 %.1f ms, max %.1f ms (target p99 < 50 ms)\n",
-              pr.n, pr.median, pr.p99, pr.max);
+  std::printf(
+      "\nfrom scratch, submit -> scene.glb ready (7 diagrams): median %.3f s, p90 %.3f s, max %.3f "
+      "s (target < 2 s)\n",
+      ss.median, ss.p90, ss.max);
+  std::printf(
+      "path-end edits (%zu): sampler median %.1f ms, p90 %.1f ms (target median < 100 ms); "
+      "server (submit -> scene.glb) median %.1f ms, p90 %.1f ms; plausible %zu/%zu\n",
+      sm.n, sm.median, sm.p90, sv.median, sv.p90, plausible_edits, total_edits);
+  std::printf(
+      "other API requests during the runs (%zu): median %.1f ms, p99 %.1f ms, max %.1f ms (target "
+      "p99 < 50 ms)\n",
+      pr.n, pr.median, pr.p99, pr.max);
   std::printf("load after: %s\n", LoadAverage().c_str());
   if (!json_out.empty()) {
     json summary = {{"load_after", LoadAverage()},
                     {"scratch_server_s", {{"median", ss.median}, {"p90", ss.p90}, {"max", ss.max}}},
                     {"edit_sampler_ms", {{"median", sm.median}, {"p90", sm.p90}, {"n", sm.n}}},
                     {"edit_server_ms", {{"median", sv.median}, {"p90", sv.p90}}},
-                    {"other_requests_ms", {{"median", pr.median}, {"p99", pr.p99}, {"max", pr.max}, {"n", pr.n}}},
+                    {"other_requests_ms",
+                     {{"median", pr.median}, {"p99", pr.p99}, {"max", pr.max}, {"n", pr.n}}},
                     {"measurements", measurements}};
     if (Status s = WriteFileAtomically(json_out, summary.dump(2) + "\n"); !s.ok()) {
       std::fprintf(stderr, "bench: %s\n", s.error().message.c_str());

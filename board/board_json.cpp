@@ -14,13 +14,14 @@ json DiagramCheckJson(const DiagramCheck& check) {
   json out = {{"readable", check.readable},
               {"feasible", check.feasible},
               {"reason", check.feasible ? json() : json(check.reason)}};
-  out["message"] = check.feasible           ? json("feasible")
-                   : check.readable         ? json("infeasible: " + check.reason)
-                                            : json(check.reason);
-  out["fault"] = check.feasible || !check.readable
-                     ? json()
-                     : json{{"element", check.fault.element < 0 ? json() : json(check.fault.element)},
-                            {"players", check.fault.players}};
+  out["message"] = check.feasible   ? json("feasible")
+                   : check.readable ? json("infeasible: " + check.reason)
+                                    : json(check.reason);
+  out["fault"] =
+      check.feasible || !check.readable
+          ? json()
+          : json{{"element", check.fault.element < 0 ? json() : json(check.fault.element)},
+                 {"players", check.fault.players}};
   json players = json::array();
   std::string holder;
   for (const CharacterProblem& c : check.problem.characters) {
@@ -36,12 +37,9 @@ json LibraryStatusJson(const BoardLibraryStatus& s) {
   const char* state = s.state == BoardLibraryStatus::State::kReady      ? "ready"
                       : s.state == BoardLibraryStatus::State::kUnusable ? "unusable"
                                                                         : "loading";
-  return {{"state", state},
-          {"message", s.message},
-          {"clips", s.clips},
-          {"terminals_missing", s.terminals_missing},
-          {"character", s.character},
-          {"catalog_revision", s.catalog_revision}};
+  return {{"state", state},           {"message", s.message},
+          {"clips", s.clips},         {"terminals_missing", s.terminals_missing},
+          {"character", s.character}, {"catalog_revision", s.catalog_revision}};
 }
 
 json ResultJson(const BoardResult& r, const Grammar& grammar, const BoardOptions& options) {
@@ -67,8 +65,7 @@ json ResultJson(const BoardResult& r, const Grammar& grammar, const BoardOptions
                          {"frames", clip.frames},
                          {"events", events}});
     }
-    const bool restored =
-        std::find(o.restored.begin(), o.restored.end(), c) != o.restored.end();
+    const bool restored = std::find(o.restored.begin(), o.restored.end(), c) != o.restored.end();
     if (c < o.motions.size()) frames = std::max(frames, o.motions[c].frame_count());
     players.push_back({{"id", p.id},
                        {"team", p.team},

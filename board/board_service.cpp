@@ -322,7 +322,8 @@ Result<std::unique_ptr<BoardService>> BoardService::Create(const BoardOptions& o
   impl->options.max_boards = std::max<uint32_t>(1, options.max_boards);
   std::unique_ptr<BoardService> service(new BoardService(std::move(impl)));
   Impl* raw = service->impl_.get();
-  for (uint32_t w = 0; w < raw->options.workers; ++w) raw->workers.emplace_back([raw] { raw->Work(); });
+  for (uint32_t w = 0; w < raw->options.workers; ++w)
+    raw->workers.emplace_back([raw] { raw->Work(); });
   if (options.load_in_background) raw->loader = std::thread([raw] { raw->EnsureResources(); });
   return service;
 }
@@ -363,8 +364,7 @@ std::string BoardService::CreateBoard() {
   std::string id;
   do {
     char text[17];
-    std::snprintf(text, sizeof text, "%016llx",
-                  static_cast<unsigned long long>(impl_->id_rng()));
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(impl_->id_rng()));
     id = text;
   } while (impl_->boards.count(id));
   Board& board = impl_->boards[id];

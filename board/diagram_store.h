@@ -16,8 +16,8 @@
 namespace mogra {
 
 struct SavedDiagram {
-  std::string name;       // the file's name without .json
-  std::string title;      // the diagram's "name", when it has one
+  std::string name;   // the file's name without .json
+  std::string title;  // the diagram's "name", when it has one
   uint64_t bytes = 0;
   int64_t modified = 0;  // seconds since the epoch
 };
@@ -30,7 +30,7 @@ class DiagramStore {
   // kInvalidInput naming what is wrong with the name.
   static Status CheckName(const std::string& name);
 
-  Result<std::vector<SavedDiagram>> List() const;  // by name
+  Result<std::vector<SavedDiagram>> List() const;           // by name
   Result<std::string> Read(const std::string& name) const;  // kNotFound when absent
   // kInvalidInput for a bad name or a text that is not a diagram (the reader's message).
   Status Save(const std::string& name, const std::string& text);

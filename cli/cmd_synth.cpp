@@ -66,8 +66,8 @@ int RunSynth(const Context& context, const SynthArgs& args) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   options.sampler.progress = [tty, chains = args.chains](const SamplerProgress& p) {
     if (tty && (p.iteration % 10 == 0)) {
-      std::fprintf(stderr, "\r%u chain(s)  iteration %u  best -log P %.3f   ", chains,
-                   p.iteration, p.best_energy);
+      std::fprintf(stderr, "\r%u chain(s)  iteration %u  best -log P %.3f   ", chains, p.iteration,
+                   p.best_energy);
     }
   };
   auto outcome = RunSynthesis(library.value(), grammar.value(), problem.value(), options);

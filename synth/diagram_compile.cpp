@@ -130,7 +130,7 @@ class Compiler {
         }
         if (ball != kNoCharacter) {
           return RejectOf({Id(ball), p.id}, "two ball holders: " + Id(ball) + " and " + p.id +
-                                                 " both start with the ball (\"ball\": true)");
+                                                " both start with the ball (\"ball\": true)");
         }
         ball = c;
       }

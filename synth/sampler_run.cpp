@@ -141,8 +141,8 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
     restart_if_stuck();
     result.curve.emplace_back(Seconds(start_time), best);
     if (options.progress) {
-      options.progress({iteration, result.restarts, best, result.plausible_seconds >= 0,
-                        Seconds(start_time)});
+      options.progress(
+          {iteration, result.restarts, best, result.plausible_seconds >= 0, Seconds(start_time)});
     }
     if (options.cancel && options.cancel->load()) {
       result.cancelled = true;

@@ -174,21 +174,21 @@ Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const
   const Scene* from = nullptr;
   if (!options.from_directory.empty() || !options.from_state.empty()) {
     const bool file = !options.from_directory.empty();
-    auto previous =
-        file ? ReadSynthesisState(options.from_directory, grammar, out.library, problem,
-                                  out.restored)
-             : ParseSynthesisState(options.from_state, "the previous state", grammar, out.library,
-                                   problem, out.restored);
+    auto previous = file ? ReadSynthesisState(options.from_directory, grammar, out.library, problem,
+                                              out.restored)
+                         : ParseSynthesisState(options.from_state, "the previous state", grammar,
+                                               out.library, problem, out.restored);
     if (!previous.ok()) return previous.error();
     // Only the players not restored are bootstrapped.
-    auto scene = InitialScene(problem, grammar, out.library, evaluator, options.sampler, out.restored);
+    auto scene =
+        InitialScene(problem, grammar, out.library, evaluator, options.sampler, out.restored);
     if (!scene.ok()) return scene.error();
     initial = std::move(scene.value());
     for (uint32_t c : out.restored) initial.characters[c] = previous->characters[c];
     for (uint32_t c = 0; c < initial.characters.size(); ++c) evaluator.Instantiate(initial, c);
     out.notes.push_back("restarted from " +
-                        (file ? options.from_directory : std::string("the previous state")) +
-                        ": " + std::to_string(out.restored.size()) + " of " +
+                        (file ? options.from_directory : std::string("the previous state")) + ": " +
+                        std::to_string(out.restored.size()) + " of " +
                         std::to_string(problem.characters.size()) + " player(s) restored");
     from = &initial;
   }

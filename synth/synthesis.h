@@ -108,7 +108,6 @@ Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& gr
 // The same from the file's text; `source` names it in messages.
 Result<Scene> ParseSynthesisState(const std::string& text, const std::string& source,
                                   const Grammar& grammar, const ClipLibrary& library,
-                                  const SynthesisProblem& problem,
-                                  std::vector<uint32_t>& restored);
+                                  const SynthesisProblem& problem, std::vector<uint32_t>& restored);
 
 }  // namespace mogra

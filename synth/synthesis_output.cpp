@@ -211,15 +211,18 @@ std::vector<CourtMark> DiagramMarks(const Diagram& diagram) {
 
 std::vector<std::string> SynthesisFileNames(const SynthesisOutcome& o) {
   std::vector<std::string> names;
-  for (uint32_t c = 0; c < o.motions.size(); ++c) names.push_back(o.problem.characters[c].id + ".bvh");
-  for (const char* name : {"scene.glb", "report.json", "court.svg", "state.json"}) names.push_back(name);
+  for (uint32_t c = 0; c < o.motions.size(); ++c)
+    names.push_back(o.problem.characters[c].id + ".bvh");
+  for (const char* name : {"scene.glb", "report.json", "court.svg", "state.json"})
+    names.push_back(name);
   return names;
 }
 
 Result<std::string> SynthesisFileBytes(const std::string& name, const Grammar& grammar,
                                        const SynthesisOutcome& o) {
   for (uint32_t c = 0; c < o.motions.size(); ++c) {
-    if (name == o.problem.characters[c].id + ".bvh") return WriteBvh(o.library.character, o.motions[c]);
+    if (name == o.problem.characters[c].id + ".bvh")
+      return WriteBvh(o.library.character, o.motions[c]);
   }
   if (name == "scene.glb") {
     std::vector<GltfCharacter> characters;

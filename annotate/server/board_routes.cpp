@@ -217,36 +217,35 @@ void BoardRoutes::Register(httplib::Server& http) {
     if (Status s = board.RemoveBoard(Match(req)); !s) return SendError(res, s.error());
     Send(res, 200, {{"removed", Match(req)}});
   });
-  http.Post(board_pattern + "/runs",
-            [&board](const httplib::Request& req, httplib::Response& res) {
-              auto body = ObjectBody(req, res);
-              if (!body) return;
-              if (!body->contains("diagram") || !(*body)["diagram"].is_object())
-                return SendError(res, 400, "field 'diagram' must be a diagram object");
-              RunSettings settings;
-              if (body->contains("seed")) {
-                const json& seed = (*body)["seed"];
-                if (!seed.is_number_unsigned() || seed.get<uint64_t>() > kMaxSeed)
-                  return SendError(res, 400, "field 'seed' must be an integer in [0, 2^53]");
-                settings.seed = seed.get<uint64_t>();
-              }
-              if (body->contains("from_previous")) {
-                if (!(*body)["from_previous"].is_boolean())
-                  return SendError(res, 400, "field 'from_previous' must be true or false");
-                settings.from_previous = (*body)["from_previous"].get<bool>();
-              }
-              const std::string text = Dump((*body)["diagram"], 2) + "\n";
-              const std::string id = Match(req);
-              if (!board.HasBoard(id)) return SendError(res, 404, "no board " + id);
-              DiagramCheck check = board.Check(text);
-              if (!check.feasible) {
-                json extra = DiagramCheckJson(check);
-                return SendError(res, 400, extra["message"].get<std::string>(), extra);
-              }
-              auto run = board.Submit(id, text, settings);
-              if (!run.ok()) return SendError(res, run.error());
-              Send(res, 202, {{"board", id}, {"run", run.value()}, {"check", DiagramCheckJson(check)}});
-            });
+  http.Post(board_pattern + "/runs", [&board](const httplib::Request& req, httplib::Response& res) {
+    auto body = ObjectBody(req, res);
+    if (!body) return;
+    if (!body->contains("diagram") || !(*body)["diagram"].is_object())
+      return SendError(res, 400, "field 'diagram' must be a diagram object");
+    RunSettings settings;
+    if (body->contains("seed")) {
+      const json& seed = (*body)["seed"];
+      if (!seed.is_number_unsigned() || seed.get<uint64_t>() > kMaxSeed)
+        return SendError(res, 400, "field 'seed' must be an integer in [0, 2^53]");
+      settings.seed = seed.get<uint64_t>();
+    }
+    if (body->contains("from_previous")) {
+      if (!(*body)["from_previous"].is_boolean())
+        return SendError(res, 400, "field 'from_previous' must be true or false");
+      settings.from_previous = (*body)["from_previous"].get<bool>();
+    }
+    const std::string text = Dump((*body)["diagram"], 2) + "\n";
+    const std::string id = Match(req);
+    if (!board.HasBoard(id)) return SendError(res, 404, "no board " + id);
+    DiagramCheck check = board.Check(text);
+    if (!check.feasible) {
+      json extra = DiagramCheckJson(check);
+      return SendError(res, 400, extra["message"].get<std::string>(), extra);
+    }
+    auto run = board.Submit(id, text, settings);
+    if (!run.ok()) return SendError(res, run.error());
+    Send(res, 202, {{"board", id}, {"run", run.value()}, {"check", DiagramCheckJson(check)}});
+  });
   http.Post(board_pattern + "/cancel",
             [&board](const httplib::Request& req, httplib::Response& res) {
               auto run = board.Cancel(Match(req));
@@ -255,83 +254,83 @@ void BoardRoutes::Register(httplib::Server& http) {
             });
   // Server-sent events: the board's snapshot at every change (progress coalesced to ~30 Hz),
   // the finished run's result included once per run.
-  http.Get(board_pattern + "/events", [&board](const httplib::Request& req,
-                                               httplib::Response& res) {
-    const std::string id = Match(req);
-    auto first = board.Snapshot(id);
-    if (!first.ok()) return SendError(res, first.error());
-    struct Stream {
-      uint64_t version = 0;
-      uint64_t result_run = UINT64_MAX;
-      bool started = false;
-      std::chrono::steady_clock::time_point opened = std::chrono::steady_clock::now();
-    };
-    auto stream = std::make_shared<Stream>();
-    res.set_header("Cache-Control", "no-cache");
-    res.set_header("X-Accel-Buffering", "no");
-    res.set_chunked_content_provider(
-        "text/event-stream", [&board, id, stream](size_t, httplib::DataSink& sink) {
-          if (std::chrono::steady_clock::now() - stream->opened > kStreamLifetime) {
-            sink.done();
-            return true;
-          }
-          if (stream->started) {
-            auto changed = board.WaitForChange(id, stream->version, kKeepAlive);
-            if (!changed.ok()) {  // removed, or the server is stopping
-              sink.done();
-              return true;
-            }
-            if (!changed.value()) {
-              static constexpr std::string_view kComment = ": keep-alive\n\n";
-              return sink.write(kComment.data(), kComment.size());
-            }
-          }
-          stream->started = true;
-          auto snapshot = board.Snapshot(id);
-          if (!snapshot.ok()) {
-            sink.done();
-            return true;
-          }
-          stream->version = snapshot->version;
-          const uint64_t result_run = snapshot->result ? snapshot->result->run : 0;
-          const bool with_result = result_run != stream->result_run;
-          stream->result_run = result_run;
-          if (!with_result) snapshot->result.reset();
-          json body = SnapshotJson(snapshot.value(), board.grammar(), board.options());
-          body["result_included"] = with_result;
-          const std::string event = "event: board\ndata: " + Dump(body) + "\n\n";
-          return sink.write(event.data(), event.size());
-        });
-  });
-  http.Get(board_pattern + R"(/files/([A-Za-z0-9_.\-]+))",
+  http.Get(board_pattern + "/events",
            [&board](const httplib::Request& req, httplib::Response& res) {
-             auto snapshot = board.Snapshot(Match(req));
-             if (!snapshot.ok()) return SendError(res, snapshot.error());
-             const std::shared_ptr<const BoardResult> result = snapshot->result;
-             if (!result) return SendError(res, 404, "this board has no finished run yet");
-             if (req.has_param("run")) {
-               uint64_t run = 0;
-               const std::string text = req.get_param_value("run");
-               auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), run);
-               if (ec != std::errc() || end != text.data() + text.size())
-                 return SendError(res, 400, "run must be a positive integer");
-               if (run != result->run) {
-                 return SendError(res, 409,
-                                  "run " + text + " is no longer kept: the board's last run is " +
-                                      std::to_string(result->run),
-                                  {{"current_run", result->run}});
-               }
-             }
-             auto file = BoardFileOf(*result, board.grammar(), Match(req, 2));
-             if (!file.ok()) return SendError(res, file.error());
-             res.set_header("X-Mogra-Run", std::to_string(result->run));
+             const std::string id = Match(req);
+             auto first = board.Snapshot(id);
+             if (!first.ok()) return SendError(res, first.error());
+             struct Stream {
+               uint64_t version = 0;
+               uint64_t result_run = UINT64_MAX;
+               bool started = false;
+               std::chrono::steady_clock::time_point opened = std::chrono::steady_clock::now();
+             };
+             auto stream = std::make_shared<Stream>();
              res.set_header("Cache-Control", "no-cache");
-             if (req.has_param("download")) {
-               const std::string name = SafeFileName(result->outcome.problem.name) + "-" + file->name;
-               res.set_header("Content-Disposition", "attachment; filename=\"" + name + "\"");
-             }
-             res.set_content(std::move(file->bytes), file->mime);
+             res.set_header("X-Accel-Buffering", "no");
+             res.set_chunked_content_provider(
+                 "text/event-stream", [&board, id, stream](size_t, httplib::DataSink& sink) {
+                   if (std::chrono::steady_clock::now() - stream->opened > kStreamLifetime) {
+                     sink.done();
+                     return true;
+                   }
+                   if (stream->started) {
+                     auto changed = board.WaitForChange(id, stream->version, kKeepAlive);
+                     if (!changed.ok()) {  // removed, or the server is stopping
+                       sink.done();
+                       return true;
+                     }
+                     if (!changed.value()) {
+                       static constexpr std::string_view kComment = ": keep-alive\n\n";
+                       return sink.write(kComment.data(), kComment.size());
+                     }
+                   }
+                   stream->started = true;
+                   auto snapshot = board.Snapshot(id);
+                   if (!snapshot.ok()) {
+                     sink.done();
+                     return true;
+                   }
+                   stream->version = snapshot->version;
+                   const uint64_t result_run = snapshot->result ? snapshot->result->run : 0;
+                   const bool with_result = result_run != stream->result_run;
+                   stream->result_run = result_run;
+                   if (!with_result) snapshot->result.reset();
+                   json body = SnapshotJson(snapshot.value(), board.grammar(), board.options());
+                   body["result_included"] = with_result;
+                   const std::string event = "event: board\ndata: " + Dump(body) + "\n\n";
+                   return sink.write(event.data(), event.size());
+                 });
            });
+  http.Get(board_pattern + R"(/files/([A-Za-z0-9_.\-]+))", [&board](const httplib::Request& req,
+                                                                    httplib::Response& res) {
+    auto snapshot = board.Snapshot(Match(req));
+    if (!snapshot.ok()) return SendError(res, snapshot.error());
+    const std::shared_ptr<const BoardResult> result = snapshot->result;
+    if (!result) return SendError(res, 404, "this board has no finished run yet");
+    if (req.has_param("run")) {
+      uint64_t run = 0;
+      const std::string text = req.get_param_value("run");
+      auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), run);
+      if (ec != std::errc() || end != text.data() + text.size())
+        return SendError(res, 400, "run must be a positive integer");
+      if (run != result->run) {
+        return SendError(res, 409,
+                         "run " + text + " is no longer kept: the board's last run is " +
+                             std::to_string(result->run),
+                         {{"current_run", result->run}});
+      }
+    }
+    auto file = BoardFileOf(*result, board.grammar(), Match(req, 2));
+    if (!file.ok()) return SendError(res, file.error());
+    res.set_header("X-Mogra-Run", std::to_string(result->run));
+    res.set_header("Cache-Control", "no-cache");
+    if (req.has_param("download")) {
+      const std::string name = SafeFileName(result->outcome.problem.name) + "-" + file->name;
+      res.set_header("Content-Disposition", "attachment; filename=\"" + name + "\"");
+    }
+    res.set_content(std::move(file->bytes), file->mime);
+  });
 }
 
 }  // namespace mogra

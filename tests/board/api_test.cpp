@@ -49,9 +49,9 @@ class BoardApi : public ::testing::Test {
 
 TEST_F(BoardApi, PagesAreServedAndLinked) {
   Start();
-  for (const char* path : {"/board.html", "/board.js", "/board-editor.js", "/board-court.js",
-                           "/board-view3d.js", "/board.css", "/vendor/loaders/GLTFLoader.js",
-                           "/vendor/utils/BufferGeometryUtils.js"}) {
+  for (const char* path :
+       {"/board.html", "/board.js", "/board-editor.js", "/board-court.js", "/board-view3d.js",
+        "/board.css", "/vendor/loaders/GLTFLoader.js", "/vendor/utils/BufferGeometryUtils.js"}) {
     auto res = server_.Get(path);
     ASSERT_TRUE(res) << path;
     EXPECT_EQ(res->status, 200) << path;
@@ -65,7 +65,8 @@ TEST_F(BoardApi, InfoSaysWhyTheLibraryIsUnusable) {
   Start();
   json library = Library();
   EXPECT_EQ(library["state"], "unusable");
-  EXPECT_NE(library["message"].get<std::string>().find("scripts/build-library.sh"), std::string::npos)
+  EXPECT_NE(library["message"].get<std::string>().find("scripts/build-library.sh"),
+            std::string::npos)
       << library.dump();
   json info = test::BoardServer::Parse(server_.Get("/api/board/info"));
   EXPECT_DOUBLE_EQ(info["court"]["half_width"].get<double>(), 7.5);
@@ -108,7 +109,8 @@ TEST_F(BoardApi, CheckGivesTheCliReasonAndWhere) {
     json check = test::BoardServer::Parse(res);
     EXPECT_EQ(check["feasible"], false) << entry.path();
     const std::string command = "'" + test::MograBinary() + "' diagram check --json '" +
-                                entry.path().string() + "' > '" + (dir_ / "cli.json").string() + "'";
+                                entry.path().string() + "' > '" + (dir_ / "cli.json").string() +
+                                "'";
     EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 1) << entry.path();
     json cli = json::parse(test::ReadTextFile(dir_ / "cli.json"));
     EXPECT_EQ(check["reason"], cli["reason"]) << entry.path();
@@ -125,8 +127,8 @@ TEST_F(BoardApi, CheckGivesTheCliReasonAndWhere) {
       "/api/board/check", test::ReadTextFile(infeasible / "duplicate_player.json")));
   EXPECT_TRUE(duplicate["fault"]["element"].is_null());
   EXPECT_EQ(duplicate["fault"]["players"], json({"A1"}));
-  json self = test::BoardServer::Parse(server_.PostText(
-      "/api/board/check", test::ReadTextFile(infeasible / "pass_to_self.json")));
+  json self = test::BoardServer::Parse(
+      server_.PostText("/api/board/check", test::ReadTextFile(infeasible / "pass_to_self.json")));
   EXPECT_EQ(self["fault"]["element"], 0);
 }
 
@@ -231,7 +233,8 @@ TEST_F(BoardApi, ProgressStreamStartsWithTheSnapshot) {
 
 TEST_F(BoardApi, SavedDiagramsLiveInTheDatabaseDirectory) {
   Start();
-  const std::string text = test::ReadTextFile(std::string(MOGRA_SOURCE_DIR) + "/examples/diagrams/screen.json");
+  const std::string text =
+      test::ReadTextFile(std::string(MOGRA_SOURCE_DIR) + "/examples/diagrams/screen.json");
   auto put = server_.client().Put("/api/board/diagrams/my%20screen", text, "application/json");
   ASSERT_TRUE(put);
   EXPECT_EQ(put->status, 200) << put->body;
@@ -272,7 +275,7 @@ TEST_F(BoardApi, ATokenGuardsTheBoardApiToo) {
   EXPECT_EQ(anonymous.Get("/api/board/info")->status, 401);
   EXPECT_EQ(anonymous.Post("/api/board/boards", "{}", "application/json")->status, 401);
   EXPECT_EQ(anonymous.Get("/api/board/info?token=s3cret-token")->status, 200);
-  EXPECT_EQ(anonymous.Get("/board.html")->status, 200);  // the page holds no data
+  EXPECT_EQ(anonymous.Get("/board.html")->status, 200);    // the page holds no data
   EXPECT_EQ(server_.Get("/api/board/info")->status, 200);  // Bearer
 }
 
@@ -288,20 +291,25 @@ TEST_F(BoardApi, GarbageNeverCrashesTheServer) {
     for (int k = 0; k < edits; ++k) {
       const size_t at = rng() % body.size();
       switch (rng() % 3) {
-        case 0: body[at] = static_cast<char>(rng() % 256); break;
-        case 1: body.erase(at, 1 + rng() % 8); break;
-        default: body.insert(at, std::string(1 + rng() % 4, "{}[],:\"0e-"[rng() % 10]));
+        case 0:
+          body[at] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          body.erase(at, 1 + rng() % 8);
+          break;
+        default:
+          body.insert(at, std::string(1 + rng() % 4, "{}[],:\"0e-"[rng() % 10]));
       }
       if (body.empty()) body = "x";
     }
-    for (const std::string& path : {std::string("/api/board/check"),
-                                     "/api/board/boards/" + id + "/runs"}) {
-      const std::string payload = path.find("runs") != std::string::npos
-                                      ? "{\"diagram\": " + body + "}"
-                                      : body;
+    for (const std::string& path :
+         {std::string("/api/board/check"), "/api/board/boards/" + id + "/runs"}) {
+      const std::string payload =
+          path.find("runs") != std::string::npos ? "{\"diagram\": " + body + "}" : body;
       auto res = server_.PostText(path, payload);
       ASSERT_TRUE(res) << "no answer for " << payload;
-      EXPECT_TRUE(res->status == 200 || res->status == 202 || res->status == 400) << res->status << " " << res->body;
+      EXPECT_TRUE(res->status == 200 || res->status == 202 || res->status == 400)
+          << res->status << " " << res->body;
     }
     auto put = server_.client().Put("/api/board/diagrams/fuzz", body, "application/json");
     ASSERT_TRUE(put);

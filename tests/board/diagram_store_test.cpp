@@ -44,7 +44,8 @@ TEST(DiagramStore, SavesListsReadsAndRemoves) {
   EXPECT_EQ(text.value(), kPlay);
   // Only the two files: the temp files of the atomic writes are gone.
   size_t files = 0;
-  for (const auto& entry : fs::directory_iterator(dir.path() / "diagrams")) files += entry.is_regular_file();
+  for (const auto& entry : fs::directory_iterator(dir.path() / "diagrams"))
+    files += entry.is_regular_file();
   EXPECT_EQ(files, 2u);
   ASSERT_TRUE(store.Remove("drill").ok());
   EXPECT_EQ(store.Read("drill").error().code, ErrorCode::kNotFound);
@@ -54,7 +55,8 @@ TEST(DiagramStore, SavesListsReadsAndRemoves) {
 TEST(DiagramStore, RefusesWhatIsNotADiagram) {
   test::TempDir dir;
   DiagramStore store((dir.path() / "diagrams").string());
-  auto bad = store.Save("x", R"({"players": [], "elements": [], "court": {"rim": [0, 0]}, "plyers": 1})");
+  auto bad =
+      store.Save("x", R"({"players": [], "elements": [], "court": {"rim": [0, 0]}, "plyers": 1})");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("x.json: /plyers: unknown key"), std::string::npos)
       << bad.error().message;
@@ -62,9 +64,11 @@ TEST(DiagramStore, RefusesWhatIsNotADiagram) {
   EXPECT_FALSE(store.Save("../escape", kPlay).ok());
   EXPECT_FALSE(fs::exists(dir.path() / "escape.json"));
   // Infeasible but readable diagrams are work in progress: saved.
-  EXPECT_TRUE(store.Save("wip", R"({"court": {"rim": [0, 0]},
+  EXPECT_TRUE(store
+                  .Save("wip", R"({"court": {"rim": [0, 0]},
     "players": [{"id": "A1", "team": "offense", "start": [0, 6]}],
-    "elements": [{"type": "pass", "from": "A1", "to": "A9"}]})").ok());
+    "elements": [{"type": "pass", "from": "A1", "to": "A9"}]})")
+                  .ok());
 }
 
 }  // namespace

@@ -43,8 +43,9 @@ class BoardSynthesis : public ::testing::Test {
 
   uint64_t Submit(const std::string& board, const json& diagram, bool from_previous = true,
                   uint64_t seed = 1) {
-    auto res = server_.Post("/api/board/boards/" + board + "/runs",
-                            {{"diagram", diagram}, {"seed", seed}, {"from_previous", from_previous}});
+    auto res =
+        server_.Post("/api/board/boards/" + board + "/runs",
+                     {{"diagram", diagram}, {"seed", seed}, {"from_previous", from_previous}});
     EXPECT_TRUE(res);
     if (!res) return 0;
     EXPECT_EQ(res->status, 202) << res->body;
@@ -53,12 +54,13 @@ class BoardSynthesis : public ::testing::Test {
   json WaitForRun(const std::string& board, uint64_t run) {
     return server_.WaitFor(board, [run](const json& s) {
       const std::string state = s["run"]["state"];
-      return s["run"]["run"] == run && (state == "done" || state == "cancelled" || state == "failed");
+      return s["run"]["run"] == run &&
+             (state == "done" || state == "cancelled" || state == "failed");
     });
   }
   std::string File(const std::string& board, uint64_t run, const std::string& name) {
-    auto res = server_.Get("/api/board/boards/" + board + "/files/" + name + "?run=" +
-                           std::to_string(run));
+    auto res = server_.Get("/api/board/boards/" + board + "/files/" + name +
+                           "?run=" + std::to_string(run));
     EXPECT_TRUE(res);
     if (!res) return "";
     EXPECT_EQ(res->status, 200) << name << ": " << res->body.substr(0, 300);
@@ -81,7 +83,8 @@ class BoardSynthesis : public ::testing::Test {
     return report;
   }
   // Every file of run `run` against `mogra synth`'s in `cli`.
-  void ExpectSameFiles(const std::string& board, uint64_t run, const json& result, const fs::path& cli) {
+  void ExpectSameFiles(const std::string& board, uint64_t run, const json& result,
+                       const fs::path& cli) {
     EXPECT_EQ(File(board, run, "scene.glb"), test::ReadTextFile(cli / "scene.glb"));
     EXPECT_EQ(File(board, run, "court.svg"), test::ReadTextFile(cli / "court.svg"));
     EXPECT_EQ(File(board, run, "state.json"), test::ReadTextFile(cli / "state.json"));
@@ -144,16 +147,19 @@ TEST_F(BoardSynthesis, DownloadsAreWhatMograSynthWritesAndEditsRestartAsFromDoes
 
   // Move A2's path end by 0.6 m: run 2 restarts from run 1's state, as --from does.
   for (json& e : diagram["elements"]) {
-    if (e["type"] == "move" && e["player"] == "A2") e["path"].back()[0] = e["path"].back()[0].get<double>() + 0.6;
+    if (e["type"] == "move" && e["player"] == "A2")
+      e["path"].back()[0] = e["path"].back()[0].get<double>() + 0.6;
   }
   const uint64_t second = Submit(board, diagram);
   json edited = WaitForRun(board, second);
   ASSERT_EQ(edited["run"]["state"], "done") << edited.dump();
   EXPECT_EQ(edited["result"]["from_previous"], true);
-  EXPECT_EQ(edited["result"]["notes"].back(), "restarted from the previous state: 4 of 4 player(s) restored");
+  EXPECT_EQ(edited["result"]["notes"].back(),
+            "restarted from the previous state: 4 of 4 player(s) restored");
   for (const json& player : edited["result"]["players"]) EXPECT_EQ(player["restored"], true);
   // Run 1's files are no longer kept: a clear 409 names the current run.
-  auto gone = server_.Get("/api/board/boards/" + board + "/files/scene.glb?run=" + std::to_string(first));
+  auto gone =
+      server_.Get("/api/board/boards/" + board + "/files/scene.glb?run=" + std::to_string(first));
   EXPECT_EQ(gone->status, 409);
   const fs::path cli_edit = dir_->path() / "cli-edit";
   MograSynth(File(board, second, "diagram.json"), cli_edit, cli);
@@ -170,7 +176,8 @@ TEST_F(BoardSynthesis, ANewerEditCancelsTheOlderRun) {
   json done = WaitForRun(board, newer);
   ASSERT_EQ(done["run"]["state"], "done") << done.dump();
   EXPECT_EQ(done["result"]["run"], newer);
-  EXPECT_EQ(json::parse(File(board, newer, "diagram.json"))["players"][0]["start"], json({0.3, 7.5}));
+  EXPECT_EQ(json::parse(File(board, newer, "diagram.json"))["players"][0]["start"],
+            json({0.3, 7.5}));
 }
 
 // A path end 40 m away is never met, so the run would go on to its 10 s limit.
@@ -185,7 +192,9 @@ json Unreachable() {
 TEST_F(BoardSynthesis, CancelEndsARunWithTheBestSceneSoFar) {
   const std::string board = server_.NewBoard();
   const uint64_t run = Submit(board, Unreachable(), false);
-  server_.WaitFor(board, [](const json& s) { return s["run"]["state"] == "running" && s["run"]["iteration"] > 0; });
+  server_.WaitFor(board, [](const json& s) {
+    return s["run"]["state"] == "running" && s["run"]["iteration"] > 0;
+  });
   auto cancel = server_.Post("/api/board/boards/" + board + "/cancel", json::object());
   EXPECT_EQ(test::BoardServer::Parse(cancel)["cancelled"], run);
   json done = WaitForRun(board, run);
@@ -202,10 +211,12 @@ TEST_F(BoardSynthesis, TwoBoardsRunWithoutInterfering) {
   json done_b = WaitForRun(b, run_b);
   ASSERT_EQ(done_b["run"]["state"], "done");
   EXPECT_EQ(done_b["result"]["players"].size(), 5u);
-  EXPECT_EQ(test::BoardServer::Parse(server_.Get("/api/board/boards/" + a))["run"]["state"], "running");
+  EXPECT_EQ(test::BoardServer::Parse(server_.Get("/api/board/boards/" + a))["run"]["state"],
+            "running");
   server_.Post("/api/board/boards/" + a + "/cancel", json::object());
   EXPECT_EQ(WaitForRun(a, run_a)["result"]["players"].size(), 4u);
-  EXPECT_EQ(test::BoardServer::Parse(server_.Get("/api/board/boards/" + b))["result"]["run"], run_b);
+  EXPECT_EQ(test::BoardServer::Parse(server_.Get("/api/board/boards/" + b))["result"]["run"],
+            run_b);
 }
 
 TEST_F(BoardSynthesis, StoppingDuringARunKeepsEverySavedDiagram) {
