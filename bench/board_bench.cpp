@@ -37,6 +37,7 @@
 #pragma GCC diagnostic pop
 
 #include "annotate/server/server.h"
+#include "bench/bench_support.h"
 #include "core/file_io.h"
 
 #ifndef MOGRA_BENCH_SOURCE_DIR
@@ -49,25 +50,10 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
+using bench::LoadAverage;
 
 const char* kDiagrams[] = {"pass_and_shoot", "screen",         "backdoor",  "give_and_go",
                            "double_team",    "passing_drills", "weave_pass"};
-
-std::string SelfDirectory() {
-  std::error_code ec;
-  return fs::read_symlink("/proc/self/exe", ec).parent_path().string();
-}
-std::string LoadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
 
 struct Stats {
   double median = NAN, p90 = NAN, p99 = NAN, max = NAN;
@@ -151,29 +137,7 @@ int Main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   fs::path temp;
-  if (db.empty()) {
-    const char* env = std::getenv("MOGRA_SAMPLES");
-    const std::string samples = env && *env ? env : source + "/../shared/mocap";
-    if (!fs::is_directory(samples)) {
-      std::fprintf(stderr, "bench: no sample corpus at '%s'\n", samples.c_str());
-      return 77;
-    }
-    temp = fs::temp_directory_path() / ("mogra-bench-board-" + std::to_string(::getpid()));
-    fs::remove_all(temp);
-    fs::create_directories(temp);
-    db = (temp / "basketball.mogra").string();
-    const std::string command = "MOGRA=" + Quote(SelfDirectory() + "/mogra") +
-                                " MOGRA_SAMPLES=" + Quote(samples) + " bash " +
-                                Quote(source + "/scripts/build-library.sh") + " " + Quote(db) +
-                                " > " + Quote((temp / "build-library.log").string()) + " 2>&1";
-    if (std::system(command.c_str()) != 0) {
-      std::fprintf(stderr, "bench: build-library.sh failed (log in %s)\n", temp.c_str());
-      return 1;
-    }
-  } else if (!fs::exists(db)) {
-    std::fprintf(stderr, "bench: no database at '%s'\n", db.c_str());
-    return 77;
-  }
+  if (int code = bench::CuratedDatabase(source, "board", db, temp); code != 0) return code;
 
   AnnotateOptions options;
   options.db_path = db;

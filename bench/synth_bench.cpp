@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_support.h"
 #include "core/file_io.h"
 #include "db/library.h"
 #include "grammars/mg_reader.h"
@@ -45,6 +46,8 @@ namespace mogra {
 namespace {
 
 namespace fs = std::filesystem;
+using bench::LoadAverage;
+using bench::SelfDirectory;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPlausiblePositionM = 0.3, kPlausibleSynchFrames = 2.0;
 
@@ -66,24 +69,6 @@ size_t PaperIndex(const std::string& name) {
     if (name == kPaper[i].name) return i;
   }
   return kPaperRows;
-}
-
-std::string SelfDirectory() {
-  std::error_code ec;
-  return fs::read_symlink("/proc/self/exe", ec).parent_path().string();
-}
-
-std::string LoadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
 }
 
 double Median(std::vector<double> v) {
@@ -378,31 +363,7 @@ int Main(int argc, char** argv) {
   if (quick) diagrams.resize(1);  // Pass and Shoot (the paper's first row) when present
 
   fs::path temp;
-  if (db.empty()) {
-    const char* env = std::getenv("MOGRA_SAMPLES");
-    const std::string samples = env && *env ? env : source + "/../shared/mocap";
-    if (!fs::is_directory(samples)) {
-      std::fprintf(stderr, "bench: no sample corpus at '%s'\n", samples.c_str());
-      return 77;
-    }
-    temp = fs::temp_directory_path() / ("mogra-bench-synth-" + std::to_string(::getpid()));
-    fs::remove_all(temp);
-    fs::create_directories(temp);
-    db = (temp / "basketball.mogra").string();
-    const std::string command = "MOGRA=" + Quote(SelfDirectory() + "/mogra") +
-                                " MOGRA_SAMPLES=" + Quote(samples) + " bash " +
-                                Quote(source + "/scripts/build-library.sh") + " " + Quote(db) +
-                                " > " + Quote((temp / "build-library.log").string()) + " 2>&1";
-    std::fprintf(stderr, "bench: %s\n", command.c_str());
-    if (std::system(command.c_str()) != 0) {
-      std::fprintf(stderr, "bench: build-library.sh failed (log: %s)\n",
-                   (temp / "build-library.log").c_str());
-      return 1;
-    }
-  } else if (!fs::exists(db)) {
-    std::fprintf(stderr, "bench: no database at '%s'\n", db.c_str());
-    return 77;
-  }
+  if (int code = bench::CuratedDatabase(source, "synth", db, temp); code != 0) return code;
   auto library = Library::Open(db);
   if (!library) {
     std::fprintf(stderr, "bench: %s\n", library.error().message.c_str());

@@ -25,11 +25,7 @@ class BoardSynthesis : public ::testing::Test {
     if (test::SampleBvhFiles().empty()) return;
     dir_ = new test::TempDir();
     db_ = (dir_->path() / "basketball.mogra").string();
-    const std::string command = "MOGRA='" + test::MograBinary() + "' MOGRA_SAMPLES='" +
-                                test::SamplesDir().string() + "' bash '" + kSource +
-                                "/scripts/build-library.sh' '" + db_ + "' > '" +
-                                (dir_->path() / "build.log").string() + "' 2>&1";
-    built_ = std::system(command.c_str()) == 0;
+    built_ = test::BuildCuratedLibrary(kSource, db_, dir_->path() / "build.log");
   }
   static void TearDownTestSuite() {
     delete dir_;

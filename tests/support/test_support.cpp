@@ -20,7 +20,8 @@ std::vector<std::filesystem::path> SampleBvhFiles() {
   const auto root = SamplesDir();
   if (!std::filesystem::is_directory(root)) return files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".bvh") files.push_back(entry.path());
+    if (entry.is_regular_file() && entry.path().extension() == ".bvh")
+      files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -32,6 +33,14 @@ std::string MograBinary() {
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::string("mogra") : (self.parent_path() / "mogra").string();
+}
+
+bool BuildCuratedLibrary(const std::string& source_dir, const std::filesystem::path& db,
+                         const std::filesystem::path& log) {
+  const std::string command =
+      "MOGRA='" + MograBinary() + "' MOGRA_SAMPLES='" + SamplesDir().string() + "' bash '" +
+      source_dir + "/scripts/build-library.sh' '" + db.string() + "' > '" + log.string() + "' 2>&1";
+  return std::system(command.c_str()) == 0;
 }
 
 TempDir::TempDir() {

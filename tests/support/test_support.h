@@ -14,6 +14,11 @@ std::vector<std::filesystem::path> SampleBvhFiles();
 // The `mogra` executable: $MOGRA_BIN, else the one beside the test executable.
 std::string MograBinary();
 
+// scripts/build-library.sh (under `source_dir`) with MograBinary() over SamplesDir(): the curated
+// basketball library at `db`, the script's output in `log`. False when the script fails.
+bool BuildCuratedLibrary(const std::string& source_dir, const std::filesystem::path& db,
+                         const std::filesystem::path& log);
+
 // A fresh directory under the system temp dir, removed when the object dies.
 class TempDir {
  public:

@@ -1,0 +1,68 @@
+// What the synthesis and board benchmarks share: where this executable is, the load average to
+// print beside every figure, and the curated database they measure on.
+#pragma once
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace mogra::bench {
+
+inline std::string SelfDirectory() {
+  std::error_code ec;
+  return std::filesystem::read_symlink("/proc/self/exe", ec).parent_path().string();
+}
+
+inline std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+inline std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+// `db` when given (77 when it does not exist); else the curated library built by
+// scripts/build-library.sh (under `source`, with the mogra binary beside this one, over
+// $MOGRA_SAMPLES) in a fresh temporary directory `temp` that the caller removes. Returns 0, or
+// the exit code to stop with (1 error, 77 no corpus).
+inline int CuratedDatabase(const std::string& source, const std::string& tag, std::string& db,
+                           std::filesystem::path& temp) {
+  namespace fs = std::filesystem;
+  if (!db.empty()) {
+    if (fs::exists(db)) return 0;
+    std::fprintf(stderr, "bench: no database at '%s'\n", db.c_str());
+    return 77;
+  }
+  const char* env = std::getenv("MOGRA_SAMPLES");
+  const std::string samples = env && *env ? env : source + "/../shared/mocap";
+  if (!fs::is_directory(samples)) {
+    std::fprintf(stderr, "bench: no sample corpus at '%s'\n", samples.c_str());
+    return 77;
+  }
+  temp = fs::temp_directory_path() / ("mogra-bench-" + tag + "-" + std::to_string(::getpid()));
+  fs::remove_all(temp);
+  fs::create_directories(temp);
+  db = (temp / "basketball.mogra").string();
+  const std::string command = "MOGRA=" + Quote(SelfDirectory() + "/mogra") +
+                              " MOGRA_SAMPLES=" + Quote(samples) + " bash " +
+                              Quote(source + "/scripts/build-library.sh") + " " + Quote(db) +
+                              " > " + Quote((temp / "build-library.log").string()) + " 2>&1";
+  std::fprintf(stderr, "bench: %s\n", command.c_str());
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "bench: build-library.sh failed (log: %s)\n",
+                 (temp / "build-library.log").c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace mogra::bench
