@@ -392,8 +392,9 @@ Status BoardService::RemoveBoard(const std::string& id) {
 }
 
 Result<uint64_t> BoardService::Submit(const std::string& id, const std::string& text,
-                                      const RunSettings& settings) {
+                                      const RunSettings& settings, DiagramCheck* check_out) {
   DiagramCheck check = Check(text);
+  if (check_out) *check_out = check;
   if (!check.feasible) {
     return MakeError(ErrorCode::kInvalidInput,
                      check.readable ? "infeasible: " + check.reason : check.reason);

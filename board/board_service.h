@@ -128,8 +128,9 @@ class BoardService {
   // reader's or the compiler's message for a bad diagram, kUnsupported once shut down. Cancels
   // the board's older run. Returns the run number. (A run on a database without a usable
   // library fails with LibraryStatus's message: the worker loads the library, never the caller.)
+  // `check`, when given, receives the diagram's check (one compile serves the answer too).
   Result<uint64_t> Submit(const std::string& id, const std::string& text,
-                          const RunSettings& settings);
+                          const RunSettings& settings, DiagramCheck* check = nullptr);
   // Cancels the board's queued or running run (a running one ends with the best scene so far).
   // Returns the run cancelled, 0 when there was none.
   Result<uint64_t> Cancel(const std::string& id);

@@ -237,12 +237,12 @@ void BoardRoutes::Register(httplib::Server& http) {
     const std::string text = Dump((*body)["diagram"], 2) + "\n";
     const std::string id = Match(req);
     if (!board.HasBoard(id)) return SendError(res, 404, "no board " + id);
-    DiagramCheck check = board.Check(text);
-    if (!check.feasible) {
+    DiagramCheck check;
+    auto run = board.Submit(id, text, settings, &check);
+    if (!run.ok() && !check.feasible) {
       json extra = DiagramCheckJson(check);
       return SendError(res, 400, extra["message"].get<std::string>(), extra);
     }
-    auto run = board.Submit(id, text, settings);
     if (!run.ok()) return SendError(res, run.error());
     Send(res, 202, {{"board", id}, {"run", run.value()}, {"check", DiagramCheckJson(check)}});
   });
