@@ -1,5 +1,9 @@
 add_executable(mogra
   main.cpp
+  context.cpp
+  suggest.cpp
+  symbols.cpp
+  cmd_events.cpp
   output.cpp
   cmd_takes.cpp
   cmd_import.cpp

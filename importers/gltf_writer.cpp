@@ -1,6 +1,7 @@
 #include "importers/gltf_writer.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -400,19 +401,15 @@ Status CheckCharacter(const Skeleton& skeleton, const Motion& motion) {
   return Status::Ok();
 }
 
-Result<std::string> SerializeGlb(tinygltf::Model& model) {
-  std::vector<unsigned char>& data = model.buffers[0].data;
-  data.resize((data.size() + 3) & ~size_t{3}, 0);
-  // GLB chunk lengths are 32-bit; leave room for the JSON chunk and headers.
-  if (data.size() > std::numeric_limits<uint32_t>::max() / 2) {
-    return MakeError(ErrorCode::kUnsupported, "glTF export: the take is too large for a .glb");
-  }
-  // tinygltf reports failures through nlohmann::json exceptions; none may leave this module.
+namespace {
+
+// tinygltf reports failures through nlohmann::json exceptions; none may leave this module.
+Result<std::string> Serialize(tinygltf::Model& model, bool binary) {
   try {
     std::ostringstream stream(std::ios::out | std::ios::binary);
     tinygltf::TinyGLTF writer;
-    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/false,
-                                       /*writeBinary=*/true) ||
+    // To a stream, tinygltf writes a text file's buffers as data: URIs: one self-contained .gltf.
+    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/!binary, /*writeBinary=*/binary) ||
         !stream) {
       return MakeError(ErrorCode::kInternal, "glTF export: tinygltf could not write the model");
     }
@@ -422,13 +419,27 @@ Result<std::string> SerializeGlb(tinygltf::Model& model) {
   }
 }
 
+}  // namespace
+
+Result<std::string> SerializeGlb(tinygltf::Model& model) {
+  std::vector<unsigned char>& data = model.buffers[0].data;
+  data.resize((data.size() + 3) & ~size_t{3}, 0);
+  // GLB chunk lengths are 32-bit; leave room for the JSON chunk and headers.
+  if (data.size() > std::numeric_limits<uint32_t>::max() / 2) {
+    return MakeError(ErrorCode::kUnsupported, "glTF export: the take is too large for a .glb");
+  }
+  return Serialize(model, true);
+}
+
+Result<std::string> SerializeEmbeddedGltf(tinygltf::Model& model) { return Serialize(model, false); }
+
 }  // namespace mogra::gltf
 
 namespace mogra {
 namespace {
 
-Result<std::string> BuildGlb(const Skeleton& skeleton, const Motion& motion,
-                             const GltfOptions& options) {
+Result<std::string> BuildGltf(const Skeleton& skeleton, const Motion& motion,
+                              const GltfOptions& options, bool binary) {
   MOGRA_TRY(gltf::CheckCharacter(skeleton, motion));
   tinygltf::Model model = gltf::NewModel();
   const std::string name = gltf::ValidUtf8(options.name);
@@ -450,23 +461,30 @@ Result<std::string> BuildGlb(const Skeleton& skeleton, const Motion& motion,
                                          motion, nodes.first_joint));
     model.animations.push_back(std::move(animation));
   }
-  return gltf::SerializeGlb(model);
+  return binary ? gltf::SerializeGlb(model) : gltf::SerializeEmbeddedGltf(model);
 }
 
 }  // namespace
 
+bool IsGltfTextPath(const std::string& path) {
+  if (path.size() < 5) return false;
+  std::string extension = path.substr(path.size() - 5);
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".gltf";
+}
+
 Result<std::vector<unsigned char>> WriteGlb(const Skeleton& skeleton, const Motion& motion,
                                             const GltfOptions& options) {
-  Result<std::string> glb = BuildGlb(skeleton, motion, options);
+  Result<std::string> glb = BuildGltf(skeleton, motion, options, true);
   if (!glb) return glb.error();
   return std::vector<unsigned char>(glb->begin(), glb->end());
 }
 
 Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Motion& motion,
                      const GltfOptions& options) {
-  Result<std::string> glb = BuildGlb(skeleton, motion, options);
-  if (!glb) return glb.error();
-  return WriteFileAtomically(path, *glb);
+  Result<std::string> bytes = BuildGltf(skeleton, motion, options, !IsGltfTextPath(path));
+  if (!bytes) return bytes.error();
+  return WriteFileAtomically(path, *bytes);
 }
 
 }  // namespace mogra

@@ -7,73 +7,21 @@
 //      scene arrives and the page records its edit → first frame latency; a screenshot;
 //   2. keyboard only: two attackers placed, a pass drawn, undo/redo, a run drawn and its end
 //      moved with G and the arrows.
-//   node board.e2e.mjs   env: MOGRA_BIN, MOGRA_SAMPLES, E2E_OUT (artefacts), NODE_TOOLS, SOURCE_DIR
+//   node board.e2e.mjs   env: MOGRA_BIN, MOGRA_SAMPLES, E2E_OUT (artefacts), NODE_TOOLS (harness.mjs)
 // Exit 77 (CTest: skipped) when the corpus, Chromium or playwright-core is missing.
-import { spawn, execFileSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
+import { browserContext, check, finish, openPage, out, setUpLibrary, sourceDir as source, startServer } from './harness.mjs';
 
-const SKIP = 77;
-const samples = process.env.MOGRA_SAMPLES || '';
-const mogra = process.env.MOGRA_BIN;
-const source = process.env.SOURCE_DIR || path.resolve(path.dirname(new URL(import.meta.url).pathname), '../..');
-const out = process.env.E2E_OUT || fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-e2e-out-'));
-const tools = process.env.NODE_TOOLS || path.join(source, 'tools');
-const chromiumPath = '/usr/bin/chromium';
-
-function skip(why) { console.log(`SKIP: ${why}`); process.exit(SKIP); }
-if (!samples || !fs.existsSync(path.join(samples, 'README.md'))) skip(`no corpus under MOGRA_SAMPLES='${samples}'`);
-if (!fs.existsSync(chromiumPath)) skip(`${chromiumPath} missing (scripts/install-deps.sh --test installs it)`);
-let chromium;
-try {
-  ({ chromium } = await import(path.join(tools, 'node_modules/playwright-core/index.mjs')));
-} catch (err) {
-  skip(`playwright-core missing in ${tools}/node_modules (scripts/install-node-tools.sh): ${err.message}`);
-}
-
-const failures = [];
-function check(cond, what) {
-  console.log(`${cond ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!cond) failures.push(what);
-}
-
-// ---------- database and server ----------
-fs.mkdirSync(out, { recursive: true });
-const work = fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-board-e2e-'));
-const db = path.join(work, 'basketball.mogra');
-execFileSync('bash', [path.join(source, 'scripts/build-library.sh'), db], {
-  env: { ...process.env, MOGRA: mogra, MOGRA_SAMPLES: samples }, stdio: ['ignore', 'ignore', 'inherit'],
-});
-const server = spawn(mogra, ['--db', db, 'annotate', '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
-const base = await new Promise((resolve, reject) => {
-  let text = '';
-  const timer = setTimeout(() => reject(new Error(`server did not start: ${text}`)), 30000);
-  server.stdout.on('data', (d) => {
-    text += d;
-    const m = text.match(/on (http:\/\/\S+)/);
-    if (m) { clearTimeout(timer); resolve(m[1]); }
-  });
-  server.on('exit', (code) => reject(new Error(`server exited ${code}: ${text}`)));
-});
+const env = await setUpLibrary();
+const { url: base } = await startServer(env);
 const boardUrl = `${base}board.html`;
-console.log(`board at ${boardUrl}`);
 
-const flags = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
-const contexts = [];
 async function openBoard() {
-  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-chromium-'));  // a fresh user-data dir
-  const context = await chromium.launchPersistentContext(dir, {
-    executablePath: chromiumPath, headless: true, args: flags, viewport: { width: 1500, height: 880 }, acceptDownloads: true,
-  });
-  contexts.push({ context, dir });
-  const page = context.pages()[0] || await context.newPage();
+  const context = await browserContext(env, { viewport: { width: 1500, height: 880 }, acceptDownloads: true });
   const errors = [];
-  page.on('pageerror', (err) => errors.push(`page error: ${err.message}`));
-  page.on('console', (msg) => { if (msg.type() === 'error') errors.push(`console error: ${msg.text()}`); });
-  await page.goto(boardUrl);
-  await page.waitForSelector('body[data-ready="1"]', { timeout: 60000 });
+  const page = await openPage(context, boardUrl, errors);
   await page.waitForSelector('body[data-library="ready"]', { timeout: 120000 });
   return { page, errors };
 }
@@ -89,7 +37,7 @@ async function waitShownRun(page, after, timeout = 60000) {
   return page.evaluate(() => Number(document.body.dataset.shownRun));
 }
 
-try {
+await finish(env, async () => {
   // ======== 1. the mouse ========
   const { page, errors } = await openBoard();
   const example = JSON.parse(fs.readFileSync(path.join(source, 'examples/diagrams/pass_and_shoot.json'), 'utf8'));
@@ -216,18 +164,4 @@ try {
   check(near(d.elements[1].path[0], [2, 4.0], 0.001), `keyboard: G moved the path end to ${d.elements[1].path[0]}`);
   check(kb.errors.length === 0, `keyboard: no console errors${kb.errors.length ? `: ${kb.errors.join(' | ')}` : ''}`);
   await kb.page.screenshot({ path: path.join(out, 'board-keyboard.png') });
-} catch (err) {
-  console.log(`FAIL ${err.stack || err}`);
-  failures.push(String(err));
-} finally {
-  for (const c of contexts) {
-    await c.context.close().catch(() => {});
-    fs.rmSync(c.dir, { recursive: true, force: true });
-  }
-  server.kill('SIGTERM');
-  const code = await new Promise((resolve) => server.on('exit', (c) => resolve(c)));
-  check(code === 0, `server stopped on SIGTERM with exit ${code}`);
-  fs.rmSync(work, { recursive: true, force: true });
-}
-console.log(failures.length ? `${failures.length} failure(s)` : 'all board end-to-end checks passed');
-process.exit(failures.length ? 1 : 0);
+});
