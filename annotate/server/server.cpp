@@ -159,7 +159,17 @@ void AnnotateServer::Impl::Routes() {
     SendError(res, {404, "no such file: " + req.path});
   };
   http.Get(R"(/(?!api/).*)", serve_static);
-  board->Register(http);
+  if (board) {
+    board->Register(http);
+  } else {
+    const auto no_board = [](const httplib::Request&, httplib::Response& res) {
+      SendError(res, {503, "this server has no tactics board: it was started without a grammar "
+                           "for it (mogra annotate --board-grammar grammars/basketball.mg)"});
+    };
+    const char* pattern = R"(/api/board/.*)";
+    http.Get(pattern, no_board).Post(pattern, no_board).Put(pattern, no_board);
+    http.Delete(pattern, no_board);
+  }
 
   http.Get("/api/info", [this](const httplib::Request&, httplib::Response& res) {
     Handle(res, [&]() -> Reply { return Info(); });
@@ -228,13 +238,11 @@ Result<std::unique_ptr<AnnotateServer>> AnnotateServer::Create(const AnnotateOpt
   auto impl = std::make_unique<Impl>(options, std::move(*library), std::move(grammar));
   const std::string& board_grammar =
       options.board_grammar_path.empty() ? options.grammar_path : options.board_grammar_path;
-  if (board_grammar.empty()) {
-    return MakeError(ErrorCode::kInvalidInput,
-                     "usage: the tactics board needs a grammar (--board-grammar)");
+  if (!board_grammar.empty()) {  // else no board: its API answers 503
+    auto board = BoardRoutes::Create(options.db_path, board_grammar);
+    if (!board) return board.error();
+    impl->board = std::move(*board);
   }
-  auto board = BoardRoutes::Create(options.db_path, board_grammar);
-  if (!board) return board.error();
-  impl->board = std::move(*board);
   impl->Routes();
   if (options.port == 0) {
     impl->port = impl->http.bind_to_any_port(options.bind);
@@ -270,7 +278,7 @@ void AnnotateServer::Run() {
   impl_->http.listen_after_bind();
 }
 void AnnotateServer::Stop() {
-  impl_->board->Stop();  // ends the board's runs and progress streams
+  if (impl_->board) impl_->board->Stop();  // ends the board's runs and progress streams
   impl_->http.stop();
 }
 

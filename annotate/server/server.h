@@ -21,8 +21,9 @@ struct AnnotateOptions {
   std::string db_path;
   std::string grammar_path;  // terminals, validation and suggestions; empty: no grammar
   // The tactics board's grammar (diagrams compile and synthesise against it, as `mogra synth
-  // --grammar`); empty: grammar_path. The annotator's grammar may suit the takes (locomotion)
-  // while the board needs the one whose terminals the plays use (basketball).
+  // --grammar`); empty: grammar_path; both empty: no board (its API answers 503). The
+  // annotator's grammar may suit the takes (locomotion) while the board needs the one whose
+  // terminals the plays use (basketball).
   std::string board_grammar_path;
   std::string bind = "127.0.0.1";
   int port = 8080;    // 0: any free port (see AnnotateServer::port)

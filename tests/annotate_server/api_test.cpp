@@ -468,6 +468,11 @@ TEST_F(ApiTest, NoGrammar) {
   EXPECT_EQ(v["message"], "no grammar");
   EXPECT_EQ(Get("/api/symbols")[0]["in_grammar"], false);
   EXPECT_TRUE(server_->SymbolsOutsideGrammar().empty());
+  // Nor a grammar for the tactics board: its API says so instead of a 404.
+  auto board = client_->Get("/api/board/info");
+  ASSERT_TRUE(board);
+  EXPECT_EQ(board->status, 503);
+  EXPECT_NE(board->body.find("--board-grammar"), std::string::npos) << board->body;
 }
 
 // Item 22: the page's modules and its icon are served (no 404 in the browser's console).
