@@ -202,7 +202,9 @@ export class View3D {
 
   apply() {
     this.dirty = true;
-    if (this.mixer) this.mixer.setTime(this.time);
+    // The action loops (LoopRepeat), and setTime(duration) wraps to the first frame: the end of
+    // the scene is shown a hair before it (a clamped LoopOnce action ignores later setTime calls).
+    if (this.mixer) this.mixer.setTime(Math.min(this.time, Math.max(0, this.duration - 1e-4)));
     this.root && this.root.updateMatrixWorld(true);
     const v = new THREE.Vector3();
     for (const p of this.players) {

@@ -84,7 +84,9 @@ async function synthesise({ fromPrevious = true, editAt = performance.now() } = 
   }
 }
 
+// What the cameras frame: the rim and the play; an empty court: all of it (setFocus([])).
 function focusPoints(diagram) {
+  if (!diagram.players.length) return [];
   const pts = [diagram.court.rim];
   for (const p of diagram.players) pts.push(p.start);
   for (const e of diagram.elements) for (const q of e.path || []) pts.push(q);
