@@ -81,8 +81,9 @@ await finish(env, async () => {
   check(actionLinks.length >= 8 && actionLinks.every((h) => /^\/\?take=\d+&frame=\d+&clip=\d+/.test(h)),
     `${actionLinks.length} actions linked to their takes in the annotator (${actionLinks[0]})`);
 
-  // Every player's joints move from each frame to the next, to the end of the scene (its last
-  // instant included), and never jump (the end once wrapped round to the first frame).
+  // Every player's joints move from each frame to the next, to the end of its action string (the
+  // scene lasts as long as the longest; a player whose string ends earlier holds its last pose,
+  // as in `mogra synth`'s scene.glb), and never jump (the end once wrapped round to frame 0).
   const motion = await page.evaluate(() => {
     const v = window.__board.view;
     const dt = window.__board.result.frame_time;
@@ -91,21 +92,23 @@ await finish(env, async () => {
     times.push(v.duration);
     const samples = v.samplePlayers(times);
     const ids = v.players.map((p) => p.id);
+    const ends = ids.map((id) => window.__board.result.players.find((q) => q.id === id).actions.reduce((n, a) => n + a.frames, 0));
     const still = ids.map(() => []);
     const jumps = ids.map(() => []);
     for (let f = 1; f < samples.length; ++f) {
       samples[f].forEach((joints, p) => {
         let moved = 0;
         for (let k = 0; k < joints.length; ++k) moved = Math.max(moved, Math.abs(joints[k] - samples[f - 1][p][k]));
-        if (moved < 1e-4) still[p].push(f);
+        if (moved < 1e-4 && f < ends[p]) still[p].push(f);
         if (moved > 1.0) jumps[p].push(f);
       });
     }
-    return { ids, frames: samples.length, joints: samples[0].map((j) => j.length / 3), still, jumps };
+    return { ids, ends, frames: samples.length, joints: samples[0].map((j) => j.length / 3), still, jumps };
   });
   check(motion.ids.length === 4 && motion.joints.every((n) => n > 20), `4 skinned players (${motion.ids.join(', ')}) of ${motion.joints.join('/')} joints over ${motion.frames} frames`);
   motion.ids.forEach((id, p) => check(motion.still[p].length === 0,
-    `${id}'s joints change from every frame to the next (still at ${motion.still[p].length} of ${motion.frames - 1} frames${motion.still[p].length ? `, first ${motion.still[p][0]}` : ''})`));
+    `${id}'s joints change from every frame to the next to the end of its ${motion.ends[p]} frames (still at ${motion.still[p].length}${motion.still[p].length ? `, first ${motion.still[p][0]}` : ''})`));
+  check(Math.max(...motion.ends) === motion.frames, `the scene's ${motion.frames} frames are its longest action string's (${motion.ends.join('/')})`);
   motion.ids.forEach((id, p) => check(motion.jumps[p].length === 0,
     `${id}'s joints never jump 1 m between frames${motion.jumps[p].length ? ` (at frames ${motion.jumps[p].join(', ')} of ${motion.frames - 1})` : ''}`));
 
