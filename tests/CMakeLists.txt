@@ -27,6 +27,7 @@ endfunction()
 
 add_library(mogra_test_support STATIC support/test_support.cpp support/reference_fk.cpp)
 target_link_libraries(mogra_test_support PUBLIC mogra_options mogra_core mogra_importers GTest::gtest)
+target_compile_definitions(mogra_test_support PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(core)
 add_subdirectory(parser)

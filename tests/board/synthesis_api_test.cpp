@@ -19,22 +19,12 @@ namespace fs = std::filesystem;
 using test::json;
 const std::string kSource = MOGRA_SOURCE_DIR;
 
-class BoardSynthesis : public ::testing::Test {
+class BoardSynthesis : public test::CuratedLibraryTest {
  protected:
-  static void SetUpTestSuite() {
-    if (test::SampleBvhFiles().empty()) return;
-    dir_ = new test::TempDir();
-    db_ = (dir_->path() / "basketball.mogra").string();
-    built_ = test::BuildCuratedLibrary(kSource, db_, dir_->path() / "build.log");
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
   void SetUp() override {
-    if (test::SampleBvhFiles().empty()) GTEST_SKIP() << "no sample corpus";
-    ASSERT_TRUE(built_) << "scripts/build-library.sh failed; see " << (dir_->path() / "build.log");
-    server_.Start(db_);
+    CuratedLibraryTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
+    server_.Start(db());
   }
 
   uint64_t Submit(const std::string& board, const json& diagram, bool from_previous = true,
@@ -66,7 +56,7 @@ class BoardSynthesis : public ::testing::Test {
   void MograSynth(const std::string& diagram_text, const fs::path& out, const fs::path& from = {}) {
     fs::create_directories(out);
     test::WriteTextFile(out / "diagram.json", diagram_text);
-    std::string command = "'" + test::MograBinary() + "' --db '" + db_ + "' synth '" +
+    std::string command = "'" + test::MograBinary() + "' --db '" + db() + "' synth '" +
                           (out / "diagram.json").string() + "' -o '" + out.string() +
                           "' --seed 1 --chains 2 --until-plausible --time-limit 10";
     if (!from.empty()) command += " --from '" + from.string() + "'";
@@ -107,15 +97,9 @@ class BoardSynthesis : public ::testing::Test {
     zip_close(archive);
   }
 
-  static test::TempDir* dir_;
-  static std::string db_;
-  static bool built_;
   test::BoardServer server_;
 };
 
-test::TempDir* BoardSynthesis::dir_ = nullptr;
-std::string BoardSynthesis::db_;
-bool BoardSynthesis::built_ = false;
 
 TEST_F(BoardSynthesis, DownloadsAreWhatMograSynthWritesAndEditsRestartAsFromDoes) {
   const std::string board = server_.NewBoard();
@@ -137,7 +121,7 @@ TEST_F(BoardSynthesis, DownloadsAreWhatMograSynthWritesAndEditsRestartAsFromDoes
   }
   const std::string text = File(board, first, "diagram.json");
   EXPECT_EQ(json::parse(text), diagram);
-  const fs::path cli = dir_->path() / "cli-first";
+  const fs::path cli = dir() / "cli-first";
   MograSynth(text, cli);
   ExpectSameFiles(board, first, result, cli);
 
@@ -157,7 +141,7 @@ TEST_F(BoardSynthesis, DownloadsAreWhatMograSynthWritesAndEditsRestartAsFromDoes
   auto gone =
       server_.Get("/api/board/boards/" + board + "/files/scene.glb?run=" + std::to_string(first));
   EXPECT_EQ(gone->status, 409);
-  const fs::path cli_edit = dir_->path() / "cli-edit";
+  const fs::path cli_edit = dir() / "cli-edit";
   MograSynth(File(board, second, "diagram.json"), cli_edit, cli);
   ExpectSameFiles(board, second, edited["result"], cli_edit);
 }
@@ -223,7 +207,7 @@ TEST_F(BoardSynthesis, StoppingDuringARunKeepsEverySavedDiagram) {
   auto saved = server_.client().Put("/api/board/diagrams/backdoor%20v2", text, "application/json");
   ASSERT_EQ(saved->status, 200);
   server_.Stop();  // returns once the run is cancelled and the streams have ended
-  server_.Start(db_);
+  server_.Start(db());
   auto back = server_.Get("/api/board/diagrams/backdoor%20v2");
   ASSERT_EQ(back->status, 200);
   EXPECT_EQ(back->body, text);

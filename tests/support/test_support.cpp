@@ -148,4 +148,26 @@ std::string TinyBvh(int frames) {
   return text;
 }
 
+TempDir* CuratedLibraryTest::dir_ = nullptr;
+std::string CuratedLibraryTest::db_;
+bool CuratedLibraryTest::built_ = false;
+
+void CuratedLibraryTest::SetUpTestSuite() {
+  if (SampleBvhFiles().empty()) return;
+  dir_ = new TempDir();
+  db_ = (dir_->path() / "basketball.mogra").string();
+  built_ = BuildCuratedLibrary(MOGRA_SOURCE_DIR, db_, dir_->path() / "build.log");
+}
+
+void CuratedLibraryTest::TearDownTestSuite() {
+  delete dir_;
+  dir_ = nullptr;
+  built_ = false;
+}
+
+void CuratedLibraryTest::SetUp() {
+  if (SampleBvhFiles().empty()) GTEST_SKIP() << "no sample corpus";
+  ASSERT_TRUE(built_) << "scripts/build-library.sh failed; see " << (dir_->path() / "build.log");
+}
+
 }  // namespace mogra::test

@@ -1,6 +1,8 @@
 // Helpers shared by the test suites: the sample corpus, temporary directories, small BVH files.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -31,6 +33,23 @@ class TempDir {
 
  private:
   std::filesystem::path path_;
+};
+
+// A suite over the curated library, built once per suite (BuildCuratedLibrary) in a temp dir:
+// dir() and db(). SetUp skips without the corpus and fails when the build failed; a derived
+// SetUp calls it first and returns when IsSkipped() or HasFatalFailure().
+class CuratedLibraryTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite();
+  static void TearDownTestSuite();
+  void SetUp() override;
+  static const std::filesystem::path& dir() { return dir_->path(); }
+  static const std::string& db() { return db_; }
+
+ private:
+  static TempDir* dir_;
+  static std::string db_;
+  static bool built_;
 };
 
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);

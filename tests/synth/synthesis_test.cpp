@@ -18,21 +18,11 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kSource = MOGRA_SOURCE_DIR;
 
-class Synthesis : public ::testing::Test {
+class Synthesis : public test::CuratedLibraryTest {
  protected:
-  static void SetUpTestSuite() {
-    if (test::SampleBvhFiles().empty()) return;
-    dir_ = new test::TempDir();
-    db_ = (dir_->path() / "basketball.mogra").string();
-    built_ = test::BuildCuratedLibrary(kSource, db_, dir_->path() / "build.log");
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
   void SetUp() override {
-    if (test::SampleBvhFiles().empty()) GTEST_SKIP() << "no sample corpus";
-    ASSERT_TRUE(built_) << "scripts/build-library.sh failed; see " << (dir_->path() / "build.log");
+    CuratedLibraryTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     auto grammar = LoadGrammar(kSource + "/grammars/basketball.mg");
     ASSERT_TRUE(grammar.ok()) << grammar.error().message;
     grammar_ = std::make_unique<Grammar>(std::move(grammar.value()));
@@ -43,7 +33,7 @@ class Synthesis : public ::testing::Test {
     if (!diagram.ok()) return diagram.error();
     auto problem = CompileDiagram(diagram.value(), *grammar_);
     if (!problem.ok()) return problem.error();
-    auto library = Library::Open(db_);
+    auto library = Library::Open(db());
     if (!library.ok()) return library.error();
     SynthesisRunOptions options;
     options.sampler.seed = seed;
@@ -56,15 +46,9 @@ class Synthesis : public ::testing::Test {
     if (outcome.ok()) outcome->diagram_marks = DiagramMarks(diagram.value());
     return outcome;
   }
-  static test::TempDir* dir_;
-  static std::string db_;
-  static bool built_;
   std::unique_ptr<Grammar> grammar_;
 };
 
-test::TempDir* Synthesis::dir_ = nullptr;
-std::string Synthesis::db_;
-bool Synthesis::built_ = false;
 
 TEST_F(Synthesis, PassAndShootParsesContainsTheRolesAndSynchronisesThePass) {
   auto outcome = Run("pass_and_shoot.json", 1);
@@ -114,7 +98,7 @@ TEST_F(Synthesis, SameSeedSameScene) {
 TEST_F(Synthesis, WritesEveryOutputAndRestartsFromThem) {
   auto outcome = Run("screen.json", 2);
   ASSERT_TRUE(outcome.ok()) << outcome.error().message;
-  const fs::path out = dir_->path() / "screen";
+  const fs::path out = dir() / "screen";
   ASSERT_TRUE(WriteSynthesis(out.string(), *grammar_, outcome.value()).ok());
   for (const char* name :
        {"scene.glb", "report.json", "court.svg", "state.json", "A1.bvh", "D2.bvh"}) {
