@@ -70,23 +70,17 @@ async function checkDiagram(diagram) {
 
 async function synthesise({ fromPrevious = true, editAt = performance.now() } = {}) {
   const diagram = B.editor.diagram;
-  if (!diagram.players.length || B.info.library.state === 'unusable') {
-    checkDiagram(diagram);
-    if (diagram.players.length) setStatus('no usable clip library in this database', 'error');
-    return;
-  }
-  // One round trip: the run request checks the diagram with the same compiler as /check and
-  // answers its verdict (202 with `check`, or a 400 with the reason and the fault).
-  const seq = ++B.checkSeq;
+  const check = await checkDiagram(diagram);
+  if (!check || !check.feasible) return;
+  if (B.info.library.state === 'unusable') { setStatus('no usable clip library in this database', 'error'); return; }
   try {
     const seed = Math.max(0, Math.floor(Number($('seed').value) || 0));
     const out = await api('POST', `/api/board/boards/${B.board}/runs`, { diagram, seed, from_previous: fromPrevious });
     B.editAtOfRun.set(out.run, editAt);
     B.synthesised = true;
-    if (seq === B.checkSeq && out.check) showCheck(out.check);
   } catch (err) {
-    if (!(err instanceof ApiError && err.body && err.body.feasible === false)) setStatus(err.message, 'error');
-    else if (seq === B.checkSeq) showCheck({ ...err.body, message: err.body.message || err.body.error });
+    if (err instanceof ApiError && err.body && err.body.fault !== undefined) showCheck(err.body);
+    else setStatus(err.message, 'error');
   }
 }
 
