@@ -9,8 +9,10 @@
 #include "cli/output.h"
 #include "cli/suggest.h"
 #include "cli/symbols.h"
+#include "core/json_nesting.h"
 #include "db/annotation_log.h"
 #include "db/clips.h"
+#include "db/records_json.h"
 
 namespace mogra::cli {
 namespace {
@@ -36,6 +38,16 @@ int RunPropagate(Library& library, const std::string& who, uint32_t k, const std
 
 namespace {
 
+// A row of the annotation log as JSON (it is SQLite's json_object text); text that is not
+// JSON, or nests too deep, is shown as the string it is.
+nlohmann::json LoggedRow(const std::optional<std::string>& text) {
+  if (!text) return nlohmann::json();
+  nlohmann::json row = CheckJsonNesting(*text, "annotation log").ok()
+                           ? nlohmann::json::parse(*text, nullptr, false)
+                           : nlohmann::json(nlohmann::json::value_t::discarded);
+  return row.is_discarded() ? nlohmann::json(*text) : row;
+}
+
 Result<int64_t> ClipId(const std::string& ref) { return ClipArg(ref); }
 Result<int64_t> TakeId(const std::string& ref) { return TakeArg(ref); }
 
@@ -43,31 +55,10 @@ std::optional<int64_t> Expected(const ClipArgs& args) {
   return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
 }
 
-nlohmann::json ClipToJson(const Clip& clip) {
-  return {{"id", clip.id},
-          {"ref", "clip:" + std::to_string(clip.id)},
-          {"take", clip.take_id},
-          {"first", clip.first},
-          {"end", clip.end},
-          {"frames", clip.frames()},
-          {"symbol", clip.symbol},
-          {"status", clip.status},
-          {"confidence", clip.confidence ? nlohmann::json(*clip.confidence) : nlohmann::json()},
-          {"performer", clip.Performer() ? nlohmann::json(*clip.Performer()) : nlohmann::json()},
-          {"performer_from", clip.performer        ? nlohmann::json("clip")
-                             : clip.take_performer ? nlohmann::json("take")
-                                                   : nlohmann::json()},
-          {"tags", clip.tags},
-          {"origin", clip.origin ? nlohmann::json(*clip.origin) : nlohmann::json()},
-          {"row_version", clip.row_version},
-          {"created_at", clip.created_at},
-          {"updated_at", clip.updated_at}};
-}
-
 void PrintClips(const std::vector<Clip>& clips, bool json) {
   if (json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const Clip& clip : clips) out.push_back(ClipToJson(clip));
+    for (const Clip& clip : clips) out.push_back(ClipJson(clip));
     std::printf("%s\n", out.dump(2).c_str());
     return;
   }
@@ -155,18 +146,11 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
   if (!events) return ReportError(events.error());
   if (!relations) return ReportError(relations.error());
   if (args.json) {
-    nlohmann::json out = ClipToJson(*clip);
+    nlohmann::json out = ClipJson(*clip);
     out["events"] = nlohmann::json::array();
-    for (const Event& e : *events) {
-      out["events"].push_back({{"id", e.id}, {"frame", e.frame}, {"kind", e.kind}, {"row_version", e.row_version}});
-    }
+    for (const Event& e : *events) out["events"].push_back(EventJson(e));
     out["relations"] = nlohmann::json::array();
-    for (const Relation& r : *relations) {
-      out["relations"].push_back({{"id", r.id}, {"kind", r.kind}, {"clip_a", r.clip_a}, {"clip_b", r.clip_b},
-                                  {"frame_a", r.frame_a ? nlohmann::json(*r.frame_a) : nlohmann::json()},
-                                  {"frame_b", r.frame_b ? nlohmann::json(*r.frame_b) : nlohmann::json()},
-                                  {"dt", r.dt}, {"rel_x", r.rel_x}, {"rel_z", r.rel_z}, {"rel_heading", r.rel_heading}});
-    }
+    for (const Relation& r : *relations) out["relations"].push_back(RelationJson(r));
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
   }
@@ -188,14 +172,7 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
     std::printf("  event:%lld  frame %u  %s\n", static_cast<long long>(e.id), e.frame, e.kind.c_str());
   }
   std::printf("relations (%zu)\n", relations->size());
-  for (const Relation& r : *relations) {
-    std::printf("  relation:%lld  %s  clip:%lld (frame %s) -> clip:%lld (frame %s): dt %.3f s, partner x %.3f m, "
-                "z %.3f m, heading %.1f deg\n",
-                static_cast<long long>(r.id), r.kind.c_str(), static_cast<long long>(r.clip_a),
-                r.frame_a ? std::to_string(*r.frame_a).c_str() : "-", static_cast<long long>(r.clip_b),
-                r.frame_b ? std::to_string(*r.frame_b).c_str() : "-", r.dt, r.rel_x, r.rel_z,
-                r.rel_heading * 180.0 / 3.14159265358979323846);
-  }
+  for (const Relation& r : *relations) std::printf("  %s\n", FormatRelation(r).c_str());
   return kExitOk;
 }
 
@@ -356,8 +333,8 @@ int RunLog(Library& library, const ClipArgs& args) {
     for (const LogEntry& e : *entries) {
       out.push_back({{"batch", e.batch}, {"at", e.at}, {"who", e.who}, {"command", e.command},
                      {"entity", e.entity}, {"entity_id", e.entity_id}, {"action", e.action},
-                     {"old", e.old_value ? nlohmann::json::parse(*e.old_value) : nlohmann::json()},
-                     {"new", e.new_value ? nlohmann::json::parse(*e.new_value) : nlohmann::json()}});
+                     {"old", LoggedRow(e.old_value)},
+                     {"new", LoggedRow(e.new_value)}});
     }
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;

@@ -5,6 +5,7 @@ add_library(mogra_core
   pose_stream.cpp
   units.cpp
   file_io.cpp
+  json_nesting.cpp
   euler.cpp
 )
 target_link_libraries(mogra_core PUBLIC mogra_options glm::glm)

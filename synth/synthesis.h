@@ -6,8 +6,10 @@
 //   RunSynthesis   runs the sampler (sampler.h) on them, splices and post-processes every player
 //                  (scene_motion.h) and computes the ball's track;
 //   WriteSynthesis writes OUTDIR/scene.glb, one BVH per player, report.json, court.svg and
-//                  state.json (what `--from` restarts from). Every file is written atomically;
-//                  SynthesisFileBytes gives any one of them in memory, byte for byte the same.
+//                  state.json (what `--from` restarts from). The directory appears whole or
+//                  not at all (StagedDirectory, core/file_io.h): it is written beside OUTDIR
+//                  and renamed onto it, so an existing OUTDIR may hold only synth's own files.
+//                  SynthesisFileBytes gives any one of its files in memory, byte for byte the same.
 #pragma once
 
 #include <cstdint>
@@ -92,6 +94,8 @@ std::vector<CourtMark> DiagramMarks(const Diagram& diagram);
 
 Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
                       const SynthesisOutcome& outcome);
+// What WriteSynthesis refuses up front: an existing `directory` with files synth did not write.
+Status CheckSynthesisOutputDirectory(const std::string& directory);
 
 // The files WriteSynthesis writes, in its order: one <id>.bvh per player, scene.glb,
 // report.json, court.svg, state.json.

@@ -26,7 +26,7 @@ function(mogra_test name)
 endfunction()
 
 add_library(mogra_test_support STATIC support/test_support.cpp support/reference_fk.cpp
-                                      support/sample_takes.cpp)
+                                      support/process.cpp support/sample_takes.cpp)
 target_link_libraries(mogra_test_support PUBLIC mogra_options mogra_core mogra_importers GTest::gtest)
 target_compile_definitions(mogra_test_support PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -43,3 +43,4 @@ add_subdirectory(synth)
 add_subdirectory(annotate_server)
 add_subdirectory(board)
 add_subdirectory(e2e)
+add_subdirectory(fuzz)
