@@ -65,6 +65,7 @@ add_subdirectory(annotate)
 add_subdirectory(annotate/server)
 add_subdirectory(grammars)
 add_subdirectory(synth)
+add_subdirectory(board)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
 

@@ -27,6 +27,7 @@ using court::kFreeThrowRadius;
 using court::kRestrictedRadius;
 using court::kRimRadius;
 using court::kBackboardFromBaseline;
+using court::kBackboardHalfWidth;
 constexpr float kLineHalfWidth = 0.03f;
 
 constexpr int kTitleHeight = 44;
@@ -96,14 +97,15 @@ glm::vec3 CourtColour(glm::vec2 p, glm::vec2 rim) {
 void AddBasket(Scene3d& scene, glm::vec2 rim) {
   const float board_z = rim.y - kRimFromBaseline + kBackboardFromBaseline;
   raster::Quad board;
-  board.corner = {rim.x - 0.9f, 2.9f, board_z};
-  board.u = {1.8f, 0.0f, 0.0f};
+  board.corner = {rim.x - kBackboardHalfWidth, 2.9f, board_z};
+  board.u = {2.0f * kBackboardHalfWidth, 0.0f, 0.0f};
   board.v = {0.0f, 1.05f, 0.0f};
   board.colour = glm::vec3(0.95f);
   scene.quads.push_back(board);
   const glm::vec3 red(0.85f, 0.25f, 0.1f), grey(0.35f);
   // The board's frame and the shooter's square.
-  const float y0 = 2.9f, y1 = 3.95f, x0 = rim.x - 0.9f, x1 = rim.x + 0.9f, z = board_z + 0.01f;
+  const float y0 = 2.9f, y1 = 3.95f, x0 = rim.x - kBackboardHalfWidth,
+              x1 = rim.x + kBackboardHalfWidth, z = board_z + 0.01f;
   for (auto [a, b] : {std::pair{glm::vec3(x0, y0, z), glm::vec3(x1, y0, z)},
                       {glm::vec3(x0, y1, z), glm::vec3(x1, y1, z)},
                       {glm::vec3(x0, y0, z), glm::vec3(x0, y1, z)},

@@ -42,7 +42,7 @@ using court_svg::Finite;
 using court_svg::Frame;
 using court_svg::kCircleRadius;
 
-// FIBA half court, metres.
+// FIBA half court, metres (court_dimensions.h).
 using court::kHalfWidth;
 using court::kDepth;
 using court::kRimFromBaseline;
@@ -54,8 +54,8 @@ using court::kFreeThrowRadius;
 using court::kRestrictedRadius;
 using court::kRimRadius;
 using court::kBackboardFromBaseline;
-constexpr float kBackboardHalfWidth = 0.9f;
-constexpr float kCentreRadius = 1.8f;
+using court::kBackboardHalfWidth;
+using court::kCentreRadius;
 
 // Drawing, metres (SVG user units).
 constexpr float kMargin = 0.8f;

@@ -34,6 +34,7 @@
 #include <glm/vec2.hpp>
 
 #include "core/result.h"
+#include "synth/court_dimensions.h"  // FibaHalfCourt
 
 namespace mogra {
 

@@ -24,8 +24,7 @@ Chain::Chain(const SynthesisProblem& problem, const Grammar& grammar, const Clip
              const ClipTracks& tracks, const TransitionIndex* index,
              const SynthesisWeights& weights, const SamplerOptions& options, uint64_t seed,
              double temperature)
-    : problem_(problem),
-      grammar_(grammar),
+    : grammar_(grammar),
       library_(library),
       index_(index),
       options_(options),

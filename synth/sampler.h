@@ -27,8 +27,10 @@
 // (SamplerOptions::restart_after); the best scene over all runs is the result.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,15 @@
 #include "synth/scene.h"
 
 namespace mogra {
+
+// What the progress callback sees after each outer iteration.
+struct SamplerProgress {
+  uint32_t iteration = 0;
+  uint32_t restarts = 0;
+  double best_energy = 0;  // −log P of the best scene so far
+  bool plausible = false;  // a scene met the plausibility thresholds (when they are set)
+  double seconds = 0;      // since Synthesize started
+};
 
 struct SamplerOptions {
   uint64_t seed = 1;
@@ -93,10 +104,11 @@ struct SamplerOptions {
   // most 1 m/s, less a margin for SeparateBodies).
   double plausible_correction_speed_mps = 0.8;
   // Called from the coordinating thread after each outer iteration.
-  std::function<void(uint32_t iteration, double best_energy)> progress;
-  // Checked after each outer iteration: true stops the run (SamplerResult::cancelled), which
-  // returns the best scene so far (a tactics board whose diagram changed drops it).
-  std::function<bool()> cancel;
+  std::function<void(const SamplerProgress&)> progress;
+  // When set and true, the run stops after the current outer iteration (checked there and before
+  // the first), and the result is the best scene so far with SamplerResult::cancelled set. The
+  // board's newer edits cancel older runs this way.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct MoveStats {
@@ -114,7 +126,7 @@ struct SamplerResult {
   std::vector<ChainStats> chains;
   uint32_t iterations = 0;
   uint32_t restarts = 0;
-  bool cancelled = false;
+  bool cancelled = false;  // SamplerOptions::cancel stopped the run
   // Wall time, in phases that add up to total_seconds: bootstrap (the first), then the loop —
   // the main thread's structure steps (outer) and clip steps (inner), the coordination between
   // iterations (swaps, plausibility checks, best-scene copies, restarts with their bootstraps:
@@ -130,10 +142,12 @@ struct SamplerResult {
 
 // The initial structure (bootstrapped to g_user = 0 when reachable) and a random instantiation.
 // Fails (kInvalidInput) when a character's start symbol is not in the grammar or a terminal of
-// its role has no clip in the library.
+// its role has no clip in the library. Characters listed in `supplied` are checked but left
+// empty, for the caller to fill (an incremental update restores them from the earlier state;
+// bootstrapping them too cost 0.1-0.3 s per edit).
 Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& grammar,
                            const ClipLibrary& library, const SceneEvaluator& evaluator,
-                           const SamplerOptions& options);
+                           const SamplerOptions& options, std::span<const uint32_t> supplied = {});
 
 Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar& grammar,
                                  const ClipLibrary& library, const ClipTracks& tracks,
@@ -180,7 +194,6 @@ class Chain {
   void NodeErrors(const CharacterState& s, const std::vector<double>& clip_errors,
                   std::vector<double>& out) const;
 
-  const SynthesisProblem& problem_;
   const Grammar& grammar_;
   const ClipLibrary& library_;
   const TransitionIndex* index_;

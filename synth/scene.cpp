@@ -209,8 +209,10 @@ void SceneEvaluator::Instantiate(Scene& scene, uint32_t c, bool match_role) cons
   }
 }
 
-void SceneEvaluator::InstantiateAll(Scene& scene) const {
-  for (uint32_t c : instantiation_order_) Splice(scene, c, true);
+void SceneEvaluator::InstantiateAll(Scene& scene, std::span<const uint32_t> skip) const {
+  for (uint32_t c : instantiation_order_) {
+    if (std::find(skip.begin(), skip.end(), c) == skip.end()) Splice(scene, c, true);
+  }
 }
 
 bool SceneEvaluator::SteersToMark(uint32_t c, SymbolId terminal) const {

@@ -153,8 +153,10 @@ class SceneEvaluator {
   // after X changed — clip substitutions keep X and skip it, and then allocate nothing). The
   // defenders marking `c` (Dependents) are spliced again too: their clips turn to face it.
   void Instantiate(Scene& scene, uint32_t c, bool match_role = true) const;
-  // Every character, marks before the defenders who mark them.
-  void InstantiateAll(Scene& scene) const;
+  // Every character, marks before the defenders who mark them, except those in `skip` (empty
+  // characters the caller fills later: a defender marking one faces its start position until
+  // the caller instantiates the scene again).
+  void InstantiateAll(Scene& scene, std::span<const uint32_t> skip = {}) const;
   // The defenders whose splicing reads character c (they mark it).
   std::span<const uint32_t> Dependents(uint32_t c) const { return dependents_[c]; }
   // The scene's end: the last frame of any player's motion, or a shot's ball reaching the rim.

@@ -18,48 +18,79 @@ double Seconds(Clock::time_point since) {
 
 }  // namespace
 
+Result<SynthesisResources> LoadSynthesisResources(Library& library, const Grammar& grammar,
+                                                  const ClipLibraryOptions& options) {
+  SynthesisResources out;
+  auto revision = library.CatalogRevision();
+  if (!revision.ok()) return revision.error();
+  out.catalog_revision = revision.value();
+  auto t0 = Clock::now();
+  auto clips = LoadClipLibrary(library, grammar, options);
+  if (!clips.ok()) return clips.error();
+  out.library = std::move(clips.value());
+  out.seconds_library = Seconds(t0);
+  t0 = Clock::now();
+  auto index = EnsureTransitionIndex(library);
+  if (!index.ok()) return index.error();
+  out.index = std::move(index->index);
+  out.seconds_index = Seconds(t0);
+  t0 = Clock::now();
+  auto tracks = ComputeClipTracks(out.library);
+  if (!tracks.ok()) return tracks.error();
+  out.tracks = std::move(tracks.value());
+  out.seconds_tracks = Seconds(t0);
+  return out;
+}
+
 Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
+                                      const SynthesisProblem& problem,
+                                      const SynthesisRunOptions& options) {
+  auto resources = LoadSynthesisResources(library, grammar, options.library);
+  if (!resources.ok()) return resources.error();
+  return RunSynthesis(resources.value(), grammar, problem, options);
+}
+
+Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const Grammar& grammar,
                                       const SynthesisProblem& problem,
                                       const SynthesisRunOptions& options) {
   SynthesisOutcome out;
   out.problem = problem;
   out.weights = options.weights;
-  auto t0 = Clock::now();
-  auto clips = LoadClipLibrary(library, grammar, options.library);
-  if (!clips.ok()) return clips.error();
-  out.library = std::move(clips.value());
+  out.library = resources.library;
   for (const auto& [clip, why] : out.library.excluded)
     out.notes.push_back("clip:" + std::to_string(clip) + " excluded: " + why);
-  out.seconds_library = Seconds(t0);
-  t0 = Clock::now();
-  auto index = EnsureTransitionIndex(library);
-  if (!index.ok()) return index.error();
-  out.seconds_index = Seconds(t0);
-  t0 = Clock::now();
-  auto tracks = ComputeClipTracks(out.library);
-  if (!tracks.ok()) return tracks.error();
-  SceneEvaluator evaluator(problem, grammar, out.library, tracks.value(), &index->index,
-                           options.weights);
+  out.seconds_library = resources.seconds_library;
+  out.seconds_index = resources.seconds_index;
+  const ClipTracks& tracks = resources.tracks;
+  const TransitionIndex* index = &resources.index;
+  SceneEvaluator evaluator(problem, grammar, out.library, tracks, index, options.weights);
+  auto t0 = Clock::now();
   Scene initial;
   const Scene* from = nullptr;
-  if (!options.from_directory.empty()) {
-    auto scene = InitialScene(problem, grammar, out.library, evaluator, options.sampler);
-    if (!scene.ok()) return scene.error();
-    std::vector<uint32_t> restored;
-    auto previous =
-        ReadSynthesisState(options.from_directory, grammar, out.library, problem, restored);
+  if (!options.from_directory.empty() || !options.from_state.empty()) {
+    const bool file = !options.from_directory.empty();
+    auto previous = file ? ReadSynthesisState(options.from_directory, grammar, out.library, problem,
+                                              out.restored)
+                         : ParseSynthesisState(options.from_state, "the previous state", grammar,
+                                               out.library, problem, out.restored);
     if (!previous.ok()) return previous.error();
+    // Only the players not restored are bootstrapped.
+    auto scene =
+        InitialScene(problem, grammar, out.library, evaluator, options.sampler, out.restored);
+    if (!scene.ok()) return scene.error();
     initial = std::move(scene.value());
-    for (uint32_t c : restored) initial.characters[c] = previous->characters[c];
+    for (uint32_t c : out.restored) initial.characters[c] = previous->characters[c];
     evaluator.InstantiateAll(initial);
-    out.notes.push_back("restarted from " + options.from_directory + ": " +
-                        std::to_string(restored.size()) + " of " +
+    out.notes.push_back("restarted from " +
+                        (file ? options.from_directory : std::string("the previous state")) + ": " +
+                        std::to_string(out.restored.size()) + " of " +
                         std::to_string(problem.characters.size()) + " player(s) restored");
     from = &initial;
   }
-  out.seconds_tracks = Seconds(t0);  // with --from, reading the earlier scene
-  auto result = Synthesize(problem, grammar, out.library, tracks.value(), &index->index,
-                           options.weights, options.sampler, from);
+  // The resources' tracks and, with --from, reading the earlier scene.
+  out.seconds_tracks = resources.seconds_tracks + Seconds(t0);
+  auto result = Synthesize(problem, grammar, out.library, tracks, index, options.weights,
+                           options.sampler, from);
   if (!result.ok()) return result.error();
   out.result = std::move(result.value());
   t0 = Clock::now();
@@ -85,7 +116,7 @@ Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
                                 : "stopped " + std::to_string(ending.frames) +
                                       " frames before the scene's end";
       if (settle >= 0) {
-        AppendSettle(out.library, tracks.value(), static_cast<uint32_t>(settle),
+        AppendSettle(out.library, tracks, static_cast<uint32_t>(settle),
                      evaluator.PositionAt(s, c, s.total_frames),
                      evaluator.HeadingAt(s, c, s.total_frames), ending.frames, motion);
       } else {
@@ -106,7 +137,7 @@ Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
   }
   // Bodies that the blends and corrections made overlap are pushed apart, then the feet are
   // planted on the final root paths.
-  SeparateBodies(tracks->body, out.library.character, out.motions, out.post);
+  SeparateBodies(tracks.body, out.library.character, out.motions, out.post);
   for (uint32_t c = 0; c < out.motions.size(); ++c) {
     if (Status s = LockFeet(out.library.character, out.motions[c], options.lock_feet, out.post[c]);
         !s.ok())
@@ -114,7 +145,7 @@ Result<SynthesisOutcome> RunSynthesis(Library& library, const Grammar& grammar,
   }
   out.seconds_post = Seconds(t0);
   t0 = Clock::now();
-  out.bodies = ComputeSceneBodies(tracks->body, out.library.character, out.motions);
+  out.bodies = ComputeSceneBodies(tracks.body, out.library.character, out.motions);
   out.ball = ComputeBallTrack(problem, grammar, evaluator, best, out.bodies, out.library.frame_time);
   std::vector<uint32_t> defend_until;
   for (uint32_t c = 0; c < best.characters.size(); ++c)

@@ -286,6 +286,68 @@ std::vector<CourtMark> DiagramMarks(const Diagram& diagram) {
   return marks;
 }
 
+std::vector<std::string> SynthesisFileNames(const SynthesisOutcome& o) {
+  std::vector<std::string> names;
+  for (uint32_t c = 0; c < o.motions.size(); ++c)
+    names.push_back(o.problem.characters[c].id + ".bvh");
+  for (const char* name : {"scene.glb", "report.json", "court.svg", "state.json"})
+    names.push_back(name);
+  return names;
+}
+
+Result<std::string> SynthesisFileBytes(const std::string& name, const Grammar& grammar,
+                                       const SynthesisOutcome& o) {
+  for (uint32_t c = 0; c < o.motions.size(); ++c) {
+    if (name == o.problem.characters[c].id + ".bvh")
+      return WriteBvh(o.library.character, o.motions[c]);
+  }
+  if (name == "scene.glb") {
+    std::vector<GltfCharacter> characters;
+    for (uint32_t c = 0; c < o.motions.size(); ++c) {
+      characters.push_back(GltfCharacter{o.problem.characters[c].id, &o.library.character,
+                                         &o.motions[c], PlayerExtras(grammar, o, c)});
+    }
+    std::vector<GltfProp> props;
+    if (!o.ball.position.empty()) {
+      const json extras = {{"flights", FlightsJson(o.ball.flights)},
+                           {"events", BallEventsJson(o.ball.events)}};
+      props.push_back(GltfProp{"ball", kBallRadius, o.ball.position, extras.dump()});
+    }
+    GltfSceneOptions scene;
+    scene.name = o.problem.name.empty() ? "scene" : o.problem.name;
+    scene.hold_shorter = false;  // every player acts until the end (RunSynthesis)
+    scene.extras_json =
+        json{{"generator", "mogra synth"}, {"frame_time", o.library.frame_time}}.dump();
+    auto glb = WriteSceneGlb(characters, props, o.library.frame_time, scene);
+    if (!glb.ok()) return glb.error();
+    return std::string(glb->begin(), glb->end());
+  }
+  if (name == "report.json") return ReportJson(grammar, o).dump(2) + "\n";
+  if (name == "court.svg") return CourtSvg(Plot(grammar, o));
+  if (name == "state.json") {
+    json state = json::array();
+    for (uint32_t c = 0; c < o.result.best.characters.size(); ++c) {
+      const CharacterState& s = o.result.best.characters[c];
+      json actions = json::array(), clips = json::array(), frames = json::array(),
+           mirrored = json::array();
+      for (size_t a = 0; a < s.actions.size(); ++a) {
+        const LibraryClip& clip = o.library.clips[s.clips[a]];
+        actions.push_back(grammar.symbol_name(s.actions[a]));
+        clips.push_back(clip.clip_id);
+        frames.push_back(clip.frames);  // tells trimmed variants apart
+        mirrored.push_back(clip.mirrored);
+      }
+      state.push_back({{"id", o.problem.characters[c].id},
+                       {"actions", actions},
+                       {"clips", clips},
+                       {"frames", frames},
+                       {"mirrored", mirrored}});
+    }
+    return json{{"players", state}}.dump(2) + "\n";
+  }
+  return MakeError(ErrorCode::kNotFound, "no synthesis output named '" + name + "'");
+}
+
 // The output directory is replaced as a whole, so it may hold only what synth writes there.
 Status CheckSynthesisOutputDirectory(const std::string& directory) {
   std::error_code ec;
@@ -311,54 +373,12 @@ namespace {
 // Writes every output file into `directory` (the staging directory).
 Status WriteSynthesisFiles(const std::string& directory, const Grammar& grammar,
                            const SynthesisOutcome& o) {
-  std::vector<GltfCharacter> characters;
-  for (uint32_t c = 0; c < o.motions.size(); ++c) {
-    const std::string id = o.problem.characters[c].id;
-    if (Status s = WriteBvhFile(directory + "/" + id + ".bvh", o.library.character, o.motions[c]);
-        !s.ok())
-      return s;
-    characters.push_back(
-        GltfCharacter{id, &o.library.character, &o.motions[c], PlayerExtras(grammar, o, c)});
+  for (const std::string& name : SynthesisFileNames(o)) {
+    auto bytes = SynthesisFileBytes(name, grammar, o);
+    if (!bytes.ok()) return bytes.error();
+    if (Status s = WriteFileAtomically(directory + "/" + name, bytes.value()); !s.ok()) return s;
   }
-  std::vector<GltfProp> props;
-  if (!o.ball.position.empty()) {
-    const json extras = {{"flights", FlightsJson(o.ball.flights)},
-                         {"events", BallEventsJson(o.ball.events)}};
-    props.push_back(GltfProp{"ball", kBallRadius, o.ball.position, extras.dump()});
-  }
-  GltfSceneOptions scene;
-  scene.name = o.problem.name.empty() ? "scene" : o.problem.name;
-  scene.hold_shorter = false;  // every player acts until the end (RunSynthesis)
-  scene.extras_json =
-      json{{"generator", "mogra synth"}, {"frame_time", o.library.frame_time}}.dump();
-  if (Status s = WriteSceneGltfFile(directory + "/scene.glb", characters, props,
-                                    o.library.frame_time, scene);
-      !s.ok())
-    return s;
-  if (Status s =
-          WriteFileAtomically(directory + "/report.json", ReportJson(grammar, o).dump(2) + "\n");
-      !s.ok())
-    return s;
-  if (Status s = WriteCourtSvg(directory + "/court.svg", Plot(grammar, o)); !s.ok()) return s;
-  json state = json::array();
-  for (uint32_t c = 0; c < o.result.best.characters.size(); ++c) {
-    const CharacterState& s = o.result.best.characters[c];
-    json actions = json::array(), clips = json::array(), frames = json::array(),
-         mirrored = json::array();
-    for (size_t a = 0; a < s.actions.size(); ++a) {
-      const LibraryClip& clip = o.library.clips[s.clips[a]];
-      actions.push_back(grammar.symbol_name(s.actions[a]));
-      clips.push_back(clip.clip_id);
-      frames.push_back(clip.frames);  // tells trimmed variants apart
-      mirrored.push_back(clip.mirrored);
-    }
-    state.push_back({{"id", o.problem.characters[c].id},
-                     {"actions", actions},
-                     {"clips", clips},
-                     {"frames", frames},
-                     {"mirrored", mirrored}});
-  }
-  return WriteFileAtomically(directory + "/state.json", json{{"players", state}}.dump(2) + "\n");
+  return Status::Ok();
 }
 
 }  // namespace
@@ -383,11 +403,19 @@ Result<Scene> ReadSynthesisState(const std::string& directory, const Grammar& gr
   const std::string path = directory + "/state.json";
   auto text = ReadWholeFile(path);
   if (!text.ok()) return text.error();
-  MOGRA_TRY(CheckJsonNesting(text.value(), path));
-  json state = json::parse(text.value(), nullptr, false);
-  if (state.is_discarded() || !state.contains("players") || !state["players"].is_array()) {
+  return ParseSynthesisState(text.value(), path, grammar, library, problem, restored);
+}
+
+Result<Scene> ParseSynthesisState(const std::string& text, const std::string& source,
+                                  const Grammar& grammar, const ClipLibrary& library,
+                                  const SynthesisProblem& problem,
+                                  std::vector<uint32_t>& restored) {
+  MOGRA_TRY(CheckJsonNesting(text, source));
+  json state = json::parse(text, nullptr, false);
+  if (state.is_discarded() || !state.is_object() || !state.contains("players") ||
+      !state["players"].is_array()) {
     return MakeError(ErrorCode::kInvalidInput,
-                     path + ": expected {\"players\": [...]} written by mogra synth");
+                     source + ": expected {\"players\": [...]} written by mogra synth");
   }
   Scene scene;
   scene.characters.resize(problem.characters.size());

@@ -4,10 +4,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 set(web_dir "${PROJECT_SOURCE_DIR}/annotate/web")
-# The page's ES modules (app.js imports the others), its style, icon, and three.js.
+# The annotator's ES modules (app.js imports the others), the board's page and modules, their
+# style, icon, and three.js with the loaders the board needs.
 set(web_files index.html favicon.svg style.css app.js http.js state.js viewer.js timeline.js
               navigate.js edits.js panels.js picker.js keys.js
-              vendor/three.module.min.js vendor/OrbitControls.js)
+              board.html board.css board.js board-court.js board-editor.js board-view3d.js
+              vendor/three.module.min.js vendor/OrbitControls.js
+              vendor/loaders/GLTFLoader.js vendor/utils/BufferGeometryUtils.js)
 set(web_sources "")
 foreach(file IN LISTS web_files)
   list(APPEND web_sources "${web_dir}/${file}")
@@ -22,6 +25,7 @@ add_custom_command(
   VERBATIM)
 
 add_library(mogra_annotate_server server.cpp frames.cpp clip_routes.cpp annotation_routes.cpp
-            "${web_cpp}")
+            board_routes.cpp "${web_cpp}")
 target_link_libraries(mogra_annotate_server PUBLIC mogra_db mogra_grammars mogra_annotate mogra_core
+                      mogra_board
                       PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)

@@ -1,5 +1,5 @@
 // The annotator server's state and its route groups (internal to annotate/server): server.cpp
-// (set-up, static files, takes, info), frames.cpp (the frame stream), clip_routes.cpp (clips and
+// (set-up, static files, takes, info, the board's group from board_routes.cpp), frames.cpp (the frame stream), clip_routes.cpp (clips and
 // proposals), annotation_routes.cpp (events, relations, validation, symbols, undo).
 #pragma once
 
@@ -17,6 +17,7 @@
 #include <httplib.h>
 #pragma GCC diagnostic pop
 
+#include "annotate/server/board_routes.h"
 #include "annotate/server/request.h"
 #include "annotate/server/server.h"
 #include "db/clips.h"
@@ -37,6 +38,7 @@ struct AnnotateServer::Impl {
   std::unique_ptr<EarleyParser> parser;  // over *grammar
   std::mutex mutex;                      // the library and the parser
   httplib::Server http;
+  std::unique_ptr<BoardRoutes> board;  // the tactics board's /api/board/ group
   int port = 0;
 
   Impl(AnnotateOptions o, Library l, std::optional<Grammar> g);

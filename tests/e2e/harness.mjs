@@ -26,17 +26,21 @@ export function check(cond, what) {
   return cond;
 }
 
+// Chromium and playwright-core, or exit 77.
+async function loadChromium() {
+  if (!fs.existsSync(chromiumPath)) skip(`${chromiumPath} missing (scripts/install-deps.sh --test installs it)`);
+  try {
+    return (await import(path.join(process.env.NODE_TOOLS, 'node_modules/playwright-core/index.mjs'))).chromium;
+  } catch (err) {
+    return skip(`playwright-core missing in ${process.env.NODE_TOOLS}/node_modules (scripts/install-node-tools.sh): ${err.message}`);
+  }
+}
+
 // A database of the named Bandai Namco files (one session), with `mogra` bound to it.
 export async function setUp(files) {
   const takes = files.map((f) => path.join(samples, 'bandai1', f));
   if (!samples || !takes.every((f) => fs.existsSync(f))) skip(`corpus takes missing under MOGRA_SAMPLES='${samples}'`);
-  if (!fs.existsSync(chromiumPath)) skip(`${chromiumPath} missing (scripts/install-deps.sh --test installs it)`);
-  let chromium;
-  try {
-    ({ chromium } = await import(path.join(process.env.NODE_TOOLS, 'node_modules/playwright-core/index.mjs')));
-  } catch (err) {
-    skip(`playwright-core missing in ${process.env.NODE_TOOLS}/node_modules (scripts/install-node-tools.sh): ${err.message}`);
-  }
+  const chromium = await loadChromium();
   fs.mkdirSync(out, { recursive: true });
   const work = fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-e2e-'));
   const db = path.join(work, 'e2e.mogra');
@@ -45,6 +49,20 @@ export async function setUp(files) {
   execFileSync(mogra, ['init', db]);
   run('import', ...takes, '--session', 'e2e-session', '--performer', 'bandai');
   return { chromium, work, db, run, servers: [], contexts: [] };
+}
+
+// The curated basketball library (scripts/build-library.sh over $MOGRA_SAMPLES): the tactics
+// board's tests synthesise from it.
+export async function setUpLibrary() {
+  if (!samples || !fs.existsSync(path.join(samples, 'README.md'))) skip(`no corpus under MOGRA_SAMPLES='${samples}'`);
+  const chromium = await loadChromium();
+  fs.mkdirSync(out, { recursive: true });
+  const work = fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-e2e-'));
+  const db = path.join(work, 'basketball.mogra');
+  execFileSync('bash', [path.join(sourceDir, 'scripts/build-library.sh'), db], {
+    env: { ...process.env, MOGRA: mogra, MOGRA_SAMPLES: samples }, stdio: ['ignore', 'ignore', 'inherit'],
+  });
+  return { chromium, work, db, servers: [], contexts: [] };
 }
 
 // `mogra annotate` on the database; resolves with its URL once it listens.
@@ -68,10 +86,10 @@ export async function startServer(env, args = []) {
 
 const flags = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--disable-background-networking',
   '--disable-component-update', '--disable-sync', '--no-first-run'];
-export async function browserContext(env) {
+export async function browserContext(env, options = {}) {
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-chromium-'));  // a fresh user-data dir
   const context = await env.chromium.launchPersistentContext(dir, {
-    executablePath: chromiumPath, headless: true, args: flags, viewport: { width: 1400, height: 850 },
+    executablePath: chromiumPath, headless: true, args: flags, viewport: { width: 1400, height: 850 }, ...options,
   });
   env.contexts.push({ context, dir });
   return context;

@@ -1,6 +1,8 @@
 // Helpers shared by the test suites: the sample corpus, temporary directories, small BVH files.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -14,6 +16,11 @@ std::vector<std::filesystem::path> SampleBvhFiles();
 // The `mogra` executable: $MOGRA_BIN, else the one beside the test executable.
 std::string MograBinary();
 
+// scripts/build-library.sh (under `source_dir`) with MograBinary() over SamplesDir(): the curated
+// basketball library at `db`, the script's output in `log`. False when the script fails.
+bool BuildCuratedLibrary(const std::string& source_dir, const std::filesystem::path& db,
+                         const std::filesystem::path& log);
+
 // A fresh directory under the system temp dir, removed when the object dies.
 class TempDir {
  public:
@@ -26,6 +33,23 @@ class TempDir {
 
  private:
   std::filesystem::path path_;
+};
+
+// A suite over the curated library, built once per suite (BuildCuratedLibrary) in a temp dir:
+// dir() and db(). SetUp skips without the corpus and fails when the build failed; a derived
+// SetUp calls it first and returns when IsSkipped() or HasFatalFailure().
+class CuratedLibraryTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite();
+  static void TearDownTestSuite();
+  void SetUp() override;
+  static const std::filesystem::path& dir() { return dir_->path(); }
+  static const std::string& db() { return db_; }
+
+ private:
+  static TempDir* dir_;
+  static std::string db_;
+  static bool built_;
 };
 
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);

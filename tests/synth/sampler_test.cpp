@@ -5,6 +5,7 @@
 // the energy terms on hand-checked cases.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -339,6 +340,56 @@ TEST_F(TinySampler, SynthesizeIsDeterministicAndImproves) {
     EXPECT_EQ(a->chains.size(), chains);
     EXPECT_EQ(a->iterations, 60u);
   }
+}
+
+// An incremental update: InitialScene leaves the supplied characters empty and instantiates the
+// others (a defender marking a supplied one too); the caller fills them and instantiates again.
+TEST_F(TinySampler, InitialSceneLeavesSuppliedCharactersToTheCaller) {
+  problem_ = test::TinyDuelProblem();
+  SamplerOptions options;
+  options.max_actions = 8;
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  auto full = InitialScene(problem_, grammar_, library_, evaluator, options);
+  ASSERT_TRUE(full.ok()) << full.error().message;
+  for (uint32_t supplied : {0u, 1u}) {
+    const uint32_t other = 1 - supplied;
+    const std::vector<uint32_t> list{supplied};
+    auto scene = InitialScene(problem_, grammar_, library_, evaluator, options, list);
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    ASSERT_EQ(scene->characters.size(), 2u);
+    EXPECT_TRUE(scene->characters[supplied].clips.empty());
+    const CharacterState& s = scene->characters[other];
+    ASSERT_FALSE(s.clips.empty());
+    EXPECT_EQ(s.placement.size(), s.clips.size());
+    EXPECT_GT(s.total_frames, 0u);
+    scene->characters[supplied] = full->characters[supplied];
+    evaluator.InstantiateAll(scene.value());
+    EXPECT_TRUE(std::isfinite(evaluator.Evaluate(scene.value()).total()));
+  }
+}
+
+// A cancel flag already set stops the run before its first iteration; the result is the best
+// scene so far (the initial one), marked cancelled.
+TEST_F(TinySampler, CancelStopsTheRunWithTheBestSceneSoFar) {
+  SamplerOptions options;
+  options.outer_iterations = 60;
+  options.max_actions = 8;
+  std::atomic<bool> cancel{true};
+  options.cancel = &cancel;
+  uint32_t reports = 0;
+  options.progress = [&reports](const SamplerProgress&) { ++reports; };
+  auto result = Synthesize(problem_, grammar_, library_, tracks_, nullptr, weights_, options);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_TRUE(result->cancelled);
+  EXPECT_EQ(result->iterations, 0u);
+  EXPECT_EQ(reports, 0u);
+  EXPECT_FALSE(result->best.characters.empty());
+  cancel = false;
+  auto whole = Synthesize(problem_, grammar_, library_, tracks_, nullptr, weights_, options);
+  ASSERT_TRUE(whole.ok());
+  EXPECT_FALSE(whole->cancelled);
+  EXPECT_EQ(whole->iterations, 60u);
+  EXPECT_EQ(reports, 60u);
 }
 
 // With plausibility thresholds the result is the first plausible scene a chain reaches, even

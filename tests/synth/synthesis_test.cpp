@@ -22,25 +22,11 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kSource = MOGRA_SOURCE_DIR;
 
-class Synthesis : public ::testing::Test {
+class Synthesis : public test::CuratedLibraryTest {
  protected:
-  static void SetUpTestSuite() {
-    if (test::SampleBvhFiles().empty()) return;
-    dir_ = new test::TempDir();
-    db_ = (dir_->path() / "basketball.mogra").string();
-    const std::string command = "MOGRA='" + test::MograBinary() + "' MOGRA_SAMPLES='" +
-                                test::SamplesDir().string() + "' bash '" + kSource +
-                                "/scripts/build-library.sh' '" + db_ + "' > '" +
-                                (dir_->path() / "build.log").string() + "' 2>&1";
-    built_ = std::system(command.c_str()) == 0;
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
   void SetUp() override {
-    if (test::SampleBvhFiles().empty()) GTEST_SKIP() << "no sample corpus";
-    ASSERT_TRUE(built_) << "scripts/build-library.sh failed; see " << (dir_->path() / "build.log");
+    CuratedLibraryTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     auto grammar = LoadGrammar(kSource + "/grammars/basketball.mg");
     ASSERT_TRUE(grammar.ok()) << grammar.error().message;
     grammar_ = std::make_unique<Grammar>(std::move(grammar.value()));
@@ -53,7 +39,7 @@ class Synthesis : public ::testing::Test {
     if (!diagram.ok()) return diagram.error();
     auto problem = CompileDiagram(diagram.value(), *grammar_);
     if (!problem.ok()) return problem.error();
-    auto library = Library::Open(db_);
+    auto library = Library::Open(db());
     if (!library.ok()) return library.error();
     SynthesisRunOptions options;
     options.sampler.seed = seed;
@@ -70,15 +56,9 @@ class Synthesis : public ::testing::Test {
     if (outcome.ok()) outcome->diagram_marks = DiagramMarks(diagram.value());
     return outcome;
   }
-  static test::TempDir* dir_;
-  static std::string db_;
-  static bool built_;
   std::unique_ptr<Grammar> grammar_;
 };
 
-test::TempDir* Synthesis::dir_ = nullptr;
-std::string Synthesis::db_;
-bool Synthesis::built_ = false;
 
 TEST_F(Synthesis, PassAndShootParsesContainsTheRolesAndSynchronisesThePass) {
   auto outcome = Run("pass_and_shoot.json", 1);
@@ -230,13 +210,25 @@ TEST_F(Synthesis, SameSeedSameScene) {
 TEST_F(Synthesis, WritesEveryOutputAndRestartsFromThem) {
   auto outcome = Run("screen.json", 2);
   ASSERT_TRUE(outcome.ok()) << outcome.error().message;
-  const fs::path out = dir_->path() / "screen";
+  const fs::path out = dir() / "screen";
   ASSERT_TRUE(WriteSynthesis(out.string(), *grammar_, outcome.value()).ok());
   for (const char* name :
        {"scene.glb", "report.json", "court.svg", "state.json", "A1.bvh", "D2.bvh"}) {
     EXPECT_TRUE(fs::exists(out / name)) << name;
     EXPECT_GT(fs::file_size(out / name), 100u) << name;
   }
+  // What the board serves from memory is what synth wrote, byte for byte, and nothing else.
+  size_t files = 0;
+  for (const std::string& name : SynthesisFileNames(outcome.value())) {
+    auto bytes = SynthesisFileBytes(name, *grammar_, outcome.value());
+    ASSERT_TRUE(bytes.ok()) << name << ": " << bytes.error().message;
+    EXPECT_TRUE(bytes.value() == test::ReadTextFile(out / name)) << name;
+    ++files;
+  }
+  EXPECT_EQ(files, static_cast<size_t>(std::distance(fs::directory_iterator(out),
+                                                      fs::directory_iterator())));
+  EXPECT_EQ(SynthesisFileBytes("contact_sheet.png", *grammar_, outcome.value()).error().code,
+            ErrorCode::kNotFound);
   const std::string report = test::ReadTextFile(out / "report.json");
   for (const char* key :
        {"\"terms\"", "\"start\"", "\"end\"", "\"g_smooth\"", "\"position_m\"", "\"synch_frames\"",
@@ -255,7 +247,7 @@ TEST_F(Synthesis, WritesEveryOutputAndRestartsFromThem) {
   // Written again over the first run: replaced as a whole, with nothing left beside it.
   ASSERT_TRUE(WriteSynthesis(out.string(), *grammar_, again.value()).ok());
   EXPECT_TRUE(fs::exists(out / "state.json"));
-  for (const auto& entry : fs::directory_iterator(dir_->path()))
+  for (const auto& entry : fs::directory_iterator(dir()))
     EXPECT_EQ(entry.path().filename().string().find(".screen."), std::string::npos) << entry.path();
   // A directory holding anything else is refused before anything is written.
   test::WriteTextFile(out / "notes.txt", "mine");
