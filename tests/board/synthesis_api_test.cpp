@@ -52,16 +52,18 @@ class BoardSynthesis : public test::CuratedLibraryTest {
     EXPECT_EQ(res->status, 200) << name << ": " << res->body.substr(0, 300);
     return res->body;
   }
-  // `mogra synth` on the same diagram, seed and (optionally) state, into `out`.
+  // `mogra synth` on the same diagram, seed and (optionally) state, into `out`. The diagram and
+  // the log go beside `out`: synth replaces its output directory whole and refuses one holding
+  // files it did not write.
   void MograSynth(const std::string& diagram_text, const fs::path& out, const fs::path& from = {}) {
-    fs::create_directories(out);
-    test::WriteTextFile(out / "diagram.json", diagram_text);
+    const fs::path diagram = out.string() + ".diagram.json", log = out.string() + ".log";
+    test::WriteTextFile(diagram, diagram_text);
     std::string command = "'" + test::MograBinary() + "' --db '" + db() + "' synth '" +
-                          (out / "diagram.json").string() + "' -o '" + out.string() +
+                          diagram.string() + "' -o '" + out.string() +
                           "' --seed 1 --chains 2 --until-plausible --time-limit 10";
     if (!from.empty()) command += " --from '" + from.string() + "'";
-    command += " > '" + (out / "synth.log").string() + "' 2>&1";
-    ASSERT_EQ(std::system(command.c_str()), 0) << test::ReadTextFile(out / "synth.log");
+    command += " > '" + log.string() + "' 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << test::ReadTextFile(log);
   }
   static json WithoutTimes(json report) {
     report.erase("times_s");
