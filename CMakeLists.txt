@@ -27,6 +27,12 @@ endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(mogra_options INTERFACE -Wno-restrict)
 endif()
+# GCC 12 under -fsanitize=address,undefined at -O2 reports -Wmaybe-uninitialized falsely inside
+# libstdc++'s std::regex/std::function (the annotator's API and load tests, through cpp-httplib);
+# only the sanitizer build sees it, and with -Werror it fails those tests' compile.
+if(MOGRA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(mogra_options INTERFACE -Wno-maybe-uninitialized)
+endif()
 if(MOGRA_SANITIZE)
   target_compile_options(mogra_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                  -fno-sanitize-recover=undefined)
