@@ -38,13 +38,6 @@ int RunPropagate(Library& library, const std::string& who, uint32_t k, const std
 
 namespace {
 
-Result<int64_t> ClipId(const std::string& ref) { return ClipArg(ref); }
-Result<int64_t> TakeId(const std::string& ref) { return TakeArg(ref); }
-
-std::optional<int64_t> Expected(const ClipArgs& args) {
-  return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
-}
-
 // A row of the annotation log as JSON (it is SQLite's json_object text); text that is not
 // JSON, or nests too deep, is shown as the string it is.
 nlohmann::json LoggedRow(const std::optional<std::string>& text) {
@@ -53,6 +46,13 @@ nlohmann::json LoggedRow(const std::optional<std::string>& text) {
                            ? nlohmann::json::parse(*text, nullptr, false)
                            : nlohmann::json(nlohmann::json::value_t::discarded);
   return row.is_discarded() ? nlohmann::json(*text) : row;
+}
+
+Result<int64_t> ClipId(const std::string& ref) { return ClipArg(ref); }
+Result<int64_t> TakeId(const std::string& ref) { return TakeArg(ref); }
+
+std::optional<int64_t> Expected(const ClipArgs& args) {
+  return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
 }
 
 void PrintClips(const std::vector<Clip>& clips, bool json) {

@@ -32,14 +32,18 @@ constexpr FloatWeight kFloatWeights[] = {
     {"ball_speed", &SynthesisWeights::ball_speed, true},
     {"steer_degrees", &SynthesisWeights::steer_degrees, false, 180.0},
     {"stride_warp", &SynthesisWeights::stride_warp, false, 0.5},
-    {"collision_radius", &SynthesisWeights::collision_radius, false},
     {"extra_action", &SynthesisWeights::extra_action, false},
+    {"extra_ball_action", &SynthesisWeights::extra_ball_action, false},
+    {"tail", &SynthesisWeights::tail, false},
+    {"defend_position", &SynthesisWeights::defend_position, false},
+    {"defend_facing", &SynthesisWeights::defend_facing, false},
+    {"defend_turn_degrees", &SynthesisWeights::defend_turn_degrees, false, 180.0},
 };
 
 std::string KnownKeys() {
   std::string keys;
   for (const FloatWeight& w : kFloatWeights) keys += std::string(keys.empty() ? "" : ", ") + w.name;
-  return keys + ", collision_step, free_symbols";
+  return keys + ", collision_step, free_symbols, ball_symbols";
 }
 
 std::string FormatNumber(double v) {
@@ -74,14 +78,14 @@ Status ApplyOne(const std::string& where, const std::string& key, const nlohmann
     weights.collision_step = value.get<uint32_t>();
     return Status::Ok();
   }
-  if (key == "free_symbols") {
+  if (key == "free_symbols" || key == "ball_symbols") {
     if (!value.is_array()) return BadValue(where, key, "an array of terminal names", value);
     std::vector<std::string> symbols;
     for (const nlohmann::json& symbol : value) {
       if (!symbol.is_string()) return BadValue(where, key, "an array of terminal names", value);
       symbols.push_back(symbol.get<std::string>());
     }
-    weights.free_symbols = std::move(symbols);
+    (key == "free_symbols" ? weights.free_symbols : weights.ball_symbols) = std::move(symbols);
     return Status::Ok();
   }
   return MakeError(ErrorCode::kInvalidInput,
@@ -128,6 +132,7 @@ nlohmann::json SynthesisWeightsJson(const SynthesisWeights& weights) {
   for (const FloatWeight& w : kFloatWeights) out[w.name] = weights.*w.member;
   out["collision_step"] = weights.collision_step;
   out["free_symbols"] = weights.free_symbols;
+  out["ball_symbols"] = weights.ball_symbols;
   return out;
 }
 

@@ -2,7 +2,7 @@
 // render loop. The modules: http (API client), state, viewer (three.js), timeline (canvas),
 // navigate (seek, play, select), edits (API writes), panels (side panel, palette), picker
 // (type-ahead), keys (shortcuts).
-import { api, author, fetchPositions } from './http.js';
+import { api, author, token, fetchPositions } from './http.js';
 import { S, $, hooks, setStatus, currentFrame } from './state.js';
 import { buildSkeleton, frameCamera, renderViewer, resizeViewer } from './viewer.js';
 import { drawTimeline, initTimeline, resizeTimeline } from './timeline.js';
@@ -127,6 +127,7 @@ initTimeline((frame) => {
 initKeys();
 
 async function main() {
+  if (token) $('board-link').href = `/board.html?token=${encodeURIComponent(token)}`;
   resize();
   requestAnimationFrame(tick);
   try {
@@ -144,9 +145,14 @@ async function main() {
       sel.appendChild(o);
     }
     if (!S.takes.length) { setStatus('the database has no takes; mogra import some first'); return; }
-    const wanted = Number(new URLSearchParams(location.search).get('take')) || S.takes[0].id;
+    const params = new URLSearchParams(location.search);
+    const wanted = Number(params.get('take')) || S.takes[0].id;
     sel.value = String(wanted);
     await openTake(wanted);
+    // A link from the tactics board names the clip an action came from: select it and go there.
+    const clip = Number(params.get('clip')), frame = Number(params.get('frame'));
+    if (clip && S.clips.some((c) => c.id === clip)) select(clip, { zoom: true });
+    if (params.has('frame') && frame >= 0) seek(frame);
   } catch (err) {
     setStatus(err.message, 'error');
   }

@@ -5,6 +5,7 @@
 // the energy terms on hand-checked cases.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -30,8 +31,26 @@ class TinySampler : public ::testing::Test {
   }
   std::string Key(const Scene& scene) const {
     std::string key;
-    for (uint32_t clip : scene.characters[0].clips) key += std::to_string(clip) + ",";
+    for (const CharacterState& c : scene.characters) {
+      for (uint32_t clip : c.clips) key += std::to_string(clip) + ",";
+      key += "|";
+    }
     return key;
+  }
+  // Every pair of one-character scenes (A's and D's), both of at most `max_length` actions.
+  std::vector<Scene> EnumeratePairs(size_t max_length) {
+    std::vector<Scene> singles, pairs;
+    for (const Scene& s : Enumerate()) {
+      if (s.characters[0].actions.size() <= max_length) singles.push_back(s);
+    }
+    for (const Scene& a : singles) {
+      for (const Scene& d : singles) {
+        Scene scene;
+        scene.characters = {a.characters[0], d.characters[0]};
+        pairs.push_back(scene);
+      }
+    }
+    return pairs;
   }
   // Every scene: X ∈ {a, a b, a b b}, with every clip choice.
   std::vector<Scene> Enumerate() {
@@ -236,12 +255,46 @@ TEST_F(TinySampler, IndexGuidedClipSubstitutionTargetsP) {
   EXPECT_LT(ChiSquared(all, ClipAndSubtreeSteps, 150000, 37, &index), 52.6);
 }
 
+// Two characters that read each other, with every term of −log P at work: a defender marking
+// the attacker (g_defend, and its clips turn to face it: its splicing depends on the other's),
+// a synch, collisions between their bodies, g_tail (their lengths differ), seams from an index.
+// X ∈ {a, a b} each: 8 × 8 = 64 scenes; all three moves on both characters target P.
+TEST_F(TinySampler, TwoPlayersWithEveryTermTargetP) {
+  problem_ = test::TinyDuelProblem();
+  problem_.characters[1].start_position = {0.25f, 0.15f};
+  weights_.w_collision = 0.5f;
+  weights_.collision_step = 1;
+  weights_.tail = 3.0f;
+  weights_.defend_position = 1.0f;
+  weights_.defend_facing = 1.0f;
+  max_actions_ = 2;
+  const TransitionIndex index = test::RandomBoundaryIndex(library_, 3);
+  weights_.w_smooth = 0.5f;
+  const std::vector<Scene> space = EnumeratePairs(2);
+  ASSERT_EQ(space.size(), 64u);
+  // Every new term is non-zero somewhere in the space, and the energies differ.
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, &index, weights_);
+  double tail = 0, defend = 0, collision = 0;
+  for (Scene scene : space) {
+    evaluator.InstantiateAll(scene);
+    const EnergyTerms t = evaluator.Evaluate(scene);
+    tail += t.tail, defend += t.defend, collision += t.collision;
+  }
+  EXPECT_GT(tail, 0.0);
+  EXPECT_GT(defend, 0.0);
+  EXPECT_GT(collision, 0.0);
+  const double chi2 = ChiSquared(space, AllSteps, 200000, 59, &index);
+  EXPECT_LT(chi2, 103.4) << "63 degrees of freedom, p = 0.001";
+}
+
 // Incremental evaluation: after every accepted or rejected clip move, the chain's energy equals a
 // full evaluation of its scene, with two characters that read each other (a marking defender,
 // a synch, collisions) and seams from an index.
 TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
   problem_ = test::TinyDuelProblem();
-  weights_.collision_radius = 0.4f;
+  weights_.collision_step = 1;
+  weights_.w_collision = 5.0f;  // cheap enough that the chain stays in colliding scenes often
+  problem_.characters[1].start_position = {0.2f, 0.1f};  // close: their bodies touch
   SamplerOptions options;
   options.max_actions = 8;
   Chain chain(problem_, grammar_, library_, tracks_, nullptr, weights_, options, 41, 1.0);
@@ -249,7 +302,7 @@ TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
   start.characters = {Enumerate()[25].characters[0], Enumerate()[10].characters[0]};
   chain.Reset(start);
   SceneEvaluator reference(problem_, grammar_, library_, tracks_, nullptr, weights_);
-  uint32_t accepted = 0;
+  uint32_t accepted = 0, colliding = 0, defending = 0;
   for (int step = 0; step < 3000; ++step) {
     if (step % 7 == 0) {
       accepted += chain.SubtreeStep();
@@ -259,10 +312,16 @@ TEST_F(TinySampler, IncrementalEvaluationMatchesFullEvaluation) {
       accepted += chain.ClipStep();
     }
     Scene copy = chain.scene();
-    for (uint32_t c = 0; c < copy.characters.size(); ++c) reference.Instantiate(copy, c);
-    ASSERT_NEAR(chain.energy(), reference.Evaluate(copy).total(), 1e-6) << "step " << step;
+    reference.InstantiateAll(copy);
+    const EnergyTerms terms = reference.Evaluate(copy);
+    ASSERT_NEAR(chain.energy(), terms.total(), 1e-6) << "step " << step;
+    colliding += terms.collision > 0.0;
+    defending += terms.defend > 0.0;
   }
   EXPECT_GT(accepted, 100u);
+  // The terms that read two characters were there to get wrong.
+  EXPECT_GT(colliding, 100u);
+  EXPECT_GT(defending, 100u);
 }
 
 TEST_F(TinySampler, SynthesizeIsDeterministicAndImproves) {
@@ -281,6 +340,56 @@ TEST_F(TinySampler, SynthesizeIsDeterministicAndImproves) {
     EXPECT_EQ(a->chains.size(), chains);
     EXPECT_EQ(a->iterations, 60u);
   }
+}
+
+// An incremental update: InitialScene leaves the supplied characters empty and instantiates the
+// others (a defender marking a supplied one too); the caller fills them and instantiates again.
+TEST_F(TinySampler, InitialSceneLeavesSuppliedCharactersToTheCaller) {
+  problem_ = test::TinyDuelProblem();
+  SamplerOptions options;
+  options.max_actions = 8;
+  SceneEvaluator evaluator(problem_, grammar_, library_, tracks_, nullptr, weights_);
+  auto full = InitialScene(problem_, grammar_, library_, evaluator, options);
+  ASSERT_TRUE(full.ok()) << full.error().message;
+  for (uint32_t supplied : {0u, 1u}) {
+    const uint32_t other = 1 - supplied;
+    const std::vector<uint32_t> list{supplied};
+    auto scene = InitialScene(problem_, grammar_, library_, evaluator, options, list);
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    ASSERT_EQ(scene->characters.size(), 2u);
+    EXPECT_TRUE(scene->characters[supplied].clips.empty());
+    const CharacterState& s = scene->characters[other];
+    ASSERT_FALSE(s.clips.empty());
+    EXPECT_EQ(s.placement.size(), s.clips.size());
+    EXPECT_GT(s.total_frames, 0u);
+    scene->characters[supplied] = full->characters[supplied];
+    evaluator.InstantiateAll(scene.value());
+    EXPECT_TRUE(std::isfinite(evaluator.Evaluate(scene.value()).total()));
+  }
+}
+
+// A cancel flag already set stops the run before its first iteration; the result is the best
+// scene so far (the initial one), marked cancelled.
+TEST_F(TinySampler, CancelStopsTheRunWithTheBestSceneSoFar) {
+  SamplerOptions options;
+  options.outer_iterations = 60;
+  options.max_actions = 8;
+  std::atomic<bool> cancel{true};
+  options.cancel = &cancel;
+  uint32_t reports = 0;
+  options.progress = [&reports](const SamplerProgress&) { ++reports; };
+  auto result = Synthesize(problem_, grammar_, library_, tracks_, nullptr, weights_, options);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_TRUE(result->cancelled);
+  EXPECT_EQ(result->iterations, 0u);
+  EXPECT_EQ(reports, 0u);
+  EXPECT_FALSE(result->best.characters.empty());
+  cancel = false;
+  auto whole = Synthesize(problem_, grammar_, library_, tracks_, nullptr, weights_, options);
+  ASSERT_TRUE(whole.ok());
+  EXPECT_FALSE(whole->cancelled);
+  EXPECT_EQ(whole->iterations, 60u);
+  EXPECT_EQ(reports, 60u);
 }
 
 // With plausibility thresholds the result is the first plausible scene a chain reaches, even
