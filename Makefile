@@ -23,7 +23,7 @@ endif
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test test-asan fuzz-build fuzz soak bench format format-check tidy clean annotate
+.PHONY: all deps test-deps configure build demo test test-asan fuzz-build fuzz soak bench format format-check tidy clean annotate board
 
 all: build
 
@@ -91,6 +91,11 @@ soak: build
 # are locomotion, labelled by `mogra segment`: the locomotion grammar has those labels.
 annotate: build
 	@$(BUILD_DIR)/bin/mogra --db demo.mogra annotate --grammar grammars/locomotion.mg
+
+# The tactics board on the demo's curated library (make demo first): http://127.0.0.1:8080/board.html
+board: build
+	@echo "tactics board: http://127.0.0.1:8080/board.html"
+	@$(BUILD_DIR)/bin/mogra --db demo-out/basketball.mogra annotate
 
 bench: build
 	@$(BUILD_DIR)/bin/mogra_bench_import --samples $(MOGRA_SAMPLES)

@@ -20,6 +20,7 @@ struct AnnotateArgs {
   std::string bind = "127.0.0.1";
   std::string token;
   std::optional<std::string> grammar;  // "" (given empty): no grammar
+  std::string board_grammar;           // the tactics board's; default grammars/basketball.mg
   size_t max_body = 1 << 20;
 };
 
@@ -50,6 +51,7 @@ int RunAnnotate(const Context& context, const AnnotateArgs& args) {
   AnnotateOptions options;
   options.db_path = context.DatabasePath();
   options.grammar_path = args.grammar ? *args.grammar : DefaultGrammarPath();
+  options.board_grammar_path = args.board_grammar.empty() ? DefaultGrammarPath() : args.board_grammar;
   options.bind = args.bind;
   options.port = args.port;
   options.token = args.token;
@@ -79,6 +81,10 @@ int RunAnnotate(const Context& context, const AnnotateArgs& args) {
   std::printf(
       "annotate: serving %s on %s (%s)\n", options.db_path.c_str(), url.c_str(),
       options.grammar_path.empty() ? "no grammar" : ("grammar " + options.grammar_path).c_str());
+  std::string board_url = url.substr(0, url.find('?')) + "board.html";
+  if (!args.token.empty()) board_url += "?token=" + args.token;
+  std::printf("annotate: the tactics board is %s (grammar %s)\n", board_url.c_str(),
+              options.board_grammar_path.c_str());
   if (auto outside = raw->SymbolsOutsideGrammar(); !outside.empty()) {
     std::string names;
     for (size_t i = 0; i < outside.size() && i < 6; ++i) names += (i ? ", " : "") + outside[i];
@@ -109,9 +115,12 @@ void RegisterAnnotateCommand(CLI::App& app, Context& context) {
   cmd->add_option("--token", args->token,
                   "Secret every API request must carry (Bearer header or ?token=)");
   cmd->add_option("--grammar", args->grammar,
-                  "Grammar for terminals, validation and suggestions (default: "
-                  "grammars/basketball.mg; grammars/locomotion.mg suits locomotion takes; \"\" for "
-                  "none: any symbol, no validation)");
+                  "Grammar for terminals, validation and suggestions (" + DefaultGrammarHelp() +
+                      "; grammars/locomotion.mg suits locomotion takes; \"\" for none: any "
+                      "symbol, no validation)");
+  cmd->add_option("--board-grammar", args->board_grammar,
+                  "Grammar the tactics board's plays compile and synthesise against, as `mogra "
+                  "synth --grammar` (" + DefaultGrammarHelp() + ")");
   cmd->add_option("--max-body", args->max_body, "Largest request body accepted, bytes")
       ->capture_default_str();
   cmd->callback(

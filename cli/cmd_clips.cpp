@@ -38,6 +38,16 @@ int RunPropagate(Library& library, const std::string& who, uint32_t k, const std
 
 namespace {
 
+// A row of the annotation log as JSON (it is SQLite's json_object text); text that is not
+// JSON, or nests too deep, is shown as the string it is.
+nlohmann::json LoggedRow(const std::optional<std::string>& text) {
+  if (!text) return nlohmann::json();
+  nlohmann::json row = CheckJsonNesting(*text, "annotation log").ok()
+                           ? nlohmann::json::parse(*text, nullptr, false)
+                           : nlohmann::json(nlohmann::json::value_t::discarded);
+  return row.is_discarded() ? nlohmann::json(*text) : row;
+}
+
 Result<int64_t> ClipId(const std::string& ref) { return ClipArg(ref); }
 Result<int64_t> TakeId(const std::string& ref) { return TakeArg(ref); }
 
@@ -220,7 +230,7 @@ int RunConfirm(Library& library, const Context& context, const ClipArgs& args) {
 }
 
 int RunUndo(Library& library, const Context& context, bool anyone) {
-  auto undone = UndoLastBatch(library.connection(), context.Author(), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
+  auto undone = UndoLastBatch(library, context.Author(), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
   if (!undone) return ReportError(undone.error());
   std::printf("undid '%s' by %s at %s (%zu row(s) restored)\n", undone->command.c_str(), undone->who.c_str(),
               undone->at.c_str(), undone->rows);
@@ -316,13 +326,14 @@ int RunStats(Library& library, const Context& context, bool json) {
 }
 
 int RunLog(Library& library, const ClipArgs& args) {
-  auto entries = ReadAnnotationLog(library.connection(), args.limit);
+  auto entries = ReadAnnotationLog(library, args.limit);
   if (!entries) return ReportError(entries.error());
   if (args.json) {
     nlohmann::json out = nlohmann::json::array();
     for (const LogEntry& e : *entries) {
       out.push_back({{"batch", e.batch}, {"at", e.at}, {"who", e.who}, {"command", e.command},
-                     {"entity", e.entity}, {"entity_id", e.entity_id}, {"action", e.action},
+                     {"entity", e.entity}, {"entity_id", e.entity_id},
+                     {"ref", RecordRef(e.entity, e.entity_id)}, {"action", e.action},
                      {"old", LoggedRow(e.old_value)},
                      {"new", LoggedRow(e.new_value)}});
     }
@@ -363,8 +374,8 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
   add->add_flag("--confirm", args->confirm, "Add it as confirmed (default: proposed)");
   add->add_option("--tag", args->tags, "Free tag (repeatable)");
   add->add_option("--performer", args->performer, "Performer (default: the take's)");
-  add->add_option("--grammar", args->grammar, "Warn when the symbol is not a terminal of this grammar")
-      ->capture_default_str();
+  add->add_option("--grammar", args->grammar,
+                  "Warn when the symbol is not a terminal of this grammar (" + DefaultGrammarHelp() + ")");
   auto* split = AddCommand(*clip, context, "split", "Split a clip at FRAME into [first, FRAME) and [FRAME, end)",
                            [args, &c](Library& l) { return RunSplit(l, c, *args); });
   split->add_option("clip", args->clip, "clip:<id>")->required();
@@ -402,8 +413,8 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
       ->capture_default_str();
   label->add_flag("--confirm", args->confirm, "Also confirm it");
   label->add_option("--grammar", args->grammar,
-                    "Warn when the symbol is neither a terminal of this grammar nor the symbol of a confirmed clip")
-      ->capture_default_str();
+                    "Warn when the symbol is neither a terminal of this grammar nor the symbol of a confirmed clip (" +
+                        DefaultGrammarHelp() + ")");
   AddVersionOption(label, *args);
   auto* confirm = AddCommand(app, context, "confirm", "Confirm clips, or every proposal at or above a confidence",
                              [args, &c](Library& l) { return RunConfirm(l, c, *args); });

@@ -56,9 +56,7 @@ int RunList(Library& library, const Context& context, const EventArgs& args) {
   if (!events) return ReportError(events.error());
   if (args.json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const Event& e : *events) {
-      out.push_back(EventJson(e));
-    }
+    for (const Event& e : *events) out.push_back(EventJson(e));
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
   }

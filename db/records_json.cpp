@@ -1,16 +1,24 @@
 #include "db/records_json.h"
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
 namespace mogra {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::json;
 
-template <class T>
-json Nullable(const std::optional<T>& value) {
+json Nullable(const std::optional<std::string>& value) { return value ? json(*value) : json(); }
+
+template <typename T>
+json NullableNumber(const std::optional<T>& value) {
   return value ? json(*value) : json();
+}
+
+json NullableRef(std::string_view kind, const std::optional<int64_t>& id) {
+  return id ? json(RecordRef(kind, *id)) : json();
 }
 
 }  // namespace
@@ -22,9 +30,29 @@ double RoundedFps(double frame_time) {
   return std::strtod(text, nullptr);
 }
 
+std::string RecordRef(std::string_view kind, int64_t id) {
+  return std::string(kind) + ":" + std::to_string(id);
+}
+
+std::optional<int64_t> RefFromJson(const nlohmann::json& value, std::string_view kind) {
+  if (value.is_number_integer()) {
+    const int64_t id = value.get<int64_t>();
+    return id >= 1 ? std::optional<int64_t>(id) : std::nullopt;
+  }
+  if (!value.is_string()) return std::nullopt;
+  std::string_view text = value.get_ref<const std::string&>();
+  if (text.size() > kind.size() && text.substr(0, kind.size()) == kind && text[kind.size()] == ':') {
+    text.remove_prefix(kind.size() + 1);
+  }
+  int64_t id = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || id < 1) return std::nullopt;
+  return id;
+}
+
 json TakeJson(const TakeRecord& take) {
   return {{"id", take.id},
-          {"ref", "take:" + std::to_string(take.id)},
+          {"ref", RecordRef("take", take.id)},
           {"name", take.name},
           {"source_path", take.source_path},
           {"source_root", take.source_root},
@@ -49,14 +77,14 @@ json TakeJson(const TakeRecord& take) {
 
 json ClipJson(const Clip& clip) {
   return {{"id", clip.id},
-          {"ref", "clip:" + std::to_string(clip.id)},
-          {"take", clip.take_id},
+          {"ref", RecordRef("clip", clip.id)},
+          {"take", RecordRef("take", clip.take_id)},
           {"first", clip.first},
           {"end", clip.end},
           {"frames", clip.frames()},
           {"symbol", clip.symbol},
           {"status", clip.status},
-          {"confidence", Nullable(clip.confidence)},
+          {"confidence", NullableNumber(clip.confidence)},
           {"performer", Nullable(clip.Performer())},
           {"performer_from", clip.performer ? json("clip") : clip.take_performer ? json("take") : json()},
           {"tags", clip.tags},
@@ -68,8 +96,8 @@ json ClipJson(const Clip& clip) {
 
 json EventJson(const Event& event) {
   return {{"id", event.id},
-          {"ref", "event:" + std::to_string(event.id)},
-          {"take", event.take_id},
+          {"ref", RecordRef("event", event.id)},
+          {"take", RecordRef("take", event.take_id)},
           {"frame", event.frame},
           {"kind", event.kind},
           {"origin", Nullable(event.origin)},
@@ -78,18 +106,19 @@ json EventJson(const Event& event) {
 
 json RelationJson(const Relation& relation) {
   return {{"id", relation.id},
-          {"ref", "relation:" + std::to_string(relation.id)},
+          {"ref", RecordRef("relation", relation.id)},
           {"kind", relation.kind},
-          {"clip_a", relation.clip_a},
-          {"clip_b", relation.clip_b},
-          {"event_a", Nullable(relation.event_a)},
-          {"event_b", Nullable(relation.event_b)},
-          {"frame_a", Nullable(relation.frame_a)},
-          {"frame_b", Nullable(relation.frame_b)},
+          {"clip_a", RecordRef("clip", relation.clip_a)},
+          {"clip_b", RecordRef("clip", relation.clip_b)},
+          {"event_a", NullableRef("event", relation.event_a)},
+          {"event_b", NullableRef("event", relation.event_b)},
+          {"frame_a", NullableNumber(relation.frame_a)},
+          {"frame_b", NullableNumber(relation.frame_b)},
           {"dt", relation.dt},
           {"rel_x", relation.rel_x},
           {"rel_z", relation.rel_z},
-          {"rel_heading", relation.rel_heading}};
+          {"rel_heading", relation.rel_heading},
+          {"rel_heading_deg", relation.rel_heading * 180.0 / M_PI}};
 }
 
 }  // namespace mogra

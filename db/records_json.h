@@ -1,23 +1,37 @@
-// JSON forms of the catalog's rows (takes, clips, events, relations): one vocabulary for the
-// CLI's --json, the annotator's API and scripts. Every row carries its "id" and its "ref"
-// ("clip:3"), ranges are [first, end) frames, lengths are metres, angles radians.
+// The JSON forms of the catalog's rows (takes, clips, events, relations): one vocabulary for every
+// `--json` output and the HTTP API (docs/json.md). Every row carries its own number "id" (an
+// integer) and its reference "ref" ("clip:12"); a field that names another record holds that
+// record's reference string ("take": "take:3", "clip_a": "clip:6"); input accepts the reference
+// or the bare number. Ranges are [first, end) frames, lengths metres, angles radians.
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "db/clips.h"
 #include "db/library.h"
 
 namespace mogra {
 
+// "take:3", "clip:12", "event:4", "relation:2".
+std::string RecordRef(std::string_view kind, int64_t id);
+
+// A reference read as input: "kind:N", "N", or the integer N (N >= 1); nullopt otherwise (another
+// kind's reference, a fraction, zero, …).
+std::optional<int64_t> RefFromJson(const nlohmann::json& value, std::string_view kind);
+
 // Frames per second for people and plots, to 6 significant digits: a 0.0083333 s frame time is
 // 120.00048… fps, given as 120. frame_time stays exact; compute with it.
 double RoundedFps(double frame_time);
 
 nlohmann::json TakeJson(const TakeRecord& take);
-// "performer" is the clip's own, else its take's; "performer_from" says which ("clip", "take").
+// "performer" is the clip's own or its take's; "performer_from" says which ("clip", "take", null).
 nlohmann::json ClipJson(const Clip& clip);
 nlohmann::json EventJson(const Event& event);
+// rel_heading in radians, rel_heading_deg the same in degrees.
 nlohmann::json RelationJson(const Relation& relation);
 
 }  // namespace mogra

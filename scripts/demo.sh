@@ -111,9 +111,24 @@ step "scripts/build-library.sh $library   (curated clips for the 17 terminals; c
 MOGRA="$mogra" MOGRA_SAMPLES="$samples" scripts/build-library.sh "$library" > "$out/build-library.log"
 grep -A 20 '^SYMBOL' "$out/build-library.log" | head -n 20
 
-step "mogra --db $library synth examples/diagrams/pass_and_shoot.json -o $out/pass_and_shoot --seed 1 --chains 2"
+# Every player acts to the end, the ball is dribbled, passed and shot from the hands, and
+# contact_sheet.png shows six moments of the scene from half court and from the sideline.
+step "mogra --db $library synth examples/diagrams/pass_and_shoot.json -o $out/pass_and_shoot --seed 1 --chains 2 --until-plausible --preview"
 "$mogra" --db "$library" synth examples/diagrams/pass_and_shoot.json -o "$out/pass_and_shoot" --seed 1 --chains 2 \
-  --time-limit 10
+  --time-limit 20 --until-plausible --preview
 ls -l "$out/pass_and_shoot"
 
+# A dribble: Double Team's A1 dribbles to the corner (the ball bounces at each low point of the
+# dribbling hand).
+step "mogra --db $library synth examples/diagrams/double_team.json -o $out/double_team --seed 1 --chains 2 --until-plausible --preview"
+"$mogra" --db "$library" synth examples/diagrams/double_team.json -o "$out/double_team" --seed 1 --chains 2 \
+  --time-limit 20 --until-plausible --preview
+ls -l "$out/double_team"
+
 ls -l "$out"
+
+# The tactics board (issue 14): the same server as the annotator, on the curated library.
+step "the tactics board: draw a play, watch it animated, edit it"
+echo "run:  $mogra --db $library annotate --port 8080"
+echo "open: http://127.0.0.1:8080/board.html   (the annotator is http://127.0.0.1:8080/)"
+echo "(or: make board)"

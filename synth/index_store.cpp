@@ -15,6 +15,7 @@
 
 #include "core/file_io.h"
 #include "core/json_nesting.h"
+#include "db/clips.h"
 #include "db/sha256.h"
 
 namespace mogra {
@@ -248,15 +249,6 @@ class DirectoryLock {
  private:
   int fd_;
 };
-
-Result<bool> HasLabelledClips(Library& library) {
-  auto query =
-      library.connection().Prepare("SELECT EXISTS (SELECT 1 FROM clips WHERE symbol <> '')");
-  if (!query) return query.error();
-  auto row = query->Step();
-  if (!row) return row.error();
-  return *row && query->Int(0) != 0;
-}
 
 }  // namespace
 

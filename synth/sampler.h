@@ -27,8 +27,10 @@
 // (SamplerOptions::restart_after); the best scene over all runs is the result.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,11 +40,23 @@
 
 namespace mogra {
 
+// What the progress callback sees after each outer iteration.
+struct SamplerProgress {
+  uint32_t iteration = 0;
+  uint32_t restarts = 0;
+  double best_energy = 0;  // −log P of the best scene so far
+  bool plausible = false;  // a scene met the plausibility thresholds (when they are set)
+  double seconds = 0;      // since Synthesize started
+};
+
 struct SamplerOptions {
   uint64_t seed = 1;
   uint32_t chains = 1;
   uint32_t outer_iterations = 400;
   uint32_t inner_iterations = 40;  // M
+  // With several chains: outer iterations each chain runs between two meetings (swaps, best
+  // scene, plausibility checks, stopping). 1 meets after every iteration.
+  uint32_t sweeps_per_meeting = 4;
   double time_limit_s = 0;         // 0: none
   // T_n = base · ratio^n. P itself is T = 1; the scene space is huge (every clip choice of every
   // action), so at T = 1 the sheer number of long strings outweighs their higher energy and the
@@ -51,6 +65,9 @@ struct SamplerOptions {
   double base_temperature = 0.2;
   double temperature_ratio = 1.6;
   float neighbour_mix = 0.7f;  // α: share of Q_I proposals drawn from the index candidates
+  // γ: share of Q_I proposals for a player's last action drawn by length, to end it with the
+  // others (Chain::ClipStep).
+  float tail_mix = 0.4f;
   uint32_t candidates = 8;     // k per neighbour query
   uint32_t length_slack = 3;   // Q_S: new subtree length within ±slack of the old
   // Q_S draws the new subtree's clips so that their total length comes near the old one's
@@ -69,18 +86,29 @@ struct SamplerOptions {
   // all runs is kept. Within a run each kernel still targets P; restarts only cut the heavy tail
   // of the time to a plausible scene, where a chain sits in a local minimum that needs several
   // uphill structure moves (a wait added at the root, a feint dropped) to leave. 0 disables.
-  // 1500 against 3000: both 35 of 35 plausible in the benchmark, the slowest run 3.5 s against
-  // 5.3 s (docs/benchmarks.md).
-  uint32_t restart_after = 1500;
+  // Before issue 13, 1500 against 3000: both 35 of 35 plausible in the benchmark, the slowest
+  // run 3.5 s against 5.3 s. With issue 13's stricter plausibility 400 (not yet compared with
+  // 1500 on an idle machine; docs/benchmarks.md).
+  uint32_t restart_after = 400;
   double restart_gain = 1.0;
   uint32_t max_actions = 48;  // per character
   uint32_t bootstrap_iterations = 20000;
   uint32_t bootstrap_polish = 3000;  // structure-only iterations after X first contains X̂
   // Stop early once a chain's current scene meets these (the benchmark's "plausible"), and
-  // return that scene rather than the lowest-energy one; 0 disables.
+  // return that scene rather than the lowest-energy one; 0 disables. A plausible scene also has
+  // no missing role symbol, no player who could go on stopping more than kTailToleranceFrames
+  // before the end, and no two bodies overlapping by more than plausible_penetration_m.
   double plausible_position_m = 0.0, plausible_synch_frames = 0.0;
+  double plausible_penetration_m = 0.02;
+  // ... and no player needing post-processing to add more root speed than this (issue 13: at
+  // most 1 m/s, less a margin for SeparateBodies).
+  double plausible_correction_speed_mps = 0.8;
   // Called from the coordinating thread after each outer iteration.
-  std::function<void(uint32_t iteration, double best_energy)> progress;
+  std::function<void(const SamplerProgress&)> progress;
+  // When set and true, the run stops after the current outer iteration (checked there and before
+  // the first), and the result is the best scene so far with SamplerResult::cancelled set. The
+  // board's newer edits cancel older runs this way.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct MoveStats {
@@ -98,17 +126,28 @@ struct SamplerResult {
   std::vector<ChainStats> chains;
   uint32_t iterations = 0;
   uint32_t restarts = 0;
-  double outer_seconds = 0, inner_seconds = 0, bootstrap_seconds = 0, total_seconds = 0;
+  bool cancelled = false;  // SamplerOptions::cancel stopped the run
+  // Wall time, in phases that add up to total_seconds: bootstrap (the first), then the loop —
+  // the main thread's structure steps (outer) and clip steps (inner), the coordination between
+  // iterations (swaps, plausibility checks, best-scene copies, restarts with their bootstraps:
+  // coordinate, of which restart and check), and the main thread waiting at the barrier for the
+  // other chains (wait) — then scoring the result (final).
+  double bootstrap_seconds = 0, outer_seconds = 0, inner_seconds = 0, coordinate_seconds = 0,
+         restart_seconds = 0, check_seconds = 0, wait_seconds = 0, final_seconds = 0,
+         total_seconds = 0;
+  std::vector<double> thread_seconds;  // per chain thread: its steps' time (thread 0 = outer + inner)
   double plausible_seconds = -1;  // when a scene first met the plausibility thresholds
   std::vector<std::pair<double, double>> curve;  // (seconds, best energy) after each iteration
 };
 
 // The initial structure (bootstrapped to g_user = 0 when reachable) and a random instantiation.
 // Fails (kInvalidInput) when a character's start symbol is not in the grammar or a terminal of
-// its role has no clip in the library.
+// its role has no clip in the library. Characters listed in `supplied` are checked but left
+// empty, for the caller to fill (an incremental update restores them from the earlier state;
+// bootstrapping them too cost 0.1-0.3 s per edit).
 Result<Scene> InitialScene(const SynthesisProblem& problem, const Grammar& grammar,
                            const ClipLibrary& library, const SceneEvaluator& evaluator,
-                           const SamplerOptions& options);
+                           const SamplerOptions& options, std::span<const uint32_t> supplied = {});
 
 Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar& grammar,
                                  const ClipLibrary& library, const ClipTracks& tracks,
@@ -155,7 +194,6 @@ class Chain {
   void NodeErrors(const CharacterState& s, const std::vector<double>& clip_errors,
                   std::vector<double>& out) const;
 
-  const SynthesisProblem& problem_;
   const Grammar& grammar_;
   const ClipLibrary& library_;
   const TransitionIndex* index_;

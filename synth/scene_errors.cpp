@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "synth/scene.h"
+#include "synth/scene_motion.h"
 
 namespace mogra {
 
@@ -16,11 +17,16 @@ ConstraintErrors SceneEvaluator::Errors(const Scene& scene) {
 void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool collisions) {
   out.position_m.clear();
   out.synch_frames.clear();
-  out.collision_overlap = 0;
+  out.max_penetration_m = 0;
   out.collision_frames = 0;
   out.missing_role_symbols = 0;
+  out.scene_frames = SceneEnd(scene);
+  out.tail_frames.clear();
+  out.can_continue.clear();
   for (uint32_t c = 0; c < scene.characters.size(); ++c) {
     const CharacterState& s = scene.characters[c];
+    out.tail_frames.push_back(out.scene_frames - std::min(out.scene_frames, s.total_frames));
+    out.can_continue.push_back(s.can_continue);
     out.missing_role_symbols += static_cast<uint32_t>(problem_.characters[c].role.size() - s.lcs);
     for (const ActionConstraint& k : problem_.characters[c].constraints) {
       if (k.kind != ActionConstraint::Kind::kPosition) continue;
@@ -33,23 +39,48 @@ void SceneEvaluator::Errors(const Scene& scene, ConstraintErrors& out, bool coll
     const double frames = SynchFrames(scene, k, a, b);
     out.synch_frames.push_back(a < 0 ? 1e9 : frames);
   }
-  if (collisions) AddCollisions(scene, out);
+  if (collisions) {
+    AddCorrectionSpeed(scene, out);
+    AddCollisions(scene, out);
+  }
 }
 
+// The spline of each player's position residuals (what CorrectRootPath will add), its largest
+// frame-to-frame speed.
+void SceneEvaluator::AddCorrectionSpeed(const Scene& scene, ConstraintErrors& out) const {
+  out.max_correction_speed_mps = 0;
+  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
+    const CharacterState& s = scene.characters[c];
+    if (s.total_frames < 2) continue;
+    std::vector<std::pair<uint32_t, glm::vec2>> residuals;
+    for (const RootTarget& t : RootTargets(problem_, *this, library_, scene, c))
+      residuals.emplace_back(t.frame, t.position - PositionAt(s, c, t.frame));
+    const std::vector<glm::vec2> d = SplineDisplacement(s.total_frames, residuals);
+    for (size_t f = 1; f < d.size(); ++f) {
+      out.max_correction_speed_mps = std::max<double>(
+          out.max_correction_speed_mps, glm::length(d[f] - d[f - 1]) / library_.frame_time);
+    }
+  }
+}
+
+// Every frame up to the scene's end, every pair: the bodies of the clips' own frames, placed.
 void SceneEvaluator::AddCollisions(const Scene& scene, ConstraintErrors& out) const {
-  out.collision_overlap = 0;
+  out.max_penetration_m = 0;
   out.collision_frames = 0;
   uint32_t longest = 0;
   for (const CharacterState& s : scene.characters) longest = std::max(longest, s.total_frames);
-  const float reach = 2.0f * weights_.collision_radius;
+  const size_t n = scene.characters.size();
+  std::vector<TrackSample>& samples = frame_samples_;
+  samples.resize(n);
   for (uint32_t f = 0; f <= longest; ++f) {
+    for (uint32_t c = 0; c < n; ++c) samples[c] = SampleAt(scene.characters[c], c, f);
     bool colliding = false;
-    for (uint32_t i = 0; i < scene.characters.size(); ++i) {
-      for (uint32_t j = i + 1; j < scene.characters.size(); ++j) {
-        const glm::vec2 pi = PositionAt(scene.characters[i], i, f),
-                        pj = PositionAt(scene.characters[j], j, f);
-        const double d = std::sqrt((pi.x - pj.x) * (pi.x - pj.x) + (pi.y - pj.y) * (pi.y - pj.y));
-        if (d < reach) out.collision_overlap += reach - d, colliding = true;
+    for (uint32_t i = 0; i < n; ++i) {
+      for (uint32_t j = i + 1; j < n; ++j) {
+        const double depth = SamplePenetration(samples[i], samples[j]);
+        if (depth <= 0.0) continue;
+        colliding = true;
+        out.max_penetration_m = std::max(out.max_penetration_m, depth);
       }
     }
     out.collision_frames += colliding;
