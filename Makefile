@@ -109,8 +109,11 @@ format:
 format-check:
 	@git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror && echo "format-check: clean"
 
+# fuzz/libfuzzer_main.cpp is left out: only the clang fuzz build compiles it, once per target with
+# -DMOGRA_FUZZ_TARGET=<function>, and it is the three-line libFuzzer entry point.
 tidy:
-	@git ls-files '*.cpp' | grep -v '^tests/' | xargs -P $(JOBS) -n 6 clang-tidy -p $(BUILD_DIR) --quiet \
+	@git ls-files '*.cpp' | grep -v -e '^tests/' -e '^fuzz/libfuzzer_main.cpp$$' | \
+	  xargs -P $(JOBS) -n 6 clang-tidy -p $(BUILD_DIR) --quiet \
 	  --extra-arg=-Wno-unknown-warning-option 2>/dev/null && echo "tidy: no findings"
 
 clean:

@@ -58,9 +58,10 @@ void WriteFeature(const ClipPoses& poses, const KeyJoints& key, const FootJoints
   for (uint32_t i = 0; i < n; ++i) {
     const double a = span * i / n, b = span * (i + 1) / n;
     glm::vec3 v(0.0f);
-    if (b > a)
+    if (b > a) {
       v = (poses.At(key.pelvis, b) - poses.At(key.pelvis, a)) /
           static_cast<float>((b - a) * frame_time);
+    }
     const glm::vec3 local = InFacingFrame(v, facing);
     for (int c = 0; c < 3; ++c) *out++ = local[c];
   }

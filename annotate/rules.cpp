@@ -94,9 +94,10 @@ LabelProposal Propose(const BodyTrack& track, const Contacts& contacts, ClipRang
     p.symbol = p.speed >= o.dash_speed ? "dash" : "run";
     p.confidence =
         std::min(idle_margin, Margin(p.speed, o.dash_speed, o.margin_fraction * o.dash_speed));
-    if (!flight)
+    if (!flight) {
       p.confidence =
           std::min(p.confidence, Margin(p.speed, o.run_speed, o.margin_fraction * o.run_speed));
+    }
     return p;
   }
   p.symbol = WalkSymbol(p.direction_degrees, o.forward_degrees);

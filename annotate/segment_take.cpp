@@ -32,7 +32,7 @@ Result<TakeSegmentation> SegmentTake(const Take& take, const SegmentTakeOptions&
   auto track = ComputeBodyTrack(take, *feet);
   if (!track) return track.error();
   out.proposals = ProposeLabels(*track, *contacts, out.ranges, options.rules);
-  out.feet = std::move(*feet);
+  out.feet = *feet;
   out.contacts = std::move(*contacts);
   return out;
 }

@@ -1,16 +1,32 @@
-// What the synthesis and board benchmarks share: where this executable is, the load average to
-// print beside every figure, and the curated database they measure on.
+// What the benchmarks share: their main's guard, where this executable is, the load average to
+// print beside every figure, and the curated database the synthesis and board benches measure on.
 #pragma once
 
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 namespace mogra::bench {
+
+// Runs a bench's body (int(int, char**)) so that an exception it did not expect (a filesystem
+// error, bad_alloc, a JSON type error) ends the run with its message and exit code 1 rather than
+// std::terminate's abort.
+template <class Body>
+int GuardedMain(const char* name, int argc, char** argv, Body body) noexcept {
+  try {
+    return body(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+  } catch (...) {
+    std::fprintf(stderr, "%s: unknown exception\n", name);
+  }
+  return 1;
+}
 
 inline std::string SelfDirectory() {
   std::error_code ec;

@@ -52,7 +52,7 @@ using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using bench::LoadAverage;
 
-const char* kDiagrams[] = {"pass_and_shoot", "screen",         "backdoor",  "give_and_go",
+constexpr const char* kDiagrams[] = {"pass_and_shoot", "screen",         "backdoor",  "give_and_go",
                            "double_team",    "passing_drills", "weave_pass"};
 
 struct Stats {
@@ -297,5 +297,5 @@ int Main(int argc, char** argv) {
 }  // namespace mogra
 
 int main(int argc, char** argv) {
-  return mogra::Main(argc, argv);
+  return mogra::bench::GuardedMain("mogra_bench_board", argc, argv, mogra::Main);
 }

@@ -19,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench/bench_support.h"
 #include "grammars/derivation.h"
 #include "grammars/earley.h"
 #include "grammars/mg_reader.h"
@@ -82,7 +83,7 @@ int Run(const std::string& grammar_path, size_t validate_symbols, int reps) {
 
   // suggest: 50-symbol prefixes.
   std::vector<std::vector<SymbolId>> prefixes =
-      RandomStrings(deriver, sa, {60, 200}, 1000 * 100, rng);
+      RandomStrings(deriver, sa, {60, 200}, size_t{1000} * 100, rng);
   for (auto& p : prefixes) p.resize(50);
   std::vector<double> suggest_us;
   size_t suggestions = 0;
@@ -180,7 +181,9 @@ int Run(const std::string& grammar_path, size_t validate_symbols, int reps) {
 }  // namespace
 }  // namespace mogra::bench
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   CLI::App app{
       "mogra_bench_grammar: speed of suggestion, validation, trees and derivation (basketball.mg)"};
   std::string grammar = std::string(MOGRA_BENCH_SOURCE_DIR) + "/grammars/basketball.mg";
@@ -197,4 +200,10 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   return mogra::bench::Run(grammar, symbols, reps);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mogra::bench::GuardedMain("mogra_bench_grammar", argc, argv, Main);
 }

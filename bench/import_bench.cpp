@@ -35,6 +35,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench/bench_support.h"
 #include "core/file_io.h"
 #include "db/import.h"
 #include "db/library.h"
@@ -951,9 +952,11 @@ int Run(const Options& options) {
 }  // namespace mogra::bench
 
 int main(int argc, char** argv) {
-  mogra::bench::Options options;
-  if (const int parsed = mogra::bench::ParseOptions(argc, argv, options); parsed != 0) {
-    return parsed < 0 ? 0 : parsed;
-  }
-  return mogra::bench::Run(options);
+  return mogra::bench::GuardedMain("mogra_bench_import", argc, argv, [](int arg_count, char** args) {
+    mogra::bench::Options options;
+    if (const int parsed = mogra::bench::ParseOptions(arg_count, args, options); parsed != 0) {
+      return parsed < 0 ? 0 : parsed;
+    }
+    return mogra::bench::Run(options);
+  });
 }

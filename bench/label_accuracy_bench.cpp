@@ -33,6 +33,7 @@
 #include "annotate/knn_labels.h"
 #include "annotate/rules.h"
 #include "annotate/segment_take.h"
+#include "bench/bench_support.h"
 #include "body/body_joints.h"
 #include "body/contacts.h"
 #include "importers/bvh_import.h"
@@ -414,9 +415,11 @@ int Run(const Options& options) {
 }  // namespace mogra::bench
 
 int main(int argc, char** argv) {
-  mogra::bench::Options options;
-  if (const int parsed = mogra::bench::ParseOptions(argc, argv, options); parsed != 0) {
-    return parsed < 0 ? 0 : parsed;
-  }
-  return mogra::bench::Run(options);
+  return mogra::bench::GuardedMain("mogra_bench_labels", argc, argv, [](int arg_count, char** args) {
+    mogra::bench::Options options;
+    if (const int parsed = mogra::bench::ParseOptions(arg_count, args, options); parsed != 0) {
+      return parsed < 0 ? 0 : parsed;
+    }
+    return mogra::bench::Run(options);
+  });
 }

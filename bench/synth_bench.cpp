@@ -233,14 +233,12 @@ std::string Fmt(const char* format, double v) {
 std::string Escape(const std::string& text) {
   std::string out;
   for (char ch : text) {
-    if (ch == '&')
-      out += "&amp;";
-    else if (ch == '<')
-      out += "&lt;";
-    else if (ch == '>')
-      out += "&gt;";
-    else
-      out += ch;
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      default: out += ch;
+    }
   }
   return out;
 }
@@ -261,8 +259,8 @@ std::string ConvergenceSvg(const std::vector<Series>& series, const std::string&
   }
   if (!(lo < kInf)) lo = 1, hi = 10;
   const double y0 = std::floor(std::log10(lo)), y1 = std::max(y0 + 1, std::ceil(std::log10(hi)));
-  auto X = [&](double t) { return left + plot_w * t / t_max; };
-  auto Y = [&](double e) {
+  auto x_of = [&](double t) { return left + plot_w * t / t_max; };
+  auto y_of = [&](double e) {
     return top + plot_h * (1.0 - (std::log10(std::max(e, 1e-3)) - y0) / (y1 - y0));
   };
   std::string svg =
@@ -279,19 +277,22 @@ std::string ConvergenceSvg(const std::vector<Series>& series, const std::string&
          Fmt("%.1f", top) + "\" width=\"" + Fmt("%.1f", plot_w) + "\" height=\"" +
          Fmt("%.1f", plot_h) + "\"/></g>\n";
   const double step = t_max <= 3 ? 0.5 : t_max <= 12 ? 1 : t_max <= 30 ? 5 : 10;
-  for (double t = 0; t <= t_max + 1e-9; t += step) {
-    const double x = X(t);
+  // Integer counters: step is 0.5, 1, 5 or 10 and y0 an integer, so i * step and y0 + k are exact.
+  for (int i = 0; i * step <= t_max + 1e-9; ++i) {
+    const double t = i * step;
+    const double x = x_of(t);
     svg += "<line x1=\"" + Fmt("%.1f", x) + "\" y1=\"" + Fmt("%.1f", top + plot_h) + "\" x2=\"" +
            Fmt("%.1f", x) + "\" y2=\"" + Fmt("%.1f", top + plot_h + 5) +
            "\" stroke=\"black\"/>\n<text x=\"" + Fmt("%.1f", x) + "\" y=\"" +
            Fmt("%.1f", top + plot_h + 19) + "\" text-anchor=\"middle\">" +
            Fmt(step < 1 ? "%.1f" : "%.0f", t) + "</text>\n";
   }
-  for (double d = y0; d <= y1 + 1e-9; d += 1) {
+  for (int k = 0; y0 + k <= y1 + 1e-9; ++k) {
+    const double d = y0 + k;
     for (int m = 1; m <= 9; ++m) {
       const double e = m * std::pow(10.0, d);
       if (std::log10(e) > y1 + 1e-9) break;
-      const double y = Y(e);
+      const double y = y_of(e);
       const bool major = m == 1;
       svg += "<line x1=\"" + Fmt("%.1f", left - (major ? 6 : 3)) + "\" y1=\"" + Fmt("%.1f", y) +
              "\" x2=\"" + Fmt("%.1f", major ? left + plot_w : left) + "\" y2=\"" + Fmt("%.1f", y) +
@@ -314,12 +315,12 @@ std::string ConvergenceSvg(const std::vector<Series>& series, const std::string&
     double previous = kInf;
     for (const auto& [t, e] : s.curve) {
       if (previous < kInf && e == previous) continue;
-      if (previous < kInf) points += Fmt("%.1f", X(t)) + "," + Fmt("%.1f", Y(previous)) + " ";
-      points += Fmt("%.1f", X(t)) + "," + Fmt("%.1f", Y(e)) + " ";
+      if (previous < kInf) points += Fmt("%.1f", x_of(t)) + "," + Fmt("%.1f", y_of(previous)) + " ";
+      points += Fmt("%.1f", x_of(t)) + "," + Fmt("%.1f", y_of(e)) + " ";
       previous = e;
     }
     if (!s.curve.empty())
-      points += Fmt("%.1f", X(s.curve.back().first)) + "," + Fmt("%.1f", Y(s.curve.back().second));
+      points += Fmt("%.1f", x_of(s.curve.back().first)) + "," + Fmt("%.1f", y_of(s.curve.back().second));
     svg += "<polyline fill=\"none\" stroke=\"" + std::string(colour) +
            "\" stroke-width=\"2\" points=\"" + points + "\"/>\n";
     const double ly = top + 20 + 22 * static_cast<double>(i);
@@ -686,5 +687,5 @@ int Main(int argc, char** argv) {
 }  // namespace mogra
 
 int main(int argc, char** argv) {
-  return mogra::Main(argc, argv);
+  return mogra::bench::GuardedMain("mogra_bench_synth", argc, argv, mogra::Main);
 }

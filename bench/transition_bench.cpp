@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_support.h"
 #include "db/library.h"
 #include "synth/transition_index.h"
 
@@ -315,5 +316,5 @@ int Main(int argc, char** argv) {
 }  // namespace mogra
 
 int main(int argc, char** argv) {
-  return mogra::Main(argc, argv);
+  return mogra::bench::GuardedMain("mogra_bench_transitions", argc, argv, mogra::Main);
 }

@@ -58,11 +58,12 @@ Result<BoardFile> BoardFileOf(const BoardResult& result, const Grammar& grammar,
     return file;
   }
   const std::vector<std::string> names = SynthesisFileNames(result.outcome);
-  if (std::find(names.begin(), names.end(), name) == names.end())
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
     return MakeError(ErrorCode::kNotFound, "no file '" + name +
                                                "' in this run (files: scene.glb, "
                                                "bvh.zip, court.svg, report.json, state.json, "
                                                "diagram.json, <player>.bvh)");
+  }
   auto bytes = SynthesisFileBytes(name, grammar, result.outcome);
   if (!bytes.ok()) return bytes.error();
   file.bytes = std::move(bytes.value());

@@ -41,7 +41,7 @@ Result<std::vector<SavedDiagram>> DiagramStore::List() const {
   std::error_code ec;
   if (!fs::exists(directory_, ec)) return out;
   for (const fs::directory_entry& entry : fs::directory_iterator(directory_, ec)) {
-    const fs::path path = entry.path();
+    const fs::path& path = entry.path();
     if (path.extension() != ".json" || !entry.is_regular_file(ec)) continue;
     const std::string name = path.stem().string();
     if (!CheckName(name).ok()) continue;  // not ours (a temp file, a hand-made name)

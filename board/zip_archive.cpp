@@ -27,9 +27,10 @@ struct SourceFree {
 Result<std::string> ZipArchive(std::span<const ZipEntry> entries, std::time_t modified) {
   std::set<std::string_view> names;
   for (const ZipEntry& e : entries) {
-    if (e.name.empty() || !names.insert(e.name).second)
+    if (e.name.empty() || !names.insert(e.name).second) {
       return MakeError(ErrorCode::kInvalidInput,
                        "zip: empty or repeated entry name '" + e.name + "'");
+    }
   }
   if (entries.empty()) {  // libzip writes nothing for an empty archive: its end record alone
     std::string end_record = "PK\x05\x06";

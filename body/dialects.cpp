@@ -202,7 +202,7 @@ std::string ExpandDialectName(const JointDialect& dialect, std::string_view name
 }
 
 const JointNaming& JointNaming::Builtin() {
-  static const JointNaming naming = [] {
+  static const JointNaming kNaming = [] {
     JointNaming built;
     for (const JointDialect& dialect : BuiltinDialects()) {
       [[maybe_unused]] const Status added = built.Add(dialect);
@@ -210,7 +210,7 @@ const JointNaming& JointNaming::Builtin() {
     }
     return built;
   }();
-  return naming;
+  return kNaming;
 }
 
 Status JointNaming::Add(const JointDialect& dialect) {

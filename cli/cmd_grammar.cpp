@@ -289,23 +289,25 @@ int ValidateTakes(const Context& context, const Grammar& g, SymbolId start,
     if (!clips) return ReportError(clips.error());
     if (clips->empty()) {
       ++empty;
-      if (json_output)
+      if (json_output) {
         results.push_back({{"take", "take:" + std::to_string(take.id)},
                            {"name", take.name},
                            {"status", "no-confirmed-clips"}});
-      else if (!all)
+      } else if (!all) {
         std::printf("take:%lld %s: no confirmed clips\n", static_cast<long long>(take.id),
                     take.name.c_str());
+      }
       continue;
     }
     TakeValidation v = ValidateClips(parser, clips.value(), start);
     (v.valid() ? valid : invalid) += 1;
     if (json_output) {
       json requirements = json::array();
-      for (const RequirementViolation& r : v.requirements)
+      for (const RequirementViolation& r : v.requirements) {
         requirements.push_back(
             {{"clip", "clip:" + std::to_string(clips.value()[r.clip_index].clip_id)},
              {"message", r.message}});
+      }
       json entry{{"take", "take:" + std::to_string(take.id)},
                  {"name", take.name},
                  {"status", v.valid() ? "valid" : "invalid"},

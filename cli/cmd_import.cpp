@@ -155,9 +155,10 @@ int RunImport(const Context& context, const ImportArgs& args) {
   for (const ImportedFile& file : report->files) {
     if (file.outcome == ImportOutcome::kFailed)
       std::fprintf(stderr, "mogra: error: %s\n", file.message.c_str());
-    for (const std::string& warning : file.warnings)
+    for (const std::string& warning : file.warnings) {
       std::fprintf(stderr, "mogra: warning: %s (accepted by --lenient, recorded on the take)\n",
                    warning.c_str());
+    }
   }
   if (args.json) {
     PrintJson(*report);

@@ -19,6 +19,7 @@ Result<bool> AppendFeatures(Library& library, int64_t take_id, const std::vector
   auto feet = FindFootJoints(take->skeleton);
   if (!feet) return false;
   std::vector<ClipRange> ranges;
+  ranges.reserve(clips.size());
   for (const Clip* clip : clips) ranges.push_back({clip->first, clip->end});
   auto block = ClipFeatures(*take, *feet, ranges, options);
   if (!block) return block.error();

@@ -133,6 +133,7 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
 
 std::vector<TakeInfo> TakeInfos(const std::vector<TakeRecord>& takes) {
   std::vector<TakeInfo> infos;
+  infos.reserve(takes.size());
   for (const TakeRecord& take : takes) infos.push_back({take.id, take.name, take.frames, take.frame_time});
   return infos;
 }

@@ -90,8 +90,10 @@ class [[nodiscard]] Status {
 }  // namespace mogra
 
 // Early return for Status/Result inside functions that themselves return Status or Result.
-#define MOGRA_TRY(expr)                          \
-  do {                                           \
-    auto mogra_try_status_ = (expr);             \
+// Binds by reference: a named Result (MOGRA_TRY(parsed) before using *parsed) is not copied, and
+// a temporary lives until the end of the block.
+#define MOGRA_TRY(expr)                                       \
+  do {                                                        \
+    const auto& mogra_try_status_ = (expr);                   \
     if (!mogra_try_status_) return mogra_try_status_.error(); \
   } while (0)

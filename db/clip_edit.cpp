@@ -37,7 +37,7 @@ Result<ClipStore::Command> ClipStore::BeginCommand(const std::string& command) {
   if (!transaction) return transaction.error();
   auto batch = EditBatch::Begin(library_.connection(), who_, command);
   if (!batch) return batch.error();
-  command_ = std::make_unique<OpenCommand>(OpenCommand{std::move(*transaction), std::move(*batch)});
+  command_ = std::make_unique<OpenCommand>(OpenCommand{std::move(*transaction), *batch});
   return Command(this);
 }
 

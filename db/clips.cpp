@@ -131,10 +131,11 @@ Result<std::vector<Clip>> ClipStore::Find(const ClipQuery& q) {
         " AND EXISTS (SELECT 1 FROM events e WHERE e.take_id = c.take_id AND e.kind = :event"
         " AND e.frame >= c.first_frame AND e.frame < c.end_frame)";
   }
-  if (q.related)
+  if (q.related) {
     sql +=
         " AND EXISTS (SELECT 1 FROM relations r WHERE r.kind = :related AND (r.clip_a = c.id OR "
         "r.clip_b = c.id))";
+  }
   sql += " ORDER BY c.take_id, c.first_frame, c.id";
   auto query = library_.connection().Prepare(sql);
   if (!query) return query.error();

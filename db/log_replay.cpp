@@ -44,14 +44,17 @@ Result<LogReplayResult> ReplayAnnotationLog(sql::Connection& db, size_t max_list
       continue;
     }
     if (!now) {
-      Mismatch(result, max_listed, subject + ": the log's last " + action + " left it, the catalog has no such row");
+      std::string text = subject;
+      text.append(": the log's last ").append(action).append(" left it, the catalog has no such row");
+      Mismatch(result, max_listed, std::move(text));
       continue;
     }
     const std::optional<std::string> logged = latest->OptionalText(3);
     if (!logged || *logged != *now) {
-      Mismatch(result, max_listed,
-               subject + ": the catalog row " + *now + " differs from the log's last " + action + " " +
-                   logged.value_or("(none)"));
+      std::string text = subject;
+      text.append(": the catalog row ").append(*now).append(" differs from the log's last ").append(action);
+      text.append(" ").append(logged.value_or("(none)"));
+      Mismatch(result, max_listed, std::move(text));
     }
   }
   // Rows the log never saw.

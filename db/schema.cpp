@@ -11,7 +11,7 @@ namespace {
 
 // Each entry upgrades version N to N+1. Never edit a shipped entry: add a new one.
 const std::vector<const char*>& Migrations() {
-  static const std::vector<const char*> migrations = {
+  static const std::vector<const char*> kMigrations = {
       // 1: skeletons and takes.
       R"sql(
       CREATE TABLE skeletons (
@@ -193,7 +193,7 @@ const std::vector<const char*>& Migrations() {
       CREATE INDEX take_warnings_by_take ON take_warnings(take_id);
       )sql",
   };
-  return migrations;
+  return kMigrations;
 }
 
 }  // namespace

@@ -32,8 +32,8 @@ SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentat
 }
 
 const std::vector<std::string>& ContactEventKinds() {
-  static const std::vector<std::string> kinds = {"contact_left", "contact_right", "lift_left", "lift_right"};
-  return kinds;
+  static const std::vector<std::string> kKinds = {"contact_left", "contact_right", "lift_left", "lift_right"};
+  return kKinds;
 }
 
 Result<SegmentResult> StoreSegmentation(ClipStore& store, const SegmentedTake& take, const std::string& command,

@@ -7,8 +7,8 @@ namespace {
 
 std::string Hex(const unsigned char* digest, unsigned length) {
   static const char kHex[] = "0123456789abcdef";
-  std::string out(length * 2, '0');
-  for (unsigned i = 0; i < length; ++i) {
+  std::string out(size_t{length} * 2, '0');
+  for (size_t i = 0; i < length; ++i) {
     out[2 * i] = kHex[digest[i] >> 4];
     out[2 * i + 1] = kHex[digest[i] & 15];
   }

@@ -37,13 +37,13 @@ Statement::~Statement() {
   if (stmt_) sqlite3_finalize(stmt_);
 }
 Statement::Statement(Statement&& other) noexcept
-    : db_(other.db_), stmt_(std::exchange(other.stmt_, nullptr)), first_bind_error_(other.first_bind_error_) {}
+    : db_(other.db_), stmt_(std::exchange(other.stmt_, nullptr)), first_bind_error_(std::move(other.first_bind_error_)) {}
 Statement& Statement::operator=(Statement&& other) noexcept {
   if (this != &other) {
     if (stmt_) sqlite3_finalize(stmt_);
     db_ = other.db_;
     stmt_ = std::exchange(other.stmt_, nullptr);
-    first_bind_error_ = other.first_bind_error_;
+    first_bind_error_ = std::move(other.first_bind_error_);
   }
   return *this;
 }
@@ -144,9 +144,11 @@ Result<Connection> Connection::Open(const std::string& path, bool create) {
       const std::string directory = std::filesystem::path(path).parent_path().string();
       struct statvfs fs {};
       if (::statvfs(directory.empty() ? "." : directory.c_str(), &fs) == 0 && (fs.f_flag & ST_RDONLY)) {
-        return MakeError(ErrorCode::kIo, "cannot open catalog '" + path + "': '" + directory +
-                                             "' is on a read-only file system, and mogra writes its journal "
-                                             "there even to read (mount it read-write)");
+        std::string message = "cannot open catalog '" + path;
+        message.append("': '").append(directory).append(
+            "' is on a read-only file system, and mogra writes its journal there even to read (mount it "
+            "read-write)");
+        return MakeError(ErrorCode::kIo, std::move(message));
       }
       return MakeError(set.error().code, "cannot open catalog '" + path + "': " + set.error().message);
     }

@@ -245,7 +245,7 @@ Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion
   }
   std::string encoded;
   // Float data barely compresses in this layout: the raw size plus the header is a tight bound.
-  encoded.reserve(motion.values().size_bytes() + header.skeleton_json.size() + 64 * 1024);
+  encoded.reserve(motion.values().size_bytes() + header.skeleton_json.size() + size_t{64} * 1024);
   ExrWriter writer(encoded);
   int part = 0;
   if (Status s = writer.Start(); !s) return s.error();

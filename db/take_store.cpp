@@ -50,7 +50,7 @@ Result<TakeFileInfo> ReadTakeExrInfo(const std::string& path) {
       return MakeError(ErrorCode::kCorrupt, "'" + path + "' lacks the mogra header attributes");
     }
     info.header = {frame_time->value(), unit_scale->value(), sha->value(), skeleton->value()};
-    const Imath::Box2i window = header.dataWindow();
+    const Imath::Box2i& window = header.dataWindow();
     info.frames = static_cast<uint32_t>(window.max.y - window.min.y + 1);
     for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
       info.channel_names.emplace_back(it.name());

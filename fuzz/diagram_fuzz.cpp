@@ -13,12 +13,12 @@ namespace mogra::fuzz {
 namespace {
 
 const mogra::Grammar& Basketball() {
-  static const mogra::Grammar grammar = [] {
+  static const mogra::Grammar kGrammar = [] {
     auto loaded = LoadGrammar(std::string(MOGRA_SOURCE_DIR) + "/grammars/basketball.mg");
     Check(loaded.ok(), "grammars/basketball.mg loads");
     return std::move(loaded.value());
   }();
-  return grammar;
+  return kGrammar;
 }
 
 }  // namespace

@@ -393,6 +393,7 @@ class Lr1Builder {
       }
     }
     std::vector<uint32_t> terminals;
+    terminals.reserve(on.size());
     for (const auto& [t, lists] : on) terminals.push_back(t);
     std::sort(terminals.begin(), terminals.end());
     for (uint32_t t : terminals) {

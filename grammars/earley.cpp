@@ -99,7 +99,7 @@ void EarleyParser::StartSet() {
 }
 
 void EarleyParser::Add(uint32_t dotted, uint32_t origin) {
-  if (2 * (current_set_size_ + 1) > seen_keys_.size()) {
+  if (2 * (size_t{current_set_size_} + 1) > seen_keys_.size()) {
     // Grow and rehash the current set's keys.
     size_t capacity = seen_keys_.size() * 2;
     seen_keys_.assign(capacity, 0);

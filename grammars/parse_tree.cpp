@@ -299,7 +299,7 @@ std::string FormatTree(const Grammar& grammar, const ParseTree& tree) {
     auto [node, depth] = stack.back();
     stack.pop_back();
     const ParseNode& n = tree.nodes[node];
-    text.append(2 * depth, ' ');
+    text.append(size_t{2} * depth, ' ');
     if (n.production >= 0) {
       text += ProductionText(grammar, static_cast<uint32_t>(n.production)) + "\n";
       auto children = tree.children_of(node);

@@ -325,7 +325,7 @@ void ConvertFrame(const Skeleton& character, const Skeleton& source, const Plan&
     return;
   }
   ComputeGlobalPose(source, in, scratch.positions, scratch.rotations);
-  auto P = [&](uint32_t character_joint) {
+  auto position_of = [&](uint32_t character_joint) {
     return glm::dvec3(scratch.positions[static_cast<uint32_t>(plan.source_of[character_joint])]);
   };
   for (uint32_t j = 0; j < n; ++j) {
@@ -335,10 +335,10 @@ void ConvertFrame(const Skeleton& character, const Skeleton& source, const Plan&
     const JointSolve& s = plan.solves[j];
     glm::dquat g = parent;
     if (s.solve == Solve::kAim) {
-      const glm::dvec3 d = P(s.target) - P(j);
+      const glm::dvec3 d = position_of(s.target) - position_of(j);
       if (glm::length(d) > 1e-6) g = Arc(parent * s.rest_aim, glm::normalize(d)) * parent;
     } else if (s.solve == Solve::kFrame) {
-      const glm::dvec3 lat = P(s.lat_b) - P(s.lat_a), up = P(s.up) - P(j);
+      const glm::dvec3 lat = position_of(s.lat_b) - position_of(s.lat_a), up = position_of(s.up) - position_of(j);
       if (glm::length(lat) > 1e-6) {
         g = glm::normalize(glm::quat_cast(Frame(lat, up) * glm::transpose(s.rest_frame)));
       }

@@ -66,7 +66,7 @@ void AddMirroredVariants(const ClipLibraryOptions& options, ClipLibrary& library
     library.channels.resize(library.channels.size() + static_cast<size_t>(original.frames) * channels);
     for (uint32_t f = 0; f < original.frames; ++f) {
       const std::span<const float> source = library.frame(original, f);
-      const std::span<float> target(library.channels.data() + mirrored.pose_offset + f * channels,
+      const std::span<float> target(library.channels.data() + mirrored.pose_offset + size_t{f} * channels,
                                     channels);
       std::copy(source.begin(), source.end(), target.begin());
       for (uint32_t j = 0; j < joints; ++j) rotations[j] = LocalRotation(skeleton, j, source);
@@ -105,8 +105,8 @@ void AddBorrowedClips(const ClipLibraryOptions& options, ClipLibrary& library,
       clip.symbol_name = symbol;
       library.clips_of_symbol[to].push_back(static_cast<uint32_t>(library.clips.size()));
       library.clips.push_back(std::move(clip));
-      added += (added.empty() ? "" : ", ") + std::string("clip:") +
-               std::to_string(library.clips.back().clip_id);
+      if (!added.empty()) added += ", ";
+      added += "clip:" + std::to_string(library.clips.back().clip_id);
     }
     if (!added.empty())
       library.notes.push_back(symbol + " also plays the " + other + " clips " + added);

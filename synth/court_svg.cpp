@@ -277,7 +277,7 @@ std::vector<glm::vec2> ArcPoints(glm::vec2 c, float r, float a0, float a1, int s
 }
 
 void DrawCourt(std::string& out) {
-  constexpr float pi = std::numbers::pi_v<float>;
+  constexpr float kPi = std::numbers::pi_v<float>;
   const float baseline = -kRimFromBaseline, midline = kDepth - kRimFromBaseline;
   const std::string_view lines = R"(stroke="#8a6d4b" stroke-width="0.05")";
   out += "<g id=\"court\" fill=\"none\">\n";
@@ -291,12 +291,12 @@ void DrawCourt(std::string& out) {
   const float corner = std::sqrt(kThreeRadius * kThreeRadius - kThreeSide * kThreeSide);
   const float side_angle = std::atan2(corner, kThreeSide);
   std::vector<glm::vec2> three = {{kThreeSide, baseline}};
-  const std::vector<glm::vec2> arc = ArcPoints({0, 0}, kThreeRadius, side_angle, pi - side_angle);
+  const std::vector<glm::vec2> arc = ArcPoints({0, 0}, kThreeRadius, side_angle, kPi - side_angle);
   three.insert(three.end(), arc.begin(), arc.end());
   three.push_back({-kThreeSide, baseline});
   Polyline(out, three, lines);
-  Polyline(out, ArcPoints({0, 0}, kRestrictedRadius, 0.0f, pi), lines);
-  Polyline(out, ArcPoints({0, midline}, kCentreRadius, pi, 2 * pi), lines);
+  Polyline(out, ArcPoints({0, 0}, kRestrictedRadius, 0.0f, kPi), lines);
+  Polyline(out, ArcPoints({0, midline}, kCentreRadius, kPi, 2 * kPi), lines);
   Line(out, {-kBackboardHalfWidth, baseline + kBackboardFromBaseline},
        {kBackboardHalfWidth, baseline + kBackboardFromBaseline},
        R"(stroke="#555" stroke-width="0.06")");

@@ -439,9 +439,10 @@ class Compiler {
           if (holding) {  // a zigzag by the ball holder: a rapid pivot
             const uint32_t k =
                 Add(p, e.pivot == PivotSide::kLeft ? "pivot_left" : "pivot_right", i);
-            if (!e.path.empty())
+            if (!e.path.empty()) {
               AddDirection(p, k, e.path.back(), kNoCharacter,
                            at + "pivot of " + e.player + " towards the zigzag's end");
+            }
             break;
           }
           if (Status s = CheckFeintLeadsToCatch(i, p); !s) return s;

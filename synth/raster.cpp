@@ -158,7 +158,7 @@ void Image::Text(int x, int y, const std::string& text, glm::vec3 colour, int sc
                                         static_cast<int>(buffer.size() * sizeof(float)));
   const float* v = buffer.data();
   for (int q = 0; q < quads; ++q) {
-    const float* quad = v + q * 16;  // 4 vertices × (x, y, z, colour)
+    const float* quad = v + static_cast<ptrdiff_t>(q) * 16;  // 4 vertices × (x, y, z, colour)
     const float qx0 = std::min(quad[0], quad[8]), qx1 = std::max(quad[0], quad[8]);
     const float qy0 = std::min(quad[1], quad[9]), qy1 = std::max(quad[1], quad[9]);
     FillRect(x + static_cast<int>(qx0 * scale), y + static_cast<int>(qy0 * scale),
@@ -254,8 +254,10 @@ void Image::Render(const Scene3d& scene, const Camera& camera, int px, int py, i
     for (int x = 0; x < pw; ++x) {
       glm::vec3 sum(0.0f);
       for (int j = 0; j < kSupersample; ++j) {
-        for (int i = 0; i < kSupersample; ++i)
-          sum += colour[static_cast<size_t>(y * kSupersample + j) * w + x * kSupersample + i];
+        for (int i = 0; i < kSupersample; ++i) {
+          sum += colour[static_cast<size_t>(y * kSupersample + j) * w +
+                        static_cast<size_t>(x * kSupersample + i)];
+        }
       }
       Set(px + x, py + y, sum / static_cast<float>(kSupersample * kSupersample));
     }
@@ -268,6 +270,10 @@ Result<std::string> Image::EncodePng() const {
     static_cast<std::string*>(context)->append(static_cast<const char*>(data),
                                                static_cast<size_t>(size));
   };
+  // stb would malloc(0) for a row of an empty image and write no valid PNG.
+  if (width_ <= 0 || height_ <= 0) {
+    return MakeError(ErrorCode::kInvalidInput, "cannot encode an empty image as PNG");
+  }
   if (!stbi_write_png_to_func(append, &out, width_, height_, 3, rgb_.data(), width_ * 3)) {
     return MakeError(ErrorCode::kInternal, "PNG encoding failed");
   }

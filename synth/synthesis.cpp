@@ -107,7 +107,7 @@ Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const
     PlayerSettle ending;
     if (out.scene_frames > s.total_frames && !s.actions.empty()) {
       ending.frames = out.scene_frames - s.total_frames;
-      const std::string last = grammar.symbol_name(s.actions.back());
+      const std::string& last = grammar.symbol_name(s.actions.back());
       ending.reason = !s.can_continue
                           ? "the grammar allows no action after '" + last + "'"
                           : ending.frames <= kTailToleranceFrames

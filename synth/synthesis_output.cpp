@@ -358,10 +358,11 @@ Status CheckSynthesisOutputDirectory(const std::string& directory) {
                       (name == "scene.glb" || name == "report.json" || name == "court.svg" ||
                        name == "state.json" || entry.path().extension() == ".bvh");
     if (!ours) {
-      return MakeError(ErrorCode::kInvalidInput,
-                       "output directory '" + directory + "' holds '" + name +
-                           "', which mogra synth did not write: synth replaces the directory as "
-                           "a whole, so give a new directory or one an earlier synth wrote");
+      std::string message = "output directory '" + directory;
+      message.append("' holds '").append(name).append(
+          "', which mogra synth did not write: synth replaces the directory as a whole, so give a "
+          "new directory or one an earlier synth wrote");
+      return MakeError(ErrorCode::kInvalidInput, std::move(message));
     }
   }
   if (ec) return MakeError(ErrorCode::kIo, "cannot list '" + directory + "': " + ec.message());
@@ -376,7 +377,9 @@ Status WriteSynthesisFiles(const std::string& directory, const Grammar& grammar,
   for (const std::string& name : SynthesisFileNames(o)) {
     auto bytes = SynthesisFileBytes(name, grammar, o);
     if (!bytes.ok()) return bytes.error();
-    if (Status s = WriteFileAtomically(directory + "/" + name, bytes.value()); !s.ok()) return s;
+    std::string path = directory;
+    path.append("/").append(name);
+    if (Status s = WriteFileAtomically(path, bytes.value()); !s.ok()) return s;
   }
   return Status::Ok();
 }

@@ -39,25 +39,25 @@ float TransitionWeights::Of(BoundaryBlock block) const {
 
 Result<TransitionNormaliser> TransitionNormaliser::Fit(std::span<const float> rows,
                                                        const TransitionWeights& weights) {
-  constexpr uint32_t dim = kBoundaryDimension;
+  constexpr uint32_t kDim = kBoundaryDimension;
   if (rows.empty()) return Invalid("no boundary features to normalise");
-  if (rows.size() % dim != 0) {
+  if (rows.size() % kDim != 0) {
     return Invalid("boundary features hold " + std::to_string(rows.size()) +
-                   " values, not a multiple of " + std::to_string(dim));
+                   " values, not a multiple of " + std::to_string(kDim));
   }
   if (!ValidWeights(weights)) return Invalid("transition weights must be finite and >= 0");
-  const size_t n = rows.size() / dim;
-  std::array<double, dim> sum{}, sum2{};
+  const size_t n = rows.size() / kDim;
+  std::array<double, kDim> sum{}, sum2{};
   for (size_t r = 0; r < n; ++r) {
-    for (uint32_t d = 0; d < dim; ++d) {
-      const float x = rows[r * dim + d];
+    for (uint32_t d = 0; d < kDim; ++d) {
+      const float x = rows[r * kDim + d];
       if (!std::isfinite(x)) return Invalid("a boundary feature is not finite");
       sum[d] += x;
     }
   }
   for (size_t r = 0; r < n; ++r) {
-    for (uint32_t d = 0; d < dim; ++d) {
-      const double x = rows[r * dim + d] - sum[d] / double(n);
+    for (uint32_t d = 0; d < kDim; ++d) {
+      const double x = rows[r * kDim + d] - sum[d] / double(n);
       sum2[d] += x * x;
     }
   }

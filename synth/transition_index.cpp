@@ -191,10 +191,10 @@ Status TransitionIndex::Impl::Prepare() {
   sorted.ends.reserve(n * kDim);
   for (uint32_t r : order) {
     sorted.clips.push_back(set.clips[r]);
-    sorted.starts.insert(sorted.starts.end(), set.starts.begin() + r * kDim,
-                         set.starts.begin() + (r + 1) * kDim);
-    sorted.ends.insert(sorted.ends.end(), set.ends.begin() + r * kDim,
-                       set.ends.begin() + (r + 1) * kDim);
+    const auto row = static_cast<std::ptrdiff_t>(r) * kDim;
+    sorted.starts.insert(sorted.starts.end(), set.starts.begin() + row,
+                         set.starts.begin() + row + kDim);
+    sorted.ends.insert(sorted.ends.end(), set.ends.begin() + row, set.ends.begin() + row + kDim);
   }
   set = std::move(sorted);
   by_id.clear();

@@ -329,7 +329,10 @@ void BoardRoutes::Register(httplib::Server& http) {
       const std::string name = SafeFileName(result->outcome.problem.name) + "-" + file->name;
       res.set_header("Content-Disposition", "attachment; filename=\"" + name + "\"");
     }
-    res.set_content(std::move(file->bytes), file->mime);
+    // Moved, not set_content(): cpp-httplib 0.11 takes the body by const reference and copies
+    // it, and a BVH archive of every player is megabytes.
+    res.body = std::move(file->bytes);
+    res.set_header("Content-Type", file->mime);
   });
 }
 

@@ -128,7 +128,7 @@ void AnnotateServer::Impl::Routes() {
     return httplib::Server::HandlerResponse::Handled;
   });
   http.set_exception_handler(
-      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+      [](const httplib::Request&, httplib::Response& res, const std::exception_ptr& ep) {
         std::string what = "internal error";
         try {
           std::rethrow_exception(ep);
