@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "board/board_files.h"
+#include "synth/actions_json.h"
 #include "synth/court_svg.h"
 
 namespace mogra {
@@ -49,22 +50,8 @@ json ResultJson(const BoardResult& r, const Grammar& grammar, const BoardOptions
   json players = json::array();
   uint32_t frames = 0;
   for (uint32_t c = 0; c < s.best.characters.size(); ++c) {
-    const CharacterState& state = s.best.characters[c];
     const CharacterProblem& p = o.problem.characters[c];
-    json actions = json::array();
-    for (size_t a = 0; a < state.actions.size(); ++a) {
-      const LibraryClip& clip = library.clips[state.clips[a]];
-      json events = json::array();
-      for (const LibraryEvent& e : clip.events)
-        events.push_back({{"kind", e.kind}, {"frame", state.start_frame[a] + e.frame}});
-      actions.push_back({{"symbol", grammar.symbol_name(state.actions[a])},
-                         {"clip", clip.clip_id},
-                         {"take", clip.take_id},
-                         {"take_first", clip.take_first},
-                         {"start_frame", state.start_frame[a]},
-                         {"frames", clip.frames},
-                         {"events", events}});
-    }
+    const json actions = ActionsJson(grammar, o, c);
     const bool restored = std::find(o.restored.begin(), o.restored.end(), c) != o.restored.end();
     if (c < o.motions.size()) frames = std::max(frames, o.motions[c].frame_count());
     players.push_back({{"id", p.id},

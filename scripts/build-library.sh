@@ -21,7 +21,11 @@ fi
 export MOGRA_USER="${MOGRA_USER:-build-library}"
 
 "$mogra" init "$db"
-"$mogra" --db "$db" import "$samples"
+# One session for the whole corpus: the label track's pass->catch and screen->push relations pair
+# clips of different takes (no two-player capture exists in the corpus), and relations across
+# takes need the takes to share a session (the relate rule, db/relations.h). The session says
+# what the library does: it stages the corpus as one capture session with one clock.
+"$mogra" --db "$db" import --session basketball-library "$samples"
 # The label track carries the clips, their events ("events": kind@frame) and relations
 # ("relations": kind>row id); `segment --method labels` applies all three as one command.
 "$mogra" --db "$db" segment --all --method labels --file "$labels"

@@ -25,6 +25,7 @@ add_library(mogra_synth
   scene_measures.cpp
   synthesis.cpp
   synthesis_output.cpp
+  actions_json.cpp
   raster.cpp
   contact_sheet.cpp
   diagram_reader.cpp

@@ -14,6 +14,7 @@
 #include "grammars/parse_tree_json.h"
 #include "importers/bvh_writer.h"
 #include "importers/gltf_writer.h"
+#include "synth/actions_json.h"
 #include "synth/court_svg.h"
 #include "synth/synthesis.h"
 #include "synth/weights_json.h"
@@ -88,24 +89,7 @@ json MoveJson(const MoveStats& m) {
 }
 
 std::string PlayerExtras(const Grammar& grammar, const SynthesisOutcome& outcome, uint32_t c) {
-  const CharacterState& s = outcome.result.best.characters[c];
-  const ClipLibrary& library = outcome.library;
-  json actions = json::array();
-  for (size_t a = 0; a < s.actions.size(); ++a) {
-    const LibraryClip& clip = library.clips[s.clips[a]];
-    json events = json::array();
-    for (const LibraryEvent& e : clip.events) {
-      events.push_back({{"kind", e.kind},
-                        {"frame", s.start_frame[a] + e.frame},
-                        {"time", (s.start_frame[a] + e.frame) * library.frame_time}});
-    }
-    actions.push_back({{"symbol", grammar.symbol_name(s.actions[a])},
-                       {"clip", clip.clip_id},
-                       {"start_frame", s.start_frame[a]},
-                       {"frames", clip.frames},
-                       {"start_time", s.start_frame[a] * library.frame_time},
-                       {"events", events}});
-  }
+  const json actions = ActionsJson(grammar, outcome, c);
   const CharacterProblem& p = outcome.problem.characters[c];
   return json{{"player", p.id}, {"team", p.team}, {"role", p.role}, {"actions", actions}}.dump();
 }

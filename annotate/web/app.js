@@ -146,11 +146,13 @@ async function main() {
     }
     if (!S.takes.length) { setStatus('the database has no takes; mogra import some first'); return; }
     const params = new URLSearchParams(location.search);
-    const wanted = Number(params.get('take')) || S.takes[0].id;
+    // ?take= and ?clip= take a reference ("take:3") or its number, as the API does.
+    const idParam = (name) => Number(String(params.get(name) ?? '').replace(/^[a-z]+:/, ''));
+    const wanted = idParam('take') || S.takes[0].id;
     sel.value = String(wanted);
     await openTake(wanted);
     // A link from the tactics board names the clip an action came from: select it and go there.
-    const clip = Number(params.get('clip')), frame = Number(params.get('frame'));
+    const clip = idParam('clip'), frame = Number(params.get('frame'));
     if (clip && S.clips.some((c) => c.id === clip)) select(clip, { zoom: true });
     if (params.has('frame') && frame >= 0) seek(frame);
   } catch (err) {

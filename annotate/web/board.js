@@ -163,14 +163,20 @@ async function loadResult(result) {
 }
 
 // ---------- panels ----------
+// The number of a "kind:N" reference (or of a bare N).
+function refId(ref) { return Number(String(ref).replace(/^[a-z]+:/, '')); }
+
 function renderActions() {
   const r = B.result;
   if (!r) { $('actions').innerHTML = ''; return; }
   const rows = r.players.map((p) => {
     const chips = p.actions.map((a, i) => {
-      const href = withToken(`/?take=${a.take}&frame=${a.take_first}&clip=${a.clip}`);
+      // a.clip and a.take are references ("clip:6", "take:3"; docs/json.md); the annotator's
+      // URL takes their numbers.
+      const clipId = refId(a.clip), takeId = refId(a.take);
+      const href = withToken(`/?take=${takeId}&frame=${a.take_first}&clip=${clipId}`);
       const inRole = p.role.includes(a.symbol) ? ' role' : '';
-      return `<a class="act${inRole}" target="_blank" rel="noopener" href="${href}" data-player="${esc(p.id)}" data-i="${i}" data-start="${a.start_frame}" data-frames="${a.frames}" title="clip:${a.clip} of take:${a.take} (frames ${a.take_first}–${a.take_first + a.frames - 1}), scene frames ${a.start_frame}–${a.start_frame + a.frames - 1}: open it in the annotator">${esc(a.symbol)}<small>${a.clip}</small></a>`;
+      return `<a class="act${inRole}" target="_blank" rel="noopener" href="${href}" data-player="${esc(p.id)}" data-i="${i}" data-start="${a.start_frame}" data-frames="${a.frames}" title="${esc(a.clip)} of ${esc(a.take)} (frames ${a.take_first}–${a.take_first + a.frames - 1}), scene frames ${a.start_frame}–${a.start_frame + a.frames - 1}: open it in the annotator">${esc(a.symbol)}<small>${clipId}</small></a>`;
     }).join('');
     return `<tr><td class="pid ${p.team}">${esc(p.id)}${p.restored ? ' <span class="dim" title="kept from the previous scene">↺</span>' : ''}</td><td>${chips}</td></tr>`;
   }).join('');

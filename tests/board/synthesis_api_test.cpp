@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "db/records_json.h"
 #include "tests/board/board_api_fixture.h"
 #include "tests/support/test_support.h"
 
@@ -117,8 +118,10 @@ TEST_F(BoardSynthesis, DownloadsAreWhatMograSynthWritesAndEditsRestartAsFromDoes
   for (const json& player : result["players"]) {
     ASSERT_FALSE(player["actions"].empty());
     for (const json& action : player["actions"]) {
-      EXPECT_GT(action["clip"].get<int64_t>(), 0);
-      EXPECT_GT(action["take"].get<int64_t>(), 0);  // the annotator's link
+      // References, as everywhere (docs/json.md); the take is the annotator's link.
+      EXPECT_GT(RefFromJson(action["clip"], "clip").value_or(0), 0) << action;
+      EXPECT_GT(RefFromJson(action["take"], "take").value_or(0), 0) << action;
+      EXPECT_TRUE(action["clip"].is_string() && action["take"].is_string()) << action;
     }
   }
   const std::string text = File(board, first, "diagram.json");

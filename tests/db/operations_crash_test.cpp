@@ -38,6 +38,13 @@ const std::string kSource = MOGRA_SOURCE_DIR;
 using test::CopyDatabase;
 using test::Mogra;
 
+// The take id of a clip of `mogra query --json` ("take": "take:N", docs/json.md).
+int64_t TakeOf(const json& clip) {
+  const std::string ref = clip["take"].get<std::string>();
+  EXPECT_EQ(ref.rfind("take:", 0), 0u) << ref;
+  return std::stoll(ref.substr(5));
+}
+
 // (take, first, end, symbol, status) of every clip, by take.
 using ClipKey = std::tuple<int64_t, uint32_t, uint32_t, std::string, std::string>;
 std::map<int64_t, std::set<ClipKey>> Clips(const std::string& db, const std::string& status) {
@@ -51,7 +58,7 @@ std::map<int64_t, std::set<ClipKey>> Clips(const std::string& db, const std::str
   }
   for (const json& c : list) {
     if (c["status"] != status) continue;
-    clips[c["take"].get<int64_t>()].insert({c["take"].get<int64_t>(), c["first"].get<uint32_t>(),
+    clips[TakeOf(c)].insert({TakeOf(c), c["first"].get<uint32_t>(),
                                             c["end"].get<uint32_t>(), c["symbol"].get<std::string>(),
                                             c["status"].get<std::string>()});
   }
@@ -183,16 +190,17 @@ TEST_F(OperationsCrash, Relate) {
   ASSERT_GE(clips.size(), 2u);
   const std::string db0 = Fresh(small_, "ids.mogra");
   const json all = json::parse(Mogra(db0, {"query", "--json"}).out);
-  // Two confirmed clips, of different takes when there are.
-  int64_t a = 0, b = 0, a_take = 0;
+  // Two confirmed clips of one take: clips of different takes relate only within a session
+  // (the relate rule), and the sample databases import their takes without one.
+  int64_t a = 0, b = 0;
+  std::map<int64_t, int64_t> first_of_take;
   for (const json& c : all) {
     if (c["status"] != "confirmed") continue;
-    if (a == 0) {
-      a = c["id"].get<int64_t>();
-      a_take = c["take"].get<int64_t>();
-    } else if (b == 0 || (c["take"].get<int64_t>() != a_take && b != 0)) {
+    const auto [it, inserted] = first_of_take.emplace(TakeOf(c), c["id"].get<int64_t>());
+    if (!inserted) {
+      a = it->second;
       b = c["id"].get<int64_t>();
-      if (c["take"].get<int64_t>() != a_take) break;
+      break;
     }
   }
   ASSERT_TRUE(a && b && a != b);
