@@ -95,7 +95,7 @@ int RunSynth(const Context& context, const SynthArgs& args) {
     return ReportError(s.error());
   const double write_seconds = Seconds(t0);
   t0 = Clock::now();
-  const std::string preview = args.output + "/contact_sheet.png";
+  const std::string preview = args.output + "/" + kContactSheetFileName;
   if (args.preview) {
     ContactSheetOptions sheet;
     sheet.subtitle = args.diagram + ", seed " + std::to_string(args.seed) + ", " +

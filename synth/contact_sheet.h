@@ -15,6 +15,10 @@
 
 namespace mogra {
 
+// The contact sheet's name in a synthesis output directory (`mogra synth --preview`); the
+// directory check counts it among synth's own files.
+inline constexpr char kContactSheetFileName[] = "contact_sheet.png";
+
 struct ContactSheetOptions {
   uint32_t moments = 6;          // evenly spaced, when `frames` is empty
   std::vector<uint32_t> frames;  // the moments to show, scene frames

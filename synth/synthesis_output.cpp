@@ -15,6 +15,7 @@
 #include "importers/bvh_writer.h"
 #include "importers/gltf_writer.h"
 #include "synth/actions_json.h"
+#include "synth/contact_sheet.h"
 #include "synth/court_svg.h"
 #include "synth/synthesis.h"
 #include "synth/weights_json.h"
@@ -340,7 +341,8 @@ Status CheckSynthesisOutputDirectory(const std::string& directory) {
     const std::string name = entry.path().filename().string();
     const bool ours = entry.is_regular_file(ec) &&
                       (name == "scene.glb" || name == "report.json" || name == "court.svg" ||
-                       name == "state.json" || entry.path().extension() == ".bvh");
+                       name == "state.json" || name == kContactSheetFileName ||
+                       entry.path().extension() == ".bvh");
     if (!ours) {
       return MakeError(ErrorCode::kInvalidInput,
                        "output directory '" + directory + "' holds '" + name +

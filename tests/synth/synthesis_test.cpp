@@ -13,6 +13,7 @@
 #include "grammars/earley.h"
 #include "grammars/mg_reader.h"
 #include "synth/diagram.h"
+#include "synth/contact_sheet.h"
 #include "synth/synthesis.h"
 #include "tests/support/test_support.h"
 
@@ -249,6 +250,11 @@ TEST_F(Synthesis, WritesEveryOutputAndRestartsFromThem) {
   EXPECT_TRUE(fs::exists(out / "state.json"));
   for (const auto& entry : fs::directory_iterator(dir()))
     EXPECT_EQ(entry.path().filename().string().find(".screen."), std::string::npos) << entry.path();
+  // The contact sheet `mogra synth --preview` writes beside the outputs is synth's own: a second
+  // run into the same directory replaces it with the rest.
+  ASSERT_TRUE(WriteContactSheet((out / kContactSheetFileName).string(), again.value(), {}).ok());
+  ASSERT_TRUE(WriteSynthesis(out.string(), *grammar_, again.value()).ok());
+  EXPECT_FALSE(fs::exists(out / kContactSheetFileName));
   // A directory holding anything else is refused before anything is written.
   test::WriteTextFile(out / "notes.txt", "mine");
   const Status refused = WriteSynthesis(out.string(), *grammar_, again.value());
