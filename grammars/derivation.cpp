@@ -7,8 +7,16 @@ namespace mogra {
 namespace {
 
 constexpr uint32_t kNoParent = 0xffffffffu;
-// A derivation deeper than this is a unit or ε cycle that keeps choosing itself.
-constexpr uint32_t kMaxDepth = 100000;
+// A derivation deeper than this is a unit or ε cycle that keeps choosing itself. Expand recurses
+// once per level, so the bound is also what keeps it within the stack: 4,096 levels are far more
+// than a string of max_length (256) symbols needs through chains of unit and empty productions,
+// and a few hundred kB of stack even under ASan (100,000 levels overflowed the 8 MB stack: the
+// fuzzer's crash tests/fuzz/grammar/deep_epsilon_cycle.mg).
+constexpr uint32_t kMaxDepth = 4096;
+// Likewise for the tree's size: with a production like X -> X X | ε, a derivation of length 0
+// is a critical branching process whose size has no finite mean (the fuzzer's case reached a 2 GB
+// node vector within the depth bound). 65,536 nodes are ~250 per symbol of the longest string.
+constexpr size_t kMaxNodes = 65536;
 
 uint32_t Uniform(std::mt19937_64& rng, uint32_t count) {
   return static_cast<uint32_t>(std::uniform_int_distribution<uint64_t>(0, count - 1)(rng));
@@ -96,7 +104,8 @@ void RandomDeriver::Expand(SymbolId symbol, uint32_t length, std::mt19937_64& rn
   const uint32_t node = static_cast<uint32_t>(tree.nodes.size());
   tree.nodes.push_back(ParseNode{symbol, -1, parent, 0, 0, begin, begin + length, rhs_index});
   if (grammar_.is_terminal(symbol)) return;
-  if (depth > kMaxDepth) return;  // caught by the caller's CheckTree
+  // Past either bound the tree is left incomplete, which the caller's CheckTree catches.
+  if (depth > kMaxDepth || tree.nodes.size() > kMaxNodes) return;
   // Production: uniform over those that derive exactly `length`.
   uint32_t options = 0;
   for (uint32_t p : grammar_.productions_of(symbol)) options += SuffixFeasible(p, 0, length);
@@ -158,7 +167,7 @@ bool RandomDeriver::DeriveInto(SymbolId symbol, LengthBounds bounds, std::mt1993
   }
   log_p = -std::log(static_cast<double>(lengths));
   Expand(symbol, length, rng, out, kNoParent, 0, 0, log_p, 0);
-  return CheckTree(grammar_, out).ok();  // fails only for a unit cycle past kMaxDepth
+  return CheckTree(grammar_, out).ok();  // fails only for a cycle past kMaxDepth or kMaxNodes
 }
 
 Result<ParseTree> RandomDeriver::Derive(SymbolId symbol, LengthBounds bounds, std::mt19937_64& rng,
@@ -171,7 +180,10 @@ Result<ParseTree> RandomDeriver::Derive(SymbolId symbol, LengthBounds bounds, st
   ParseTree tree;
   double log_p = 0.0;
   if (!DeriveInto(symbol, bounds, rng, tree, log_p)) {
-    return MakeError(ErrorCode::kInternal, "random derivation did not terminate (a unit cycle?)");
+    return MakeError(ErrorCode::kInternal, "random derivation did not terminate: a cycle of unit or empty productions of '" +
+                           grammar_.symbol_name(symbol) + "' kept choosing itself (more than " +
+                           std::to_string(kMaxDepth) + " levels or " + std::to_string(kMaxNodes) +
+                           " nodes)");
   }
   if (log_probability) *log_probability = log_p;
   return tree;

@@ -221,5 +221,35 @@ TEST(Derivation, SameSeedSameTree) {
   EXPECT_EQ(ta->Leaves(), tb->Leaves());
 }
 
+// X -> X X | ε derives the empty string through trees of unbounded size (a critical branching
+// process). Each derivation either ends with a valid tree or is refused with the bounds in the
+// message: never a stack overflow or an unbounded allocation (the grammar fuzzer's finding,
+// tests/fuzz/grammar/deep_epsilon_cycle.mg).
+TEST(Derivation, AnEmptyCycleIsBoundedNotUnbounded) {
+  auto raw = ParseGrammar("S -> X a\nX -> X X | eps\n", "cycle.mg");
+  ASSERT_TRUE(raw.ok()) << raw.error().message;
+  auto g = Grammar::Build(*raw);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  RandomDeriver deriver(*g, 8);
+  int refused = 0, derived = 0;
+  for (uint64_t seed = 1; seed <= 400; ++seed) {
+    std::mt19937_64 rng(seed);
+    auto tree = deriver.Derive(kNoSymbol, {1, 1}, rng);
+    if (tree.ok()) {
+      ++derived;
+      EXPECT_EQ(JoinActions(*g, tree->Leaves()), "a");
+      EXPECT_LE(tree->nodes.size(), 65536u + 4096u * 2u);
+    } else {
+      ++refused;
+      EXPECT_NE(tree.error().message.find("kept choosing itself (more than 4096 levels or 65536 nodes)"),
+                std::string::npos)
+          << tree.error().message;
+    }
+  }
+  // With these seeds, 397 derive and 3 reach the bounds (seeded, so fixed).
+  EXPECT_EQ(derived, 397);
+  EXPECT_EQ(refused, 3);
+}
+
 }  // namespace
 }  // namespace mogra
