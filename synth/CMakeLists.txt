@@ -11,9 +11,12 @@ add_library(mogra_synth
   clip_variants.cpp
   clip_tracks.cpp
   body_capsules.cpp
+  role_matching.cpp
   scene.cpp
+  scene_instantiate.cpp
+  scene_sampling.cpp
+  scene_constraints.cpp
   scene_energy.cpp
-  scene_errors.cpp
   action_alignment.cpp
   sampler.cpp
   sampler_bootstrap.cpp

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "synth/role_matching.h"
 #include "synth/sampler.h"
 #include "synth/sampler_moves.h"
 

@@ -33,6 +33,12 @@
 // Grammar rules come from the terminals' annotations (rules on a marked occurrence only where
 // the tree used that occurrence); the grammar's synch rules are not evaluated here because the
 // diagram's synchs (SynthesisProblem::synchs) name the partner and the action precisely.
+//
+// Where the evaluator's parts live: role matching (g_user's LCS, CanContinue) in
+// role_matching.h; construction in scene.cpp; Instantiate (splicing Y) in scene_instantiate.cpp;
+// the scene at a frame (position, facing, events, bodies, penetration) in scene_sampling.cpp;
+// the constraint errors (f_*, the grammar's rules, f_synch, g_defend, Errors) in
+// scene_constraints.cpp; −log P and its incremental update in scene_energy.cpp.
 #pragma once
 
 #include <algorithm>
@@ -307,22 +313,7 @@ class SceneEvaluator {
 // diagram gave none (CharacterProblem::heading_fixed).
 float StartHeading(const CharacterProblem& problem);
 
-// LCS of `actions` with `role` (terminal names resolved through `grammar`); fills `match` with
-// the action matched to each role element (-1 when unmatched) and returns the LCS length.
-uint32_t MatchRole(const Grammar& grammar, std::span<const SymbolId> actions,
-                   std::span<const std::string> role, std::vector<int32_t>& match);
-// The same with the role's terminal ids, and the LCS table in a caller-owned buffer (reused:
-// no allocation once it has grown).
-uint32_t MatchRole(std::span<const SymbolId> actions, std::span<const SymbolId> role,
-                   std::vector<int32_t>& match, std::vector<uint16_t>& table);
-// Whether the grammar lets `actions` (a valid string of `start`) go on with another action: a
-// shooter's string ends with the shot. Allocation-free after the parser's first calls.
-bool CanContinue(EarleyParser& parser, std::span<const SymbolId> actions, SymbolId start);
-
 // The symbols of shots, whose ball flies to the rim (shoot, layup).
 bool IsShotSymbol(const std::string& name);
-
-// X̂'s terminal ids (kNoSymbol for a name the grammar lacks).
-std::vector<SymbolId> RoleIds(const Grammar& grammar, std::span<const std::string> role);
 
 }  // namespace mogra

@@ -1,40 +1,38 @@
-// SceneEvaluator's energy: each character's own terms, the synchs, the collisions between
-// bodies, the tails, and the incremental update after a clip substitution (scene.h).
+// SceneEvaluator's energy −log P(Z) (scene.h): each character's own terms (g_user, g_extra,
+// the rules and constraints, g_smooth, g_effort, g_defend), the synchs, the collisions between
+// bodies sampled every collision_step frames, the tails, and the incremental update after a
+// clip substitution with its rollback. The errors it sums are measured in scene_constraints.cpp.
 #include <algorithm>
 #include <cmath>
 
-#include "synth/ball_track.h"
 #include "synth/scene.h"
-#include "synth/scene_geometry.h"
 
 namespace mogra {
 
-using scene_geometry::Length;
-
-uint32_t SceneEvaluator::ShotArrival(const CharacterState& s, uint32_t c) const {
-  for (uint32_t a = 0; a < s.actions.size(); ++a) {
-    if (!shot_symbol_[s.actions[a]]) continue;
-    const uint32_t release = EventFrame(s, a, "release", true);
-    const glm::vec2 from = PositionAt(s, c, release);
-    const double seconds = ShotFlightSeconds(Length(from.x - problem_.rim.x, from.y - problem_.rim.y));
-    return release + static_cast<uint32_t>(std::lround(seconds / library_.frame_time));
+void SceneEvaluator::MarkExtraActions(uint32_t c, std::span<const SymbolId> actions,
+                                      std::span<const uint8_t> matched,
+                                      std::vector<uint8_t>& extra) const {
+  // Right to left: an unmatched action that repeats the matched action after it ("dribble
+  // dribble dribble" for the role's dribble: the star the role string drops) is not extra.
+  extra.assign(actions.size(), 0);
+  SymbolId repeating = kNoSymbol;
+  for (size_t a = actions.size(); a-- > 0;) {
+    if (a < matched.size() && matched[a]) {
+      repeating = actions[a];
+      continue;
+    }
+    if (actions[a] == repeating || free_symbol_[actions[a]]) continue;
+    repeating = kNoSymbol;
+    extra[a] = ball_symbol_[actions[a]] ? 2 : 1;
   }
-  return 0;
-}
-
-uint32_t SceneEvaluator::DefendUntil(const CharacterState& s, uint32_t c) const {
-  (void)c;
-  if (s.role_match.size() < 2 || s.role_match[1] < 0) return UINT32_MAX;
-  return s.start_frame[static_cast<size_t>(s.role_match[1])];
-}
-
-uint32_t SceneEvaluator::SceneEnd(const Scene& scene) const {
-  uint32_t end = 0;
-  for (uint32_t c = 0; c < scene.characters.size(); ++c) {
-    const CharacterState& s = scene.characters[c];
-    end = std::max({end, s.total_frames, ShotArrival(s, c)});
+  // The player who starts with the ball holds it until its first role action (hold): moving
+  // before it would carry the ball (travelling); only standing (a free move that stays put,
+  // idle) is free there.
+  if (c < problem_.characters.size() && problem_.characters[c].has_ball) {
+    for (size_t a = 0; a < actions.size() && !(a < matched.size() && matched[a]); ++a) {
+      if (!standing_symbol_[actions[a]]) extra[a] = std::max<uint8_t>(extra[a], 1);
+    }
   }
-  return end;
 }
 
 void SceneEvaluator::OwnTerms(const Scene& scene, uint32_t c) {
@@ -106,30 +104,6 @@ void SceneEvaluator::SynchTerms(const Scene& scene) {
     synch_action_a_[k] = a;
     synch_action_b_[k] = b;
   }
-}
-
-// |(t_b − t_a) − Δt| in frames for synch k, and the matched actions (a = -1: a role action of
-// either side is unmatched, and the synch cannot be measured).
-double SceneEvaluator::SynchFrames(const Scene& scene, size_t k, int32_t& a, int32_t& b) const {
-  const SynchConstraint& sy = problem_.synchs[k];
-  const CharacterState& sa = scene.characters[sy.character_a];
-  const CharacterState& sb = scene.characters[sy.character_b];
-  a = sy.role_index_a < sa.role_match.size() ? sa.role_match[sy.role_index_a] : -1;
-  b = sy.role_index_b < sb.role_match.size() ? sb.role_match[sy.role_index_b] : -1;
-  if (a < 0 || b < 0) {
-    a = b = -1;
-    return 0.0;
-  }
-  const uint32_t ta = EventFrame(sa, static_cast<uint32_t>(a), sy.event_a, true);
-  const uint32_t tb = EventFrame(sb, static_cast<uint32_t>(b), sy.event_b, false);
-  double offset = sy.offset_s;
-  if (sy.flight_time) {
-    const glm::vec2 pa = PositionAt(sa, sy.character_a, ta),
-                    pb = PositionAt(sb, sy.character_b, tb);
-    offset = Length(pa.x - pb.x, pa.y - pb.y) / weights_.ball_speed;
-  }
-  return std::abs((static_cast<double>(tb) - ta) * library_.frame_time - offset) /
-         library_.frame_time;
 }
 
 // Σ over the samples of the two bodies' penetration depth, / w3, the depths of samples from

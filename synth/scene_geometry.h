@@ -1,6 +1,7 @@
-// Planar geometry shared by the scene's splicing (scene.cpp) and its energy terms
-// (scene_energy.cpp, scene_errors.cpp). Internal to synth/. Metres on the ground plane (x, z),
-// headings in radians (0 = +z, positive towards +x).
+// Planar geometry shared by the scene's splicing (scene_instantiate.cpp), sampling
+// (scene_sampling.cpp), constraints (scene_constraints.cpp) and measures (scene_measures.cpp).
+// Internal to synth/. Metres on the ground plane (x, z), headings in radians (0 = +z, positive
+// towards +x).
 #pragma once
 
 #include <algorithm>

@@ -13,6 +13,7 @@
 #include "grammars/earley.h"
 #include "grammars/mg_reader.h"
 #include "synth/diagram.h"
+#include "synth/role_matching.h"
 #include "synth/synthesis.h"
 #include "tests/support/test_support.h"
 
