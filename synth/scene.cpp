@@ -74,7 +74,8 @@ SceneEvaluator::SceneEvaluator(const SynthesisProblem& problem, const Grammar& g
     if (t != kNoSymbol && grammar.is_terminal(t)) ball_symbol_[t] = 1;
   }
   standing_symbol_.assign(grammar.terminal_count(), 0);
-  if (const SymbolId idle = grammar.find_symbol("idle"); idle != kNoSymbol && grammar.is_terminal(idle))
+  if (const SymbolId idle = grammar.find_symbol("idle");
+      idle != kNoSymbol && grammar.is_terminal(idle))
     standing_symbol_[idle] = 1;
   changed_.assign(n, 0);
   body_a_.resize(tracks.body_points);

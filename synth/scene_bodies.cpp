@@ -1,3 +1,5 @@
+// Every player's body at every frame of the final motions (scene_bodies.h), and where its hips
+// face, its palms and shoulders are.
 #include "synth/scene_bodies.h"
 
 #include <algorithm>

@@ -152,7 +152,8 @@ bool SceneEvaluator::SampleTracks(const Scene& scene, std::span<const uint8_t> c
   return all;
 }
 
-EnergyTerms SceneEvaluator::Sum(const Scene& scene, std::vector<std::vector<double>>& errors) const {
+EnergyTerms SceneEvaluator::Sum(const Scene& scene,
+                                std::vector<std::vector<double>>& errors) const {
   EnergyTerms terms;
   const size_t n = own_.size();
   errors.resize(n);
@@ -170,7 +171,8 @@ EnergyTerms SceneEvaluator::Sum(const Scene& scene, std::vector<std::vector<doub
     // g_tail: the frames this player stands before the scene's end, charged to its last clip.
     const uint32_t frames = scene.characters[c].total_frames;
     if (end > frames + kTailToleranceFrames) {
-      const double tail = weights_.tail * (end - frames - kTailToleranceFrames) * library_.frame_time;
+      const double tail =
+          weights_.tail * (end - frames - kTailToleranceFrames) * library_.frame_time;
       terms.tail += tail;
       if (!errors[c].empty()) errors[c].back() += tail;
     }

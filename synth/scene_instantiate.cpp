@@ -136,8 +136,7 @@ void SceneEvaluator::Splice(Scene& scene, uint32_t c, bool match_role) const {
       const glm::vec2 to_mark = there - here;
       if (Length(to_mark.x, to_mark.y) > 0.05f) {
         const float facing = g.ApplyHeading(tracks_.heading[first + key]);
-        const float turn =
-            std::remainder(std::atan2(to_mark.x, to_mark.y) - facing, 6.28318531f);
+        const float turn = std::remainder(std::atan2(to_mark.x, to_mark.y) - facing, 6.28318531f);
         heading += std::clamp(turn, -max_defend_turn, max_defend_turn);
       }
     }

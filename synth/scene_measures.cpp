@@ -1,3 +1,5 @@
+// What a viewer would check in a synthesised scene (scene_measures.h): frozen frames, a
+// defender's coverage of its mark, body and ball penetration, hand to ball, foot contacts.
 #include "synth/scene_measures.h"
 
 #include <algorithm>

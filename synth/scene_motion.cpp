@@ -1,3 +1,6 @@
+// From a sampled scene to animation (scene_motion.h): clips spliced into one Motion per player
+// with blended seams and a settling idle, then post-processing (root-path correction, foot
+// locking).
 #include "synth/scene_motion.h"
 
 #include <algorithm>

@@ -49,7 +49,8 @@ uint32_t SceneEvaluator::ShotArrival(const CharacterState& s, uint32_t c) const 
     if (!shot_symbol_[s.actions[a]]) continue;
     const uint32_t release = EventFrame(s, a, "release", true);
     const glm::vec2 from = PositionAt(s, c, release);
-    const double seconds = ShotFlightSeconds(Length(from.x - problem_.rim.x, from.y - problem_.rim.y));
+    const double seconds =
+        ShotFlightSeconds(Length(from.x - problem_.rim.x, from.y - problem_.rim.y));
     return release + static_cast<uint32_t>(std::lround(seconds / library_.frame_time));
   }
   return 0;
@@ -107,7 +108,8 @@ void SceneEvaluator::SampleTrack(const CharacterState& s, uint32_t c, uint32_t s
     while (a + 1 < s.clips.size() && s.start_frame[a + 1] <= frame) ++a;
     const uint32_t clip = s.clips[a];
     const uint32_t f = std::min(frame - s.start_frame[a], library_.clips[clip].frames);
-    out[k] = MakeSample(tracks_, s.placement[a], tracks_.offset[clip] + f, static_cast<uint32_t>(a));
+    out[k] =
+        MakeSample(tracks_, s.placement[a], tracks_.offset[clip] + f, static_cast<uint32_t>(a));
   }
 }
 
