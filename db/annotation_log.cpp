@@ -283,15 +283,9 @@ Status LoggedDelete(EditBatch& batch, sql::Connection& db, Entity entity, int64_
     // Relations would go by ON DELETE CASCADE, unlogged: delete them first, with their entries.
     auto related = db.Prepare("SELECT id FROM relations WHERE clip_a = ?1 OR clip_b = ?1");
     if (!related) return related.error();
-    related->Bind(1, row_id);
-    std::vector<int64_t> ids;
-    for (;;) {
-      auto row = related->Step();
-      if (!row) return row.error();
-      if (!*row) break;
-      ids.push_back(related->Int(0));
-    }
-    for (int64_t id : ids) MOGRA_TRY(LoggedDelete(batch, db, Entity::kRelation, id));
+    auto ids = related->Bind(1, row_id).IntColumn();
+    if (!ids) return ids.error();
+    for (int64_t id : *ids) MOGRA_TRY(LoggedDelete(batch, db, Entity::kRelation, id));
   }
   auto remove = db.Prepare(std::string("DELETE FROM ") + Info(entity).table + " WHERE id = ?");
   if (!remove) return remove.error();

@@ -63,14 +63,7 @@ Status CheckVersion(const Event& event, std::optional<int64_t> expected_version)
 Result<std::vector<int64_t>> RelationsAnchoredAt(sql::Connection& db, int64_t event_id) {
   auto query = db.Prepare("SELECT id FROM relations WHERE event_a = ?1 OR event_b = ?1 ORDER BY id");
   if (!query) return query.error();
-  query->Bind(1, event_id);
-  std::vector<int64_t> ids;
-  for (;;) {
-    auto row = query->Step();
-    if (!row) return row.error();
-    if (!*row) return ids;
-    ids.push_back(query->Int(0));
-  }
+  return query->Bind(1, event_id).IntColumn();
 }
 
 }  // namespace

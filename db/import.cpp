@@ -237,14 +237,7 @@ Result<std::unordered_map<std::string, bool>> KnownHashes(Library& library) {
 Result<std::vector<int64_t>> TakesWithHash(Library& library, const std::string& sha256) {
   auto query = library.connection().Prepare("SELECT id FROM takes WHERE sha256 = ? ORDER BY id");
   if (!query) return query.error();
-  query->Bind(1, sha256);
-  std::vector<int64_t> ids;
-  for (;;) {
-    auto row = query->Step();
-    if (!row) return row.error();
-    if (!*row) return ids;
-    ids.push_back(query->Int(0));
-  }
+  return query->Bind(1, sha256).IntColumn();
 }
 
 Result<int64_t> UpsertSkeleton(sql::Connection& db, const PreparedTake& take) {

@@ -99,6 +99,16 @@ Status Statement::Run() {
   }
 }
 
+Result<std::vector<int64_t>> Statement::IntColumn() {
+  std::vector<int64_t> values;
+  for (;;) {
+    auto row = Step();
+    if (!row) return row.error();
+    if (!*row) return values;
+    values.push_back(Int(0));
+  }
+}
+
 void Statement::Reset() {
   sqlite3_reset(stmt_);
   sqlite3_clear_bindings(stmt_);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/result.h"
 
@@ -37,6 +38,8 @@ class Statement {
   Result<bool> Step();
   // Steps to completion, for statements that return no rows.
   Status Run();
+  // Steps to completion, collecting the first column of every row as an integer (a list of ids).
+  Result<std::vector<int64_t>> IntColumn();
   void Reset();
 
   int64_t Int(int column) const;

@@ -47,9 +47,6 @@ int AddAccessor(tinygltf::Model& model, std::span<const unsigned char> bytes,
 // An empty model: asset "2.0" by "mogra", one (GLB) buffer.
 tinygltf::Model NewModel();
 
-// nlohmann::json refuses to serialise invalid UTF-8, and BVH names are often Latin-1.
-std::string ValidUtf8(std::string_view text);
-
 // "prefix:name", or `name` when the prefix is empty.
 std::string Prefixed(std::string_view prefix, std::string_view name);
 

@@ -14,6 +14,7 @@
 
 #include "core/file_io.h"
 #include "core/json_nesting.h"
+#include "core/utf8.h"
 #include "importers/gltf_internal.h"
 #include "importers/gltf_writer.h"
 
@@ -200,7 +201,7 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
                                const GltfSceneOptions& options) {
   MOGRA_TRY(CheckScene(characters, props, frame_time));
   tinygltf::Model model = gltf::NewModel();
-  const std::string scene_name = gltf::ValidUtf8(options.name);
+  const std::string scene_name = ValidUtf8(options.name);
   tinygltf::Scene scene;
   scene.name = scene_name;
   PendingExtras pending;
@@ -215,7 +216,7 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
     for (const GltfCharacter& c : characters) {
       Result<Json> extras = ParseExtras(c.extras_json, "character '" + c.name + "'");
       MOGRA_TRY(extras);
-      const std::string name = gltf::ValidUtf8(c.name);
+      const std::string name = ValidUtf8(c.name);
       const gltf::CharacterNodes nodes =
           gltf::AddCharacter(model, *c.skeleton, name, name, material);
       if (!extras->is_null()) pending.nodes.emplace_back(nodes.root, std::move(*extras));
@@ -230,7 +231,7 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
     for (const GltfProp& p : props) {
       Result<Json> extras = ParseExtras(p.extras_json, "prop '" + p.name + "'");
       MOGRA_TRY(extras);
-      const std::string name = gltf::ValidUtf8(p.name);
+      const std::string name = ValidUtf8(p.name);
       tinygltf::Node node;
       node.name = name;
       node.mesh = gltf::AddMesh(model, gltf::Prefixed(name, "sphere"), Sphere(p.radius), material);

@@ -16,6 +16,7 @@
 #include "core/file_io.h"
 #include "core/fk.h"
 #include "core/skeleton_tree.h"
+#include "core/utf8.h"
 #include "importers/gltf_internal.h"
 
 namespace mogra::gltf {
@@ -230,33 +231,6 @@ tinygltf::Model NewModel() {
   return model;
 }
 
-// nlohmann::json refuses to serialise invalid UTF-8, and BVH names are often Latin-1.
-std::string ValidUtf8(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  size_t i = 0;
-  while (i < text.size()) {
-    const auto lead = static_cast<unsigned char>(text[i]);
-    const size_t length = lead < 0x80           ? 1
-                          : (lead >> 5) == 0x6  ? 2
-                          : (lead >> 4) == 0xE  ? 3
-                          : (lead >> 3) == 0x1E ? 4
-                                                : 0;
-    bool valid = length > 0 && i + length <= text.size();
-    for (size_t k = 1; valid && k < length; ++k) {
-      valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
-    }
-    if (valid) {
-      out.append(text.substr(i, length));
-      i += length;
-    } else {
-      out += "\xEF\xBF\xBD";  // U+FFFD REPLACEMENT CHARACTER
-      ++i;
-    }
-  }
-  return out;
-}
-
 std::string Prefixed(std::string_view prefix, std::string_view name) {
   if (prefix.empty()) return std::string(name);
   std::string out(prefix);
@@ -434,7 +408,7 @@ Result<std::string> BuildGltf(const Skeleton& skeleton, const Motion& motion,
                               const GltfOptions& options, bool binary) {
   MOGRA_TRY(gltf::CheckCharacter(skeleton, motion));
   tinygltf::Model model = gltf::NewModel();
-  const std::string name = gltf::ValidUtf8(options.name);
+  const std::string name = ValidUtf8(options.name);
   // A neutral matte grey: the mesh is a stand-in, it should not look like a finished asset.
   const int material = gltf::AddMaterial(model, "bones", {0.72, 0.72, 0.75, 1.0});
   const gltf::CharacterNodes nodes = gltf::AddCharacter(model, skeleton, name, "", material);

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "body/body_joints.h"
-#include "annotate/knn_labels.h"
 
 namespace mogra {
 namespace {

@@ -16,18 +16,7 @@ using raster::Image;
 using raster::Scene3d;
 
 // A half court around the rim at the origin (metres; FIBA-like lines, as court.svg draws).
-using court::kHalfWidth;
-using court::kRimFromBaseline;
-using court::kDepth;
-using court::kKeyHalfWidth;
-using court::kKeyDepth;
-using court::kThreeRadius;
-using court::kThreeSide;
-using court::kFreeThrowRadius;
-using court::kRestrictedRadius;
-using court::kRimRadius;
-using court::kBackboardFromBaseline;
-using court::kBackboardHalfWidth;
+using namespace court;
 constexpr float kLineHalfWidth = 0.03f;
 
 constexpr int kTitleHeight = 44;

@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/file_io.h"
+#include "core/utf8.h"
 #include "synth/court_dimensions.h"
 #include "synth/court_svg_internal.h"
 
@@ -43,19 +44,7 @@ using court_svg::Frame;
 using court_svg::kCircleRadius;
 
 // FIBA half court, metres (court_dimensions.h).
-using court::kHalfWidth;
-using court::kDepth;
-using court::kRimFromBaseline;
-using court::kKeyHalfWidth;
-using court::kKeyDepth;
-using court::kThreeRadius;
-using court::kThreeSide;
-using court::kFreeThrowRadius;
-using court::kRestrictedRadius;
-using court::kRimRadius;
-using court::kBackboardFromBaseline;
-using court::kBackboardHalfWidth;
-using court::kCentreRadius;
+using namespace court;
 
 // Drawing, metres (SVG user units).
 constexpr float kMargin = 0.8f;
@@ -106,7 +95,7 @@ std::string Escape(std::string_view text) {
           break;
         default:
           if (lead < 0x20 && lead != '\t' && lead != '\n' && lead != '\r') {
-            out += "\xEF\xBF\xBD";
+            out += kReplacementCharacter;
           } else {
             out += static_cast<char>(lead);
           }
@@ -114,21 +103,7 @@ std::string Escape(std::string_view text) {
       ++i;
       continue;
     }
-    const size_t length = (lead >> 5) == 0x6    ? 2
-                          : (lead >> 4) == 0xE  ? 3
-                          : (lead >> 3) == 0x1E ? 4
-                                                : 0;
-    bool valid = length > 0 && i + length <= text.size();
-    for (size_t k = 1; valid && k < length; ++k) {
-      valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
-    }
-    if (valid) {
-      out.append(text.substr(i, length));
-      i += length;
-    } else {
-      out += "\xEF\xBF\xBD";
-      ++i;
-    }
+    AppendUtf8Sequence(text, i, out);
   }
   return out;
 }

@@ -293,24 +293,20 @@ class Compiler {
 
   void AddPosition(uint32_t c, uint32_t role_index, bool at_start, glm::vec2 point,
                    std::string source) {
-    ActionConstraint a;
-    a.kind = ActionConstraint::Kind::kPosition;
-    a.role_index = role_index;
-    a.at_start = at_start;
-    a.point = point;
-    a.source = std::move(source);
-    out_.characters[c].constraints.push_back(std::move(a));
+    out_.characters[c].constraints.push_back({.kind = ActionConstraint::Kind::kPosition,
+                                              .role_index = role_index,
+                                              .at_start = at_start,
+                                              .point = point,
+                                              .source = std::move(source)});
   }
 
   void AddDirection(uint32_t c, uint32_t role_index, glm::vec2 point, uint32_t target,
                     std::string source) {
-    ActionConstraint a;
-    a.kind = ActionConstraint::Kind::kDirection;
-    a.role_index = role_index;
-    a.point = point;
-    a.target = target;
-    a.source = std::move(source);
-    out_.characters[c].constraints.push_back(std::move(a));
+    out_.characters[c].constraints.push_back({.kind = ActionConstraint::Kind::kDirection,
+                                              .role_index = role_index,
+                                              .point = point,
+                                              .target = target,
+                                              .source = std::move(source)});
   }
 
   void AddSynch(uint32_t a, uint32_t ia, const char* event_a, uint32_t b, uint32_t ib,
@@ -458,13 +454,11 @@ class Compiler {
       CharacterProblem& ch = out_.characters[c];
       if (ch.role.empty()) Add(c, Offense(c) ? "idle" : "guard", none);
       // The circle: the first action starts there.
-      ActionConstraint a;
-      a.kind = ActionConstraint::Kind::kPosition;
-      a.role_index = 0;
-      a.at_start = true;
-      a.point = d_.players[c].start;
-      a.source = "diagram: circle of " + ch.id;
-      ch.constraints.insert(ch.constraints.begin(), std::move(a));
+      ch.constraints.insert(ch.constraints.begin(), {.kind = ActionConstraint::Kind::kPosition,
+                                                     .role_index = 0,
+                                                     .at_start = true,
+                                                     .point = d_.players[c].start,
+                                                     .source = "diagram: circle of " + ch.id});
     }
     return Status::Ok();
   }

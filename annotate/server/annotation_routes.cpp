@@ -148,12 +148,9 @@ void AnnotateServer::Impl::AnnotationRoutes() {
   });
   // A new event; the same kind at the same frame of the take is a 409 (ClipStore::AddEvent).
   http.Post("/api/events", [this](const httplib::Request& req, httplib::Response& res) {
-    Handle(
-        res,
-        [&]() -> Reply {
-          auto parsed = Body::Parse(req.body);
-          if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
-          const Body& body = std::get<Body>(parsed);
+    HandleBody(
+        req, res,
+        [&](const Body& body) -> Reply {
           int64_t take = 0, frame = 0;
           std::string kind;
           if (auto e = body.Ref("take", "take", take, true)) return *e;
@@ -168,12 +165,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
   });
   // Rename and/or move an event: {row_version, kind?, frame?} (ClipStore::EditEvent).
   http.Patch(R"(/api/events/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
-    Handle(res, [&]() -> Reply {
-      auto id = PathId(req);
-      if (!id) return HttpError{404, "no such event"};
-      auto parsed = Body::Parse(req.body);
-      if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
-      const Body& body = std::get<Body>(parsed);
+    HandleIdBody(req, res, "no such event", [&](int64_t id, const Body& body) -> Reply {
       int64_t version = 0, frame = -1;
       std::string kind;
       if (auto e = EventVersion(req, &body, version)) return *e;
@@ -182,12 +174,12 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       if (body.has("kind") && kind.empty()) return HttpError{400, "field 'kind' must not be empty"};
       if (kind.empty() && frame < 0) return HttpError{400, "nothing to change: give kind or frame"};
       ClipStore store(library, Who(req));
-      if (auto event = store.GetEvent(*id); !event) return FromError(event.error());
+      if (auto event = store.GetEvent(id); !event) return FromError(event.error());
       EventEdit edit;
       if (!kind.empty()) edit.kind = kind;
       if (frame >= 0) edit.frame = static_cast<uint32_t>(frame);
-      auto edited = store.EditEvent(*id, edit, version);
-      if (!edited) return EventConflict(store, *id, edited.error());
+      auto edited = store.EditEvent(id, edit, version);
+      if (!edited) return EventConflict(store, id, edited.error());
       return EventJson(*edited);
     });
   });
@@ -206,12 +198,9 @@ void AnnotateServer::Impl::AnnotationRoutes() {
   });
   // A relation (RelateClips, as `mogra relate`: B in A's take or a take of the same session).
   http.Post("/api/relations", [this](const httplib::Request& req, httplib::Response& res) {
-    Handle(
-        res,
-        [&]() -> Reply {
-          auto parsed = Body::Parse(req.body);
-          if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
-          const Body& body = std::get<Body>(parsed);
+    HandleBody(
+        req, res,
+        [&](const Body& body) -> Reply {
           int64_t a_id = 0, b_id = 0, frame_a = -1, frame_b = -1;
           RelateRequest request;
           if (auto e = body.Ref("a", "clip", a_id, true)) return *e;

@@ -117,12 +117,9 @@ void AnnotateServer::Impl::ClipRoutes() {
 
   // --- writes ---
   http.Post("/api/clips", [this](const httplib::Request& req, httplib::Response& res) {
-    Handle(
-        res,
-        [&]() -> Reply {
-          auto parsed = Body::Parse(req.body);
-          if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
-          const Body& body = std::get<Body>(parsed);
+    HandleBody(
+        req, res,
+        [&](const Body& body) -> Reply {
           int64_t take = 0, first = 0, end = 0;
           std::string symbol, status = kProposed;
           bool confirm = false;
@@ -150,12 +147,7 @@ void AnnotateServer::Impl::ClipRoutes() {
   });
   // Label and/or trim (each its own transaction, version checked).
   http.Patch(R"(/api/clips/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
-    Handle(res, [&]() -> Reply {
-      auto id = PathId(req);
-      if (!id) return HttpError{404, "no such clip"};
-      auto parsed = Body::Parse(req.body);
-      if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
-      const Body& body = std::get<Body>(parsed);
+    HandleIdBody(req, res, "no such clip", [&](int64_t id, const Body& body) -> Reply {
       int64_t version = 0, first = -1, end = -1;
       std::string symbol;
       bool confirm = false;
@@ -171,24 +163,24 @@ void AnnotateServer::Impl::ClipRoutes() {
       if (symbol.empty() && !confirm && first < 0)
         return HttpError{400, "nothing to change: give symbol, confirm or first/end"};
       ClipStore store(library, Who(req));
-      auto clip = store.Get(*id);
+      auto clip = store.Get(id);
       if (!clip) return FromError(clip.error());
       int64_t expected = version;
       if (first >= 0) {
         auto trimmed =
-            store.Trim(*id, static_cast<uint32_t>(first), static_cast<uint32_t>(end), expected);
-        if (!trimmed) return Conflict(store, *id, trimmed.error());
+            store.Trim(id, static_cast<uint32_t>(first), static_cast<uint32_t>(end), expected);
+        if (!trimmed) return Conflict(store, id, trimmed.error());
         expected = trimmed->row_version;
         clip = *trimmed;
       }
       if (confirm && (symbol.empty() || symbol == clip->symbol)) {
         // A confirm (ClipStore::Confirm keeps the confidence; on a confirmed clip a no-op).
-        auto confirmed = store.Confirm({{*id, expected}});
-        if (!confirmed) return Conflict(store, *id, confirmed.error());
+        auto confirmed = store.Confirm({{id, expected}});
+        if (!confirmed) return Conflict(store, id, confirmed.error());
         clip = confirmed->clips.front();
       } else if (!symbol.empty()) {  // setting what is there already is a no-op too
-        auto labelled = store.Label(*id, symbol, confirm, expected);
-        if (!labelled) return Conflict(store, *id, labelled.error());
+        auto labelled = store.Label(id, symbol, confirm, expected);
+        if (!labelled) return Conflict(store, id, labelled.error());
         clip = *labelled;
       }
       return ClipJson(*clip);
@@ -198,29 +190,22 @@ void AnnotateServer::Impl::ClipRoutes() {
   // version, no log batch); a stale version is a 409.
   http.Post(R"(/api/clips/(\d+)/confirm)",
             [this](const httplib::Request& req, httplib::Response& res) {
-              Handle(res, [&]() -> Reply {
-                auto id = PathId(req);
-                if (!id) return HttpError{404, "no such clip"};
-                auto parsed = Body::Parse(req.body);
-                if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+              HandleIdBody(req, res, "no such clip", [&](int64_t id, const Body& body) -> Reply {
                 int64_t version = 0;
-                if (auto e = std::get<Body>(parsed).Int("row_version", version, 1, INT64_MAX, true))
-                  return *e;
+                if (auto e = body.Int("row_version", version, 1, INT64_MAX, true)) return *e;
                 ClipStore store(library, Who(req));
-                if (auto clip = store.Get(*id); !clip) return FromError(clip.error());
-                auto confirmed = store.Confirm({{*id, version}});
-                if (!confirmed) return Conflict(store, *id, confirmed.error());
+                if (auto clip = store.Get(id); !clip) return FromError(clip.error());
+                auto confirmed = store.Confirm({{id, version}});
+                if (!confirmed) return Conflict(store, id, confirmed.error());
                 return ClipJson(confirmed->clips.front());
               });
             });
   // Bulk accept: {clips: [{id, row_version}, …]} in one Confirm: all or none, one transaction and
   // one batch (one undo takes them all back).
   http.Post("/api/clips/confirm", [this](const httplib::Request& req, httplib::Response& res) {
-    Handle(res, [&]() -> Reply {
-      auto parsed = Body::Parse(req.body);
-      if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+    HandleBody(req, res, [&](const Body& body) -> Reply {
       std::vector<std::pair<int64_t, int64_t>> wanted;
-      if (auto e = std::get<Body>(parsed).IdVersions("clips", wanted)) return *e;
+      if (auto e = body.IdVersions("clips", wanted)) return *e;
       ClipStore store(library, Who(req));
       std::vector<ClipAtVersion> clips;
       for (auto [id, version] : wanted) clips.push_back({id, version});
@@ -239,31 +224,22 @@ void AnnotateServer::Impl::ClipRoutes() {
   });
   http.Post(
       R"(/api/clips/(\d+)/split)", [this](const httplib::Request& req, httplib::Response& res) {
-        Handle(
-            res,
-            [&]() -> Reply {
-              auto id = PathId(req);
-              if (!id) return HttpError{404, "no such clip"};
-              auto parsed = Body::Parse(req.body);
-              if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+        HandleIdBody(
+            req, res, "no such clip",
+            [&](int64_t id, const Body& body) -> Reply {
               int64_t version = 0, frame = 0;
-              if (auto e = std::get<Body>(parsed).Int("row_version", version, 1, INT64_MAX, true))
-                return *e;
-              if (auto e = std::get<Body>(parsed).Int("frame", frame, 0, kMaxFrame, true))
-                return *e;
+              if (auto e = body.Int("row_version", version, 1, INT64_MAX, true)) return *e;
+              if (auto e = body.Int("frame", frame, 0, kMaxFrame, true)) return *e;
               ClipStore store(library, Who(req));
-              if (auto clip = store.Get(*id); !clip) return FromError(clip.error());
-              auto halves = store.Split(*id, static_cast<uint32_t>(frame), version);
-              if (!halves) return Conflict(store, *id, halves.error());
+              if (auto clip = store.Get(id); !clip) return FromError(clip.error());
+              auto halves = store.Split(id, static_cast<uint32_t>(frame), version);
+              if (!halves) return Conflict(store, id, halves.error());
               return json{{"kept", ClipJson(halves->first)}, {"added", ClipJson(halves->second)}};
             },
             201);
       });
   http.Post("/api/clips/merge", [this](const httplib::Request& req, httplib::Response& res) {
-    Handle(res, [&]() -> Reply {
-      auto parsed = Body::Parse(req.body);
-      if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
-      const Body& body = std::get<Body>(parsed);
+    HandleBody(req, res, [&](const Body& body) -> Reply {
       int64_t a = 0, b = 0, va = 0, vb = 0;
       if (auto e = body.Ref("a", "clip", a, true)) return *e;
       if (auto e = body.Ref("b", "clip", b, true)) return *e;

@@ -53,6 +53,35 @@ struct AnnotateServer::Impl {
     if (auto* e = std::get_if<HttpError>(&out)) return SendError(res, *e);
     Send(res, ok_status, std::get<json>(out));
   }
+  // Handle for a route that takes a JSON body: fn(body) once it parsed (a 400 when it does not).
+  template <class Fn>
+  void HandleBody(const httplib::Request& req, httplib::Response& res, Fn&& fn,
+                  int ok_status = 200) {
+    Handle(
+        res,
+        [&]() -> Reply {
+          auto parsed = annotate_http::Body::Parse(req.body);
+          if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+          return fn(std::get<annotate_http::Body>(parsed));
+        },
+        ok_status);
+  }
+  // The same on one resource (/api/clips/N…): fn(id, body), the path's id checked first (a 404
+  // `missing` when it is not one), then the body.
+  template <class Fn>
+  void HandleIdBody(const httplib::Request& req, httplib::Response& res, const char* missing,
+                    Fn&& fn, int ok_status = 200) {
+    Handle(
+        res,
+        [&]() -> Reply {
+          auto id = PathId(req);
+          if (!id) return HttpError{404, missing};
+          auto parsed = annotate_http::Body::Parse(req.body);
+          if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
+          return fn(*id, std::get<annotate_http::Body>(parsed));
+        },
+        ok_status);
+  }
   // The author of a request: its X-Mogra-User header when that is a plain name, else --who.
   std::string Who(const httplib::Request& req) const;
   static std::optional<int64_t> PathId(const httplib::Request& req, size_t index = 1);
