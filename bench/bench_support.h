@@ -1,5 +1,6 @@
-// What the synthesis and board benchmarks share: where this executable is, the load average to
-// print beside every figure, and the curated database they measure on.
+// What the benchmarks share: where this executable is, the load average to print beside every
+// figure, the sample corpus, and the curated database the synthesis and board benchmarks measure
+// on.
 #pragma once
 
 #include <unistd.h>
@@ -24,6 +25,12 @@ inline std::string LoadAverage() {
   return a + " " + b + " " + c;
 }
 
+// The sample corpus: $MOGRA_SAMPLES, else ../shared/mocap beside the source tree `source`.
+inline std::string SampleCorpus(const std::string& source) {
+  if (const char* env = std::getenv("MOGRA_SAMPLES"); env && *env) return env;
+  return (std::filesystem::path(source) / "../shared/mocap").lexically_normal().string();
+}
+
 inline std::string Quote(const std::string& s) {
   std::string out = "'";
   for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -42,8 +49,7 @@ inline int CuratedDatabase(const std::string& source, const std::string& tag, st
     std::fprintf(stderr, "bench: no database at '%s'\n", db.c_str());
     return 77;
   }
-  const char* env = std::getenv("MOGRA_SAMPLES");
-  const std::string samples = env && *env ? env : source + "/../shared/mocap";
+  const std::string samples = SampleCorpus(source);
   if (!fs::is_directory(samples)) {
     std::fprintf(stderr, "bench: no sample corpus at '%s'\n", samples.c_str());
     return 77;

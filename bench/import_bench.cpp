@@ -35,6 +35,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench/bench_support.h"
 #include "core/file_io.h"
 #include "db/import.h"
 #include "db/library.h"
@@ -77,14 +78,9 @@ struct Options {
   bool json = false;
 };
 
-std::string DefaultSamples() {
-  if (const char* env = std::getenv("MOGRA_SAMPLES"); env && *env) return env;
-  return (fs::path(MOGRA_BENCH_SOURCE_DIR) / "../shared/mocap").lexically_normal().string();
-}
-
 int ParseOptions(int argc, char** argv, Options& options) {
   CLI::App app{"mogra import throughput benchmark (real corpus, no timing asserts)"};
-  options.samples = DefaultSamples();
+  options.samples = SampleCorpus(MOGRA_BENCH_SOURCE_DIR);
   options.temp = fs::temp_directory_path().string();
   app.add_option("--samples", options.samples, "BVH corpus directory ($MOGRA_SAMPLES)");
   app.add_option("--reps", options.reps, "repetitions per configuration")
@@ -116,13 +112,6 @@ struct Machine {
   std::string date;
   std::string load_before, load_after;  // /proc/loadavg: other work on the machine skews results
 };
-
-std::string LoadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string one, five, fifteen;
-  in >> one >> five >> fifteen;
-  return one + " " + five + " " + fifteen;
-}
 
 std::string UtcNow() {
   const std::time_t now = std::time(nullptr);

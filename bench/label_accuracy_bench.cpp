@@ -33,6 +33,7 @@
 #include "annotate/knn_labels.h"
 #include "annotate/rules.h"
 #include "annotate/segment_take.h"
+#include "bench/bench_support.h"
 #include "body/body_joints.h"
 #include "body/contacts.h"
 #include "importers/bvh_import.h"
@@ -64,14 +65,9 @@ struct Options {
   bool json = false;
 };
 
-std::string DefaultSamples() {
-  if (const char* env = std::getenv("MOGRA_SAMPLES"); env && *env) return env;
-  return (fs::path(MOGRA_BENCH_SOURCE_DIR) / "../shared/mocap").lexically_normal().string();
-}
-
 int ParseOptions(int argc, char** argv, Options& options) {
   CLI::App app{"mogra label accuracy: kNN propagation and rules, Bandai Namco leave-one-style-out"};
-  options.samples = DefaultSamples();
+  options.samples = SampleCorpus(MOGRA_BENCH_SOURCE_DIR);
   app.add_option("--samples", options.samples, "corpus root with bandai1/ ($MOGRA_SAMPLES)");
   app.add_option("--k", options.k, "neighbours per vote")->check(CLI::Range(1, 1000));
   app.add_option("--segmenter", options.segmenter, "contacts, speed or both")

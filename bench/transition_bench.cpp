@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_support.h"
 #include "db/library.h"
 #include "synth/transition_index.h"
 
@@ -161,10 +162,7 @@ int Main(int argc, char** argv) {
 
   fs::path temp;
   if (db.empty()) {
-    if (samples.empty()) {
-      const char* env = std::getenv("MOGRA_SAMPLES");
-      samples = env && *env ? env : std::string(MOGRA_BENCH_SOURCE_DIR) + "/../shared/mocap";
-    }
+    if (samples.empty()) samples = bench::SampleCorpus(MOGRA_BENCH_SOURCE_DIR);
     if (!fs::is_directory(samples)) {
       std::fprintf(stderr, "bench: no sample corpus at '%s'\n", samples.c_str());
       return 77;
