@@ -5,7 +5,7 @@
 // placed, by a planar rigid transform, where the previous clip's extrapolated end lies, facing
 // the same way (the first clip at the character's start circle and heading); clips follow each
 // other in time without overlap, so the scene frame of an action is the sum of the frames before
-// it. Pose seams are blended at export (scene_output.h); the root path is what the rules see.
+// it. Pose seams are blended afterwards (scene_motion.h); the root path is what the rules see.
 //
 // −log P(Z) = g_user/w1 + g_extra + Σ_k c_k f_k + g_smooth/w2 + g_collision/w3 + g_effort/w4,
 // g_parse always 1 because every proposal is a derivation of the grammar. The terms:
