@@ -14,6 +14,7 @@
 #include "grammars/mg_reader.h"
 #include "synth/diagram.h"
 #include "synth/contact_sheet.h"
+#include "synth/role_matching.h"
 #include "synth/synthesis.h"
 #include "tests/support/test_support.h"
 
