@@ -8,5 +8,6 @@ add_library(mogra_body
   facing.cpp
   contacts.cpp
   joint_maps.cpp
+  body_mesh.cpp
 )
 target_link_libraries(mogra_body PUBLIC mogra_core)

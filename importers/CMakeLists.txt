@@ -6,4 +6,4 @@ add_library(mogra_importers
   gltf_scene_writer.cpp
   csv_writer.cpp
 )
-target_link_libraries(mogra_importers PUBLIC mogra_core PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+target_link_libraries(mogra_importers PUBLIC mogra_core PRIVATE mogra_body TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)

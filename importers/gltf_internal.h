@@ -5,6 +5,7 @@
 
 #include <tiny_gltf.h>
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "body/body_mesh.h"
 #include "core/motion.h"
 #include "core/result.h"
 #include "core/skeleton.h"
@@ -68,19 +70,27 @@ int AddMaterial(tinygltf::Model& model, const std::string& name, const std::vect
 // One mesh with one triangle primitive; returns the mesh index.
 int AddMesh(tinygltf::Model& model, const std::string& name, const MeshData& data, int material);
 
+// The materials of the body surfaces (body/body_mesh.h), created in a model on first use and
+// shared by its characters.
+struct BodyMaterials {
+  std::array<int, kBodySurfaceCount> index{-1, -1, -1, -1};
+};
+int BodyMaterial(tinygltf::Model& model, BodyMaterials& materials, BodySurface surface);
+
 // One skinned character, appended at the end of model.nodes:
 //   nodes [first_joint, first_joint + joint_count)  the joints, named Prefixed(prefix, joint);
-//   node  mesh_node                                  the skinned bone mesh (a scene root);
+//   node  mesh_node                                  the skinned body mesh "body" (a scene root);
 //   node  root                                       named root_name, parent of the first joint.
-// Adds the bone mesh (with `material`) and the skin. The caller puts root and mesh_node in a
-// scene.
+// Adds the body mesh (BuildBodyMesh: its bind pose from `motion`; one primitive per surface,
+// materials from `materials`) and the skin. The caller puts root and mesh_node in a scene.
 struct CharacterNodes {
   int first_joint = 0;
   int mesh_node = 0;
   int root = 0;
 };
-CharacterNodes AddCharacter(tinygltf::Model& model, const Skeleton& skeleton,
-                            const std::string& root_name, std::string_view prefix, int material);
+CharacterNodes AddCharacter(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
+                            const std::string& root_name, std::string_view prefix,
+                            BodyMaterials& materials);
 
 // The skeleton can be written and the motion matches it (kInvalidInput / kUnsupported).
 Status CheckCharacter(const Skeleton& skeleton, const Motion& motion);

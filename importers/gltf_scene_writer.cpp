@@ -211,13 +211,13 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
   uint32_t frames = 0;
   std::vector<int> first_joints;
   if (!characters.empty()) {
-    const int material = gltf::AddMaterial(model, "bones", {0.72, 0.72, 0.75, 1.0});
+    gltf::BodyMaterials materials;
     for (const GltfCharacter& c : characters) {
       Result<Json> extras = ParseExtras(c.extras_json, "character '" + c.name + "'");
       MOGRA_TRY(extras);
       const std::string name = gltf::ValidUtf8(c.name);
       const gltf::CharacterNodes nodes =
-          gltf::AddCharacter(model, *c.skeleton, name, name, material);
+          gltf::AddCharacter(model, *c.skeleton, *c.motion, name, name, materials);
       if (!extras->is_null()) pending.nodes.emplace_back(nodes.root, std::move(*extras));
       scene.nodes.insert(scene.nodes.end(), {nodes.root, nodes.mesh_node});
       first_joints.push_back(nodes.first_joint);

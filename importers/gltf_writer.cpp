@@ -6,12 +6,15 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <map>
 #include <span>
 #include <sstream>
 #include <string_view>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
 
 #include "core/file_io.h"
 #include "core/fk.h"
@@ -20,14 +23,6 @@
 
 namespace mogra::gltf {
 namespace {
-
-// Bone boxes: thick enough to see on a 1.8 m figure, thin enough not to swallow the hands.
-constexpr float kThicknessPerLength = 0.12f;
-constexpr float kMinThickness = 0.01f;   // metres
-constexpr float kMaxThickness = 0.06f;   // metres
-constexpr float kTipTaper = 0.5f;        // tip width / base width: shows which way a bone points
-constexpr float kMinBoneLength = 1e-6f;  // metres; coincident joints get no box
-constexpr float kLoneBoxSize = 0.02f;    // metres; the box of a skeleton without bones
 
 void AddJointNodes(tinygltf::Model& model, const Skeleton& skeleton, std::string_view prefix) {
   const auto first = static_cast<int>(model.nodes.size());
@@ -42,71 +37,6 @@ void AddJointNodes(tinygltf::Model& model, const Skeleton& skeleton, std::string
   }
 }
 
-// One flat-shaded quad, wound counter-clockwise seen from outside the convex box.
-void AppendFace(MeshData& mesh, const glm::vec3 (&c)[4], const glm::vec3& box_centre,
-                uint16_t joint) {
-  glm::vec3 normal = glm::normalize(glm::cross(c[1] - c[0], c[2] - c[0]));
-  const glm::vec3 face_centre = 0.25f * (c[0] + c[1] + c[2] + c[3]);
-  const bool flip = glm::dot(normal, face_centre - box_centre) < 0.0f;
-  if (flip) normal = -normal;
-  const auto base = static_cast<uint32_t>(mesh.positions.size());
-  for (int k = 0; k < 4; ++k) {
-    mesh.positions.push_back(c[flip ? 3 - k : k]);
-    mesh.normals.push_back(normal);
-    mesh.joints.insert(mesh.joints.end(), {joint, 0, 0, 0});
-    mesh.weights.insert(mesh.weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
-  }
-  mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-}
-
-// A box from `a` to `b` whose square cross-section shrinks from 2·half_a to 2·half_b.
-void AppendTaperedBox(MeshData& mesh, const glm::vec3& a, const glm::vec3& b, float half_a,
-                      float half_b, uint16_t joint) {
-  const glm::vec3 axis = glm::normalize(b - a);
-  const glm::vec3 reference = std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-  const glm::vec3 u = glm::normalize(glm::cross(axis, reference));
-  const glm::vec3 v = glm::cross(axis, u);
-  const float su[4] = {1, -1, -1, 1};
-  const float sv[4] = {1, 1, -1, -1};
-  glm::vec3 base[4], tip[4];
-  for (int k = 0; k < 4; ++k) {
-    base[k] = a + half_a * (su[k] * u + sv[k] * v);
-    tip[k] = b + half_b * (su[k] * u + sv[k] * v);
-  }
-  const glm::vec3 centre = 0.5f * (a + b);
-  AppendFace(mesh, base, centre, joint);
-  AppendFace(mesh, tip, centre, joint);
-  for (int k = 0; k < 4; ++k) {
-    const int next = (k + 1) % 4;
-    const glm::vec3 side[4] = {base[k], base[next], tip[next], tip[k]};
-    AppendFace(mesh, side, centre, joint);
-  }
-}
-
-void AppendBone(MeshData& mesh, const glm::vec3& a, const glm::vec3& b, uint16_t joint) {
-  const float length = glm::length(b - a);
-  if (!(length >= kMinBoneLength)) return;
-  const float thickness = std::clamp(kThicknessPerLength * length, kMinThickness, kMaxThickness);
-  AppendTaperedBox(mesh, a, b, 0.5f * thickness, 0.5f * thickness * kTipTaper, joint);
-}
-
-MeshData BuildBoneMesh(const Skeleton& skeleton, std::span<const glm::vec3> rest) {
-  MeshData mesh;
-  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
-    const int32_t p = skeleton.parent(j);
-    if (p >= 0) AppendBone(mesh, rest[p], rest[j], static_cast<uint16_t>(p));
-  }
-  for (const EndSite& site : skeleton.end_sites()) {
-    AppendBone(mesh, rest[site.parent], rest[site.parent] + site.offset,
-               static_cast<uint16_t>(site.parent));
-  }
-  if (mesh.positions.empty()) {
-    const glm::vec3 half_up(0.0f, 0.5f * kLoneBoxSize, 0.0f);
-    const float half = 0.5f * kLoneBoxSize;
-    AppendTaperedBox(mesh, rest[0] - half_up, rest[0] + half_up, half, half, 0);
-  }
-  return mesh;
-}
 
 int AddIndices(tinygltf::Model& model, const std::vector<uint32_t>& indices, size_t vertices) {
   AccessorSpec spec{TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size(),
@@ -142,15 +72,50 @@ tinygltf::Primitive AddPrimitive(tinygltf::Model& model, const MeshData& mesh, i
   return primitive;
 }
 
-// Inverse bind matrices: the inverse of a pure translation, exactly representable.
-int AddInverseBindMatrices(tinygltf::Model& model, std::span<const glm::vec3> rest) {
+// Inverse bind matrices: the inverse of each joint's global transform in the bind pose.
+int AddInverseBindMatrices(tinygltf::Model& model, const BodyMesh& body) {
   std::vector<float> matrices;
-  matrices.reserve(rest.size() * 16);
-  for (const glm::vec3& g : rest) {
+  matrices.reserve(body.bind_positions.size() * 16);
+  for (size_t j = 0; j < body.bind_positions.size(); ++j) {
+    const glm::mat3 r = glm::mat3_cast(glm::conjugate(glm::normalize(body.bind_rotations[j])));
+    const glm::vec3 t = -(r * body.bind_positions[j]);
     // Column-major, as glTF stores MAT4.
-    matrices.insert(matrices.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -g.x, -g.y, -g.z, 1});
+    matrices.insert(matrices.end(), {r[0][0], r[0][1], r[0][2], 0, r[1][0], r[1][1], r[1][2], 0,
+                                     r[2][0], r[2][1], r[2][2], 0, t.x, t.y, t.z, 1});
   }
-  return AddAccessor(model, Bytes(matrices), Floats(TINYGLTF_TYPE_MAT4, rest.size()));
+  return AddAccessor(model, Bytes(matrices), Floats(TINYGLTF_TYPE_MAT4, body.bind_positions.size()));
+}
+
+// The body as one mesh: one primitive per surface shown, all sharing the vertex accessors.
+int AddBodyMesh(tinygltf::Model& model, const std::string& name, const BodyMesh& body,
+                BodyMaterials& materials) {
+  const size_t n = body.positions.size();
+  auto [lo, hi] = Bounds(body.positions);
+  const int vertex = TINYGLTF_TARGET_ARRAY_BUFFER;
+  std::map<std::string, int> attributes;
+  attributes["POSITION"] = AddAccessor(model, Bytes(body.positions),
+                                       Floats(TINYGLTF_TYPE_VEC3, n, vertex), std::move(lo),
+                                       std::move(hi));
+  attributes["NORMAL"] =
+      AddAccessor(model, Bytes(body.normals), Floats(TINYGLTF_TYPE_VEC3, n, vertex));
+  attributes["JOINTS_0"] =
+      AddAccessor(model, Bytes(body.joints),
+                  {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n, vertex});
+  attributes["WEIGHTS_0"] =
+      AddAccessor(model, Bytes(body.weights), Floats(TINYGLTF_TYPE_VEC4, n, vertex));
+  tinygltf::Mesh mesh;
+  mesh.name = name;
+  for (size_t k = 0; k < kBodySurfaceCount; ++k) {
+    if (body.triangles[k].empty()) continue;
+    tinygltf::Primitive primitive;
+    primitive.mode = TINYGLTF_MODE_TRIANGLES;
+    primitive.attributes = attributes;
+    primitive.indices = AddIndices(model, body.triangles[k], n);
+    primitive.material = BodyMaterial(model, materials, static_cast<BodySurface>(k));
+    mesh.primitives.push_back(std::move(primitive));
+  }
+  model.meshes.push_back(std::move(mesh));
+  return static_cast<int>(model.meshes.size() - 1);
 }
 
 // Frame f of the motion, or its last frame past the end.
@@ -292,20 +257,31 @@ int AddMesh(tinygltf::Model& model, const std::string& name, const MeshData& dat
   return static_cast<int>(model.meshes.size() - 1);
 }
 
-CharacterNodes AddCharacter(tinygltf::Model& model, const Skeleton& skeleton,
-                            const std::string& root_name, std::string_view prefix, int material) {
+int BodyMaterial(tinygltf::Model& model, BodyMaterials& materials, BodySurface surface) {
+  int& index = materials.index[static_cast<size_t>(surface)];
+  if (index >= 0) return index;
+  // Matte stand-in colours: warm skin, a light grey jersey, dark shorts, near-black shoes (the
+  // tactics board repaints jersey and shorts per player).
+  static constexpr double kColours[kBodySurfaceCount][3] = {
+      {0.78, 0.57, 0.44}, {0.72, 0.72, 0.75}, {0.22, 0.23, 0.27}, {0.08, 0.08, 0.09}};
+  const double* rgb = kColours[static_cast<size_t>(surface)];
+  index = AddMaterial(model, std::string(BodySurfaceName(surface)), {rgb[0], rgb[1], rgb[2], 1.0});
+  return index;
+}
+
+CharacterNodes AddCharacter(tinygltf::Model& model, const Skeleton& skeleton, const Motion& motion,
+                            const std::string& root_name, std::string_view prefix,
+                            BodyMaterials& materials) {
   CharacterNodes nodes;
   nodes.first_joint = static_cast<int>(model.nodes.size());
   AddJointNodes(model, skeleton, prefix);
-  // Rest pose = offsets only, so a joint's global rest transform is a pure translation.
-  const std::vector<glm::vec3> rest = RestPositions<float>(skeleton);
-  const int mesh =
-      AddMesh(model, Prefixed(prefix, "bones"), BuildBoneMesh(skeleton, rest), material);
+  const BodyMesh body = BuildBodyMesh(skeleton, motion);
+  const int mesh = AddBodyMesh(model, Prefixed(prefix, "body"), body, materials);
 
   tinygltf::Skin skin;
   skin.name = Prefixed(prefix, "skeleton");
   skin.skeleton = nodes.first_joint;
-  skin.inverseBindMatrices = AddInverseBindMatrices(model, rest);
+  skin.inverseBindMatrices = AddInverseBindMatrices(model, body);
   skin.joints.resize(skeleton.joint_count());
   for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
     skin.joints[j] = nodes.first_joint + static_cast<int>(j);
@@ -315,7 +291,7 @@ CharacterNodes AddCharacter(tinygltf::Model& model, const Skeleton& skeleton,
   // A scene root of its own: a skinned mesh ignores its parents' transforms, so the validator
   // warns (NODE_SKINNED_MESH_NON_ROOT) when it has any, even an identity.
   tinygltf::Node mesh_node;
-  mesh_node.name = Prefixed(prefix, "bones");
+  mesh_node.name = Prefixed(prefix, "body");
   mesh_node.mesh = mesh;
   mesh_node.skin = static_cast<int>(model.skins.size() - 1);
   model.nodes.push_back(std::move(mesh_node));
@@ -435,9 +411,8 @@ Result<std::string> BuildGltf(const Skeleton& skeleton, const Motion& motion,
   MOGRA_TRY(gltf::CheckCharacter(skeleton, motion));
   tinygltf::Model model = gltf::NewModel();
   const std::string name = gltf::ValidUtf8(options.name);
-  // A neutral matte grey: the mesh is a stand-in, it should not look like a finished asset.
-  const int material = gltf::AddMaterial(model, "bones", {0.72, 0.72, 0.75, 1.0});
-  const gltf::CharacterNodes nodes = gltf::AddCharacter(model, skeleton, name, "", material);
+  gltf::BodyMaterials materials;
+  const gltf::CharacterNodes nodes = gltf::AddCharacter(model, skeleton, motion, name, "", materials);
   tinygltf::Scene scene;
   scene.name = name;
   scene.nodes = {nodes.root, nodes.mesh_node};

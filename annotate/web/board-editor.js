@@ -285,11 +285,34 @@ export class BoardEditor {
   }
 
   // ---------- hit testing ----------
+  // Where a click finds each player: its circle, and, for the tools that add an element, also
+  // where it will be at the new element's step (the end of its last move or dribble), which is
+  // where a coach clicks the receiver or the next passer. [{id, at}], later players first.
+  pickPoints() {
+    const d = this.diagram;
+    const points = [];
+    const ends = this.tool === 'select' ? null : this.positions().at;
+    for (let i = d.players.length - 1; i >= 0; --i) {
+      const pl = d.players[i];
+      points.push({ id: pl.id, at: pl.start });
+      const end = ends && ends.get(pl.id);
+      if (end && dist(end, pl.start) > 1e-6) points.push({ id: pl.id, at: end });
+    }
+    return points;
+  }
+  // The player under court point p (the nearest pick point within reach), or null.
+  playerAt(p) {
+    let best = null, bestDistance = kPlayerRadius * 1.15;
+    for (const q of this.pickPoints()) {
+      const dd = dist(p, q.at);
+      if (dd <= bestDistance) { best = q.id; bestDistance = dd; }
+    }
+    return best;
+  }
   hit(p) {
     const d = this.diagram;
-    for (let i = d.players.length - 1; i >= 0; --i) {
-      if (dist(p, d.players[i].start) <= kPlayerRadius * 1.15) return { kind: 'player', id: d.players[i].id };
-    }
+    const id = this.playerAt(p);
+    if (id) return { kind: 'player', id };
     if (this.tool === 'select') {
       for (let i = d.elements.length - 1; i >= 0; --i) {
         const e = d.elements[i];
@@ -492,7 +515,9 @@ export class BoardEditor {
       const current = this.cursorPlayer();
       let i = current ? players.indexOf(current) : -1;
       i = (i + (ev.shiftKey ? players.length - 1 : 1) + players.length) % players.length;
-      this.cursor = players[i].start.slice();
+      // Drawing, the cursor goes where the player will be at the new element's step.
+      const at = this.tool === 'select' ? players[i].start : (this.endOf(players[i].id) || players[i].start);
+      this.cursor = at.slice();
       this.cursorShown = true;
       if (this.tool === 'select') this.select({ kind: 'player', id: players[i].id });
       else this.renderOverlay();
@@ -522,7 +547,8 @@ export class BoardEditor {
     return false;
   }
   cursorPlayer() {
-    return this.diagram.players.find((p) => dist(p.start, this.cursor) < 0.05) || null;
+    const q = this.pickPoints().find((x) => dist(x.at, this.cursor) < 0.05);
+    return q ? this.player(q.id) : null;
   }
   // G: the selected player, or the selected element's path end, follows the cursor keys.
   startGrab() {
@@ -572,6 +598,16 @@ export class BoardEditor {
       svg('circle', { cx: p.start[0], cy: p.start[1], r: kPlayerRadius }, g);
       svg('text', { x: p.start[0], y: p.start[1] + 0.14 }, g).textContent = p.id;
       if (p.id === this.ballHolder) svg('circle', { cx: p.start[0] + 0.3, cy: p.start[1] - 0.3, r: 0.13, class: 'ball' }, g);
+    }
+    if (this.tool !== 'select') {  // where each moved player will be: pickable there too
+      const { at } = this.positions();
+      for (const p of d.players) {
+        const end = at.get(p.id);
+        if (!end || dist(end, p.start) <= 1e-6) continue;
+        const g = svg('g', { class: `player ghost ${p.team}`, 'data-id': p.id }, L.players);
+        svg('circle', { cx: end[0], cy: end[1], r: kPlayerRadius }, g);
+        svg('text', { x: end[0], y: end[1] + 0.14 }, g).textContent = p.id;
+      }
     }
     if (this.tool === 'select') {
       d.elements.forEach((e, i) => (e.path || []).forEach((q, k) => {

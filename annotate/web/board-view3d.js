@@ -7,6 +7,10 @@ import { GLTFLoader } from '/vendor/loaders/GLTFLoader.js';
 import { courtShapes } from '/board-court.js';
 
 const kRimHeight = 3.05;
+const kLabelAbove = 0.45;                 // metres above the head joint
+const kLabelSize = [0.7, 0.35];           // metres, the sprite's width and height
+const kLabelTop = 2.6;                    // metres: the highest a label goes (a jump shot's head + kLabelAbove)
+const kViewMargin = 0.97;                 // labels keep inside this part of the view (NDC)
 const OFFENCE = [0xd62728, 0xe6550d, 0xb5452b, 0xe377c2, 0xbcbd22];
 const DEFENCE = [0x1f77b4, 0x17becf, 0x9467bd, 0x2ca02c, 0x6b6ecf];
 
@@ -39,7 +43,7 @@ function labelSprite(text, color) {
   ctx.textAlign = 'center'; ctx.textBaseline = 'middle';
   ctx.fillText(text, 64, 33);
   const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas), depthTest: false }));
-  sprite.scale.set(0.7, 0.35, 1);
+  sprite.scale.set(kLabelSize[0], kLabelSize[1], 1);
   sprite.renderOrder = 10;
   return sprite;
 }
@@ -145,8 +149,12 @@ export class View3D {
       this.controls.target.set(f.x, 0.9, f.z);
       this.camera.position.copy(this.controls.target).addScaledVector(dir, distance * 0.78);
     } else if (mode === 'top') {
+      // High enough that a label over a player at the edge of the play (kLabelTop up, closer to
+      // the camera, so further out in the picture) still fits; placeLabels keeps any other in.
+      const reach = f.r + 1.0 + kLabelSize[0] / 2;  // + room for the defence and the label
+      const height = reach / Math.tan(Math.min(halfV, halfH)) + kLabelTop;
       this.controls.target.set(f.x, 0, f.z);
-      this.camera.position.set(f.x, (distance + 2) * 0.95, f.z + 0.01);  // + room for the defence
+      this.camera.position.set(f.x, height, f.z + 0.01);
     } else if (mode === 'follow') {
       this.followAt = null;
     }
@@ -175,10 +183,23 @@ export class View3D {
           const team = extras.team === 'defense' ? 'defense' : 'offense';
           const palette = team === 'offense' ? OFFENCE : DEFENCE;
           const color = palette[counts[team]++ % palette.length];
-          // GLTFLoader names objects as three sanitises them ("A1:bones" becomes "A1bones").
+          // GLTFLoader names objects as three sanitises them ("A1:body" becomes "A1body").
           const named = (n) => this.root.getObjectByName(THREE.PropertyBinding.sanitizeNodeName(n));
-          const mesh = named(`${extras.player}:bones`);
-          if (mesh) mesh.traverse((o) => { if (o.isMesh) o.material = new THREE.MeshStandardMaterial({ color, roughness: 0.6 }); });
+          const mesh = named(`${extras.player}:body`);
+          // The body's surfaces (body/body_mesh.h): the jersey in the player's colour, the shorts
+          // a darker shade of it, skin and shoes as scene.glb has them.
+          const shorts = new THREE.Color(color).multiplyScalar(0.5);
+          if (mesh) {
+            mesh.traverse((o) => {
+              if (!o.isMesh) return;
+              const surface = o.material && o.material.name;
+              if (surface === 'jersey' || !['skin', 'shorts', 'shoes'].includes(surface)) {
+                o.material = new THREE.MeshStandardMaterial({ color, roughness: 0.6 });
+              } else if (surface === 'shorts') {
+                o.material = new THREE.MeshStandardMaterial({ color: shorts, roughness: 0.7 });
+              }
+            });
+          }
           const head = named(`${extras.player}:Head`) || child.children[0] || child;
           const label = labelSprite(extras.player, `#${color.toString(16).padStart(6, '0')}`);
           this.scene.add(label);
@@ -206,12 +227,44 @@ export class View3D {
     // the scene is shown a hair before it (a clamped LoopOnce action ignores later setTime calls).
     if (this.mixer) this.mixer.setTime(Math.min(this.time, Math.max(0, this.duration - 1e-4)));
     this.root && this.root.updateMatrixWorld(true);
-    const v = new THREE.Vector3();
+    this.onTime(this.time, this.duration);
+  }
+
+  // Each label over its player's head, pulled back inside the view when it would be cut at an
+  // edge (a player near the border of a top-down view, or out of a broadcast frame).
+  placeLabels() {
+    const cam = this.camera;
+    cam.updateMatrixWorld();
+    const right = new THREE.Vector3().setFromMatrixColumn(cam.matrixWorld, 0);
+    const up = new THREE.Vector3().setFromMatrixColumn(cam.matrixWorld, 1);
+    const v = new THREE.Vector3(), c = new THREE.Vector3(), e = new THREE.Vector3();
     for (const p of this.players) {
       p.head.getWorldPosition(v);
-      p.label.position.set(v.x, v.y + 0.45, v.z);
+      v.y += kLabelAbove;
+      c.copy(v).project(cam);
+      if (c.z < -1 || c.z > 1) { p.label.position.copy(v); continue; }  // behind the camera
+      // Half the sprite's extent on screen, in NDC.
+      e.copy(v).addScaledVector(right, kLabelSize[0] / 2).addScaledVector(up, kLabelSize[1] / 2).project(cam);
+      const hx = Math.abs(e.x - c.x), hy = Math.abs(e.y - c.y);
+      const x = Math.max(-kViewMargin + hx, Math.min(kViewMargin - hx, c.x));
+      const y = Math.max(-kViewMargin + hy, Math.min(kViewMargin - hy, c.y));
+      if (x !== c.x || y !== c.y) v.set(x, y, c.z).unproject(cam);
+      p.label.position.copy(v);
     }
-    this.onTime(this.time, this.duration);
+  }
+
+  // For tests: every label's box on screen in NDC, [{id, x0, y0, x1, y1}] (the view is [-1, 1]²).
+  labelBoxes() {
+    this.placeLabels();
+    const cam = this.camera;
+    const right = new THREE.Vector3().setFromMatrixColumn(cam.matrixWorld, 0);
+    const up = new THREE.Vector3().setFromMatrixColumn(cam.matrixWorld, 1);
+    return this.players.map((p) => {
+      const c = p.label.position.clone().project(cam);
+      const e = p.label.position.clone().addScaledVector(right, kLabelSize[0] / 2).addScaledVector(up, kLabelSize[1] / 2).project(cam);
+      const hx = Math.abs(e.x - c.x), hy = Math.abs(e.y - c.y);
+      return { id: p.id, x0: c.x - hx, y0: c.y - hy, x1: c.x + hx, y1: c.y + hy };
+    });
   }
 
   play() { if (this.duration > 0) { if (this.time >= this.duration - 1e-3) this.time = 0; this.playing = true; } }
@@ -238,6 +291,7 @@ export class View3D {
     this.controls.update();
     if (!this.dirty && this.cameraMode !== 'follow') return;
     this.dirty = false;
+    this.placeLabels();
     if (this.renderer) this.renderer.render(this.scene, this.camera);
     const waiters = this.frameWaiters;
     this.frameWaiters = [];

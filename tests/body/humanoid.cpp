@@ -42,7 +42,7 @@ std::optional<std::string> NameOf(const JointDialect& dialect, BodyPart part) {
 
 }  // namespace
 
-Skeleton Humanoid(const JointDialect& dialect) {
+Skeleton Humanoid(const JointDialect& dialect, double scale) {
   const std::vector<Bone>& bones = Template();
   RawSkeleton raw;
   // Per template bone and side: the raw joint it became (or its nearest named ancestor's), and
@@ -90,7 +90,7 @@ Skeleton Humanoid(const JointDialect& dialect) {
   for (size_t j = 0; j < raw.joints.size(); ++j) {
     if (!has_child[j]) raw.joints[j].end_sites.push_back({0, -0.03, 0.05});
   }
-  auto skeleton = Skeleton::Build(raw);
+  auto skeleton = Skeleton::Build(raw, scale);
   EXPECT_TRUE(skeleton.ok()) << dialect.name << ": " << skeleton.error().message;
   return skeleton.ok() ? std::move(*skeleton) : Skeleton();
 }

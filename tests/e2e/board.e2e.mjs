@@ -6,7 +6,9 @@
 //      scene.glb downloaded and passed through the Khronos validator; a path end dragged, a new
 //      scene arrives and the page records its edit → first frame latency; a screenshot;
 //   2. keyboard only: two attackers placed, a pass drawn, undo/redo, a run drawn and its end
-//      moved with G and the arrows.
+//      moved with G and the arrows, Tab in a drawing tool going to a player's path end;
+//   3. players picked with the mouse where they will be (the end of their run or dribble) by
+//      the pass and shoot tools, shown there as ghosts while drawing.
 //   node board.e2e.mjs   env: MOGRA_BIN, MOGRA_SAMPLES, E2E_OUT (artefacts), NODE_TOOLS (harness.mjs)
 // Exit 77 (CTest: skipped) when the corpus, Chromium or playwright-core is missing.
 import { execFileSync } from 'node:child_process';
@@ -142,6 +144,17 @@ await finish(env, async () => {
   const shot = path.join(out, 'board.png');
   await page.screenshot({ path: shot });
   check(fs.statSync(shot).size > 20000, `screenshot saved: ${shot}`);
+  // Top-down: every player's label inside the view, at the start, the middle and the end.
+  await page.click('button[data-camera="top"]');
+  for (const at of [0, 0.5, 1]) {
+    const boxes = await page.evaluate((f) => { const v = window.__board.view; v.seek(f * v.duration); return v.labelBoxes(); }, at);
+    const cut = boxes.filter((b) => !(b.x0 >= -1 && b.x1 <= 1 && b.y0 >= -1 && b.y1 <= 1));
+    check(boxes.length === 4 && cut.length === 0,
+      `top-down at ${at * 100}% of the scene: ${boxes.length} labels inside the view${cut.length ? `, cut: ${JSON.stringify(cut)}` : ''}`);
+  }
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: path.join(out, 'board-top.png') });
+  await page.click('button[data-camera="broadcast"]');
   check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join(' | ')}` : ''}`);
 
   // ======== 2. the keyboard only ========
@@ -171,6 +184,32 @@ await finish(env, async () => {
   await keys('v', 'e', 'e', 'g', 'ArrowUp', 'ArrowUp', 'Enter');
   d = await diagramOf(kb.page);
   check(near(d.elements[1].path[0], [2, 4.0], 0.001), `keyboard: G moved the path end to ${d.elements[1].path[0]}`);
+  // Drawing, Tab puts the cursor where the player will be: A2 at the end of its run.
+  await keys('p', 'Tab', 'Tab');
+  const cursor = await kb.page.evaluate(() => window.__board.editor.cursor);
+  check(near(cursor, [2, 4.0], 0.001), `keyboard: Tab in the pass tool goes to A2's run end ${cursor}`);
+  await keys('Escape', 'Escape');
   check(kb.errors.length === 0, `keyboard: no console errors${kb.errors.length ? `: ${kb.errors.join(' | ')}` : ''}`);
   await kb.page.screenshot({ path: path.join(out, 'board-keyboard.png') });
+
+  // ======== 3. players picked where they will be: at the end of their move or dribble ========
+  const kbTool = (name) => kb.page.click(`#tools button[data-tool="${name}"]`);
+  await kbTool('pass');
+  await clickAt(kb.page, [2, 4.0]);    // A2, at the end of its run (its circle is at (4, 4.5))
+  await clickAt(kb.page, [0, 6.5]);    // back to A1
+  await kbTool('dribble');
+  for (const p of [[0, 6.5], [-2, 6], [-2, 6]]) await clickAt(kb.page, p);  // A1 dribbles away
+  await kbTool('pass');
+  await clickAt(kb.page, [-2, 6]);     // A1 at its dribble's end passes…
+  await clickAt(kb.page, [2.1, 4.1]);  // …to A2 near its run's end
+  await kbTool('shoot');
+  await clickAt(kb.page, [2, 4.0]);    // A2 shoots from there
+  d = await diagramOf(kb.page);
+  const picked = d.elements.slice(2).map((e) => `${e.type} ${e.from || e.player}${e.to ? `→${e.to}` : ''}`).join(', ');
+  check(picked === 'pass A2→A1, move A1, pass A1→A2, shoot A2', `path ends pick their players: ${picked}`);
+  const ghosts = await kb.page.$$eval('#court .player.ghost', (gs) => gs.map((g) => g.dataset.id).sort().join(','));
+  check(ghosts === 'A1,A2', `drawing shows where the moved players will be (${ghosts})`);
+  await kbTool('select');
+  check(await kb.page.$$eval('#court .player.ghost', (gs) => gs.length) === 0, 'Select shows no ghosts (the path ends are handles)');
+  check(kb.errors.length === 0, `picking: no console errors${kb.errors.length ? `: ${kb.errors.join(' | ')}` : ''}`);
 });

@@ -1,4 +1,4 @@
-mogra_test(gltf_writer_test SOURCES gltf_writer_test.cpp LIBS mogra_importers TinyGLTF::TinyGLTF)
+mogra_test(gltf_writer_test SOURCES gltf_writer_test.cpp LIBS mogra_importers mogra_body TinyGLTF::TinyGLTF)
 mogra_test(csv_writer_test SOURCES csv_writer_test.cpp LIBS mogra_importers)
 mogra_test(gltf_scene_test SOURCES gltf_scene_test.cpp LIBS mogra_importers TinyGLTF::TinyGLTF
            nlohmann_json::nlohmann_json)

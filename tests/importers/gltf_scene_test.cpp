@@ -121,8 +121,10 @@ TEST(GltfScene, NodesSkinsMeshesAndOneAnimation) {
   ASSERT_EQ(model.nodes.size(), 2 * (joints + 2) + 1);
   EXPECT_EQ(model.skins.size(), 2u);
   EXPECT_EQ(model.meshes.size(), 3u);
+  // The body surfaces the characters show (the tiny skeleton has no arms: per-bone capsules, all
+  // "jersey"), shared by both; then the ball's.
   ASSERT_EQ(model.materials.size(), 2u);
-  EXPECT_EQ(model.materials[0].name, "bones");
+  EXPECT_EQ(model.materials[0].name, "jersey");
   EXPECT_EQ(model.materials[1].name, "prop");
   ASSERT_EQ(model.scenes.size(), 1u);
   EXPECT_EQ(model.scenes[0].name, "give_and_go");
@@ -137,7 +139,7 @@ TEST(GltfScene, NodesSkinsMeshesAndOneAnimation) {
       EXPECT_EQ(model.nodes[first + j].name, names[c] + ":" + fx.a.skeleton.name(j));
     }
     const tinygltf::Node& mesh_node = model.nodes[first + joints];
-    EXPECT_EQ(mesh_node.name, names[c] + ":bones");
+    EXPECT_EQ(mesh_node.name, names[c] + ":body");
     EXPECT_EQ(mesh_node.skin, c);
     EXPECT_EQ(mesh_node.mesh, c);
     const tinygltf::Skin& skin = model.skins[c];
@@ -397,7 +399,7 @@ TEST(GltfScene, SingleTakeLayoutIsUnchanged) {
   const uint32_t n = take.skeleton.joint_count();
   ASSERT_EQ(model.nodes.size(), n + 2);
   for (uint32_t j = 0; j < n; ++j) EXPECT_EQ(model.nodes[j].name, take.skeleton.name(j));
-  EXPECT_EQ(model.nodes[n].name, "bones");
+  EXPECT_EQ(model.nodes[n].name, "body");
   EXPECT_EQ(model.nodes[n + 1].name, "tiny");
   EXPECT_EQ(model.skins.at(0).name, "skeleton");
   EXPECT_EQ(model.scenes.at(0).nodes,

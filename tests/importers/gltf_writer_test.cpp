@@ -10,7 +10,9 @@
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
 
+#include "body/body_mesh.h"
 #include "core/fk.h"
 #include "core/take.h"
 #include "importers/bvh_import.h"
@@ -227,42 +229,74 @@ TEST(GltfWriterTest, QuaternionSignIsContinuousAcrossFrames) {
   }
 }
 
-TEST(GltfWriterTest, MeshIsOneSkinnedTaperedBoxPerBone) {
+// The mesh is BuildBodyMesh's (body/body_mesh.h, tested there): one primitive per surface shown,
+// all sharing one set of vertex accessors, each with its surface's material.
+TEST(GltfWriterTest, MeshIsTheBodyMeshWithOnePrimitivePerSurface) {
   const Take take = TinyTake();
   const Skeleton& skeleton = take.skeleton;
+  const BodyMesh body = BuildBodyMesh(skeleton, take.motion);
   const tinygltf::Model model = WriteAndLoad(skeleton, take.motion);
   ASSERT_EQ(model.meshes.size(), 1u);
-  ASSERT_EQ(model.meshes[0].primitives.size(), 1u);
-  const tinygltf::Primitive& primitive = model.meshes[0].primitives[0];
-  EXPECT_EQ(primitive.mode, TINYGLTF_MODE_TRIANGLES);
-  EXPECT_EQ(primitive.material, 0);
-  ASSERT_EQ(model.materials.size(), 1u);
+  EXPECT_EQ(model.meshes[0].name, "body");
+  size_t shown = 0, index_count = 0;
+  for (const auto& triangles : body.triangles) shown += triangles.empty() ? 0 : 1;
+  ASSERT_EQ(model.meshes[0].primitives.size(), shown);
+  const tinygltf::Primitive& first = model.meshes[0].primitives[0];
+  for (const tinygltf::Primitive& primitive : model.meshes[0].primitives) {
+    EXPECT_EQ(primitive.mode, TINYGLTF_MODE_TRIANGLES);
+    EXPECT_EQ(primitive.attributes, first.attributes);
+    ASSERT_GE(primitive.material, 0);
+    const std::string& surface = model.materials.at(primitive.material).name;
+    EXPECT_TRUE(surface == "skin" || surface == "jersey" || surface == "shorts" ||
+                surface == "shoes")
+        << surface;
+    index_count += model.accessors[primitive.indices].count;
+  }
+  EXPECT_EQ(model.materials.size(), shown);  // only the surfaces shown
 
-  const auto positions = Read<float>(model, primitive.attributes.at("POSITION"));
-  const auto normals = Read<float>(model, primitive.attributes.at("NORMAL"));
-  const auto joints = Read<uint16_t>(model, primitive.attributes.at("JOINTS_0"));
-  const auto weights = Read<float>(model, primitive.attributes.at("WEIGHTS_0"));
-  const auto indices = Read<uint16_t>(model, primitive.indices);
-  // 8 bones between joints + 3 end sites, 6 faces × 4 vertices each.
+  const auto positions = Read<float>(model, first.attributes.at("POSITION"));
+  const auto normals = Read<float>(model, first.attributes.at("NORMAL"));
+  const auto joints = Read<uint16_t>(model, first.attributes.at("JOINTS_0"));
+  const auto weights = Read<float>(model, first.attributes.at("WEIGHTS_0"));
   const size_t vertices = positions.size() / 3;
-  EXPECT_EQ(vertices, 11u * 24u);
-  EXPECT_EQ(indices.size(), 11u * 36u);
-  const tinygltf::Accessor& position_accessor =
-      model.accessors[primitive.attributes.at("POSITION")];
+  ASSERT_EQ(vertices, body.positions.size());
+  size_t triangle_indices = 0;
+  for (const auto& triangles : body.triangles) triangle_indices += triangles.size();
+  EXPECT_EQ(index_count, triangle_indices);
+  const tinygltf::Accessor& position_accessor = model.accessors[first.attributes.at("POSITION")];
   for (size_t v = 0; v < vertices; ++v) {
     const glm::vec3 normal(normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]);
-    EXPECT_NEAR(glm::length(normal), 1.0f, 1e-6f);
-    EXPECT_FLOAT_EQ(weights[4 * v] + weights[4 * v + 1] + weights[4 * v + 2] + weights[4 * v + 3],
-                    1.0f);
-    EXPECT_LT(joints[4 * v], skeleton.joint_count());
+    EXPECT_NEAR(glm::length(normal), 1.0f, 1e-5f);
+    EXPECT_NEAR(weights[4 * v] + weights[4 * v + 1] + weights[4 * v + 2] + weights[4 * v + 3],
+                1.0f, 1e-6f);
+    for (int k = 0; k < 4; ++k) EXPECT_LT(joints[4 * v + k], skeleton.joint_count());
     for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(positions[3 * v + axis], body.positions[v][axis]);
       EXPECT_GE(positions[3 * v + axis], position_accessor.minValues[axis]);
       EXPECT_LE(positions[3 * v + axis], position_accessor.maxValues[axis]);
     }
   }
-  for (uint16_t index : indices) EXPECT_LT(index, vertices);
+  for (const tinygltf::Primitive& primitive : model.meshes[0].primitives) {
+    for (uint16_t index : Read<uint16_t>(model, primitive.indices)) EXPECT_LT(index, vertices);
+  }
   // The bounds are attained, not just respected: the feet's end sites reach lowest.
   EXPECT_LT(position_accessor.minValues[1], -0.94);
+}
+
+// A Bandai Namco-like rest pose (bones along +X) is not a bind pose: the body is built in a
+// standing frame and the inverse bind matrices undo that frame's global transforms.
+TEST(GltfWriterTest, InverseBindMatricesUndoTheBodysBindPose) {
+  const Take take = TinyTake();
+  const BodyMesh body = BuildBodyMesh(take.skeleton, take.motion);
+  const tinygltf::Model model = WriteAndLoad(take.skeleton, take.motion);
+  const auto ibm = Read<float>(model, model.skins.at(0).inverseBindMatrices);
+  ASSERT_EQ(ibm.size(), 16u * take.skeleton.joint_count());
+  for (uint32_t j = 0; j < take.skeleton.joint_count(); ++j) {
+    glm::mat4 m;
+    std::memcpy(&m[0][0], &ibm[16 * j], sizeof(m));
+    const glm::vec3 back = glm::vec3(m * glm::vec4(body.bind_positions[j], 1.0f));
+    EXPECT_NEAR(glm::length(back), 0.0f, 1e-5f) << take.skeleton.name(j);
+  }
 }
 
 TEST(GltfWriterTest, BufferViewsAreAlignedAndTargeted) {
@@ -287,7 +321,7 @@ TEST(GltfWriterTest, BufferViewsAreAlignedAndTargeted) {
   EXPECT_EQ(model.buffers[0].data.size() % 4, 0u);
 }
 
-TEST(GltfWriterTest, CoincidentJointsGetNoBox) {
+TEST(GltfWriterTest, CoincidentJointsGetNoCapsule) {
   RawSkeleton raw;
   raw.joints.push_back(Joint("Root", -1, {0, 1, 0}));
   raw.joints.push_back(Joint("Twin", 0, {0, 0, 0}));  // same place as Root
@@ -296,7 +330,9 @@ TEST(GltfWriterTest, CoincidentJointsGetNoBox) {
   const Motion motion(2, skeleton.channel_count(), 0.5, std::vector<float>(2 * 9, 10.0f));
   const tinygltf::Model model = WriteAndLoad(skeleton, motion);
   const auto& primitive = model.meshes.at(0).primitives.at(0);
-  EXPECT_EQ(model.accessors[primitive.attributes.at("POSITION")].count, 24u);
+  EXPECT_EQ(model.accessors[primitive.attributes.at("POSITION")].count,
+            BuildBodyMesh(skeleton, motion).positions.size());  // one capsule: Twin → Tip
+  EXPECT_EQ(model.accessors[primitive.attributes.at("POSITION")].count, 52u);
 }
 
 TEST(GltfWriterTest, SingleJointWithoutBonesStillHasABoxAndAnimation) {
