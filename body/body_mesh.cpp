@@ -440,14 +440,16 @@ class BodyBuilder {
     const glm::vec3 side = glm::normalize(glm::cross(kUp, forward));
     const float ball = has_toe ? std::max(glm::dot(toe - ankle, forward), 0.08f * s) : 0.14f * s;
     float tip = ball + 0.06f * s;
+    float lowest = toe.y;  // the sole: just under the lowest point of the toe and its end sites
     if (has_toe) {
       for (const EndSite& site : skeleton_.end_sites()) {
         if (site.parent != static_cast<uint32_t>(leg.toe)) continue;
         const glm::vec3 end = toe + rot_[leg.toe] * site.offset;
         tip = std::max(tip, glm::dot(end - ankle, forward) + 0.01f * s);
+        lowest = std::min(lowest, end.y);
       }
     }
-    const float sole = std::min(has_toe ? toe.y - 0.025f * s : ankle.y - 0.075f * s,
+    const float sole = std::min(has_toe ? lowest - 0.012f * s : ankle.y - 0.075f * s,
                                 ankle.y - 0.045f * s);
     const glm::vec3 base(ankle.x, sole, ankle.z);
     const auto at = [&](float along, float across, float height) {
@@ -488,8 +490,8 @@ class BodyBuilder {
     const glm::vec3 along = SafeNormalize(w - e, -kUp);
     const glm::vec3 width = Orthogonal(frame_.forward, along, Perpendicular(along));
     const glm::vec3 thick = glm::cross(along, width);
-    const float length = 0.18f * s, wrist_w = 0.038f * s, knuckle_w = 0.045f * s;
-    const float wrist_t = 0.018f * s, tip_t = 0.012f * s;
+    const float length = 0.15f * s, wrist_w = 0.032f * s, knuckle_w = 0.04f * s;
+    const float wrist_t = 0.02f * s, tip_t = 0.014f * s;
     const glm::vec3 start = w - 0.01f * s * along, end = w + length * along;
     AppendBox(builder_,
               {start - wrist_w * width - wrist_t * thick, start + wrist_w * width - wrist_t * thick,
@@ -611,7 +613,9 @@ void AppendBoneCapsules(const Skeleton& skeleton, std::span<const glm::vec3> res
     std::vector<Ring> rings;
     const float radii[] = {0.55f * r, r, 0.9f * r, 0.75f * r, 0.4f * r};
     const float along[] = {-0.6f * r, 0.0f, 0.5f * length, length, length + 0.5f * r};
-    for (int k = 0; k < 5; ++k) rings.push_back({a + along[k] * d, u, v, radii[k], radii[k]});
+    for (int k = 0; k < 5; ++k) {
+      rings.push_back({a + along[k] * d, u, v, radii[k], radii[k], BodySurface::kJersey});
+    }
     AppendTube(builder, rings, kBoneSides, a - 0.85f * r * d, end + 0.7f * r * d, path);
   };
   for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
@@ -630,6 +634,21 @@ void AppendBoneCapsules(const Skeleton& skeleton, std::span<const glm::vec3> res
                c + glm::vec3(h, h, h), c + glm::vec3(-h, h, h)},
               0, BodySurface::kJersey);
   }
+}
+
+// Two hands on two arms: neither on the other's chain nor on the spine (a skeleton without arms
+// gets its "hands" from the rest pose's extremes, which may be its chest or head).
+bool HasArms(const Skeleton& skeleton, const BodyJoints& body) {
+  const int32_t l = body.key.left_hand, r = body.key.right_hand, head = body.key.head;
+  if (l < 0 || r < 0 || head < 0 || l == r) return false;
+  for (const int32_t hand : {l, r}) {
+    if (hand == head || IsInSubtree(skeleton, head, hand)) return false;
+    if (IsInSubtree(skeleton, hand, body.feet.left.hip) ||
+        IsInSubtree(skeleton, hand, body.feet.right.hip)) {
+      return false;
+    }
+  }
+  return !IsInSubtree(skeleton, l, r) && !IsInSubtree(skeleton, r, l);
 }
 
 }  // namespace
@@ -651,9 +670,7 @@ BodyMesh BuildBodyMesh(const Skeleton& skeleton, const Motion& motion, const Joi
   const bool frames_match = motion.channel_count() == skeleton.channel_count();
   std::optional<Pose> bind;
   float leg_length = 0.0f;
-  if (body.ok() && body->key.head >= 0 && body->key.left_hand >= 0 &&
-      body->key.right_hand >= 0 && body->key.left_hand != body->key.right_hand &&
-      CommonAncestor(skeleton, body->key.left_hand, body->key.right_hand) >= 0) {
+  if (body.ok() && HasArms(skeleton, *body)) {
     leg_length = 0.5f * (LegLength(skeleton, body->feet.left) + LegLength(skeleton, body->feet.right));
     Pose rest = RestPose(skeleton);
     if (leg_length > 0.05f && Stands(rest, *body, leg_length)) {

@@ -29,8 +29,8 @@
 // otherwise the first frame of `motion` that does (Bandai Namco's rest pose lays every bone along
 // +X; only its frames stand), otherwise frame 0, or the rest pose when there are no frames.
 //
-// Skeletons whose legs or upper body are not found get one tapered capsule per bone (radius
-// from its length), blended across joints the same way, in the rest pose.
+// Skeletons whose legs, arms or head are not found get one tapered capsule per bone (radius from
+// its length, all "jersey"), blended across joints the same way, in the rest pose.
 //
 // Units: metres, Y up (mogra's convention). The mesh is a few thousand vertices (about 3,200 for
 // a body; per-bone capsules: 170 per bone).

@@ -16,6 +16,7 @@
 
 #include "body/body_joints.h"
 #include "core/fk.h"
+#include "core/skeleton_tree.h"
 #include "tests/body/humanoid.h"
 #include "tests/support/sample_takes.h"
 
@@ -96,10 +97,12 @@ void ExpectWellFormed(const BodyMesh& mesh, const Skeleton& skeleton) {
   }
   EXPECT_EQ(degenerate, 0u);
   EXPECT_EQ(against_normals, 0u);
+  // Closed pieces (tubes, boxes; two boxes may share a face) use each edge as often one way as
+  // the other; an open boundary or a flipped triangle does not.
   size_t open_edges = 0;
   for (const auto& [edge, count] : directed) {
     const auto back = directed.find({edge.second, edge.first});
-    if (count != 1 || back == directed.end() || back->second != 1) ++open_edges;
+    if (back == directed.end() || back->second != count) ++open_edges;
   }
   EXPECT_EQ(open_edges, 0u) << "of " << directed.size() << " directed edges";
   EXPECT_GT(volume, 0.0);
@@ -124,14 +127,24 @@ std::vector<glm::vec3> Skinned(const BodyMesh& mesh, const Skeleton& skeleton,
   return out;
 }
 
-// The skeleton's extent at a frame: every joint and end site.
+// The body's extent at a frame: every joint and end site from the pelvis down (Bandai Namco's
+// root joint_Root stays on the floor at the origin while the body walks away).
 Box SkeletonBox(const Skeleton& skeleton, std::span<const glm::vec3> positions,
                 std::span<const glm::quat> rotations) {
+  auto body = FindBodyJoints(skeleton);
+  EXPECT_TRUE(body.ok());
+  const int32_t pelvis = body.ok() ? body->feet.pelvis : 0;
   Box box;
-  for (const glm::vec3& p : positions) box.Add(p);
+  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
+    if (IsInSubtree(skeleton, static_cast<int32_t>(j), pelvis)) box.Add(positions[j]);
+  }
   std::vector<glm::vec3> ends(skeleton.end_sites().size());
   ComputeEndSitePositions(skeleton, positions, rotations, ends);
-  for (const glm::vec3& p : ends) box.Add(p);
+  for (size_t e = 0; e < ends.size(); ++e) {
+    if (IsInSubtree(skeleton, static_cast<int32_t>(skeleton.end_sites()[e].parent), pelvis)) {
+      box.Add(ends[e]);
+    }
+  }
   return box;
 }
 
@@ -247,7 +260,9 @@ TEST(BodyMeshTest, SkeletonWithoutABodyGetsOneCapsulePerBone) {
   EXPECT_EQ(mesh.positions.size(), 4u * (5u * 10u + 2u));  // 3 bones + the end site
 
   RawSkeleton lone;
-  lone.joints.push_back(RawJoint{.name = "Only"});
+  RawJoint only;
+  only.name = "Only";
+  lone.joints.push_back(only);
   auto single = Skeleton::Build(lone);
   ASSERT_TRUE(single.ok()) << single.error().message;
   const BodyMesh cube = BuildBodyMesh(*single, Motion(0, single->channel_count(), 0.1, {}));
