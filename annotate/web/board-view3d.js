@@ -151,7 +151,7 @@ export class View3D {
     } else if (mode === 'top') {
       // High enough that a label over a player at the edge of the play (kLabelTop up, closer to
       // the camera, so further out in the picture) still fits; placeLabels keeps any other in.
-      const reach = f.r + 1.0 + kLabelSize[0] / 2;  // + room for the defence and the label
+      const reach = f.r + kLabelSize[0] / 2;
       const height = reach / Math.tan(Math.min(halfV, halfH)) + kLabelTop;
       this.controls.target.set(f.x, 0, f.z);
       this.camera.position.set(f.x, height, f.z + 0.01);
@@ -231,7 +231,8 @@ export class View3D {
   }
 
   // Each label over its player's head, pulled back inside the view when it would be cut at an
-  // edge (a player near the border of a top-down view, or out of a broadcast frame).
+  // edge (a player near the border of a top-down view). A player out of the picture keeps its
+  // label out of it too (a close camera would otherwise stack them on the border).
   placeLabels() {
     const cam = this.camera;
     cam.updateMatrixWorld();
@@ -242,7 +243,11 @@ export class View3D {
       p.head.getWorldPosition(v);
       v.y += kLabelAbove;
       c.copy(v).project(cam);
-      if (c.z < -1 || c.z > 1) { p.label.position.copy(v); continue; }  // behind the camera
+      const head = new THREE.Vector3(v.x, v.y - kLabelAbove, v.z).project(cam);
+      if (c.z < -1 || c.z > 1 || Math.abs(head.x) > 1 || Math.abs(head.y) > 1) {  // out of view
+        p.label.position.copy(v);
+        continue;
+      }
       // Half the sprite's extent on screen, in NDC.
       e.copy(v).addScaledVector(right, kLabelSize[0] / 2).addScaledVector(up, kLabelSize[1] / 2).project(cam);
       const hx = Math.abs(e.x - c.x), hy = Math.abs(e.y - c.y);
