@@ -1,18 +1,21 @@
 // glTF 2.0 writer: a built Skeleton + Motion as a binary .glb (or a text .gltf) with a skinned
-// stand-in mesh.
+// stand-in body.
 //
 // Layout of the written file (tests and the CLI rely on it):
 //   nodes [0, joint_count)   one node per joint, node i = joint i, named as the joint, rest
 //                            translation = Skeleton::offset, rest rotation identity;
-//   node  joint_count        the skinned mesh node (no transform);
+//   node  joint_count        the skinned mesh node "body" (no transform);
 //   node  joint_count + 1    the skeleton's root node, named GltfOptions::name, parent of
 //                            joint 0 (no transform).
 // The scene's roots are node joint_count + 1, then the mesh node: a skinned mesh node sits at
 // the top level because glTF ignores its parents' transforms (the validator warns otherwise).
-// One skin lists every joint node; its inverse bind matrices undo the rest pose (offsets only,
-// no rotation). The mesh is one tapered box per bone (parent → child, and joint → end site),
-// rigidly skinned to the bone's parent joint, so any viewer shows a moving stick figure. A
-// skeleton without bones gets one small box at the root instead.
+// One skin lists every joint node. The mesh is the skeleton's body (BuildBodyMesh,
+// body/body_mesh.h: limbs, torso, neck and head as skinned tubes blended across joints, boxes for
+// hands and feet; per-bone capsules for a skeleton without a body), one primitive per surface
+// (materials "skin", "jersey", "shorts", "shoes", only those shown) sharing one set of vertex
+// accessors. The inverse bind matrices undo each joint's global transform in the body's bind
+// pose: the rest pose when it stands upright (pure translations then), else a standing frame of
+// the motion (Bandai Namco's rest pose lays every bone along +X).
 //
 // One animation, named GltfOptions::name, with LINEAR samplers sharing a time accessor
 // (frame f at f × frame_time seconds): a rotation channel per joint and a translation channel per
@@ -57,11 +60,12 @@ Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Mo
 // ---- Scenes: several characters and props in one file (issue 6, scene.glb) -------------------
 //
 // Layout: for each character in order, its joint nodes (named "<name>:<joint>"), its skinned
-// mesh node ("<name>:bones", a scene root) and its root node (named <name>, parent of its first
+// body mesh node ("<name>:body", a scene root) and its root node (named <name>, parent of its first
 // joint, a scene root, carrying the character's extras); then one node per prop (named as the
 // prop, a scene root, an unskinned UV-sphere mesh "<name>:sphere" with the orange "prop"
-// material, rest translation = positions[0], carrying the prop's extras). Materials: "bones"
-// (when there are characters), then "prop" (when there are props). Skin i and mesh i belong to
+// material, rest translation = positions[0], carrying the prop's extras). Materials: the body
+// surfaces the characters show, shared by all of them, in order of first use; then "prop" (when
+// there are props). Skin i and mesh i belong to
 // character i; the prop meshes follow.
 //
 // One animation named GltfSceneOptions::name; every channel shares one time accessor of F keys,
