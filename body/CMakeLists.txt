@@ -9,5 +9,6 @@ add_library(mogra_body
   contacts.cpp
   joint_maps.cpp
   body_mesh.cpp
+  body_pieces.cpp
 )
 target_link_libraries(mogra_body PUBLIC mogra_core)

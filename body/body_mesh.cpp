@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "body/body_joints.h"
+#include "body/body_pieces.h"
 #include "core/fk.h"
 #include "core/skeleton_tree.h"
 
@@ -16,214 +17,22 @@ namespace mogra {
 namespace {
 
 constexpr float kReferenceLegLength = 0.86f;  // metres, thigh + shin of an adult: scale 1
-constexpr float kMinBone = 1e-4f;             // metres; shorter bones are merged into the next
 constexpr int kLimbSides = 14;
 constexpr int kTorsoSides = 20;
 constexpr int kHeadSides = 18;
 constexpr int kNeckSides = 12;
 constexpr int kBoneSides = 10;  // per-bone capsules
 constexpr int kCapRings = 3;    // rings of a rounded tube end, pole excluded
-const glm::vec3 kUp(0.0f, 1.0f, 0.0f);
-
-glm::vec3 SafeNormalize(const glm::vec3& v, const glm::vec3& fallback) {
-  const float length = glm::length(v);
-  return length > 1e-8f && std::isfinite(length) ? v / length : fallback;
-}
-
-// Any unit vector perpendicular to the unit vector `d`.
-glm::vec3 Perpendicular(const glm::vec3& d) {
-  const glm::vec3 reference = std::abs(d.y) < 0.9f ? kUp : glm::vec3(1, 0, 0);
-  return glm::normalize(glm::cross(reference, d));
-}
-
-// `v` without its component along the unit vector `d`, normalised (`fallback` when parallel).
-glm::vec3 Orthogonal(const glm::vec3& v, const glm::vec3& d, const glm::vec3& fallback) {
-  return SafeNormalize(v - glm::dot(v, d) * d, fallback);
-}
-
-// ---- Skinning along a chain of joints -----------------------------------------------------
-
-// A polyline through joint positions; bone i (points i → i+1) moves with drivers[i + 1],
-// the part before the first point with drivers[0], the part after the last with drivers.back().
-// Across point j the weight goes from drivers[j] to drivers[j + 1] over [at[j] ± blend[j]].
-struct SkinPath {
-  std::vector<glm::vec3> points;
-  std::vector<float> at;  // arc length of each point
-  std::vector<uint16_t> drivers;
-  std::vector<float> blend;
-};
-
-struct Influence {
-  uint16_t a = 0, b = 0;
-  float wb = 0.0f;  // weight of b; a gets 1 - wb
-};
-
-// `chain` runs from an ancestor down to a descendant (at least one joint). Bones shorter than
-// kMinBone are merged into the next one, so that every blend zone has room.
-SkinPath ChainPath(std::span<const glm::vec3> pose, std::span<const int32_t> chain,
-                   uint16_t upstream, uint16_t downstream, float blend_first,
-                   float blend_interior, float blend_last) {
-  SkinPath path;
-  path.points.push_back(pose[chain[0]]);
-  path.at.push_back(0.0f);
-  path.drivers.push_back(upstream);
-  for (size_t k = 1; k < chain.size(); ++k) {
-    const float length = glm::distance(pose[chain[k]], path.points.back());
-    if (!(length >= kMinBone)) continue;
-    path.points.push_back(pose[chain[k]]);
-    path.at.push_back(path.at.back() + length);
-    path.drivers.push_back(static_cast<uint16_t>(chain[k - 1]));
-  }
-  path.drivers.push_back(downstream);
-  const size_t n = path.points.size() - 1;
-  path.blend.assign(n + 1, blend_interior);
-  path.blend.front() = blend_first;
-  path.blend.back() = blend_last;
-  for (size_t j = 0; j <= n; ++j) {  // zones never overlap: at most two joints per vertex
-    if (j > 0) path.blend[j] = std::min(path.blend[j], 0.45f * (path.at[j] - path.at[j - 1]));
-    if (j < n) path.blend[j] = std::min(path.blend[j], 0.45f * (path.at[j + 1] - path.at[j]));
-  }
-  return path;
-}
-
-// Arc-length parameter of `p` on the path, extrapolated before the first and after the last
-// point along the end bones.
-float Project(const SkinPath& path, const glm::vec3& p) {
-  const size_t n = path.points.size() - 1;
-  if (n == 0) return 0.0f;
-  float best_distance = INFINITY, best_s = 0.0f;
-  for (size_t i = 0; i < n; ++i) {
-    const glm::vec3 bone = path.points[i + 1] - path.points[i];
-    const float length = path.at[i + 1] - path.at[i];
-    const float along = glm::dot(p - path.points[i], bone) / length;
-    float clamped = std::clamp(along, 0.0f, length);
-    if (i == 0 && along < 0.0f) clamped = along;
-    if (i + 1 == n && along > length) clamped = along;
-    const glm::vec3 nearest = path.points[i] + (clamped / length) * bone;
-    const float distance = glm::distance(p, nearest);
-    if (distance < best_distance) {
-      best_distance = distance;
-      best_s = path.at[i] + clamped;
-    }
-  }
-  return best_s;
-}
-
-Influence Weigh(const SkinPath& path, float s) {
-  const size_t n = path.at.size() - 1;
-  size_t nearest = 0;
-  for (size_t j = 1; j <= n; ++j) {
-    if (std::abs(s - path.at[j]) < std::abs(s - path.at[nearest])) nearest = j;
-  }
-  const float h = path.blend[nearest];
-  const float delta = s - path.at[nearest];
-  if (h > 0.0f && std::abs(delta) < h) {
-    const float x = (delta + h) / (2.0f * h);
-    return {path.drivers[nearest], path.drivers[nearest + 1], x * x * (3.0f - 2.0f * x)};
-  }
-  const uint16_t driver = delta < 0.0f ? path.drivers[nearest] : path.drivers[nearest + 1];
-  return {driver, driver, 0.0f};
-}
-
-// ---- Mesh assembly ------------------------------------------------------------------------
-
-class MeshBuilder {
- public:
-  explicit MeshBuilder(BodyMesh& mesh) : mesh_(mesh) {}
-
-  uint32_t Vertex(const glm::vec3& p, const Influence& influence) {
-    mesh_.positions.push_back(p);
-    mesh_.normals.emplace_back(0.0f);
-    if (influence.a == influence.b || influence.wb <= 0.0f || influence.wb >= 1.0f) {
-      const uint16_t joint = influence.wb >= 1.0f ? influence.b : influence.a;
-      mesh_.joints.insert(mesh_.joints.end(), {joint, 0, 0, 0});
-      mesh_.weights.insert(mesh_.weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
-    } else {
-      mesh_.joints.insert(mesh_.joints.end(), {influence.a, influence.b, 0, 0});
-      mesh_.weights.insert(mesh_.weights.end(), {1.0f - influence.wb, influence.wb, 0.0f, 0.0f});
-    }
-    return static_cast<uint32_t>(mesh_.positions.size() - 1);
-  }
-
-  // A triangle wound counter-clockwise seen from outside: `inside` is a point inside the piece
-  // near the triangle (a tube's axis, a box's centre).
-  void Triangle(BodySurface surface, uint32_t a, uint32_t b, uint32_t c, const glm::vec3& inside) {
-    const glm::vec3& pa = mesh_.positions[a];
-    glm::vec3 normal = glm::cross(mesh_.positions[b] - pa, mesh_.positions[c] - pa);
-    const glm::vec3 centre = (pa + mesh_.positions[b] + mesh_.positions[c]) / 3.0f;
-    if (glm::dot(normal, centre - inside) < 0.0f) {
-      std::swap(b, c);
-      normal = -normal;
-    }
-    mesh_.triangles[static_cast<size_t>(surface)].insert(
-        mesh_.triangles[static_cast<size_t>(surface)].end(), {a, b, c});
-    for (uint32_t v : {a, b, c}) mesh_.normals[v] += normal;  // area-weighted
-  }
-
-  void FinishNormals() {
-    for (size_t v = 0; v < mesh_.normals.size(); ++v) {
-      mesh_.normals[v] = SafeNormalize(mesh_.normals[v], kUp);
-    }
-  }
-
- private:
-  BodyMesh& mesh_;
-};
-
-// One cross-section of a tube: an ellipse with half-axes ru along u and rv along v.
-struct Ring {
-  glm::vec3 centre, u, v;
-  float ru = 0.0f, rv = 0.0f;
-  BodySurface surface = BodySurface::kSkin;  // of the band from this ring to the next
-};
-
-// A closed tube through `rings`, with a pole vertex before the first ring and after the last.
-// Every vertex of a ring takes the ring centre's weights on `path`.
-void AppendTube(MeshBuilder& builder, std::span<const Ring> rings, int sides,
-                const glm::vec3& first_pole, const glm::vec3& last_pole, const SkinPath& path) {
-  const uint32_t pole_a = builder.Vertex(first_pole, Weigh(path, Project(path, first_pole)));
-  std::vector<uint32_t> start(rings.size());
-  for (size_t k = 0; k < rings.size(); ++k) {
-    const Ring& r = rings[k];
-    const Influence influence = Weigh(path, Project(path, r.centre));
-    for (int j = 0; j < sides; ++j) {
-      const double theta = 2.0 * std::numbers::pi * j / sides;
-      const glm::vec3 p = r.centre + r.ru * static_cast<float>(std::cos(theta)) * r.u +
-                          r.rv * static_cast<float>(std::sin(theta)) * r.v;
-      const uint32_t index = builder.Vertex(p, influence);
-      if (j == 0) start[k] = index;
-    }
-  }
-  const uint32_t pole_b = builder.Vertex(last_pole, Weigh(path, Project(path, last_pole)));
-  const auto at = [&](size_t k, int j) { return start[k] + static_cast<uint32_t>(j % sides); };
-  for (int j = 0; j < sides; ++j) {
-    builder.Triangle(rings.front().surface, pole_a, at(0, j), at(0, j + 1),
-                     0.5f * (first_pole + rings.front().centre));
-    for (size_t k = 0; k + 1 < rings.size(); ++k) {
-      const glm::vec3 axis = 0.5f * (rings[k].centre + rings[k + 1].centre);
-      builder.Triangle(rings[k].surface, at(k, j), at(k, j + 1), at(k + 1, j + 1), axis);
-      builder.Triangle(rings[k].surface, at(k, j), at(k + 1, j + 1), at(k + 1, j), axis);
-    }
-    builder.Triangle(rings.back().surface, pole_b, at(rings.size() - 1, j + 1),
-                     at(rings.size() - 1, j), 0.5f * (last_pole + rings.back().centre));
-  }
-}
-
-// A convex hexahedron: corners 0-3 one face, 4-7 the opposite one in the same order; rigid to
-// `joint`. Four vertices per face, so that its normals stay flat.
-void AppendBox(MeshBuilder& builder, const std::array<glm::vec3, 8>& c, uint16_t joint,
-               BodySurface surface) {
-  glm::vec3 centre(0.0f);
-  for (const glm::vec3& p : c) centre += p / 8.0f;
-  const int faces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                           {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-  for (const auto& face : faces) {
-    uint32_t v[4];
-    for (int k = 0; k < 4; ++k) v[k] = builder.Vertex(c[face[k]], {joint, joint, 0.0f});
-    builder.Triangle(surface, v[0], v[1], v[2], centre);
-    builder.Triangle(surface, v[0], v[2], v[3], centre);
-  }
-}
+using body_pieces::AppendBox;
+using body_pieces::AppendTube;
+using body_pieces::ChainPath;
+using body_pieces::kUp;
+using body_pieces::MeshBuilder;
+using body_pieces::Orthogonal;
+using body_pieces::Perpendicular;
+using body_pieces::Ring;
+using body_pieces::SafeNormalize;
+using body_pieces::SkinPath;
 
 // Radius along a limb: piecewise linear through (t, radius) samples, t in [0, 1].
 struct Profile {
@@ -231,9 +40,9 @@ struct Profile {
 };
 
 struct LimbSpec {
-  glm::vec3 a, b;        // axis ends (joint positions)
-  Profile profile;       // radius along a → b
-  float cap_a = 1.0f;    // depth of the rounded ends, in radii
+  glm::vec3 a, b;      // axis ends (joint positions)
+  Profile profile;     // radius along a → b
+  float cap_a = 1.0f;  // depth of the rounded ends, in radii
   float cap_b = 1.0f;
   float shorts_until = 0.0f;  // t below which the band is shorts, else skin
 };
@@ -259,9 +68,8 @@ void AppendLimb(MeshBuilder& builder, const LimbSpec& limb, const SkinPath& path
   for (size_t i = 0; i < samples.size(); ++i) {
     const float t = samples[i].first;
     const float next = i + 1 < samples.size() ? samples[i + 1].first : 1.0f;
-    rings.push_back(
-        {limb.a + t * length * d, u, v, samples[i].second, samples[i].second,
-         surface_at(0.5f * (t + next))});
+    rings.push_back({limb.a + t * length * d, u, v, samples[i].second, samples[i].second,
+                     surface_at(0.5f * (t + next))});
   }
   for (int k = kCapRings; k >= 1; --k) {
     const double phi = 0.5 * std::numbers::pi * k / (kCapRings + 1);
@@ -297,7 +105,8 @@ Pose FramePose(const Skeleton& skeleton, const Motion& motion, uint32_t f) {
 
 float LegLength(const Skeleton& skeleton, const LegJoints& leg) {
   float length = 0.0f;  // bones are rigid: the sum of the chain's offsets is pose-independent
-  for (int32_t j = leg.foot; j >= 0 && j != leg.hip; j = skeleton.parent(static_cast<uint32_t>(j))) {
+  for (int32_t j = leg.foot; j >= 0 && j != leg.hip;
+       j = skeleton.parent(static_cast<uint32_t>(j))) {
     length += glm::length(skeleton.offset(static_cast<uint32_t>(j)));
   }
   return length;
@@ -351,7 +160,7 @@ int32_t MiddleJoint(const Skeleton& skeleton, std::span<const glm::vec3> pose, i
   return -1;
 }
 
-struct Frame {  // the body's axes in the bind pose
+struct Frame {                     // the body's axes in the bind pose
   glm::vec3 up, lateral, forward;  // lateral: towards the body's left
 };
 
@@ -378,9 +187,9 @@ class BodyBuilder {
       elbows[k] = MiddleJoint(skeleton_, p_, branch, hand, Named(BodyPart::kForearm, sides[k]),
                               0.15f * kReferenceLegLength * s_);
       if (elbows[k] < 0) elbows[k] = skeleton_.parent(static_cast<uint32_t>(hand));
-      shoulders[k] = MiddleJoint(skeleton_, p_, branch, elbows[k],
-                                 Named(BodyPart::kUpperArm, sides[k]),
-                                 0.15f * kReferenceLegLength * s_);
+      shoulders[k] =
+          MiddleJoint(skeleton_, p_, branch, elbows[k], Named(BodyPart::kUpperArm, sides[k]),
+                      0.15f * kReferenceLegLength * s_);
       if (shoulders[k] < 0) shoulders[k] = skeleton_.parent(static_cast<uint32_t>(elbows[k]));
     }
     const glm::vec3 hip_l = p_[legs[0]->hip], hip_r = p_[legs[1]->hip];
@@ -399,9 +208,7 @@ class BodyBuilder {
   }
 
  private:
-  int32_t Named(BodyPart part, Side side) const {
-    return match_ ? match_->joint(part, side) : -1;
-  }
+  int32_t Named(BodyPart part, Side side) const { return match_ ? match_->joint(part, side) : -1; }
 
   void Leg(const LegJoints& leg, Side side) {
     const float min_shin = 0.3f * glm::distance(p_[leg.hip], p_[leg.foot]);
@@ -410,21 +217,35 @@ class BodyBuilder {
     const glm::vec3 hip = p_[leg.hip], ankle = p_[leg.foot];
     const glm::vec3 knee_at = knee >= 0 ? p_[knee] : 0.5f * (hip + ankle);
     const std::vector<int32_t> chain = Chain(skeleton_, leg.hip, leg.foot);
-    const SkinPath path = ChainPath(p_, chain, ParentOrSelf(skeleton_, leg.hip),
-                                    static_cast<uint16_t>(leg.foot), 0.05f * s_, 0.06f * s_,
-                                    0.035f * s_);
+    const SkinPath path =
+        ChainPath(p_, chain, ParentOrSelf(skeleton_, leg.hip), static_cast<uint16_t>(leg.foot),
+                  0.05f * s_, 0.06f * s_, 0.035f * s_);
     const float s = s_;
     AppendLimb(builder_,
-               {hip, knee_at,
-                {{{0.0f, 0.085f * s}, {0.15f, 0.088f * s}, {0.4f, 0.078f * s}, {0.55f, 0.071f * s},
-                  {0.8f, 0.06f * s}, {1.0f, 0.052f * s}}},
-                0.6f, 1.0f, 0.55f},
+               {hip,
+                knee_at,
+                {{{0.0f, 0.085f * s},
+                  {0.15f, 0.088f * s},
+                  {0.4f, 0.078f * s},
+                  {0.55f, 0.071f * s},
+                  {0.8f, 0.06f * s},
+                  {1.0f, 0.052f * s}}},
+                0.6f,
+                1.0f,
+                0.55f},
                path);
     AppendLimb(builder_,
-               {knee_at, ankle,
-                {{{0.0f, 0.052f * s}, {0.12f, 0.055f * s}, {0.3f, 0.058f * s}, {0.6f, 0.045f * s},
-                  {0.85f, 0.035f * s}, {1.0f, 0.032f * s}}},
-                1.0f, 0.8f, 0.0f},
+               {knee_at,
+                ankle,
+                {{{0.0f, 0.052f * s},
+                  {0.12f, 0.055f * s},
+                  {0.3f, 0.058f * s},
+                  {0.6f, 0.045f * s},
+                  {0.85f, 0.035f * s},
+                  {1.0f, 0.032f * s}}},
+                1.0f,
+                0.8f,
+                0.0f},
                path);
     Foot(leg, ankle);
   }
@@ -435,8 +256,8 @@ class BodyBuilder {
     const glm::vec3 toe = has_toe ? p_[leg.toe] : ankle;
     glm::vec3 forward = toe - ankle;
     forward.y = 0.0f;
-    forward = SafeNormalize(forward, SafeNormalize({frame_.forward.x, 0.0f, frame_.forward.z},
-                                                   glm::vec3(0, 0, 1)));
+    forward = SafeNormalize(
+        forward, SafeNormalize({frame_.forward.x, 0.0f, frame_.forward.z}, glm::vec3(0, 0, 1)));
     const glm::vec3 side = glm::normalize(glm::cross(kUp, forward));
     const float ball = has_toe ? std::max(glm::dot(toe - ankle, forward), 0.08f * s) : 0.14f * s;
     float tip = ball + 0.06f * s;
@@ -449,8 +270,8 @@ class BodyBuilder {
         lowest = std::min(lowest, end.y);
       }
     }
-    const float sole = std::min(has_toe ? lowest - 0.012f * s : ankle.y - 0.075f * s,
-                                ankle.y - 0.045f * s);
+    const float sole =
+        std::min(has_toe ? lowest - 0.012f * s : ankle.y - 0.075f * s, ankle.y - 0.045f * s);
     const glm::vec3 base(ankle.x, sole, ankle.z);
     const auto at = [&](float along, float across, float height) {
       return base + along * forward + across * side + height * kUp;
@@ -458,9 +279,9 @@ class BodyBuilder {
     const float heel = -0.06f * s, heel_w = 0.04f * s, ball_w = 0.05f * s, tip_w = 0.043f * s;
     const float heel_top = ankle.y - sole + 0.03f * s, ball_top = 0.055f * s, tip_top = 0.035f * s;
     AppendBox(builder_,
-              {at(heel, -heel_w, 0), at(heel, heel_w, 0), at(ball, ball_w, 0),
-               at(ball, -ball_w, 0), at(heel, -heel_w, heel_top), at(heel, heel_w, heel_top),
-               at(ball, ball_w, ball_top), at(ball, -ball_w, ball_top)},
+              {at(heel, -heel_w, 0), at(heel, heel_w, 0), at(ball, ball_w, 0), at(ball, -ball_w, 0),
+               at(heel, -heel_w, heel_top), at(heel, heel_w, heel_top), at(ball, ball_w, ball_top),
+               at(ball, -ball_w, ball_top)},
               static_cast<uint16_t>(leg.foot), BodySurface::kShoes);
     AppendBox(builder_,
               {at(ball, -ball_w, 0), at(ball, ball_w, 0), at(tip, tip_w, 0), at(tip, -tip_w, 0),
@@ -474,17 +295,22 @@ class BodyBuilder {
     const glm::vec3 a = p_[shoulder], e = p_[elbow], w = p_[hand];
     const std::vector<int32_t> chain = Chain(skeleton_, shoulder, hand);
     const SkinPath path = ChainPath(p_, chain, ParentOrSelf(skeleton_, shoulder),
-                                    static_cast<uint16_t>(hand), 0.045f * s, 0.045f * s,
-                                    0.03f * s);
+                                    static_cast<uint16_t>(hand), 0.045f * s, 0.045f * s, 0.03f * s);
     AppendLimb(builder_,
-               {a, e,
+               {a,
+                e,
                 {{{0.0f, 0.05f * s}, {0.3f, 0.049f * s}, {0.7f, 0.041f * s}, {1.0f, 0.037f * s}}},
-                1.0f, 1.0f, 0.0f},
+                1.0f,
+                1.0f,
+                0.0f},
                path);
     AppendLimb(builder_,
-               {e, w,
+               {e,
+                w,
                 {{{0.0f, 0.037f * s}, {0.25f, 0.04f * s}, {0.7f, 0.031f * s}, {1.0f, 0.026f * s}}},
-                1.0f, 0.7f, 0.0f},
+                1.0f,
+                0.7f,
+                0.0f},
                path);
     // The hand: a flat box along the forearm, its width across the body's forward axis.
     const glm::vec3 along = SafeNormalize(w - e, -kUp);
@@ -516,26 +342,29 @@ class BodyBuilder {
     const float waist = 0.5f * (hw + sw);
     const Section sections[] = {
         {-0.035f / std::max(height, 0.1f), 0.72f * hw, 0.5f * hw},
-        {0.0f, 0.92f * hw, 0.62f * hw},      {0.12f, 1.0f * hw, 0.66f * hw},
-        {0.3f, 0.97f * hw, 0.63f * hw},      {0.38f, 0.93f * waist, 0.6f * waist},
-        {0.5f, 0.9f * waist, 0.57f * waist}, {0.72f, 0.97f * sw, 0.62f * sw},
-        {0.88f, 1.0f * sw, 0.6f * sw},       {1.0f, 0.95f * sw, 0.52f * sw},
+        {0.0f, 0.92f * hw, 0.62f * hw},
+        {0.12f, 1.0f * hw, 0.66f * hw},
+        {0.3f, 0.97f * hw, 0.63f * hw},
+        {0.38f, 0.93f * waist, 0.6f * waist},
+        {0.5f, 0.9f * waist, 0.57f * waist},
+        {0.72f, 0.97f * sw, 0.62f * sw},
+        {0.88f, 1.0f * sw, 0.6f * sw},
+        {1.0f, 0.95f * sw, 0.52f * sw},
         {1.0f + 0.04f * s / std::max(height, 0.1f), 0.75f * sw, 0.42f * sw},
     };
     std::vector<Ring> rings;
     for (const Section& section : sections) {
       const float tau = section.tau;
-      const glm::vec3 lateral = Orthogonal(
-          glm::mix(frame_.lateral, lat_top, std::clamp(tau, 0.0f, 1.0f)), frame_.up,
-          frame_.lateral);
-      rings.push_back({bottom + tau * height * frame_.up, lateral,
-                       glm::cross(frame_.up, lateral), section.width, section.depth,
+      const glm::vec3 lateral =
+          Orthogonal(glm::mix(frame_.lateral, lat_top, std::clamp(tau, 0.0f, 1.0f)), frame_.up,
+                     frame_.lateral);
+      rings.push_back({bottom + tau * height * frame_.up, lateral, glm::cross(frame_.up, lateral),
+                       section.width, section.depth,
                        tau < 0.38f ? BodySurface::kShorts : BodySurface::kJersey});
     }
     const std::vector<int32_t> chain = Chain(skeleton_, body_.feet.pelvis, chest);
-    const SkinPath path =
-        ChainPath(p_, chain, static_cast<uint16_t>(body_.feet.pelvis),
-                  static_cast<uint16_t>(chest), 0.06f * s, 0.07f * s, 0.05f * s);
+    const SkinPath path = ChainPath(p_, chain, static_cast<uint16_t>(body_.feet.pelvis),
+                                    static_cast<uint16_t>(chest), 0.06f * s, 0.07f * s, 0.05f * s);
     AppendTube(builder_, rings, kTorsoSides, bottom - 0.065f * s * frame_.up,
                top + 0.07f * s * frame_.up, path);
   }
@@ -655,10 +484,14 @@ bool HasArms(const Skeleton& skeleton, const BodyJoints& body) {
 
 std::string_view BodySurfaceName(BodySurface surface) {
   switch (surface) {
-    case BodySurface::kSkin: return "skin";
-    case BodySurface::kJersey: return "jersey";
-    case BodySurface::kShorts: return "shorts";
-    case BodySurface::kShoes: return "shoes";
+    case BodySurface::kSkin:
+      return "skin";
+    case BodySurface::kJersey:
+      return "jersey";
+    case BodySurface::kShorts:
+      return "shorts";
+    case BodySurface::kShoes:
+      return "shoes";
   }
   return "skin";
 }
@@ -671,7 +504,8 @@ BodyMesh BuildBodyMesh(const Skeleton& skeleton, const Motion& motion, const Joi
   std::optional<Pose> bind;
   float leg_length = 0.0f;
   if (body.ok() && HasArms(skeleton, *body)) {
-    leg_length = 0.5f * (LegLength(skeleton, body->feet.left) + LegLength(skeleton, body->feet.right));
+    leg_length =
+        0.5f * (LegLength(skeleton, body->feet.left) + LegLength(skeleton, body->feet.right));
     Pose rest = RestPose(skeleton);
     if (leg_length > 0.05f && Stands(rest, *body, leg_length)) {
       bind = std::move(rest);

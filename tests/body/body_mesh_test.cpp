@@ -70,8 +70,8 @@ void ExpectWellFormed(const BodyMesh& mesh, const Skeleton& skeleton) {
   std::map<std::tuple<long, long, long>, uint32_t> weld;
   const auto welded = [&](uint32_t v) {
     const glm::vec3& p = mesh.positions[v];
-    const auto key = std::make_tuple(std::lround(p.x * 1e5), std::lround(p.y * 1e5),
-                                     std::lround(p.z * 1e5));
+    const auto key =
+        std::make_tuple(std::lround(p.x * 1e5), std::lround(p.y * 1e5), std::lround(p.z * 1e5));
     return weld.emplace(key, static_cast<uint32_t>(weld.size())).first->second;
   };
   std::map<std::pair<uint32_t, uint32_t>, int> directed;
@@ -165,11 +165,12 @@ void ExpectBoxMatchesSkeleton(const Take& take, const BodyMesh& mesh, const char
     for (const glm::vec3& p : Skinned(mesh, skeleton, positions, rotations)) body.Add(p);
     // How far the body reaches past the skeleton on each side (negative: falls short).
     const glm::vec3 below = joints.lo - body.lo, above = body.hi - joints.hi;
-    std::printf("%s frame %u: body past skeleton  -x %.3f +x %.3f  -y %.3f +y %.3f  -z %.3f "
-                "+z %.3f m\n",
-                what, f, below.x, above.x, below.y, above.y, below.z, above.z);
-    worst_uncovered = std::max({worst_uncovered, -below.x, -below.y, -below.z, -above.x,
-                                -above.y, -above.z});
+    std::printf(
+        "%s frame %u: body past skeleton  -x %.3f +x %.3f  -y %.3f +y %.3f  -z %.3f "
+        "+z %.3f m\n",
+        what, f, below.x, above.x, below.y, above.y, below.z, above.z);
+    worst_uncovered =
+        std::max({worst_uncovered, -below.x, -below.y, -below.z, -above.x, -above.y, -above.z});
     worst_below = std::max(worst_below, below.y);
     worst_above_sides = std::max({worst_above_sides, below.x, above.x, below.z, above.z});
     worst_top = std::max(worst_top, above.y);
@@ -209,7 +210,8 @@ TEST(BodyMeshTest, KneesAndElbowsBlendTheirTwoJoints) {
   };
   // Across each knee and elbow, vertices share the two joints with weights strictly between 0
   // and 1, and they sit near that joint.
-  for (auto [upper, lower] : {std::pair{"LeftUpLeg", "LeftLeg"}, std::pair{"RightArm", "RightForeArm"}}) {
+  for (auto [upper, lower] :
+       {std::pair{"LeftUpLeg", "LeftLeg"}, std::pair{"RightArm", "RightForeArm"}}) {
     const uint16_t a = joint(upper), b = joint(lower);
     size_t blended = 0;
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
@@ -276,7 +278,8 @@ TEST(BodyMeshTest, CmuTakeBodyMatchesItsSkeleton) {
   EXPECT_TRUE(mesh.from_body_parts);
   EXPECT_TRUE(mesh.bind_is_rest);  // CMU's rest pose stands (a T-pose)
   ExpectWellFormed(mesh, take->skeleton);
-  std::printf("CMU body: %zu vertices, %zu triangles\n", mesh.positions.size(), TriangleCount(mesh));
+  std::printf("CMU body: %zu vertices, %zu triangles\n", mesh.positions.size(),
+              TriangleCount(mesh));
   EXPECT_LT(mesh.positions.size(), 5000u);
   ExpectBoxMatchesSkeleton(*take, mesh, "cmu/06_03");
 }
