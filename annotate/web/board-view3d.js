@@ -258,7 +258,8 @@ export class View3D {
     }
   }
 
-  // For tests: every label's box on screen in NDC, [{id, x0, y0, x1, y1}] (the view is [-1, 1]²).
+  // For tests: every label's box on screen in NDC, [{id, x0, y0, x1, y1, head: [x, y]}] (the view
+  // is [-1, 1]²; head: where the player's head is in it).
   labelBoxes() {
     this.placeLabels();
     const cam = this.camera;
@@ -268,7 +269,8 @@ export class View3D {
       const c = p.label.position.clone().project(cam);
       const e = p.label.position.clone().addScaledVector(right, kLabelSize[0] / 2).addScaledVector(up, kLabelSize[1] / 2).project(cam);
       const hx = Math.abs(e.x - c.x), hy = Math.abs(e.y - c.y);
-      return { id: p.id, x0: c.x - hx, y0: c.y - hy, x1: c.x + hx, y1: c.y + hy };
+      const h = p.head.getWorldPosition(new THREE.Vector3()).project(cam);
+      return { id: p.id, x0: c.x - hx, y0: c.y - hy, x1: c.x + hx, y1: c.y + hy, head: [h.x, h.y] };
     });
   }
 

@@ -152,6 +152,23 @@ await finish(env, async () => {
     check(boxes.length === 4 && cut.length === 0,
       `top-down at ${at * 100}% of the scene: ${boxes.length} labels inside the view${cut.length ? `, cut: ${JSON.stringify(cut)}` : ''}`);
   }
+  // The top-down view panned until A1's head is at the top edge: its label, which a view from
+  // above shows further out than the head, is pulled back inside.
+  const edge = await page.evaluate(() => {
+    const v = window.__board.view;
+    v.seek(0);
+    const a1 = () => v.labelBoxes().find((b) => b.id === 'A1');
+    for (let k = 0; k < 400 && a1().head[1] < 0.96; ++k) {
+      v.camera.position.z += 0.05; v.controls.target.z += 0.05;
+      v.camera.updateMatrixWorld();
+    }
+    return v.labelBoxes();
+  });
+  const edgeA1 = edge.find((b) => b.id === 'A1');
+  const edgeCut = edge.filter((b) => Math.abs(b.head[0]) <= 1 && Math.abs(b.head[1]) <= 1
+    && !(b.x0 >= -1 && b.x1 <= 1 && b.y0 >= -1 && b.y1 <= 1));
+  check(edgeA1.head[1] >= 0.96 && edgeCut.length === 0,
+    `top-down, A1's head at the top edge (y ${edgeA1.head[1].toFixed(2)}): every label of a player in view inside it (A1's top ${edgeA1.y1.toFixed(2)})${edgeCut.length ? `, cut: ${JSON.stringify(edgeCut)}` : ''}`);
   await page.waitForTimeout(300);
   await page.screenshot({ path: path.join(out, 'board-top.png') });
   await page.click('button[data-camera="broadcast"]');
