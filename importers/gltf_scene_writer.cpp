@@ -14,6 +14,7 @@
 
 #include "core/file_io.h"
 #include "core/json_nesting.h"
+#include "core/utf8.h"
 #include "importers/gltf_internal.h"
 #include "importers/gltf_writer.h"
 
@@ -200,7 +201,7 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
                                const GltfSceneOptions& options) {
   MOGRA_TRY(CheckScene(characters, props, frame_time));
   tinygltf::Model model = gltf::NewModel();
-  const std::string scene_name = gltf::ValidUtf8(options.name);
+  const std::string scene_name = ValidUtf8(options.name);
   tinygltf::Scene scene;
   scene.name = scene_name;
   PendingExtras pending;
@@ -211,13 +212,13 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
   uint32_t frames = 0;
   std::vector<int> first_joints;
   if (!characters.empty()) {
-    const int material = gltf::AddMaterial(model, "bones", {0.72, 0.72, 0.75, 1.0});
+    gltf::BodyMaterials materials;
     for (const GltfCharacter& c : characters) {
       Result<Json> extras = ParseExtras(c.extras_json, "character '" + c.name + "'");
       MOGRA_TRY(extras);
-      const std::string name = gltf::ValidUtf8(c.name);
+      const std::string name = ValidUtf8(c.name);
       const gltf::CharacterNodes nodes =
-          gltf::AddCharacter(model, *c.skeleton, name, name, material);
+          gltf::AddCharacter(model, *c.skeleton, *c.motion, name, name, materials);
       if (!extras->is_null()) pending.nodes.emplace_back(nodes.root, std::move(*extras));
       scene.nodes.insert(scene.nodes.end(), {nodes.root, nodes.mesh_node});
       first_joints.push_back(nodes.first_joint);
@@ -230,7 +231,7 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
     for (const GltfProp& p : props) {
       Result<Json> extras = ParseExtras(p.extras_json, "prop '" + p.name + "'");
       MOGRA_TRY(extras);
-      const std::string name = gltf::ValidUtf8(p.name);
+      const std::string name = ValidUtf8(p.name);
       tinygltf::Node node;
       node.name = name;
       node.mesh = gltf::AddMesh(model, gltf::Prefixed(name, "sphere"), Sphere(p.radius), material);
