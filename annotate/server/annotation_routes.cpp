@@ -52,6 +52,7 @@ AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(int64_t take_id) {
   out["requirements"] = requirements;
   // Suggestions: what may follow the longest valid prefix.
   std::vector<std::string> names;
+  names.reserve(actions.size());
   for (const ActionClip& a : actions) names.push_back(a.symbol);
   std::vector<SymbolId> ids = ActionIds(*grammar, names);
   size_t prefix = v.parses ? ids.size() : std::min<size_t>(v.diagnostic.position, ids.size());
@@ -107,9 +108,10 @@ void AnnotateServer::Impl::AnnotationRoutes() {
                        int64_t max) -> std::variant<std::optional<int64_t>, HttpError> {
         if (!req.has_param(key)) return std::optional<int64_t>();
         auto v = ParseInt(req.get_param_value(key));
-        if (!v || *v < 0 || *v > max)
+        if (!v || *v < 0 || *v > max) {
           return HttpError{
               400, std::string(key) + " must be an integer in [0, " + std::to_string(max) + "]"};
+        }
         return v;
       };
       std::variant<std::optional<int64_t>, HttpError> take = std::optional<int64_t>();

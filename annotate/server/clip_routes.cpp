@@ -208,6 +208,7 @@ void AnnotateServer::Impl::ClipRoutes() {
       if (auto e = body.IdVersions("clips", wanted)) return *e;
       ClipStore store(library, Who(req));
       std::vector<ClipAtVersion> clips;
+      clips.reserve(wanted.size());
       for (auto [id, version] : wanted) clips.push_back({id, version});
       auto confirmed = store.Confirm(clips);
       if (!confirmed && confirmed.error().code == ErrorCode::kConflict) {
