@@ -440,6 +440,7 @@ void AppendBoneCapsules(const Skeleton& skeleton, std::span<const glm::vec3> res
     const glm::vec3 d = (end - a) / length;
     const glm::vec3 u = Perpendicular(d), v = glm::cross(d, u);
     std::vector<Ring> rings;
+    rings.reserve(5);
     const float radii[] = {0.55f * r, r, 0.9f * r, 0.75f * r, 0.4f * r};
     const float along[] = {-0.6f * r, 0.0f, 0.5f * length, length, length + 0.5f * r};
     for (int k = 0; k < 5; ++k) {

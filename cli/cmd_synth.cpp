@@ -175,11 +175,12 @@ int RunSynth(const Context& context, const SynthArgs& args) {
       100.0 * o.ball.max_hand_distance_m, static_cast<unsigned>(o.ball.flights.size()),
       o.ball.events.size(), 100.0 * o.ball.max_body_penetration_m,
       o.ball.max_body_penetration_m > 0 ? (" (" + o.ball.penetration_where + ")").c_str() : "");
-  if (r.plausible_seconds >= 0)
+  if (r.plausible_seconds >= 0) {
     std::printf(
         "plausible (positions <= 0.3 m, synchs <= 2 frames, every player acting to the end, bodies "
         "overlapping <= 2 cm) after %.2f s\n",
         r.plausible_seconds);
+  }
   for (const std::string& note : outcome->notes) std::printf("note: %s\n", note.c_str());
   // "screen/" and "screen" name the same folder: print its files as one path each.
   const std::string folder = std::filesystem::path(args.output).lexically_normal().string();

@@ -80,8 +80,8 @@ void SceneEvaluator::DefendTerms(const Scene& scene, uint32_t c, CharacterTerms&
   if (weights_.defend_position <= 0.0f && weights_.defend_facing <= 0.0f) return;
   const uint32_t step = std::max(1u, weights_.collision_step);
   const double seconds = step * library_.frame_time;
-  const TrackSample* d = &track_[c * samples_];
-  const TrackSample* mark = &track_[m * samples_];
+  const TrackSample* d = &track_[size_t{c} * samples_];
+  const TrackSample* mark = &track_[size_t{m} * samples_];
   const uint32_t until = DefendUntil(scene.characters[c], c);
   for (uint32_t k = 0; k < samples_ && k * step < until; ++k) {
     const auto [off, facing] = DefendError(d[k], mark[k]);
@@ -110,8 +110,8 @@ void SceneEvaluator::SynchTerms(const Scene& scene) {
 // `from` on computed again (the others kept in depth_).
 double SceneEvaluator::PairCollision(uint32_t i, uint32_t j, uint32_t from) {
   const size_t n = own_.size();
-  const TrackSample* a = &track_[i * samples_];
-  const TrackSample* b = &track_[j * samples_];
+  const TrackSample* a = &track_[size_t{i} * samples_];
+  const TrackSample* b = &track_[size_t{j} * samples_];
   float* depth = &depth_[(i * n + j) * samples_];
   for (uint32_t k = from; k < samples_; ++k) depth[k] = SamplePenetration(a[k], b[k]);
   double sum = 0.0;
@@ -135,14 +135,14 @@ bool SceneEvaluator::SampleTracks(const Scene& scene, std::span<const uint8_t> c
   first_changed_.assign(n, all ? 0 : samples);
   for (uint32_t c = 0; c < n; ++c) {
     if (!all && !changed[c]) continue;
-    TrackSample* out = &track_[c * samples];
+    TrackSample* out = &track_[size_t{c} * samples];
     if (all) {
       SampleTrack(scene.characters[c], c, step, samples, out);
       continue;
     }
     // The old samples are in backup_track_ (EvaluateChanged copied them).
     SampleTrack(scene.characters[c], c, step, samples, out);
-    const TrackSample* old = &backup_track_[c * samples];
+    const TrackSample* old = &backup_track_[size_t{c} * samples];
     uint32_t k = 0;
     while (k < samples && out[k].pelvis == old[k].pelvis && out[k].heading == old[k].heading &&
            out[k].body == old[k].body)

@@ -132,7 +132,7 @@ float SceneEvaluator::SamplePenetration(const TrackSample& a, const TrackSample&
   GroupBound bounds_a[kBodyGroups], bounds_b[kBodyGroups];
   auto place = [&](const TrackSample& s, GroupBound* out) {
     const GroupBound* relative =
-        tracks_.group_bounds.data() + (s.body / tracks_.body_points) * kBodyGroups;
+        tracks_.group_bounds.data() + size_t{s.body / tracks_.body_points} * kBodyGroups;
     auto at = [&](const glm::vec3& r) {
       return glm::vec3(s.pelvis.x + r.x * s.cos_yaw + r.z * s.sin_yaw, r.y,
                        s.pelvis.y - r.x * s.sin_yaw + r.z * s.cos_yaw);
