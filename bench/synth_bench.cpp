@@ -319,8 +319,9 @@ std::string ConvergenceSvg(const std::vector<Series>& series, const std::string&
       points += Fmt("%.1f", x_of(t)) + "," + Fmt("%.1f", y_of(e)) + " ";
       previous = e;
     }
-    if (!s.curve.empty())
+    if (!s.curve.empty()) {
       points += Fmt("%.1f", x_of(s.curve.back().first)) + "," + Fmt("%.1f", y_of(s.curve.back().second));
+    }
     svg += "<polyline fill=\"none\" stroke=\"" + std::string(colour) +
            "\" stroke-width=\"2\" points=\"" + points + "\"/>\n";
     const double ly = top + 20 + 22 * static_cast<double>(i);

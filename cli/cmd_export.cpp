@@ -89,7 +89,9 @@ int RunExport(const Context& context, const ExportArgs& args) {
   if (!record) return ReportError(record.error());
   uint32_t first = 0, end = 0;
   if (clip) {
-    if (!args.frames.empty()) return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: --frames applies to takes, not clips"));
+    if (!args.frames.empty()) {
+      return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: --frames applies to takes, not clips"));
+    }
     first = clip->first;
     end = clip->end;
   } else if (!ParseFrameRange(args.frames, record->frames, first, end)) {

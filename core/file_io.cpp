@@ -71,7 +71,9 @@ Result<StagedDirectory> StagedDirectory::Create(const std::string& target) {
   }
   std::error_code ec;
   fs::create_directories(normal.parent_path(), ec);
-  if (ec) return MakeError(ErrorCode::kIo, "cannot create '" + normal.parent_path().string() + "': " + ec.message());
+  if (ec) {
+    return MakeError(ErrorCode::kIo, "cannot create '" + normal.parent_path().string() + "': " + ec.message());
+  }
   if (fs::exists(normal, ec) && !fs::is_directory(normal, ec)) {
     return MakeError(ErrorCode::kInvalidInput, "'" + target + "' exists and is not a directory");
   }

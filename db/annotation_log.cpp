@@ -245,7 +245,9 @@ Result<std::string> SnapshotRow(sql::Connection& db, Entity entity, int64_t row_
   query->Bind(1, row_id);
   auto row = query->Step();
   if (!row) return row.error();
-  if (!*row) return MakeError(ErrorCode::kNotFound, std::string("no ") + EntityName(entity) + ":" + std::to_string(row_id));
+  if (!*row) {
+    return MakeError(ErrorCode::kNotFound, std::string("no ") + EntityName(entity) + ":" + std::to_string(row_id));
+  }
   return query->Text(0);
 }
 

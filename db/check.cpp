@@ -31,7 +31,9 @@ Status CheckSqlite(Library& library, CheckReport& report) {
       if (!row) return row.error();
       if (!*row) break;
       const std::string text = query->Text(0);
-      if (text != "ok") Add(report, CheckIssue::Kind::kCatalog, "catalog.sqlite", std::string(pragma) + ": " + text);
+      if (text != "ok") {
+        Add(report, CheckIssue::Kind::kCatalog, "catalog.sqlite", std::string(pragma) + ": " + text);
+      }
     }
   }
   return Status::Ok();
@@ -137,7 +139,9 @@ Status ScanOrphans(Library& library, bool repair, CheckReport& report) {
       report.issues.back().repaired = fs::remove(entry.path(), removed) && !removed;
     }
   }
-  if (ec) return MakeError(ErrorCode::kIo, "cannot list " + library.TakesDirectory() + ": " + ec.message());
+  if (ec) {
+    return MakeError(ErrorCode::kIo, "cannot list " + library.TakesDirectory() + ": " + ec.message());
+  }
   return transaction->Commit();
 }
 

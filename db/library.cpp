@@ -137,7 +137,9 @@ Result<TakeRecord> Library::GetTake(int64_t take_id) {
   query->Bind(1, take_id);
   auto row = query->Step();
   if (!row) return row.error();
-  if (!*row) return MakeError(ErrorCode::kNotFound, "no take:" + std::to_string(take_id) + " in '" + path_ + "'");
+  if (!*row) {
+    return MakeError(ErrorCode::kNotFound, "no take:" + std::to_string(take_id) + " in '" + path_ + "'");
+  }
   return ReadTakeRow(*query);
 }
 

@@ -291,7 +291,9 @@ class BvhParser {
                         word);
       }
       const unsigned bit = 1u << static_cast<unsigned>(*type);
-      if (seen & bit) return ErrorAt(word.data(), "channel " + Describe(word) + " repeated in joint " + Describe(joint.name));
+      if (seen & bit) {
+        return ErrorAt(word.data(), "channel " + Describe(word) + " repeated in joint " + Describe(joint.name));
+      }
       seen |= bit;
       joint.channels.push_back(*type);
     }

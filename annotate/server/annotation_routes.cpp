@@ -117,8 +117,11 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       std::variant<std::optional<int64_t>, HttpError> take = std::optional<int64_t>();
       if (req.has_param("take")) {
         auto id = ParseTakeRef(req.get_param_value("take"));
-        if (id) take = id;
-        else take = HttpError{400, "take must be a take reference (take:N or N)"};
+        if (id) {
+          take = id;
+        } else {
+          take = HttpError{400, "take must be a take reference (take:N or N)"};
+        }
       }
       auto first = param("first", kMaxFrame);
       auto end = param("end", kMaxFrame);
