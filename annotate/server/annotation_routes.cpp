@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "annotate/server/server_impl.h"
-#include "db/records_json.h"
 #include "db/annotation_log.h"
+#include "db/records_json.h"
 #include "db/relate.h"
 #include "db/take_actions.h"
 #include "grammars/take_validation.h"
@@ -36,18 +36,23 @@ AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(int64_t take_id) {
                 {"complete", json()}};
   }
   TakeValidation v = ValidateClips(*parser, actions, kNoSymbol);
-  json out = {
-      {"take", RecordRef("take", take_id)}, {"valid", v.valid()}, {"parses", v.parses}, {"message", v.message}};
+  json out = {{"take", RecordRef("take", take_id)},
+              {"valid", v.valid()},
+              {"parses", v.parses},
+              {"message", v.message}};
   out["actions"] = actions_json;
   out["violation"] = json();
   if (!v.parses && v.violating_clip < actions.size()) {
     const ActionClip& c = actions[v.violating_clip];
-    out["violation"] = {
-        {"clip", RecordRef("clip", c.clip_id)}, {"index", v.violating_clip}, {"first", c.first}, {"end", c.end}};
+    out["violation"] = {{"clip", RecordRef("clip", c.clip_id)},
+                        {"index", v.violating_clip},
+                        {"first", c.first},
+                        {"end", c.end}};
   }
   json requirements = json::array();
   for (const RequirementViolation& r : v.requirements) {
-    requirements.push_back({{"clip", RecordRef("clip", actions[r.clip_index].clip_id)}, {"message", r.message}});
+    requirements.push_back(
+        {{"clip", RecordRef("clip", actions[r.clip_index].clip_id)}, {"message", r.message}});
   }
   out["requirements"] = requirements;
   // Suggestions: what may follow the longest valid prefix.
@@ -133,7 +138,8 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       if (auto e = std::get<0>(end)) query.end = static_cast<uint32_t>(*e);
       if (req.has_param("kind")) query.kind = req.get_param_value("kind");
       if (query.take_id) {
-        if (auto record = library.GetTake(*query.take_id); !record) return FromError(record.error());
+        if (auto record = library.GetTake(*query.take_id); !record)
+          return FromError(record.error());
       }
       auto events = ClipStore(library, options.who).FindEvents(query);
       if (!events) return FromError(events.error());
@@ -234,8 +240,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
         if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
         if (auto e = std::get<Body>(parsed).Bool("anyone", anyone)) return *e;
       }
-      auto undone = UndoLastBatch(library, Who(req),
-                                  anyone ? UndoScope::kAnyone : UndoScope::kOwn);
+      auto undone = UndoLastBatch(library, Who(req), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
       if (!undone) return FromError(undone.error());
       return json{{"undone_batch", undone->undone_batch},
                   {"command", undone->command},
