@@ -141,7 +141,8 @@ std::optional<LabelFormat> LabelFormatFromName(std::string_view name) {
 
 Result<LabelFormat> DetectLabelFormat(std::string_view file_name, std::string_view text) {
   const size_t dot = file_name.find_last_of('.');
-  const std::string extension = dot == std::string_view::npos ? "" : AsciiLower(file_name.substr(dot));
+  const std::string extension =
+      dot == std::string_view::npos ? "" : AsciiLower(file_name.substr(dot));
   if (extension == ".csv") return LabelFormat::kCsv;
   size_t i = SkipBom(text);
   while (i < text.size() && IsSpace(text[i])) ++i;

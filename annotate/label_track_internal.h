@@ -334,9 +334,9 @@ std::string ExtraText(const Json& v);
 Result<uint32_t> FrameFromJson(const Json& v, std::string_view what);
 
 // ---- the readers, one per format -------------------------------------------------------------
-Status ParseCsv(const Context& ctx, std::vector<Candidate>& rows);        // label_track_csv.cpp
-Status ParseJsonRows(const Context& ctx, std::vector<Candidate>& rows);   // label_track_json.cpp
-Status ParseBabel(const Context& ctx, std::vector<Candidate>& rows);      // label_track_babel.cpp
+Status ParseCsv(const Context& ctx, std::vector<Candidate>& rows);       // label_track_csv.cpp
+Status ParseJsonRows(const Context& ctx, std::vector<Candidate>& rows);  // label_track_json.cpp
+Status ParseBabel(const Context& ctx, std::vector<Candidate>& rows);     // label_track_babel.cpp
 
 // ---- the writers (label_track_writers.cpp) ---------------------------------------------------
 std::string WriteCsv(std::span<const LabelRow> rows, const TakeIndex& takes);

@@ -22,26 +22,30 @@ Result<GroundPose> PoseAt(const Take& take, uint32_t frame) {
   auto feet = FindFootJoints(take.skeleton);
   if (!feet) return feet.error();
   if (frame >= take.motion.frame_count()) {
-    return MakeError(ErrorCode::kInvalidInput, "frame " + std::to_string(frame) + " is past the take's " +
-                                                   std::to_string(take.motion.frame_count()) + " frames");
+    return MakeError(ErrorCode::kInvalidInput,
+                     "frame " + std::to_string(frame) + " is past the take's " +
+                         std::to_string(take.motion.frame_count()) + " frames");
   }
   std::vector<glm::vec3> positions(take.skeleton.joint_count());
   std::vector<glm::quat> rotations(take.skeleton.joint_count());
   ComputeGlobalPose(take.skeleton, take.motion.frame(frame), positions, rotations);
   const glm::vec2 facing = FacingDirection(positions, *feet);
-  if (facing == glm::vec2(0.0f)) return MakeError(ErrorCode::kInvalidInput, "the facing is undefined at that frame");
+  if (facing == glm::vec2(0.0f))
+    return MakeError(ErrorCode::kInvalidInput, "the facing is undefined at that frame");
   const glm::vec3& pelvis = positions[feet->pelvis];
   return GroundPose{{pelvis.x, pelvis.z}, facing};
 }
 
 }  // namespace
 
-Result<PartnerPose> ComputePartnerPose(const Take& a, uint32_t frame_a, const Take& b, uint32_t frame_b) {
+Result<PartnerPose> ComputePartnerPose(const Take& a, uint32_t frame_a, const Take& b,
+                                       uint32_t frame_b) {
   const double time_a = frame_a * a.motion.frame_time();
   const double time_b = frame_b * b.motion.frame_time();
   // B's frame at A's event time, on the shared clock.
   const double b_frames = std::round(time_a / b.motion.frame_time());
-  const uint32_t b_at_a = static_cast<uint32_t>(std::min<double>(std::max(0.0, b_frames), b.motion.frame_count() - 1));
+  const uint32_t b_at_a =
+      static_cast<uint32_t>(std::min<double>(std::max(0.0, b_frames), b.motion.frame_count() - 1));
   auto pose_a = PoseAt(a, frame_a);
   if (!pose_a) return pose_a.error();
   auto pose_b = PoseAt(b, b_at_a);

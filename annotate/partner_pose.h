@@ -23,6 +23,7 @@ struct PartnerPose {
 
 // A's event at `frame_a` of take `a`, B's at `frame_b` of take `b` (take frames). B's pose is
 // taken at A's event time.
-Result<PartnerPose> ComputePartnerPose(const Take& a, uint32_t frame_a, const Take& b, uint32_t frame_b);
+Result<PartnerPose> ComputePartnerPose(const Take& a, uint32_t frame_a, const Take& b,
+                                       uint32_t frame_b);
 
 }  // namespace mogra

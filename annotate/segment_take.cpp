@@ -21,7 +21,8 @@ Result<TakeSegmentation> SegmentTake(const Take& take, const SegmentTakeOptions&
   if (!contacts) return contacts.error();
   TakeSegmentation out;
   if (options.method == SegmentMethod::kContacts) {
-    for (const HalfCycle& half : SegmentHalfCycles(*contacts, take.motion.frame_time(), options.half_cycles)) {
+    for (const HalfCycle& half :
+         SegmentHalfCycles(*contacts, take.motion.frame_time(), options.half_cycles)) {
       out.ranges.push_back(half.range);
     }
   } else {

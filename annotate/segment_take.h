@@ -36,8 +36,8 @@ struct SegmentTakeOptions {
 struct TakeSegmentation {
   FootJoints feet;
   Contacts contacts;
-  std::vector<ClipRange> ranges;          // the segmenter's cuts, in order
-  std::vector<LabelProposal> proposals;   // one per range (ProposeLabels), in order
+  std::vector<ClipRange> ranges;         // the segmenter's cuts, in order
+  std::vector<LabelProposal> proposals;  // one per range (ProposeLabels), in order
 };
 
 // Fails when the skeleton has no legs (FindFootJoints) or the options are inconsistent.

@@ -53,7 +53,7 @@ using Clock = std::chrono::steady_clock;
 using bench::LoadAverage;
 
 constexpr const char* kDiagrams[] = {"pass_and_shoot", "screen",         "backdoor",  "give_and_go",
-                           "double_team",    "passing_drills", "weave_pass"};
+                                     "double_team",    "passing_drills", "weave_pass"};
 
 struct Stats {
   double median = NAN, p90 = NAN, p99 = NAN, max = NAN;

@@ -940,11 +940,12 @@ int Run(const Options& options) {
 }  // namespace mogra::bench
 
 int main(int argc, char** argv) {
-  return mogra::bench::GuardedMain("mogra_bench_import", argc, argv, [](int arg_count, char** args) {
-    mogra::bench::Options options;
-    if (const int parsed = mogra::bench::ParseOptions(arg_count, args, options); parsed != 0) {
-      return parsed < 0 ? 0 : parsed;
-    }
-    return mogra::bench::Run(options);
-  });
+  return mogra::bench::GuardedMain(
+      "mogra_bench_import", argc, argv, [](int arg_count, char** args) {
+        mogra::bench::Options options;
+        if (const int parsed = mogra::bench::ParseOptions(arg_count, args, options); parsed != 0) {
+          return parsed < 0 ? 0 : parsed;
+        }
+        return mogra::bench::Run(options);
+      });
 }

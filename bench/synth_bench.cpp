@@ -5,11 +5,12 @@
 //
 // For each diagram and seed, RunSynthesis (synth/synthesis.h) with the plausibility stop on
 // (every positional constraint within 0.3 m, every synch within 2 frames, bodies overlapping by
-// at most 2 cm, every player the grammar lets go on acting to the end, no missing role symbol): the sampler stops at the first plausible scene, so the time to plausible
-// is measured and the −log P and constraint errors reported are those of that (stopped) run, on
-// the sampler's scene before post-processing. One table gives the median over seeds beside the
-// paper's Table 2. Then Pass and Shoot runs for the whole time limit (no plausibility stop) on
-// 1, 2 and 4 chains, and the best −log P against seconds is written as an SVG line plot.
+// at most 2 cm, every player the grammar lets go on acting to the end, no missing role symbol): the
+// sampler stops at the first plausible scene, so the time to plausible is measured and the −log P
+// and constraint errors reported are those of that (stopped) run, on the sampler's scene before
+// post-processing. One table gives the median over seeds beside the paper's Table 2. Then Pass and
+// Shoot runs for the whole time limit (no plausibility stop) on 1, 2 and 4 chains, and the best
+// −log P against seconds is written as an SVG line plot.
 //
 // Without --db a curated database is built in a temporary directory by scripts/build-library.sh
 // with the mogra binary beside this one. Exit codes: 0 measured, 1 error, 2 bad usage, 77 corpus
@@ -194,7 +195,7 @@ struct FrozenBaseline {
   double frozen;
 };
 constexpr FrozenBaseline kFrozenBaseline[] = {
-    {"Pass and Shoot", 0.08}, {"Screen", 0.28},         {"Backdoor", 0.44}, {"Give and Go", 0.55},
+    {"Pass and Shoot", 0.08}, {"Screen", 0.28},         {"Backdoor", 0.44},   {"Give and Go", 0.55},
     {"Double Team", 0.11},    {"Passing Drills", 0.26}, {"Weave Pass", 0.03},
 };
 
@@ -234,10 +235,17 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (char ch : text) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -320,7 +328,8 @@ std::string ConvergenceSvg(const std::vector<Series>& series, const std::string&
       previous = e;
     }
     if (!s.curve.empty())
-      points += Fmt("%.1f", x_of(s.curve.back().first)) + "," + Fmt("%.1f", y_of(s.curve.back().second));
+      points +=
+          Fmt("%.1f", x_of(s.curve.back().first)) + "," + Fmt("%.1f", y_of(s.curve.back().second));
     svg += "<polyline fill=\"none\" stroke=\"" + std::string(colour) +
            "\" stroke-width=\"2\" points=\"" + points + "\"/>\n";
     const double ly = top + 20 + 22 * static_cast<double>(i);
@@ -494,8 +503,8 @@ int Main(int argc, char** argv) {
           run.iterations, run.restarts, run.AllocationsPerIteration(), run.total_s, run.library_s,
           100.0 * run.frozen_max,
           run.coverage >= 0 ? Fmt("%.0f%%", 100.0 * run.coverage).c_str() : "-",
-          100.0 * run.hand_ball_m, 100.0 * run.penetration_m, 100.0 * run.ball_body_m,
-          run.foot_mps, run.added_mps);
+          100.0 * run.hand_ball_m, 100.0 * run.penetration_m, 100.0 * run.ball_body_m, run.foot_mps,
+          run.added_mps);
     }
   }
 
@@ -503,9 +512,9 @@ int Main(int argc, char** argv) {
               ("ours: median over seeds (" + std::to_string(chains) + " chains, limit " +
                Fmt("%.0f", time_limit) + " s)")
                   .c_str());
-  std::printf("%-15s %7s | %5s %5s %6s %5s %5s | %5s %6s %8s %6s %6s %9s %9s %9s %7s\n",
-              "diagram", "players", "chars", "inst", "frames", "out s", "in s", "inst", "frames",
-              "-log P", "pos m", "synch", "plausible", "t plaus s", "t max s", "iter");
+  std::printf("%-15s %7s | %5s %5s %6s %5s %5s | %5s %6s %8s %6s %6s %9s %9s %9s %7s\n", "diagram",
+              "players", "chars", "inst", "frames", "out s", "in s", "inst", "frames", "-log P",
+              "pos m", "synch", "plausible", "t plaus s", "t max s", "iter");
   int plausible_diagrams = 0;
   for (const DiagramEntry& d : diagrams) {
     std::vector<double> inst, frames, energy, pos, synch, t_plaus, iterations;
@@ -543,13 +552,12 @@ int Main(int argc, char** argv) {
 
   // Issue 13: what a person watching sees, on the final (post-processed) scenes, worst over
   // the seeds; the frozen share of player-frames beside the baseline before it.
-  std::printf(
-      "\n%-15s | %-8s %-8s %-8s | %-9s %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n", "",
-      "frozen", "frozen", "largest", "coverage", "coverage", "hand-ball", "penetr.", "ball in",
-      "feet m/s", "captures", "added");
-  std::printf("%-15s | %-8s %-8s %-8s | %-9s %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n",
-              "diagram", "before", "now", "player", "free min", "all min", "max cm", "max cm",
-              "body cm", "median", "m/s", "max m/s");
+  std::printf("\n%-15s | %-8s %-8s %-8s | %-9s %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n", "",
+              "frozen", "frozen", "largest", "coverage", "coverage", "hand-ball", "penetr.",
+              "ball in", "feet m/s", "captures", "added");
+  std::printf("%-15s | %-8s %-8s %-8s | %-9s %-9s | %-9s %-9s %-9s | %-9s %-9s | %-9s\n", "diagram",
+              "before", "now", "player", "free min", "all min", "max cm", "max cm", "body cm",
+              "median", "m/s", "max m/s");
   const double source_feet = SourceFootContactSpeed(*clip_library);
   for (const DiagramEntry& d : diagrams) {
     std::vector<double> frozen_all, frozen_max, coverage, coverage_all, hand, penetration, ball,
@@ -567,12 +575,12 @@ int Main(int argc, char** argv) {
     }
     std::printf(
         "%-15s | %7.0f%% %7.1f%% %7.1f%% | %9s %9s | %9.1f %9.1f %9.1f | %9.3f %9.3f | %9.2f\n",
-                d.name.c_str(), 100.0 * BaselineFrozen(d.name), 100.0 * Max(frozen_all),
-                100.0 * Max(frozen_max),
-                coverage.empty() ? "-" : Fmt("%.0f%%", 100.0 * Min(coverage)).c_str(),
-                coverage_all.empty() ? "-" : Fmt("%.0f%%", 100.0 * Min(coverage_all)).c_str(),
-                100.0 * Max(hand), 100.0 * Max(penetration), 100.0 * Max(ball), Median(feet),
-                source_feet, Max(added));
+        d.name.c_str(), 100.0 * BaselineFrozen(d.name), 100.0 * Max(frozen_all),
+        100.0 * Max(frozen_max),
+        coverage.empty() ? "-" : Fmt("%.0f%%", 100.0 * Min(coverage)).c_str(),
+        coverage_all.empty() ? "-" : Fmt("%.0f%%", 100.0 * Min(coverage_all)).c_str(),
+        100.0 * Max(hand), 100.0 * Max(penetration), 100.0 * Max(ball), Median(feet), source_feet,
+        Max(added));
     nlohmann::json& j = report["diagrams"][d.name];
     j["players"] = d.problem.characters.size();
     if (d.paper < kPaperRows) {
@@ -585,32 +593,31 @@ int Main(int argc, char** argv) {
     }
     j["frozen_before"] = BaselineFrozen(d.name);
     for (const Run& r : d.runs) {
-      j["runs"].push_back({{"seed", r.seed},
-                           {"neg_log_p", r.energy},
-                           {"worst_position_m", r.position_m},
-                           {"worst_synch_frames", r.synch_frames},
-                           {"collision_frames", r.collisions},
-                           {"missing_role_symbols", r.missing},
-                           {"plausible_s", r.plausible_s >= 0 ? nlohmann::json(r.plausible_s)
-                                                              : nlohmann::json(nullptr)},
-                           {"frames", r.frames},
-                           {"instances", r.instances},
-                           {"iterations", r.iterations},
-                           {"restarts", r.restarts},
-                           {"allocations_per_iteration", r.AllocationsPerIteration()},
-                           {"seconds", r.total_s},
-                           {"frozen_player_frames", r.frozen_all},
-                           {"largest_frozen_fraction", r.frozen_max},
-                           {"min_coverage", r.coverage >= 0 ? nlohmann::json(r.coverage)
-                                                            : nlohmann::json(nullptr)},
-                           {"min_coverage_all_frames", r.coverage_all >= 0
-                                                           ? nlohmann::json(r.coverage_all)
-                                                           : nlohmann::json(nullptr)},
-                           {"max_hand_ball_m", r.hand_ball_m},
-                           {"max_penetration_m", r.penetration_m},
-                           {"max_ball_in_body_m", r.ball_body_m},
-                           {"foot_contact_speed_mps", r.foot_mps},
-                           {"max_added_root_speed_mps", r.added_mps}});
+      j["runs"].push_back(
+          {{"seed", r.seed},
+           {"neg_log_p", r.energy},
+           {"worst_position_m", r.position_m},
+           {"worst_synch_frames", r.synch_frames},
+           {"collision_frames", r.collisions},
+           {"missing_role_symbols", r.missing},
+           {"plausible_s",
+            r.plausible_s >= 0 ? nlohmann::json(r.plausible_s) : nlohmann::json(nullptr)},
+           {"frames", r.frames},
+           {"instances", r.instances},
+           {"iterations", r.iterations},
+           {"restarts", r.restarts},
+           {"allocations_per_iteration", r.AllocationsPerIteration()},
+           {"seconds", r.total_s},
+           {"frozen_player_frames", r.frozen_all},
+           {"largest_frozen_fraction", r.frozen_max},
+           {"min_coverage", r.coverage >= 0 ? nlohmann::json(r.coverage) : nlohmann::json(nullptr)},
+           {"min_coverage_all_frames",
+            r.coverage_all >= 0 ? nlohmann::json(r.coverage_all) : nlohmann::json(nullptr)},
+           {"max_hand_ball_m", r.hand_ball_m},
+           {"max_penetration_m", r.penetration_m},
+           {"max_ball_in_body_m", r.ball_body_m},
+           {"foot_contact_speed_mps", r.foot_mps},
+           {"max_added_root_speed_mps", r.added_mps}});
     }
   }
   report["source_foot_contact_speed_mps"] = source_feet;

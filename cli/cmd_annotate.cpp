@@ -51,7 +51,8 @@ int RunAnnotate(const Context& context, const AnnotateArgs& args) {
   AnnotateOptions options;
   options.db_path = context.DatabasePath();
   options.grammar_path = args.grammar ? *args.grammar : DefaultGrammarPath();
-  options.board_grammar_path = args.board_grammar.empty() ? DefaultGrammarPath() : args.board_grammar;
+  options.board_grammar_path =
+      args.board_grammar.empty() ? DefaultGrammarPath() : args.board_grammar;
   options.bind = args.bind;
   options.port = args.port;
   options.token = args.token;
@@ -120,7 +121,8 @@ void RegisterAnnotateCommand(CLI::App& app, Context& context) {
                       "symbol, no validation)");
   cmd->add_option("--board-grammar", args->board_grammar,
                   "Grammar the tactics board's plays compile and synthesise against, as `mogra "
-                  "synth --grammar` (" + DefaultGrammarHelp() + ")");
+                  "synth --grammar` (" +
+                      DefaultGrammarHelp() + ")");
   cmd->add_option("--max-body", args->max_body, "Largest request body accepted, bytes")
       ->capture_default_str();
   cmd->callback(

@@ -30,11 +30,14 @@ struct ClipArgs {
   std::string grammar = DefaultGrammarPath();  // whose terminals a label is checked against
 };
 
-Error Usage(const std::string& message) { return UsageError(message); }
+Error Usage(const std::string& message) {
+  return UsageError(message);
+}
 
 }  // namespace
 
-int RunPropagate(Library& library, const std::string& who, uint32_t k, const std::string& reference);
+int RunPropagate(Library& library, const std::string& who, uint32_t k,
+                 const std::string& reference);
 
 namespace {
 
@@ -48,8 +51,12 @@ nlohmann::json LoggedRow(const std::optional<std::string>& text) {
   return row.is_discarded() ? nlohmann::json(*text) : row;
 }
 
-Result<int64_t> ClipId(const std::string& ref) { return ClipArg(ref); }
-Result<int64_t> TakeId(const std::string& ref) { return TakeArg(ref); }
+Result<int64_t> ClipId(const std::string& ref) {
+  return ClipArg(ref);
+}
+Result<int64_t> TakeId(const std::string& ref) {
+  return TakeArg(ref);
+}
 
 std::optional<int64_t> Expected(const ClipArgs& args) {
   return args.expect_version > 0 ? std::optional<int64_t>(args.expect_version) : std::nullopt;
@@ -62,12 +69,14 @@ void PrintClips(const std::vector<Clip>& clips, bool json) {
     std::printf("%s\n", out.dump(2).c_str());
     return;
   }
-  Table table({"CLIP", "TAKE", "FIRST", "END", "FRAMES", "SYMBOL", "STATUS", "CONF", "VERSION", "ORIGIN"});
+  Table table(
+      {"CLIP", "TAKE", "FIRST", "END", "FRAMES", "SYMBOL", "STATUS", "CONF", "VERSION", "ORIGIN"});
   for (const Clip& clip : clips) {
-    table.AddRow({"clip:" + std::to_string(clip.id), "take:" + std::to_string(clip.take_id), std::to_string(clip.first),
-                  std::to_string(clip.end), std::to_string(clip.frames()), clip.symbol, clip.status,
-                  clip.confidence ? FormatFixed(*clip.confidence, 2) : "-", std::to_string(clip.row_version),
-                  clip.origin.value_or("-")});
+    table.AddRow({"clip:" + std::to_string(clip.id), "take:" + std::to_string(clip.take_id),
+                  std::to_string(clip.first), std::to_string(clip.end),
+                  std::to_string(clip.frames()), clip.symbol, clip.status,
+                  clip.confidence ? FormatFixed(*clip.confidence, 2) : "-",
+                  std::to_string(clip.row_version), clip.origin.value_or("-")});
   }
   std::fputs(table.Render({2, 3, 4, 7, 8}).c_str(), stdout);
   std::printf("%zu clip(s)\n", clips.size());
@@ -75,9 +84,10 @@ void PrintClips(const std::vector<Clip>& clips, bool json) {
 
 int Report(const Result<Clip>& clip, const char* what) {
   if (!clip) return ReportError(clip.error());
-  std::printf("%s clip:%lld  take:%lld [%u, %u) %s %s (version %lld)\n", what, static_cast<long long>(clip->id),
-              static_cast<long long>(clip->take_id), clip->first, clip->end, clip->symbol.c_str(),
-              clip->status.c_str(), static_cast<long long>(clip->row_version));
+  std::printf("%s clip:%lld  take:%lld [%u, %u) %s %s (version %lld)\n", what,
+              static_cast<long long>(clip->id), static_cast<long long>(clip->take_id), clip->first,
+              clip->end, clip->symbol.c_str(), clip->status.c_str(),
+              static_cast<long long>(clip->row_version));
   return kExitOk;
 }
 
@@ -118,7 +128,9 @@ int RunMerge(Library& library, const Context& context, const ClipArgs& args) {
 int RunTrim(Library& library, const Context& context, const ClipArgs& args) {
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
-  return Report(ClipStore(library, context.Author()).Trim(*id, args.first, args.end, Expected(args)), "trimmed");
+  return Report(
+      ClipStore(library, context.Author()).Trim(*id, args.first, args.end, Expected(args)),
+      "trimmed");
 }
 
 int RunRemove(Library& library, const Context& context, const ClipArgs& args) {
@@ -131,7 +143,9 @@ int RunRemove(Library& library, const Context& context, const ClipArgs& args) {
   return kExitOk;
 }
 
-std::string OrDash(const std::optional<std::string>& text) { return text ? *text : "-"; }
+std::string OrDash(const std::optional<std::string>& text) {
+  return text ? *text : "-";
+}
 
 int RunShow(Library& library, const Context& context, const ClipArgs& args) {
   auto id = ClipId(args.clip);
@@ -154,22 +168,26 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
   }
-  std::printf("clip:%lld  take:%lld (%s)  frames [%u, %u): %u frames, %s s\n", static_cast<long long>(clip->id),
-              static_cast<long long>(clip->take_id), take->name.c_str(), clip->first, clip->end, clip->frames(),
+  std::printf("clip:%lld  take:%lld (%s)  frames [%u, %u): %u frames, %s s\n",
+              static_cast<long long>(clip->id), static_cast<long long>(clip->take_id),
+              take->name.c_str(), clip->first, clip->end, clip->frames(),
               FormatFixed(clip->frames() * take->frame_time, 2).c_str());
-  std::printf("  symbol     %s (%s%s)\n", clip->symbol.c_str(), clip->status.c_str(),
-              clip->confidence ? (", confidence " + FormatFixed(*clip->confidence, 2)).c_str() : "");
+  std::printf(
+      "  symbol     %s (%s%s)\n", clip->symbol.c_str(), clip->status.c_str(),
+      clip->confidence ? (", confidence " + FormatFixed(*clip->confidence, 2)).c_str() : "");
   std::printf("  performer  %s%s\n", OrDash(clip->Performer()).c_str(),
               !clip->performer && clip->take_performer ? " (the take's)" : "");
   std::string tags;
   for (const std::string& tag : clip->tags) tags += (tags.empty() ? "" : ", ") + tag;
   std::printf("  tags       %s\n", tags.empty() ? "-" : tags.c_str());
   std::printf("  origin     %s\n", OrDash(clip->origin).c_str());
-  std::printf("  version    %lld (created %s, updated %s)\n", static_cast<long long>(clip->row_version),
-              clip->created_at.c_str(), clip->updated_at.c_str());
+  std::printf("  version    %lld (created %s, updated %s)\n",
+              static_cast<long long>(clip->row_version), clip->created_at.c_str(),
+              clip->updated_at.c_str());
   std::printf("events (%zu)\n", events->size());
   for (const Event& e : *events) {
-    std::printf("  event:%lld  frame %u  %s\n", static_cast<long long>(e.id), e.frame, e.kind.c_str());
+    std::printf("  event:%lld  frame %u  %s\n", static_cast<long long>(e.id), e.frame,
+                e.kind.c_str());
   }
   std::printf("relations (%zu)\n", relations->size());
   for (const Relation& r : *relations) std::printf("  %s\n", FormatRelation(r).c_str());
@@ -178,10 +196,12 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
 
 int RunLabel(Library& library, const Context& context, const ClipArgs& args) {
   if (args.propagate) {
-    if (!args.clip.empty()) return ReportError(Usage("give clip:<id> SYMBOL or --propagate, not both"));
+    if (!args.clip.empty())
+      return ReportError(Usage("give clip:<id> SYMBOL or --propagate, not both"));
     return RunPropagate(library, context.Author(), args.k, args.reference);
   }
-  if (args.clip.empty() || args.symbol.empty()) return ReportError(Usage("label expects clip:<id> SYMBOL, or --propagate"));
+  if (args.clip.empty() || args.symbol.empty())
+    return ReportError(Usage("label expects clip:<id> SYMBOL, or --propagate"));
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
   ClipStore store(library, context.Author());
@@ -189,7 +209,8 @@ int RunLabel(Library& library, const Context& context, const ClipArgs& args) {
   if (!before) return ReportError(before.error());
   WarnUnknownSymbol(store, args.symbol, args.grammar);
   auto labelled = store.Label(*id, args.symbol, args.confirm, Expected(args));
-  if (labelled && labelled->row_version == before->row_version) return Report(labelled, "nothing to change:");
+  if (labelled && labelled->row_version == before->row_version)
+    return Report(labelled, "nothing to change:");
   return Report(labelled, "labelled");
 }
 
@@ -207,7 +228,8 @@ int RunConfirm(Library& library, const Context& context, const ClipArgs& args) {
       ids.push_back({*id, args.clips.size() == 1 ? Expected(args) : std::nullopt});
     }
     if (ids.empty()) return ReportError(Usage("confirm expects clip:<id>… or --above CONFIDENCE"));
-    if (ids.size() > 1 && Expected(args)) return ReportError(Usage("--expect-version needs exactly one clip"));
+    if (ids.size() > 1 && Expected(args))
+      return ReportError(Usage("--expect-version needs exactly one clip"));
     confirmed = store.Confirm(ids);
   }
   if (!confirmed) return ReportError(confirmed.error());
@@ -217,30 +239,34 @@ int RunConfirm(Library& library, const Context& context, const ClipArgs& args) {
     return kExitOk;
   }
   if (confirmed->newly_confirmed == 0) {
-    const std::string which = confirmed->clips.size() == 1
-                                  ? "clip:" + std::to_string(confirmed->clips[0].id) + " was"
-                                  : "all " + std::to_string(confirmed->clips.size()) + " clips were";
+    const std::string which =
+        confirmed->clips.size() == 1
+            ? "clip:" + std::to_string(confirmed->clips[0].id) + " was"
+            : "all " + std::to_string(confirmed->clips.size()) + " clips were";
     std::printf("nothing to confirm: %s already confirmed (unchanged)\n", which.c_str());
     return kExitOk;
   }
   std::printf("confirmed %zu clip(s)", confirmed->newly_confirmed);
-  if (confirmed->already_confirmed()) std::printf("; %zu already confirmed, unchanged", confirmed->already_confirmed());
+  if (confirmed->already_confirmed())
+    std::printf("; %zu already confirmed, unchanged", confirmed->already_confirmed());
   std::printf("\n");
   return kExitOk;
 }
 
 int RunUndo(Library& library, const Context& context, bool anyone) {
-  auto undone = UndoLastBatch(library, context.Author(), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
+  auto undone =
+      UndoLastBatch(library, context.Author(), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
   if (!undone) return ReportError(undone.error());
-  std::printf("undid '%s' by %s at %s (%zu row(s) restored)\n", undone->command.c_str(), undone->who.c_str(),
-              undone->at.c_str(), undone->rows);
+  std::printf("undid '%s' by %s at %s (%zu row(s) restored)\n", undone->command.c_str(),
+              undone->who.c_str(), undone->at.c_str(), undone->rows);
   return kExitOk;
 }
 
 // Why a query found nothing, when a filter names something no clip has: a note on stderr, with
 // the nearest existing name.
 void NoteEmptyQuery(ClipStore& store, const ClipQuery& query, const std::string& grammar) {
-  auto note = [](const char* what, const std::string& value, const std::vector<std::string>& known) {
+  auto note = [](const char* what, const std::string& value,
+                 const std::vector<std::string>& known) {
     if (std::find(known.begin(), known.end(), value) != known.end()) return;
     const auto guess = Nearest(value, known);
     std::fprintf(stderr, "mogra: note: no clip has %s '%s'%s\n", what, value.c_str(),
@@ -310,15 +336,21 @@ int RunStats(Library& library, const Context& context, bool json) {
     for (const auto& [symbol, row] : rows) {
       out[symbol] = {{"clips", row.clips}, {"confirmed", row.confirmed}, {"seconds", row.seconds}};
     }
-    std::printf("%s\n", nlohmann::json{{"symbols", out}, {"clips", total.clips}, {"confirmed", total.confirmed},
-                                       {"seconds", total.seconds}}.dump(2).c_str());
+    std::printf("%s\n", nlohmann::json{{"symbols", out},
+                                       {"clips", total.clips},
+                                       {"confirmed", total.confirmed},
+                                       {"seconds", total.seconds}}
+                            .dump(2)
+                            .c_str());
     return kExitOk;
   }
   Table table({"SYMBOL", "CLIPS", "CONFIRMED", "SECONDS"});
   for (const auto& [symbol, row] : rows) {
-    table.AddRow({symbol, std::to_string(row.clips), std::to_string(row.confirmed), FormatFixed(row.seconds, 1)});
+    table.AddRow({symbol, std::to_string(row.clips), std::to_string(row.confirmed),
+                  FormatFixed(row.seconds, 1)});
   }
-  table.AddRow({"total", std::to_string(total.clips), std::to_string(total.confirmed), FormatFixed(total.seconds, 1)});
+  table.AddRow({"total", std::to_string(total.clips), std::to_string(total.confirmed),
+                FormatFixed(total.seconds, 1)});
   std::fputs(table.Render({1, 2, 3}).c_str(), stdout);
   std::printf("confirmed fraction: %.1f%% of %zu clip(s)\n",
               total.clips ? 100.0 * total.confirmed / total.clips : 0.0, total.clips);
@@ -331,9 +363,14 @@ int RunLog(Library& library, const ClipArgs& args) {
   if (args.json) {
     nlohmann::json out = nlohmann::json::array();
     for (const LogEntry& e : *entries) {
-      out.push_back({{"batch", e.batch}, {"at", e.at}, {"who", e.who}, {"command", e.command},
-                     {"entity", e.entity}, {"entity_id", e.entity_id},
-                     {"ref", RecordRef(e.entity, e.entity_id)}, {"action", e.action},
+      out.push_back({{"batch", e.batch},
+                     {"at", e.at},
+                     {"who", e.who},
+                     {"command", e.command},
+                     {"entity", e.entity},
+                     {"entity_id", e.entity_id},
+                     {"ref", RecordRef(e.entity, e.entity_id)},
+                     {"action", e.action},
                      {"old", LoggedRow(e.old_value)},
                      {"new", LoggedRow(e.new_value)}});
     }
@@ -342,14 +379,15 @@ int RunLog(Library& library, const ClipArgs& args) {
   }
   Table table({"BATCH", "AT", "WHO", "COMMAND", "CHANGE"});
   for (const LogEntry& e : *entries) {
-    table.AddRow({std::to_string(e.batch), e.at, e.who, e.command, e.action + " " + e.entity + ":" + std::to_string(e.entity_id)});
+    table.AddRow({std::to_string(e.batch), e.at, e.who, e.command,
+                  e.action + " " + e.entity + ":" + std::to_string(e.entity_id)});
   }
   std::fputs(table.Render({0}).c_str(), stdout);
   return kExitOk;
 }
 
-CLI::App* AddCommand(CLI::App& parent, Context& context, const std::string& name, const std::string& help,
-                     std::function<int(Library&)> body) {
+CLI::App* AddCommand(CLI::App& parent, Context& context, const std::string& name,
+                     const std::string& help, std::function<int(Library&)> body) {
   return AddDatabaseCommand(parent, context, name, help, std::move(body));
 }
 
@@ -365,8 +403,9 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
   const Context& c = context;
   auto* clip = app.add_subcommand("clip", "Add, split, merge, trim, remove or show clips");
   clip->require_subcommand(1);
-  auto* add = AddCommand(*clip, context, "add", "Add a clip: frames [FIRST, END) of a take, with a symbol",
-                         [args, &c](Library& l) { return RunAdd(l, c, *args); });
+  auto* add =
+      AddCommand(*clip, context, "add", "Add a clip: frames [FIRST, END) of a take, with a symbol",
+                 [args, &c](Library& l) { return RunAdd(l, c, *args); });
   add->add_option("take", args->take, "take:<id>")->required();
   add->add_option("first", args->first, "First frame")->required();
   add->add_option("end", args->end, "End frame (exclusive)")->required();
@@ -374,15 +413,18 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
   add->add_flag("--confirm", args->confirm, "Add it as confirmed (default: proposed)");
   add->add_option("--tag", args->tags, "Free tag (repeatable)");
   add->add_option("--performer", args->performer, "Performer (default: the take's)");
-  add->add_option("--grammar", args->grammar,
-                  "Warn when the symbol is not a terminal of this grammar (" + DefaultGrammarHelp() + ")");
-  auto* split = AddCommand(*clip, context, "split", "Split a clip at FRAME into [first, FRAME) and [FRAME, end)",
+  add->add_option(
+      "--grammar", args->grammar,
+      "Warn when the symbol is not a terminal of this grammar (" + DefaultGrammarHelp() + ")");
+  auto* split = AddCommand(*clip, context, "split",
+                           "Split a clip at FRAME into [first, FRAME) and [FRAME, end)",
                            [args, &c](Library& l) { return RunSplit(l, c, *args); });
   split->add_option("clip", args->clip, "clip:<id>")->required();
   split->add_option("frame", args->frame, "Take frame inside the clip")->required();
   AddVersionOption(split, *args);
-  auto* merge = AddCommand(*clip, context, "merge", "Merge two adjacent clips of one take and one symbol",
-                           [args, &c](Library& l) { return RunMerge(l, c, *args); });
+  auto* merge =
+      AddCommand(*clip, context, "merge", "Merge two adjacent clips of one take and one symbol",
+                 [args, &c](Library& l) { return RunMerge(l, c, *args); });
   merge->add_option("clip", args->clip, "clip:<id> (kept)")->required();
   merge->add_option("other", args->clip_b, "clip:<id> (absorbed)")->required();
   auto* trim = AddCommand(*clip, context, "trim", "Set a clip's range to [FIRST, END)",
@@ -400,35 +442,46 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
   show->add_option("clip", args->clip, "clip:<id>")->required();
   show->add_flag("--json", args->json, "Print JSON");
 
-  auto* label = AddCommand(app, context, "label", "Set a clip's symbol, or propagate labels to proposed clips",
+  auto* label = AddCommand(app, context, "label",
+                           "Set a clip's symbol, or propagate labels to proposed clips",
                            [args, &c](Library& l) { return RunLabel(l, c, *args); });
   label->add_option("clip", args->clip, "clip:<id>");
   label->add_option("symbol", args->symbol, "Terminal symbol");
-  label->add_flag("--propagate", args->propagate,
-                  "Relabel every proposed clip with the majority of its k nearest confirmed clips (kNN)");
-  label->add_option("--k", args->k, "Neighbours for --propagate")->capture_default_str()->check(CLI::Range(1, 100));
-  label->add_option("--reference", args->reference,
-                    "--propagate: directions relative to the body (facing) or the capture's +Z (capture-z)")
+  label->add_flag(
+      "--propagate", args->propagate,
+      "Relabel every proposed clip with the majority of its k nearest confirmed clips (kNN)");
+  label->add_option("--k", args->k, "Neighbours for --propagate")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  label
+      ->add_option(
+          "--reference", args->reference,
+          "--propagate: directions relative to the body (facing) or the capture's +Z (capture-z)")
       ->check(CLI::IsMember({"facing", "capture-z"}))
       ->capture_default_str();
   label->add_flag("--confirm", args->confirm, "Also confirm it");
   label->add_option("--grammar", args->grammar,
-                    "Warn when the symbol is neither a terminal of this grammar nor the symbol of a confirmed clip (" +
+                    "Warn when the symbol is neither a terminal of this grammar nor the symbol of "
+                    "a confirmed clip (" +
                         DefaultGrammarHelp() + ")");
   AddVersionOption(label, *args);
-  auto* confirm = AddCommand(app, context, "confirm", "Confirm clips, or every proposal at or above a confidence",
+  auto* confirm = AddCommand(app, context, "confirm",
+                             "Confirm clips, or every proposal at or above a confidence",
                              [args, &c](Library& l) { return RunConfirm(l, c, *args); });
   confirm->add_option("clips", args->clips, "clip:<id>…");
-  confirm->add_option("--above", args->above, "Confirm proposed clips with confidence >= this")->check(CLI::Range(0.0, 1.0));
+  confirm->add_option("--above", args->above, "Confirm proposed clips with confidence >= this")
+      ->check(CLI::Range(0.0, 1.0));
   AddVersionOption(confirm, *args);
-  auto* undo = AddCommand(app, context, "undo",
-                          "Revert your latest change to clips, events or relations (--who, $MOGRA_USER, login name)",
-                          [args, &c](Library& l) { return RunUndo(l, c, args->anyone); });
+  auto* undo = AddCommand(
+      app, context, "undo",
+      "Revert your latest change to clips, events or relations (--who, $MOGRA_USER, login name)",
+      [args, &c](Library& l) { return RunUndo(l, c, args->anyone); });
   undo->add_flag("--anyone", args->anyone, "Revert the latest change whoever made it");
   auto* query = AddCommand(app, context, "query", "List clips matching every filter given",
                            [args, &c](Library& l) { return RunQuery(l, c, *args); });
   query->add_option("--symbol", args->symbol, "Symbol");
-  query->add_option("--status", args->status, "proposed or confirmed")->check(CLI::IsMember({"proposed", "confirmed"}));
+  query->add_option("--status", args->status, "proposed or confirmed")
+      ->check(CLI::IsMember({"proposed", "confirmed"}));
   query->add_option("--take", args->take_filter, "take:<id>");
   query->add_option("--performer", args->performer, "Performer");
   query->add_option("--has-event", args->has_event, "Only clips with an event of this kind inside");
@@ -436,7 +489,8 @@ void RegisterClipCommands(CLI::App& app, Context& context) {
   query->add_option("--min-frames", args->min_frames, "At least this many frames");
   query->add_option("--max-frames", args->max_frames, "At most this many frames");
   query->add_flag("--json", args->json, "Print JSON");
-  auto* stats = AddCommand(app, context, "stats", "Clips per symbol with total duration (the paper's Table 1)",
+  auto* stats = AddCommand(app, context, "stats",
+                           "Clips per symbol with total duration (the paper's Table 1)",
                            [args, &c](Library& l) { return RunStats(l, c, args->json); });
   stats->add_flag("--json", args->json, "Print JSON");
   auto* log = AddCommand(app, context, "log", "The annotation log, newest first",

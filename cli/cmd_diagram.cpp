@@ -208,8 +208,7 @@ void RegisterDiagramCommands(CLI::App& app, Context& context) {
       "Derive each player's role string, the auxiliary rules and synchs, and the ball holder; "
       "reject an infeasible diagram with its reason (exit 0 feasible, 1 infeasible)");
   check->add_option("file", args->file, "Diagram file (.json)")->required();
-  check->add_option("--grammar", args->grammar,
-                    "Grammar file (.mg; " + DefaultGrammarHelp() + ")");
+  check->add_option("--grammar", args->grammar, "Grammar file (.mg; " + DefaultGrammarHelp() + ")");
   check->add_flag("--json", args->json, "Print the result as JSON");
   check->callback([&context, args] { context.run = [args] { return RunDiagramCheck(*args); }; });
 }

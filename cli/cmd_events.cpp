@@ -30,14 +30,16 @@ std::optional<int64_t> Expected(const EventArgs& args) {
 }
 
 std::string Describe(const Event& event) {
-  return "event:" + std::to_string(event.id) + " " + event.kind + " at take:" + std::to_string(event.take_id) +
-         " frame " + std::to_string(event.frame) + " (version " + std::to_string(event.row_version) + ")";
+  return "event:" + std::to_string(event.id) + " " + event.kind +
+         " at take:" + std::to_string(event.take_id) + " frame " + std::to_string(event.frame) +
+         " (version " + std::to_string(event.row_version) + ")";
 }
 
 int RunAdd(Library& library, const Context& context, const EventArgs& args) {
   auto take = TakeArg(args.take);
   if (!take) return ReportError(take.error());
-  auto event = ClipStore(library, context.Author()).AddEvent(*take, args.frame, args.kind, "manual");
+  auto event =
+      ClipStore(library, context.Author()).AddEvent(*take, args.frame, args.kind, "manual");
   if (!event) return ReportError(event.error());
   std::printf("added %s\n", Describe(*event).c_str());
   return kExitOk;
@@ -62,8 +64,9 @@ int RunList(Library& library, const Context& context, const EventArgs& args) {
   }
   Table table({"EVENT", "TAKE", "FRAME", "KIND", "ORIGIN", "VERSION"});
   for (const Event& e : *events) {
-    table.AddRow({"event:" + std::to_string(e.id), "take:" + std::to_string(e.take_id), std::to_string(e.frame), e.kind,
-                  e.origin.value_or("-"), std::to_string(e.row_version)});
+    table.AddRow({"event:" + std::to_string(e.id), "take:" + std::to_string(e.take_id),
+                  std::to_string(e.frame), e.kind, e.origin.value_or("-"),
+                  std::to_string(e.row_version)});
   }
   std::fputs(table.Render({2, 5}).c_str(), stdout);
   std::printf("%zu event(s)\n", events->size());
@@ -76,7 +79,8 @@ int RunEdit(Library& library, const Context& context, const EventArgs& args) {
   EventEdit edit;
   if (!args.new_kind.empty()) edit.kind = args.new_kind;
   if (args.new_frame >= 0) edit.frame = static_cast<uint32_t>(args.new_frame);
-  if (!edit.kind && !edit.frame) return ReportError(UsageError("event edit needs --kind KIND and/or --frame FRAME"));
+  if (!edit.kind && !edit.frame)
+    return ReportError(UsageError("event edit needs --kind KIND and/or --frame FRAME"));
   ClipStore store(library, context.Author());
   auto before = store.GetEvent(*id);
   if (!before) return ReportError(before.error());
@@ -96,9 +100,11 @@ int RunRemove(Library& library, const Context& context, const EventArgs& args) {
   ClipStore store(library, context.Author());
   auto event = store.GetEvent(*id);
   if (!event) return ReportError(event.error());
-  if (Status removed = store.RemoveEvent(*id, Expected(args)); !removed) return ReportError(removed.error());
+  if (Status removed = store.RemoveEvent(*id, Expected(args)); !removed)
+    return ReportError(removed.error());
   std::printf("removed event:%lld %s at take:%lld frame %u (mogra undo brings it back)\n",
-              static_cast<long long>(*id), event->kind.c_str(), static_cast<long long>(event->take_id), event->frame);
+              static_cast<long long>(*id), event->kind.c_str(),
+              static_cast<long long>(event->take_id), event->frame);
   return kExitOk;
 }
 
@@ -109,7 +115,8 @@ void RegisterEventCommands(CLI::App& app, Context& context) {
   const Context& c = context;
   auto* event = app.add_subcommand("event", "Keyframe events: add, list, edit, rm");
   event->require_subcommand(1);
-  auto* add = AddDatabaseCommand(*event, context, "add", "Add an event (release, catch, impact, …) at a take frame",
+  auto* add = AddDatabaseCommand(*event, context, "add",
+                                 "Add an event (release, catch, impact, …) at a take frame",
                                  [args, &c](Library& l) { return RunAdd(l, c, *args); });
   add->add_option("take", args->take, "take:<id>")->required();
   add->add_option("frame", args->frame, "Take frame")->required();
@@ -119,14 +126,17 @@ void RegisterEventCommands(CLI::App& app, Context& context) {
   list->add_option("take", args->take, "take:<id> (default: every take)");
   list->add_option("--kind", args->kind, "Only events of this kind");
   list->add_flag("--json", args->json, "Print JSON");
-  auto* edit = AddDatabaseCommand(*event, context, "edit", "Rename an event (--kind) or move it (--frame)",
-                                  [args, &c](Library& l) { return RunEdit(l, c, *args); });
+  auto* edit =
+      AddDatabaseCommand(*event, context, "edit", "Rename an event (--kind) or move it (--frame)",
+                         [args, &c](Library& l) { return RunEdit(l, c, *args); });
   edit->add_option("event", args->event, "event:<id>")->required();
   edit->add_option("--kind", args->new_kind, "New kind");
-  edit->add_option("--frame", args->new_frame, "New take frame (not for an event a relation is measured at)");
+  edit->add_option("--frame", args->new_frame,
+                   "New take frame (not for an event a relation is measured at)");
   edit->add_option("--expect-version", args->expect_version,
                    "Fail with a conflict unless the event is still at this row version");
-  auto* rm = AddDatabaseCommand(*event, context, "rm", "Remove an event (relations measured at it keep their frame)",
+  auto* rm = AddDatabaseCommand(*event, context, "rm",
+                                "Remove an event (relations measured at it keep their frame)",
                                 [args, &c](Library& l) { return RunRemove(l, c, *args); });
   rm->add_option("event", args->event, "event:<id>")->required();
   rm->add_option("--expect-version", args->expect_version,

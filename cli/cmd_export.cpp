@@ -40,8 +40,8 @@ Result<std::string> ExportFormat(const ExportArgs& args) {
                       "': end it in .bvh, .glb, .gltf or .csv, or give --format bvh|gltf|csv");
   }
   if (!named.empty() && !implied.empty() && named != implied) {
-    return UsageError("--format " + args.format + " does not fit '" + args.output + "' (a " + implied +
-                      " file name): change one of them");
+    return UsageError("--format " + args.format + " does not fit '" + args.output + "' (a " +
+                      implied + " file name): change one of them");
   }
   return named.empty() ? implied : named;
 }
@@ -67,7 +67,8 @@ int RunExport(const Context& context, const ExportArgs& args) {
   if (!library) return ReportError(library.error());
   // A clip exports as its take restricted to the clip's frames.
   if (!args.output.empty() && args.output.back() == '/') {
-    return ReportError(CheckOutputFile(args.output, false).error());  // a folder: say so before the format
+    return ReportError(
+        CheckOutputFile(args.output, false).error());  // a folder: say so before the format
   }
   auto format = ExportFormat(args);
   if (!format) return ReportError(format.error());
@@ -83,19 +84,23 @@ int RunExport(const Context& context, const ExportArgs& args) {
   } else if (auto take_id = ParseTakeRef(args.ref)) {
     id = *take_id;
   } else {
-    return ReportError(UsageError("expected take:<id> (or the take's number) or clip:<id>, found '" + args.ref + "'"));
+    return ReportError(UsageError(
+        "expected take:<id> (or the take's number) or clip:<id>, found '" + args.ref + "'"));
   }
   auto record = library->GetTake(*id);
   if (!record) return ReportError(record.error());
   uint32_t first = 0, end = 0;
   if (clip) {
-    if (!args.frames.empty()) return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: --frames applies to takes, not clips"));
+    if (!args.frames.empty())
+      return ReportError(
+          MakeError(ErrorCode::kInvalidInput, "usage: --frames applies to takes, not clips"));
     first = clip->first;
     end = clip->end;
   } else if (!ParseFrameRange(args.frames, record->frames, first, end)) {
-    return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: --frames expects FIRST:END within [0, " +
-                                                               std::to_string(record->frames) + "], found '" +
-                                                               args.frames + "'"));
+    return ReportError(
+        MakeError(ErrorCode::kInvalidInput, "usage: --frames expects FIRST:END within [0, " +
+                                                std::to_string(record->frames) + "], found '" +
+                                                args.frames + "'"));
   }
   double metres_per_unit = 1.0;
   if (args.units == "original") {
@@ -103,14 +108,18 @@ int RunExport(const Context& context, const ExportArgs& args) {
   } else if (auto unit = ParseLengthUnit(args.units)) {
     metres_per_unit = *unit;
   } else {
-    return ReportError(MakeError(ErrorCode::kInvalidInput,
-                                 "usage: --units expects original, m, cm, mm, in, ft, cmu or metres per unit, found '" +
-                                     args.units + "'"));
+    return ReportError(MakeError(
+        ErrorCode::kInvalidInput,
+        "usage: --units expects original, m, cm, mm, in, ft, cmu or metres per unit, found '" +
+            args.units + "'"));
   }
   if (*format != "bvh" && metres_per_unit != 1.0) {
-    return ReportError(MakeError(ErrorCode::kInvalidInput, "usage: --units applies to --format bvh only (glTF and CSV are metres)"));
+    return ReportError(
+        MakeError(ErrorCode::kInvalidInput,
+                  "usage: --units applies to --format bvh only (glTF and CSV are metres)"));
   }
-  if (Status output = CheckOutputFile(args.output, args.parents); !output) return ReportError(output.error());
+  if (Status output = CheckOutputFile(args.output, args.parents); !output)
+    return ReportError(output.error());
   auto take = library->LoadTake(*id, first, end);
   if (!take) return ReportError(take.error());
   Status written;
@@ -122,9 +131,12 @@ int RunExport(const Context& context, const ExportArgs& args) {
     written = WritePositionsCsvFile(args.output, take->skeleton, take->motion);
   }
   if (!written) return ReportError(written.error());
-  const char* container = *format != "gltf" ? format->c_str() : IsGltfTextPath(args.output) ? "glTF text, buffer embedded" : "glTF binary";
-  std::printf("wrote %s (%s%stake:%lld, frames [%u, %u), %s)\n", args.output.c_str(), clip ? args.ref.c_str() : "",
-              clip ? " of " : "", static_cast<long long>(*id), first, end, container);
+  const char* container = *format != "gltf"             ? format->c_str()
+                          : IsGltfTextPath(args.output) ? "glTF text, buffer embedded"
+                                                        : "glTF binary";
+  std::printf("wrote %s (%s%stake:%lld, frames [%u, %u), %s)\n", args.output.c_str(),
+              clip ? args.ref.c_str() : "", clip ? " of " : "", static_cast<long long>(*id), first,
+              end, container);
   return kExitOk;
 }
 
@@ -132,20 +144,29 @@ int RunExport(const Context& context, const ExportArgs& args) {
 
 void RegisterExportCommand(CLI::App& app, Context& context) {
   auto args = std::make_shared<ExportArgs>();
-  auto* command = app.add_subcommand("export", "Write a take or clip as BVH, glTF (.glb/.gltf) or CSV of joint positions");
-  command->add_option("take", args->ref, "take:<id> (or the take's number), or clip:<id> for the clip's frames")
+  auto* command = app.add_subcommand(
+      "export", "Write a take or clip as BVH, glTF (.glb/.gltf) or CSV of joint positions");
+  command
+      ->add_option("take", args->ref,
+                   "take:<id> (or the take's number), or clip:<id> for the clip's frames")
       ->required();
-  command->add_option("--format,-f", args->format,
-                      "bvh, gltf (a .glb file, or a text .gltf with its buffer embedded when the name ends in .gltf) "
-                      "or csv (global joint positions, metres); default: from the output's extension")
+  command
+      ->add_option("--format,-f", args->format,
+                   "bvh, gltf (a .glb file, or a text .gltf with its buffer embedded when the name "
+                   "ends in .gltf) "
+                   "or csv (global joint positions, metres); default: from the output's extension")
       ->check(CLI::IsMember({"bvh", "gltf", "glb", "csv"}));
   command->add_option("--output,-o", args->output, "Output file")->required();
   command->add_flag("--parents", args->parents, "Create the output's folder when it is missing");
-  command->add_option("--units", args->units,
-                      "BVH length unit: original (the source file's), m, cm, mm, in, ft, cmu or metres per unit")
+  command
+      ->add_option("--units", args->units,
+                   "BVH length unit: original (the source file's), m, cm, mm, in, ft, cmu or "
+                   "metres per unit")
       ->capture_default_str();
-  command->add_option("--frames", args->frames, "Frame range FIRST:END (end exclusive); default: all");
-  command->callback([&context, args] { context.run = [&context, args] { return RunExport(context, *args); }; });
+  command->add_option("--frames", args->frames,
+                      "Frame range FIRST:END (end exclusive); default: all");
+  command->callback(
+      [&context, args] { context.run = [&context, args] { return RunExport(context, *args); }; });
 }
 
 }  // namespace mogra::cli

@@ -76,9 +76,8 @@ json ConflictsJson(const Grammar& grammar, const std::vector<GrammarConflict>& c
   for (const GrammarConflict& c : conflicts) {
     json productions = json::array();
     for (uint32_t p : c.productions) productions.push_back(ProductionText(grammar, p));
-    list.push_back({{"productions", productions},
-                    {"more_productions", c.more_productions},
-                    {"text", c.text}});
+    list.push_back(
+        {{"productions", productions}, {"more_productions", c.more_productions}, {"text", c.text}});
   }
   return list;
 }
@@ -143,9 +142,9 @@ int RunGrammarCheck(const std::string& path, bool json_output) {
       std::printf("  … and %llu more\n", static_cast<unsigned long long>(count - conflicts.size()));
   };
   std::printf("LL(1): %s\n",
-              report.ll1 ? "yes"
-                         : ("no, " + std::to_string(report.ll1_conflict_count) + " conflict(s)")
-                               .c_str());
+              report.ll1
+                  ? "yes"
+                  : ("no, " + std::to_string(report.ll1_conflict_count) + " conflict(s)").c_str());
   print_conflicts(report.ll1_conflicts, report.ll1_conflict_count);
   for (const auto& r : report.lr1) {
     if (!r.skipped.empty()) {
@@ -348,7 +347,8 @@ int ValidateTakes(const Context& context, const Grammar& g, SymbolId start,
 }
 
 // suggest's actions: as given, or the symbols of one take's confirmed clips in frame order.
-Result<std::vector<std::string>> SuggestActions(const Context& context, const std::vector<std::string>& positional) {
+Result<std::vector<std::string>> SuggestActions(const Context& context,
+                                                const std::vector<std::string>& positional) {
   const auto is_take = [](const std::string& a) { return a.rfind("take:", 0) == 0; };
   if (std::none_of(positional.begin(), positional.end(), is_take)) return positional;
   if (positional.size() != 1) return UsageError("give actions or one take:<id>, not both");
@@ -435,8 +435,9 @@ void RegisterGrammarCommands(CLI::App& app, Context& context) {
       "suggest", "The valid next actions after a prefix, and whether it is already complete");
   suggest->add_option("--grammar", suggest_args->grammar, "Grammar file (.mg)")->required();
   suggest->add_option("--start", suggest_args->start, "Start symbol (default: any)");
-  suggest->add_option("actions", suggest_args->positional,
-                      "The actions so far (may be none), or one take:<id>: the symbols of its confirmed clips");
+  suggest->add_option(
+      "actions", suggest_args->positional,
+      "The actions so far (may be none), or one take:<id>: the symbols of its confirmed clips");
   suggest->add_flag("--json", suggest_args->json, "Print the result as JSON");
   suggest->callback([&context, suggest_args] {
     context.run = [&context, suggest_args] {

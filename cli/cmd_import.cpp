@@ -12,8 +12,8 @@
 #include "cli/context.h"
 #include "cli/output.h"
 #include "core/units.h"
-#include "db/records_json.h"
 #include "db/import.h"
+#include "db/records_json.h"
 
 namespace mogra::cli {
 namespace {
@@ -56,11 +56,17 @@ void PrintJson(const ImportReport& report) {
     if (!file.warnings.empty()) entry["warnings"] = file.warnings;
     files.push_back(std::move(entry));
   }
-  const nlohmann::json out = {
-      {"imported", report.imported},   {"unchanged", report.unchanged}, {"failed", report.failed},
-      {"skipped", report.skipped},     {"bytes", report.bytes},         {"frames", report.frames},
-      {"exr_bytes", report.exr_bytes}, {"seconds", report.seconds},     {"interrupted", report.interrupted},
-      {"debris_removed", report.debris_removed}, {"files", files}};
+  const nlohmann::json out = {{"imported", report.imported},
+                              {"unchanged", report.unchanged},
+                              {"failed", report.failed},
+                              {"skipped", report.skipped},
+                              {"bytes", report.bytes},
+                              {"frames", report.frames},
+                              {"exr_bytes", report.exr_bytes},
+                              {"seconds", report.seconds},
+                              {"interrupted", report.interrupted},
+                              {"debris_removed", report.debris_removed},
+                              {"files", files}};
   std::printf("%s\n", out.dump(2).c_str());
 }
 
@@ -74,21 +80,26 @@ void PrintSummary(const ImportReport& report) {
     }
   }
   if (report.debris_removed) {
-    std::printf("note: removed %zu temp file(s) left in takes/ by an import that stopped\n", report.debris_removed);
+    std::printf("note: removed %zu temp file(s) left in takes/ by an import that stopped\n",
+                report.debris_removed);
   }
   if (report.interrupted) {
-    std::printf("interrupted: %zu take(s) from %zu file(s) were committed and are kept; %zu file(s) not imported "
-                "(run the same import again to finish: what is in already is skipped)\n",
-                takes, report.imported, report.skipped);
+    std::printf(
+        "interrupted: %zu take(s) from %zu file(s) were committed and are kept; %zu file(s) not "
+        "imported "
+        "(run the same import again to finish: what is in already is skipped)\n",
+        takes, report.imported, report.skipped);
     return;
   }
-  std::printf("imported %zu file(s) as %zu take(s), %llu frames; %zu unchanged, %zu failed%s", report.imported,
-              takes, static_cast<unsigned long long>(report.frames), report.unchanged, report.failed,
+  std::printf("imported %zu file(s) as %zu take(s), %llu frames; %zu unchanged, %zu failed%s",
+              report.imported, takes, static_cast<unsigned long long>(report.frames),
+              report.unchanged, report.failed,
               report.skipped ? (", " + std::to_string(report.skipped) + " skipped").c_str() : "");
   if (report.imported > 0) {  // a rate over files that were not imported would measure nothing
     const double mb = report.bytes / 1e6;
     std::printf("; %.1f MB in %.2f s (%.1f MB/s), %s stored", mb, report.seconds,
-                report.seconds > 0 ? mb / report.seconds : 0.0, FormatBytes(report.exr_bytes).c_str());
+                report.seconds > 0 ? mb / report.seconds : 0.0,
+                FormatBytes(report.exr_bytes).c_str());
   }
   std::printf("\n");
 }
@@ -101,7 +112,8 @@ std::atomic<bool> g_stop_requested{false};
 void OnStopSignal(int) {
   g_stop_requested.store(true);
   static const char kMessage[] =
-      "\nmogra: stopping after the current batch (Ctrl-C again to quit at once; that is safe too)\n";
+      "\nmogra: stopping after the current batch (Ctrl-C again to quit at once; that is safe "
+      "too)\n";
   (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
   struct sigaction restore {};
   restore.sa_handler = SIG_DFL;
@@ -130,8 +142,8 @@ int RunImport(const Context& context, const ImportArgs& args) {
   if (!args.scale.empty()) {
     options.metres_per_unit = ParseLengthUnit(args.scale);
     if (!options.metres_per_unit) {
-      return ReportError(UsageError("--scale expects m, cm, mm, in, ft, cmu or metres per unit, found '" +
-                                    args.scale + "'"));
+      return ReportError(UsageError(
+          "--scale expects m, cm, mm, in, ft, cmu or metres per unit, found '" + args.scale + "'"));
     }
   }
   if (!args.performer.empty()) options.performer = args.performer;
@@ -198,8 +210,10 @@ void RegisterImportCommand(CLI::App& app, Context& context) {
                    "recorded on the take (see mogra info)");
   import->add_flag("--json", args->json, "Print the per-file report as JSON");
   import->callback([&context, args] {
-    context.run = [&context, args] { return RunImport(context, *args); };
-  });
+    context.run = [&context, args] { return RunImport(context, *args);
+};
+}  // namespace mogra::cli
+);
 }
 
 }  // namespace mogra::cli

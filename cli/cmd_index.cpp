@@ -227,10 +227,11 @@ int RunTransitions(const Context& context, const IndexArgs& args) {
   Table table({"RANK", "CLIP", "SYMBOL", "STATUS", "TAKE", "FRAMES", "COST"});
   for (size_t i = 0; i < out.size(); ++i) {
     const BoundaryClip& c = index.clip(out[i].row);
-    table.AddRow(
-        {std::to_string(i + 1), "clip:" + std::to_string(c.clip_id), index.symbols()[c.symbol],
-         c.confirmed ? kConfirmed : kProposed, "take:" + std::to_string(c.take_id),
-         "[" + std::to_string(c.first) + ", " + std::to_string(c.end) + ")", FormatFixed(out[i].cost, 4)});
+    table.AddRow({std::to_string(i + 1), "clip:" + std::to_string(c.clip_id),
+                  index.symbols()[c.symbol], c.confirmed ? kConfirmed : kProposed,
+                  "take:" + std::to_string(c.take_id),
+                  "[" + std::to_string(c.first) + ", " + std::to_string(c.end) + ")",
+                  FormatFixed(out[i].cost, 4)});
   }
   std::printf("%s", table.Render({0, 6}).c_str());
   return kExitOk;

@@ -42,12 +42,14 @@ void RegisterRelateCommand(CLI::App& app, Context& context) {
   relate->add_option("a", args->clip_a, "clip:<id> (the passer, shooter, screener)")->required();
   relate->add_option("b", args->clip_b, "clip:<id> (the partner)")->required();
   relate->add_option("kind", args->kind, "Relation kind, e.g. pass->catch")->required();
-  relate->add_option("--frame-a", args->frame_a,
-                     "Take frame of A's event (default: A's first event that is not a foot contact or lift, "
-                     "such as release or catch, else A's first frame)");
-  relate->add_option("--frame-b", args->frame_b,
-                     "Take frame of B's event (default: B's first event that is not a foot contact or lift, "
-                     "else B's first frame)");
+  relate->add_option(
+      "--frame-a", args->frame_a,
+      "Take frame of A's event (default: A's first event that is not a foot contact or lift, "
+      "such as release or catch, else A's first frame)");
+  relate->add_option(
+      "--frame-b", args->frame_b,
+      "Take frame of B's event (default: B's first event that is not a foot contact or lift, "
+      "else B's first frame)");
   relate->callback([&context, args] {
     context.run = [&context, args] {
       auto library = context.OpenLibrary();

@@ -28,11 +28,13 @@ Result<std::vector<TakeRecord>> SelectTakes(Library& library, const SegmentArgs&
   auto all = library.ListTakes();
   if (!all) return all.error();
   if (args.all) return all;
-  if (args.takes.empty()) return MakeError(ErrorCode::kInvalidInput, "usage: give take:<id>… or --all");
+  if (args.takes.empty())
+    return MakeError(ErrorCode::kInvalidInput, "usage: give take:<id>… or --all");
   std::vector<TakeRecord> chosen;
   for (const std::string& ref : args.takes) {
     auto id = ParseTakeRef(ref);
-    if (!id) return MakeError(ErrorCode::kInvalidInput, "usage: expected take:<id>, found '" + ref + "'");
+    if (!id)
+      return MakeError(ErrorCode::kInvalidInput, "usage: expected take:<id>, found '" + ref + "'");
     auto take = library.GetTake(*id);
     if (!take) return take.error();
     chosen.push_back(*take);
@@ -53,9 +55,12 @@ SegmentTakeOptions SegmentOptions(const SegmentArgs& args) {
 
 const char* FormatTitle(LabelFormat format) {
   switch (format) {
-    case LabelFormat::kCsv: return "CSV";
-    case LabelFormat::kJson: return "JSON rows";
-    case LabelFormat::kBabel: return "BABEL JSON";
+    case LabelFormat::kCsv:
+      return "CSV";
+    case LabelFormat::kJson:
+      return "JSON rows";
+    case LabelFormat::kBabel:
+      return "BABEL JSON";
   }
   return "?";
 }
@@ -72,7 +77,8 @@ std::string Summary(const SegmentResult& r) {
   }
   text += ", " + std::to_string(r.kept_confirmed) + " confirmed clip(s) kept";
   if (r.skipped_overlapping) {
-    text += " (" + std::to_string(r.skipped_overlapping) + " new clip(s) skipped: they overlap a confirmed clip)";
+    text += " (" + std::to_string(r.skipped_overlapping) +
+            " new clip(s) skipped: they overlap a confirmed clip)";
   }
   return text;
 }
@@ -126,7 +132,8 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
     total += *result;
   }
   if (Status committed = open->Commit(); !committed) return ReportError(committed.error());
-  std::printf("segmented %zu take(s) with %s: %s%s\n", done.size(), args.method.c_str(), Summary(total).c_str(),
+  std::printf("segmented %zu take(s) with %s: %s%s\n", done.size(), args.method.c_str(),
+              Summary(total).c_str(),
               failed ? (", " + std::to_string(failed) + " take(s) failed").c_str() : "");
   return failed ? kExitFailure : kExitOk;
 }
@@ -134,7 +141,8 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
 std::vector<TakeInfo> TakeInfos(const std::vector<TakeRecord>& takes) {
   std::vector<TakeInfo> infos;
   infos.reserve(takes.size());
-  for (const TakeRecord& take : takes) infos.push_back({take.id, take.name, take.frames, take.frame_time});
+  for (const TakeRecord& take : takes)
+    infos.push_back({take.id, take.name, take.frames, take.frame_time});
   return infos;
 }
 
@@ -153,13 +161,16 @@ int RunLabelTrack(Library& library, const Context& context, const SegmentArgs& a
   ClipStore store(library, context.Author());
   auto report = ApplyLabelRows(store, *rows, args.file, Mode(args), CommandLine(args));
   if (!report) return ReportError(report.error());  // nothing applied
-  std::printf("applied %zu label row(s) from %s (%s) to %zu take(s): %s\n", rows->size(), args.file.c_str(),
-              FormatTitle(*format), report->takes, Summary(report->clips).c_str());
-  if (report->events_added || report->events_present || report->relations_added || report->relations_present ||
-      report->relations_skipped) {
-    std::printf("events: %zu added, %zu already there; relations: %zu added, %zu already there", report->events_added,
-                report->events_present, report->relations_added, report->relations_present);
-    if (report->relations_skipped) std::printf(", %zu skipped (a clip of theirs was skipped)", report->relations_skipped);
+  std::printf("applied %zu label row(s) from %s (%s) to %zu take(s): %s\n", rows->size(),
+              args.file.c_str(), FormatTitle(*format), report->takes,
+              Summary(report->clips).c_str());
+  if (report->events_added || report->events_present || report->relations_added ||
+      report->relations_present || report->relations_skipped) {
+    std::printf("events: %zu added, %zu already there; relations: %zu added, %zu already there",
+                report->events_added, report->events_present, report->relations_added,
+                report->relations_present);
+    if (report->relations_skipped)
+      std::printf(", %zu skipped (a clip of theirs was skipped)", report->relations_skipped);
     std::printf("\n");
   }
   return kExitOk;
@@ -177,17 +188,19 @@ int RunSegment(Library& library, const Context& context, const SegmentArgs& args
 // The format of a label track to write: --format, else the extension; the two must agree.
 Result<LabelFormat> ExportFormat(const SegmentArgs& args) {
   const size_t dot = args.file.find_last_of("./");
-  std::string extension = dot == std::string::npos || args.file[dot] == '/' ? "" : args.file.substr(dot);
+  std::string extension =
+      dot == std::string::npos || args.file[dot] == '/' ? "" : args.file.substr(dot);
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const std::optional<LabelFormat> named = args.format.empty() ? std::nullopt : LabelFormatFromName(args.format);
+  const std::optional<LabelFormat> named =
+      args.format.empty() ? std::nullopt : LabelFormatFromName(args.format);
   if (named) {
     const bool fits = extension == ".csv"    ? *named == LabelFormat::kCsv
                       : extension == ".json" ? *named != LabelFormat::kCsv
                                              : true;
     if (!fits) {
-      return UsageError("--format " + args.format + " does not fit '" + args.file + "' (" + extension +
-                        "): name the file ." + (*named == LabelFormat::kCsv ? "csv" : "json") +
-                        ", or leave --format out");
+      return UsageError("--format " + args.format + " does not fit '" + args.file + "' (" +
+                        extension + "): name the file ." +
+                        (*named == LabelFormat::kCsv ? "csv" : "json") + ", or leave --format out");
     }
     return *named;
   }
@@ -209,15 +222,20 @@ int RunLabelsExport(Library& library, const Context& context, const SegmentArgs&
   if (!exported) return ReportError(exported.error());
   auto text = WriteLabelTrack(exported->rows, *format, TakeInfos(*takes));
   if (!text) return ReportError(text.error());
-  if (Status written = WriteOutputFile(args.file, *text, args.parents); !written) return ReportError(written.error());
-  std::printf("wrote %zu label row(s) to %s as %s: status, confidence, performer, tags, origin, %zu event(s) and %zu "
-              "relation(s)\n",
-              exported->rows.size(), args.file.c_str(), FormatTitle(*format), exported->events_written,
-              exported->relations_written);
+  if (Status written = WriteOutputFile(args.file, *text, args.parents); !written)
+    return ReportError(written.error());
+  std::printf(
+      "wrote %zu label row(s) to %s as %s: status, confidence, performer, tags, origin, %zu "
+      "event(s) and %zu "
+      "relation(s)\n",
+      exported->rows.size(), args.file.c_str(), FormatTitle(*format), exported->events_written,
+      exported->relations_written);
   if (exported->events_outside_clips) {
-    std::printf("note: %zu event(s) lie outside every exported clip and are not in the track (a label track holds "
-                "clips)\n",
-                exported->events_outside_clips);
+    std::printf(
+        "note: %zu event(s) lie outside every exported clip and are not in the track (a label "
+        "track holds "
+        "clips)\n",
+        exported->events_outside_clips);
   }
   if (exported->relations_left_out) {
     std::printf("note: %zu relation(s) to clips outside --status %s are not in the track\n",
@@ -230,36 +248,53 @@ int RunLabelsExport(Library& library, const Context& context, const SegmentArgs&
 
 void RegisterSegmentCommands(CLI::App& app, Context& context) {
   auto args = std::make_shared<SegmentArgs>();
-  auto* segment = app.add_subcommand("segment", "Cut takes into proposed clips (confirmed clips are never replaced)");
+  auto* segment = app.add_subcommand(
+      "segment", "Cut takes into proposed clips (confirmed clips are never replaced)");
   segment->add_option("takes", args->takes, "take:<id>…");
   segment->add_flag("--all", args->all, "Every take in the database");
-  segment->add_option("--method", args->method,
-                      "contacts (locomotion half cycles at foot contacts), speed (cuts at minima of body speed), "
-                      "labels (a label track FILE: CSV, JSON rows or BABEL JSON)")
+  segment
+      ->add_option("--method", args->method,
+                   "contacts (locomotion half cycles at foot contacts), speed (cuts at minima of "
+                   "body speed), "
+                   "labels (a label track FILE: CSV, JSON rows or BABEL JSON)")
       ->check(CLI::IsMember({"contacts", "speed", "labels"}))
       ->capture_default_str();
   segment->add_option("--file,--labels", args->file, "Label track for --method labels");
-  segment->add_option("--reference", args->reference,
-                      "Walk direction relative to the body's facing, or to the capture's +Z (capture-z)")
+  segment
+      ->add_option(
+          "--reference", args->reference,
+          "Walk direction relative to the body's facing, or to the capture's +Z (capture-z)")
       ->check(CLI::IsMember({"facing", "capture-z"}))
       ->capture_default_str();
-  segment->add_option("--min-seconds", args->min_seconds, "speed: shortest clip")->capture_default_str();
-  segment->add_option("--max-seconds", args->max_seconds, "speed: longest clip")->capture_default_str();
-  segment->add_flag("--allow-overlaps", args->allow_overlaps, "labels: rows of one take may overlap");
-  segment->add_flag("--replace", args->replace,
-                    "Remove every earlier proposal of the takes, even where the new clips leave frames uncovered "
-                    "(default: an earlier proposal goes only where the new clips cover all of it)");
-  segment->add_option("--idle-speed", args->rules.idle_speed, "Rule labels: idle below this pelvis speed, m/s")
+  segment->add_option("--min-seconds", args->min_seconds, "speed: shortest clip")
       ->capture_default_str();
-  segment->add_option("--run-speed", args->rules.run_speed, "Rule labels: a run at this speed even without flight, m/s")
+  segment->add_option("--max-seconds", args->max_seconds, "speed: longest clip")
       ->capture_default_str();
-  segment->add_option("--dash-speed", args->rules.dash_speed, "Rule labels: dash instead of run from this speed, m/s")
+  segment->add_flag("--allow-overlaps", args->allow_overlaps,
+                    "labels: rows of one take may overlap");
+  segment->add_flag(
+      "--replace", args->replace,
+      "Remove every earlier proposal of the takes, even where the new clips leave frames uncovered "
+      "(default: an earlier proposal goes only where the new clips cover all of it)");
+  segment
+      ->add_option("--idle-speed", args->rules.idle_speed,
+                   "Rule labels: idle below this pelvis speed, m/s")
       ->capture_default_str();
-  segment->add_option("--min-flight", args->rules.min_flight_fraction,
-                      "Rule labels: share of a half cycle with no foot down that makes a run")
+  segment
+      ->add_option("--run-speed", args->rules.run_speed,
+                   "Rule labels: a run at this speed even without flight, m/s")
       ->capture_default_str();
-  segment->add_option("--forward-degrees", args->rules.forward_degrees,
-                      "Rule labels: a walk within this angle of the reference is forward")
+  segment
+      ->add_option("--dash-speed", args->rules.dash_speed,
+                   "Rule labels: dash instead of run from this speed, m/s")
+      ->capture_default_str();
+  segment
+      ->add_option("--min-flight", args->rules.min_flight_fraction,
+                   "Rule labels: share of a half cycle with no foot down that makes a run")
+      ->capture_default_str();
+  segment
+      ->add_option("--forward-degrees", args->rules.forward_degrees,
+                   "Rule labels: a walk within this angle of the reference is forward")
       ->capture_default_str();
   segment->callback([&context, args] {
     context.run = [&context, args] {
@@ -271,13 +306,17 @@ void RegisterSegmentCommands(CLI::App& app, Context& context) {
 
   auto* labels = app.add_subcommand("labels", "Label tracks");
   labels->require_subcommand(1);
-  auto* export_command = labels->add_subcommand(
-      "export",
-      "Write clips as a label track (CSV, JSON rows or BABEL) with their status, confidence, performer, tags, "
-      "origin, events and relations: `segment --method labels --file FILE` applies it back unchanged");
+  auto* export_command =
+      labels->add_subcommand("export",
+                             "Write clips as a label track (CSV, JSON rows or BABEL) with their "
+                             "status, confidence, performer, tags, "
+                             "origin, events and relations: `segment --method labels --file FILE` "
+                             "applies it back unchanged");
   export_command->add_option("file", args->file, "Output file (.csv or .json)")->required();
-  export_command->add_flag("--parents", args->parents, "Create the file's folder when it is missing");
-  export_command->add_option("--format", args->format, "csv, json or babel (default: from the extension)")
+  export_command->add_flag("--parents", args->parents,
+                           "Create the file's folder when it is missing");
+  export_command
+      ->add_option("--format", args->format, "csv, json or babel (default: from the extension)")
       ->check(CLI::IsMember({"csv", "json", "babel"}));
   export_command->add_option("--status", args->status, "Only clips with this status")
       ->check(CLI::IsMember({"proposed", "confirmed"}));

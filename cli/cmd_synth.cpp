@@ -153,8 +153,9 @@ int RunSynth(const Context& context, const SynthArgs& args) {
         post.max_target_error_before_m, post.max_target_error_after_m, post.max_added_speed_mps,
         post.sliding_before_cm, post.sliding_after_cm, 100.0 * m.frozen_fraction);
     if (m.coverage >= 0 && m.coverage_all >= 0 && m.coverage != m.coverage_all) {
-      std::printf("; covers its mark %.0f%% of the time it has no other instruction (%.0f%% of all)",
-                  100.0 * m.coverage, 100.0 * m.coverage_all);
+      std::printf(
+          "; covers its mark %.0f%% of the time it has no other instruction (%.0f%% of all)",
+          100.0 * m.coverage, 100.0 * m.coverage_all);
     } else if (m.coverage_all >= 0) {
       std::printf("; covers its mark %.0f%% of the time", 100.0 * m.coverage_all);
     }
@@ -224,11 +225,14 @@ void RegisterSynthCommand(CLI::App& app, Context& context) {
   synth->add_flag("--preview", args->preview,
                   "Also write OUTDIR/contact_sheet.png: a few moments of the scene from half court "
                   "and from the sideline");
-  synth->add_option("--preview-frames", args->preview_frames,
-                    "The moments of the contact sheet (scene frames; default: six evenly spaced)")
+  synth
+      ->add_option("--preview-frames", args->preview_frames,
+                   "The moments of the contact sheet (scene frames; default: six evenly spaced)")
       ->delimiter(',');
-  synth->add_option("--preview-size", args->preview_size,
-                    "Width and height of each picture of the contact sheet, pixels (default 480,360)")
+  synth
+      ->add_option(
+          "--preview-size", args->preview_size,
+          "Width and height of each picture of the contact sheet, pixels (default 480,360)")
       ->delimiter(',')
       ->expected(2)
       ->check(CLI::Range(64, 4096));

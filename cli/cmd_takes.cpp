@@ -17,11 +17,13 @@ nlohmann::json SkeletonJointsToJson(const Skeleton& skeleton) {
     nlohmann::json channels = nlohmann::json::array();
     for (ChannelType type : skeleton.channel_types(j)) channels.push_back(ChannelTypeName(type));
     const glm::vec3& o = skeleton.offset(j);
-    joints.push_back({{"index", j},
-                      {"name", skeleton.name(j)},
-                      {"parent", skeleton.parent(j) < 0 ? nlohmann::json() : nlohmann::json(skeleton.name(skeleton.parent(j)))},
-                      {"offset_m", {o.x, o.y, o.z}},
-                      {"channels", channels}});
+    joints.push_back(
+        {{"index", j},
+         {"name", skeleton.name(j)},
+         {"parent", skeleton.parent(j) < 0 ? nlohmann::json()
+                                           : nlohmann::json(skeleton.name(skeleton.parent(j)))},
+         {"offset_m", {o.x, o.y, o.z}},
+         {"channels", channels}});
   }
   return joints;
 }
@@ -32,7 +34,8 @@ int RunInit(const Context& context, const std::string& positional) {
   const std::string path = positional.empty() ? context.DatabasePath() : positional;
   auto library = Library::Create(path);
   if (!library) return ReportError(library.error());
-  std::printf("created mogra database %s (schema version %d)\n", path.c_str(), LatestSchemaVersion());
+  std::printf("created mogra database %s (schema version %d)\n", path.c_str(),
+              LatestSchemaVersion());
   return kExitOk;
 }
 
@@ -50,9 +53,9 @@ int RunTakes(const Context& context, bool json) {
   Table table({"ID", "NAME", "FRAMES", "FPS", "SECONDS", "JOINTS", "UNIT", "PERFORMER", "SESSION"});
   for (const TakeRecord& take : *takes) {
     table.AddRow({"take:" + std::to_string(take.id), take.name, std::to_string(take.frames),
-                  FormatFixed(1.0 / take.frame_time, 1), FormatFixed(take.frames * take.frame_time, 2),
-                  std::to_string(take.joint_count), take.unit, take.performer.value_or("-"),
-                  take.session.value_or("-")});
+                  FormatFixed(1.0 / take.frame_time, 1),
+                  FormatFixed(take.frames * take.frame_time, 2), std::to_string(take.joint_count),
+                  take.unit, take.performer.value_or("-"), take.session.value_or("-")});
   }
   std::fputs(table.Render({2, 3, 4, 5}).c_str(), stdout);
   std::printf("%zu take(s)\n", takes->size());
@@ -79,16 +82,18 @@ int RunInfo(const Context& context, const std::string& ref, bool json) {
     return kExitOk;
   }
   std::printf("take:%lld  %s\n", static_cast<long long>(take->id), take->name.c_str());
-  std::printf("  source       %s (root %u, %s, sha256 %s)\n", take->source_path.c_str(), take->source_root,
-              FormatBytes(static_cast<uint64_t>(take->source_bytes)).c_str(), take->sha256.c_str());
+  std::printf("  source       %s (root %u, %s, sha256 %s)\n", take->source_path.c_str(),
+              take->source_root, FormatBytes(static_cast<uint64_t>(take->source_bytes)).c_str(),
+              take->sha256.c_str());
   std::printf("  frames       %u at %.6g s (%.6g fps), %.3f s\n", take->frames, take->frame_time,
               RoundedFps(take->frame_time), take->frames * take->frame_time);
-  std::printf("  unit         %s, %.9g m per file unit (%s)\n", take->unit.c_str(), take->unit_scale,
-              take->unit_method.c_str());
+  std::printf("  unit         %s, %.9g m per file unit (%s)\n", take->unit.c_str(),
+              take->unit_scale, take->unit_method.c_str());
   std::printf("  performer    %s\n  session      %s\n", take->performer.value_or("-").c_str(),
               take->session.value_or("-").c_str());
   std::printf("  stored       %s (%s), data sha256 %s\n", library->TakeFilePath(*id).c_str(),
-              FormatBytes(static_cast<uint64_t>(take->exr_bytes)).c_str(), take->data_sha256.c_str());
+              FormatBytes(static_cast<uint64_t>(take->exr_bytes)).c_str(),
+              take->data_sha256.c_str());
   std::printf("  imported     %s\n", take->imported_at.c_str());
   if (!warnings->empty()) {
     std::printf("  lenient      %zu warning(s) accepted by import --lenient:\n", warnings->size());
@@ -99,7 +104,8 @@ int RunInfo(const Context& context, const std::string& ref, bool json) {
   Table table({"  #", "JOINT", "PARENT", "CHANNELS"});
   for (uint32_t j = 0; j < skeleton->joint_count(); ++j) {
     std::string channels;
-    for (ChannelType type : skeleton->channel_types(j)) channels += std::string(channels.empty() ? "" : " ") + std::string(ChannelTypeName(type));
+    for (ChannelType type : skeleton->channel_types(j))
+      channels += std::string(channels.empty() ? "" : " ") + std::string(ChannelTypeName(type));
     table.AddRow({"  " + std::to_string(j), skeleton->name(j),
                   skeleton->parent(j) < 0 ? "-" : skeleton->name(skeleton->parent(j)), channels});
   }
@@ -114,22 +120,29 @@ void RegisterTakeCommands(CLI::App& app, Context& context) {
     std::string init_path, info_ref;
     bool takes_json = false, info_json = false;
   };
-  auto options = std::make_shared<Options>();  // shared with the callbacks, lives as long as they do
+  auto options =
+      std::make_shared<Options>();  // shared with the callbacks, lives as long as they do
 
   auto* init = app.add_subcommand("init", "Create an empty database (a directory)");
   init->add_option("path", options->init_path,
                    "Database directory to create (default: --db, $MOGRA_DB or ./motion.mogra)");
-  init->callback([&context, options] { context.run = [&context, options] { return RunInit(context, options->init_path); }; });
+  init->callback([&context, options] {
+    context.run = [&context, options] { return RunInit(context, options->init_path); };
+  });
 
   auto* takes = app.add_subcommand("takes", "List the takes in the database");
   takes->add_flag("--json", options->takes_json, "Print JSON instead of a table");
-  takes->callback([&context, options] { context.run = [&context, options] { return RunTakes(context, options->takes_json); }; });
+  takes->callback([&context, options] {
+    context.run = [&context, options] { return RunTakes(context, options->takes_json); };
+  });
 
   auto* info = app.add_subcommand("info", "Show one take: source, units, storage and skeleton");
   info->add_option("take", options->info_ref, "take:<id> (or the take's number)")->required();
   info->add_flag("--json", options->info_json, "Print JSON");
   info->callback([&context, options] {
-    context.run = [&context, options] { return RunInfo(context, options->info_ref, options->info_json); };
+    context.run = [&context, options] {
+      return RunInfo(context, options->info_ref, options->info_json);
+    };
   });
 }
 

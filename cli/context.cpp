@@ -27,7 +27,8 @@ std::string DefaultGrammarPath() {
 }
 
 std::string DefaultGrammarHelp() {
-  return "default: grammars/basketball.mg in the working directory when it is there, else the copy in the "
+  return "default: grammars/basketball.mg in the working directory when it is there, else the copy "
+         "in the "
          "source tree this mogra was built from, " +
          std::string(MOGRA_SOURCE_DIR) + "/grammars/basketball.mg";
 }
@@ -42,7 +43,8 @@ std::string Context::Author() const {
     if (const char* env = std::getenv(name); env && *env) return env;
   }
   // Cron jobs, containers and `env -i` have no $USER: the account's login name still says who.
-  if (const passwd* account = ::getpwuid(::geteuid()); account && account->pw_name && *account->pw_name) {
+  if (const passwd* account = ::getpwuid(::geteuid());
+      account && account->pw_name && *account->pw_name) {
     return account->pw_name;
   }
   return "uid " + std::to_string(::geteuid());
@@ -58,10 +60,12 @@ Result<int64_t> ClipArg(const std::string& text) {
   return UsageError("expected clip:<id> (or the clip's number), found '" + text + "'");
 }
 
-Error UsageError(const std::string& message) { return MakeError(ErrorCode::kInvalidInput, "usage: " + message); }
+Error UsageError(const std::string& message) {
+  return MakeError(ErrorCode::kInvalidInput, "usage: " + message);
+}
 
-CLI::App* AddDatabaseCommand(CLI::App& parent, Context& context, const std::string& name, const std::string& help,
-                             std::function<int(Library&)> body) {
+CLI::App* AddDatabaseCommand(CLI::App& parent, Context& context, const std::string& name,
+                             const std::string& help, std::function<int(Library&)> body) {
   auto* command = parent.add_subcommand(name, help);
   command->callback([&context, body] {
     context.run = [&context, body] {

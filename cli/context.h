@@ -11,7 +11,7 @@
 namespace mogra::cli {
 
 struct Context {
-  std::string db_option;  // --db; empty means $MOGRA_DB or ./motion.mogra
+  std::string db_option;     // --db; empty means $MOGRA_DB or ./motion.mogra
   std::function<int()> run;  // the chosen subcommand's body
 
   std::string who_option;  // --who; empty means $MOGRA_USER, $USER, then the login name
@@ -42,12 +42,13 @@ std::string DefaultGrammarPath();
 std::string DefaultGrammarHelp();
 
 // Each file registers its subcommands; the callback stores what to run in `context.run`.
-void RegisterTakeCommands(CLI::App& app, Context& context);    // init, takes, info
-void RegisterImportCommand(CLI::App& app, Context& context);   // import
-void RegisterExportCommand(CLI::App& app, Context& context);   // export
-void RegisterCheckCommand(CLI::App& app, Context& context);    // check
-void RegisterClipCommands(CLI::App& app, Context& context);   // clip, label, confirm, undo, query, stats, log
-void RegisterEventCommands(CLI::App& app, Context& context);  // event add|list|edit|rm
+void RegisterTakeCommands(CLI::App& app, Context& context);   // init, takes, info
+void RegisterImportCommand(CLI::App& app, Context& context);  // import
+void RegisterExportCommand(CLI::App& app, Context& context);  // export
+void RegisterCheckCommand(CLI::App& app, Context& context);   // check
+void RegisterClipCommands(CLI::App& app,
+                          Context& context);  // clip, label, confirm, undo, query, stats, log
+void RegisterEventCommands(CLI::App& app, Context& context);    // event add|list|edit|rm
 void RegisterSegmentCommands(CLI::App& app, Context& context);  // segment, labels export
 void RegisterRelateCommand(CLI::App& app, Context& context);    // relate
 void RegisterGrammarCommands(CLI::App& app, Context& context);  // grammar check, validate, suggest

@@ -10,7 +10,6 @@
 #include "cli/output.h"
 #include "cli/suggest.h"
 
-
 namespace mogra::cli {
 namespace {
 
@@ -21,12 +20,16 @@ void AddGlobalOptions(CLI::App& app, Context& context) {
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
     // A subcommand with an option of its own by that name keeps it.
     if (!command->get_option_no_throw("--db")) {
-      command->add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)")
+      command
+          ->add_option("--db", context.db_option,
+                       "Database directory (default: $MOGRA_DB or ./motion.mogra)")
           ->group("Global options");
     }
     if (!command->get_option_no_throw("--who")) {
-      command->add_option("--who", context.who_option,
-                          "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
+      command
+          ->add_option("--who", context.who_option,
+                       "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the "
+                       "login name)")
           ->group("Global options");
     }
     AddGlobalOptions(*command, context);
@@ -101,13 +104,16 @@ int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
   const std::string path = CommandPath(where);
   if (auto guess = word.empty() ? std::nullopt : Nearest(word.substr(0, word.find('=')), known)) {
     std::fprintf(stderr, "mogra: error: %s '%s' is not known to %s: did you mean %s? (%s --help)\n",
-                 option ? "option" : where->get_subcommands({}).empty() ? "argument" : "command", word.c_str(),
-                 path.c_str(), guess->c_str(), path.c_str());
+                 option                               ? "option"
+                 : where->get_subcommands({}).empty() ? "argument"
+                                                      : "command",
+                 word.c_str(), path.c_str(), guess->c_str(), path.c_str());
     return kExitUsage;
   }
   if (!word.empty() && !option && where == &app) {
-    std::fprintf(stderr, "mogra: error: unknown command '%s' (mogra with no arguments lists the commands)\n",
-                 word.c_str());
+    std::fprintf(
+        stderr, "mogra: error: unknown command '%s' (mogra with no arguments lists the commands)\n",
+        word.c_str());
     return kExitUsage;
   }
   return ReportParseError(app, error);
@@ -124,10 +130,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "mogra 0.1.0");
   app.require_subcommand(0, 1);
   Context context;
-  app.add_option("--db", context.db_option, "Database directory (default: $MOGRA_DB or ./motion.mogra)")
+  app.add_option("--db", context.db_option,
+                 "Database directory (default: $MOGRA_DB or ./motion.mogra)")
       ->group("Global options");
-  app.add_option("--who", context.who_option,
-                 "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
+  app.add_option(
+         "--who", context.who_option,
+         "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
       ->group("Global options");
   RegisterTakeCommands(app, context);
   RegisterImportCommand(app, context);
@@ -158,12 +166,14 @@ int main(int argc, char** argv) {
     CLI::App* where = Innermost(app);
     if (!where->remaining(false).empty()) return ReportUnexpected(app, e);
     const auto parsed = [](CLI::App* command) { return command->parsed(); };
-    if (where != &app && !where->get_subcommands({}).empty() && where->get_subcommands(parsed).empty()) {
+    if (where != &app && !where->get_subcommands({}).empty() &&
+        where->get_subcommands(parsed).empty()) {
       std::string names;
-      for (const std::string& name : SubcommandNames(*where, false)) names += (names.empty() ? "" : ", ") + name;
+      for (const std::string& name : SubcommandNames(*where, false))
+        names += (names.empty() ? "" : ", ") + name;
       const std::string path = CommandPath(where);
-      std::fprintf(stderr, "mogra: error: %s needs one of: %s (%s --help)\n", path.c_str(), names.c_str(),
-                   path.c_str());
+      std::fprintf(stderr, "mogra: error: %s needs one of: %s (%s --help)\n", path.c_str(),
+                   names.c_str(), path.c_str());
       return kExitUsage;
     }
     return ReportParseError(app, e);

@@ -16,7 +16,8 @@ namespace mogra::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;  // the command ran and something failed
 inline constexpr int kExitUsage = 2;    // bad arguments
-inline constexpr int kExitInterrupted = 130;  // stopped by Ctrl-C (128 + SIGINT, as shells report it)
+inline constexpr int kExitInterrupted =
+    130;  // stopped by Ctrl-C (128 + SIGINT, as shells report it)
 
 class Table {
  public:
@@ -56,7 +57,8 @@ Status CheckOutputFile(const std::string& path, bool create_parents);
 // CheckOutputFile, then WriteFileAtomically.
 Status WriteOutputFile(const std::string& path, std::string_view contents, bool create_parents);
 
-// Sizes in MB (10^6 bytes) everywhere: what `ls -l --si`, file managers and the import summary show.
+// Sizes in MB (10^6 bytes) everywhere: what `ls -l --si`, file managers and the import summary
+// show.
 std::string FormatBytes(uint64_t bytes);
 // Fixed decimals; a value that rounds to zero prints as 0 (never "-0.000").
 std::string FormatFixed(double value, int decimals);

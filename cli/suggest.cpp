@@ -23,7 +23,8 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   return previous[b.size()];
 }
 
-std::optional<std::string> Nearest(const std::string& word, const std::vector<std::string>& candidates) {
+std::optional<std::string> Nearest(const std::string& word,
+                                   const std::vector<std::string>& candidates) {
   const size_t allowed = word.size() <= 4 ? 1 : 2;
   std::optional<std::string> best;
   size_t best_distance = allowed + 1;

@@ -13,6 +13,7 @@ size_t EditDistance(const std::string& a, const std::string& b);
 // The candidate nearest to `word`, when it is close enough to be what was meant: at most one edit
 // for words of up to four letters, two for longer ones. Ties go to the first candidate. Never
 // `word` itself.
-std::optional<std::string> Nearest(const std::string& word, const std::vector<std::string>& candidates);
+std::optional<std::string> Nearest(const std::string& word,
+                                   const std::vector<std::string>& candidates);
 
 }  // namespace mogra::cli

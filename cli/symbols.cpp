@@ -25,7 +25,8 @@ KnownSymbols LoadKnownSymbols(ClipStore& store, const std::string& grammar_path)
   KnownSymbols known;
   if (auto grammar = LoadGrammar(grammar_path)) {
     known.grammar = grammar_path;
-    for (SymbolId s = 0; s < grammar->terminal_count(); ++s) known.terminals.push_back(grammar->symbol_name(s));
+    for (SymbolId s = 0; s < grammar->terminal_count(); ++s)
+      known.terminals.push_back(grammar->symbol_name(s));
   }
   if (auto symbols = store.Symbols()) {
     for (const ClipStore::SymbolUse& use : *symbols) {
@@ -36,14 +37,18 @@ KnownSymbols LoadKnownSymbols(ClipStore& store, const std::string& grammar_path)
   return known;
 }
 
-void WarnUnknownSymbol(ClipStore& store, const std::string& symbol, const std::string& grammar_path) {
+void WarnUnknownSymbol(ClipStore& store, const std::string& symbol,
+                       const std::string& grammar_path) {
   const KnownSymbols known = LoadKnownSymbols(store, grammar_path);
   if (known.Expected(symbol)) return;
-  const std::string where = known.grammar.empty() ? "the grammar (" + grammar_path + " could not be read)"
-                                                  : known.grammar;
+  const std::string where = known.grammar.empty()
+                                ? "the grammar (" + grammar_path + " could not be read)"
+                                : known.grammar;
   const auto guess = Nearest(symbol, known.All());
-  std::fprintf(stderr, "mogra: warning: '%s' is not a terminal of %s nor the symbol of any confirmed clip%s\n",
-               symbol.c_str(), where.c_str(), guess ? (" (did you mean " + *guess + "?)").c_str() : "");
+  std::fprintf(
+      stderr,
+      "mogra: warning: '%s' is not a terminal of %s nor the symbol of any confirmed clip%s\n",
+      symbol.c_str(), where.c_str(), guess ? (" (did you mean " + *guess + "?)").c_str() : "");
 }
 
 }  // namespace mogra::cli

@@ -22,6 +22,7 @@ KnownSymbols LoadKnownSymbols(ClipStore& store, const std::string& grammar_path)
 
 // "mogra: warning: 'walkk' is not a terminal of grammars/basketball.mg nor the symbol of any
 // confirmed clip (did you mean walk?)" on stderr, when the symbol is not expected.
-void WarnUnknownSymbol(ClipStore& store, const std::string& symbol, const std::string& grammar_path);
+void WarnUnknownSymbol(ClipStore& store, const std::string& symbol,
+                       const std::string& grammar_path);
 
 }  // namespace mogra::cli

@@ -38,12 +38,17 @@ namespace fs = std::filesystem;
 // name are well defined.
 fs::path NormalTarget(const std::string& target) {
   fs::path path = fs::absolute(fs::path(target)).lexically_normal();
-  if (!path.has_filename() && path.has_parent_path() && path != path.root_path()) path = path.parent_path();
+  if (!path.has_filename() && path.has_parent_path() && path != path.root_path())
+    path = path.parent_path();
   return path;
 }
 
-std::string StagingPrefix(const fs::path& target) { return "." + target.filename().string() + ".partial-"; }
-std::string ReplacedPrefix(const fs::path& target) { return "." + target.filename().string() + ".replaced-"; }
+std::string StagingPrefix(const fs::path& target) {
+  return "." + target.filename().string() + ".partial-";
+}
+std::string ReplacedPrefix(const fs::path& target) {
+  return "." + target.filename().string() + ".replaced-";
+}
 
 // Staging or replaced directories of `target` left by processes that no longer run.
 void RemoveStaleStaging(const fs::path& target) {
@@ -71,20 +76,26 @@ Result<StagedDirectory> StagedDirectory::Create(const std::string& target) {
   }
   std::error_code ec;
   fs::create_directories(normal.parent_path(), ec);
-  if (ec) return MakeError(ErrorCode::kIo, "cannot create '" + normal.parent_path().string() + "': " + ec.message());
+  if (ec)
+    return MakeError(ErrorCode::kIo,
+                     "cannot create '" + normal.parent_path().string() + "': " + ec.message());
   if (fs::exists(normal, ec) && !fs::is_directory(normal, ec)) {
     return MakeError(ErrorCode::kInvalidInput, "'" + target + "' exists and is not a directory");
   }
   RemoveStaleStaging(normal);
-  const std::string staging = (normal.parent_path() / (StagingPrefix(normal) + std::to_string(::getpid()) +
-                                                       TempSuffix().substr(4)))
-                                  .string();
-  if (::mkdir(staging.c_str(), 0755) != 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot create", staging));
+  const std::string staging =
+      (normal.parent_path() /
+       (StagingPrefix(normal) + std::to_string(::getpid()) + TempSuffix().substr(4)))
+          .string();
+  if (::mkdir(staging.c_str(), 0755) != 0)
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot create", staging));
   return StagedDirectory(normal.string(), staging);
 }
 
 StagedDirectory::StagedDirectory(StagedDirectory&& other) noexcept
-    : target_(std::move(other.target_)), staging_(std::move(other.staging_)), published_(other.published_) {
+    : target_(std::move(other.target_)),
+      staging_(std::move(other.staging_)),
+      published_(other.published_) {
   other.published_ = true;  // the moved-from object owns nothing
 }
 
@@ -100,7 +111,8 @@ Status StagedDirectory::Publish() {
   std::error_code ec;
   if (!fs::exists(target_, ec)) {
     if (::rename(staging_.c_str(), target_.c_str()) != 0) {
-      return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot rename '" + staging_ + "' to", target_));
+      return MakeError(ErrorCode::kIo,
+                       SystemErrorMessage("cannot rename '" + staging_ + "' to", target_));
     }
     published_ = true;
     return SyncDirectory(parent);
@@ -113,9 +125,10 @@ Status StagedDirectory::Publish() {
     }
     // No RENAME_EXCHANGE on this filesystem: move the old directory aside first. A crash between
     // the two renames leaves the target absent (never half written) and both directories hidden.
-    const std::string replaced = (fs::path(parent) / (ReplacedPrefix(fs::path(target_)) +
-                                                      std::to_string(::getpid()) + TempSuffix().substr(4)))
-                                     .string();
+    const std::string replaced =
+        (fs::path(parent) /
+         (ReplacedPrefix(fs::path(target_)) + std::to_string(::getpid()) + TempSuffix().substr(4)))
+            .string();
     if (::rename(target_.c_str(), replaced.c_str()) != 0)
       return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot replace", target_));
     if (::rename(staging_.c_str(), target_.c_str()) != 0) {
@@ -145,8 +158,10 @@ Result<std::string> ReadWholeFile(const std::string& path) {
                      SystemErrorMessage("cannot open", path));
   }
   struct stat info {};
-  if (::fstat(file.fd, &info) != 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot stat", path));
-  if (S_ISDIR(info.st_mode)) return MakeError(ErrorCode::kInvalidInput, "'" + path + "' is a directory");
+  if (::fstat(file.fd, &info) != 0)
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot stat", path));
+  if (S_ISDIR(info.st_mode))
+    return MakeError(ErrorCode::kInvalidInput, "'" + path + "' is a directory");
   std::string contents;
   contents.resize(static_cast<size_t>(info.st_size));
   size_t done = 0;
@@ -163,15 +178,18 @@ Result<std::string> ReadWholeFile(const std::string& path) {
 
 Status SyncDirectory(const std::string& directory) {
   FileDescriptor dir{::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)};
-  if (dir.fd < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot open directory", directory));
-  if (::fsync(dir.fd) != 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot fsync", directory));
+  if (dir.fd < 0)
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot open directory", directory));
+  if (::fsync(dir.fd) != 0)
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot fsync", directory));
   return Status::Ok();
 }
 
 Status SyncFilesystem(const std::string& path) {
   FileDescriptor any{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
   if (any.fd < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot open", path));
-  if (::syncfs(any.fd) != 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot syncfs", path));
+  if (::syncfs(any.fd) != 0)
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot syncfs", path));
   return Status::Ok();
 }
 

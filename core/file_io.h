@@ -40,7 +40,7 @@ class StagedDirectory {
   StagedDirectory(const StagedDirectory&) = delete;
   ~StagedDirectory();
 
-  const std::string& path() const { return staging_; }     // write the outputs here
+  const std::string& path() const { return staging_; }  // write the outputs here
   const std::string& target() const { return target_; }
   Status Publish();
 

@@ -104,10 +104,10 @@ void ComputeGlobalPoses(const Skeleton& skeleton, const Motion& motion, uint32_t
   if (!want_rotations && n > kStackJoints) heap_rotations.resize(n);
   for (uint32_t f = first; f < end; ++f) {
     const size_t base = static_cast<size_t>(f - first) * n;
-    std::span<glm::quat> frame_rotations =
-        want_rotations ? rotations.subspan(base, n)
-        : n > kStackJoints ? std::span<glm::quat>(heap_rotations)
-                           : std::span<glm::quat>(stack_rotations, n);
+    std::span<glm::quat> frame_rotations = want_rotations ? rotations.subspan(base, n)
+                                           : n > kStackJoints
+                                               ? std::span<glm::quat>(heap_rotations)
+                                               : std::span<glm::quat>(stack_rotations, n);
     ComputeGlobalPose(skeleton, motion.frame(f), positions.subspan(base, n), frame_rotations);
   }
 }

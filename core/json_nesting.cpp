@@ -31,10 +31,10 @@ Status CheckJsonNesting(std::string_view text, std::string_view where, size_t ma
   const size_t at = FindJsonNestingBeyond(text, max_depth);
   if (at == std::string_view::npos) return Status::Ok();
   const std::string limit = std::to_string(max_depth);
-  return MakeError(ErrorCode::kInvalidInput,
-                   std::string(where) + ":" + TextLineColumn(text, at) + ": JSON nested deeper than " +
-                       limit + " levels of arrays and objects (expected at most " + limit +
-                       ", found more)");
+  return MakeError(
+      ErrorCode::kInvalidInput,
+      std::string(where) + ":" + TextLineColumn(text, at) + ": JSON nested deeper than " + limit +
+          " levels of arrays and objects (expected at most " + limit + ", found more)");
 }
 
 std::string TextLineColumn(std::string_view text, size_t offset) {

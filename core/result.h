@@ -14,15 +14,15 @@ namespace mogra {
 
 // What kind of failure happened; lets the CLI pick an exit code without parsing messages.
 enum class ErrorCode {
-  kInvalidInput,    // a file or argument that does not follow its format
-  kNotFound,        // a take, clip or path that does not exist
-  kAlreadyExists,   // e.g. creating a database where one is
-  kIo,              // the operating system refused a read, write, rename or fsync
-  kDatabase,        // SQLite reported an error
-  kCorrupt,         // stored data disagrees with the catalog
-  kConflict,        // a concurrent edit won (optimistic concurrency)
-  kUnsupported,     // valid input that mogra does not handle (documented limits)
-  kInternal,        // a bug: an invariant did not hold
+  kInvalidInput,   // a file or argument that does not follow its format
+  kNotFound,       // a take, clip or path that does not exist
+  kAlreadyExists,  // e.g. creating a database where one is
+  kIo,             // the operating system refused a read, write, rename or fsync
+  kDatabase,       // SQLite reported an error
+  kCorrupt,        // stored data disagrees with the catalog
+  kConflict,       // a concurrent edit won (optimistic concurrency)
+  kUnsupported,    // valid input that mogra does not handle (documented limits)
+  kInternal,       // a bug: an invariant did not hold
 };
 
 struct Error {
@@ -30,13 +30,15 @@ struct Error {
   std::string message;
 };
 
-inline Error MakeError(ErrorCode code, std::string message) { return Error{code, std::move(message)}; }
+inline Error MakeError(ErrorCode code, std::string message) {
+  return Error{code, std::move(message)};
+}
 
 // Result<T> holds either a T or an Error. Check ok() before value().
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : state_(std::move(value)) {}  // NOLINT: implicit by design
+  Result(T value) : state_(std::move(value)) {}      // NOLINT: implicit by design
   Result(Error error) : state_(std::move(error)) {}  // NOLINT: implicit by design
 
   bool ok() const { return state_.index() == 0; }

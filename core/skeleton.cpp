@@ -9,7 +9,7 @@ namespace mogra {
 namespace {
 
 constexpr std::string_view kChannelNames[6] = {"Xposition", "Yposition", "Zposition",
-                                                "Xrotation", "Yrotation", "Zrotation"};
+                                               "Xrotation", "Yrotation", "Zrotation"};
 
 bool IsFinite(const glm::dvec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -58,7 +58,8 @@ Status Validate(const RawSkeleton& raw) {
     const RawJoint& joint = raw.joints[i];
     if (joint.name.empty()) return JointError(joint, i, "empty name");
     if (!names.insert(joint.name).second) return JointError(joint, i, "duplicate joint name");
-    if (i == 0 && joint.parent != -1) return JointError(joint, i, "the first joint must be the root");
+    if (i == 0 && joint.parent != -1)
+      return JointError(joint, i, "the first joint must be the root");
     if (i > 0 && (joint.parent < 0 || static_cast<size_t>(joint.parent) >= i)) {
       return JointError(joint, i, "parent must be an earlier joint");
     }
@@ -96,9 +97,11 @@ Result<Skeleton> Skeleton::Build(const RawSkeleton& raw, double metres_per_unit)
     // Offsets are stored as float metres: the scaled value must fit one.
     const glm::dvec3 scaled = joint.offset * metres_per_unit;
     bool fits = IsFinite(glm::dvec3(glm::vec3(scaled)));
-    for (const glm::dvec3& site : joint.end_sites) fits = fits && IsFinite(glm::dvec3(glm::vec3(site * metres_per_unit)));
+    for (const glm::dvec3& site : joint.end_sites)
+      fits = fits && IsFinite(glm::dvec3(glm::vec3(site * metres_per_unit)));
     if (!fits) {
-      return JointError(joint, s.names_.size(), "offset out of range for a 32-bit float once scaled to metres");
+      return JointError(joint, s.names_.size(),
+                        "offset out of range for a 32-bit float once scaled to metres");
     }
     s.names_.push_back(joint.name);
     s.parents_.push_back(joint.parent);

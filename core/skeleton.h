@@ -37,15 +37,19 @@ inline constexpr int kMaxChannelsPerJoint = 6;
 std::string_view ChannelTypeName(ChannelType type);
 // Case-insensitive inverse of ChannelTypeName.
 std::optional<ChannelType> ParseChannelType(std::string_view name);
-inline bool IsPosition(ChannelType t) { return static_cast<uint8_t>(t) < 3; }
-inline int AxisOf(ChannelType t) { return static_cast<uint8_t>(t) % 3; }  // 0=X 1=Y 2=Z
+inline bool IsPosition(ChannelType t) {
+  return static_cast<uint8_t>(t) < 3;
+}
+inline int AxisOf(ChannelType t) {
+  return static_cast<uint8_t>(t) % 3;
+}  // 0=X 1=Y 2=Z
 
 struct RawJoint {
   std::string name;
-  int32_t parent = -1;                 // index into RawSkeleton::joints; -1 for the root
-  glm::dvec3 offset{0.0};              // from the parent, in file units
-  std::vector<ChannelType> channels;   // in file order; 0 to 6, no repeats
-  std::vector<glm::dvec3> end_sites;   // leaf offsets ("End Site"), in file units
+  int32_t parent = -1;                // index into RawSkeleton::joints; -1 for the root
+  glm::dvec3 offset{0.0};             // from the parent, in file units
+  std::vector<ChannelType> channels;  // in file order; 0 to 6, no repeats
+  std::vector<glm::dvec3> end_sites;  // leaf offsets ("End Site"), in file units
 };
 
 // Exactly one root (joint 0). Parents precede children.
@@ -58,11 +62,11 @@ Status Validate(const RawSkeleton& raw);
 
 // Where a joint's channels sit in a frame and how they turn into a local transform.
 struct JointChannels {
-  uint32_t first = 0;        // first column of this joint in a frame
-  uint8_t count = 0;         // number of channels (0..6)
+  uint32_t first = 0;                 // first column of this joint in a frame
+  uint8_t count = 0;                  // number of channels (0..6)
   int8_t position[3] = {-1, -1, -1};  // column (relative to first) of X/Y/Z position, or -1
   uint8_t rotation_count = 0;
-  uint8_t rotation_axis[3] = {0, 0, 0};  // axes in the order they apply (BVH file order)
+  uint8_t rotation_axis[3] = {0, 0, 0};    // axes in the order they apply (BVH file order)
   uint8_t rotation_column[3] = {0, 0, 0};  // columns relative to first
   bool has_position() const { return position[0] >= 0 || position[1] >= 0 || position[2] >= 0; }
 };

@@ -12,10 +12,10 @@
 namespace mogra {
 namespace {
 
-constexpr double kNominalLegChain = 1.0;                    // metres, adult hip-to-toe chain
-constexpr double kMinLegChain = 0.35, kMaxLegChain = 1.7;   // metres: a toddler to a tall adult
-constexpr uint32_t kMinLegJoints = 2;   // below the branch: a thigh and a shin at least
-constexpr double kMinLegDrop = 0.25;    // the foot hangs this fraction of the chain below the branch
+constexpr double kNominalLegChain = 1.0;                   // metres, adult hip-to-toe chain
+constexpr double kMinLegChain = 0.35, kMaxLegChain = 1.7;  // metres: a toddler to a tall adult
+constexpr uint32_t kMinLegJoints = 2;  // below the branch: a thigh and a shin at least
+constexpr double kMinLegDrop = 0.25;   // the foot hangs this fraction of the chain below the branch
 
 bool HasCmuJointNames(const Skeleton& skeleton) {
   return skeleton.FindJoint("LHipJoint") >= 0 && skeleton.FindJoint("RHipJoint") >= 0;
@@ -79,7 +79,8 @@ double MeasureLegChain(const Skeleton& skeleton, const Motion& motion) {
   std::vector<double> bone_length(n, 0.0), site_length(sites.size(), 0.0);
   std::vector<double> joint_height(n, 0.0), site_height(sites.size(), 0.0);
   for (uint32_t s = 0; s < samples; ++s) {
-    const uint32_t f = static_cast<uint32_t>((static_cast<uint64_t>(s) * motion.frame_count()) / samples);
+    const uint32_t f =
+        static_cast<uint32_t>((static_cast<uint64_t>(s) * motion.frame_count()) / samples);
     ComputeGlobalPose(skeleton, motion.frame(f), positions, rotations);
     ComputeEndSitePositions(skeleton, positions, rotations, site_positions);
     for (uint32_t j = 0; j < n; ++j) {
@@ -169,8 +170,10 @@ UnitDetection DetectUnit(const Skeleton& skeleton, const Motion& motion) {
   if (best_score == INFINITY) {
     out.metres_per_unit = 0.01;
     out.unit = "cm";
-    out.method = Format("leg chain %.4g file units fits no known unit; assumed centimetres "
-                        "(override with --scale)", leg);
+    out.method = Format(
+        "leg chain %.4g file units fits no known unit; assumed centimetres "
+        "(override with --scale)",
+        leg);
     return out;
   }
   out.method = Format("leg chain %.4g file units = %.3f m", leg, leg * out.metres_per_unit);

@@ -24,8 +24,8 @@ struct LengthUnit {
 };
 
 inline constexpr LengthUnit kLengthUnits[] = {
-    {"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}, {"ft", 0.3048},
-    {"cmu", 0.0254 / 0.45},  // CMU ASF "length 0.45" with inches
+    {"m", 1.0},     {"cm", 0.01},   {"mm", 0.001},
+    {"in", 0.0254}, {"ft", 0.3048}, {"cmu", 0.0254 / 0.45},  // CMU ASF "length 0.45" with inches
 };
 
 // "cm", "cmu", … or a positive number of metres per unit ("0.01").
@@ -35,8 +35,8 @@ std::string_view LengthUnitName(double metres_per_unit);
 
 struct UnitDetection {
   double metres_per_unit = 1.0;
-  std::string unit;     // "cm", "cmu", "custom", …
-  std::string method;   // how it was decided, for the catalog and for people
+  std::string unit;         // "cm", "cmu", "custom", …
+  std::string method;       // how it was decided, for the catalog and for people
   double leg_length = 0.0;  // leg chain length in file units (0 when not measured)
 };
 

@@ -15,17 +15,23 @@ struct TableInfo {
 };
 
 const TableInfo& Info(Entity entity) {
-  static const TableInfo kClips{"clips",
-                                {"id", "take_id", "first_frame", "end_frame", "symbol", "status", "confidence",
-                                 "performer", "tags", "origin", "row_version", "created_at", "updated_at"}};
-  static const TableInfo kEvents{"events", {"id", "take_id", "frame", "kind", "origin", "row_version", "created_at"}};
-  static const TableInfo kRelations{"relations",
-                                    {"id", "kind", "clip_a", "clip_b", "event_a", "event_b", "frame_a", "frame_b", "dt",
-                                     "rel_x", "rel_z", "rel_heading", "row_version", "created_at"}};
+  static const TableInfo kClips{
+      "clips",
+      {"id", "take_id", "first_frame", "end_frame", "symbol", "status", "confidence", "performer",
+       "tags", "origin", "row_version", "created_at", "updated_at"}};
+  static const TableInfo kEvents{
+      "events", {"id", "take_id", "frame", "kind", "origin", "row_version", "created_at"}};
+  static const TableInfo kRelations{
+      "relations",
+      {"id", "kind", "clip_a", "clip_b", "event_a", "event_b", "frame_a", "frame_b", "dt", "rel_x",
+       "rel_z", "rel_heading", "row_version", "created_at"}};
   switch (entity) {
-    case Entity::kClip: return kClips;
-    case Entity::kEvent: return kEvents;
-    case Entity::kRelation: return kRelations;
+    case Entity::kClip:
+      return kClips;
+    case Entity::kEvent:
+      return kEvents;
+    case Entity::kRelation:
+      return kRelations;
   }
   return kClips;
 }
@@ -78,7 +84,8 @@ std::string RestoreUpdateSql(const TableInfo& info) {
   return sql + " WHERE id = ?2";
 }
 
-Status RunWithJson(sql::Connection& db, const std::string& sql, const std::string& json, std::optional<int64_t> id) {
+Status RunWithJson(sql::Connection& db, const std::string& sql, const std::string& json,
+                   std::optional<int64_t> id) {
   auto statement = db.Prepare(sql);
   if (!statement) return statement.error();
   statement->Bind(1, json);
@@ -94,15 +101,18 @@ struct BatchRow {
 Result<std::optional<BatchRow>> LatestRevertibleBatch(sql::Connection& db, const std::string& who,
                                                       UndoScope scope) {
   auto query = db.Prepare(
-      "SELECT b.id, b.command, b.who, b.at FROM annotation_batches b WHERE b.reverts IS NULL AND NOT EXISTS "
-      "(SELECT 1 FROM annotation_batches u WHERE u.reverts = b.id) AND (?1 OR b.who = ?2) ORDER BY b.id DESC "
+      "SELECT b.id, b.command, b.who, b.at FROM annotation_batches b WHERE b.reverts IS NULL AND "
+      "NOT EXISTS "
+      "(SELECT 1 FROM annotation_batches u WHERE u.reverts = b.id) AND (?1 OR b.who = ?2) ORDER BY "
+      "b.id DESC "
       "LIMIT 1");
   if (!query) return query.error();
   query->Bind(1, static_cast<int64_t>(scope == UndoScope::kAnyone)).Bind(2, who);
   auto row = query->Step();
   if (!row) return row.error();
   if (!*row) return std::optional<BatchRow>();
-  return std::optional<BatchRow>(BatchRow{query->Int(0), query->Text(1), query->Text(2), query->Text(3)});
+  return std::optional<BatchRow>(
+      BatchRow{query->Int(0), query->Text(1), query->Text(2), query->Text(3)});
 }
 
 struct Change {
@@ -114,7 +124,8 @@ struct Change {
 
 Result<std::vector<Change>> ChangesOf(sql::Connection& db, int64_t batch) {
   auto query = db.Prepare(
-      "SELECT entity, entity_id, action, old_value, new_value FROM annotation_log WHERE batch = ? ORDER BY id DESC");
+      "SELECT entity, entity_id, action, old_value, new_value FROM annotation_log WHERE batch = ? "
+      "ORDER BY id DESC");
   if (!query) return query.error();
   query->Bind(1, batch);
   std::vector<Change> changes;
@@ -122,8 +133,8 @@ Result<std::vector<Change>> ChangesOf(sql::Connection& db, int64_t batch) {
     auto row = query->Step();
     if (!row) return row.error();
     if (!*row) return changes;
-    changes.push_back({ParseEntity(query->Text(0)), query->Int(1), query->Text(2), query->OptionalText(3),
-                       query->OptionalText(4)});
+    changes.push_back({ParseEntity(query->Text(0)), query->Int(1), query->Text(2),
+                       query->OptionalText(3), query->OptionalText(4)});
   }
 }
 
@@ -131,7 +142,8 @@ Result<std::vector<Change>> ChangesOf(sql::Connection& db, int64_t batch) {
 // null, as the column does for rows that existed then.
 bool SameRow(const std::string& a, const std::string& b) {
   if (a == b) return true;
-  const auto x = nlohmann::json::parse(a, nullptr, false), y = nlohmann::json::parse(b, nullptr, false);
+  const auto x = nlohmann::json::parse(a, nullptr, false),
+             y = nlohmann::json::parse(b, nullptr, false);
   if (!x.is_object() || !y.is_object()) return false;
   for (const auto* one : {&x, &y}) {
     const auto& other = one == &x ? y : x;
@@ -144,9 +156,11 @@ bool SameRow(const std::string& a, const std::string& b) {
 
 // "by bob ('label clip:5 run', 2026-01-02T10:00:00.000Z)": the last logged change of a row after
 // batch `since`, or "outside the annotation log" when none was logged.
-Result<std::string> ChangedBy(sql::Connection& db, const std::string& entity, int64_t id, int64_t since) {
+Result<std::string> ChangedBy(sql::Connection& db, const std::string& entity, int64_t id,
+                              int64_t since) {
   auto query = db.Prepare(
-      "SELECT b.who, b.command, b.at FROM annotation_log l JOIN annotation_batches b ON b.id = l.batch "
+      "SELECT b.who, b.command, b.at FROM annotation_log l JOIN annotation_batches b ON b.id = "
+      "l.batch "
       "WHERE l.entity = ? AND l.entity_id = ? AND l.batch > ? ORDER BY l.id DESC LIMIT 1");
   if (!query) return query.error();
   query->Bind(1, entity).Bind(2, id).Bind(3, since);
@@ -159,14 +173,15 @@ Result<std::string> ChangedBy(sql::Connection& db, const std::string& entity, in
 // The row must still be exactly as the batch left it.
 Status CheckUnchanged(EditBatch& batch, sql::Connection& db, int64_t undone, const Change& change) {
   auto now = batch.Snapshot(change.entity, change.id);
-  const std::string subject = std::string(EntityName(change.entity)) + ":" + std::to_string(change.id);
+  const std::string subject =
+      std::string(EntityName(change.entity)) + ":" + std::to_string(change.id);
   const bool gone = !now.ok(), expected_gone = !change.new_value;
   if (gone == expected_gone && (gone || SameRow(*now, *change.new_value))) return Status::Ok();
   auto by = ChangedBy(db, EntityName(change.entity), change.id, undone);
   if (!by) return by.error();
   const char* what = expected_gone ? "was re-created" : gone ? "was deleted" : "was changed";
-  return MakeError(ErrorCode::kConflict,
-                   subject + " " + what + " since, " + *by + "; undo refused (nothing was reverted)");
+  return MakeError(ErrorCode::kConflict, subject + " " + what + " since, " + *by +
+                                             "; undo refused (nothing was reverted)");
 }
 
 // A relation can come back only while both its clips and its events are there (or come back with
@@ -176,8 +191,9 @@ Status CheckRestorable(sql::Connection& db, int64_t undone, const std::vector<Ch
   if (change.entity != Entity::kRelation || !change.old_value) return Status::Ok();
   const auto row = nlohmann::json::parse(*change.old_value, nullptr, false);
   if (!row.is_object()) return Status::Ok();
-  for (const auto& [column, entity] : {std::pair{"clip_a", "clip"}, std::pair{"clip_b", "clip"},
-                                       std::pair{"event_a", "event"}, std::pair{"event_b", "event"}}) {
+  for (const auto& [column, entity] :
+       {std::pair{"clip_a", "clip"}, std::pair{"clip_b", "clip"}, std::pair{"event_a", "event"},
+        std::pair{"event_b", "event"}}) {
     if (!row.contains(column) || !row[column].is_number_integer()) continue;
     const int64_t id = row[column].get<int64_t>();
     const Entity kind = entity[0] == 'c' ? Entity::kClip : Entity::kEvent;
@@ -192,8 +208,9 @@ Status CheckRestorable(sql::Connection& db, int64_t undone, const std::vector<Ch
     if (*found) continue;
     auto by = ChangedBy(db, entity, id, undone);
     if (!by) return by.error();
-    return MakeError(ErrorCode::kConflict, "relation:" + std::to_string(change.id) + " cannot come back: " +
-                                               entity + ":" + std::to_string(id) + " was removed since, " + *by +
+    return MakeError(ErrorCode::kConflict, "relation:" + std::to_string(change.id) +
+                                               " cannot come back: " + entity + ":" +
+                                               std::to_string(id) + " was removed since, " + *by +
                                                "; undo refused (nothing was reverted)");
   }
   return Status::Ok();
@@ -216,16 +233,20 @@ Status Revert(EditBatch& batch, sql::Connection& db, const Change& change) {
 
 const char* EntityName(Entity entity) {
   switch (entity) {
-    case Entity::kClip: return "clip";
-    case Entity::kEvent: return "event";
-    case Entity::kRelation: return "relation";
+    case Entity::kClip:
+      return "clip";
+    case Entity::kEvent:
+      return "event";
+    case Entity::kRelation:
+      return "relation";
   }
   return "?";
 }
 
-Result<EditBatch> EditBatch::Begin(sql::Connection& db, const std::string& who, const std::string& command,
-                                   std::optional<int64_t> reverts) {
-  auto insert = db.Prepare("INSERT INTO annotation_batches (who, command, reverts) VALUES (?, ?, ?)");
+Result<EditBatch> EditBatch::Begin(sql::Connection& db, const std::string& who,
+                                   const std::string& command, std::optional<int64_t> reverts) {
+  auto insert =
+      db.Prepare("INSERT INTO annotation_batches (who, command, reverts) VALUES (?, ?, ?)");
   if (!insert) return insert.error();
   insert->Bind(1, who).Bind(2, command);
   if (reverts) {
@@ -237,7 +258,9 @@ Result<EditBatch> EditBatch::Begin(sql::Connection& db, const std::string& who, 
   return EditBatch(db, db.LastInsertId());
 }
 
-Result<std::string> EditBatch::Snapshot(Entity entity, int64_t row_id) { return SnapshotRow(*db_, entity, row_id); }
+Result<std::string> EditBatch::Snapshot(Entity entity, int64_t row_id) {
+  return SnapshotRow(*db_, entity, row_id);
+}
 
 Result<std::string> SnapshotRow(sql::Connection& db, Entity entity, int64_t row_id) {
   auto query = db.Prepare(SnapshotSql(Info(entity)));
@@ -245,16 +268,25 @@ Result<std::string> SnapshotRow(sql::Connection& db, Entity entity, int64_t row_
   query->Bind(1, row_id);
   auto row = query->Step();
   if (!row) return row.error();
-  if (!*row) return MakeError(ErrorCode::kNotFound, std::string("no ") + EntityName(entity) + ":" + std::to_string(row_id));
+  if (!*row)
+    return MakeError(ErrorCode::kNotFound,
+                     std::string("no ") + EntityName(entity) + ":" + std::to_string(row_id));
   return query->Text(0);
 }
 
-Status EditBatch::Append(Entity entity, int64_t row_id, const char* action, const std::optional<std::string>& before,
+Status EditBatch::Append(Entity entity, int64_t row_id, const char* action,
+                         const std::optional<std::string>& before,
                          const std::optional<std::string>& after) {
   auto insert = db_->Prepare(
-      "INSERT INTO annotation_log (batch, entity, entity_id, action, old_value, new_value) VALUES (?, ?, ?, ?, ?, ?)");
+      "INSERT INTO annotation_log (batch, entity, entity_id, action, old_value, new_value) VALUES "
+      "(?, ?, ?, ?, ?, ?)");
   if (!insert) return insert.error();
-  insert->Bind(1, id_).Bind(2, EntityName(entity)).Bind(3, row_id).Bind(4, action).Bind(5, before).Bind(6, after);
+  insert->Bind(1, id_)
+      .Bind(2, EntityName(entity))
+      .Bind(3, row_id)
+      .Bind(4, action)
+      .Bind(5, before)
+      .Bind(6, after);
   MOGRA_TRY(insert->Run());
   ++entries_;
   return Status::Ok();
@@ -300,7 +332,9 @@ Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who, Un
   if (!target) return target.error();
   if (!*target) {
     if (scope == UndoScope::kAnyone) return MakeError(ErrorCode::kNotFound, "nothing to undo");
-    return MakeError(ErrorCode::kNotFound, "nothing of " + who + "'s to undo (--anyone undoes the latest change by anyone)");
+    return MakeError(
+        ErrorCode::kNotFound,
+        "nothing of " + who + "'s to undo (--anyone undoes the latest change by anyone)");
   }
   const int64_t undone = (*target)->id;
   auto changes = ChangesOf(db, undone);
@@ -316,8 +350,10 @@ Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who, Un
 
 Result<std::vector<LogEntry>> ReadAnnotationLog(sql::Connection& db, size_t limit) {
   auto query = db.Prepare(
-      "SELECT b.id, b.at, b.who, b.command, b.reverts, l.entity, l.action, l.entity_id, l.old_value, l.new_value "
-      "FROM annotation_log l JOIN annotation_batches b ON b.id = l.batch ORDER BY l.id DESC LIMIT ?");
+      "SELECT b.id, b.at, b.who, b.command, b.reverts, l.entity, l.action, l.entity_id, "
+      "l.old_value, l.new_value "
+      "FROM annotation_log l JOIN annotation_batches b ON b.id = l.batch ORDER BY l.id DESC LIMIT "
+      "?");
   if (!query) return query.error();
   query->Bind(1, static_cast<int64_t>(limit));
   std::vector<LogEntry> entries;

@@ -19,14 +19,14 @@ namespace mogra {
 
 class Library;
 
-
 enum class Entity { kClip, kEvent, kRelation };
 const char* EntityName(Entity entity);  // "clip", "event", "relation"
 
 // Records the changes of one command. Use inside an open sql::Transaction.
 class EditBatch {
  public:
-  static Result<EditBatch> Begin(sql::Connection& db, const std::string& who, const std::string& command,
+  static Result<EditBatch> Begin(sql::Connection& db, const std::string& who,
+                                 const std::string& command,
                                  std::optional<int64_t> reverts = std::nullopt);
   int64_t id() const { return id_; }
   // Rows logged so far. A batch with none is not committed (a command that changed nothing).
@@ -42,8 +42,8 @@ class EditBatch {
 
  private:
   EditBatch(sql::Connection& db, int64_t id) : db_(&db), id_(id) {}
-  Status Append(Entity entity, int64_t row_id, const char* action, const std::optional<std::string>& before,
-                const std::optional<std::string>& after);
+  Status Append(Entity entity, int64_t row_id, const char* action,
+                const std::optional<std::string>& before, const std::optional<std::string>& after);
   sql::Connection* db_;
   int64_t id_;
   size_t entries_ = 0;
@@ -57,14 +57,15 @@ Status LoggedDelete(EditBatch& batch, sql::Connection& db, Entity entity, int64_
 
 struct UndoReport {
   int64_t undone_batch = 0;
-  std::string command;     // what was undone
-  std::string who;         // who did it
+  std::string command;  // what was undone
+  std::string who;      // who did it
   std::string at;
-  size_t rows = 0;         // rows restored
+  size_t rows = 0;  // rows restored
 };
 
 // Whose change an undo reverts: the author's own latest by default (several people label one
-// database: Ctrl+Z in the annotator must not revert a colleague's CLI edit), or whoever's is latest.
+// database: Ctrl+Z in the annotator must not revert a colleague's CLI edit), or whoever's is
+// latest.
 enum class UndoScope { kOwn, kAnyone };
 
 // Reverts `who`'s latest batch that has not been reverted (kAnyone: anyone's), as a new batch by
@@ -74,7 +75,8 @@ enum class UndoScope { kOwn, kAnyone };
 Result<UndoReport> UndoLastBatch(sql::Connection& db, const std::string& who,
                                  UndoScope scope = UndoScope::kOwn);
 // The same on a library's catalog (front ends: `mogra undo`, the annotator's POST /api/undo).
-Result<UndoReport> UndoLastBatch(Library& library, const std::string& who, UndoScope scope = UndoScope::kOwn);
+Result<UndoReport> UndoLastBatch(Library& library, const std::string& who,
+                                 UndoScope scope = UndoScope::kOwn);
 
 struct LogEntry {
   int64_t batch = 0;

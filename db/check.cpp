@@ -31,7 +31,9 @@ Status CheckSqlite(Library& library, CheckReport& report) {
       if (!row) return row.error();
       if (!*row) break;
       const std::string text = query->Text(0);
-      if (text != "ok") Add(report, CheckIssue::Kind::kCatalog, "catalog.sqlite", std::string(pragma) + ": " + text);
+      if (text != "ok")
+        Add(report, CheckIssue::Kind::kCatalog, "catalog.sqlite",
+            std::string(pragma) + ": " + text);
     }
   }
   return Status::Ok();
@@ -56,22 +58,25 @@ void CheckTakeFile(Library& library, const TakeRecord& take, CheckReport& report
   }
   if (info->frames != take.frames) {
     Add(report, CheckIssue::Kind::kMismatch, subject,
-        path + " has " + std::to_string(info->frames) + " frames, the catalog says " + std::to_string(take.frames));
+        path + " has " + std::to_string(info->frames) + " frames, the catalog says " +
+            std::to_string(take.frames));
     return;
   }
   std::vector<std::string> expected;
-  for (uint32_t c = 0; c < skeleton->channel_count(); ++c) expected.push_back(skeleton->ChannelName(c));
+  for (uint32_t c = 0; c < skeleton->channel_count(); ++c)
+    expected.push_back(skeleton->ChannelName(c));
   std::sort(expected.begin(), expected.end());
   std::vector<std::string> found = info->channel_names;
   std::sort(found.begin(), found.end());
   if (expected != found) {
     Add(report, CheckIssue::Kind::kMismatch, subject,
-        path + " has " + std::to_string(found.size()) + " channels that differ from its skeleton's " +
-            std::to_string(expected.size()));
+        path + " has " + std::to_string(found.size()) +
+            " channels that differ from its skeleton's " + std::to_string(expected.size()));
     return;
   }
   if (info->header.source_sha256 != take.sha256) {
-    Add(report, CheckIssue::Kind::kMismatch, subject, path + " was written for another source file");
+    Add(report, CheckIssue::Kind::kMismatch, subject,
+        path + " was written for another source file");
   }
   std::vector<float> values;
   if (Status read = ReadTakeExrFrames(path, *skeleton, 0, take.frames, values); !read) {
@@ -79,7 +84,8 @@ void CheckTakeFile(Library& library, const TakeRecord& take, CheckReport& report
     return;
   }
   if (Sha256Hex(values) != take.data_sha256) {
-    Add(report, CheckIssue::Kind::kMismatch, subject, path + ": channel data does not match its recorded hash");
+    Add(report, CheckIssue::Kind::kMismatch, subject,
+        path + ": channel data does not match its recorded hash");
   }
 }
 
@@ -121,7 +127,8 @@ Status ScanOrphans(Library& library, bool repair, CheckReport& report) {
     }
     if (std::binary_search(debris.begin(), debris.end(), path)) {
       Add(report, CheckIssue::Kind::kDebris, path,
-          "temp file of an import that stopped (its process is gone); harmless: --repair or the next import "
+          "temp file of an import that stopped (its process is gone); harmless: --repair or the "
+          "next import "
           "removes it");
       if (repair) {
         std::error_code removed;
@@ -137,7 +144,9 @@ Status ScanOrphans(Library& library, bool repair, CheckReport& report) {
       report.issues.back().repaired = fs::remove(entry.path(), removed) && !removed;
     }
   }
-  if (ec) return MakeError(ErrorCode::kIo, "cannot list " + library.TakesDirectory() + ": " + ec.message());
+  if (ec)
+    return MakeError(ErrorCode::kIo,
+                     "cannot list " + library.TakesDirectory() + ": " + ec.message());
   return transaction->Commit();
 }
 
@@ -150,15 +159,18 @@ bool CheckReport::consistent() const {
   });
 }
 
-Result<CheckReport> CheckLibrary(Library& library, bool repair, const std::function<void(size_t, size_t)>& progress) {
+Result<CheckReport> CheckLibrary(Library& library, bool repair,
+                                 const std::function<void(size_t, size_t)>& progress) {
   CheckReport report;
   MOGRA_TRY(CheckSqlite(library, report));
   auto replay = ReplayAnnotationLog(library.connection());
   if (!replay) return replay.error();
-  for (const std::string& mismatch : replay->listed) Add(report, CheckIssue::Kind::kCatalog, "annotation_log", mismatch);
+  for (const std::string& mismatch : replay->listed)
+    Add(report, CheckIssue::Kind::kCatalog, "annotation_log", mismatch);
   if (replay->mismatches > replay->listed.size()) {
     Add(report, CheckIssue::Kind::kCatalog, "annotation_log",
-        std::to_string(replay->mismatches - replay->listed.size()) + " more disagreement(s) with the catalog");
+        std::to_string(replay->mismatches - replay->listed.size()) +
+            " more disagreement(s) with the catalog");
   }
   auto takes = library.ListTakes();
   if (!takes) return takes.error();

@@ -32,7 +32,8 @@ ClipStore::~ClipStore() = default;
 ClipStore::ClipStore(ClipStore&&) noexcept = default;
 
 Result<ClipStore::Command> ClipStore::BeginCommand(const std::string& command) {
-  if (command_) return MakeError(ErrorCode::kInternal, "a command is already open on this ClipStore");
+  if (command_)
+    return MakeError(ErrorCode::kInternal, "a command is already open on this ClipStore");
   auto transaction = sql::Transaction::Begin(library_.connection());
   if (!transaction) return transaction.error();
   auto batch = EditBatch::Begin(library_.connection(), who_, command);
@@ -41,14 +42,16 @@ Result<ClipStore::Command> ClipStore::BeginCommand(const std::string& command) {
   return Command(this);
 }
 
-ClipStore::Command::Command(Command&& other) noexcept : store_(std::exchange(other.store_, nullptr)) {}
+ClipStore::Command::Command(Command&& other) noexcept
+    : store_(std::exchange(other.store_, nullptr)) {}
 
 ClipStore::Command::~Command() {
   if (store_) store_->command_.reset();  // the transaction rolls back
 }
 
 Status ClipStore::Command::Commit() {
-  if (!store_ || !store_->command_) return MakeError(ErrorCode::kInternal, "the command is not open");
+  if (!store_ || !store_->command_)
+    return MakeError(ErrorCode::kInternal, "the command is not open");
   std::unique_ptr<OpenCommand> open = std::move(store_->command_);
   store_ = nullptr;
   if (open->batch.entries() == 0) return Status::Ok();  // nothing changed: no batch is left
@@ -73,10 +76,13 @@ Result<ClipEdit> ClipEdit::Begin(ClipStore& store, const std::string& command) {
 ClipEdit::~ClipEdit() {
   if (done_) return;
   // Rolled back (the savepoint's or transaction's destructor does it): what it logged is gone.
-  if (savepoint_.held() && store_->command_) store_->command_->batch.ForgetEntriesAfter(entries_before_);
+  if (savepoint_.held() && store_->command_)
+    store_->command_->batch.ForgetEntriesAfter(entries_before_);
 }
 
-EditBatch& ClipEdit::batch() { return own_batch_ ? *own_batch_ : store_->command_->batch; }
+EditBatch& ClipEdit::batch() {
+  return own_batch_ ? *own_batch_ : store_->command_->batch;
+}
 
 Status ClipEdit::Commit() {
   done_ = true;
@@ -102,7 +108,8 @@ Result<Clip> ClipEdit::Current(int64_t clip_id, std::optional<int64_t> expected_
   if (!clip) return clip.error();
   if (expected_version && *expected_version != clip->row_version) {
     return MakeError(ErrorCode::kConflict,
-                     "clip:" + std::to_string(clip_id) + " was changed by someone else (it is at version " +
+                     "clip:" + std::to_string(clip_id) +
+                         " was changed by someone else (it is at version " +
                          std::to_string(clip->row_version) + ", you edited version " +
                          std::to_string(*expected_version) + "): reload it and retry");
   }
@@ -118,7 +125,8 @@ Result<int64_t> ClipEdit::Insert(const NewClip& clip) {
 
 Status ValidateWord(const std::string& word, const char* what) {
   if (word.empty() || word.find_first_of(" \t\r\n") != std::string::npos) {
-    return MakeError(ErrorCode::kInvalidInput, std::string(what) + " is one word, found '" + word + "'");
+    return MakeError(ErrorCode::kInvalidInput,
+                     std::string(what) + " is one word, found '" + word + "'");
   }
   return Status::Ok();
 }
@@ -129,17 +137,20 @@ Status ValidateRange(Library& library, int64_t take_id, uint32_t first, uint32_t
   const std::string ref = "take:" + std::to_string(take_id);
   const std::string frames = std::to_string(take->frames) + " frames";
   if (first >= end) {
-    return MakeError(ErrorCode::kInvalidInput, "frames [" + std::to_string(first) + ", " + std::to_string(end) +
-                                                   ") are empty: the end must be after the first frame");
+    return MakeError(ErrorCode::kInvalidInput,
+                     "frames [" + std::to_string(first) + ", " + std::to_string(end) +
+                         ") are empty: the end must be after the first frame");
   }
   if (first >= take->frames) {
-    return MakeError(ErrorCode::kInvalidInput,
-                     "frame " + std::to_string(first) + " is past the end of " + ref + " (" + frames + ")");
+    return MakeError(
+        ErrorCode::kInvalidInput,
+        "frame " + std::to_string(first) + " is past the end of " + ref + " (" + frames + ")");
   }
   if (end > take->frames) {
-    return MakeError(ErrorCode::kInvalidInput, "frames [" + std::to_string(first) + ", " + std::to_string(end) +
-                                                   ") run past the end of " + ref + " (" + frames +
-                                                   ": the last end is " + std::to_string(take->frames) + ")");
+    return MakeError(ErrorCode::kInvalidInput, "frames [" + std::to_string(first) + ", " +
+                                                   std::to_string(end) + ") run past the end of " +
+                                                   ref + " (" + frames + ": the last end is " +
+                                                   std::to_string(take->frames) + ")");
   }
   return Status::Ok();
 }
@@ -148,9 +159,10 @@ Status ValidateFrame(Library& library, int64_t take_id, uint32_t frame) {
   auto take = library.GetTake(take_id);
   if (!take) return take.error();
   if (frame >= take->frames) {
-    return MakeError(ErrorCode::kInvalidInput, "frame " + std::to_string(frame) + " is past the end of take:" +
-                                                   std::to_string(take_id) + " (" + std::to_string(take->frames) +
-                                                   " frames)");
+    return MakeError(ErrorCode::kInvalidInput,
+                     "frame " + std::to_string(frame) +
+                         " is past the end of take:" + std::to_string(take_id) + " (" +
+                         std::to_string(take->frames) + " frames)");
   }
   return Status::Ok();
 }

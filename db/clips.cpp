@@ -88,7 +88,8 @@ NewClip CopyLabels(const Clip& clip, uint32_t first, uint32_t end) {
 }  // namespace
 
 Result<bool> HasLabelledClips(Library& library) {
-  auto query = library.connection().Prepare("SELECT EXISTS (SELECT 1 FROM clips WHERE symbol <> '')");
+  auto query =
+      library.connection().Prepare("SELECT EXISTS (SELECT 1 FROM clips WHERE symbol <> '')");
   if (!query) return query.error();
   auto row = query->Step();
   if (!row) return row.error();
@@ -121,7 +122,9 @@ Result<std::vector<Clip>> ClipStore::Find(const ClipQuery& q) {
   if (q.symbol) sql += " AND c.symbol = :symbol";
   if (q.status) sql += " AND c.status = :status";
   if (q.performer) {
-    sql += " AND COALESCE(c.performer, (SELECT t.performer FROM takes t WHERE t.id = c.take_id)) = :performer";
+    sql +=
+        " AND COALESCE(c.performer, (SELECT t.performer FROM takes t WHERE t.id = c.take_id)) = "
+        ":performer";
   }
   if (q.take_id) sql += " AND c.take_id = :take";
   if (q.min_frames) sql += " AND c.end_frame - c.first_frame >= :min";
@@ -153,22 +156,24 @@ Result<std::vector<Clip>> ClipStore::Find(const ClipQuery& q) {
 
 Result<std::vector<ClipStore::SymbolUse>> ClipStore::Symbols() {
   auto query = library_.connection().Prepare(
-      "SELECT symbol, count(*), sum(status = 'confirmed') FROM clips GROUP BY symbol ORDER BY symbol");
+      "SELECT symbol, count(*), sum(status = 'confirmed') FROM clips GROUP BY symbol ORDER BY "
+      "symbol");
   if (!query) return query.error();
   std::vector<SymbolUse> symbols;
   for (;;) {
     auto row = query->Step();
     if (!row) return row.error();
     if (!*row) return symbols;
-    symbols.push_back({query->Text(0), static_cast<size_t>(query->Int(1)), static_cast<size_t>(query->Int(2))});
+    symbols.push_back(
+        {query->Text(0), static_cast<size_t>(query->Int(1)), static_cast<size_t>(query->Int(2))});
   }
 }
 
 Result<Clip> ClipStore::Add(const NewClip& clip) {
   MOGRA_TRY(ValidateNew(library_, clip));
   auto edit = ClipEdit::Begin(*this, "clip add take:" + std::to_string(clip.take_id) + " " +
-                                         std::to_string(clip.first) + " " + std::to_string(clip.end) + " " +
-                                         clip.symbol);
+                                         std::to_string(clip.first) + " " +
+                                         std::to_string(clip.end) + " " + clip.symbol);
   if (!edit) return edit.error();
   auto id = edit->Insert(clip);
   if (!id) return id.error();
@@ -179,12 +184,14 @@ Result<Clip> ClipStore::Add(const NewClip& clip) {
 Result<Clip> ClipStore::Label(int64_t clip_id, const std::string& symbol, bool confirm,
                               std::optional<int64_t> expected_version) {
   MOGRA_TRY(ValidateWord(symbol, "a symbol"));
-  auto edit = ClipEdit::Begin(*this, "label " + Ref(clip_id) + " " + symbol + (confirm ? " --confirm" : ""));
+  auto edit = ClipEdit::Begin(
+      *this, "label " + Ref(clip_id) + " " + symbol + (confirm ? " --confirm" : ""));
   if (!edit) return edit.error();
   auto clip = edit->Current(clip_id, expected_version);
   if (!clip) return clip.error();
   const std::string status = confirm ? kConfirmed : clip->status;
-  if (clip->symbol == symbol && clip->status == status && !clip->confidence) return clip;  // nothing to change
+  if (clip->symbol == symbol && clip->status == status && !clip->confidence)
+    return clip;  // nothing to change
   MOGRA_TRY(edit->Update(clip_id, "symbol = ?2, status = ?3, confidence = NULL",
                          [&](sql::Statement& s) { s.Bind(2, symbol).Bind(3, status); }));
   MOGRA_TRY(edit->Commit());
@@ -192,8 +199,9 @@ Result<Clip> ClipStore::Label(int64_t clip_id, const std::string& symbol, bool c
 }
 
 Result<ConfirmResult> ClipStore::Confirm(const std::vector<ClipAtVersion>& clips) {
-  auto edit = ClipEdit::Begin(*this, clips.size() == 1 ? "confirm " + Ref(clips[0].id)
-                                                       : "confirm " + std::to_string(clips.size()) + " clips");
+  auto edit = ClipEdit::Begin(*this, clips.size() == 1
+                                         ? "confirm " + Ref(clips[0].id)
+                                         : "confirm " + std::to_string(clips.size()) + " clips");
   if (!edit) return edit.error();
   ConfirmResult result;
   for (const ClipAtVersion& wanted : clips) {
@@ -327,7 +335,8 @@ Status ClipStore::Remove(int64_t clip_id, std::optional<int64_t> expected_versio
 namespace {
 
 // Whether [first, end) lies inside the union of `ranges` (sorted by first).
-bool Covered(uint32_t first, uint32_t end, const std::vector<std::pair<uint32_t, uint32_t>>& ranges) {
+bool Covered(uint32_t first, uint32_t end,
+             const std::vector<std::pair<uint32_t, uint32_t>>& ranges) {
   uint32_t reached = first;
   for (const auto& [a, b] : ranges) {
     if (a > reached) break;
@@ -339,8 +348,8 @@ bool Covered(uint32_t first, uint32_t end, const std::vector<std::pair<uint32_t,
 
 // What a restated clip may change. Not the origin: who first made a clip stays on it.
 bool SameFields(const Clip& clip, const NewClip& row) {
-  return clip.status == row.status && clip.confidence == row.confidence && clip.performer == row.performer &&
-         clip.tags == row.tags;
+  return clip.status == row.status && clip.confidence == row.confidence &&
+         clip.performer == row.performer && clip.tags == row.tags;
 }
 
 }  // namespace
@@ -350,8 +359,9 @@ Result<SegmentResult> ClipStore::ReplaceProposed(int64_t take_id, const std::vec
   for (const NewClip& clip : clips) {
     MOGRA_TRY(ValidateNew(library_, clip));
     if (clip.take_id != take_id) {
-      return MakeError(ErrorCode::kInvalidInput, "a clip of take:" + std::to_string(clip.take_id) +
-                                                     " among the clips for take:" + std::to_string(take_id));
+      return MakeError(ErrorCode::kInvalidInput,
+                       "a clip of take:" + std::to_string(clip.take_id) +
+                           " among the clips for take:" + std::to_string(take_id));
     }
   }
   auto edit = ClipEdit::Begin(*this, command);
@@ -383,7 +393,8 @@ Result<SegmentResult> ClipStore::ReplaceProposed(int64_t take_id, const std::vec
       MOGRA_TRY(edit->Update(same->id, "status = ?2, confidence = ?3, performer = ?4, tags = ?5",
                              [&](sql::Statement& s) {
                                s.Bind(2, clip.status);
-                               clip.confidence ? (void)s.Bind(3, *clip.confidence) : (void)s.BindNull(3);
+                               clip.confidence ? (void)s.Bind(3, *clip.confidence)
+                                               : (void)s.BindNull(3);
                                s.Bind(4, clip.performer).Bind(5, nlohmann::json(clip.tags).dump());
                              }));
       ++result.updated;

@@ -14,9 +14,9 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
-#include <memory>
 #include <utility>
 #include <vector>
 
@@ -43,7 +43,9 @@ struct Clip {
   std::string created_at, updated_at;
   uint32_t frames() const { return end - first; }
   // Who performs it: the clip's own performer, else its take's. `query --performer` matches this.
-  const std::optional<std::string>& Performer() const { return performer ? performer : take_performer; }
+  const std::optional<std::string>& Performer() const {
+    return performer ? performer : take_performer;
+  }
 };
 
 struct NewClip {
@@ -121,8 +123,8 @@ enum class SegmentMode {
 };
 
 struct SegmentResult {
-  size_t removed_proposed = 0;     // earlier proposals replaced by the new clips
-  size_t kept_proposed = 0;        // earlier proposals kept: the new clips do not cover them
+  size_t removed_proposed = 0;  // earlier proposals replaced by the new clips
+  size_t kept_proposed = 0;     // earlier proposals kept: the new clips do not cover them
   size_t added = 0;
   size_t updated = 0;              // an earlier proposal with the same range and symbol, updated
   size_t unchanged = 0;            // identical to a clip already there: nothing to do
@@ -215,9 +217,9 @@ class ClipStore {
 
   // A segmenter's (or label track's) clips for one take. Confirmed clips are never touched, and
   // new clips overlapping one are skipped. A new clip with the range and symbol of a clip already
-  // there updates that proposal in place (status, confidence, performer, tags; the origin stays) or, when
-  // identical, changes nothing, so applying the same clips twice is a no-op. Earlier proposals go
-  // as `mode` says.
+  // there updates that proposal in place (status, confidence, performer, tags; the origin stays)
+  // or, when identical, changes nothing, so applying the same clips twice is a no-op. Earlier
+  // proposals go as `mode` says.
   Result<SegmentResult> ReplaceProposed(int64_t take_id, const std::vector<NewClip>& clips,
                                         const std::string& command,
                                         SegmentMode mode = SegmentMode::kKeepUncovered);

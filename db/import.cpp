@@ -80,15 +80,19 @@ std::string RandomName() {
 }
 
 Status WriteLockedTemp(const std::string& directory, const std::string& bytes, PreparedTake& take) {
-  take.temp_path = directory + "/.import-" + std::to_string(::getpid()) + "-" + RandomName() + ".exr";
+  take.temp_path =
+      directory + "/.import-" + std::to_string(::getpid()) + "-" + RandomName() + ".exr";
   take.fd = ::open(take.temp_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (take.fd < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot create", take.temp_path));
-  if (::flock(take.fd, LOCK_EX) != 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot lock", take.temp_path));
+  if (take.fd < 0)
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot create", take.temp_path));
+  if (::flock(take.fd, LOCK_EX) != 0)
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot lock", take.temp_path));
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t put = ::write(take.fd, bytes.data() + done, bytes.size() - done);
     if (put < 0 && errno == EINTR) continue;
-    if (put < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot write", take.temp_path));
+    if (put < 0)
+      return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot write", take.temp_path));
     done += static_cast<size_t>(put);
   }
   // Made durable by the batch's syncfs, before any rename (see CommitBatch).
@@ -114,7 +118,8 @@ Status PrepareTake(const Take& take, const std::string& source_sha, const std::s
   out.skeleton_json = SkeletonToJson(take.skeleton);
   out.skeleton_hash = Sha256Hex(out.skeleton_json);
   out.data_sha256 = Sha256Hex(take.motion.values());
-  const TakeFileHeader header{take.motion.frame_time(), take.units.metres_per_unit, source_sha, out.skeleton_json};
+  const TakeFileHeader header{take.motion.frame_time(), take.units.metres_per_unit, source_sha,
+                              out.skeleton_json};
   auto encoded = EncodeTakeExr(take.skeleton, take.motion, header, options.zip_level);
   if (!encoded) return encoded.error();
   MOGRA_TRY(WriteLockedTemp(directory, *encoded, out));
@@ -123,8 +128,9 @@ Status PrepareTake(const Take& take, const std::string& source_sha, const std::s
 }
 
 // Everything a worker does for one input file; never touches the catalog.
-void PrepareFile(const std::string& path, const ImportOptions& options, const std::string& directory,
-                 const std::unordered_map<std::string, bool>& known, PreparedFile& out) {
+void PrepareFile(const std::string& path, const ImportOptions& options,
+                 const std::string& directory, const std::unordered_map<std::string, bool>& known,
+                 PreparedFile& out) {
   out.path = path;
   auto text = ReadWholeFile(path);
   if (!text) {
@@ -155,7 +161,8 @@ void PrepareFile(const std::string& path, const ImportOptions& options, const st
   out.takes.resize(takes->size());
   for (size_t i = 0; i < takes->size(); ++i) {
     out.takes[i].warnings = warnings;
-    if (Status status = PrepareTake((*takes)[i], out.sha256, directory, options, out.takes[i]); !status) {
+    if (Status status = PrepareTake((*takes)[i], out.sha256, directory, options, out.takes[i]);
+        !status) {
       out.error = path + ": not imported: " + status.error().message;
       ReleaseAll(out, true);
       out.takes.clear();
@@ -167,10 +174,14 @@ void PrepareFile(const std::string& path, const ImportOptions& options, const st
 // Runs PrepareFile over all inputs on `jobs` threads; results are consumed in input order.
 class PreparePool {
  public:
-  PreparePool(const std::vector<std::string>& paths, const ImportOptions& options, std::string directory,
-              std::unordered_map<std::string, bool> known, unsigned jobs)
-      : paths_(paths), options_(options), directory_(std::move(directory)), known_(std::move(known)),
-        results_(paths.size()), ready_(paths.size(), 0) {
+  PreparePool(const std::vector<std::string>& paths, const ImportOptions& options,
+              std::string directory, std::unordered_map<std::string, bool> known, unsigned jobs)
+      : paths_(paths),
+        options_(options),
+        directory_(std::move(directory)),
+        known_(std::move(known)),
+        results_(paths.size()),
+        ready_(paths.size(), 0) {
     for (unsigned t = 0; t < jobs; ++t) threads_.emplace_back([this] { Work(); });
   }
   ~PreparePool() {
@@ -242,10 +253,13 @@ Result<std::vector<int64_t>> TakesWithHash(Library& library, const std::string& 
 
 Result<int64_t> UpsertSkeleton(sql::Connection& db, const PreparedTake& take) {
   auto insert = db.Prepare(
-      "INSERT INTO skeletons (hash, root_name, joint_count, channel_count, definition) VALUES (?, ?, ?, ?, ?) "
+      "INSERT INTO skeletons (hash, root_name, joint_count, channel_count, definition) VALUES (?, "
+      "?, ?, ?, ?) "
       "ON CONFLICT(hash) DO NOTHING");
   if (!insert) return insert.error();
-  insert->Bind(1, take.skeleton_hash).Bind(2, take.root_name).Bind(3, static_cast<int64_t>(take.joints));
+  insert->Bind(1, take.skeleton_hash)
+      .Bind(2, take.root_name)
+      .Bind(3, static_cast<int64_t>(take.joints));
   insert->Bind(4, static_cast<int64_t>(take.channels)).Bind(5, take.skeleton_json);
   MOGRA_TRY(insert->Run());
   auto select = db.Prepare("SELECT id FROM skeletons WHERE hash = ?");
@@ -259,7 +273,8 @@ Result<int64_t> UpsertSkeleton(sql::Connection& db, const PreparedTake& take) {
 Result<int64_t> InsertTake(sql::Connection& db, const PreparedFile& file, const PreparedTake& take,
                            int64_t skeleton_id, const ImportOptions& options) {
   auto insert = db.Prepare(
-      "INSERT INTO takes (name, source_path, source_root, sha256, source_bytes, skeleton_id, frames, "
+      "INSERT INTO takes (name, source_path, source_root, sha256, source_bytes, skeleton_id, "
+      "frames, "
       "frame_time, unit, unit_scale, unit_method, performer, session, data_sha256, exr_bytes) "
       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert) return insert.error();
@@ -283,8 +298,8 @@ Result<int64_t> InsertTake(sql::Connection& db, const PreparedFile& file, const 
 
 // Inserts one file's rows and renames its temp files into place (inside the open transaction).
 // `renamed` collects final paths so a failed commit can remove them again.
-Status StageFile(Library& library, PreparedFile& file, const ImportOptions& options, ImportedFile& report,
-                 std::vector<std::string>& renamed) {
+Status StageFile(Library& library, PreparedFile& file, const ImportOptions& options,
+                 ImportedFile& report, std::vector<std::string>& renamed) {
   auto existing = TakesWithHash(library, file.sha256);
   if (!existing) return existing.error();
   if (!existing->empty()) {  // another process, or an identical earlier file in this run
@@ -316,8 +331,8 @@ Status StageFile(Library& library, PreparedFile& file, const ImportOptions& opti
 }
 
 // Commits files[first, last) as one transaction. On failure nothing of the batch remains.
-Status CommitBatch(Library& library, std::vector<PreparedFile*>& files, std::vector<ImportedFile*>& reports,
-                   const ImportOptions& options) {
+Status CommitBatch(Library& library, std::vector<PreparedFile*>& files,
+                   std::vector<ImportedFile*>& reports, const ImportOptions& options) {
   std::vector<std::string> renamed;
   auto fail = [&](const Error& error) {
     for (const std::string& path : renamed) ::unlink(path.c_str());
@@ -331,7 +346,8 @@ Status CommitBatch(Library& library, std::vector<PreparedFile*>& files, std::vec
     return Status(error);
   };
   // Every temp file of the batch reaches the disk before any of them gets its final name.
-  if (Status synced = SyncFilesystem(library.TakesDirectory()); !synced) return fail(synced.error());
+  if (Status synced = SyncFilesystem(library.TakesDirectory()); !synced)
+    return fail(synced.error());
   auto transaction = sql::Transaction::Begin(library.connection());
   if (!transaction) return fail(transaction.error());
   for (size_t i = 0; i < files.size(); ++i) {
@@ -350,10 +366,19 @@ Status CommitBatch(Library& library, std::vector<PreparedFile*>& files, std::vec
 void Tally(ImportReport& report) {
   for (const ImportedFile& file : report.files) {
     switch (file.outcome) {
-      case ImportOutcome::kImported: ++report.imported; report.frames += file.frames; break;
-      case ImportOutcome::kUnchanged: ++report.unchanged; break;
-      case ImportOutcome::kFailed: ++report.failed; break;
-      case ImportOutcome::kSkipped: ++report.skipped; break;
+      case ImportOutcome::kImported:
+        ++report.imported;
+        report.frames += file.frames;
+        break;
+      case ImportOutcome::kUnchanged:
+        ++report.unchanged;
+        break;
+      case ImportOutcome::kFailed:
+        ++report.failed;
+        break;
+      case ImportOutcome::kSkipped:
+        ++report.skipped;
+        break;
     }
     report.bytes += file.bytes;
   }
@@ -369,9 +394,12 @@ std::vector<std::string> FindImportDebris(const std::string& takes_directory) {
     if (name.rfind(".import-", 0) != 0) continue;
     const size_t dash = name.find('-', 8);
     const std::string digits = name.substr(8, dash == std::string::npos ? 0 : dash - 8);
-    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit) || digits.size() > 9) continue;
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit) ||
+        digits.size() > 9)
+      continue;
     const pid_t pid = static_cast<pid_t>(std::stol(digits));
-    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask)
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH)
+      continue;  // alive (or not ours to ask)
     // A reused pid's process might still be… anything: the lock says whether an import holds it.
     const int fd = ::open(entry.path().c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) continue;
@@ -392,10 +420,12 @@ Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::strin
       continue;
     }
     std::vector<std::string> found;
-    for (auto it = fs::recursive_directory_iterator(input, fs::directory_options::skip_permission_denied, ec);
+    for (auto it = fs::recursive_directory_iterator(
+             input, fs::directory_options::skip_permission_denied, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
       const std::string extension = it->path().extension().string();
-      if (EqualsIgnoreCase(extension, ".bvh") && it->is_regular_file(ec)) found.push_back(it->path().string());
+      if (EqualsIgnoreCase(extension, ".bvh") && it->is_regular_file(ec))
+        found.push_back(it->path().string());
     }
     if (ec) return MakeError(ErrorCode::kIo, "cannot list '" + input + "': " + ec.message());
     std::sort(found.begin(), found.end());
@@ -491,9 +521,9 @@ Result<ImportReport> ImportFiles(Library& library, const ImportOptions& options)
       for (size_t k = 0; k < batch_files.size(); ++k) {
         ReleaseAll(*batch_files[k], true);
         batch_reports[k]->outcome = ImportOutcome::kSkipped;
-        batch_reports[k]->message = report.interrupted
-                                        ? "not imported: interrupted, and --all-or-nothing is set"
-                                        : "not imported: another file failed and --all-or-nothing is set";
+        batch_reports[k]->message =
+            report.interrupted ? "not imported: interrupted, and --all-or-nothing is set"
+                               : "not imported: another file failed and --all-or-nothing is set";
       }
       batch_files.clear();
     }

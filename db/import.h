@@ -37,12 +37,12 @@ struct ImportProgress {
 };
 
 struct ImportOptions {
-  std::vector<std::string> inputs;          // files, or directories searched for *.bvh
-  std::optional<double> metres_per_unit;    // --scale; detected per take otherwise
+  std::vector<std::string> inputs;        // files, or directories searched for *.bvh
+  std::optional<double> metres_per_unit;  // --scale; detected per take otherwise
   std::optional<std::string> performer;
   std::optional<std::string> session;
-  unsigned jobs = 0;                        // worker threads; 0 = all cores
-  bool all_or_nothing = false;              // any failure → nothing is committed
+  unsigned jobs = 0;            // worker threads; 0 = all cores
+  bool all_or_nothing = false;  // any failure → nothing is committed
   // Accept near-miss BVH files (importers/bvh_reader.h): each acceptance is a warning, in the
   // report and in the catalog's take_warnings.
   bool lenient = false;
@@ -66,8 +66,8 @@ enum class ImportOutcome { kImported, kUnchanged, kFailed, kSkipped };
 struct ImportedFile {
   std::string path;
   ImportOutcome outcome = ImportOutcome::kFailed;
-  std::vector<int64_t> take_ids;   // new takes, or the existing ones for kUnchanged
-  std::string message;             // the error for kFailed
+  std::vector<int64_t> take_ids;      // new takes, or the existing ones for kUnchanged
+  std::string message;                // the error for kFailed
   std::vector<std::string> warnings;  // what --lenient accepted ("file:line:column: …")
   uint64_t bytes = 0;
   uint64_t frames = 0;
@@ -76,12 +76,12 @@ struct ImportedFile {
 struct ImportReport {
   std::vector<ImportedFile> files;
   size_t imported = 0, unchanged = 0, failed = 0, skipped = 0;
-  uint64_t bytes = 0;       // BVH bytes read
-  uint64_t frames = 0;      // frames imported
-  uint64_t exr_bytes = 0;   // bytes written to the take store
+  uint64_t bytes = 0;      // BVH bytes read
+  uint64_t frames = 0;     // frames imported
+  uint64_t exr_bytes = 0;  // bytes written to the take store
   double seconds = 0.0;
-  bool interrupted = false;      // options.stop was set before the last file
-  size_t debris_removed = 0;     // temp files of earlier imports that died, removed first
+  bool interrupted = false;   // options.stop was set before the last file
+  size_t debris_removed = 0;  // temp files of earlier imports that died, removed first
 };
 
 // Temp files (takes/.import-<pid>-*.exr) that an import which is no longer running left behind

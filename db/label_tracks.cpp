@@ -61,8 +61,9 @@ class Problems {
   }
   Status Result() const {
     if (count_ == 0) return Status::Ok();
-    return MakeError(ErrorCode::kInvalidInput,
-                     text_ + std::to_string(count_) + " problem(s) in the extra columns; no row was applied");
+    return MakeError(
+        ErrorCode::kInvalidInput,
+        text_ + std::to_string(count_) + " problem(s) in the extra columns; no row was applied");
   }
 
  private:
@@ -92,7 +93,8 @@ std::optional<RowRelation> ParseRelation(const std::string& text) {
     if (!relation.frame_b) return std::nullopt;
     right.resize(at);
   }
-  if (left.empty() || right.empty() || left.find_first_of(" \t") != std::string::npos) return std::nullopt;
+  if (left.empty() || right.empty() || left.find_first_of(" \t") != std::string::npos)
+    return std::nullopt;
   relation.kind = left;
   relation.partner = right;
   return relation;
@@ -123,19 +125,24 @@ Result<std::vector<ParsedRow>> ParseRows(Library& library, const std::vector<Lab
     if (!status.empty()) p.clip.status = status;
     if (const std::string confidence = Extra(row, "confidence"); !confidence.empty()) {
       double value = -1.0;
-      const auto [end, ec] = std::from_chars(confidence.data(), confidence.data() + confidence.size(), value);
-      if (ec != std::errc() || end != confidence.data() + confidence.size() || !(value >= 0.0 && value <= 1.0)) {
+      const auto [end, ec] =
+          std::from_chars(confidence.data(), confidence.data() + confidence.size(), value);
+      if (ec != std::errc() || end != confidence.data() + confidence.size() ||
+          !(value >= 0.0 && value <= 1.0)) {
         problems.Add(row, "confidence is a number in [0, 1], found '" + confidence + "'");
       } else {
         p.clip.confidence = value;
       }
     }
-    if (const std::string performer = Extra(row, "performer"); !performer.empty()) p.clip.performer = performer;
+    if (const std::string performer = Extra(row, "performer"); !performer.empty())
+      p.clip.performer = performer;
     if (const std::string tags = Extra(row, "tags"); !tags.empty()) {
       if (tags.front() == '[') {
         const auto json = nlohmann::json::parse(tags, nullptr, false);
-        if (!json.is_array() || !std::all_of(json.begin(), json.end(), [](const auto& t) { return t.is_string(); })) {
-          problems.Add(row, "tags is a JSON array of strings or words separated by ';', found '" + tags + "'");
+        if (!json.is_array() ||
+            !std::all_of(json.begin(), json.end(), [](const auto& t) { return t.is_string(); })) {
+          problems.Add(row, "tags is a JSON array of strings or words separated by ';', found '" +
+                                tags + "'");
         } else {
           for (const auto& tag : json) p.clip.tags.push_back(tag.get<std::string>());
         }
@@ -146,15 +153,19 @@ Result<std::vector<ParsedRow>> ParseRows(Library& library, const std::vector<Lab
     const std::string origin = Extra(row, "origin");
     p.clip.origin = origin.empty() ? "labels:" + file_name : origin;
     p.name = Extra(row, "id");
-    if (!p.name.empty() && !names.insert(p.name).second) problems.Add(row, "id '" + p.name + "' names two rows");
+    if (!p.name.empty() && !names.insert(p.name).second)
+      problems.Add(row, "id '" + p.name + "' names two rows");
     for (const std::string& item : SplitList(Extra(row, "events"))) {
       const size_t at = item.rfind('@');
-      const auto frame = at == std::string::npos ? std::nullopt : ParseFrame(std::string_view(item).substr(at + 1));
+      const auto frame = at == std::string::npos
+                             ? std::nullopt
+                             : ParseFrame(std::string_view(item).substr(at + 1));
       if (!frame || at == 0 || item.find_first_of(" \t") < at) {
         problems.Add(row, "an event is kind@frame (release@150), found '" + item + "'");
       } else if (*frame >= frames[row.take_id]) {
-        problems.Add(row, "event " + item + ": frame " + std::to_string(*frame) + " is past the end of take:" +
-                              std::to_string(row.take_id) + " (" + std::to_string(frames[row.take_id]) + " frames)");
+        problems.Add(row, "event " + item + ": frame " + std::to_string(*frame) +
+                              " is past the end of take:" + std::to_string(row.take_id) + " (" +
+                              std::to_string(frames[row.take_id]) + " frames)");
       } else {
         p.events.emplace_back(item.substr(0, at), *frame);
       }
@@ -163,7 +174,9 @@ Result<std::vector<ParsedRow>> ParseRows(Library& library, const std::vector<Lab
       if (auto relation = ParseRelation(item)) {
         p.relations.push_back(*relation);
       } else {
-        problems.Add(row, "a relation is kind>row or kind@frame>row@frame (pass->catch>r2), found '" + item + "'");
+        problems.Add(
+            row, "a relation is kind>row or kind@frame>row@frame (pass->catch>r2), found '" + item +
+                     "'");
       }
     }
     parsed.push_back(std::move(p));
@@ -171,7 +184,8 @@ Result<std::vector<ParsedRow>> ParseRows(Library& library, const std::vector<Lab
   for (const ParsedRow& p : parsed) {
     for (const RowRelation& relation : p.relations) {
       if (!names.count(relation.partner)) {
-        problems.Add(*p.row, "relation " + relation.kind + ": no row has id '" + relation.partner + "'");
+        problems.Add(*p.row,
+                     "relation " + relation.kind + ": no row has id '" + relation.partner + "'");
       }
     }
   }
@@ -232,12 +246,14 @@ Result<LabelExport> ExportLabelRows(ClipStore& store, const ClipQuery& query) {
         continue;
       }
       std::optional<uint32_t> frame_a = relation.frame_a, frame_b = relation.frame_b;
-      for (auto [event, frame] : {std::pair{relation.event_a, &frame_a}, std::pair{relation.event_b, &frame_b}}) {
+      for (auto [event, frame] :
+           {std::pair{relation.event_a, &frame_a}, std::pair{relation.event_b, &frame_b}}) {
         if (*frame || !event) continue;
         if (auto found = store.GetEvent(*event)) *frame = found->frame;
       }
       std::string item = relation.kind + (frame_a ? "@" + std::to_string(*frame_a) : "");
-      item += ">clip:" + std::to_string(relation.clip_b) + (frame_b ? "@" + std::to_string(*frame_b) : "");
+      item += ">clip:" + std::to_string(relation.clip_b) +
+              (frame_b ? "@" + std::to_string(*frame_b) : "");
       items += (items.empty() ? "" : ";") + item;
       ++out.relations_written;
     }
@@ -286,8 +302,9 @@ Result<LabelApplyReport> ApplyLabelRows(ClipStore& store, const std::vector<Labe
     query.symbol = p.clip.symbol;
     auto clips = store.Find(query);
     if (!clips) return clips.error();
-    const auto same = std::find_if(clips->begin(), clips->end(),
-                                   [&](const Clip& c) { return c.first == p.clip.first && c.end == p.clip.end; });
+    const auto same = std::find_if(clips->begin(), clips->end(), [&](const Clip& c) {
+      return c.first == p.clip.first && c.end == p.clip.end;
+    });
     if (same != clips->end()) clip_of[i] = same->id;
   }
   for (size_t i = 0; i < parsed->size(); ++i) {
@@ -304,8 +321,9 @@ Result<LabelApplyReport> ApplyLabelRows(ClipStore& store, const std::vector<Labe
       } else if (stored.error().code == ErrorCode::kAlreadyExists) {
         ++report.relations_present;
       } else {
-        return MakeError(stored.error().code, file_name + ":" + std::to_string(p.row->line) + ": relation " +
-                                                  relation.kind + ": " + stored.error().message);
+        return MakeError(stored.error().code, file_name + ":" + std::to_string(p.row->line) +
+                                                  ": relation " + relation.kind + ": " +
+                                                  stored.error().message);
       }
     }
   }

@@ -32,17 +32,17 @@ namespace mogra {
 
 struct LabelExport {
   std::vector<LabelRow> rows;
-  size_t events_written = 0;          // event mentions (an event inside two clips counts twice)
-  size_t events_outside_clips = 0;    // events of the exported takes that no exported clip holds
+  size_t events_written = 0;        // event mentions (an event inside two clips counts twice)
+  size_t events_outside_clips = 0;  // events of the exported takes that no exported clip holds
   size_t relations_written = 0;
-  size_t relations_left_out = 0;      // relations whose partner clip is not exported (--status)
+  size_t relations_left_out = 0;  // relations whose partner clip is not exported (--status)
 };
 
 // Rows for the clips matching `query`, in take and frame order, with every column above.
 Result<LabelExport> ExportLabelRows(ClipStore& store, const ClipQuery& query);
 
 struct LabelApplyReport {
-  SegmentResult clips;      // summed over the takes
+  SegmentResult clips;  // summed over the takes
   size_t takes = 0;
   size_t events_added = 0, events_present = 0;
   size_t relations_added = 0, relations_present = 0;

@@ -57,14 +57,16 @@ Result<Library> Library::Create(const std::string& path) {
       return MakeError(ErrorCode::kAlreadyExists, "'" + path + "' already holds a mogra database");
     }
     if (!fs::is_directory(path, ec) || !fs::is_empty(path, ec)) {
-      return MakeError(ErrorCode::kAlreadyExists, "'" + path + "' exists and is not an empty directory");
+      return MakeError(ErrorCode::kAlreadyExists,
+                       "'" + path + "' exists and is not an empty directory");
     }
     fs::remove(path, ec);
   }
   // Build the database beside its final place and rename it in, so a crash never leaves a
   // half-made database at `path`.
   const fs::path target = fs::absolute(path).lexically_normal();
-  const fs::path staging = target.parent_path() / ("." + target.filename().string() + ".init-" + RandomSuffix());
+  const fs::path staging =
+      target.parent_path() / ("." + target.filename().string() + ".init-" + RandomSuffix());
   if (!fs::create_directories(staging / "takes", ec)) {
     return MakeError(ErrorCode::kIo, "cannot create '" + staging.string() + "': " + ec.message());
   }
@@ -94,16 +96,19 @@ Result<Library> Library::Open(const std::string& path) {
   if (!fs::is_regular_file(catalog, ec)) {
     // Suggest `mogra init` only where it would work: a path that is missing or an empty folder.
     if (fs::exists(path, ec) && !fs::is_directory(path, ec)) {
-      return MakeError(ErrorCode::kNotFound, "no mogra database at '" + path +
-                                                 "': it is a file, not a database directory (--db names the "
-                                                 "directory made by 'mogra init')");
+      return MakeError(ErrorCode::kNotFound,
+                       "no mogra database at '" + path +
+                           "': it is a file, not a database directory (--db names the "
+                           "directory made by 'mogra init')");
     }
     if (fs::is_directory(path, ec) && !fs::is_empty(path, ec)) {
-      return MakeError(ErrorCode::kNotFound, "no mogra database at '" + path +
-                                                 "': the folder holds other files and no catalog.sqlite (--db "
-                                                 "names the directory made by 'mogra init'; is it the right path?)");
+      return MakeError(ErrorCode::kNotFound,
+                       "no mogra database at '" + path +
+                           "': the folder holds other files and no catalog.sqlite (--db "
+                           "names the directory made by 'mogra init'; is it the right path?)");
     }
-    return MakeError(ErrorCode::kNotFound, "no mogra database at '" + path + "' (run 'mogra init " + path + "')");
+    return MakeError(ErrorCode::kNotFound,
+                     "no mogra database at '" + path + "' (run 'mogra init " + path + "')");
   }
   auto connection = sql::Connection::Open(catalog, false);
   if (!connection) return connection.error();
@@ -117,8 +122,9 @@ std::string Library::TakeFilePath(int64_t take_id) const {
 }
 
 Result<std::vector<TakeRecord>> Library::ListTakes() {
-  auto query = connection_.Prepare(std::string("SELECT ") + kTakeColumns +
-                                   " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id ORDER BY t.id");
+  auto query =
+      connection_.Prepare(std::string("SELECT ") + kTakeColumns +
+                          " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id ORDER BY t.id");
   if (!query) return query.error();
   std::vector<TakeRecord> takes;
   for (;;) {
@@ -131,13 +137,16 @@ Result<std::vector<TakeRecord>> Library::ListTakes() {
 }
 
 Result<TakeRecord> Library::GetTake(int64_t take_id) {
-  auto query = connection_.Prepare(std::string("SELECT ") + kTakeColumns +
-                                   " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id WHERE t.id = ?");
+  auto query =
+      connection_.Prepare(std::string("SELECT ") + kTakeColumns +
+                          " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id WHERE t.id = ?");
   if (!query) return query.error();
   query->Bind(1, take_id);
   auto row = query->Step();
   if (!row) return row.error();
-  if (!*row) return MakeError(ErrorCode::kNotFound, "no take:" + std::to_string(take_id) + " in '" + path_ + "'");
+  if (!*row)
+    return MakeError(ErrorCode::kNotFound,
+                     "no take:" + std::to_string(take_id) + " in '" + path_ + "'");
   return ReadTakeRow(*query);
 }
 
@@ -147,7 +156,8 @@ Result<Skeleton> Library::LoadSkeleton(int64_t skeleton_id) {
   query->Bind(1, skeleton_id);
   auto row = query->Step();
   if (!row) return row.error();
-  if (!*row) return MakeError(ErrorCode::kCorrupt, "missing skeleton " + std::to_string(skeleton_id));
+  if (!*row)
+    return MakeError(ErrorCode::kCorrupt, "missing skeleton " + std::to_string(skeleton_id));
   return SkeletonFromJson(query->Text(0));
 }
 
@@ -164,7 +174,8 @@ Result<Take> Library::LoadTake(int64_t take_id, uint32_t first, uint32_t end) {
   take.source_root = record->source_root;
   take.root_name = skeleton->name(0);
   take.units = UnitDetection{record->unit_scale, record->unit, record->unit_method, 0.0};
-  take.motion = Motion(end - first, skeleton->channel_count(), record->frame_time, std::move(values));
+  take.motion =
+      Motion(end - first, skeleton->channel_count(), record->frame_time, std::move(values));
   take.skeleton = std::move(*skeleton);
   return take;
 }
@@ -178,7 +189,8 @@ Result<int64_t> Library::CatalogRevision() {
 }
 
 Result<std::vector<std::string>> Library::TakeWarnings(int64_t take_id) {
-  auto query = connection_.Prepare("SELECT message FROM take_warnings WHERE take_id = ? ORDER BY id");
+  auto query =
+      connection_.Prepare("SELECT message FROM take_warnings WHERE take_id = ? ORDER BY id");
   if (!query) return query.error();
   query->Bind(1, take_id);
   std::vector<std::string> warnings;
@@ -195,7 +207,8 @@ std::optional<int64_t> ParseTakeRef(const std::string& text) {
   if (digits.rfind("take:", 0) == 0) digits.remove_prefix(5);
   int64_t id = 0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
-  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() || id <= 0) return std::nullopt;
+  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() || id <= 0)
+    return std::nullopt;
   return id;
 }
 

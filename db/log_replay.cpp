@@ -40,19 +40,25 @@ Result<LogReplayResult> ReplayAnnotationLog(sql::Connection& db, size_t max_list
     auto now = SnapshotRow(db, EntityFromName(entity), id);
     if (!now && now.error().code != ErrorCode::kNotFound) return now.error();
     if (action == "delete") {
-      if (now) Mismatch(result, max_listed, subject + ": the log deleted it, the catalog still has it");
+      if (now)
+        Mismatch(result, max_listed, subject + ": the log deleted it, the catalog still has it");
       continue;
     }
     if (!now) {
       std::string text = subject;
-      text.append(": the log's last ").append(action).append(" left it, the catalog has no such row");
+      text.append(": the log's last ")
+          .append(action)
+          .append(" left it, the catalog has no such row");
       Mismatch(result, max_listed, std::move(text));
       continue;
     }
     const std::optional<std::string> logged = latest->OptionalText(3);
     if (!logged || *logged != *now) {
       std::string text = subject;
-      text.append(": the catalog row ").append(*now).append(" differs from the log's last ").append(action);
+      text.append(": the catalog row ")
+          .append(*now)
+          .append(" differs from the log's last ")
+          .append(action);
       text.append(" ").append(logged.value_or("(none)"));
       Mismatch(result, max_listed, std::move(text));
     }
@@ -60,16 +66,18 @@ Result<LogReplayResult> ReplayAnnotationLog(sql::Connection& db, size_t max_list
   // Rows the log never saw.
   for (const auto& [table, entity] : {std::pair{"clips", "clip"}, std::pair{"events", "event"},
                                       std::pair{"relations", "relation"}}) {
-    auto unlogged = db.Prepare(std::string("SELECT id FROM ") + table +
-                               " WHERE id NOT IN (SELECT entity_id FROM annotation_log WHERE entity = ?) ORDER BY id");
+    auto unlogged = db.Prepare(
+        std::string("SELECT id FROM ") + table +
+        " WHERE id NOT IN (SELECT entity_id FROM annotation_log WHERE entity = ?) ORDER BY id");
     if (!unlogged) return unlogged.error();
     unlogged->Bind(1, std::string(entity));
     for (;;) {
       auto row = unlogged->Step();
       if (!row) return row.error();
       if (!*row) break;
-      Mismatch(result, max_listed, std::string(entity) + ":" + std::to_string(unlogged->Int(0)) +
-                                       ": in the catalog but never in the annotation log");
+      Mismatch(result, max_listed,
+               std::string(entity) + ":" + std::to_string(unlogged->Int(0)) +
+                   ": in the catalog but never in the annotation log");
     }
   }
   MOGRA_TRY(transaction->Commit());

@@ -14,9 +14,9 @@
 namespace mogra {
 
 struct LogReplayResult {
-  size_t entities = 0;                  // entities the log mentions
-  size_t mismatches = 0;                // all of them, however many are listed
-  std::vector<std::string> listed;      // "clip:12: …", the first max_listed
+  size_t entities = 0;              // entities the log mentions
+  size_t mismatches = 0;            // all of them, however many are listed
+  std::vector<std::string> listed;  // "clip:12: …", the first max_listed
 };
 
 Result<LogReplayResult> ReplayAnnotationLog(sql::Connection& db, size_t max_listed = 20);

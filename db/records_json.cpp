@@ -10,7 +10,9 @@ namespace {
 
 using json = nlohmann::json;
 
-json Nullable(const std::optional<std::string>& value) { return value ? json(*value) : json(); }
+json Nullable(const std::optional<std::string>& value) {
+  return value ? json(*value) : json();
+}
 
 template <typename T>
 json NullableNumber(const std::optional<T>& value) {
@@ -41,12 +43,14 @@ std::optional<int64_t> RefFromJson(const nlohmann::json& value, std::string_view
   }
   if (!value.is_string()) return std::nullopt;
   std::string_view text = value.get_ref<const std::string&>();
-  if (text.size() > kind.size() && text.substr(0, kind.size()) == kind && text[kind.size()] == ':') {
+  if (text.size() > kind.size() && text.substr(0, kind.size()) == kind &&
+      text[kind.size()] == ':') {
     text.remove_prefix(kind.size() + 1);
   }
   int64_t id = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || id < 1) return std::nullopt;
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || id < 1)
+    return std::nullopt;
   return id;
 }
 
@@ -86,7 +90,9 @@ json ClipJson(const Clip& clip) {
           {"status", clip.status},
           {"confidence", NullableNumber(clip.confidence)},
           {"performer", Nullable(clip.Performer())},
-          {"performer_from", clip.performer ? json("clip") : clip.take_performer ? json("take") : json()},
+          {"performer_from", clip.performer        ? json("clip")
+                             : clip.take_performer ? json("take")
+                                                   : json()},
           {"tags", clip.tags},
           {"origin", Nullable(clip.origin)},
           {"row_version", clip.row_version},

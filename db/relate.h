@@ -19,7 +19,8 @@ namespace mogra {
 struct RelateRequest {
   int64_t clip_a = 0, clip_b = 0;
   std::string kind;
-  std::optional<uint32_t> frame_a, frame_b;  // take frames inside each clip; nullopt: the rule above
+  std::optional<uint32_t> frame_a,
+      frame_b;  // take frames inside each clip; nullopt: the rule above
 };
 
 // Measures and stores the relation (one batch). The errors of ClipStore::AddRelation (a clip

@@ -7,7 +7,9 @@ namespace {
 constexpr const char* kRelationColumns =
     "id, kind, clip_a, clip_b, event_a, event_b, frame_a, frame_b, dt, rel_x, rel_z, rel_heading";
 
-std::string RelationRef(int64_t id) { return "relation:" + std::to_string(id); }
+std::string RelationRef(int64_t id) {
+  return "relation:" + std::to_string(id);
+}
 
 Result<std::vector<Relation>> ReadRelations(sql::Statement& query) {
   std::vector<Relation> relations;
@@ -33,17 +35,18 @@ Result<std::vector<Relation>> ReadRelations(sql::Statement& query) {
 }
 
 // The frame of an anchor: the one given, else its event's; the event must lie inside the clip.
-Result<std::optional<uint32_t>> AnchorFrame(ClipStore& store, const Clip& clip, std::optional<int64_t> event,
+Result<std::optional<uint32_t>> AnchorFrame(ClipStore& store, const Clip& clip,
+                                            std::optional<int64_t> event,
                                             std::optional<uint32_t> frame) {
   if (!event) return frame;
   auto found = store.GetEvent(*event);
   if (!found) return found.error();
   if (found->take_id != clip.take_id || found->frame < clip.first || found->frame >= clip.end) {
-    return MakeError(ErrorCode::kInvalidInput, "event:" + std::to_string(*event) + " (frame " +
-                                                   std::to_string(found->frame) + " of take:" +
-                                                   std::to_string(found->take_id) + ") is not inside clip:" +
-                                                   std::to_string(clip.id) + " [" + std::to_string(clip.first) +
-                                                   ", " + std::to_string(clip.end) + ")");
+    return MakeError(ErrorCode::kInvalidInput,
+                     "event:" + std::to_string(*event) + " (frame " + std::to_string(found->frame) +
+                         " of take:" + std::to_string(found->take_id) +
+                         ") is not inside clip:" + std::to_string(clip.id) + " [" +
+                         std::to_string(clip.first) + ", " + std::to_string(clip.end) + ")");
   }
   return frame ? frame : std::optional<uint32_t>(found->frame);
 }
@@ -54,12 +57,13 @@ Result<Relation> ClipStore::AddRelation(const Relation& relation) {
   MOGRA_TRY(ValidateWord(relation.kind, "a relation kind"));
   const std::string a_ref = "clip:" + std::to_string(relation.clip_a);
   if (relation.clip_a == relation.clip_b) {
-    return MakeError(ErrorCode::kInvalidInput,
-                     a_ref + " cannot be related to itself: a relation links two different clips (the " +
-                         relation.kind + " pair: A, then its partner B)");
+    return MakeError(
+        ErrorCode::kInvalidInput,
+        a_ref + " cannot be related to itself: a relation links two different clips (the " +
+            relation.kind + " pair: A, then its partner B)");
   }
-  auto edit = ClipEdit::Begin(*this, "relate " + a_ref + " clip:" + std::to_string(relation.clip_b) + " " +
-                                         relation.kind);
+  auto edit = ClipEdit::Begin(
+      *this, "relate " + a_ref + " clip:" + std::to_string(relation.clip_b) + " " + relation.kind);
   if (!edit) return edit.error();
   auto a = Get(relation.clip_a);
   if (!a) return a.error();
@@ -73,25 +77,30 @@ Result<Relation> ClipStore::AddRelation(const Relation& relation) {
   if (!frame_b) return frame_b.error();
   out.frame_a = *frame_a;
   out.frame_b = *frame_b;
-  auto same = edit->db().Prepare("SELECT id FROM relations WHERE kind = ? AND clip_a = ? AND clip_b = ? LIMIT 1");
+  auto same = edit->db().Prepare(
+      "SELECT id FROM relations WHERE kind = ? AND clip_a = ? AND clip_b = ? LIMIT 1");
   if (!same) return same.error();
   same->Bind(1, relation.kind).Bind(2, relation.clip_a).Bind(3, relation.clip_b);
   auto found = same->Step();
   if (!found) return found.error();
   if (*found) {
-    return MakeError(ErrorCode::kAlreadyExists, a_ref + " and clip:" + std::to_string(relation.clip_b) +
-                                                    " are already related by " + relation.kind + " (" +
-                                                    RelationRef(same->Int(0)) + ")");
+    return MakeError(ErrorCode::kAlreadyExists, a_ref +
+                                                    " and clip:" + std::to_string(relation.clip_b) +
+                                                    " are already related by " + relation.kind +
+                                                    " (" + RelationRef(same->Int(0)) + ")");
   }
   auto insert = edit->db().Prepare(
-      "INSERT INTO relations (kind, clip_a, clip_b, event_a, event_b, frame_a, frame_b, dt, rel_x, rel_z, "
+      "INSERT INTO relations (kind, clip_a, clip_b, event_a, event_b, frame_a, frame_b, dt, rel_x, "
+      "rel_z, "
       "rel_heading) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert) return insert.error();
   insert->Bind(1, out.kind).Bind(2, out.clip_a).Bind(3, out.clip_b);
   out.event_a ? (void)insert->Bind(4, *out.event_a) : (void)insert->BindNull(4);
   out.event_b ? (void)insert->Bind(5, *out.event_b) : (void)insert->BindNull(5);
-  out.frame_a ? (void)insert->Bind(6, static_cast<int64_t>(*out.frame_a)) : (void)insert->BindNull(6);
-  out.frame_b ? (void)insert->Bind(7, static_cast<int64_t>(*out.frame_b)) : (void)insert->BindNull(7);
+  out.frame_a ? (void)insert->Bind(6, static_cast<int64_t>(*out.frame_a))
+              : (void)insert->BindNull(6);
+  out.frame_b ? (void)insert->Bind(7, static_cast<int64_t>(*out.frame_b))
+              : (void)insert->BindNull(7);
   insert->Bind(8, out.dt).Bind(9, out.rel_x).Bind(10, out.rel_z).Bind(11, out.rel_heading);
   MOGRA_TRY(insert->Run());
   out.id = edit->db().LastInsertId();
@@ -101,8 +110,8 @@ Result<Relation> ClipStore::AddRelation(const Relation& relation) {
 }
 
 Result<Relation> ClipStore::GetRelation(int64_t relation_id) {
-  auto query =
-      library_.connection().Prepare(std::string("SELECT ") + kRelationColumns + " FROM relations WHERE id = ?");
+  auto query = library_.connection().Prepare(std::string("SELECT ") + kRelationColumns +
+                                             " FROM relations WHERE id = ?");
   if (!query) return query.error();
   query->Bind(1, relation_id);
   auto relations = ReadRelations(*query);
@@ -112,8 +121,9 @@ Result<Relation> ClipStore::GetRelation(int64_t relation_id) {
 }
 
 Result<std::vector<Relation>> ClipStore::RelationsOf(int64_t clip_id) {
-  auto query = library_.connection().Prepare(std::string("SELECT ") + kRelationColumns +
-                                             " FROM relations WHERE clip_a = ?1 OR clip_b = ?1 ORDER BY id");
+  auto query =
+      library_.connection().Prepare(std::string("SELECT ") + kRelationColumns +
+                                    " FROM relations WHERE clip_a = ?1 OR clip_b = ?1 ORDER BY id");
   if (!query) return query.error();
   query->Bind(1, clip_id);
   return ReadRelations(*query);
@@ -138,21 +148,23 @@ Status CheckRelationTakes(Library& library, const Clip& a, const Clip& b) {
     return take.session ? "session '" + *take.session + "'" : std::string("no session");
   };
   return MakeError(ErrorCode::kInvalidInput,
-                   "clips of different takes must belong to one session: clip:" + std::to_string(a.id) +
-                       " is in take:" + std::to_string(a.take_id) + " (" + session_of(*take_a) + "), clip:" +
-                       std::to_string(b.id) + " in take:" + std::to_string(b.take_id) + " (" +
-                       session_of(*take_b) + ")");
+                   "clips of different takes must belong to one session: clip:" +
+                       std::to_string(a.id) + " is in take:" + std::to_string(a.take_id) + " (" +
+                       session_of(*take_a) + "), clip:" + std::to_string(b.id) +
+                       " in take:" + std::to_string(b.take_id) + " (" + session_of(*take_b) + ")");
 }
 
-Result<std::pair<uint32_t, std::optional<int64_t>>> RelationEventFrame(ClipStore& store, const Clip& clip,
+Result<std::pair<uint32_t, std::optional<int64_t>>> RelationEventFrame(ClipStore& store,
+                                                                       const Clip& clip,
                                                                        int64_t given) {
   auto events = store.EventsOf(clip.take_id, clip.first, clip.end);
   if (!events) return events.error();
   if (given >= 0) {
     if (given < clip.first || given >= clip.end) {
-      return MakeError(ErrorCode::kInvalidInput, "frame " + std::to_string(given) + " is outside clip:" +
-                                                     std::to_string(clip.id) + " [" + std::to_string(clip.first) +
-                                                     ", " + std::to_string(clip.end) + ")");
+      return MakeError(ErrorCode::kInvalidInput, "frame " + std::to_string(given) +
+                                                     " is outside clip:" + std::to_string(clip.id) +
+                                                     " [" + std::to_string(clip.first) + ", " +
+                                                     std::to_string(clip.end) + ")");
     }
     for (const Event& e : *events) {
       if (e.frame == given) return std::make_pair(e.frame, std::optional<int64_t>(e.id));

@@ -198,7 +198,9 @@ const std::vector<const char*>& Migrations() {
 
 }  // namespace
 
-int LatestSchemaVersion() { return static_cast<int>(Migrations().size()); }
+int LatestSchemaVersion() {
+  return static_cast<int>(Migrations().size());
+}
 
 Result<int> ReadSchemaVersion(sql::Connection& connection) {
   auto exists = connection.Prepare(
@@ -224,10 +226,10 @@ Status Migrate(sql::Connection& connection, int target) {
     auto version = ReadSchemaVersion(connection);
     if (!version) return version.error();
     if (*version > latest) {
-      return MakeError(ErrorCode::kUnsupported,
-                       "catalog schema version " + std::to_string(*version) +
-                           " is newer than this mogra supports (" + std::to_string(latest) +
-                           "): upgrade mogra");
+      return MakeError(ErrorCode::kUnsupported, "catalog schema version " +
+                                                    std::to_string(*version) +
+                                                    " is newer than this mogra supports (" +
+                                                    std::to_string(latest) + "): upgrade mogra");
     }
     if (*version >= target) return Status::Ok();
     if (*version == 0) {

@@ -4,7 +4,8 @@
 
 namespace mogra {
 
-SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentation, SegmentMethod method) {
+SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentation,
+                              SegmentMethod method) {
   SegmentedTake out;
   out.take_id = take_id;
   const std::string origin = "segment:" + std::string(SegmentMethodName(method));
@@ -20,9 +21,11 @@ SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentat
     out.clips.push_back(std::move(clip));
   }
   const Contacts& contacts = segmentation.contacts;
-  for (const auto& [foot, side] : {std::pair{&contacts.left, "left"}, std::pair{&contacts.right, "right"}}) {
+  for (const auto& [foot, side] :
+       {std::pair{&contacts.left, "left"}, std::pair{&contacts.right, "right"}}) {
     for (const ClipRange& interval : foot->intervals) {
-      out.events.push_back({0, take_id, interval.first, std::string("contact_") + side, "contacts"});
+      out.events.push_back(
+          {0, take_id, interval.first, std::string("contact_") + side, "contacts"});
       if (interval.end < foot->in_contact.size()) {
         out.events.push_back({0, take_id, interval.end, std::string("lift_") + side, "contacts"});
       }
@@ -32,12 +35,13 @@ SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentat
 }
 
 const std::vector<std::string>& ContactEventKinds() {
-  static const std::vector<std::string> kKinds = {"contact_left", "contact_right", "lift_left", "lift_right"};
+  static const std::vector<std::string> kKinds = {"contact_left", "contact_right", "lift_left",
+                                                  "lift_right"};
   return kKinds;
 }
 
-Result<SegmentResult> StoreSegmentation(ClipStore& store, const SegmentedTake& take, const std::string& command,
-                                        SegmentMode mode) {
+Result<SegmentResult> StoreSegmentation(ClipStore& store, const SegmentedTake& take,
+                                        const std::string& command, SegmentMode mode) {
   auto events = store.ReplaceEvents(take.take_id, ContactEventKinds(), take.events, command);
   if (!events) return events.error();
   return store.ReplaceProposed(take.take_id, take.clips, command, mode);

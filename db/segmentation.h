@@ -18,17 +18,19 @@ namespace mogra {
 struct SegmentedTake {
   int64_t take_id = 0;
   std::vector<NewClip> clips;  // proposed, origin "segment:<method>", with the rules' confidence
-  std::vector<Event> events;   // contact_left/right at each contact start, lift_left/right at its end
+  std::vector<Event>
+      events;  // contact_left/right at each contact start, lift_left/right at its end
 };
 
-SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentation, SegmentMethod method);
+SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentation,
+                              SegmentMethod method);
 
 // The kinds of the events a segmentation owns (ReplaceEvents replaces exactly these).
 const std::vector<std::string>& ContactEventKinds();
 
 // Replaces the take's contact events and its proposals (ClipStore::ReplaceEvents, then
 // ReplaceProposed with `mode`) as part of `command`.
-Result<SegmentResult> StoreSegmentation(ClipStore& store, const SegmentedTake& take, const std::string& command,
-                                        SegmentMode mode);
+Result<SegmentResult> StoreSegmentation(ClipStore& store, const SegmentedTake& take,
+                                        const std::string& command, SegmentMode mode);
 
 }  // namespace mogra

@@ -26,7 +26,8 @@ std::string Sha256Hex(std::string_view bytes) {
 
 // The bytes as stored in memory; x86-64 and AArch64 are both little-endian, as EXR is.
 std::string Sha256Hex(std::span<const float> values) {
-  return Sha256Hex(std::string_view(reinterpret_cast<const char*>(values.data()), values.size_bytes()));
+  return Sha256Hex(
+      std::string_view(reinterpret_cast<const char*>(values.data()), values.size_bytes()));
 }
 
 }  // namespace mogra

@@ -19,7 +19,8 @@ std::string SkeletonToJson(const Skeleton& skeleton) {
   }
   nlohmann::json sites = nlohmann::json::array();
   for (const EndSite& site : skeleton.end_sites()) {
-    sites.push_back({{"parent", site.parent}, {"offset", {site.offset.x, site.offset.y, site.offset.z}}});
+    sites.push_back(
+        {{"parent", site.parent}, {"offset", {site.offset.x, site.offset.y, site.offset.z}}});
   }
   return nlohmann::json{{"joints", std::move(joints)}, {"end_sites", std::move(sites)}}.dump();
 }
@@ -44,13 +45,16 @@ Result<Skeleton> SkeletonFromJson(const std::string& json) {
     }
     for (const auto& site : doc.at("end_sites")) {
       const size_t parent = site.at("parent").get<size_t>();
-      if (parent >= raw.joints.size()) return MakeError(ErrorCode::kCorrupt, "end site parent out of range");
+      if (parent >= raw.joints.size())
+        return MakeError(ErrorCode::kCorrupt, "end site parent out of range");
       const auto& o = site.at("offset");
-      raw.joints[parent].end_sites.emplace_back(o.at(0).get<float>(), o.at(1).get<float>(), o.at(2).get<float>());
+      raw.joints[parent].end_sites.emplace_back(o.at(0).get<float>(), o.at(1).get<float>(),
+                                                o.at(2).get<float>());
     }
     return Skeleton::Build(raw, 1.0);
   } catch (const std::exception& e) {
-    return MakeError(ErrorCode::kCorrupt, std::string("stored skeleton is not valid JSON: ") + e.what());
+    return MakeError(ErrorCode::kCorrupt,
+                     std::string("stored skeleton is not valid JSON: ") + e.what());
   }
 }
 

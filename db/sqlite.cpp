@@ -16,8 +16,8 @@ Error SqlError(sqlite3* db, std::string_view what) {
   if (!db) return MakeError(ErrorCode::kDatabase, std::string(what) + ": no connection");
   std::string message = std::string(what) + ": " + sqlite3_errmsg(db);
   const int code = sqlite3_errcode(db) & 0xff;
-  if (code == SQLITE_FULL || code == SQLITE_READONLY || code == SQLITE_IOERR || code == SQLITE_CANTOPEN ||
-      code == SQLITE_PERM) {
+  if (code == SQLITE_FULL || code == SQLITE_READONLY || code == SQLITE_IOERR ||
+      code == SQLITE_CANTOPEN || code == SQLITE_PERM) {
     const char* file = sqlite3_db_filename(db, "main");
     if (file && *file) message += std::string(" ('") + file + "'";
     const int system = sqlite3_system_errno(db);
@@ -37,7 +37,9 @@ Statement::~Statement() {
   if (stmt_) sqlite3_finalize(stmt_);
 }
 Statement::Statement(Statement&& other) noexcept
-    : db_(other.db_), stmt_(std::exchange(other.stmt_, nullptr)), first_bind_error_(std::move(other.first_bind_error_)) {}
+    : db_(other.db_),
+      stmt_(std::exchange(other.stmt_, nullptr)),
+      first_bind_error_(std::move(other.first_bind_error_)) {}
 Statement& Statement::operator=(Statement&& other) noexcept {
   if (this != &other) {
     if (stmt_) sqlite3_finalize(stmt_);
@@ -61,7 +63,8 @@ Statement& Statement::Bind(int index, double value) {
   return *this;
 }
 Statement& Statement::Bind(int index, std::string_view value) {
-  if (sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT, SQLITE_UTF8) != SQLITE_OK &&
+  if (sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT,
+                          SQLITE_UTF8) != SQLITE_OK &&
       first_bind_error_.ok()) {
     first_bind_error_ = SqlError(db_, "bind");
   }
@@ -115,12 +118,19 @@ void Statement::Reset() {
   first_bind_error_ = Status::Ok();
 }
 
-int64_t Statement::Int(int column) const { return sqlite3_column_int64(stmt_, column); }
-double Statement::Real(int column) const { return sqlite3_column_double(stmt_, column); }
-bool Statement::IsNull(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_NULL; }
+int64_t Statement::Int(int column) const {
+  return sqlite3_column_int64(stmt_, column);
+}
+double Statement::Real(int column) const {
+  return sqlite3_column_double(stmt_, column);
+}
+bool Statement::IsNull(int column) const {
+  return sqlite3_column_type(stmt_, column) == SQLITE_NULL;
+}
 std::string Statement::Text(int column) const {
   const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
-  return text ? std::string(text, static_cast<size_t>(sqlite3_column_bytes(stmt_, column))) : std::string();
+  return text ? std::string(text, static_cast<size_t>(sqlite3_column_bytes(stmt_, column)))
+              : std::string();
 }
 std::optional<std::string> Statement::OptionalText(int column) const {
   if (IsNull(column)) return std::nullopt;
@@ -147,20 +157,24 @@ Result<Connection> Connection::Open(const std::string& path, bool create) {
   }
   sqlite3_busy_timeout(connection.db_, kBusyTimeoutMs);
   sqlite3_extended_result_codes(connection.db_, 1);
-  for (const char* pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"}) {
+  for (const char* pragma :
+       {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"}) {
     if (Status set = connection.Exec(pragma); !set) {
       // The first statement reads the file and sets up the WAL journal beside it, which needs a
       // writable directory even to read.
       const std::string directory = std::filesystem::path(path).parent_path().string();
       struct statvfs fs {};
-      if (::statvfs(directory.empty() ? "." : directory.c_str(), &fs) == 0 && (fs.f_flag & ST_RDONLY)) {
+      if (::statvfs(directory.empty() ? "." : directory.c_str(), &fs) == 0 &&
+          (fs.f_flag & ST_RDONLY)) {
         std::string message = "cannot open catalog '" + path;
         message.append("': '").append(directory).append(
-            "' is on a read-only file system, and mogra writes its journal there even to read (mount it "
+            "' is on a read-only file system, and mogra writes its journal there even to read "
+            "(mount it "
             "read-write)");
         return MakeError(ErrorCode::kIo, std::move(message));
       }
-      return MakeError(set.error().code, "cannot open catalog '" + path + "': " + set.error().message);
+      return MakeError(set.error().code,
+                       "cannot open catalog '" + path + "': " + set.error().message);
     }
   }
   return connection;
@@ -178,14 +192,19 @@ Status Connection::Exec(std::string_view sql) {
 
 Result<Statement> Connection::Prepare(std::string_view sql) {
   sqlite3_stmt* stmt = nullptr;
-  if (sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) != SQLITE_OK) {
+  if (sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) !=
+      SQLITE_OK) {
     return SqlError(db_, "cannot prepare '" + std::string(sql.substr(0, 60)) + "'");
   }
   return Statement(db_, stmt);
 }
 
-int64_t Connection::LastInsertId() const { return sqlite3_last_insert_rowid(db_); }
-std::string Connection::ErrorMessage() const { return sqlite3_errmsg(db_); }
+int64_t Connection::LastInsertId() const {
+  return sqlite3_last_insert_rowid(db_);
+}
+std::string Connection::ErrorMessage() const {
+  return sqlite3_errmsg(db_);
+}
 
 Result<Transaction> Transaction::Begin(Connection& connection) {
   MOGRA_TRY(connection.Exec("BEGIN IMMEDIATE"));

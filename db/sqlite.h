@@ -30,7 +30,9 @@ class Statement {
   Statement& Bind(int index, double value);
   Statement& Bind(int index, std::string_view value);
   Statement& Bind(int index, const char* value) { return Bind(index, std::string_view(value)); }
-  Statement& Bind(int index, const std::string& value) { return Bind(index, std::string_view(value)); }
+  Statement& Bind(int index, const std::string& value) {
+    return Bind(index, std::string_view(value));
+  }
   Statement& Bind(int index, const std::optional<std::string>& value);
   Statement& BindNull(int index);
 
@@ -83,7 +85,9 @@ class Transaction {
  public:
   static Result<Transaction> Begin(Connection& connection);
   Transaction() = default;  // holds nothing
-  Transaction(Transaction&& other) noexcept : connection_(other.connection_) { other.connection_ = nullptr; }
+  Transaction(Transaction&& other) noexcept : connection_(other.connection_) {
+    other.connection_ = nullptr;
+  }
   Transaction(const Transaction&) = delete;
   Transaction& operator=(const Transaction&) = delete;
   Transaction& operator=(Transaction&&) = delete;
@@ -103,7 +107,9 @@ class Savepoint {
   static Result<Savepoint> Begin(Connection& connection);
   Savepoint() = default;  // holds nothing
   bool held() const { return connection_ != nullptr; }
-  Savepoint(Savepoint&& other) noexcept : connection_(other.connection_) { other.connection_ = nullptr; }
+  Savepoint(Savepoint&& other) noexcept : connection_(other.connection_) {
+    other.connection_ = nullptr;
+  }
   Savepoint(const Savepoint&) = delete;
   Savepoint& operator=(const Savepoint&) = delete;
   Savepoint& operator=(Savepoint&&) = delete;

@@ -11,8 +11,9 @@ Result<std::vector<ActionClip>> TakeActions(ClipStore& store, int64_t take_id) {
   query.status = kConfirmed;
   auto clips = store.Find(query);
   if (!clips) return clips.error();
-  std::sort(clips->begin(), clips->end(),
-            [](const Clip& a, const Clip& b) { return a.first != b.first ? a.first < b.first : a.id < b.id; });
+  std::sort(clips->begin(), clips->end(), [](const Clip& a, const Clip& b) {
+    return a.first != b.first ? a.first < b.first : a.id < b.id;
+  });
   auto events = store.EventsOf(take_id);
   if (!events) return events.error();
   std::vector<ActionClip> actions;

@@ -5,9 +5,9 @@
 // 5xx (the server failed, or misread a client error) or a body that is not JSON.
 #include <unistd.h>
 
+#include <httplib.h>
 #include <array>
 #include <filesystem>
-#include <httplib.h>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -48,7 +48,8 @@ constexpr std::array<Route, 13> kRoutes = {{
 std::string SmallBvh(int frames) {
   std::string text =
       "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation "
-      "Xrotation Yrotation\n JOINT LeftUpLeg\n {\n  OFFSET 10 0 0\n  CHANNELS 3 Zrotation Xrotation "
+      "Xrotation Yrotation\n JOINT LeftUpLeg\n {\n  OFFSET 10 0 0\n  CHANNELS 3 Zrotation "
+      "Xrotation "
       "Yrotation\n  JOINT LeftLeg\n  {\n   OFFSET 0 -45 0\n   CHANNELS 3 Zrotation Xrotation "
       "Yrotation\n   End Site\n   {\n    OFFSET 0 -45 0\n   }\n  }\n }\n}\nMOTION\nFrames: " +
       std::to_string(frames) + "\nFrame Time: 0.033333\n";
@@ -69,7 +70,8 @@ class Annotator {
       auto library = Library::Create(db);
       Check(library.ok(), "the fuzz database is created");
       for (const char* name : {"a", "b"}) {
-        Check(WriteFileAtomically(dir_ + "/" + name + ".bvh", SmallBvh(name[0] == 'a' ? 240 : 120)).ok(),
+        Check(WriteFileAtomically(dir_ + "/" + name + ".bvh", SmallBvh(name[0] == 'a' ? 240 : 120))
+                  .ok(),
               "a take file is written");
       }
       ImportOptions options;
@@ -138,11 +140,13 @@ int Api(const uint8_t* data, size_t size) {
   for (const Route& r : kRoutes) {
     if (first_line == std::string(r.method) + " " + r.path) route = &r;
   }
-  const std::string body(newline == std::string_view::npos ? std::string_view() : input.substr(newline + 1));
+  const std::string body(newline == std::string_view::npos ? std::string_view()
+                                                           : input.substr(newline + 1));
   auto res = annotator.Send(*route, body);
   Check(static_cast<bool>(res), "the annotator answers");
   if (res->status >= 500) {
-    std::fprintf(stderr, "%s %s -> %d %s\n", route->method, route->path, res->status, res->body.c_str());
+    std::fprintf(stderr, "%s %s -> %d %s\n", route->method, route->path, res->status,
+                 res->body.c_str());
   }
   Check(res->status < 500, "a request body gets a 2xx or a 4xx, never a 5xx");
   Check(!nlohmann::json::parse(res->body, nullptr, false).is_discarded(), "the answer is JSON");

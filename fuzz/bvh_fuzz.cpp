@@ -19,8 +19,9 @@ int Bvh(const uint8_t* data, size_t size) {
     Check(lenient->values == strict->values, "lenient reading of a strict BVH keeps its values");
   }
   if (!lenient.ok()) return 0;
-  Check(lenient->values.size() == static_cast<size_t>(lenient->frame_count) * lenient->channel_count,
-        "frames × channels values");
+  Check(
+      lenient->values.size() == static_cast<size_t>(lenient->frame_count) * lenient->channel_count,
+      "frames × channels values");
   auto takes = BuildTakes(std::move(lenient.value()), "fuzz");
   if (!takes.ok()) return 0;
   for (const Take& take : *takes) {

@@ -7,7 +7,7 @@ namespace mogra::fuzz {
 
 std::span<const Target> Targets() {
   static constexpr Target kTargets[] = {
-      {"bvh", Bvh}, {"grammar", Grammar}, {"diagram", Diagram}, {"label_track", LabelTrack},
+      {"bvh", Bvh},         {"grammar", Grammar}, {"diagram", Diagram}, {"label_track", LabelTrack},
       {"weights", Weights}, {"api", Api},
   };
   return kTargets;

@@ -16,12 +16,15 @@
 
 namespace mogra::fuzz {
 
-int Bvh(const uint8_t* data, size_t size);         // ParseBvh strict and lenient, BuildTakes, WriteBvh
-int Grammar(const uint8_t* data, size_t size);     // ParseGrammar, Grammar::Build, determinism, Earley, derivation
-int Diagram(const uint8_t* data, size_t size);     // ParseDiagram, CompileDiagram on basketball.mg
-int LabelTrack(const uint8_t* data, size_t size);  // ParseLabelTrack in CSV, JSON rows and BABEL; write-back
-int Weights(const uint8_t* data, size_t size);     // ParseSynthesisWeights; SynthesisWeightsJson round trip
-int Api(const uint8_t* data, size_t size);         // the annotator's write routes on loopback
+int Bvh(const uint8_t* data, size_t size);  // ParseBvh strict and lenient, BuildTakes, WriteBvh
+int Grammar(const uint8_t* data,
+            size_t size);  // ParseGrammar, Grammar::Build, determinism, Earley, derivation
+int Diagram(const uint8_t* data, size_t size);  // ParseDiagram, CompileDiagram on basketball.mg
+int LabelTrack(const uint8_t* data,
+               size_t size);  // ParseLabelTrack in CSV, JSON rows and BABEL; write-back
+int Weights(const uint8_t* data,
+            size_t size);  // ParseSynthesisWeights; SynthesisWeightsJson round trip
+int Api(const uint8_t* data, size_t size);  // the annotator's write routes on loopback
 
 struct Target {
   std::string_view name;  // also the folder of its regression inputs and seeds

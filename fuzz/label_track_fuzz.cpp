@@ -10,7 +10,9 @@ namespace mogra::fuzz {
 int LabelTrack(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   static const std::vector<TakeInfo> kTakes = {
-      {1, "walk_01", 120, 1.0 / 120}, {2, "141_05", 300, 1.0 / 30}, {3, "12", 50, 0.01},
+      {1, "walk_01", 120, 1.0 / 120},
+      {2, "141_05", 300, 1.0 / 30},
+      {3, "12", 50, 0.01},
       {4, "walk_01", 10, 1.0 / 60},  // a duplicate name: ambiguous by name
   };
   (void)DetectLabelFormat("fuzz.json", text);

@@ -180,10 +180,11 @@ Result<ParseTree> RandomDeriver::Derive(SymbolId symbol, LengthBounds bounds, st
   ParseTree tree;
   double log_p = 0.0;
   if (!DeriveInto(symbol, bounds, rng, tree, log_p)) {
-    return MakeError(ErrorCode::kInternal, "random derivation did not terminate: a cycle of unit or empty productions of '" +
-                           grammar_.symbol_name(symbol) + "' kept choosing itself (more than " +
-                           std::to_string(kMaxDepth) + " levels or " + std::to_string(kMaxNodes) +
-                           " nodes)");
+    return MakeError(
+        ErrorCode::kInternal,
+        "random derivation did not terminate: a cycle of unit or empty productions of '" +
+            grammar_.symbol_name(symbol) + "' kept choosing itself (more than " +
+            std::to_string(kMaxDepth) + " levels or " + std::to_string(kMaxNodes) + " nodes)");
   }
   if (log_probability) *log_probability = log_p;
   return tree;

@@ -13,8 +13,12 @@ namespace {
 // Terminal sets as bits over terminal_count() + 1 columns (the last is end of input).
 using Bits = std::vector<uint64_t>;
 
-bool Test(const uint64_t* bits, uint32_t t) { return (bits[t / 64] >> (t % 64)) & 1u; }
-void Set(uint64_t* bits, uint32_t t) { bits[t / 64] |= uint64_t{1} << (t % 64); }
+bool Test(const uint64_t* bits, uint32_t t) {
+  return (bits[t / 64] >> (t % 64)) & 1u;
+}
+void Set(uint64_t* bits, uint32_t t) {
+  bits[t / 64] |= uint64_t{1} << (t % 64);
+}
 // a |= b; returns whether a changed.
 bool Merge(uint64_t* a, const uint64_t* b, uint32_t words) {
   uint64_t changed = 0;
@@ -27,7 +31,8 @@ bool Merge(uint64_t* a, const uint64_t* b, uint32_t words) {
 template <class F>
 void ForEachBit(const uint64_t* bits, uint32_t words, F&& f) {
   for (uint32_t w = 0; w < words; ++w) {
-    for (uint64_t rest = bits[w]; rest; rest &= rest - 1) f(w * 64 + static_cast<uint32_t>(__builtin_ctzll(rest)));
+    for (uint64_t rest = bits[w]; rest; rest &= rest - 1)
+      f(w * 64 + static_cast<uint32_t>(__builtin_ctzll(rest)));
   }
 }
 
@@ -54,8 +59,7 @@ std::string ConflictText(const Grammar& g, const GrammarConflict& c) {
   std::string productions;
   for (uint32_t p : c.productions)
     productions += (productions.empty() ? "'" : " and '") + ProductionText(g, p) + "'";
-  if (c.more_productions > 0)
-    productions += " and " + std::to_string(c.more_productions) + " more";
+  if (c.more_productions > 0) productions += " and " + std::to_string(c.more_productions) + " more";
   const std::string on = LookaheadNames(g, c.lookaheads);
   switch (c.kind) {
     case GrammarConflict::Kind::kFirstFirst:
@@ -97,7 +101,8 @@ class ConflictList {
            SymbolId lookahead) {
     std::string key(1, static_cast<char>(kind));
     key.append(reinterpret_cast<const char*>(&total), sizeof total);
-    key.append(reinterpret_cast<const char*>(productions.data()), productions.size() * sizeof(uint32_t));
+    key.append(reinterpret_cast<const char*>(productions.data()),
+               productions.size() * sizeof(uint32_t));
     const auto [it, fresh] = index_.emplace(std::move(key), conflicts_.size());
     if (!fresh) {
       if (it->second < conflicts_.size()) {
@@ -111,8 +116,8 @@ class ConflictList {
       it->second = SIZE_MAX;  // counted, not listed
       return;
     }
-    conflicts_.push_back(GrammarConflict{kind, productions, {lookahead},
-                                         static_cast<uint32_t>(total - productions.size()), ""});
+    conflicts_.push_back(GrammarConflict{
+        kind, productions, {lookahead}, static_cast<uint32_t>(total - productions.size()), ""});
   }
 
   uint64_t count() const { return count_; }
@@ -171,8 +176,8 @@ void Ll1Conflicts(const Grammar& g, DeterminismReport& report) {
       size_t i = 0, j = 0;
       const std::vector<uint32_t>& f = cell[t].listed;
       while (i < f.size() || j < nullable_alternatives.size()) {
-        const bool take_f = j == nullable_alternatives.size() ||
-                            (i < f.size() && f[i] <= nullable_alternatives[j]);
+        const bool take_f =
+            j == nullable_alternatives.size() || (i < f.size() && f[i] <= nullable_alternatives[j]);
         const uint32_t q = take_f ? f[i] : nullable_alternatives[j];
         if (take_f && j < nullable_alternatives.size() && nullable_alternatives[j] == q) ++j;
         take_f ? ++i : ++j;
@@ -263,8 +268,8 @@ class Lr1Builder {
         order.push_back(&*it);
       }
       if (stored_words > limits_.max_item_words) {
-        result.skipped = "more than " + std::to_string(limits_.max_item_words / (1 + words_)) +
-                         " kernel items";
+        result.skipped =
+            "more than " + std::to_string(limits_.max_item_words / (1 + words_)) + " kernel items";
         break;
       }
     }
@@ -288,13 +293,16 @@ class Lr1Builder {
     const uint32_t p = production_of_[dotted], d = dotted - base_[p];
     return d < g_.productions()[p].rhs_size ? g_.rhs(p)[d] : kNoSymbol;
   }
-  uint64_t* Lookaheads(uint32_t dotted) { return &pool_[static_cast<size_t>(slot_[dotted]) * words_]; }
+  uint64_t* Lookaheads(uint32_t dotted) {
+    return &pool_[static_cast<size_t>(slot_[dotted]) * words_];
+  }
 
   // A kernel sorted by dotted item (its items are distinct), so that equal states have equal keys.
   Kernel Sorted(Kernel k) const {
     std::vector<uint32_t> order(k.dotted.size());
     for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return k.dotted[a] < k.dotted[b]; });
+    std::sort(order.begin(), order.end(),
+              [&](uint32_t a, uint32_t b) { return k.dotted[a] < k.dotted[b]; });
     Kernel out;
     for (uint32_t i : order) {
       const uint64_t* la = &k.lookaheads[static_cast<size_t>(i) * words_];
@@ -310,7 +318,8 @@ class Lr1Builder {
     key.reserve(k.dotted.size() * KeyItemBytes());
     for (size_t i = 0; i < k.dotted.size(); ++i) {
       key.append(reinterpret_cast<const char*>(&k.dotted[i]), sizeof(uint32_t));
-      key.append(reinterpret_cast<const char*>(&k.lookaheads[i * words_]), words_ * sizeof(uint64_t));
+      key.append(reinterpret_cast<const char*>(&k.lookaheads[i * words_]),
+                 words_ * sizeof(uint64_t));
     }
     return key;
   }
@@ -352,7 +361,8 @@ class Lr1Builder {
       if (next == kNoSymbol || g_.is_terminal(next)) continue;
       const uint32_t p = production_of_[dotted], d = dotted - base_[p];
       std::fill(spread.begin(), spread.end(), 0);
-      if (FirstOfSuffix(g_, g_.rhs(p), d + 1, spread.data())) Merge(spread.data(), Lookaheads(dotted), words_);
+      if (FirstOfSuffix(g_, g_.rhs(p), d + 1, spread.data()))
+        Merge(spread.data(), Lookaheads(dotted), words_);
       for (uint32_t q : g_.productions_of(next)) {
         if (AddToClosure(base_[q], spread.data())) work.push_back(base_[q]);
         if (++items > item_cap_ || closure_.size() * words_ > limits_.max_item_words) return false;
@@ -407,9 +417,9 @@ class Lr1Builder {
         involved.insert(involved.end(), shifting.listed.begin(), shifting.listed.end());
         std::sort(involved.begin(), involved.end());
         involved.erase(std::unique(involved.begin(), involved.end()), involved.end());
-        const uint32_t total = reduces.total + shifting.total -
-                               static_cast<uint32_t>(reduces.listed.size() + shifting.listed.size() -
-                                                     involved.size());
+        const uint32_t total =
+            reduces.total + shifting.total -
+            static_cast<uint32_t>(reduces.listed.size() + shifting.listed.size() - involved.size());
         if (involved.size() > kMaxListedProductions) involved.resize(kMaxListedProductions);
         conflicts.Add(GrammarConflict::Kind::kShiftReduce, involved, total, t);
       }
@@ -428,7 +438,9 @@ class Lr1Builder {
 
 }  // namespace
 
-uint32_t FollowWords(const Grammar& g) { return (g.terminal_count() + 1 + 63) / 64; }
+uint32_t FollowWords(const Grammar& g) {
+  return (g.terminal_count() + 1 + 63) / 64;
+}
 
 // FOLLOW(B) ⊇ FIRST(β) for every A -> α B β, ⊇ FOLLOW(A) when β is nullable, and start symbols
 // are followed by the end of input (set_propagation.h solves the inclusions).

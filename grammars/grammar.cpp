@@ -63,9 +63,8 @@ class GrammarCompiler {
     out_.file_ = raw_.file;
     out_.name_ = raw_.name;
     for (auto step : {&GrammarCompiler::CheckSize, &GrammarCompiler::AssignSymbols,
-                      &GrammarCompiler::CompileProductions,
-                      &GrammarCompiler::CheckProductive, &GrammarCompiler::CheckReachable,
-                      &GrammarCompiler::CompileAnnotations}) {
+                      &GrammarCompiler::CompileProductions, &GrammarCompiler::CheckProductive,
+                      &GrammarCompiler::CheckReachable, &GrammarCompiler::CompileAnnotations}) {
       if (Status status = (this->*step)(); !status.ok()) return status.error();
     }
     Augment();
@@ -192,10 +191,10 @@ class GrammarCompiler {
       // string would parse twice and the LR(1) report would show a conflict the file never meant.
       if (const auto [it, fresh] = listed.emplace(s, i); !fresh) {
         const SourceLocation first = raw_.start_locations[it->second];
-        return ErrorAt(raw_.start_locations[i],
-                       "start symbol '" + raw_.starts[i] + "' listed twice (first at line " +
-                           std::to_string(first.line) + ", column " +
-                           std::to_string(first.column) + ")");
+        return ErrorAt(raw_.start_locations[i], "start symbol '" + raw_.starts[i] +
+                                                    "' listed twice (first at line " +
+                                                    std::to_string(first.line) + ", column " +
+                                                    std::to_string(first.column) + ")");
       }
       out_.starts_.push_back(s);
     }

@@ -72,9 +72,9 @@ struct RawGrammar {
 // kMaxGrammarSymbols × kMaxGrammarTerminals bits, 32 MB); a motion grammar's terminals are the
 // action kinds of a clip library, a few dozen (basketball.mg: 17 terminals, 43 productions).
 inline constexpr uint32_t kMaxGrammarTerminals = 8192;
-inline constexpr uint32_t kMaxGrammarSymbols = 32768;           // terminals and nonterminals
-inline constexpr uint32_t kMaxGrammarProductions = 262144;      // alternatives, over all
-inline constexpr uint32_t kMaxGrammarRhsSymbols = 1048576;      // right-hand-side symbols, over all
+inline constexpr uint32_t kMaxGrammarSymbols = 32768;       // terminals and nonterminals
+inline constexpr uint32_t kMaxGrammarProductions = 262144;  // alternatives, over all
+inline constexpr uint32_t kMaxGrammarRhsSymbols = 1048576;  // right-hand-side symbols, over all
 
 using SymbolId = uint32_t;
 inline constexpr SymbolId kNoSymbol = 0xffffffffu;

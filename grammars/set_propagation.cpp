@@ -42,7 +42,9 @@ void PropagateSets(std::span<const uint32_t> offsets, std::span<const uint32_t> 
       if (low[v] != index[v]) continue;
       // v roots a component: the nodes above it on the stack. Targets outside it are final;
       // members contribute their seeds and their outside targets.
-      const size_t begin = static_cast<size_t>(std::find(stack.rbegin(), stack.rend(), v).base() - stack.begin()) - 1;
+      const size_t begin =
+          static_cast<size_t>(std::find(stack.rbegin(), stack.rend(), v).base() - stack.begin()) -
+          1;
       std::fill(merged.begin(), merged.end(), 0);
       for (size_t k = begin; k < stack.size(); ++k) {
         const uint32_t member = stack[k];

@@ -53,8 +53,9 @@ Result<std::vector<Take>> BuildTakes(RawBvh&& raw, std::string_view stem,
     if (!in_file_units) return in_file_units.error();
     const uint32_t channels = in_file_units->channel_count();
     // A single-root file owns every column: take its array as it is.
-    std::vector<float> values = raw.skeletons.size() == 1 ? std::move(raw.values)
-                                                          : SliceColumns(raw, raw.first_column[i], channels);
+    std::vector<float> values = raw.skeletons.size() == 1
+                                    ? std::move(raw.values)
+                                    : SliceColumns(raw, raw.first_column[i], channels);
 
     UnitDetection units;
     if (options.metres_per_unit) {

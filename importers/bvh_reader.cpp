@@ -14,9 +14,15 @@
 namespace mogra {
 namespace {
 
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
-bool IsNewline(char c) { return c == '\n' || c == '\r'; }
+bool IsSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+}
+bool IsBlank(char c) {
+  return c == ' ' || c == '\t' || c == '\v' || c == '\f';
+}
+bool IsNewline(char c) {
+  return c == '\n' || c == '\r';
+}
 
 // A token quoted for a message: printable ASCII as is, anything else as \xNN, at most 32 bytes.
 std::string Describe(std::string_view token) {
@@ -40,8 +46,8 @@ std::string Describe(std::string_view token) {
 }
 
 struct OpenBlock {
-  int32_t joint;            // -1 for an End Site
-  const char* opened_at;    // the ROOT/JOINT/End keyword, for "opened at line N"
+  int32_t joint;          // -1 for an End Site
+  const char* opened_at;  // the ROOT/JOINT/End keyword, for "opened at line N"
   bool has_offset = false;
   bool has_channels = false;
 };
@@ -49,7 +55,11 @@ struct OpenBlock {
 class BvhParser {
  public:
   BvhParser(std::string_view text, std::string_view name, const BvhReadOptions& options)
-      : begin_(text.data()), p_(text.data()), end_(text.data() + text.size()), name_(name), options_(options) {}
+      : begin_(text.data()),
+        p_(text.data()),
+        end_(text.data() + text.size()),
+        name_(name),
+        options_(options) {}
 
   Result<RawBvh> Parse() {
     MOGRA_TRY(CheckEncoding());
@@ -80,8 +90,9 @@ class BvhParser {
 
   Error ErrorAt(const char* at, const std::string& message) const {
     const Location where = LocationOf(at);
-    return MakeError(ErrorCode::kInvalidInput, std::string(name_) + ":" + std::to_string(where.line) +
-                                                   ":" + std::to_string(where.column) + ": " + message);
+    return MakeError(ErrorCode::kInvalidInput, std::string(name_) + ":" +
+                                                   std::to_string(where.line) + ":" +
+                                                   std::to_string(where.column) + ": " + message);
   }
   Error Expected(const char* at, const std::string& expected, std::string_view found) const {
     return ErrorAt(at, "expected " + expected + ", found " + Describe(found));
@@ -111,7 +122,8 @@ class BvhParser {
   Status CheckEncoding() {
     if (begin_ == end_) return ErrorAt(p_, "empty file: expected HIERARCHY");
     if (end_ - p_ >= 3 && std::memcmp(p_, "\xEF\xBB\xBF", 3) == 0) p_ += 3;  // UTF-8 BOM
-    if (end_ - p_ >= 2 && (std::memcmp(p_, "\xFF\xFE", 2) == 0 || std::memcmp(p_, "\xFE\xFF", 2) == 0)) {
+    if (end_ - p_ >= 2 &&
+        (std::memcmp(p_, "\xFF\xFE", 2) == 0 || std::memcmp(p_, "\xFE\xFF", 2) == 0)) {
       return ErrorAt(p_, "UTF-16 text is not supported: save the file as UTF-8 or ASCII");
     }
     if (const void* nul = std::memchr(p_, '\0', static_cast<size_t>(end_ - p_))) {
@@ -122,22 +134,27 @@ class BvhParser {
   }
 
   // `limit`: the largest magnitude allowed (values stored as float must fit one).
-  Result<double> ParseNumberWord(std::string_view what, double limit = std::numeric_limits<double>::max()) {
+  Result<double> ParseNumberWord(std::string_view what,
+                                 double limit = std::numeric_limits<double>::max()) {
     const std::string_view word = NextWord();
     const char* first = word.data();
     const char* last = word.data() + word.size();
     if (first < last && *first == '+') ++first;
     double value = 0.0;
     const auto [stop, ec] = std::from_chars(first, last, value);
-    const bool second_sign = first > word.data() && first < last && (*first == '-' || *first == '+');
+    const bool second_sign =
+        first > word.data() && first < last && (*first == '-' || *first == '+');
     if (word.empty() || second_sign || ec == std::errc::invalid_argument || stop != last) {
       return Expected(word.data(), std::string(what), word);
     }
     if (ec == std::errc::result_out_of_range || !std::isfinite(value)) {
-      return ErrorAt(word.data(), std::string(what) + " must be a finite number, found " + Describe(word));
+      return ErrorAt(word.data(),
+                     std::string(what) + " must be a finite number, found " + Describe(word));
     }
     if (std::abs(value) > limit) {
-      return ErrorAt(word.data(), std::string(what) + " is out of range for a 32-bit float, found " + Describe(word));
+      return ErrorAt(
+          word.data(),
+          std::string(what) + " is out of range for a 32-bit float, found " + Describe(word));
     }
     return value;
   }
@@ -169,14 +186,17 @@ class BvhParser {
       while (!name.empty() && IsBlank(name.back())) name.remove_suffix(1);
     }
     if (name.empty() || name == "{") {
-      return ErrorAt(name.data(), "expected a joint name, found " + (name.empty() ? std::string("end of line") : Describe(name)));
+      return ErrorAt(name.data(), "expected a joint name, found " +
+                                      (name.empty() ? std::string("end of line") : Describe(name)));
     }
     if (name.find_first_of("{}") != std::string_view::npos) {
-      return ErrorAt(name.data(), "joint name " + Describe(name) + " contains a brace, which BVH cannot write back");
+      return ErrorAt(name.data(), "joint name " + Describe(name) +
+                                      " contains a brace, which BVH cannot write back");
     }
     const auto [it, inserted] = names_.emplace(std::string(name), name.data());
     if (!inserted) {
-      return ErrorAt(name.data(), "duplicate joint name " + Describe(name) + " (first defined at line " +
+      return ErrorAt(name.data(), "duplicate joint name " + Describe(name) +
+                                      " (first defined at line " +
                                       std::to_string(LineOf(it->second)) + ")");
     }
     RawSkeleton& skeleton = bvh_.skeletons.back();
@@ -210,13 +230,14 @@ class BvhParser {
       const std::string_view word = NextWord();
       OpenBlock& block = stack.back();
       if (word.empty()) {
-        return ErrorAt(p_, "unexpected end of file: expected '}' to close " + BlockName(block) + " opened at line " +
-                               std::to_string(LineOf(block.opened_at)));
+        return ErrorAt(p_, "unexpected end of file: expected '}' to close " + BlockName(block) +
+                               " opened at line " + std::to_string(LineOf(block.opened_at)));
       }
       if (word == "}") {
         if (!block.has_offset) {
-          return ErrorAt(word.data(), "expected OFFSET before '}' closing the block opened at line " +
-                                          std::to_string(LineOf(block.opened_at)));
+          return ErrorAt(word.data(),
+                         "expected OFFSET before '}' closing the block opened at line " +
+                             std::to_string(LineOf(block.opened_at)));
         }
         stack.pop_back();
       } else if (EqualsIgnoreCase(word, "OFFSET")) {
@@ -245,53 +266,64 @@ class BvhParser {
         MOGRA_TRY(ExpectOpenBrace());
         stack.push_back({*joint, word.data()});
       } else if (EqualsIgnoreCase(word, "End")) {
-        if (block.joint < 0) return ErrorAt(word.data(), "an End Site cannot contain another End Site");
+        if (block.joint < 0)
+          return ErrorAt(word.data(), "an End Site cannot contain another End Site");
         const std::string_view site = NextWord();
-        if (!EqualsIgnoreCase(site, "Site")) return Expected(site.data(), "'Site' after 'End'", site);
+        if (!EqualsIgnoreCase(site, "Site"))
+          return Expected(site.data(), "'Site' after 'End'", site);
         MOGRA_TRY(ExpectOpenBrace());
         end_site_owner_ = block.joint;
         stack.push_back({-1, word.data()});
       } else if (EqualsIgnoreCase(word, "ROOT") || EqualsIgnoreCase(word, "MOTION")) {
-        return ErrorAt(word.data(), "expected '}' to close " + BlockName(block) + " opened at line " +
-                                        std::to_string(LineOf(block.opened_at)) + ", found " + Describe(word) +
-                                        " (unbalanced braces)");
+        return ErrorAt(word.data(), "expected '}' to close " + BlockName(block) +
+                                        " opened at line " +
+                                        std::to_string(LineOf(block.opened_at)) + ", found " +
+                                        Describe(word) + " (unbalanced braces)");
       } else {
-        return Expected(word.data(), block.joint < 0 ? "OFFSET or '}'" : "OFFSET, CHANNELS, JOINT, End Site or '}'",
-                        word);
+        return Expected(
+            word.data(),
+            block.joint < 0 ? "OFFSET or '}'" : "OFFSET, CHANNELS, JOINT, End Site or '}'", word);
       }
     }
     uint32_t channels = 0;
-    for (const RawJoint& joint : CurrentSkeleton().joints) channels += static_cast<uint32_t>(joint.channels.size());
+    for (const RawJoint& joint : CurrentSkeleton().joints)
+      channels += static_cast<uint32_t>(joint.channels.size());
     bvh_.channel_count += channels;
     return Status::Ok();
   }
 
   std::string BlockName(const OpenBlock& block) {
-    return block.joint < 0 ? std::string("End Site") : "joint " + Describe(CurrentJoint(block).name);
+    return block.joint < 0 ? std::string("End Site")
+                           : "joint " + Describe(CurrentJoint(block).name);
   }
 
   Status ParseChannels(RawJoint& joint) {
     const std::string_view count_word = NextWord();
     unsigned count = 0;
-    const auto [stop, ec] = std::from_chars(count_word.data(), count_word.data() + count_word.size(), count);
+    const auto [stop, ec] =
+        std::from_chars(count_word.data(), count_word.data() + count_word.size(), count);
     if (count_word.empty() || ec != std::errc() || stop != count_word.data() + count_word.size()) {
       return Expected(count_word.data(), "a channel count (0 to 6)", count_word);
     }
     if (count > static_cast<unsigned>(kMaxChannelsPerJoint)) {
-      return ErrorAt(count_word.data(), "expected a channel count (0 to 6), found " + Describe(count_word));
+      return ErrorAt(count_word.data(),
+                     "expected a channel count (0 to 6), found " + Describe(count_word));
     }
     unsigned seen = 0;
     for (unsigned i = 0; i < count; ++i) {
       const std::string_view word = NextWord();
       const auto type = ParseChannelType(word);
       if (!type) {
-        return Expected(word.data(),
-                        "a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation; " +
-                            std::to_string(count) + " declared, " + std::to_string(i) + " given)",
-                        word);
+        return Expected(
+            word.data(),
+            "a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation; " +
+                std::to_string(count) + " declared, " + std::to_string(i) + " given)",
+            word);
       }
       const unsigned bit = 1u << static_cast<unsigned>(*type);
-      if (seen & bit) return ErrorAt(word.data(), "channel " + Describe(word) + " repeated in joint " + Describe(joint.name));
+      if (seen & bit)
+        return ErrorAt(word.data(),
+                       "channel " + Describe(word) + " repeated in joint " + Describe(joint.name));
       seen |= bit;
       joint.channels.push_back(*type);
     }
@@ -324,16 +356,19 @@ class BvhParser {
 
   Status ParseMotionHeader() {
     if (bvh_.channel_count == 0) {
-      return ErrorAt(motion_keyword_, "the hierarchy declares no CHANNELS: there is nothing to animate");
+      return ErrorAt(motion_keyword_,
+                     "the hierarchy declares no CHANNELS: there is nothing to animate");
     }
     MOGRA_TRY(ExpectLabel("Frames"));
     const std::string_view count_word = NextWord();
     uint64_t frames = 0;
-    const auto [stop, ec] = std::from_chars(count_word.data(), count_word.data() + count_word.size(), frames);
+    const auto [stop, ec] =
+        std::from_chars(count_word.data(), count_word.data() + count_word.size(), frames);
     if (count_word.empty() || ec != std::errc() || stop != count_word.data() + count_word.size()) {
       return Expected(count_word.data(), "a frame count", count_word);
     }
-    if (frames == 0) return ErrorAt(count_word.data(), "expected at least one frame, found 'Frames: 0'");
+    if (frames == 0)
+      return ErrorAt(count_word.data(), "expected at least one frame, found 'Frames: 0'");
     if (frames > std::numeric_limits<uint32_t>::max()) {
       return ErrorAt(count_word.data(), "frame count " + Describe(count_word) + " is too large");
     }
@@ -398,9 +433,10 @@ class BvhParser {
         while (p_ < end_ && !IsNewline(*p_)) ++p_;
         SkipSpace();
       }
-      return ErrorAt(first_extra, "frame count mismatch: 'Frames: " + std::to_string(bvh_.frame_count) +
-                                      "' (line " + std::to_string(LineOf(frames_word_)) + ") but " +
-                                      std::to_string(extra) + " more non-empty line(s) follow the last frame");
+      return ErrorAt(first_extra,
+                     "frame count mismatch: 'Frames: " + std::to_string(bvh_.frame_count) +
+                         "' (line " + std::to_string(LineOf(frames_word_)) + ") but " +
+                         std::to_string(extra) + " more non-empty line(s) follow the last frame");
     }
     // Lenient: whole frame lines after the declared ones are frames too; the first line that is
     // not one starts the trailing text.
@@ -469,9 +505,10 @@ class BvhParser {
   // ---- --lenient acceptances: each is a warning on the take --------------------------------
   void Warn(const char* at, const std::string& message) {
     const Location where = LocationOf(at);
-    bvh_.warnings.push_back(BvhWarning{static_cast<uint32_t>(std::min<size_t>(where.line, UINT32_MAX)),
-                                       std::string(name_) + ":" + std::to_string(where.line) + ":" +
-                                           std::to_string(where.column) + ": " + message});
+    bvh_.warnings.push_back(
+        BvhWarning{static_cast<uint32_t>(std::min<size_t>(where.line, UINT32_MAX)),
+                   std::string(name_) + ":" + std::to_string(where.line) + ":" +
+                       std::to_string(where.column) + ": " + message});
   }
   Status AcceptFewerFrames(const char* at, uint32_t found) {
     Warn(at, "'Frames: " + std::to_string(bvh_.frame_count) + "' (line " +
@@ -494,11 +531,15 @@ class BvhParser {
     const std::string_view first{line, static_cast<size_t>(std::min<ptrdiff_t>(stop - line, 32))};
     const bool cut_off = lines == 1 && end_ > begin_ && !IsNewline(end_[-1]);
     if (cut_off) {
-      Warn(line, "the last line is not a whole frame and the file ends without a newline (cut "
-                 "off while written?): ignored " + Describe(first));
+      Warn(line,
+           "the last line is not a whole frame and the file ends without a newline (cut "
+           "off while written?): ignored " +
+               Describe(first));
     } else {
-      Warn(line, "ignored " + std::to_string(lines) + " line(s) of trailing text after the last "
-                 "frame, from " + Describe(first));
+      Warn(line, "ignored " + std::to_string(lines) +
+                     " line(s) of trailing text after the last "
+                     "frame, from " +
+                     Describe(first));
     }
   }
 
@@ -517,7 +558,8 @@ class BvhParser {
       // Subnormal values (1e-40) underflow float: keep them as the nearest float.
       double wide = 0.0;
       const auto [wide_stop, wide_ec] = std::from_chars(first, stop, wide);
-      if (wide_ec != std::errc() || !std::isfinite(wide) || std::abs(wide) > std::numeric_limits<float>::max()) {
+      if (wide_ec != std::errc() || !std::isfinite(wide) ||
+          std::abs(wide) > std::numeric_limits<float>::max()) {
         return Value::kOutOfRange;
       }
       (void)wide_stop;
@@ -550,8 +592,9 @@ class BvhParser {
   }
 
   Error MissingFrames(uint32_t found) const {
-    return ErrorAt(p_, "unexpected end of file: 'Frames: " + std::to_string(bvh_.frame_count) + "' (line " +
-                           std::to_string(LineOf(frames_word_)) + ") but only " + std::to_string(found) +
+    return ErrorAt(p_, "unexpected end of file: 'Frames: " + std::to_string(bvh_.frame_count) +
+                           "' (line " + std::to_string(LineOf(frames_word_)) + ") but only " +
+                           std::to_string(found) +
                            " frame line(s) found (truncated file or frame count mismatch)");
   }
 
@@ -571,7 +614,8 @@ class BvhParser {
       while (scan < end_ && !IsSpace(*scan)) ++scan;
     }
     return ErrorAt(p_, "frame " + std::to_string(frame + 1) + " has " + std::to_string(total) +
-                           " values, expected " + std::to_string(bvh_.channel_count) + " (one per channel)");
+                           " values, expected " + std::to_string(bvh_.channel_count) +
+                           " (one per channel)");
   }
 
   const char* begin_;
@@ -589,7 +633,8 @@ class BvhParser {
 
 }  // namespace
 
-Result<RawBvh> ParseBvh(std::string_view text, std::string_view name, const BvhReadOptions& options) {
+Result<RawBvh> ParseBvh(std::string_view text, std::string_view name,
+                        const BvhReadOptions& options) {
   return BvhParser(text, name, options).Parse();
 }
 

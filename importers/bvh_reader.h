@@ -42,13 +42,13 @@ struct BvhReadOptions {
 };
 
 struct RawBvh {
-  std::vector<RawSkeleton> skeletons;   // one per ROOT, in file order
-  std::vector<uint32_t> first_column;   // first frame column of each skeleton
-  uint32_t channel_count = 0;           // values per frame line (all skeletons)
+  std::vector<RawSkeleton> skeletons;  // one per ROOT, in file order
+  std::vector<uint32_t> first_column;  // first frame column of each skeleton
+  uint32_t channel_count = 0;          // values per frame line (all skeletons)
   uint32_t frame_count = 0;
-  double frame_time = 0.0;              // seconds
-  std::vector<float> values;            // frame_count × channel_count, file units and degrees
-  std::vector<BvhWarning> warnings;     // lenient mode: what was accepted
+  double frame_time = 0.0;           // seconds
+  std::vector<float> values;         // frame_count × channel_count, file units and degrees
+  std::vector<BvhWarning> warnings;  // lenient mode: what was accepted
 };
 
 // `name` is used only in messages ("walk.bvh:12:5: …").

@@ -24,7 +24,9 @@ void AppendDouble(std::string& out, double value) {
   out.append(buffer, result.ptr);
 }
 
-void Indent(std::string& out, size_t depth) { out.append(std::min(depth, kMaxIndent), '\t'); }
+void Indent(std::string& out, size_t depth) {
+  out.append(std::min(depth, kMaxIndent), '\t');
+}
 
 void AppendOffset(std::string& out, size_t depth, const glm::vec3& offset, double inverse) {
   Indent(out, depth);
@@ -111,8 +113,8 @@ std::string WriteBvh(const Skeleton& skeleton, const Motion& motion, double metr
     const auto frame = motion.frame(f);
     for (uint32_t c = 0; c < channels; ++c) {
       if (c > 0) out += ' ';
-      const float value = column_scale[c] == 1.0 ? frame[c]
-                                                 : static_cast<float>(frame[c] * column_scale[c]);
+      const float value =
+          column_scale[c] == 1.0 ? frame[c] : static_cast<float>(frame[c] * column_scale[c]);
       AppendFloat(out, value);
     }
     out += '\n';

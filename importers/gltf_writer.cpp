@@ -38,7 +38,6 @@ void AddJointNodes(tinygltf::Model& model, const Skeleton& skeleton, std::string
   }
 }
 
-
 int AddIndices(tinygltf::Model& model, const std::vector<uint32_t>& indices, size_t vertices) {
   AccessorSpec spec{TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size(),
                     TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER};
@@ -84,7 +83,8 @@ int AddInverseBindMatrices(tinygltf::Model& model, const BodyMesh& body) {
     matrices.insert(matrices.end(), {r[0][0], r[0][1], r[0][2], 0, r[1][0], r[1][1], r[1][2], 0,
                                      r[2][0], r[2][1], r[2][2], 0, t.x, t.y, t.z, 1});
   }
-  return AddAccessor(model, Bytes(matrices), Floats(TINYGLTF_TYPE_MAT4, body.bind_positions.size()));
+  return AddAccessor(model, Bytes(matrices),
+                     Floats(TINYGLTF_TYPE_MAT4, body.bind_positions.size()));
 }
 
 // The body as one mesh: one primitive per surface shown, all sharing the vertex accessors.
@@ -94,9 +94,9 @@ int AddBodyMesh(tinygltf::Model& model, const std::string& name, const BodyMesh&
   auto [lo, hi] = Bounds(body.positions);
   const int vertex = TINYGLTF_TARGET_ARRAY_BUFFER;
   std::map<std::string, int> attributes;
-  attributes["POSITION"] = AddAccessor(model, Bytes(body.positions),
-                                       Floats(TINYGLTF_TYPE_VEC3, n, vertex), std::move(lo),
-                                       std::move(hi));
+  attributes["POSITION"] =
+      AddAccessor(model, Bytes(body.positions), Floats(TINYGLTF_TYPE_VEC3, n, vertex),
+                  std::move(lo), std::move(hi));
   attributes["NORMAL"] =
       AddAccessor(model, Bytes(body.normals), Floats(TINYGLTF_TYPE_VEC3, n, vertex));
   attributes["JOINTS_0"] =
@@ -351,7 +351,8 @@ Result<std::string> Serialize(tinygltf::Model& model, bool binary) {
     std::ostringstream stream(std::ios::out | std::ios::binary);
     tinygltf::TinyGLTF writer;
     // To a stream, tinygltf writes a text file's buffers as data: URIs: one self-contained .gltf.
-    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/!binary, /*writeBinary=*/binary) ||
+    if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/!binary,
+                                       /*writeBinary=*/binary) ||
         !stream) {
       return MakeError(ErrorCode::kInternal, "glTF export: tinygltf could not write the model");
     }
@@ -373,7 +374,9 @@ Result<std::string> SerializeGlb(tinygltf::Model& model) {
   return Serialize(model, true);
 }
 
-Result<std::string> SerializeEmbeddedGltf(tinygltf::Model& model) { return Serialize(model, false); }
+Result<std::string> SerializeEmbeddedGltf(tinygltf::Model& model) {
+  return Serialize(model, false);
+}
 
 }  // namespace mogra::gltf
 
@@ -386,7 +389,8 @@ Result<std::string> BuildGltf(const Skeleton& skeleton, const Motion& motion,
   tinygltf::Model model = gltf::NewModel();
   const std::string name = ValidUtf8(options.name);
   gltf::BodyMaterials materials;
-  const gltf::CharacterNodes nodes = gltf::AddCharacter(model, skeleton, motion, name, "", materials);
+  const gltf::CharacterNodes nodes =
+      gltf::AddCharacter(model, skeleton, motion, name, "", materials);
   tinygltf::Scene scene;
   scene.name = name;
   scene.nodes = {nodes.root, nodes.mesh_node};

@@ -92,9 +92,8 @@ float BallPenetration(const SceneBodies& bodies, const glm::vec3& ball, uint32_t
   for (uint32_t p = 0; p < bodies.players; ++p) {
     const bool touches = static_cast<int32_t>(p) == holder || p == touching_a || p == touching_b;
     uint16_t which = 0;
-    const float depth =
-        SpherePenetration(bodies.model, bodies.at(p, f), ball, kBallRadius, touches ? arms : 0,
-                          &which);
+    const float depth = SpherePenetration(bodies.model, bodies.at(p, f), ball, kBallRadius,
+                                          touches ? arms : 0, &which);
     if (depth > best) {
       best = depth;
       if (player) *player = p;
@@ -118,8 +117,8 @@ void KeepClearOfHolder(const SceneBodies& bodies, uint32_t p, uint32_t f, glm::v
     const BodyCapsule& c = bodies.model.capsules[which];
     const glm::vec3 a = body[c.a], axis = body[c.b] - a;
     const float length2 = glm::dot(axis, axis);
-    const float t = length2 > 1e-8f ? std::clamp(glm::dot(ball - a, axis) / length2, 0.0f, 1.0f)
-                                    : 0.0f;
+    const float t =
+        length2 > 1e-8f ? std::clamp(glm::dot(ball - a, axis) / length2, 0.0f, 1.0f) : 0.0f;
     glm::vec3 normal = ball - (a + t * axis);
     if (glm::length(normal) < 1e-4f) {  // on the axis: out horizontally from the pelvis
       const glm::vec2 pelvis = bodies.pelvis(p, f);
@@ -131,8 +130,8 @@ void KeepClearOfHolder(const SceneBodies& bodies, uint32_t p, uint32_t f, glm::v
 }
 
 // Dribbling: player p holds the ball over [begin, end) and dribbles it (see the header).
-void Dribble(const SceneBodies& bodies, const SynthesisProblem& problem, uint32_t p,
-             uint32_t begin, uint32_t end, double frame_time, BallTrack& out) {
+void Dribble(const SceneBodies& bodies, const SynthesisProblem& problem, uint32_t p, uint32_t begin,
+             uint32_t end, double frame_time, BallTrack& out) {
   if (end <= begin + 2 * kDribbleWindow) return;
   const uint32_t n = end - begin;
   // Low points, per hand (the other hand may hang lower and still): a local minimum of that
@@ -201,17 +200,17 @@ void Dribble(const SceneBodies& bodies, const SynthesisProblem& problem, uint32_
                            static_cast<double>(std::max<uint32_t>(grab - release, 2) - 1)) *
         frame_time);
     for (uint32_t i = release + 1; i < grab; ++i) {
-      out.position[begin + i] =
-          BounceArc(start, finish, duration, bounce, static_cast<float>((i - release) * frame_time));
+      out.position[begin + i] = BounceArc(start, finish, duration, bounce,
+                                          static_cast<float>((i - release) * frame_time));
       out.holder[begin + i] = -1;
     }
     const uint32_t held_to = k + 1 < lows.size() ? lows[k + 1] : n - 1;
     for (uint32_t i = grab; i <= held_to; ++i)
       out.position[begin + i] = OneHand(bodies, p, begin + i, catcher);
-    out.events.push_back({"release", begin + release, id,
-                          NearestPalm(bodies, p, begin + release, start)});
-    out.events.push_back({"bounce", begin + release + static_cast<uint32_t>(std::lround(
-                                                          bounce / frame_time)),
+    out.events.push_back(
+        {"release", begin + release, id, NearestPalm(bodies, p, begin + release, start)});
+    out.events.push_back({"bounce",
+                          begin + release + static_cast<uint32_t>(std::lround(bounce / frame_time)),
                           id, -1.0});
     out.events.push_back({"catch", begin + grab, id, NearestPalm(bodies, p, begin + grab, finish)});
   }
@@ -279,7 +278,8 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
     hold_until(e.release);
     const glm::vec3 start = out.position[e.release];
     const std::string& from = problem.characters[e.from].id;
-    out.events.push_back({"release", e.release, from, NearestPalm(bodies, e.from, e.release, start)});
+    out.events.push_back(
+        {"release", e.release, from, NearestPalm(bodies, e.from, e.release, start)});
     if (e.to == kNoCharacter) {  // the shot
       const glm::vec3 rim(problem.rim.x, kRimHeight, problem.rim.y);
       rim_frame = e.arrive;  // the scene's own (SceneEvaluator::ShotArrival)
@@ -305,8 +305,9 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
                                    : Arc(start, end, duration, t);
         const bool near_release = g <= e.release + kContactFrames;
         const bool near_catch = g + kContactFrames >= e.arrive;
-        worst = std::max(worst, BallPenetration(bodies, p, g, -1, near_release ? e.from : kNoCharacter,
-                                                near_catch ? e.to : kNoCharacter, nullptr, nullptr));
+        worst =
+            std::max(worst, BallPenetration(bodies, p, g, -1, near_release ? e.from : kNoCharacter,
+                                            near_catch ? e.to : kNoCharacter, nullptr, nullptr));
       }
       return worst;
     };
@@ -318,8 +319,8 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
     }
     const int32_t bounce_frame =
         bounce ? static_cast<int32_t>(e.release + std::lround(kBouncePassAt * duration / ft)) : -1;
-    out.flights.push_back({e.release, e.arrive, from, problem.characters[e.to].id, start, end,
-                           bounce_frame});
+    out.flights.push_back(
+        {e.release, e.arrive, from, problem.characters[e.to].id, start, end, bounce_frame});
     if (bounce) out.events.push_back({"bounce", static_cast<uint32_t>(bounce_frame), from, -1.0});
     holder = static_cast<int32_t>(e.to);
     side = receiver_side;
@@ -327,8 +328,8 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
     if (f < frames) {
       out.holder[f] = holder;
       out.position[f] = end;
-      out.events.push_back({"catch", f, problem.characters[e.to].id,
-                            NearestPalm(bodies, e.to, f, end)});
+      out.events.push_back(
+          {"catch", f, problem.characters[e.to].id, NearestPalm(bodies, e.to, f, end)});
       ++f;
     }
   }
@@ -336,8 +337,8 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
     hold_until(frames - 1);
   } else if (shot) {  // through the net, then bouncing away from the basket under gravity
     glm::vec3 position = resting, velocity(0.0f, -kNetSpeed, 0.0f);
-    const glm::vec2 away = glm::vec2(out.flights.back().start.x, out.flights.back().start.z) -
-                           problem.rim;
+    const glm::vec2 away =
+        glm::vec2(out.flights.back().start.x, out.flights.back().start.z) - problem.rim;
     if (glm::length(away) > 1e-3f) {
       const glm::vec2 dir = glm::normalize(away) * kRollSpeed;
       velocity.x = dir.x;
@@ -365,11 +366,12 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
       uint32_t b = a;
       while (b + 1 < s.actions.size() && s.actions[b + 1] == dribble) ++b;
       const uint32_t begin = s.start_frame[a];
-      const uint32_t end = std::min(
-          frames, b + 1 < s.actions.size() ? s.start_frame[b + 1] : s.total_frames);
+      const uint32_t end =
+          std::min(frames, b + 1 < s.actions.size() ? s.start_frame[b + 1] : s.total_frames);
       // Only while c holds the ball throughout.
       bool held = end > begin;
-      for (uint32_t g = begin; g < end && held; ++g) held = out.holder[g] == static_cast<int32_t>(c);
+      for (uint32_t g = begin; g < end && held; ++g)
+        held = out.holder[g] == static_cast<int32_t>(c);
       if (held) Dribble(bodies, problem, c, begin, end, frame_time, out);
       a = b + 1;
     }
@@ -415,7 +417,8 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
   for (uint32_t g = 0; g < frames; ++g) {
     uint32_t touching_a = kNoCharacter, touching_b = kNoCharacter;
     for (const BallEvent& e : out.events) {
-      if (e.player.empty() || e.frame + kContactFrames < g || e.frame > g + kContactFrames) continue;
+      if (e.player.empty() || e.frame + kContactFrames < g || e.frame > g + kContactFrames)
+        continue;
       for (uint32_t c = 0; c < problem.characters.size(); ++c) {
         if (problem.characters[c].id != e.player) continue;
         (touching_a == kNoCharacter ? touching_a : touching_b) = c;
@@ -429,8 +432,7 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
       out.max_body_penetration_m = depth;
       out.penetration_frame = g;
       out.penetration_where = problem.characters[player].id + " " +
-                              bodies.model.CapsuleName(capsule) + " at frame " +
-                              std::to_string(g);
+                              bodies.model.CapsuleName(capsule) + " at frame " + std::to_string(g);
     }
   }
   return out;

@@ -22,7 +22,7 @@ constexpr float kHandRadius = 0.045f;
 constexpr float kThighRadius = 0.08f;
 constexpr float kShinRadius = 0.055f;
 constexpr float kFootRadius = 0.045f;
-constexpr float kMinBone = 0.02f;      // shorter bones merge into their neighbours
+constexpr float kMinBone = 0.02f;        // shorter bones merge into their neighbours
 constexpr float kMinHandLength = 0.10f;  // wrist to fingertip (CMU's hand bones are 7 cm)
 // The head capsule's axis from the head joint (skull base) towards the crown.
 constexpr float kHeadAxisFrom = 0.06f, kHeadAxisTo = 0.12f;
@@ -125,17 +125,28 @@ struct Builder {
 
 const char* CapsulePartName(CapsulePart part) {
   switch (part) {
-    case CapsulePart::kPelvis: return "pelvis";
-    case CapsulePart::kTorso: return "torso";
-    case CapsulePart::kNeck: return "neck";
-    case CapsulePart::kHead: return "head";
-    case CapsulePart::kClavicle: return "shoulder";
-    case CapsulePart::kUpperArm: return "upper arm";
-    case CapsulePart::kForearm: return "forearm";
-    case CapsulePart::kHand: return "hand";
-    case CapsulePart::kThigh: return "thigh";
-    case CapsulePart::kShin: return "shin";
-    case CapsulePart::kFoot: return "foot";
+    case CapsulePart::kPelvis:
+      return "pelvis";
+    case CapsulePart::kTorso:
+      return "torso";
+    case CapsulePart::kNeck:
+      return "neck";
+    case CapsulePart::kHead:
+      return "head";
+    case CapsulePart::kClavicle:
+      return "shoulder";
+    case CapsulePart::kUpperArm:
+      return "upper arm";
+    case CapsulePart::kForearm:
+      return "forearm";
+    case CapsulePart::kHand:
+      return "hand";
+    case CapsulePart::kThigh:
+      return "thigh";
+    case CapsulePart::kShin:
+      return "shin";
+    case CapsulePart::kFoot:
+      return "foot";
   }
   return "?";
 }
@@ -156,12 +167,13 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
   b.model.pelvis = b.Point(static_cast<uint32_t>(pelvis));
   // Pelvis: across the hips.
   b.Capsule(b.Point(static_cast<uint32_t>(feet->left.hip)),
-            b.Point(static_cast<uint32_t>(feet->right.hip)), kPelvisRadius, CapsulePart::kPelvis, 0);
+            b.Point(static_cast<uint32_t>(feet->right.hip)), kPelvisRadius, CapsulePart::kPelvis,
+            0);
   // Spine: pelvis → arm branch (torso), branch → head (upper chest, neck).
   const int32_t head = keys->head;
   const int32_t branch = b.CommonAncestor(keys->left_hand, keys->right_hand);
-  const bool branch_on_spine = branch >= 0 && b.IsAncestor(pelvis, branch) &&
-                               b.IsAncestor(branch, head);
+  const bool branch_on_spine =
+      branch >= 0 && b.IsAncestor(pelvis, branch) && b.IsAncestor(branch, head);
   const std::vector<uint32_t> spine = b.Chain(pelvis, head);
   size_t branch_index = 0;
   for (size_t i = 0; i < spine.size(); ++i) {
@@ -191,8 +203,8 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
     for (size_t i = 0; i + 1 < arm.size(); ++i) {
       const size_t from_end = arm.size() - 2 - i;  // 0: the bone ending at the wrist
       const CapsulePart part = from_end == 0   ? CapsulePart::kForearm
-                            : from_end == 1 ? CapsulePart::kUpperArm
-                                            : CapsulePart::kClavicle;
+                               : from_end == 1 ? CapsulePart::kUpperArm
+                                               : CapsulePart::kClavicle;
       const float radius = from_end == 0   ? kForearmRadius
                            : from_end == 1 ? kUpperArmRadius
                                            : kClavicleRadius;
@@ -233,9 +245,8 @@ Result<BodyModel> BuildBodyModel(const Skeleton& skeleton) {
     }
   }
   if (b.model.capsules.size() > 64) {
-    return MakeError(ErrorCode::kUnsupported,
-                     "body model: more than 64 capsules (" +
-                         std::to_string(b.model.capsules.size()) + ")");
+    return MakeError(ErrorCode::kUnsupported, "body model: more than 64 capsules (" +
+                                                  std::to_string(b.model.capsules.size()) + ")");
   }
   return std::move(b.model);
 }
@@ -258,7 +269,8 @@ BodyModel CoarseBodyModel(const BodyModel& fine) {
     }
   };
   for (const BodyCapsule& c : in) {
-    if (c.part == CapsulePart::kPelvis || c.part == CapsulePart::kHead) coarse.capsules.push_back(c);
+    if (c.part == CapsulePart::kPelvis || c.part == CapsulePart::kHead)
+      coarse.capsules.push_back(c);
   }
   merged(CapsulePart::kTorso, CapsulePart::kTorso, 0, CapsulePart::kTorso, kTorsoRadius);
   for (int side : {-1, 1}) {
@@ -341,8 +353,7 @@ void Consider(const BodyModel& model, std::span<const glm::vec3> a, std::span<co
               uint16_t i, uint16_t j, Penetration& best) {
   const BodyCapsule& ca = model.capsules[i];
   const BodyCapsule& cb = model.capsules[j];
-  const float depth =
-      ca.radius + cb.radius - SegmentDistance(a[ca.a], a[ca.b], b[cb.a], b[cb.b]);
+  const float depth = ca.radius + cb.radius - SegmentDistance(a[ca.a], a[ca.b], b[cb.a], b[cb.b]);
   if (depth > best.depth) best = {depth, i, j};
 }
 
@@ -415,8 +426,9 @@ void GroupBounds(const BodyModel& model, std::span<const glm::vec3> body,
     bound.radius = 0.0f;
     for (const BodyCapsule& c : model.capsules) {
       if (c.group != g) continue;
-      bound.radius = std::max({bound.radius, PointSegmentDistance(body[c.a], bound.a, bound.b) + c.radius,
-                               PointSegmentDistance(body[c.b], bound.a, bound.b) + c.radius});
+      bound.radius =
+          std::max({bound.radius, PointSegmentDistance(body[c.a], bound.a, bound.b) + c.radius,
+                    PointSegmentDistance(body[c.b], bound.a, bound.b) + c.radius});
     }
   }
 }
@@ -429,7 +441,8 @@ void MeetingGroups(std::span<const GroupBound> a, std::span<const GroupBound> b,
     const Box box_a{glm::min(a[i].a, a[i].b) - a[i].radius, glm::max(a[i].a, a[i].b) + a[i].radius};
     for (int j = 0; j < kBodyGroups; ++j) {
       if (b[j].radius < 0.0f) continue;
-      const Box box_b{glm::min(b[j].a, b[j].b) - b[j].radius, glm::max(b[j].a, b[j].b) + b[j].radius};
+      const Box box_b{glm::min(b[j].a, b[j].b) - b[j].radius,
+                      glm::max(b[j].a, b[j].b) + b[j].radius};
       if (!Overlap(box_a, box_b)) continue;
       if (SegmentDistance(a[i].a, a[i].b, b[j].a, b[j].b) < a[i].radius + b[j].radius)
         meets[i] |= static_cast<uint8_t>(1u << j);
@@ -451,7 +464,8 @@ Penetration GroupedPenetration(const BodyModel& model, std::span<const glm::vec3
   for (size_t i = 0; i < n; ++i) {
     const BodyCapsule& c = model.capsules[i];
     if (meets[c.group]) boxes_a[na] = CapsuleBox(c, a), near_a[na++] = static_cast<uint16_t>(i);
-    if (b_groups >> c.group & 1u) boxes_b[nb] = CapsuleBox(c, b), near_b[nb++] = static_cast<uint16_t>(i);
+    if (b_groups >> c.group & 1u)
+      boxes_b[nb] = CapsuleBox(c, b), near_b[nb++] = static_cast<uint16_t>(i);
   }
   Penetration best;
   for (size_t i = 0; i < na; ++i) {

@@ -55,7 +55,7 @@ struct BodyCapsule {
   uint16_t a = 0, b = 0;  // indices into BodyModel::points
   float radius = 0.0f;
   CapsulePart part = CapsulePart::kTorso;
-  int8_t side = 0;     // -1 left, +1 right, 0 centre
+  int8_t side = 0;    // -1 left, +1 right, 0 centre
   uint8_t group = 0;  // kTrunk, kLeftArm, kRightArm, kLeftLeg, kRightLeg
 };
 
@@ -66,10 +66,10 @@ enum BodyGroup : uint8_t { kTrunk, kLeftArm, kRightArm, kLeftLeg, kRightLeg, kBo
 struct BodyModel {
   std::vector<BodyPoint> points;
   std::vector<BodyCapsule> capsules;
-  uint16_t pelvis = 0;                            // the pelvis joint's point
-  uint16_t left_hand = 0, right_hand = 0;         // the wrists' points
-  uint16_t left_fingers = 0, right_fingers = 0;   // the fingertips' points
-  uint16_t head = 0;                              // the head joint's point
+  uint16_t pelvis = 0;                              // the pelvis joint's point
+  uint16_t left_hand = 0, right_hand = 0;           // the wrists' points
+  uint16_t left_fingers = 0, right_fingers = 0;     // the fingertips' points
+  uint16_t head = 0;                                // the head joint's point
   std::string CapsuleName(uint32_t capsule) const;  // "left forearm"
 };
 

@@ -18,14 +18,16 @@ glm::vec3 ClosestOnSegment(const glm::vec3& p, const glm::vec3& a, const glm::ve
 
 }  // namespace
 
-double SeparateBodies(const BodyModel& model, const Skeleton& skeleton, std::vector<Motion>& motions,
-                      std::vector<PostProcessReport>& reports, const SeparationOptions& options) {
+double SeparateBodies(const BodyModel& model, const Skeleton& skeleton,
+                      std::vector<Motion>& motions, std::vector<PostProcessReport>& reports,
+                      const SeparationOptions& options) {
   const uint32_t players = static_cast<uint32_t>(motions.size());
   double deepest = 0.0;
   for (uint32_t pass = 0; pass <= options.passes; ++pass) {
     const SceneBodies bodies = ComputeSceneBodies(model, skeleton, motions);
     const uint32_t frames = bodies.frames;
-    std::vector<std::vector<glm::vec2>> push(players, std::vector<glm::vec2>(frames, glm::vec2(0.0f)));
+    std::vector<std::vector<glm::vec2>> push(players,
+                                             std::vector<glm::vec2>(frames, glm::vec2(0.0f)));
     deepest = 0.0;
     bool any = false;
     for (uint32_t f = 0; f < frames; ++f) {
@@ -63,7 +65,8 @@ double SeparateBodies(const BodyModel& model, const Skeleton& skeleton, std::vec
           if (g < 0 || g >= static_cast<int>(frames)) continue;
           const float weight = 0.5f * (1.0f + std::cos(3.14159265f * k / (w + 1)));
           const glm::vec2 v = weight * push[p][f];
-          if (glm::length(v) > glm::length(d[static_cast<size_t>(g)])) d[static_cast<size_t>(g)] = v;
+          if (glm::length(v) > glm::length(d[static_cast<size_t>(g)]))
+            d[static_cast<size_t>(g)] = v;
         }
       }
       AddRootDisplacement(skeleton, d, motions[p], reports[p]);

@@ -26,7 +26,8 @@ struct SeparationOptions {
 
 // Motions all on `skeleton`, one per player, the same length; `reports` (one per player)
 // receive the displacement. Returns the deepest overlap left.
-double SeparateBodies(const BodyModel& model, const Skeleton& skeleton, std::vector<Motion>& motions,
-                      std::vector<PostProcessReport>& reports, const SeparationOptions& options = {});
+double SeparateBodies(const BodyModel& model, const Skeleton& skeleton,
+                      std::vector<Motion>& motions, std::vector<PostProcessReport>& reports,
+                      const SeparationOptions& options = {});
 
 }  // namespace mogra

@@ -338,7 +338,8 @@ void ConvertFrame(const Skeleton& character, const Skeleton& source, const Plan&
       const glm::dvec3 d = position_of(s.target) - position_of(j);
       if (glm::length(d) > 1e-6) g = Arc(parent * s.rest_aim, glm::normalize(d)) * parent;
     } else if (s.solve == Solve::kFrame) {
-      const glm::dvec3 lat = position_of(s.lat_b) - position_of(s.lat_a), up = position_of(s.up) - position_of(j);
+      const glm::dvec3 lat = position_of(s.lat_b) - position_of(s.lat_a),
+                       up = position_of(s.up) - position_of(j);
       if (glm::length(lat) > 1e-6) {
         g = glm::normalize(glm::quat_cast(Frame(lat, up) * glm::transpose(s.rest_frame)));
       }

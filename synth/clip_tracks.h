@@ -64,7 +64,8 @@ struct PlanarTransform {
   float ApplyHeading(float heading) const { return heading + yaw; }
   // A body point relative to the pelvis (ClipTracks::body_relative) placed around `pelvis`.
   glm::vec3 ApplyRelative(const glm::vec3& r, glm::vec2 pelvis) const {
-    return {pelvis.x + r.x * cos_yaw + r.z * sin_yaw, r.y, pelvis.y - r.x * sin_yaw + r.z * cos_yaw};
+    return {pelvis.x + r.x * cos_yaw + r.z * sin_yaw, r.y,
+            pelvis.y - r.x * sin_yaw + r.z * cos_yaw};
   }
 };
 

@@ -25,7 +25,8 @@ std::string SwapSide(const std::string& name) {
   };
   std::string out;
   if (swap_word("Left", "Right", out) || swap_word("left", "right", out)) return out;
-  if (name.size() >= 2 && (name[0] == 'L' || name[0] == 'R') && std::isupper(static_cast<unsigned char>(name[1])))
+  if (name.size() >= 2 && (name[0] == 'L' || name[0] == 'R') &&
+      std::isupper(static_cast<unsigned char>(name[1])))
     return std::string(1, name[0] == 'L' ? 'R' : 'L') + name.substr(1);
   for (const char* suffix : {"_L", ".L", "-L", "_R", ".R", "-R"}) {
     const std::string s = suffix;
@@ -63,11 +64,12 @@ void AddMirroredVariants(const ClipLibraryOptions& options, ClipLibrary& library
     LibraryClip mirrored = original;
     mirrored.mirrored = true;
     mirrored.pose_offset = library.channels.size();
-    library.channels.resize(library.channels.size() + static_cast<size_t>(original.frames) * channels);
+    library.channels.resize(library.channels.size() +
+                            static_cast<size_t>(original.frames) * channels);
     for (uint32_t f = 0; f < original.frames; ++f) {
       const std::span<const float> source = library.frame(original, f);
-      const std::span<float> target(library.channels.data() + mirrored.pose_offset + size_t{f} * channels,
-                                    channels);
+      const std::span<float> target(
+          library.channels.data() + mirrored.pose_offset + size_t{f} * channels, channels);
       std::copy(source.begin(), source.end(), target.begin());
       for (uint32_t j = 0; j < joints; ++j) rotations[j] = LocalRotation(skeleton, j, source);
       for (uint32_t j = 0; j < joints; ++j) {
@@ -81,8 +83,8 @@ void AddMirroredVariants(const ClipLibraryOptions& options, ClipLibrary& library
     }
     library.clips_of_symbol[mirrored.symbol].push_back(static_cast<uint32_t>(library.clips.size()));
     library.clips.push_back(std::move(mirrored));
-    added += (added.empty() ? "" : ", ") + original.symbol_name + " clip:" +
-             std::to_string(original.clip_id);
+    added += (added.empty() ? "" : ", ") + original.symbol_name +
+             " clip:" + std::to_string(original.clip_id);
   }
   if (!added.empty()) library.notes.push_back("mirrored variants: " + added);
 }

@@ -25,10 +25,16 @@ constexpr int kGap = 4;
 
 const glm::vec3 kWood(0.80f, 0.63f, 0.42f), kPaint(0.73f, 0.50f, 0.36f), kLine(0.97f);
 const glm::vec3 kSkin(0.86f, 0.68f, 0.54f), kShoe(0.18f), kBall(0.95f, 0.45f, 0.08f);
-const glm::vec3 kOffence[] = {{0.84f, 0.15f, 0.16f}, {0.90f, 0.33f, 0.05f}, {0.55f, 0.34f, 0.29f},
-                              {0.89f, 0.47f, 0.76f}, {0.74f, 0.74f, 0.13f}};
-const glm::vec3 kDefence[] = {{0.12f, 0.47f, 0.71f}, {0.09f, 0.75f, 0.81f}, {0.58f, 0.40f, 0.74f},
-                              {0.17f, 0.63f, 0.17f}, {0.50f, 0.50f, 0.50f}};
+const glm::vec3 kOffence[] = {{0.84f, 0.15f, 0.16f},
+                              {0.90f, 0.33f, 0.05f},
+                              {0.55f, 0.34f, 0.29f},
+                              {0.89f, 0.47f, 0.76f},
+                              {0.74f, 0.74f, 0.13f}};
+const glm::vec3 kDefence[] = {{0.12f, 0.47f, 0.71f},
+                              {0.09f, 0.75f, 0.81f},
+                              {0.58f, 0.40f, 0.74f},
+                              {0.17f, 0.63f, 0.17f},
+                              {0.50f, 0.50f, 0.50f}};
 
 float SegmentDistance2d(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
   const glm::vec2 ab = b - a;
@@ -56,8 +62,10 @@ glm::vec3 CourtColour(glm::vec2 p, glm::vec2 rim) {
   glm::vec3 colour = kWood;
   // Planks: a faint stripe along z.
   colour *= 0.97f + 0.03f * std::sin(q.x * 26.0f);
-  if (std::abs(q.x) < kKeyHalfWidth && q.y > baseline && q.y < baseline + kKeyDepth) colour = kPaint;
-  if (std::abs(q.x) > kHalfWidth || q.y < baseline || q.y > midline) colour = glm::vec3(0.55f, 0.40f, 0.28f);
+  if (std::abs(q.x) < kKeyHalfWidth && q.y > baseline && q.y < baseline + kKeyDepth)
+    colour = kPaint;
+  if (std::abs(q.x) > kHalfWidth || q.y < baseline || q.y > midline)
+    colour = glm::vec3(0.55f, 0.40f, 0.28f);
   const float pi = 3.14159265f;
   const float three_z = std::sqrt(kThreeRadius * kThreeRadius - kThreeSide * kThreeSide);
   const float three_angle = std::atan2(kThreeSide, three_z);
@@ -69,7 +77,8 @@ glm::vec3 CourtColour(glm::vec2 p, glm::vec2 rim) {
       key_c(kKeyHalfWidth, baseline + kKeyDepth), key_d(kKeyHalfWidth, baseline);
   d = std::min({d, SegmentDistance2d(q, key_a, key_b), SegmentDistance2d(q, key_b, key_c),
                 SegmentDistance2d(q, key_c, key_d)});
-  d = std::min(d, std::abs(glm::length(q - glm::vec2(0.0f, baseline + kKeyDepth)) - kFreeThrowRadius));
+  d = std::min(d,
+               std::abs(glm::length(q - glm::vec2(0.0f, baseline + kKeyDepth)) - kFreeThrowRadius));
   d = std::min(d, ArcDistance(q, {0.0f, 0.0f}, kThreeRadius, -three_angle, three_angle));
   d = std::min(d, SegmentDistance2d(q, {kThreeSide, baseline}, {kThreeSide, three_z}));
   d = std::min(d, SegmentDistance2d(q, {-kThreeSide, baseline}, {-kThreeSide, three_z}));
@@ -113,19 +122,25 @@ void AddBasket(Scene3d& scene, glm::vec2 rim) {
   // The rim, its bracket and the net.
   constexpr int kSegments = 20;
   for (int k = 0; k < kSegments; ++k) {
-    const float a = 2.0f * 3.14159265f * k / kSegments, b = 2.0f * 3.14159265f * (k + 1) / kSegments;
-    scene.capsules.push_back({{rim.x + kRimRadius * std::sin(a), kRimHeight, rim.y + kRimRadius * std::cos(a)},
-                              {rim.x + kRimRadius * std::sin(b), kRimHeight, rim.y + kRimRadius * std::cos(b)},
-                              0.012f, glm::vec3(0.95f, 0.35f, 0.05f)});
+    const float a = 2.0f * 3.14159265f * k / kSegments,
+                b = 2.0f * 3.14159265f * (k + 1) / kSegments;
+    scene.capsules.push_back(
+        {{rim.x + kRimRadius * std::sin(a), kRimHeight, rim.y + kRimRadius * std::cos(a)},
+         {rim.x + kRimRadius * std::sin(b), kRimHeight, rim.y + kRimRadius * std::cos(b)},
+         0.012f,
+         glm::vec3(0.95f, 0.35f, 0.05f)});
     if (k % 2 == 0) {
       scene.capsules.push_back(
           {{rim.x + kRimRadius * std::sin(a), kRimHeight, rim.y + kRimRadius * std::cos(a)},
            {rim.x + 0.6f * kRimRadius * std::sin(b), kRimHeight - 0.42f,
             rim.y + 0.6f * kRimRadius * std::cos(b)},
-           0.005f, glm::vec3(0.97f)});
+           0.005f,
+           glm::vec3(0.97f)});
     }
   }
-  scene.capsules.push_back({{rim.x, kRimHeight, rim.y - kRimRadius}, {rim.x, kRimHeight, board_z}, 0.015f,
+  scene.capsules.push_back({{rim.x, kRimHeight, rim.y - kRimRadius},
+                            {rim.x, kRimHeight, board_z},
+                            0.015f,
                             glm::vec3(0.95f, 0.35f, 0.05f)});
 }
 
@@ -197,7 +212,8 @@ Camera CourtView(const Framing& f) {
   const float fov = 40.0f, elevation = 0.62f;  // radians, about 35°
   const float distance = radius / std::tan(fov * 3.14159265f / 360.0f);
   const glm::vec3 target(centre.x, 0.6f, centre.y);
-  return {target + distance * glm::vec3(0.0f, std::sin(elevation), std::cos(elevation)), target, fov};
+  return {target + distance * glm::vec3(0.0f, std::sin(elevation), std::cos(elevation)), target,
+          fov};
 }
 
 Camera SideView(const Framing& f) {
@@ -205,9 +221,11 @@ Camera SideView(const Framing& f) {
   // The sideline camera sees the play's extent along z (and the rim's height).
   const float half = std::max(0.5f * (f.hi.y - f.lo.y) + 1.0f, 2.6f);
   const float fov = 36.0f, elevation = 0.12f;
-  const float distance = 1.1f * half / std::tan(fov * 3.14159265f / 360.0f) / (4.0f / 3.0f) + (f.hi.x - centre.x);
+  const float distance =
+      1.1f * half / std::tan(fov * 3.14159265f / 360.0f) / (4.0f / 3.0f) + (f.hi.x - centre.x);
   const glm::vec3 target(centre.x, 1.3f, centre.y);
-  return {target + distance * glm::vec3(std::cos(elevation), std::sin(elevation), 0.0f), target, fov};
+  return {target + distance * glm::vec3(std::cos(elevation), std::sin(elevation), 0.0f), target,
+          fov};
 }
 
 }  // namespace
@@ -224,17 +242,19 @@ std::vector<uint32_t> ContactSheetFrames(uint32_t scene_frames, uint32_t moments
   return frames;
 }
 
-Result<std::string> RenderContactSheet(const SynthesisOutcome& o, const ContactSheetOptions& options) {
+Result<std::string> RenderContactSheet(const SynthesisOutcome& o,
+                                       const ContactSheetOptions& options) {
   if (o.bodies.frames == 0 || o.bodies.players == 0) {
     return MakeError(ErrorCode::kInvalidInput, "contact sheet: the scene has no motion");
   }
-  const std::vector<uint32_t> frames =
-      options.frames.empty() ? ContactSheetFrames(o.bodies.frames, options.moments) : options.frames;
+  const std::vector<uint32_t> frames = options.frames.empty()
+                                           ? ContactSheetFrames(o.bodies.frames, options.moments)
+                                           : options.frames;
   for (uint32_t f : frames) {
     if (f >= o.bodies.frames) {
-      return MakeError(ErrorCode::kInvalidInput,
-                       "contact sheet: frame " + std::to_string(f) + " is past the scene's last (" +
-                           std::to_string(o.bodies.frames - 1) + ")");
+      return MakeError(ErrorCode::kInvalidInput, "contact sheet: frame " + std::to_string(f) +
+                                                     " is past the scene's last (" +
+                                                     std::to_string(o.bodies.frames - 1) + ")");
     }
   }
   const int pw = std::max(64, options.panel_width), ph = std::max(48, options.panel_height);
@@ -273,7 +293,8 @@ Result<std::string> RenderContactSheet(const SynthesisOutcome& o, const ContactS
         const std::string& id = o.problem.characters[c].id;
         const int tx = x + static_cast<int>(p.x) - Image::TextWidth(id, 2) / 2;
         const int ty = y + static_cast<int>(p.y) - 10;
-        if (tx < x || ty < y + 18 || tx + Image::TextWidth(id, 2) > x + pw || ty + 14 > y + ph) continue;
+        if (tx < x || ty < y + 18 || tx + Image::TextWidth(id, 2) > x + pw || ty + 14 > y + ph)
+          continue;
         image.Text(tx + 1, ty + 1, id, glm::vec3(0.0f), 2);
         image.Text(tx, ty, id, PlayerColour(o.problem, c) * 0.5f + glm::vec3(0.5f), 2);
       }

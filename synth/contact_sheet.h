@@ -1,9 +1,9 @@
 // `mogra synth --preview`: a contact sheet PNG of a synthesised scene (issue 13). A few moments
 // (evenly spaced from the first frame to the last, or chosen), each seen from half court (above
-// and behind the play) and from the sideline (at eye height), both framed on the play: every player as its body capsules
-// (scene_bodies.h, the same FK of the same motions that scene.glb holds), the ball (ball_track.h,
-// the same track as scene.glb's ball node), the court lines, the basket, players' ids.
-// Rendered by the software renderer in raster.h.
+// and behind the play) and from the sideline (at eye height), both framed on the play: every player
+// as its body capsules (scene_bodies.h, the same FK of the same motions that scene.glb holds), the
+// ball (ball_track.h, the same track as scene.glb's ball node), the court lines, the basket,
+// players' ids. Rendered by the software renderer in raster.h.
 #pragma once
 
 #include <cstdint>

@@ -347,8 +347,9 @@ void DrawMark(std::string& out, const CourtPlot& plot, const Frame& frame, const
   out += "</g>\n";
 }
 
-void DrawPlayer(std::string& out, const Frame& frame, const CourtPlayerPath& player, size_t player_index,
-                std::string_view colour, const std::vector<CourtLabel>& labels) {
+void DrawPlayer(std::string& out, const Frame& frame, const CourtPlayerPath& player,
+                size_t player_index, std::string_view colour,
+                const std::vector<CourtLabel>& labels) {
   out += "<g class=\"player\" data-player=\"" + Escape(player.id) + "\" data-team=\"" +
          Escape(player.team) + "\">\n";
   const std::vector<glm::vec2> path = Mapped(frame, player.path);
@@ -374,8 +375,8 @@ void DrawPlayer(std::string& out, const Frame& frame, const CourtPlayerPath& pla
     out += "<text class=\"label\" data-box=\"" + Num(label.lo.x) + " " + Num(label.lo.y) + " " +
            Num(label.hi.x) + " " + Num(label.hi.y) + "\" x=\"" + Num(label.lo.x) + "\" y=\"" +
            Num(label.lo.y + ascent) + "\" font-size=\"" + Num(label.size) +
-           "\" font-family=\"sans-serif\"" + (label.bold ? " font-weight=\"bold\"" : "") + " fill=\"" +
-           std::string(colour) + "\">" + Escape(label.text) + "</text>\n";
+           "\" font-family=\"sans-serif\"" + (label.bold ? " font-weight=\"bold\"" : "") +
+           " fill=\"" + std::string(colour) + "\">" + Escape(label.text) + "</text>\n";
   }
   out += "</g>\n";
 }

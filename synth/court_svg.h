@@ -82,13 +82,13 @@ struct CourtPlot {
 
 struct CourtLabel {
   std::string text;
-  std::string player;              // its player's id…
-  size_t player_index = 0;         // …and place in CourtPlot::players
-  glm::vec2 anchor{0.0f};          // the point labelled (SVG coordinates, metres)
-  glm::vec2 lo{0.0f}, hi{0.0f};    // the text's box: baseline at lo.y + ascent
-  float size = 0.0f;               // font size, metres
+  std::string player;            // its player's id…
+  size_t player_index = 0;       // …and place in CourtPlot::players
+  glm::vec2 anchor{0.0f};        // the point labelled (SVG coordinates, metres)
+  glm::vec2 lo{0.0f}, hi{0.0f};  // the text's box: baseline at lo.y + ascent
+  float size = 0.0f;             // font size, metres
   bool bold = false;
-  bool leader = false;             // drawn with a leader line from the anchor
+  bool leader = false;  // drawn with a leader line from the anchor
 };
 
 // The box of `text` in CourtSvg's sans-serif at `size` (metres) whose top-left corner is (0, 0):

@@ -17,7 +17,9 @@ inline constexpr float kActionLabelSize = 0.22f;
 // The dot drawn at an action label's anchor.
 inline constexpr float kAnchorDotRadius = 0.06f;
 
-inline bool Finite(glm::vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+inline bool Finite(glm::vec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
 
 // World (x, z) → SVG (metres, origin at the rim, a half turn when the court opens towards −z).
 struct Frame {

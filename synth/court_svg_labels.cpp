@@ -28,8 +28,8 @@ constexpr float kSameSpot = 0.5f;
 struct Box {
   glm::vec2 lo, hi;
   bool Meets(const Box& other) const {
-    return lo.x < other.hi.x + kPadding && other.lo.x < hi.x + kPadding && lo.y < other.hi.y + kPadding &&
-           other.lo.y < hi.y + kPadding;
+    return lo.x < other.hi.x + kPadding && other.lo.x < hi.x + kPadding &&
+           lo.y < other.hi.y + kPadding && other.lo.y < hi.y + kPadding;
   }
   float Overlap(const Box& other) const {
     const glm::vec2 a = glm::max(lo, other.lo) - kPadding, b = glm::min(hi, other.hi) + kPadding;
@@ -37,16 +37,19 @@ struct Box {
   }
 };
 
-Box Around(glm::vec2 centre, float radius) { return {centre - radius, centre + radius}; }
+Box Around(glm::vec2 centre, float radius) {
+  return {centre - radius, centre + radius};
+}
 
 // Advance widths in em, close to DejaVu Sans (what Chromium and rsvg use for sans-serif on
 // Debian) and a little above Helvetica/Arial, so the estimate errs wide.
 float Advance(unsigned char c) {
-  if (c == ' ' || c == 'i' || c == 'l' || c == 'j' || c == '.' || c == ',' || c == ':' || c == ';' ||
-      c == '!' || c == '|' || c == '\'') {
+  if (c == ' ' || c == 'i' || c == 'l' || c == 'j' || c == '.' || c == ',' || c == ':' ||
+      c == ';' || c == '!' || c == '|' || c == '\'') {
     return 0.32f;
   }
-  if (c == 'f' || c == 't' || c == 'r' || c == '-' || c == '(' || c == ')' || c == '/') return 0.43f;
+  if (c == 'f' || c == 't' || c == 'r' || c == '-' || c == '(' || c == ')' || c == '/')
+    return 0.43f;
   if (c == 'm' || c == 'w') return 0.92f;
   if (c == 'M' || c == 'W') return 1.0f;
   if (c >= 'A' && c <= 'Z') return 0.74f;
@@ -85,7 +88,8 @@ std::vector<CourtLabel> LayoutCourtLabels(const CourtPlot& plot) {
   for (size_t p = 0; p < plot.players.size(); ++p) {  // ids first: they matter most
     const CourtPlayerPath& player = plot.players[p];
     auto last = std::find_if(player.path.rbegin(), player.path.rend(), Finite);
-    if (last != player.path.rend()) pending.push_back({p, frame(*last), player.id, court_svg::kIdLabelSize, true});
+    if (last != player.path.rend())
+      pending.push_back({p, frame(*last), player.id, court_svg::kIdLabelSize, true});
   }
   for (size_t p = 0; p < plot.players.size(); ++p) {
     const CourtPlayerPath& player = plot.players[p];

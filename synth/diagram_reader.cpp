@@ -284,7 +284,6 @@ class Reader {
   const std::string& file_;
 };
 
-
 }  // namespace
 
 const char* ElementTypeName(ElementType type) {

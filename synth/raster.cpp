@@ -16,8 +16,8 @@
 #pragma GCC diagnostic ignored "-Wpedantic"
 #define STB_IMAGE_WRITE_STATIC
 #define STB_IMAGE_WRITE_IMPLEMENTATION
-#include <stb/stb_image_write.h>
 #include <stb/stb_easy_font.h>
+#include <stb/stb_image_write.h>
 #pragma GCC diagnostic pop
 
 namespace mogra::raster {
@@ -60,8 +60,8 @@ bool ProjectPoint(const Basis& b, int w, int h, const glm::vec3& p, glm::vec2& o
 }
 
 // Ray–capsule: the nearest t > 0, or −1 (a cylinder with hemispherical caps).
-float HitCapsule(const glm::vec3& ro, const glm::vec3& rd, const glm::vec3& pa,
-                 const glm::vec3& pb, float r) {
+float HitCapsule(const glm::vec3& ro, const glm::vec3& rd, const glm::vec3& pa, const glm::vec3& pb,
+                 float r) {
   const glm::vec3 ba = pb - pa, oa = ro - pa;
   const float baba = glm::dot(ba, ba), bard = glm::dot(ba, rd), baoa = glm::dot(ba, oa);
   const float rdoa = glm::dot(rd, oa), oaoa = glm::dot(oa, oa);
@@ -108,7 +108,8 @@ glm::vec3 Shade(const glm::vec3& colour, const glm::vec3& normal, const glm::vec
   const float diffuse = std::max(0.0f, glm::dot(normal, light));
   const glm::vec3 half = glm::normalize(light - view);
   const float specular = std::pow(std::max(0.0f, glm::dot(normal, half)), 24.0f);
-  return glm::min(colour * (0.38f + 0.62f * diffuse) + glm::vec3(0.18f * specular), glm::vec3(1.0f));
+  return glm::min(colour * (0.38f + 0.62f * diffuse) + glm::vec3(0.18f * specular),
+                  glm::vec3(1.0f));
 }
 
 // Pixel bounds of a bounding sphere, clamped to the panel; false when off screen.
@@ -184,7 +185,8 @@ void Image::Render(const Scene3d& scene, const Camera& camera, int px, int py, i
   // Floor and sky.
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      const glm::vec3 rd = RayThrough(b, static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, w, h);
+      const glm::vec3 rd =
+          RayThrough(b, static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, w, h);
       const size_t i = static_cast<size_t>(y) * w + x;
       if (scene.floor && rd.y < -1e-4f) {
         const float t = -b.eye.y / rd.y;

@@ -57,7 +57,7 @@ struct SamplerOptions {
   // With several chains: outer iterations each chain runs between two meetings (swaps, best
   // scene, plausibility checks, stopping). 1 meets after every iteration.
   uint32_t sweeps_per_meeting = 4;
-  double time_limit_s = 0;         // 0: none
+  double time_limit_s = 0;  // 0: none
   // T_n = base · ratio^n. P itself is T = 1; the scene space is huge (every clip choice of every
   // action), so at T = 1 the sheer number of long strings outweighs their higher energy and the
   // chain drifts to padded strings. A colder base chain concentrates on low −log P (the best
@@ -68,8 +68,8 @@ struct SamplerOptions {
   // γ: share of Q_I proposals for a player's last action drawn by length, to end it with the
   // others (Chain::ClipStep).
   float tail_mix = 0.4f;
-  uint32_t candidates = 8;     // k per neighbour query
-  uint32_t length_slack = 3;   // Q_S: new subtree length within ±slack of the old
+  uint32_t candidates = 8;    // k per neighbour query
+  uint32_t length_slack = 3;  // Q_S: new subtree length within ±slack of the old
   // Q_S draws the new subtree's clips so that their total length comes near the old one's
   // (Chain::TimedClips): with probability `timed_mix` from weights exp(−|miss| / timed_frames),
   // else uniformly. A regenerated subtree then keeps its partners' synchs more often.
@@ -135,7 +135,8 @@ struct SamplerResult {
   double bootstrap_seconds = 0, outer_seconds = 0, inner_seconds = 0, coordinate_seconds = 0,
          restart_seconds = 0, check_seconds = 0, wait_seconds = 0, final_seconds = 0,
          total_seconds = 0;
-  std::vector<double> thread_seconds;  // per chain thread: its steps' time (thread 0 = outer + inner)
+  std::vector<double>
+      thread_seconds;             // per chain thread: its steps' time (thread 0 = outer + inner)
   double plausible_seconds = -1;  // when a scene first met the plausibility thresholds
   std::vector<std::pair<double, double>> curve;  // (seconds, best energy) after each iteration
 };

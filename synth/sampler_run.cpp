@@ -211,8 +211,8 @@ Result<SamplerResult> Synthesize(const SynthesisProblem& problem, const Grammar&
   result.coordinate_seconds = coordinate_seconds;
   result.restart_seconds = restart_seconds;
   result.check_seconds = check_seconds;
-  result.wait_seconds =
-      std::max(0.0, loop_seconds - result.outer_seconds - result.inner_seconds - coordinate_seconds);
+  result.wait_seconds = std::max(
+      0.0, loop_seconds - result.outer_seconds - result.inner_seconds - coordinate_seconds);
   const auto final_start = Clock::now();
   Chain scorer(problem, grammar, library, tracks, index, weights, options, 0, 1.0);
   scorer.Reset(result.best);

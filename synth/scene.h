@@ -140,7 +140,7 @@ struct ConstraintErrors {
   double max_penetration_m = 0;   // the deepest body overlap of two players at any frame
   uint32_t collision_frames = 0;  // frames where two players' bodies overlap at all
   uint32_t missing_role_symbols = 0;
-  uint32_t scene_frames = 0;         // the scene's end (SceneEvaluator::SceneEnd)
+  uint32_t scene_frames = 0;          // the scene's end (SceneEvaluator::SceneEnd)
   std::vector<uint32_t> tail_frames;  // per character: frames it stops before the end
   std::vector<uint8_t> can_continue;  // per character: whether the grammar lets X go on
   // The largest root speed that post-processing's path correction (the spline through the
@@ -286,13 +286,14 @@ class SceneEvaluator {
   std::vector<std::vector<uint32_t>> readers_;
   std::vector<std::vector<uint32_t>> dependents_;
   std::vector<uint32_t> instantiation_order_;
-  std::vector<uint8_t> shot_symbol_, steer_to_mark_, standing_symbol_, ball_symbol_;  // per terminal
-  std::vector<uint8_t> changed_;                      // EvaluateChanged's scratch
-  mutable std::vector<glm::vec3> body_a_, body_b_;    // SamplePenetration's scratch
-  mutable std::vector<TrackSample> frame_samples_;    // AddCollisions' scratch
-  mutable std::unique_ptr<EarleyParser> parser_;      // CanContinue (one evaluator per chain)
-  std::vector<std::vector<SymbolId>> role_ids_;  // X̂ per character
-  mutable std::vector<uint16_t> lcs_table_;      // Instantiate's scratch (one evaluator per chain)
+  std::vector<uint8_t> shot_symbol_, steer_to_mark_, standing_symbol_,
+      ball_symbol_;                                 // per terminal
+  std::vector<uint8_t> changed_;                    // EvaluateChanged's scratch
+  mutable std::vector<glm::vec3> body_a_, body_b_;  // SamplePenetration's scratch
+  mutable std::vector<TrackSample> frame_samples_;  // AddCollisions' scratch
+  mutable std::unique_ptr<EarleyParser> parser_;    // CanContinue (one evaluator per chain)
+  std::vector<std::vector<SymbolId>> role_ids_;     // X̂ per character
+  mutable std::vector<uint16_t> lcs_table_;  // Instantiate's scratch (one evaluator per chain)
   std::vector<uint8_t> scratch_extra_;
   std::vector<std::vector<double>> scratch_errors_;
   // The cache of the last evaluation, and its copy before the last EvaluateChanged.

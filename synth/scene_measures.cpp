@@ -27,10 +27,11 @@ double SourceFootContactSpeed(const ClipLibrary& library) {
   for (const LibraryClip& clip : library.clips) {
     if (clip.trimmed_from >= 0) continue;
     const size_t n = library.character.channel_count();
-    std::vector<float> values(library.channels.begin() + static_cast<std::ptrdiff_t>(clip.pose_offset),
-                              library.channels.begin() +
-                                  static_cast<std::ptrdiff_t>(clip.pose_offset + clip.frames * n));
-    const Motion motion(clip.frames, static_cast<uint32_t>(n), library.frame_time, std::move(values));
+    std::vector<float> values(
+        library.channels.begin() + static_cast<std::ptrdiff_t>(clip.pose_offset),
+        library.channels.begin() + static_cast<std::ptrdiff_t>(clip.pose_offset + clip.frames * n));
+    const Motion motion(clip.frames, static_cast<uint32_t>(n), library.frame_time,
+                        std::move(values));
     uint32_t counted = 0;
     auto sliding = FootSliding(library.character, motion, &counted);
     if (!sliding.ok()) continue;
@@ -66,8 +67,8 @@ SceneMeasures MeasureScene(const SynthesisProblem& problem, const SceneBodies& b
     }
     const uint32_t mark = problem.characters[p].marks;
     if (mark == kNoCharacter || mark >= n || bodies.frames == 0) continue;
-    const uint32_t until = p < defend_until.size() ? std::min(defend_until[p], bodies.frames)
-                                                   : bodies.frames;
+    const uint32_t until =
+        p < defend_until.size() ? std::min(defend_until[p], bodies.frames) : bodies.frames;
     uint32_t covered = 0, covered_free = 0;
     for (uint32_t f = 0; f < bodies.frames; ++f) {
       const glm::vec2 here = bodies.pelvis(p, f), there = bodies.pelvis(mark, f);
@@ -79,8 +80,8 @@ SceneMeasures MeasureScene(const SynthesisProblem& problem, const SceneBodies& b
       covered_free += covers && f < until;
     }
     m.coverage_all = static_cast<double>(covered) / bodies.frames;
-    out.min_coverage_all = out.min_coverage_all < 0 ? m.coverage_all
-                                                    : std::min(out.min_coverage_all, m.coverage_all);
+    out.min_coverage_all =
+        out.min_coverage_all < 0 ? m.coverage_all : std::min(out.min_coverage_all, m.coverage_all);
     if (until == 0) continue;
     m.coverage = static_cast<double>(covered_free) / until;
     out.min_coverage = out.min_coverage < 0 ? m.coverage : std::min(out.min_coverage, m.coverage);
@@ -93,11 +94,10 @@ SceneMeasures MeasureScene(const SynthesisProblem& problem, const SceneBodies& b
         const Penetration hit = BodyPenetration(bodies.model, bodies.at(i, f), bodies.at(j, f));
         if (hit.depth <= out.max_penetration_m) continue;
         out.max_penetration_m = hit.depth;
-        out.penetration_where = problem.characters[i].id + " " +
-                                bodies.model.CapsuleName(hit.capsule_a) + " / " +
-                                problem.characters[j].id + " " +
-                                bodies.model.CapsuleName(hit.capsule_b) + " at frame " +
-                                std::to_string(f);
+        out.penetration_where =
+            problem.characters[i].id + " " + bodies.model.CapsuleName(hit.capsule_a) + " / " +
+            problem.characters[j].id + " " + bodies.model.CapsuleName(hit.capsule_b) +
+            " at frame " + std::to_string(f);
       }
     }
   }

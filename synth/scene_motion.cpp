@@ -287,7 +287,8 @@ Result<double> FootSliding(const Skeleton& skeleton, const Motion& motion,
     right[f] = positions[static_cast<uint32_t>(feet->right.foot)];
   }
   uint32_t frames = 0;
-  const double cm = SlidingCm(left, contacts->left, frames) + SlidingCm(right, contacts->right, frames);
+  const double cm =
+      SlidingCm(left, contacts->left, frames) + SlidingCm(right, contacts->right, frames);
   if (contact_frames) *contact_frames = frames;
   return frames ? cm / frames : 0.0;
 }

@@ -108,13 +108,12 @@ Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const
     if (out.scene_frames > s.total_frames && !s.actions.empty()) {
       ending.frames = out.scene_frames - s.total_frames;
       const std::string& last = grammar.symbol_name(s.actions.back());
-      ending.reason = !s.can_continue
-                          ? "the grammar allows no action after '" + last + "'"
-                          : ending.frames <= kTailToleranceFrames
-                                ? "within the " + std::to_string(kTailToleranceFrames) +
-                                      "-frame tolerance of the scene's end"
-                                : "stopped " + std::to_string(ending.frames) +
-                                      " frames before the scene's end";
+      ending.reason =
+          !s.can_continue ? "the grammar allows no action after '" + last + "'"
+          : ending.frames <= kTailToleranceFrames
+              ? "within the " + std::to_string(kTailToleranceFrames) +
+                    "-frame tolerance of the scene's end"
+              : "stopped " + std::to_string(ending.frames) + " frames before the scene's end";
       if (settle >= 0) {
         AppendSettle(out.library, tracks, static_cast<uint32_t>(settle),
                      evaluator.PositionAt(s, c, s.total_frames),
@@ -124,7 +123,8 @@ Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const
         std::vector<float> values(motion.values().begin(), motion.values().end());
         const uint32_t channels = motion.channel_count();
         const std::vector<float> held(values.end() - channels, values.end());
-        for (uint32_t f = 0; f < ending.frames; ++f) values.insert(values.end(), held.begin(), held.end());
+        for (uint32_t f = 0; f < ending.frames; ++f)
+          values.insert(values.end(), held.begin(), held.end());
         motion = Motion(out.scene_frames, channels, motion.frame_time(), std::move(values));
       }
     }
@@ -146,7 +146,8 @@ Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const
   out.seconds_post = Seconds(t0);
   t0 = Clock::now();
   out.bodies = ComputeSceneBodies(tracks.body, out.library.character, out.motions);
-  out.ball = ComputeBallTrack(problem, grammar, evaluator, best, out.bodies, out.library.frame_time);
+  out.ball =
+      ComputeBallTrack(problem, grammar, evaluator, best, out.bodies, out.library.frame_time);
   std::vector<uint32_t> defend_until;
   for (uint32_t c = 0; c < best.characters.size(); ++c)
     defend_until.push_back(evaluator.DefendUntil(best.characters[c], c));

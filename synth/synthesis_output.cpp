@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
-#include "core/json_nesting.h"
 #include "core/fk.h"
+#include "core/json_nesting.h"
 #include "grammars/earley.h"
 #include "grammars/parse_tree.h"
 #include "grammars/parse_tree_json.h"
@@ -26,16 +26,11 @@ namespace {
 using nlohmann::json;
 
 json TermsJson(const EnergyTerms& t) {
-  return {{"g_user", t.user},
-          {"g_extra", t.extra},
-          {"rules", t.rules},
-          {"synch", t.synch},
-          {"g_smooth", t.smooth},
-          {"g_collision", t.collision},
-          {"g_effort", t.effort},
-          {"g_tail", t.tail},
-          {"g_defend", t.defend},
-          {"total_neg_log_p", t.total()}};
+  return {{"g_user", t.user},     {"g_extra", t.extra},
+          {"rules", t.rules},     {"synch", t.synch},
+          {"g_smooth", t.smooth}, {"g_collision", t.collision},
+          {"g_effort", t.effort}, {"g_tail", t.tail},
+          {"g_defend", t.defend}, {"total_neg_log_p", t.total()}};
 }
 
 // Millimetres are plenty for a ball position; halves the size of report.json.
@@ -116,8 +111,7 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
     }
     const PostProcessReport& post = o.post[c];
     const PlayerMeasures& m = o.measures.players[c];
-    json ending = {{"can_continue", s.can_continue},
-                   {"settle_frames", o.settles[c].frames}};
+    json ending = {{"can_continue", s.can_continue}, {"settle_frames", o.settles[c].frames}};
     if (!o.settles[c].reason.empty()) ending["settle_reason"] = o.settles[c].reason;
     json measures = {{"frozen_fraction", m.frozen_fraction},
                      {"foot_contact_speed_mps", m.foot_contact_speed_mps},
@@ -345,9 +339,12 @@ Status CheckSynthesisOutputDirectory(const std::string& directory) {
                        entry.path().extension() == ".bvh");
     if (!ours) {
       std::string message = "output directory '" + directory;
-      message.append("' holds '").append(name).append(
-          "', which mogra synth did not write: synth replaces the directory as a whole, so give a "
-          "new directory or one an earlier synth wrote");
+      message.append("' holds '")
+          .append(name)
+          .append(
+              "', which mogra synth did not write: synth replaces the directory as a whole, so "
+              "give a "
+              "new directory or one an earlier synth wrote");
       return MakeError(ErrorCode::kInvalidInput, std::move(message));
     }
   }
@@ -377,7 +374,8 @@ Status WriteSynthesis(const std::string& directory, const Grammar& grammar,
                       const SynthesisOutcome& o) {
   MOGRA_TRY(CheckSynthesisOutputDirectory(directory));
   const auto failed = [&directory](const Error& error) {
-    return MakeError(error.code, "cannot write the output directory '" + directory + "': " + error.message);
+    return MakeError(error.code,
+                     "cannot write the output directory '" + directory + "': " + error.message);
   };
   auto staged = StagedDirectory::Create(directory);
   if (!staged.ok()) return failed(staged.error());

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "annotate/server/server_impl.h"
-#include "db/records_json.h"
 #include "db/annotation_log.h"
+#include "db/records_json.h"
 #include "db/relate.h"
 #include "db/take_actions.h"
 #include "grammars/take_validation.h"
@@ -36,18 +36,23 @@ AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(int64_t take_id) {
                 {"complete", json()}};
   }
   TakeValidation v = ValidateClips(*parser, actions, kNoSymbol);
-  json out = {
-      {"take", RecordRef("take", take_id)}, {"valid", v.valid()}, {"parses", v.parses}, {"message", v.message}};
+  json out = {{"take", RecordRef("take", take_id)},
+              {"valid", v.valid()},
+              {"parses", v.parses},
+              {"message", v.message}};
   out["actions"] = actions_json;
   out["violation"] = json();
   if (!v.parses && v.violating_clip < actions.size()) {
     const ActionClip& c = actions[v.violating_clip];
-    out["violation"] = {
-        {"clip", RecordRef("clip", c.clip_id)}, {"index", v.violating_clip}, {"first", c.first}, {"end", c.end}};
+    out["violation"] = {{"clip", RecordRef("clip", c.clip_id)},
+                        {"index", v.violating_clip},
+                        {"first", c.first},
+                        {"end", c.end}};
   }
   json requirements = json::array();
   for (const RequirementViolation& r : v.requirements) {
-    requirements.push_back({{"clip", RecordRef("clip", actions[r.clip_index].clip_id)}, {"message", r.message}});
+    requirements.push_back(
+        {{"clip", RecordRef("clip", actions[r.clip_index].clip_id)}, {"message", r.message}});
   }
   out["requirements"] = requirements;
   // Suggestions: what may follow the longest valid prefix.
@@ -117,8 +122,10 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       std::variant<std::optional<int64_t>, HttpError> take = std::optional<int64_t>();
       if (req.has_param("take")) {
         auto id = ParseTakeRef(req.get_param_value("take"));
-        if (id) take = id;
-        else take = HttpError{400, "take must be a take reference (take:N or N)"};
+        if (id)
+          take = id;
+        else
+          take = HttpError{400, "take must be a take reference (take:N or N)"};
       }
       auto first = param("first", kMaxFrame);
       auto end = param("end", kMaxFrame);
@@ -130,7 +137,8 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       if (auto e = std::get<0>(end)) query.end = static_cast<uint32_t>(*e);
       if (req.has_param("kind")) query.kind = req.get_param_value("kind");
       if (query.take_id) {
-        if (auto record = library.GetTake(*query.take_id); !record) return FromError(record.error());
+        if (auto record = library.GetTake(*query.take_id); !record)
+          return FromError(record.error());
       }
       auto events = ClipStore(library, options.who).FindEvents(query);
       if (!events) return FromError(events.error());
@@ -231,8 +239,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
         if (auto* e = std::get_if<HttpError>(&parsed)) return *e;
         if (auto e = std::get<Body>(parsed).Bool("anyone", anyone)) return *e;
       }
-      auto undone = UndoLastBatch(library, Who(req),
-                                  anyone ? UndoScope::kAnyone : UndoScope::kOwn);
+      auto undone = UndoLastBatch(library, Who(req), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
       if (!undone) return FromError(undone.error());
       return json{{"undone_batch", undone->undone_batch},
                   {"command", undone->command},

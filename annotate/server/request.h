@@ -72,15 +72,16 @@ class Body {
     return std::nullopt;
   }
   // A reference to a record of `kind`: "clip:12" (as every response writes it) or 12.
-  std::optional<HttpError> Ref(const char* key, std::string_view kind, int64_t& out, bool required) const {
+  std::optional<HttpError> Ref(const char* key, std::string_view kind, int64_t& out,
+                               bool required) const {
     if (!has(key)) {
       if (required) return HttpError{400, std::string("missing field '") + key + "'"};
       return std::nullopt;
     }
     auto id = RefFromJson(value_[key], kind);
     if (!id) {
-      return HttpError{400, std::string("field '") + key + "' must be a " + std::string(kind) + " reference (\"" +
-                                std::string(kind) + ":N\" or N)"};
+      return HttpError{400, std::string("field '") + key + "' must be a " + std::string(kind) +
+                                " reference (\"" + std::string(kind) + ":N\" or N)"};
     }
     out = *id;
     return std::nullopt;

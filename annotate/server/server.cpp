@@ -5,9 +5,9 @@
 #include <string>
 
 #include "annotate/server/server_impl.h"
-#include "db/records_json.h"
 #include "annotate/server/web_assets.h"
 #include "body/body_joints.h"
+#include "db/records_json.h"
 #include "grammars/mg_reader.h"
 
 namespace mogra {
@@ -163,8 +163,9 @@ void AnnotateServer::Impl::Routes() {
     board->Register(http);
   } else {
     const auto no_board = [](const httplib::Request&, httplib::Response& res) {
-      SendError(res, {503, "this server has no tactics board: it was started without a grammar "
-                           "for it (mogra annotate --board-grammar grammars/basketball.mg)"});
+      SendError(res, {503,
+                      "this server has no tactics board: it was started without a grammar "
+                      "for it (mogra annotate --board-grammar grammars/basketball.mg)"});
     };
     const char* pattern = R"(/api/board/.*)";
     http.Get(pattern, no_board).Post(pattern, no_board).Put(pattern, no_board);
@@ -208,7 +209,9 @@ void AnnotateServer::Impl::Routes() {
                               {"parent", skeleton->parent(j)},
                               {"offset", {o.x, o.y, o.z}}});
           }
-          json out = {{"take", RecordRef("take", *id)}, {"joints", joints}, {"channels", skeleton->channel_count()}};
+          json out = {{"take", RecordRef("take", *id)},
+                      {"joints", joints},
+                      {"channels", skeleton->channel_count()}};
           out["feet"] = json();
           if (auto feet = FindFootJoints(*skeleton)) {
             out["feet"] = {

@@ -1,6 +1,7 @@
 // The annotator server's state and its route groups (internal to annotate/server): server.cpp
-// (set-up, static files, takes, info, the board's group from board_routes.cpp), frames.cpp (the frame stream), clip_routes.cpp (clips and
-// proposals), annotation_routes.cpp (events, relations, validation, symbols, undo).
+// (set-up, static files, takes, info, the board's group from board_routes.cpp), frames.cpp (the
+// frame stream), clip_routes.cpp (clips and proposals), annotation_routes.cpp (events, relations,
+// validation, symbols, undo).
 #pragma once
 
 #include <memory>

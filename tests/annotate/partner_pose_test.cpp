@@ -27,7 +27,8 @@ void Translate(Take& take, glm::vec3 offset) {
   ASSERT_GE(hips, 0);
   const JointChannels& c = take.skeleton.channels(hips);
   for (uint32_t f = 0; f < take.motion.frame_count(); ++f) {
-    for (int axis = 0; axis < 3; ++axis) take.motion.frame(f)[c.first + c.position[axis]] += offset[axis];
+    for (int axis = 0; axis < 3; ++axis)
+      take.motion.frame(f)[c.first + c.position[axis]] += offset[axis];
   }
 }
 

@@ -225,11 +225,13 @@ TEST_F(ApiTest, CreateClipAndBadRequests) {
   ASSERT_TRUE(oversize);
   EXPECT_EQ(oversize->status, 413);
   // Nested deeper than any request needs (within the size limit): a 400 with the position.
-  auto deep = client_->Post("/api/clips", std::string(2000, '[') + std::string(2000, ']'), "application/json");
+  auto deep = client_->Post("/api/clips", std::string(2000, '[') + std::string(2000, ']'),
+                            "application/json");
   ASSERT_TRUE(deep);
   EXPECT_EQ(deep->status, 400);
-  EXPECT_EQ(Json(deep)["error"], "request body:1:65: JSON nested deeper than 64 levels of arrays and objects "
-                                  "(expected at most 64, found more)");
+  EXPECT_EQ(Json(deep)["error"],
+            "request body:1:65: JSON nested deeper than 64 levels of arrays and objects "
+            "(expected at most 64, found more)");
 
   json listed = Json(client_->Get("/api/takes/1/clips"));
   ASSERT_EQ(listed.size(), 1u);
@@ -648,7 +650,8 @@ TEST_F(ApiTest, RelationsAcrossSessionsAreRefused) {
   auto refused = Post("/api/relations", {{"a", a["id"]}, {"b", c["id"]}, {"kind", "pass->catch"}});
   ASSERT_EQ(refused->status, 400) << refused->body;
   EXPECT_EQ(Json(refused)["error"],
-            "clips of different takes must belong to one session: clip:1 is in take:1 (session 's1'), clip:2 in "
+            "clips of different takes must belong to one session: clip:1 is in take:1 (session "
+            "'s1'), clip:2 in "
             "take:3 (no session)");
   EXPECT_TRUE(Get("/api/clips/" + std::to_string(a["id"].get<int64_t>()))["relations"].empty());
 }
@@ -659,14 +662,16 @@ TEST_F(ApiTest, ReferencesAreStringsAndInputTakesBothForms) {
   json take = Get("/api/takes/1");
   EXPECT_EQ(take["id"], 1);
   EXPECT_EQ(take["ref"], "take:1");
-  auto by_ref = Post("/api/clips", {{"take", "take:1"}, {"first", 0}, {"end", 30}, {"symbol", "pass"}});
+  auto by_ref =
+      Post("/api/clips", {{"take", "take:1"}, {"first", 0}, {"end", 30}, {"symbol", "pass"}});
   ASSERT_EQ(by_ref->status, 201) << by_ref->body;
   json a = Json(by_ref);
   EXPECT_EQ(a["take"], "take:1");
   EXPECT_EQ(a["ref"], "clip:" + std::to_string(a["id"].get<int64_t>()));
   json b = NewClip(0, 30, "catch", 2);
   EXPECT_EQ(b["take"], "take:2");
-  auto relation = Post("/api/relations", {{"a", a["ref"]}, {"b", b["id"]}, {"kind", "pass->catch"}});
+  auto relation =
+      Post("/api/relations", {{"a", a["ref"]}, {"b", b["id"]}, {"kind", "pass->catch"}});
   ASSERT_EQ(relation->status, 201) << relation->body;
   EXPECT_EQ(Json(relation)["clip_a"], a["ref"]);
   EXPECT_EQ(Json(relation)["clip_b"], b["ref"]);
@@ -677,7 +682,8 @@ TEST_F(ApiTest, ReferencesAreStringsAndInputTakesBothForms) {
   EXPECT_EQ(Get("/api/clips?take=take:2").size(), 1u);
   EXPECT_EQ(Get("/api/events?take=take:2").size(), 1u);
   EXPECT_EQ(Get("/api/takes/1/validation")["take"], "take:1");
-  auto wrong_kind = Post("/api/clips", {{"take", "clip:1"}, {"first", 0}, {"end", 5}, {"symbol", "walk"}});
+  auto wrong_kind =
+      Post("/api/clips", {{"take", "clip:1"}, {"first", 0}, {"end", 5}, {"symbol", "walk"}});
   EXPECT_EQ(wrong_kind->status, 400);
   EXPECT_EQ(Json(wrong_kind)["error"], "field 'take' must be a take reference (\"take:N\" or N)");
 }

@@ -68,14 +68,16 @@ class AnnotatorProcess {
  public:
   AnnotatorProcess(const std::string& db, const fs::path& log)
       : log_(log.string()),
-        process_({test::MograBinary(), "--db", db, "annotate", "--port", "0", "--grammar", ""}, log_,
-                 {"MOGRA_USER=load"}) {
+        process_({test::MograBinary(), "--db", db, "annotate", "--port", "0", "--grammar", ""},
+                 log_, {"MOGRA_USER=load"}) {
     const std::regex url(R"(http://127\.0\.0\.1:(\d+)/)");
     for (int i = 0; i < 1000 && port_ == 0 && process_.running(); ++i) {
       std::smatch m;
       const std::string out = test::ReadTextFile(log_);
-      if (std::regex_search(out, m, url)) port_ = std::stoi(m[1]);
-      else std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (std::regex_search(out, m, url))
+        port_ = std::stoi(m[1]);
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
   int port() const { return port_; }
@@ -112,7 +114,8 @@ struct Ledger {
   void Ack(const json& clip) {
     std::lock_guard lock(mutex);
     Acknowledged& a = clips[clip["id"].get<int64_t>()];
-    if (clip["row_version"].get<int64_t>() >= a.row_version) a = {clip["row_version"].get<int64_t>(), clip};
+    if (clip["row_version"].get<int64_t>() >= a.row_version)
+      a = {clip["row_version"].get<int64_t>(), clip};
   }
   void Fail(std::string what) {
     std::lock_guard lock(mutex);
@@ -125,8 +128,9 @@ struct Known {
 };
 
 // One client's loop until `deadline` or until the server is gone (`killed`).
-void RunClient(int index, int port, int64_t shared_take, int64_t own_take, std::vector<Known> shared,
-               Clock::time_point deadline, const std::atomic<bool>& killed, Ledger& ledger) {
+void RunClient(int index, int port, int64_t shared_take, int64_t own_take,
+               std::vector<Known> shared, Clock::time_point deadline,
+               const std::atomic<bool>& killed, Ledger& ledger) {
   httplib::Client client("127.0.0.1", port);
   client.set_keep_alive(true);
   client.set_read_timeout(30, 0);
@@ -162,16 +166,19 @@ void RunClient(int index, int port, int64_t shared_take, int64_t own_take, std::
       } else if (step == 2) {
         const int first = static_cast<int>(rng() % (kTakeFrames - 120));
         path = clip_path;
-        body = json{{"row_version", target->row_version}, {"first", first},
-                    {"end", first + 10 + static_cast<int>(rng() % 100)}}.dump();
+        body = json{{"row_version", target->row_version},
+                    {"first", first},
+                    {"end", first + 10 + static_cast<int>(rng() % 100)}}
+                   .dump();
       } else {
         path = clip_path;
         body = json{{"row_version", target->row_version}, {"symbol", symbols[rng() % 5]}}.dump();
       }
     }
     const auto start = Clock::now();
-    httplib::Result res = method == "POST" ? client.Post(path.c_str(), who, body, "application/json")
-                                           : client.Patch(path.c_str(), who, body, "application/json");
+    httplib::Result res = method == "POST"
+                              ? client.Post(path.c_str(), who, body, "application/json")
+                              : client.Patch(path.c_str(), who, body, "application/json");
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     if (!res) {
       if (killed) break;  // the server died under this request: not acknowledged
@@ -184,23 +191,28 @@ void RunClient(int index, int port, int64_t shared_take, int64_t own_take, std::
     const json answer = json::parse(res->body, nullptr, false);
     if (res->status == 200 || res->status == 201) {
       if (!answer.is_object() || !answer.contains("row_version")) {
-        ledger.Fail(method + " " + path + ": a " + std::to_string(res->status) + " without the clip: " + res->body);
+        ledger.Fail(method + " " + path + ": a " + std::to_string(res->status) +
+                    " without the clip: " + res->body);
         continue;
       }
       ledger.Ack(answer);
-      if (target) target->row_version = answer["row_version"].get<int64_t>();
-      else own.push_back({answer["id"].get<int64_t>(), answer["row_version"].get<int64_t>()});
+      if (target)
+        target->row_version = answer["row_version"].get<int64_t>();
+      else
+        own.push_back({answer["id"].get<int64_t>(), answer["row_version"].get<int64_t>()});
     } else if (res->status == 409) {
       ++conflicts;
       const json& current = answer.is_object() ? answer["current"] : json();
       if (!target || !current.is_object() || current["id"] != target->id ||
           current["row_version"].get<int64_t>() == target->row_version) {
-        ledger.Fail(method + " " + path + " " + body + ": a 409 without the current state: " + res->body);
+        ledger.Fail(method + " " + path + " " + body +
+                    ": a 409 without the current state: " + res->body);
         continue;
       }
       target->row_version = current["row_version"].get<int64_t>();
     } else {
-      ledger.Fail(method + " " + path + " " + body + ": " + std::to_string(res->status) + " " + res->body);
+      ledger.Fail(method + " " + path + " " + body + ": " + std::to_string(res->status) + " " +
+                  res->body);
     }
   }
   std::lock_guard lock(ledger.mutex);
@@ -233,9 +245,10 @@ class AnnotatorLoad : public ::testing::Test {
     httplib::Client client("127.0.0.1", port);
     std::vector<Known> clips;
     for (int i = 0; i < kSharedClips; ++i) {
-      auto res = client.Post("/api/clips",
-                             json{{"take", 1}, {"first", i * 100}, {"end", i * 100 + 50}, {"symbol", "walk"}}.dump(),
-                             "application/json");
+      auto res = client.Post(
+          "/api/clips",
+          json{{"take", 1}, {"first", i * 100}, {"end", i * 100 + 50}, {"symbol", "walk"}}.dump(),
+          "application/json");
       EXPECT_TRUE(res && res->status == 201) << (res ? res->body : "no answer");
       if (!res || res->status != 201) continue;
       const json clip = json::parse(res->body);
@@ -263,7 +276,8 @@ class AnnotatorLoad : public ::testing::Test {
         EXPECT_EQ(clip->end, ack.state["end"]) << "clip " << id;
         EXPECT_EQ(clip->status, ack.state["status"]) << "clip " << id;
       } else {
-        EXPECT_GT(clip->row_version, ack.row_version) << "clip " << id << " lost an acknowledged edit";
+        EXPECT_GT(clip->row_version, ack.row_version)
+            << "clip " << id << " lost an acknowledged edit";
       }
       ++checked;
     }
@@ -288,7 +302,8 @@ class AnnotatorLoad : public ::testing::Test {
 double Percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0;
   std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, static_cast<size_t>(p * static_cast<double>(values.size())))];
+  return values[std::min(values.size() - 1,
+                         static_cast<size_t>(p * static_cast<double>(values.size())))];
 }
 
 TEST_F(AnnotatorLoad, ConcurrentClientsLoseNoAcknowledgedWrite) {
@@ -305,14 +320,16 @@ TEST_F(AnnotatorLoad, ConcurrentClientsLoseNoAcknowledgedWrite) {
   std::vector<std::pair<double, long>> rss;  // (seconds, kB)
   std::thread monitor([&] {
     while (!done) {
-      rss.emplace_back(std::chrono::duration<double>(Clock::now() - start).count(), server.ResidentKilobytes());
+      rss.emplace_back(std::chrono::duration<double>(Clock::now() - start).count(),
+                       server.ResidentKilobytes());
       std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
   });
   std::vector<std::thread> threads;
   const std::atomic<bool> never{false};
   for (int i = 0; i < clients; ++i)
-    threads.emplace_back(RunClient, i, server.port(), 1, 2 + i, shared, deadline, std::cref(never), std::ref(ledger_));
+    threads.emplace_back(RunClient, i, server.port(), 1, 2 + i, shared, deadline, std::cref(never),
+                         std::ref(ledger_));
   for (std::thread& t : threads) t.join();
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   done = true;
@@ -330,12 +347,15 @@ TEST_F(AnnotatorLoad, ConcurrentClientsLoseNoAcknowledgedWrite) {
   for (const auto& sample : rss) peak = std::max(peak, sample.second);
   EXPECT_LT(end - warm, 32 * 1024) << "server RSS grew from " << warm << " kB to " << end << " kB";
   std::printf(
-      "load: %d clients, %.1f s: %zu writes (%.0f/s), %zu refused with 409, p50 %.2f ms, p99 %.2f ms, "
+      "load: %d clients, %.1f s: %zu writes (%.0f/s), %zu refused with 409, p50 %.2f ms, p99 %.2f "
+      "ms, "
       "max %.2f ms; %zu clips; server RSS %ld kB at 1/4, %ld kB at the end, peak %ld kB\n",
-      clients, elapsed, ledger_.writes, static_cast<double>(ledger_.writes) / elapsed, ledger_.conflicts,
-      Percentile(ledger_.latencies_ms, 0.50), Percentile(ledger_.latencies_ms, 0.99),
-      Percentile(ledger_.latencies_ms, 1.0), ledger_.clips.size(), warm, end, peak);
-  EXPECT_GT(ledger_.conflicts, 0u) << "the shared clients never collided: the test tests less than it says";
+      clients, elapsed, ledger_.writes, static_cast<double>(ledger_.writes) / elapsed,
+      ledger_.conflicts, Percentile(ledger_.latencies_ms, 0.50),
+      Percentile(ledger_.latencies_ms, 0.99), Percentile(ledger_.latencies_ms, 1.0),
+      ledger_.clips.size(), warm, end, peak);
+  EXPECT_GT(ledger_.conflicts, 0u)
+      << "the shared clients never collided: the test tests less than it says";
 }
 
 TEST_F(AnnotatorLoad, KilledUnderLoadLosesNoAcknowledgedEdit) {
@@ -360,8 +380,8 @@ TEST_F(AnnotatorLoad, KilledUnderLoadLosesNoAcknowledgedEdit) {
     const auto deadline = Clock::now() + std::chrono::seconds(30);
     std::vector<std::thread> threads;
     for (int i = 0; i < 16; ++i)
-      threads.emplace_back(RunClient, i, server.port(), 1, 2 + i, shared, deadline, std::cref(killed),
-                           std::ref(ledger_));
+      threads.emplace_back(RunClient, i, server.port(), 1, 2 + i, shared, deadline,
+                           std::cref(killed), std::ref(ledger_));
     std::this_thread::sleep_for(std::chrono::milliseconds(150 + rng() % 1200));
     killed = true;
     const test::Outcome outcome = server.Kill();
@@ -373,8 +393,10 @@ TEST_F(AnnotatorLoad, KilledUnderLoadLosesNoAcknowledgedEdit) {
     if (HasFailure()) break;
   }
   EXPECT_EQ(killed_runs, kills);
-  std::printf("load: %d SIGKILLs of the annotator under 16 clients; %zu writes, %zu acknowledged clips kept\n",
-              killed_runs, ledger_.writes, ledger_.clips.size());
+  std::printf(
+      "load: %d SIGKILLs of the annotator under 16 clients; %zu writes, %zu acknowledged clips "
+      "kept\n",
+      killed_runs, ledger_.writes, ledger_.clips.size());
 }
 
 TEST_F(AnnotatorLoad, FullDiskAndReadOnlyDatabase) {
@@ -388,9 +410,10 @@ TEST_F(AnnotatorLoad, FullDiskAndReadOnlyDatabase) {
   ASSERT_GT(server.port(), 0) << server.Output();
   httplib::Client client("127.0.0.1", server.port());
   const auto create = [&](int first) {
-    return client.Post("/api/clips",
-                       json{{"take", 1}, {"first", first}, {"end", first + 30}, {"symbol", "walk"}}.dump(),
-                       "application/json");
+    return client.Post(
+        "/api/clips",
+        json{{"take", 1}, {"first", first}, {"end", first + 30}, {"symbol", "walk"}}.dump(),
+        "application/json");
   };
   auto before = create(0);
   ASSERT_TRUE(before && before->status == 201) << (before ? before->body : "no answer");
@@ -419,10 +442,12 @@ TEST_F(AnnotatorLoad, FullDiskAndReadOnlyDatabase) {
   EXPECT_GT(refused, 0) << "the disk never filled";
   auto listed = client.Get("/api/clips?take=1");
   ASSERT_TRUE(listed && listed->status == 200);
-  EXPECT_EQ(json::parse(listed->body).size(), ledger_.clips.size()) << "a refused write is in the database";
+  EXPECT_EQ(json::parse(listed->body).size(), ledger_.clips.size())
+      << "a refused write is in the database";
   disk.Unfill();
   auto after = create(900);
-  ASSERT_TRUE(after && after->status == 201) << "writes work again once there is space: " << after->body;
+  ASSERT_TRUE(after && after->status == 201)
+      << "writes work again once there is space: " << after->body;
   ledger_.Ack(json::parse(after->body));
 
   ASSERT_EQ(server.Stop(), 0) << server.Output();
@@ -433,7 +458,8 @@ TEST_F(AnnotatorLoad, FullDiskAndReadOnlyDatabase) {
   AnnotatorProcess frozen(db_, dir_.path() / "frozen.log");
   EXPECT_EQ(frozen.port(), 0) << frozen.Output();
   const test::Outcome refused_start = frozen.Kill();
-  EXPECT_FALSE(refused_start.killed) << "the annotator served a read-only database: " << frozen.Output();
+  EXPECT_FALSE(refused_start.killed)
+      << "the annotator served a read-only database: " << frozen.Output();
   EXPECT_NE(refused_start.exit_code, 0);
   EXPECT_NE(frozen.Output().find(db_), std::string::npos) << frozen.Output();
   EXPECT_NE(frozen.Output().find("read-only"), std::string::npos) << frozen.Output();

@@ -103,7 +103,6 @@ class BoardSynthesis : public test::CuratedLibraryTest {
   test::BoardServer server_;
 };
 
-
 TEST_F(BoardSynthesis, DownloadsAreWhatMograSynthWritesAndEditsRestartAsFromDoes) {
   const std::string board = server_.NewBoard();
   json diagram = test::ExampleDiagram("pass_and_shoot.json");

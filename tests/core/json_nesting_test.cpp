@@ -8,7 +8,9 @@
 namespace mogra {
 namespace {
 
-std::string Nested(size_t depth) { return std::string(depth, '[') + std::string(depth, ']'); }
+std::string Nested(size_t depth) {
+  return std::string(depth, '[') + std::string(depth, ']');
+}
 
 TEST(JsonNesting, CountsArraysAndObjectsOutsideStrings) {
   EXPECT_EQ(FindJsonNestingBeyond(Nested(64)), std::string_view::npos);

@@ -28,14 +28,20 @@ int64_t Count(Library& library, const std::string& sql) {
 std::string Labelling(Library& library) {
   std::string dump;
   for (const char* sql :
-       {"SELECT json_group_array(json_array(take_id, first_frame, end_frame, symbol, status, confidence, performer, "
+       {"SELECT json_group_array(json_array(take_id, first_frame, end_frame, symbol, status, "
+        "confidence, performer, "
         "tags, origin)) FROM (SELECT * FROM clips ORDER BY take_id, first_frame, symbol)",
-        "SELECT json_group_array(json_array(take_id, frame, kind)) FROM (SELECT * FROM events ORDER BY take_id, "
+        "SELECT json_group_array(json_array(take_id, frame, kind)) FROM (SELECT * FROM events "
+        "ORDER BY take_id, "
         "frame, kind)",
-        "SELECT json_group_array(json_array(r.kind, a.take_id, a.first_frame, a.symbol, b.take_id, b.first_frame, "
-        "b.symbol, r.frame_a, r.frame_b, ea.frame, eb.frame, r.dt, r.rel_x, r.rel_z, r.rel_heading)) FROM (SELECT * "
-        "FROM relations ORDER BY kind, clip_a, clip_b) r JOIN clips a ON a.id = r.clip_a JOIN clips b ON b.id = "
-        "r.clip_b LEFT JOIN events ea ON ea.id = r.event_a LEFT JOIN events eb ON eb.id = r.event_b"}) {
+        "SELECT json_group_array(json_array(r.kind, a.take_id, a.first_frame, a.symbol, b.take_id, "
+        "b.first_frame, "
+        "b.symbol, r.frame_a, r.frame_b, ea.frame, eb.frame, r.dt, r.rel_x, r.rel_z, "
+        "r.rel_heading)) FROM (SELECT * "
+        "FROM relations ORDER BY kind, clip_a, clip_b) r JOIN clips a ON a.id = r.clip_a JOIN "
+        "clips b ON b.id = "
+        "r.clip_b LEFT JOIN events ea ON ea.id = r.event_a LEFT JOIN events eb ON eb.id = "
+        "r.event_b"}) {
     auto query = library.connection().Prepare(sql);
     EXPECT_TRUE(query.ok()) << sql;
     EXPECT_TRUE(query->Step().ok());
@@ -61,7 +67,8 @@ class AnnotationRules : public ::testing::Test {
     return std::move(*library);
   }
 
-  NewClip Clip(uint32_t first, uint32_t end, const char* symbol = "walk", const char* status = kProposed) {
+  NewClip Clip(uint32_t first, uint32_t end, const char* symbol = "walk",
+               const char* status = kProposed) {
     NewClip clip;
     clip.take_id = take_;
     clip.first = first;
@@ -128,7 +135,8 @@ TEST_F(AnnotationRules, DuplicateEventsAndRelationsAreRefused) {
   auto again = store.AddRelation(relation);
   ASSERT_FALSE(again.ok());
   EXPECT_EQ(again.error().code, ErrorCode::kAlreadyExists);
-  EXPECT_EQ(again.error().message, "clip:1 and clip:2 are already related by pass->catch (relation:1)");
+  EXPECT_EQ(again.error().message,
+            "clip:1 and clip:2 are already related by pass->catch (relation:1)");
   EXPECT_EQ(Count(*library_, "SELECT count(*) FROM relations"), 1);
   EXPECT_EQ(Count(*library_, "SELECT count(*) FROM events"), 2);
 }
@@ -154,7 +162,8 @@ TEST_F(AnnotationRules, RelationsAcrossTakesNeedOneSession) {
     clip.take_id = take;
     return store.Add(clip)->id;
   };
-  const int64_t lone = clip_in(take_), a = clip_in(court_1), b = clip_in(court_2), c = clip_in(other);
+  const int64_t lone = clip_in(take_), a = clip_in(court_1), b = clip_in(court_2),
+                c = clip_in(other);
   // Two takes of one session: measured and stored.
   auto same = RelateClips(store, {a, b, "pass->catch", std::nullopt, std::nullopt});
   ASSERT_TRUE(same.ok()) << same.error().message;
@@ -164,7 +173,8 @@ TEST_F(AnnotationRules, RelationsAcrossTakesNeedOneSession) {
   ASSERT_FALSE(no_session.ok());
   EXPECT_EQ(no_session.error().code, ErrorCode::kInvalidInput);
   EXPECT_EQ(no_session.error().message,
-            "clips of different takes must belong to one session: clip:1 is in take:1 (no session), clip:2 in "
+            "clips of different takes must belong to one session: clip:1 is in take:1 (no "
+            "session), clip:2 in "
             "take:2 (session 'court')");
   Relation direct;  // the store's own entry point keeps the rule too
   direct.kind = "pass->catch";
@@ -173,7 +183,8 @@ TEST_F(AnnotationRules, RelationsAcrossTakesNeedOneSession) {
   auto two_sessions = store.AddRelation(direct);
   ASSERT_FALSE(two_sessions.ok());
   EXPECT_EQ(two_sessions.error().message,
-            "clips of different takes must belong to one session: clip:3 is in take:3 (session 'court'), clip:4 "
+            "clips of different takes must belong to one session: clip:3 is in take:3 (session "
+            "'court'), clip:4 "
             "in take:4 (session 'gym')");
   EXPECT_EQ(Count(*library_, "SELECT count(*) FROM relations"), 1);
   EXPECT_EQ(Batches(), batches);
@@ -181,10 +192,12 @@ TEST_F(AnnotationRules, RelationsAcrossTakesNeedOneSession) {
   // whole apply leaves nothing behind.
   LabelRow pass{take_, 50, 70, "pass", {{"id", "p"}, {"relations", "pass->catch>c"}}, 2};
   LabelRow catch_row{other, 50, 70, "catch", {{"id", "c"}}, 3};
-  auto applied = ApplyLabelRows(store, {pass, catch_row}, "track.csv", SegmentMode::kKeepUncovered, "labels apply");
+  auto applied = ApplyLabelRows(store, {pass, catch_row}, "track.csv", SegmentMode::kKeepUncovered,
+                                "labels apply");
   ASSERT_FALSE(applied.ok());
-  EXPECT_NE(applied.error().message.find("track.csv:2: relation pass->catch: clips of different takes must belong to "
-                                         "one session"),
+  EXPECT_NE(applied.error().message.find(
+                "track.csv:2: relation pass->catch: clips of different takes must belong to "
+                "one session"),
             std::string::npos)
       << applied.error().message;
   EXPECT_EQ(Count(*library_, "SELECT count(*) FROM clips"), 4);
@@ -242,11 +255,13 @@ TEST_F(AnnotationRules, BrokenRulesReadAsSentences) {
   EXPECT_EQ(store.AddEvent(99, 1, "release").error().code, ErrorCode::kNotFound);
   EXPECT_EQ(store.Add(Clip(90, 120)).error().message,
             "frames [90, 120) run past the end of take:1 (100 frames: the last end is 100)");
-  EXPECT_EQ(store.Add(Clip(30, 30)).error().message, "frames [30, 30) are empty: the end must be after the first frame");
-  EXPECT_NE(store.ReplaceEvents(take_, {"contact_left"}, {{0, take_, 500, "contact_left", {}, 1}}, "x")
-                .error()
-                .message.find("frame 500 is past the end of take:1"),
-            std::string::npos);
+  EXPECT_EQ(store.Add(Clip(30, 30)).error().message,
+            "frames [30, 30) are empty: the end must be after the first frame");
+  EXPECT_NE(
+      store.ReplaceEvents(take_, {"contact_left"}, {{0, take_, 500, "contact_left", {}, 1}}, "x")
+          .error()
+          .message.find("frame 500 is past the end of take:1"),
+      std::string::npos);
   for (const auto* result : {&refused}) {
     EXPECT_EQ(result->error().message.find("constraint"), std::string::npos);
   }
@@ -266,7 +281,8 @@ TEST_F(AnnotationRules, EventsAreListedEditedAndRemoved) {
   kind.kind = "release";
   EXPECT_EQ(store.FindEvents(kind)->size(), 1u);
 
-  auto renamed = store.EditEvent(release->id, {std::string("catch"), std::nullopt}, release->row_version);
+  auto renamed =
+      store.EditEvent(release->id, {std::string("catch"), std::nullopt}, release->row_version);
   ASSERT_TRUE(renamed.ok()) << renamed.error().message;
   EXPECT_EQ(renamed->kind, "catch");
   EXPECT_EQ(renamed->row_version, 2);
@@ -279,7 +295,8 @@ TEST_F(AnnotationRules, EventsAreListedEditedAndRemoved) {
             "frame 500 is past the end of take:1 (100 frames)");
   // Moving onto an event of the same kind would make a duplicate.
   ASSERT_TRUE(store.AddEvent(take_, 40, "catch").ok());
-  EXPECT_EQ(store.EditEvent(release->id, {std::nullopt, 40u}).error().code, ErrorCode::kAlreadyExists);
+  EXPECT_EQ(store.EditEvent(release->id, {std::nullopt, 40u}).error().code,
+            ErrorCode::kAlreadyExists);
 
   ASSERT_TRUE(store.RemoveEvent(contact->id).ok());
   EXPECT_EQ(store.GetEvent(contact->id).error().code, ErrorCode::kNotFound);
@@ -304,7 +321,8 @@ TEST_F(AnnotationRules, RemovingAnAnchorEventKeepsTheRelationFrame) {
   EXPECT_EQ(stored->frame_a, 25u);
   auto moved = store.EditEvent(release->id, {std::nullopt, 26u});
   ASSERT_FALSE(moved.ok());
-  EXPECT_NE(moved.error().message.find("event:1 anchors relation:1"), std::string::npos) << moved.error().message;
+  EXPECT_NE(moved.error().message.find("event:1 anchors relation:1"), std::string::npos)
+      << moved.error().message;
   ASSERT_TRUE(store.RemoveEvent(release->id).ok());
   auto kept = store.GetRelation(stored->id);
   ASSERT_TRUE(kept.ok());
@@ -363,7 +381,9 @@ TEST_F(AnnotationRules, OneCommandIsOneBatch) {
   {
     auto command = store.BeginCommand("segment --all --method test");
     ASSERT_TRUE(command.ok());
-    ASSERT_TRUE(store.ReplaceEvents(take_, {"contact_left"}, {{0, take_, 5, "contact_left", {}, 1}}, "x").ok());
+    ASSERT_TRUE(
+        store.ReplaceEvents(take_, {"contact_left"}, {{0, take_, 5, "contact_left", {}, 1}}, "x")
+            .ok());
     ASSERT_TRUE(store.ReplaceProposed(take_, {Clip(0, 10), Clip(10, 20)}, "x").ok());
     // A failing call inside leaves nothing and the command goes on.
     EXPECT_FALSE(store.AddEvent(take_, 5, "contact_left").ok());
@@ -399,7 +419,8 @@ TEST_F(AnnotationRules, ResegmentingKeepsUncoveredProposals) {
     ASSERT_TRUE(store.Add(Clip(first, end)).ok());
   }
   // The new method: one clip over the confirmed one (skipped) and one over [20, 60).
-  auto result = store.ReplaceProposed(take_, {Clip(10, 30, "run"), Clip(20, 60, "run")}, "segment take:1");
+  auto result =
+      store.ReplaceProposed(take_, {Clip(10, 30, "run"), Clip(20, 60, "run")}, "segment take:1");
   ASSERT_TRUE(result.ok()) << result.error().message;
   EXPECT_EQ(result->skipped_overlapping, 1u);
   EXPECT_EQ(result->added, 1u);
@@ -414,7 +435,8 @@ TEST_F(AnnotationRules, ResegmentingKeepsUncoveredProposals) {
   auto again = store.ReplaceProposed(take_, {Clip(20, 60, "run")}, "segment take:1");
   EXPECT_EQ(again->unchanged, 1u);
   EXPECT_EQ(again->added + again->removed_proposed, 0u);
-  auto replace = store.ReplaceProposed(take_, {Clip(20, 60, "run")}, "segment take:1 --replace", SegmentMode::kReplace);
+  auto replace = store.ReplaceProposed(take_, {Clip(20, 60, "run")}, "segment take:1 --replace",
+                                       SegmentMode::kReplace);
   EXPECT_EQ(replace->removed_proposed, 2u);
   EXPECT_EQ(store.Find({})->size(), 2u);
 }
@@ -510,11 +532,12 @@ TEST_F(AnnotationRules, LabelTrackExtrasAreValidated) {
   auto applied = ApplyLabelRows(store, *rows, "t.csv", SegmentMode::kKeepUncovered, "labels apply");
   ASSERT_FALSE(applied.ok());
   const std::string& message = applied.error().message;
-  for (const char* expected : {"t.csv:2: status is proposed or confirmed, found 'done'",
-                               "t.csv:2: confidence is a number in [0, 1], found '2'",
-                               "t.csv:2: event release@500: frame 500 is past the end of take:1 (100 frames)",
-                               "t.csv:3: an event is kind@frame (release@150), found 'release'",
-                               "t.csv:2: relation pass->catch: no row has id 'r9'", "no row was applied"}) {
+  for (const char* expected :
+       {"t.csv:2: status is proposed or confirmed, found 'done'",
+        "t.csv:2: confidence is a number in [0, 1], found '2'",
+        "t.csv:2: event release@500: frame 500 is past the end of take:1 (100 frames)",
+        "t.csv:3: an event is kind@frame (release@150), found 'release'",
+        "t.csv:2: relation pass->catch: no row has id 'r9'", "no row was applied"}) {
     EXPECT_NE(message.find(expected), std::string::npos) << expected << "\n" << message;
   }
   EXPECT_EQ(store.Find({})->size(), 0u);

@@ -13,14 +13,19 @@ namespace {
 // Every annotation row, as text: two equal dumps are two equal states.
 std::string DumpAnnotations(Library& library) {
   std::string dump;
-  for (const char* sql : {"SELECT json_group_array(json_object('id', id, 'take', take_id, 'first', first_frame, 'end', "
-                          "end_frame, 'symbol', symbol, 'status', status, 'confidence', confidence, 'performer', "
-                          "performer, 'tags', tags, 'origin', origin, 'version', row_version, 'created', created_at, "
-                          "'updated', updated_at)) FROM (SELECT * FROM clips ORDER BY id)",
-                          "SELECT json_group_array(json_object('id', id, 'take', take_id, 'frame', frame, 'kind', kind,"
-                          " 'version', row_version)) FROM (SELECT * FROM events ORDER BY id)",
-                          "SELECT json_group_array(json_object('id', id, 'kind', kind, 'a', clip_a, 'b', clip_b, 'dt', "
-                          "dt, 'x', rel_x, 'z', rel_z, 'h', rel_heading)) FROM (SELECT * FROM relations ORDER BY id)"}) {
+  for (const char* sql :
+       {"SELECT json_group_array(json_object('id', id, 'take', take_id, 'first', first_frame, "
+        "'end', "
+        "end_frame, 'symbol', symbol, 'status', status, 'confidence', confidence, 'performer', "
+        "performer, 'tags', tags, 'origin', origin, 'version', row_version, 'created', created_at, "
+        "'updated', updated_at)) FROM (SELECT * FROM clips ORDER BY id)",
+        "SELECT json_group_array(json_object('id', id, 'take', take_id, 'frame', frame, 'kind', "
+        "kind,"
+        " 'version', row_version)) FROM (SELECT * FROM events ORDER BY id)",
+        "SELECT json_group_array(json_object('id', id, 'kind', kind, 'a', clip_a, 'b', clip_b, "
+        "'dt', "
+        "dt, 'x', rel_x, 'z', rel_z, 'h', rel_heading)) FROM (SELECT * FROM relations ORDER BY "
+        "id)"}) {
     auto query = library.connection().Prepare(sql);
     EXPECT_TRUE(query.ok());
     EXPECT_TRUE(query->Step().ok());
@@ -72,7 +77,8 @@ TEST_F(ClipsTest, AddValidatesAndStores) {
   EXPECT_EQ(clip->row_version, 1);
   auto past_end = store_->Add(Walk(90, 101));
   ASSERT_FALSE(past_end.ok());
-  EXPECT_NE(past_end.error().message.find("run past the end of take:1 (100 frames"), std::string::npos)
+  EXPECT_NE(past_end.error().message.find("run past the end of take:1 (100 frames"),
+            std::string::npos)
       << past_end.error().message;
   NewClip bad = Walk(0, 5);
   bad.symbol = "two words";
@@ -99,7 +105,11 @@ TEST_F(ClipsTest, SplitMergeTrimKeepLabels) {
   auto trimmed = store_->Trim(merged->id, 12, 38);
   ASSERT_TRUE(trimmed.ok());
   EXPECT_EQ(trimmed->frames(), 26u);
-  auto other = store_->Add([&] { NewClip c = Walk(50, 60); c.symbol = "run"; return c; }());
+  auto other = store_->Add([&] {
+    NewClip c = Walk(50, 60);
+    c.symbol = "run";
+    return c;
+  }());
   EXPECT_FALSE(store_->Merge(trimmed->id, other->id).ok());  // not adjacent, other symbol
 }
 
@@ -198,7 +208,8 @@ TEST_F(ClipsTest, UndoRefusesWhenARowChangedOutsideTheLog) {
   auto undone = UndoLastBatch(library_->connection(), "ana");
   ASSERT_FALSE(undone.ok());
   EXPECT_EQ(undone.error().code, ErrorCode::kConflict);
-  EXPECT_NE(undone.error().message.find("clip:1 was changed since, outside the annotation log; undo refused"),
+  EXPECT_NE(undone.error().message.find(
+                "clip:1 was changed since, outside the annotation log; undo refused"),
             std::string::npos)
       << undone.error().message;
   EXPECT_EQ(DumpAnnotations(*library_), before);  // nothing reverted
@@ -214,7 +225,8 @@ TEST_F(ClipsTest, TwoWritersOneLosesWithAClearConflict) {
   auto late = store_->Label(clip->id, "dash", false, seen);   // Ana edited the same version
   ASSERT_FALSE(late.ok());
   EXPECT_EQ(late.error().code, ErrorCode::kConflict);
-  EXPECT_NE(late.error().message.find("clip:1 was changed by someone else (it is at version 2, you edited version 1)"),
+  EXPECT_NE(late.error().message.find(
+                "clip:1 was changed by someone else (it is at version 2, you edited version 1)"),
             std::string::npos)
       << late.error().message;
   // Nothing lost: Bob's label stands, and the failed edit left no trace in the log.
@@ -227,7 +239,8 @@ TEST_F(ClipsTest, SegmenterRunsReplaceOnlyProposedClips) {
   ASSERT_TRUE(store_->Add(Walk(0, 20)).ok());
   ASSERT_TRUE(store_->Add(Walk(40, 70)).ok());
   std::vector<NewClip> proposal = {Walk(0, 15), Walk(15, 30), Walk(45, 60), Walk(60, 100)};
-  auto result = store_->ReplaceProposed(take_, proposal, "segment take:1 --method test --replace", SegmentMode::kReplace);
+  auto result = store_->ReplaceProposed(take_, proposal, "segment take:1 --method test --replace",
+                                        SegmentMode::kReplace);
   ASSERT_TRUE(result.ok()) << result.error().message;
   EXPECT_EQ(result->removed_proposed, 2u);
   EXPECT_EQ(result->kept_confirmed, 1u);
@@ -257,9 +270,12 @@ TEST_F(ClipsTest, ConfirmAboveAConfidence) {
 
 TEST_F(ClipsTest, ContactEventsAreReplacedPerKind) {
   ASSERT_TRUE(store_->AddEvent(take_, 5, "release").ok());
-  std::vector<Event> contacts = {{0, take_, 3, "contact_left", "contacts"}, {0, take_, 9, "contact_right", "contacts"}};
-  ASSERT_TRUE(store_->ReplaceEvents(take_, {"contact_left", "contact_right"}, contacts, "contacts").ok());
-  ASSERT_TRUE(store_->ReplaceEvents(take_, {"contact_left", "contact_right"}, contacts, "contacts").ok());
+  std::vector<Event> contacts = {{0, take_, 3, "contact_left", "contacts"},
+                                 {0, take_, 9, "contact_right", "contacts"}};
+  ASSERT_TRUE(
+      store_->ReplaceEvents(take_, {"contact_left", "contact_right"}, contacts, "contacts").ok());
+  ASSERT_TRUE(
+      store_->ReplaceEvents(take_, {"contact_left", "contact_right"}, contacts, "contacts").ok());
   auto events = store_->EventsOf(take_);
   ASSERT_TRUE(events.ok());
   EXPECT_EQ(events->size(), 3u);  // the release stays, contacts are not duplicated
@@ -269,7 +285,8 @@ TEST_F(ClipsTest, ContactEventsAreReplacedPerKind) {
 TEST_F(ClipsTest, ProposalsChangeOnlyProposedClips) {
   auto proposed = store_->Add(Walk(0, 10));
   auto confirmed = store_->Add(Walk(10, 20, kConfirmed));
-  auto changed = store_->ApplyProposals({{proposed->id, "run", 0.8}, {confirmed->id, "run", 0.9}}, "label --propagate");
+  auto changed = store_->ApplyProposals({{proposed->id, "run", 0.8}, {confirmed->id, "run", 0.9}},
+                                        "label --propagate");
   ASSERT_TRUE(changed.ok()) << changed.error().message;
   EXPECT_EQ(*changed, 1u);
   EXPECT_EQ(store_->Get(proposed->id)->symbol, "run");

@@ -24,7 +24,8 @@ using test::Outcome;
 
 // Runs `args` with extra environment entries; sends it `signal` after `kill_after` when given.
 Outcome RunProcess(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
-                   std::optional<std::chrono::microseconds> kill_after = std::nullopt, int signal = SIGKILL) {
+                   std::optional<std::chrono::microseconds> kill_after = std::nullopt,
+                   int signal = SIGKILL) {
   return test::RunProcess(args, test::ProcessOptions{env, kill_after, std::nullopt, signal});
 }
 
@@ -35,7 +36,8 @@ class CrashTest : public ::testing::Test {
     inputs_ = test::SamplesDir().string();
     if (!fs::is_directory(inputs_)) {
       fs::create_directories(dir_ / "gen");
-      for (int i = 0; i < 40; ++i) test::WriteTextFile(dir_ / "gen" / (std::to_string(i) + ".bvh"), test::TinyBvh(200 + i));
+      for (int i = 0; i < 40; ++i)
+        test::WriteTextFile(dir_ / "gen" / (std::to_string(i) + ".bvh"), test::TinyBvh(200 + i));
       inputs_ = (dir_ / "gen").string();
     }
   }
@@ -45,8 +47,10 @@ class CrashTest : public ::testing::Test {
     return db;
   }
   Outcome Import(const std::string& db, const std::vector<std::string>& env = {},
-                 std::optional<std::chrono::microseconds> kill_after = std::nullopt, int signal = SIGKILL) {
-    return RunProcess({test::MograBinary(), "--db", db, "import", inputs_, "--jobs", "2"}, env, kill_after, signal);
+                 std::optional<std::chrono::microseconds> kill_after = std::nullopt,
+                 int signal = SIGKILL) {
+    return RunProcess({test::MograBinary(), "--db", db, "import", inputs_, "--jobs", "2"}, env,
+                      kill_after, signal);
   }
   // tests/db/crash_import.cpp, next to mogra in the build's bin/.
   static std::string CrashImporter() {
@@ -60,7 +64,8 @@ class CrashTest : public ::testing::Test {
     for (const auto& issue : report["issues"]) {
       // A killed import's temp files are debris (its process is gone); a renamed file whose
       // transaction never committed is an orphan.
-      EXPECT_TRUE(issue["kind"] == "orphan-file" || issue["kind"] == "import-debris") << what << ": " << issue.dump();
+      EXPECT_TRUE(issue["kind"] == "orphan-file" || issue["kind"] == "import-debris")
+          << what << ": " << issue.dump();
     }
     const Outcome repair = RunProcess({test::MograBinary(), "--db", db, "check", "--repair"});
     EXPECT_EQ(repair.exit_code, 0) << what << "\n" << repair.out;
@@ -103,7 +108,8 @@ TEST_F(CrashTest, KillAtRandomMoments) {
   const std::string timing_db = NewDatabase("timing.mogra");
   const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(Import(timing_db).exit_code, 0);
-  const auto full = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
+  const auto full = std::chrono::duration_cast<std::chrono::microseconds>(
+      std::chrono::steady_clock::now() - start);
   const size_t expected_takes = TakeCount(timing_db);
 
   // Kill times spread over the import. A run that finishes before its kill does not count;
@@ -140,24 +146,30 @@ TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
   const std::string timing_db = NewDatabase("ctrl-c-timing.mogra");
   const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(Import(timing_db).exit_code, 0);
-  const auto full = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
+  const auto full = std::chrono::duration_cast<std::chrono::microseconds>(
+      std::chrono::steady_clock::now() - start);
   const size_t expected_takes = TakeCount(timing_db);
   int interrupted = 0;
   for (int run = 0; run < 12 && interrupted < 3; ++run) {
     const std::string db = NewDatabase("ctrl-c-" + std::to_string(run) + ".mogra");
     const auto after = std::chrono::microseconds(full.count() * (2 + run % 6) / 10);
     const Outcome outcome = Import(db, {}, after, SIGINT);
-    const std::string what = "run " + std::to_string(run) + ", SIGINT after " + std::to_string(after.count()) + " us";
+    const std::string what =
+        "run " + std::to_string(run) + ", SIGINT after " + std::to_string(after.count()) + " us";
     if (outcome.exit_code == 0) continue;  // finished before the signal: does not count
     // Before main() has installed its handler (a loaded machine, a small corpus) SIGINT ends the
     // process at once; that is not mid-import and does not count, but only with nothing committed.
     if (outcome.signal == SIGINT && TakeCount(db) == 0 && outcome.out.empty()) continue;
     ++interrupted;
     EXPECT_EQ(outcome.exit_code, 130) << what << "\n" << outcome.out;
-    EXPECT_NE(outcome.out.find("stopping after the current batch"), std::string::npos) << what << "\n" << outcome.out;
+    EXPECT_NE(outcome.out.find("stopping after the current batch"), std::string::npos)
+        << what << "\n"
+        << outcome.out;
     const size_t committed = TakeCount(db);
-    EXPECT_NE(outcome.out.find("interrupted: " + std::to_string(committed) + " take(s)"), std::string::npos)
-        << what << "\n" << outcome.out;
+    EXPECT_NE(outcome.out.find("interrupted: " + std::to_string(committed) + " take(s)"),
+              std::string::npos)
+        << what << "\n"
+        << outcome.out;
     EXPECT_EQ(TempFiles(db), 0u) << what;
     const Outcome check = RunProcess({test::MograBinary(), "--db", db, "check"});
     EXPECT_EQ(check.exit_code, 0) << what << "\n" << check.out;
@@ -166,7 +178,8 @@ TEST_F(CrashTest, CtrlCStopsAtABatchBoundaryAndLeavesNoTempFiles) {
     EXPECT_EQ(TakeCount(db), expected_takes) << what;
     fs::remove_all(db);
   }
-  EXPECT_GE(interrupted, 3) << "3 imports must be interrupted mid-way for the test to mean anything";
+  EXPECT_GE(interrupted, 3)
+      << "3 imports must be interrupted mid-way for the test to mean anything";
 }
 
 // Issue 22 item 3: what a dead import left (its pid is gone, nothing holds its lock) is debris:
@@ -183,18 +196,22 @@ TEST_F(CrashTest, ADeadImportsTempFilesAreDebrisNotDamage) {
     dead = child;
   }
   for (int i = 0; i < 5; ++i) {
-    test::WriteTextFile(fs::path(db) / "takes" / (".import-" + std::to_string(dead) + "-debris" + std::to_string(i) + ".exr"),
-                        "partial");
+    test::WriteTextFile(
+        fs::path(db) / "takes" /
+            (".import-" + std::to_string(dead) + "-debris" + std::to_string(i) + ".exr"),
+        "partial");
   }
   const Outcome check = RunProcess({test::MograBinary(), "--db", db, "check"});
   EXPECT_EQ(check.exit_code, 0) << check.out;
   EXPECT_NE(check.out.find("import-debris"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("consistent"), std::string::npos) << check.out;
-  EXPECT_NE(check.out.find("import-debris: … and 2 more like these"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("import-debris: … and 2 more like these"), std::string::npos)
+      << check.out;
   EXPECT_EQ(TempFiles(db), 5u);  // check changes nothing without --repair
   const Outcome import = Import(db);
   EXPECT_EQ(import.exit_code, 0) << import.out;
-  EXPECT_NE(import.out.find("removed 5 temp file(s) left in takes/ by an import that stopped"), std::string::npos)
+  EXPECT_NE(import.out.find("removed 5 temp file(s) left in takes/ by an import that stopped"),
+            std::string::npos)
       << import.out;
   EXPECT_EQ(TempFiles(db), 0u);
 }

@@ -35,7 +35,8 @@ class LibraryTest : public ::testing::Test {
   }
   size_t TakeCount() { return library_->ListTakes()->size(); }
   size_t FilesInTakeStore() {
-    return static_cast<size_t>(std::distance(fs::directory_iterator(library_->TakesDirectory()), fs::directory_iterator()));
+    return static_cast<size_t>(std::distance(fs::directory_iterator(library_->TakesDirectory()),
+                                             fs::directory_iterator()));
   }
 
   test::TempDir dir_;
@@ -45,8 +46,10 @@ class LibraryTest : public ::testing::Test {
 // Two performers in one file: both roots' channels on every frame line.
 std::string TwoRootBvh() {
   return "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
-         " JOINT A2\n {\n  OFFSET 0 10 0\n  CHANNELS 1 Zrotation\n  End Site\n  {\n   OFFSET 0 5 0\n  }\n }\n}\n"
-         "ROOT B\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Yrotation Xrotation Zrotation\n"
+         " JOINT A2\n {\n  OFFSET 0 10 0\n  CHANNELS 1 Zrotation\n  End Site\n  {\n   OFFSET 0 5 "
+         "0\n  }\n }\n}\n"
+         "ROOT B\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Yrotation Xrotation "
+         "Zrotation\n"
          " End Site\n {\n  OFFSET 0 20 0\n }\n}\n"
          "MOTION\nFrames: 2\nFrame Time: 0.01\n"
          "1 2 3 45 100 200 300 10 20 30\n4 5 6 46 101 201 301 11 21 31\n";
@@ -114,7 +117,8 @@ TEST_F(LibraryTest, ReimportingTheSameBytesIsANoOp) {
 }
 
 TEST_F(LibraryTest, DuplicateContentWithinOneRunImportsOnce) {
-  const ImportReport report = Import({WriteBvh("a.bvh", test::TinyBvh(7)), WriteBvh("b.bvh", test::TinyBvh(7))});
+  const ImportReport report =
+      Import({WriteBvh("a.bvh", test::TinyBvh(7)), WriteBvh("b.bvh", test::TinyBvh(7))});
   EXPECT_EQ(report.imported, 1u);
   EXPECT_EQ(report.unchanged, 1u);
   EXPECT_EQ(TakeCount(), 1u);
@@ -135,8 +139,8 @@ TEST_F(LibraryTest, MultiRootFileBecomesOneTakePerRoot) {
   EXPECT_EQ(b->name, "duo#B");
   EXPECT_EQ(a->skeleton.channel_count(), 4u);
   EXPECT_EQ(b->skeleton.channel_count(), 6u);
-  EXPECT_FLOAT_EQ(a->motion.at(1, 3), 46.0f);   // A2.Zrotation, degrees unchanged
-  EXPECT_FLOAT_EQ(b->motion.at(0, 0), 1.0f);    // 100 cm
+  EXPECT_FLOAT_EQ(a->motion.at(1, 3), 46.0f);  // A2.Zrotation, degrees unchanged
+  EXPECT_FLOAT_EQ(b->motion.at(0, 0), 1.0f);   // 100 cm
   EXPECT_FLOAT_EQ(b->motion.at(1, 5), 31.0f);
   EXPECT_NE(a->units.method.find("--scale"), std::string::npos);
 }
@@ -158,7 +162,8 @@ TEST_F(LibraryTest, AllOrNothingImportsNothingWhenOneFails) {
   const int64_t revision = *library_->CatalogRevision();
   ImportOptions options;
   options.all_or_nothing = true;
-  const ImportReport report = Import({WriteBvh("good.bvh", test::TinyBvh(5)), WriteBvh("bad.bvh", "garbage")}, options);
+  const ImportReport report =
+      Import({WriteBvh("good.bvh", test::TinyBvh(5)), WriteBvh("bad.bvh", "garbage")}, options);
   EXPECT_EQ(report.imported, 0u);
   EXPECT_EQ(report.failed, 1u);
   EXPECT_EQ(report.skipped, 1u);
@@ -184,7 +189,8 @@ TEST_F(LibraryTest, DirectoriesAreSearchedRecursively) {
 }
 
 TEST_F(LibraryTest, CheckFindsMissingAlteredAndOrphanFiles) {
-  const ImportReport report = Import({WriteBvh("a.bvh", test::TinyBvh(20)), WriteBvh("b.bvh", test::TinyBvh(21))});
+  const ImportReport report =
+      Import({WriteBvh("a.bvh", test::TinyBvh(20)), WriteBvh("b.bvh", test::TinyBvh(21))});
   ASSERT_EQ(report.imported, 2u);
   auto clean = CheckLibrary(*library_, false);
   ASSERT_TRUE(clean.ok());
@@ -193,7 +199,8 @@ TEST_F(LibraryTest, CheckFindsMissingAlteredAndOrphanFiles) {
 
   const int64_t a = report.files[0].take_ids[0], b = report.files[1].take_ids[0];
   // b's file replaced by a's: right format, wrong data.
-  fs::copy_file(library_->TakeFilePath(a), library_->TakeFilePath(b), fs::copy_options::overwrite_existing);
+  fs::copy_file(library_->TakeFilePath(a), library_->TakeFilePath(b),
+                fs::copy_options::overwrite_existing);
   test::WriteTextFile(fs::path(library_->TakesDirectory()) / ".import-1-leftover.exr", "partial");
   test::WriteTextFile(fs::path(library_->TakesDirectory()) / "77.exr", "orphan");
   auto broken = CheckLibrary(*library_, false);
@@ -212,7 +219,8 @@ TEST_F(LibraryTest, CheckFindsMissingAlteredAndOrphanFiles) {
   ASSERT_TRUE(repaired.ok());
   EXPECT_FALSE(repaired->consistent());  // a missing take file cannot be repaired
   bool missing = false;
-  for (const CheckIssue& issue : repaired->issues) missing |= issue.kind == CheckIssue::Kind::kMissingFile;
+  for (const CheckIssue& issue : repaired->issues)
+    missing |= issue.kind == CheckIssue::Kind::kMissingFile;
   EXPECT_TRUE(missing);
   EXPECT_FALSE(fs::exists(fs::path(library_->TakesDirectory()) / "77.exr"));
   EXPECT_FALSE(fs::exists(fs::path(library_->TakesDirectory()) / ".import-1-leftover.exr"));

@@ -31,8 +31,8 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using std::chrono::microseconds;
 
-constexpr int kKills = 20;      // killed runs per command
-constexpr int kMaxRuns = 80;    // give up after this many attempts (a run that finishes is no kill)
+constexpr int kKills = 20;    // killed runs per command
+constexpr int kMaxRuns = 80;  // give up after this many attempts (a run that finishes is no kill)
 const std::string kSource = MOGRA_SOURCE_DIR;
 
 using test::CopyDatabase;
@@ -51,16 +51,16 @@ std::map<int64_t, std::set<ClipKey>> Clips(const std::string& db, const std::str
   const test::Outcome query = Mogra(db, {"query", "--json"});
   EXPECT_EQ(query.exit_code, 0) << query.out;
   std::map<int64_t, std::set<ClipKey>> clips;
-  const json list = json::parse(query.out.substr(std::min(query.out.find('['), query.out.size())), nullptr, false);
+  const json list = json::parse(query.out.substr(std::min(query.out.find('['), query.out.size())),
+                                nullptr, false);
   if (!list.is_array()) {
     ADD_FAILURE() << "query --json: " << query.out.substr(0, 400);
     return clips;
   }
   for (const json& c : list) {
     if (c["status"] != status) continue;
-    clips[TakeOf(c)].insert({TakeOf(c), c["first"].get<uint32_t>(),
-                                            c["end"].get<uint32_t>(), c["symbol"].get<std::string>(),
-                                            c["status"].get<std::string>()});
+    clips[TakeOf(c)].insert({TakeOf(c), c["first"].get<uint32_t>(), c["end"].get<uint32_t>(),
+                             c["symbol"].get<std::string>(), c["status"].get<std::string>()});
   }
   return clips;
 }
@@ -131,7 +131,8 @@ TEST_F(OperationsCrash, SegmentAll) {
     ExpectCheckPasses(db, what + ", then rerun");
   }
   EXPECT_EQ(killed, kKills) << "runs must be killed mid-way for the test to mean anything";
-  std::printf("segment --all: %d kills (%d after the commit), full run %.2f s\n", killed, committed, full.count() / 1e6);
+  std::printf("segment --all: %d kills (%d after the commit), full run %.2f s\n", killed, committed,
+              full.count() / 1e6);
 }
 
 // label --propagate relabels every proposal in one transaction: all or nothing.
@@ -162,7 +163,9 @@ TEST_F(OperationsCrash, LabelPropagate) {
 // never corrupt, and never a file of one build with the manifest of another.
 TEST_F(OperationsCrash, Index) {
   const std::string reference = Fresh(small_, "reference.mogra");
-  const microseconds full = Time([&] { ASSERT_EQ(Mogra(reference, {"index", "--rebuild"}).exit_code, 0); });
+  const microseconds full = Time([&] {
+    ASSERT_EQ(Mogra(reference, {"index", "--rebuild"}).exit_code, 0);
+  });
   std::uniform_int_distribution<int64_t> delay(0, full.count());
   int killed = 0;
   for (int run = 0; run < kMaxRuns && killed < kKills; ++run) {
@@ -204,13 +207,14 @@ TEST_F(OperationsCrash, Relate) {
     }
   }
   ASSERT_TRUE(a && b && a != b);
-  const std::vector<std::string> command{"relate", "clip:" + std::to_string(a), "clip:" + std::to_string(b),
-                                         "pass->catch"};
+  const std::vector<std::string> command{"relate", "clip:" + std::to_string(a),
+                                         "clip:" + std::to_string(b), "pass->catch"};
   test::Outcome first;
   const microseconds full = Time([&] { first = Mogra(db0, command); });
   ASSERT_EQ(first.exit_code, 0) << first.out;
   const auto relations = [&](const std::string& db) {
-    const json shown = json::parse(Mogra(db, {"clip", "show", "clip:" + std::to_string(a), "--json"}).out, nullptr, false);
+    const json shown = json::parse(
+        Mogra(db, {"clip", "show", "clip:" + std::to_string(a), "--json"}).out, nullptr, false);
     return shown.is_object() ? shown["relations"].size() : size_t{99};
   };
   std::uniform_int_distribution<int64_t> delay(0, full.count());
@@ -227,7 +231,8 @@ TEST_F(OperationsCrash, Relate) {
     added += n == 1;
   }
   EXPECT_EQ(killed, kKills);
-  std::printf("relate: %d kills (%d after the commit), full run %.2f s\n", killed, added, full.count() / 1e6);
+  std::printf("relate: %d kills (%d after the commit), full run %.2f s\n", killed, added,
+              full.count() / 1e6);
 }
 
 // synth's output directory: complete or absent, or the previous complete one when it replaces
@@ -235,18 +240,29 @@ TEST_F(OperationsCrash, Relate) {
 TEST_F(OperationsCrash, SynthOutputs) {
   ASSERT_FALSE(library_.empty()) << library_error_;
   const auto synth = [&](const std::string& out, int seed) {
-    return std::vector<std::string>{test::MograBinary(), "--db", library_, "synth",
-                                    kSource + "/examples/diagrams/screen.json", "-o", out,
-                                    "--seed", std::to_string(seed), "--chains", "1",
-                                    "--iterations", "40", "--time-limit", "0"};
+    return std::vector<std::string>{test::MograBinary(),
+                                    "--db",
+                                    library_,
+                                    "synth",
+                                    kSource + "/examples/diagrams/screen.json",
+                                    "-o",
+                                    out,
+                                    "--seed",
+                                    std::to_string(seed),
+                                    "--chains",
+                                    "1",
+                                    "--iterations",
+                                    "40",
+                                    "--time-limit",
+                                    "0"};
   };
   const fs::path old_run = work_.path() / "old";
   ASSERT_EQ(test::RunProcess(synth(old_run.string(), 1)).exit_code, 0);
   const std::string old_state = test::ReadTextFile(old_run / "state.json");
   // Complete: every file there, the JSON files whole.
   const auto complete = [](const fs::path& out, std::string& why) {
-    for (const char* name : {"scene.glb", "report.json", "court.svg", "state.json", "A1.bvh", "A2.bvh", "A3.bvh",
-                             "D1.bvh", "D2.bvh"}) {
+    for (const char* name : {"scene.glb", "report.json", "court.svg", "state.json", "A1.bvh",
+                             "A2.bvh", "A3.bvh", "D1.bvh", "D2.bvh"}) {
       if (!fs::is_regular_file(out / name) || fs::file_size(out / name) == 0) {
         why = std::string("missing or empty ") + name;
         return false;
@@ -295,12 +311,13 @@ TEST_F(OperationsCrash, SynthOutputs) {
     if (replace) fs::copy(old_run, out, fs::copy_options::recursive);
     test::BackgroundProcess process(synth(out.string(), 2), (parent.string() + ".log"));
     // Wait for the staging directory, then kill at a random moment of the writing.
-    if (wait_for_staging(process, parent)) std::this_thread::sleep_for(microseconds(delay(random_)));
+    if (wait_for_staging(process, parent))
+      std::this_thread::sleep_for(microseconds(delay(random_)));
     const test::Outcome outcome = process.Kill();
     if (!outcome.killed) continue;
     ++killed;
-    const std::string what = "synth killed " + std::string(replace ? "replacing" : "creating") + " (run " +
-                             std::to_string(run) + ")";
+    const std::string what = "synth killed " + std::string(replace ? "replacing" : "creating") +
+                             " (run " + std::to_string(run) + ")";
     for (const auto& entry : fs::directory_iterator(parent)) {
       const std::string name = entry.path().filename().string();
       EXPECT_TRUE(name == "out" || name[0] == '.') << what << ": " << name << " beside the output";
@@ -322,8 +339,10 @@ TEST_F(OperationsCrash, SynthOutputs) {
       EXPECT_EQ(entry.path().filename(), "out") << what << ", then rerun: debris left";
   }
   EXPECT_EQ(killed, kKills);
-  std::printf("synth: %d kills while writing (%.0f ms; output absent %d, previous kept %d, new complete %d)\n",
-              killed, writing.count() / 1e3, absent, kept_old, new_one);
+  std::printf(
+      "synth: %d kills while writing (%.0f ms; output absent %d, previous kept %d, new complete "
+      "%d)\n",
+      killed, writing.count() / 1e3, absent, kept_old, new_one);
 }
 
 }  // namespace

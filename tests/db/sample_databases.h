@@ -26,7 +26,8 @@ const SampleDatabases* GetSampleDatabases();
 
 // A copy: the catalog copied, the take files hard-linked when `link` (they are never modified;
 // copied when the copy goes to another file system).
-void CopyDatabase(const std::filesystem::path& from, const std::filesystem::path& to, bool link = true);
+void CopyDatabase(const std::filesystem::path& from, const std::filesystem::path& to,
+                  bool link = true);
 
 // mogra --db DB ARGS… with MOGRA_USER set; optionally killed after a delay.
 Outcome Mogra(const std::string& db, std::vector<std::string> args,

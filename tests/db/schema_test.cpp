@@ -22,7 +22,8 @@ std::string CatalogAtVersion(const test::TempDir& dir, int version) {
 constexpr const char* kOldTake =
     "INSERT INTO skeletons (id, hash, root_name, joint_count, channel_count, definition) "
     "VALUES (1, 'h', 'Hips', 1, 6, '{}');"
-    "INSERT INTO takes (name, source_path, sha256, source_bytes, skeleton_id, frames, frame_time, unit, "
+    "INSERT INTO takes (name, source_path, sha256, source_bytes, skeleton_id, frames, frame_time, "
+    "unit, "
     "unit_scale, unit_method, data_sha256, exr_bytes) "
     "VALUES ('old', '/x.bvh', 's', 10, 1, 120, 0.01, 'cm', 0.01, 'test', 'd', 0)";
 
@@ -41,7 +42,8 @@ TEST(Schema, FreshCatalogIsAtTheLatestVersion) {
   ASSERT_TRUE(version.ok());
   EXPECT_EQ(*version, LatestSchemaVersion());
   EXPECT_GE(LatestSchemaVersion(), 3);
-  EXPECT_EQ(Count(library->connection(), "SELECT count(*) FROM schema_version"), LatestSchemaVersion());
+  EXPECT_EQ(Count(library->connection(), "SELECT count(*) FROM schema_version"),
+            LatestSchemaVersion());
 }
 
 TEST(Schema, VersionOneCatalogMigratesKeepingItsRows) {
@@ -67,15 +69,28 @@ TEST(Schema, VersionOneCatalogMigratesKeepingItsRows) {
   // Migration 2's clips table and its range trigger, migration 3's revision counter.
   auto& connection = library->connection();
   const int64_t revision = *library->CatalogRevision();
-  ASSERT_TRUE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, 0, 60, 'walk')").ok());
+  ASSERT_TRUE(connection
+                  .Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, 0, "
+                        "60, 'walk')")
+                  .ok());
   EXPECT_EQ(*library->CatalogRevision(), revision + 1);
-  const Status past_end = connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, 100, 121, 'walk')");
+  const Status past_end = connection.Exec(
+      "INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, 100, 121, 'walk')");
   ASSERT_FALSE(past_end.ok());
   EXPECT_NE(past_end.error().message.find("clip ends after the last frame"), std::string::npos);
-  EXPECT_FALSE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, 10, 10, 'walk')").ok());
-  EXPECT_FALSE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol, status) VALUES (1, 0, 5, 'walk', 'maybe')").ok());
+  EXPECT_FALSE(connection
+                   .Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (1, "
+                         "10, 10, 'walk')")
+                   .ok());
+  EXPECT_FALSE(connection
+                   .Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol, status) "
+                         "VALUES (1, 0, 5, 'walk', 'maybe')")
+                   .ok());
   // Foreign keys are enforced.
-  EXPECT_FALSE(connection.Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (99, 0, 5, 'walk')").ok());
+  EXPECT_FALSE(connection
+                   .Exec("INSERT INTO clips (take_id, first_frame, end_frame, symbol) VALUES (99, "
+                         "0, 5, 'walk')")
+                   .ok());
   EXPECT_EQ(Count(connection, "SELECT count(*) FROM clips"), 1);
 }
 
@@ -90,11 +105,17 @@ TEST(Schema, VersionFourAndFiveCatalogsGainRelationFramesAndTakeWarnings) {
     {
       auto connection = sql::Connection::Open(db + "/catalog.sqlite", false);
       ASSERT_TRUE(connection.ok());
-      ASSERT_TRUE(connection->Exec(std::string(kOldTake) + ";"
-          "INSERT INTO clips (id, take_id, first_frame, end_frame, symbol) VALUES (1, 1, 0, 60, 'walk');"
-          "INSERT INTO clips (id, take_id, first_frame, end_frame, symbol) VALUES (2, 1, 60, 120, 'run');"
-          "INSERT INTO relations (kind, clip_a, clip_b, dt, rel_x, rel_z, rel_heading) "
-          "VALUES ('pass', 1, 2, 0.5, 1, 2, 0)").ok());
+      ASSERT_TRUE(
+          connection
+              ->Exec(std::string(kOldTake) +
+                     ";"
+                     "INSERT INTO clips (id, take_id, first_frame, end_frame, symbol) VALUES (1, "
+                     "1, 0, 60, 'walk');"
+                     "INSERT INTO clips (id, take_id, first_frame, end_frame, symbol) VALUES (2, "
+                     "1, 60, 120, 'run');"
+                     "INSERT INTO relations (kind, clip_a, clip_b, dt, rel_x, rel_z, rel_heading) "
+                     "VALUES ('pass', 1, 2, 0.5, 1, 2, 0)")
+              .ok());
       EXPECT_FALSE(connection->Exec("SELECT * FROM take_warnings").ok());
       EXPECT_EQ(connection->Exec("SELECT frame_a FROM relations").ok(), version >= 5);
     }
@@ -105,14 +126,22 @@ TEST(Schema, VersionFourAndFiveCatalogsGainRelationFramesAndTakeWarnings) {
     EXPECT_EQ(Count(connection, "SELECT count(*) FROM schema_version"), LatestSchemaVersion());
     EXPECT_EQ(Count(connection, "SELECT count(*) FROM clips"), 2);
     // The v4 row keeps NULL frames; new rows can carry them.
-    EXPECT_EQ(Count(connection, "SELECT count(*) FROM relations WHERE frame_a IS NULL AND frame_b IS NULL"), 1);
-    ASSERT_TRUE(connection.Exec("INSERT INTO relations (kind, clip_a, clip_b, dt, rel_x, rel_z, rel_heading, "
-                                "frame_a, frame_b) VALUES ('catch', 2, 1, 0.4, 0, 1, 0, 70, 30)").ok());
-    ASSERT_TRUE(connection.Exec("INSERT INTO take_warnings (take_id, line, message) "
-                                "VALUES (1, 9, 'x.bvh:9:1: trailing text ignored')").ok());
+    EXPECT_EQ(Count(connection,
+                    "SELECT count(*) FROM relations WHERE frame_a IS NULL AND frame_b IS NULL"),
+              1);
+    ASSERT_TRUE(
+        connection
+            .Exec("INSERT INTO relations (kind, clip_a, clip_b, dt, rel_x, rel_z, rel_heading, "
+                  "frame_a, frame_b) VALUES ('catch', 2, 1, 0.4, 0, 1, 0, 70, 30)")
+            .ok());
+    ASSERT_TRUE(connection
+                    .Exec("INSERT INTO take_warnings (take_id, line, message) "
+                          "VALUES (1, 9, 'x.bvh:9:1: trailing text ignored')")
+                    .ok());
     EXPECT_EQ(Count(connection, "SELECT count(*) FROM take_warnings"), 1);
     // A warning goes with its take.
-    ASSERT_TRUE(connection.Exec("DELETE FROM relations; DELETE FROM clips; DELETE FROM takes").ok());
+    ASSERT_TRUE(
+        connection.Exec("DELETE FROM relations; DELETE FROM clips; DELETE FROM takes").ok());
     EXPECT_EQ(Count(connection, "SELECT count(*) FROM take_warnings"), 0);
   }
 }
@@ -126,7 +155,8 @@ TEST(Schema, NewerCatalogIsRefused) {
   }
   auto library = Library::Open(db);
   ASSERT_FALSE(library.ok());
-  EXPECT_NE(library.error().message.find("schema version 999 is newer"), std::string::npos) << library.error().message;
+  EXPECT_NE(library.error().message.find("schema version 999 is newer"), std::string::npos)
+      << library.error().message;
 }
 
 TEST(Schema, MigratingTwiceIsANoOp) {

@@ -19,16 +19,16 @@
 
 #include "tests/db/sample_databases.h"
 #include "tests/support/process.h"
-#include "tests/support/tmpfs.h"
 #include "tests/support/test_support.h"
+#include "tests/support/tmpfs.h"
 
 namespace mogra {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using test::Tmpfs;
 using test::Mogra;
+using test::Tmpfs;
 const std::string kSource = MOGRA_SOURCE_DIR;
 
 size_t TakeCount(const std::string& db) {
@@ -65,7 +65,8 @@ void ExpectCheckPasses(const std::string& db, const std::string& what) {
 std::vector<std::string> SomeSampleFiles(size_t count) {
   const auto files = test::SampleBvhFiles();
   std::vector<std::string> chosen;
-  for (size_t i = 0; i < files.size() && chosen.size() < count; i += std::max<size_t>(1, files.size() / count))
+  for (size_t i = 0; i < files.size() && chosen.size() < count;
+       i += std::max<size_t>(1, files.size() / count))
     chosen.push_back(files[i].string());
   return chosen;
 }
@@ -88,7 +89,8 @@ TEST_F(StorageFailure, ImportOnAFullDisk) {
   const test::Outcome full = Mogra(db, import);
   EXPECT_EQ(full.exit_code, 1) << full.out;
   EXPECT_NE(full.out.find("No space left on device"), std::string::npos) << full.out;
-  EXPECT_NE(full.out.find(db + "/takes/"), std::string::npos) << "the message names the path\n" << full.out;
+  EXPECT_NE(full.out.find(db + "/takes/"), std::string::npos) << "the message names the path\n"
+                                                              << full.out;
   EXPECT_TRUE(Leftovers(db).empty()) << "a temp file was left: " << Leftovers(db)[0];
   const size_t imported = TakeCount(db);
   disk.Unfill();
@@ -127,7 +129,8 @@ TEST_F(StorageFailure, SegmentOnAFullDisk) {
   const auto before = ClipRows(db);
   disk.Fill(48u << 10);
   const test::Outcome full = Mogra(db, {"segment", "--all", "--method", "contacts"});
-  ASSERT_NE(full.exit_code, 0) << "the segmentation fitted in 48 kB: make the disk fuller\n" << full.out;
+  ASSERT_NE(full.exit_code, 0) << "the segmentation fitted in 48 kB: make the disk fuller\n"
+                               << full.out;
   EXPECT_TRUE(full.out.find("disk is full") != std::string::npos ||
               full.out.find("No space left on device") != std::string::npos)
       << full.out;
@@ -148,13 +151,17 @@ TEST_F(StorageFailure, SynthOutputsOnAFullDisk) {
   Tmpfs disk(8u << 20);
   if (!disk.ok()) GTEST_SKIP() << disk.why();
   const fs::path out = disk.path() / "screen";
-  const std::vector<std::string> synth{"synth", kSource + "/examples/diagrams/screen.json", "-o", out.string(),
-                                       "--chains", "1", "--iterations", "40", "--time-limit", "0"};
+  const std::vector<std::string> synth{"synth",        kSource + "/examples/diagrams/screen.json",
+                                       "-o",           out.string(),
+                                       "--chains",     "1",
+                                       "--iterations", "40",
+                                       "--time-limit", "0"};
   disk.Fill(64u << 10);
   const test::Outcome full = Mogra(databases->library, synth);
   EXPECT_EQ(full.exit_code, 1) << full.out;
   EXPECT_NE(full.out.find("No space left on device"), std::string::npos) << full.out;
-  EXPECT_NE(full.out.find(out.string()), std::string::npos) << "the message names the output\n" << full.out;
+  EXPECT_NE(full.out.find(out.string()), std::string::npos) << "the message names the output\n"
+                                                            << full.out;
   EXPECT_FALSE(fs::exists(out)) << "half an output directory";
   for (const auto& entry : fs::directory_iterator(disk.path()))
     EXPECT_EQ(entry.path().filename(), "filler") << "left behind: " << entry.path();
@@ -177,8 +184,9 @@ TEST_F(StorageFailure, ReadOnlyDatabase) {
   const auto expect_refused = [&](const std::vector<std::string>& args, const std::string& what) {
     const test::Outcome refused = Mogra(db, args);
     EXPECT_NE(refused.exit_code, 0) << what << "\n" << refused.out;
-    EXPECT_NE(refused.out.find(db), std::string::npos) << what << ": the message names the database\n"
-                                                       << refused.out;
+    EXPECT_NE(refused.out.find(db), std::string::npos)
+        << what << ": the message names the database\n"
+        << refused.out;
     EXPECT_TRUE(refused.out.find("read-only") != std::string::npos ||
                 refused.out.find("readonly") != std::string::npos ||
                 refused.out.find("Read-only") != std::string::npos)
@@ -192,8 +200,9 @@ TEST_F(StorageFailure, ReadOnlyDatabase) {
   if (!databases->library.empty()) {
     const fs::path out = disk.path() / "screen";
     const test::Outcome refused =
-        Mogra(databases->library, {"synth", kSource + "/examples/diagrams/screen.json", "-o", out.string(),
-                                   "--chains", "1", "--iterations", "20", "--time-limit", "0"});
+        Mogra(databases->library,
+              {"synth", kSource + "/examples/diagrams/screen.json", "-o", out.string(), "--chains",
+               "1", "--iterations", "20", "--time-limit", "0"});
     EXPECT_EQ(refused.exit_code, 1) << refused.out;
     EXPECT_NE(refused.out.find(out.string()), std::string::npos) << refused.out;
     EXPECT_NE(refused.out.find("Read-only file system"), std::string::npos) << refused.out;

@@ -40,7 +40,8 @@ NaiveTables Naive(const Grammar& g) {
           for (SymbolId f : t.first[s]) changed |= t.first[p.lhs].insert(f).second;
         }
         all = all && t.nullable[s];
-        length = t.min_length[s] == UINT64_MAX || length == UINT64_MAX ? UINT64_MAX : length + t.min_length[s];
+        length = t.min_length[s] == UINT64_MAX || length == UINT64_MAX ? UINT64_MAX
+                                                                       : length + t.min_length[s];
       }
       if (all && !t.nullable[p.lhs]) t.nullable[p.lhs] = 1, changed = true;
       if (length < t.min_length[p.lhs]) t.min_length[p.lhs] = length, changed = true;
@@ -72,7 +73,8 @@ NaiveTables Naive(const Grammar& g) {
 using ConflictKey = std::tuple<int, std::vector<uint32_t>, std::vector<SymbolId>>;
 std::set<ConflictKey> Keys(const std::vector<GrammarConflict>& conflicts) {
   std::set<ConflictKey> keys;
-  for (const GrammarConflict& c : conflicts) keys.insert({static_cast<int>(c.kind), c.productions, c.lookaheads});
+  for (const GrammarConflict& c : conflicts)
+    keys.insert({static_cast<int>(c.kind), c.productions, c.lookaheads});
   return keys;
 }
 
@@ -97,7 +99,8 @@ std::set<ConflictKey> NaiveLl1(const Grammar& g, const NaiveTables& t) {
     }
   }
   std::set<ConflictKey> keys;
-  for (const auto& [key, lookaheads] : cells) keys.insert({std::get<0>(key), std::get<1>(key), lookaheads});
+  for (const auto& [key, lookaheads] : cells)
+    keys.insert({std::get<0>(key), std::get<1>(key), lookaheads});
   return keys;
 }
 
@@ -146,18 +149,22 @@ NaiveLr1 NaiveCanonical(const Grammar& g, SymbolId start, const NaiveTables& t) 
         if (next(i) == kNoSymbol && std::get<2>(i) == la) reduces.insert(std::get<0>(i));
         if (la < end && next(i) == la) shifts.insert(std::get<0>(i));
       }
-      if (reduces.size() > 1) found[{static_cast<int>(GrammarConflict::Kind::kReduceReduce),
-                                      std::vector<uint32_t>(reduces.begin(), reduces.end())}].insert(la);
+      if (reduces.size() > 1)
+        found[{static_cast<int>(GrammarConflict::Kind::kReduceReduce),
+               std::vector<uint32_t>(reduces.begin(), reduces.end())}]
+            .insert(la);
       if (!reduces.empty() && !shifts.empty()) {
         std::set<uint32_t> both = reduces;
         both.insert(shifts.begin(), shifts.end());
-        found[{static_cast<int>(GrammarConflict::Kind::kShiftReduce), std::vector<uint32_t>(both.begin(), both.end())}]
+        found[{static_cast<int>(GrammarConflict::Kind::kShiftReduce),
+               std::vector<uint32_t>(both.begin(), both.end())}]
             .insert(la);
       }
     }
     std::map<SymbolId, std::set<Item>> gotos;
     for (const Item& i : state) {
-      if (next(i) != kNoSymbol) gotos[next(i)].insert({std::get<0>(i), std::get<1>(i) + 1, std::get<2>(i)});
+      if (next(i) != kNoSymbol)
+        gotos[next(i)].insert({std::get<0>(i), std::get<1>(i) + 1, std::get<2>(i)});
     }
     for (auto& [symbol, kernel] : gotos) {
       if (seen.insert(kernel).second) kernels.push_back(kernel);
@@ -165,14 +172,16 @@ NaiveLr1 NaiveCanonical(const Grammar& g, SymbolId start, const NaiveTables& t) 
   }
   NaiveLr1 out{kernels.size(), {}};
   for (const auto& [key, lookaheads] : found)
-    out.conflicts.insert({std::get<0>(key), std::get<1>(key), std::vector<SymbolId>(lookaheads.begin(), lookaheads.end())});
+    out.conflicts.insert({std::get<0>(key), std::get<1>(key),
+                          std::vector<SymbolId>(lookaheads.begin(), lookaheads.end())});
   return out;
 }
 
 // A random grammar: nonterminals N0…, terminals a, b, c…; every nonterminal gets a terminal-only
 // alternative so that most grammars build.
 std::string RandomGrammarText(std::mt19937& random) {
-  std::uniform_int_distribution<int> nonterminals(1, 5), terminals(1, 4), alternatives(1, 4), length(0, 3);
+  std::uniform_int_distribution<int> nonterminals(1, 5), terminals(1, 4), alternatives(1, 4),
+      length(0, 3);
   const int n = nonterminals(random), t = terminals(random);
   std::string text = "start N0" + std::string(n > 2 && random() % 3 == 0 ? " N1" : "") + "\n";
   for (int a = 0; a < n; ++a) {
@@ -216,7 +225,8 @@ TEST(GrammarTables, AgreeWithNaiveFixpointsOnRandomGrammars) {
       if (g->is_terminal(s) || s >= g->user_symbol_count()) continue;
       for (SymbolId a = 0; a <= g->terminal_count(); ++a) {
         const uint64_t* row = &follow[static_cast<size_t>(s - g->terminal_count()) * words];
-        EXPECT_EQ(((row[a / 64] >> (a % 64)) & 1) != 0, t.follow[s].count(a) > 0) << text << g->symbol_name(s);
+        EXPECT_EQ(((row[a / 64] >> (a % 64)) & 1) != 0, t.follow[s].count(a) > 0)
+            << text << g->symbol_name(s);
       }
     }
     const DeterminismReport report = AnalyzeDeterminism(*g);
@@ -249,7 +259,8 @@ TEST(Determinism, TwoHundredThousandEqualAlternativesAreOneConflict) {
   ASSERT_EQ(report.ll1_conflicts.size(), 1u);
   EXPECT_EQ(report.ll1_conflicts[0].productions.size(), kMaxListedProductions);
   EXPECT_EQ(report.ll1_conflicts[0].more_productions, 200000u - kMaxListedProductions);
-  EXPECT_NE(report.ll1_conflicts[0].text.find("and 199980 more all start with a"), std::string::npos)
+  EXPECT_NE(report.ll1_conflicts[0].text.find("and 199980 more all start with a"),
+            std::string::npos)
       << report.ll1_conflicts[0].text;
   ASSERT_EQ(report.lr1.size(), 1u);
   EXPECT_TRUE(report.lr1[0].skipped.empty()) << report.lr1[0].skipped;
@@ -279,7 +290,8 @@ TEST(Determinism, AnExplodingCollectionIsSkippedAndSaysSo) {
 
 TEST(GrammarBuild, ALongChainOfNonterminalsIsLinear) {
   std::string text = "start N0\n";
-  for (int i = 0; i < 20000; ++i) text += "N" + std::to_string(i) + " -> a N" + std::to_string(i + 1) + " | b\n";
+  for (int i = 0; i < 20000; ++i)
+    text += "N" + std::to_string(i) + " -> a N" + std::to_string(i + 1) + " | b\n";
   text += "N20000 -> a\n";
   auto raw = ParseGrammar(text, "chain.mg");
   ASSERT_TRUE(raw.ok());
@@ -294,7 +306,9 @@ TEST(GrammarBuild, ALongChainOfNonterminalsIsLinear) {
 TEST(GrammarBuild, ExponentialShortestLengthsSaturate) {
   // N_i -> N_{i+1} N_{i+1}: N0 derives 2^40 symbols at the least.
   std::string text = "start N0\n";
-  for (int i = 0; i < 40; ++i) text += "N" + std::to_string(i) + " -> N" + std::to_string(i + 1) + " N" + std::to_string(i + 1) + "\n";
+  for (int i = 0; i < 40; ++i)
+    text += "N" + std::to_string(i) + " -> N" + std::to_string(i + 1) + " N" +
+            std::to_string(i + 1) + "\n";
   text += "N40 -> a\n";
   auto g = Grammar::Build(*ParseGrammar(text, "doubling.mg"));
   ASSERT_TRUE(g.ok());
@@ -308,13 +322,15 @@ TEST(GrammarBuild, SizeLimitsAreErrorsWithTheirLine) {
   auto g = Grammar::Build(*ParseGrammar(text + "\n", "many.mg"));
   ASSERT_FALSE(g.ok());
   EXPECT_NE(g.error().message.find("many.mg:2:"), std::string::npos) << g.error().message;
-  EXPECT_NE(g.error().message.find("more than 8192 terminals"), std::string::npos) << g.error().message;
+  EXPECT_NE(g.error().message.find("more than 8192 terminals"), std::string::npos)
+      << g.error().message;
 }
 
 TEST(GrammarBuild, RepeatedStartSymbolIsAnError) {
   auto g = Grammar::Build(*ParseGrammar("start SA SD\nstart SA\nSA -> a\nSD -> b\n", "dup.mg"));
   ASSERT_FALSE(g.ok());
-  EXPECT_EQ(g.error().message, "dup.mg:2:7: start symbol 'SA' listed twice (first at line 1, column 7)");
+  EXPECT_EQ(g.error().message,
+            "dup.mg:2:7: start symbol 'SA' listed twice (first at line 1, column 7)");
 }
 
 }  // namespace

@@ -241,8 +241,9 @@ TEST(Derivation, AnEmptyCycleIsBoundedNotUnbounded) {
       EXPECT_LE(tree->nodes.size(), 65536u + 4096u * 2u);
     } else {
       ++refused;
-      EXPECT_NE(tree.error().message.find("kept choosing itself (more than 4096 levels or 65536 nodes)"),
-                std::string::npos)
+      EXPECT_NE(
+          tree.error().message.find("kept choosing itself (more than 4096 levels or 65536 nodes)"),
+          std::string::npos)
           << tree.error().message;
     }
   }

@@ -267,8 +267,8 @@ TEST(GltfWriterTest, MeshIsTheBodyMeshWithOnePrimitivePerSurface) {
   for (size_t v = 0; v < vertices; ++v) {
     const glm::vec3 normal(normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]);
     EXPECT_NEAR(glm::length(normal), 1.0f, 1e-5f);
-    EXPECT_NEAR(weights[4 * v] + weights[4 * v + 1] + weights[4 * v + 2] + weights[4 * v + 3],
-                1.0f, 1e-6f);
+    EXPECT_NEAR(weights[4 * v] + weights[4 * v + 1] + weights[4 * v + 2] + weights[4 * v + 3], 1.0f,
+                1e-6f);
     for (int k = 0; k < 4; ++k) EXPECT_LT(joints[4 * v + k], skeleton.joint_count());
     for (int axis = 0; axis < 3; ++axis) {
       EXPECT_EQ(positions[3 * v + axis], body.positions[v][axis]);

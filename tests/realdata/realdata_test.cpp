@@ -25,9 +25,9 @@ namespace fs = std::filesystem;
 
 // What a file says about itself, counted with text tools only (no BVH parser).
 struct FileFacts {
-  size_t joints = 0;        // ROOT + JOINT lines
-  size_t frames_header = 0; // "Frames: N"
-  size_t frame_lines = 0;   // non-empty lines after "Frame Time:"
+  size_t joints = 0;         // ROOT + JOINT lines
+  size_t frames_header = 0;  // "Frames: N"
+  size_t frame_lines = 0;    // non-empty lines after "Frame Time:"
 };
 
 // "ROOT name" or "JOINT name" after any indentation.
@@ -147,7 +147,8 @@ TEST_F(RealData, BvhRoundTripThroughTheDatabaseIsWithin1e4) {
       EXPECT_EQ(a[j].name, b[j].name);
       EXPECT_EQ(a[j].parent, b[j].parent);
       EXPECT_EQ(a[j].channels, b[j].channels);
-      for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(a[j].offset[axis], b[j].offset[axis], 1e-4) << a[j].name;
+      for (int axis = 0; axis < 3; ++axis)
+        EXPECT_NEAR(a[j].offset[axis], b[j].offset[axis], 1e-4) << a[j].name;
     }
     double worst = 0.0;
     for (size_t i = 0; i < original->values.size(); ++i) {
@@ -171,7 +172,8 @@ TEST_F(RealData, ForwardKinematicsMatchesTheIndependentReference) {
       ComputeGlobalPose(take->skeleton, take->motion.frame(f), positions, rotations);
       const auto expected = test::ReferencePositions(*raw, 0, f, take->units.metres_per_unit);
       for (uint32_t j = 0; j < n; ++j) {
-        for (int axis = 0; axis < 3; ++axis) worst = std::max(worst, std::abs(expected[j][axis] - positions[j][axis]));
+        for (int axis = 0; axis < 3; ++axis)
+          worst = std::max(worst, std::abs(expected[j][axis] - positions[j][axis]));
       }
     }
     EXPECT_LT(worst, 1e-4) << file << " (metres)";
@@ -200,11 +202,13 @@ double ForwardAlignment(const Take& take, double* speed) {
   ComputeGlobalPoses(take.skeleton, take.motion, 0, frames, positions, {});
   // One-second windows, or half the take for the short loopable cycles (Bandai "normal" takes).
   const uint32_t window = std::max<uint32_t>(
-      2, std::min<uint32_t>(static_cast<uint32_t>(std::lround(1.0 / take.motion.frame_time())), (frames - 2) / 2));
+      2, std::min<uint32_t>(static_cast<uint32_t>(std::lround(1.0 / take.motion.frame_time())),
+                            (frames - 2) / 2));
   const float min_travel = 0.3f * static_cast<float>(window * take.motion.frame_time());
   double sum = 0.0;
   int count = 0;
-  glm::vec3 net = positions[static_cast<size_t>(frames - 1) * n + pelvis] - positions[static_cast<size_t>(1) * n + pelvis];
+  glm::vec3 net = positions[static_cast<size_t>(frames - 1) * n + pelvis] -
+                  positions[static_cast<size_t>(1) * n + pelvis];
   net.y = 0;
   *speed = glm::length(net) / ((frames - 2) * take.motion.frame_time());
   for (uint32_t f = 1; f + window < frames; f += window / 2) {
@@ -227,8 +231,9 @@ TEST_F(RealData, WalksMoveForwardAndBackwalksBackward) {
   int checked = 0;
   for (const fs::path& file : files_) {
     const std::string name = file.stem().string();
-    const bool forward = name.find("_walk_") != std::string::npos || name.find("_run_") != std::string::npos ||
-                         name.find("_dash_") != std::string::npos || name == "06_03" || name == "131_01";
+    const bool forward =
+        name.find("_walk_") != std::string::npos || name.find("_run_") != std::string::npos ||
+        name.find("_dash_") != std::string::npos || name == "06_03" || name == "131_01";
     const bool backward = name.find("_walk-back_") != std::string::npos;
     if (!forward && !backward) continue;
     auto take = library_->LoadTake(TakeOf(file));
@@ -301,8 +306,10 @@ TEST_F(RealData, FeetTouchTheGroundWithin3cm) {
     if (take->units.unit == "cmu") lowest.erase(lowest.begin());
     std::sort(lowest.begin(), lowest.end());
     const float allowance = ToeTipsAreModelled(take->skeleton) ? 0.0f : 0.02f;
-    EXPECT_LE(lowest.front(), 0.03f + allowance) << file.stem() << ": lowest foot point over the take (m)";
-    EXPECT_GE(lowest[lowest.size() / 20], -0.03f) << file.stem() << ": 5th percentile of the lowest foot point (m)";
+    EXPECT_LE(lowest.front(), 0.03f + allowance)
+        << file.stem() << ": lowest foot point over the take (m)";
+    EXPECT_GE(lowest[lowest.size() / 20], -0.03f)
+        << file.stem() << ": 5th percentile of the lowest foot point (m)";
     ++checked;
   }
   EXPECT_EQ(checked, static_cast<int>(files_.size()) - 1);

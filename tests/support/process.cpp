@@ -21,8 +21,8 @@ namespace mogra::test {
 namespace {
 
 // fork + exec, so that the child can set resource limits and signal dispositions first.
-int Spawn(const std::vector<std::string>& args, const std::vector<std::string>& env, const std::string& out_file,
-          std::optional<long> file_size_limit) {
+int Spawn(const std::vector<std::string>& args, const std::vector<std::string>& env,
+          const std::string& out_file, std::optional<long> file_size_limit) {
   std::vector<std::string> environment;
   for (char** e = environ; *e; ++e) environment.emplace_back(*e);
   environment.insert(environment.end(), env.begin(), env.end());
@@ -40,7 +40,8 @@ int Spawn(const std::vector<std::string>& args, const std::vector<std::string>& 
   }
   if (file_size_limit) {
     ::signal(SIGXFSZ, SIG_IGN);  // a write past the limit fails with EFBIG instead
-    const rlimit limit{static_cast<rlim_t>(*file_size_limit), static_cast<rlim_t>(*file_size_limit)};
+    const rlimit limit{static_cast<rlim_t>(*file_size_limit),
+                       static_cast<rlim_t>(*file_size_limit)};
     ::setrlimit(RLIMIT_FSIZE, &limit);
   }
   ::execve(argv[0], argv.data(), envp.data());
@@ -78,7 +79,8 @@ Outcome RunProcess(const std::vector<std::string>& args, const ProcessOptions& o
   return Collect(status, out_file);
 }
 
-BackgroundProcess::BackgroundProcess(const std::vector<std::string>& args, const std::string& output_file,
+BackgroundProcess::BackgroundProcess(const std::vector<std::string>& args,
+                                     const std::string& output_file,
                                      const std::vector<std::string>& env)
     : output_file_(output_file) {
   pid_ = Spawn(args, env, output_file, std::nullopt);

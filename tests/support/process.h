@@ -18,10 +18,10 @@ struct Outcome {
 };
 
 struct ProcessOptions {
-  std::vector<std::string> env;                        // extra NAME=value entries
+  std::vector<std::string> env;                         // extra NAME=value entries
   std::optional<std::chrono::microseconds> kill_after;  // `kill_signal` after this long
-  std::optional<long> file_size_limit;                 // RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
-  int kill_signal = SIGKILL;                           // SIGINT or SIGTERM: a clean stop
+  std::optional<long> file_size_limit;                  // RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
+  int kill_signal = SIGKILL;                            // SIGINT or SIGTERM: a clean stop
 };
 
 Outcome RunProcess(const std::vector<std::string>& args, const ProcessOptions& options = {});

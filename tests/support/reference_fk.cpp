@@ -5,7 +5,9 @@
 namespace mogra::test {
 namespace {
 
-Mat4 Identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
+Mat4 Identity() {
+  return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+}
 
 Mat4 Multiply(const Mat4& a, const Mat4& b) {
   Mat4 out{};
@@ -34,10 +36,11 @@ Mat4 Rotation(int axis, double degrees) {
 
 }  // namespace
 
-std::vector<std::array<double, 3>> ReferencePositions(const RawBvh& bvh, size_t root, uint32_t frame,
-                                                      double scale) {
+std::vector<std::array<double, 3>> ReferencePositions(const RawBvh& bvh, size_t root,
+                                                      uint32_t frame, double scale) {
   const RawSkeleton& skeleton = bvh.skeletons[root];
-  const float* values = bvh.values.data() + static_cast<size_t>(frame) * bvh.channel_count + bvh.first_column[root];
+  const float* values =
+      bvh.values.data() + static_cast<size_t>(frame) * bvh.channel_count + bvh.first_column[root];
   std::vector<Mat4> global(skeleton.joints.size());
   std::vector<std::array<double, 3>> positions(skeleton.joints.size());
   for (size_t j = 0; j < skeleton.joints.size(); ++j) {

@@ -13,7 +13,7 @@ namespace mogra::test {
 using Mat4 = std::array<double, 16>;  // row-major
 
 // Global positions (file units × scale) of skeleton `root` of `bvh` at `frame`, one per joint.
-std::vector<std::array<double, 3>> ReferencePositions(const RawBvh& bvh, size_t root, uint32_t frame,
-                                                      double scale = 1.0);
+std::vector<std::array<double, 3>> ReferencePositions(const RawBvh& bvh, size_t root,
+                                                      uint32_t frame, double scale = 1.0);
 
 }  // namespace mogra::test

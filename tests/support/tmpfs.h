@@ -49,7 +49,8 @@ class Tmpfs {
     const size_t free = Free();
     std::ofstream filler(path_ / "filler", std::ios::binary | std::ios::app);
     const std::string block(4096, 'x');
-    for (size_t written = 0; written + leave + block.size() <= free && filler; written += block.size())
+    for (size_t written = 0; written + leave + block.size() <= free && filler;
+         written += block.size())
       filler.write(block.data(), static_cast<std::streamsize>(block.size()));
   }
   void Unfill() { std::filesystem::remove(path_ / "filler"); }

@@ -172,7 +172,7 @@ TEST(BodyCapsules, SegmentDistanceMatchesADenseGrid) {
   auto point = [&] { return glm::vec3(u(rng), u(rng), u(rng)); };
   for (int k = 0; k < 60; ++k) {
     glm::vec3 p1 = point(), q1 = point(), p2 = point(), q2 = point();
-    if (k % 10 == 0) q2 = p2;                    // a point
+    if (k % 10 == 0) q2 = p2;                     // a point
     if (k % 10 == 1) q2 = p2 + (q1 - p1) * 0.5f;  // parallel segments
     const float exact = SegmentDistance(p1, q1, p2, q2);
     const float brute = BruteSegmentDistance(p1, q1, p2, q2);

@@ -31,10 +31,9 @@ namespace {
 // Clips loaded from the catalog (not the trimmed variants AddTrimmedVariants adds).
 size_t FullClips(const ClipLibrary& library) {
   return static_cast<size_t>(
-      std::count_if(library.clips.begin(), library.clips.end(),
-                    [](const LibraryClip& c) {
-                      return c.trimmed_from < 0 && !c.mirrored && c.borrowed_from.empty();
-                    }));
+      std::count_if(library.clips.begin(), library.clips.end(), [](const LibraryClip& c) {
+        return c.trimmed_from < 0 && !c.mirrored && c.borrowed_from.empty();
+      }));
 }
 
 const std::string kSource = MOGRA_SOURCE_DIR;

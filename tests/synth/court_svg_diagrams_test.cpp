@@ -23,10 +23,12 @@ TEST(CourtSvgDiagrams, NoTwoLabelsOverlapOnAnyShippedDiagram) {
   if (test::SampleBvhFiles().empty()) GTEST_SKIP() << "no sample corpus";
   test::TempDir dir;
   const std::string db = (dir.path() / "basketball.mogra").string();
-  const std::string build = "MOGRA='" + test::MograBinary() + "' MOGRA_SAMPLES='" + test::SamplesDir().string() +
-                            "' bash '" + kSource + "/scripts/build-library.sh' '" + db + "' > '" +
+  const std::string build = "MOGRA='" + test::MograBinary() + "' MOGRA_SAMPLES='" +
+                            test::SamplesDir().string() + "' bash '" + kSource +
+                            "/scripts/build-library.sh' '" + db + "' > '" +
                             (dir.path() / "build.log").string() + "' 2>&1";
-  ASSERT_EQ(std::system(build.c_str()), 0) << "scripts/build-library.sh failed; see " << dir.path() / "build.log";
+  ASSERT_EQ(std::system(build.c_str()), 0)
+      << "scripts/build-library.sh failed; see " << dir.path() / "build.log";
   auto grammar = LoadGrammar(kSource + "/grammars/basketball.mg");
   ASSERT_TRUE(grammar.ok()) << grammar.error().message;
   auto library = Library::Open(db);
@@ -54,11 +56,13 @@ TEST(CourtSvgDiagrams, NoTwoLabelsOverlapOnAnyShippedDiagram) {
     outcome->diagram_marks = DiagramMarks(diagram.value());
     const fs::path out = dir.path() / file.stem();
     ASSERT_TRUE(WriteSynthesis(out.string(), *grammar, outcome.value()).ok());
-    const std::vector<test::SvgLabelBox> boxes = test::SvgLabelBoxes(test::ReadTextFile(out / "court.svg"));
+    const std::vector<test::SvgLabelBox> boxes =
+        test::SvgLabelBoxes(test::ReadTextFile(out / "court.svg"));
     EXPECT_GE(boxes.size(), problem->characters.size());  // at least every player's id
     for (size_t i = 0; i < boxes.size(); ++i) {
       for (size_t j = i + 1; j < boxes.size(); ++j) {
-        EXPECT_FALSE(boxes[i].Intersects(boxes[j])) << "'" << boxes[i].text << "' and '" << boxes[j].text << "' overlap";
+        EXPECT_FALSE(boxes[i].Intersects(boxes[j]))
+            << "'" << boxes[i].text << "' and '" << boxes[j].text << "' overlap";
       }
     }
     ++diagrams;

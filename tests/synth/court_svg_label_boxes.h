@@ -11,7 +11,9 @@ namespace mogra::test {
 struct SvgLabelBox {
   std::string text;
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool Intersects(const SvgLabelBox& b) const { return x0 < b.x1 && b.x0 < x1 && y0 < b.y1 && b.y0 < y1; }
+  bool Intersects(const SvgLabelBox& b) const {
+    return x0 < b.x1 && b.x0 < x1 && y0 < b.y1 && b.y0 < y1;
+  }
 };
 
 inline std::vector<SvgLabelBox> SvgLabelBoxes(const std::string& svg) {

@@ -332,7 +332,8 @@ CourtPlot Crowd() {
   CourtPlot plot;
   plot.title = "Screen";
   plot.rim = {0.0f, 0.0f};
-  CourtPlayerPath a1{"A1", "offense", {}, {{0, "idle"}, {1, "pass"}, {2, "catch"}, {3, "shoot"}, {4, "idle"}}};
+  CourtPlayerPath a1{
+      "A1", "offense", {}, {{0, "idle"}, {1, "pass"}, {2, "catch"}, {3, "shoot"}, {4, "idle"}}};
   for (int f = 0; f < 5; ++f) a1.path.emplace_back(0.0f + 0.02f * f, 7.5f);
   CourtPlayerPath a2{"A2", "offense", {}, {{0, "walk"}, {9, "screen"}}};
   CourtPlayerPath a3{"A3", "offense", {}, {{0, "run"}, {9, "run"}}};
@@ -345,8 +346,10 @@ CourtPlot Crowd() {
   }
   plot.players = {a1, a2, a3, d2};
   using Kind = CourtMark::Kind;
-  plot.diagram = {{Kind::kCircle, "A1", {{0.0f, 7.5f}}}, {Kind::kCircle, "A2", {{3.0f, 4.0f}}},
-                  {Kind::kCircle, "A3", {{2.0f, 4.5f}}}, {Kind::kCircle, "D2", {{2.7f, 3.3f}}}};
+  plot.diagram = {{Kind::kCircle, "A1", {{0.0f, 7.5f}}},
+                  {Kind::kCircle, "A2", {{3.0f, 4.0f}}},
+                  {Kind::kCircle, "A3", {{2.0f, 4.5f}}},
+                  {Kind::kCircle, "D2", {{2.7f, 3.3f}}}};
   return plot;
 }
 
@@ -361,16 +364,19 @@ TEST(CourtSvg, LabelsDoNotOverlap) {
     for (size_t j = i + 1; j < labels.size(); ++j) {
       const CourtLabel& b = labels[j];
       const bool meet = a.lo.x < b.hi.x && b.lo.x < a.hi.x && a.lo.y < b.hi.y && b.lo.y < a.hi.y;
-      EXPECT_FALSE(meet) << a.player << " '" << a.text << "' and " << b.player << " '" << b.text << "'";
+      EXPECT_FALSE(meet) << a.player << " '" << a.text << "' and " << b.player << " '" << b.text
+                         << "'";
     }
     for (const CourtMark& mark : plot.diagram) {  // no label hides a diagram circle
       const glm::vec2 c = mark.points[0];
       const glm::vec2 nearest = glm::clamp(c, a.lo, a.hi);
-      EXPECT_GT(glm::length(nearest - c), 0.35f) << a.text << " covers " << mark.player << "'s circle";
+      EXPECT_GT(glm::length(nearest - c), 0.35f)
+          << a.text << " covers " << mark.player << "'s circle";
     }
   }
   // A1's five actions at one spot cannot all sit next to it: some are led out on lines.
-  EXPECT_GE(std::count_if(labels.begin(), labels.end(), [](const CourtLabel& l) { return l.leader; }), 2);
+  EXPECT_GE(
+      std::count_if(labels.begin(), labels.end(), [](const CourtLabel& l) { return l.leader; }), 2);
   // The SVG draws each label at its box, and a line to the ones led out.
   const std::string svg = CourtSvg(plot);
   EXPECT_EQ(CheckXml(svg), "");
@@ -410,7 +416,8 @@ TEST(CourtSvg, RepeatedActionsInPlaceShareALabel) {
 TEST(CourtSvg, LonelyLabelsSitNextToTheirPoint) {
   CourtPlot plot;
   plot.rim = {0.0f, 0.0f};
-  plot.players = {{"A1", "offense", {{-3.0f, 6.0f}, {-1.0f, 5.0f}, {1.0f, 4.0f}}, {{0, "walk"}, {2, "shoot"}}}};
+  plot.players = {
+      {"A1", "offense", {{-3.0f, 6.0f}, {-1.0f, 5.0f}, {1.0f, 4.0f}}, {{0, "walk"}, {2, "shoot"}}}};
   for (const CourtLabel& label : LayoutCourtLabels(plot)) {
     EXPECT_FALSE(label.leader) << label.text;
     const glm::vec2 nearest = glm::clamp(label.anchor, label.lo, label.hi);

@@ -12,8 +12,8 @@
 
 #include "grammars/earley.h"
 #include "grammars/mg_reader.h"
-#include "synth/diagram.h"
 #include "synth/contact_sheet.h"
+#include "synth/diagram.h"
 #include "synth/role_matching.h"
 #include "synth/synthesis.h"
 #include "tests/support/test_support.h"
@@ -60,7 +60,6 @@ class Synthesis : public test::CuratedLibraryTest {
   }
   std::unique_ptr<Grammar> grammar_;
 };
-
 
 TEST_F(Synthesis, PassAndShootParsesContainsTheRolesAndSynchronisesThePass) {
   auto outcome = Run("pass_and_shoot.json", 1);
@@ -227,8 +226,8 @@ TEST_F(Synthesis, WritesEveryOutputAndRestartsFromThem) {
     EXPECT_TRUE(bytes.value() == test::ReadTextFile(out / name)) << name;
     ++files;
   }
-  EXPECT_EQ(files, static_cast<size_t>(std::distance(fs::directory_iterator(out),
-                                                      fs::directory_iterator())));
+  EXPECT_EQ(files, static_cast<size_t>(
+                       std::distance(fs::directory_iterator(out), fs::directory_iterator())));
   EXPECT_EQ(SynthesisFileBytes("contact_sheet.png", *grammar_, outcome.value()).error().code,
             ErrorCode::kNotFound);
   const std::string report = test::ReadTextFile(out / "report.json");

@@ -106,16 +106,19 @@ TEST(DeepJson, EveryReaderRefusesItWithItsPosition) {
   std::vector<uint32_t> restored;
   auto grammar = LoadGrammar(std::string(MOGRA_SOURCE_DIR) + "/grammars/basketball.mg");
   ASSERT_TRUE(grammar.ok());
-  const auto state = ReadSynthesisState(dir.path().string(), *grammar, ClipLibrary{}, SynthesisProblem{}, restored);
+  const auto state = ReadSynthesisState(dir.path().string(), *grammar, ClipLibrary{},
+                                        SynthesisProblem{}, restored);
   ASSERT_FALSE(state.ok());
-  EXPECT_NE(state.error().message.find("state.json:1:65: JSON nested deeper than 64 levels"), std::string::npos)
+  EXPECT_NE(state.error().message.find("state.json:1:65: JSON nested deeper than 64 levels"),
+            std::string::npos)
       << state.error().message;
   // Within the bound the reader's own checks answer (and may quote the deep value).
   const std::string within = "{\"court\": {\"rim\": [0, 0]}, \"players\": " + std::string(60, '[') +
                              std::string(60, ']') + ", \"elements\": []}";
   const auto shallow = ParseDiagram(within, "d.json");
   ASSERT_FALSE(shallow.ok());
-  EXPECT_NE(shallow.error().message.find("/players/0"), std::string::npos) << shallow.error().message;
+  EXPECT_NE(shallow.error().message.find("/players/0"), std::string::npos)
+      << shallow.error().message;
 }
 
 }  // namespace
