@@ -32,6 +32,7 @@
 
 #include "bench/bench_support.h"
 #include "core/file_io.h"
+#include "core/xml_text.h"
 #include "db/library.h"
 #include "grammars/mg_reader.h"
 #include "synth/contact_sheet.h"
@@ -231,26 +232,6 @@ std::string Fmt(const char* format, double v) {
   return buffer;
 }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
 // Log-scale line plot of best −log P against seconds, one step polyline per chain count.
 std::string ConvergenceSvg(const std::vector<Series>& series, const std::string& title,
                            double time_limit) {
@@ -279,7 +260,7 @@ std::string ConvergenceSvg(const std::vector<Series>& series, const std::string&
       "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
       "fill=\"white\"/>\n";
   svg += "<text x=\"" + Fmt("%.1f", left + plot_w / 2) +
-         "\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">" + Escape(title) + "</text>\n";
+         "\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">" + XmlEscaped(title) + "</text>\n";
   // Axes, ticks, grid.
   svg += "<g stroke=\"black\" fill=\"none\"><rect x=\"" + Fmt("%.1f", left) + "\" y=\"" +
          Fmt("%.1f", top) + "\" width=\"" + Fmt("%.1f", plot_w) + "\" height=\"" +

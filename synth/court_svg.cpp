@@ -11,7 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/file_io.h"
-#include "core/utf8.h"
+#include "core/xml_text.h"
 #include "synth/court_dimensions.h"
 #include "synth/court_svg_internal.h"
 
@@ -68,46 +68,6 @@ constexpr std::array<std::string_view, 5> kOffencePalette = {"#d62728", "#e6550d
 constexpr std::array<std::string_view, 5> kDefencePalette = {"#1f77b4", "#17becf", "#9467bd",
                                                              "#2ca02c", "#7f7f7f"};
 
-// Escapes for both text and attribute values; invalid UTF-8 and the control characters XML 1.0
-// forbids become U+FFFD.
-std::string Escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  size_t i = 0;
-  while (i < text.size()) {
-    const auto lead = static_cast<unsigned char>(text[i]);
-    if (lead < 0x80) {
-      switch (lead) {
-        case '<':
-          out += "&lt;";
-          break;
-        case '>':
-          out += "&gt;";
-          break;
-        case '&':
-          out += "&amp;";
-          break;
-        case '"':
-          out += "&quot;";
-          break;
-        case '\'':
-          out += "&apos;";
-          break;
-        default:
-          if (lead < 0x20 && lead != '\t' && lead != '\n' && lead != '\r') {
-            out += kReplacementCharacter;
-          } else {
-            out += static_cast<char>(lead);
-          }
-      }
-      ++i;
-      continue;
-    }
-    AppendUtf8Sequence(text, i, out);
-  }
-  return out;
-}
-
 // Millimetre precision, no trailing zeros, never "-0".
 std::string Num(float value) {
   std::array<char, 32> buffer;
@@ -156,7 +116,7 @@ void Circle(std::string& out, glm::vec2 c, float r, std::string_view attributes)
 void Text(std::string& out, glm::vec2 at, float size, std::string_view text,
           std::string_view attributes) {
   out += "<text x=\"" + Num(at.x) + "\" y=\"" + Num(at.y) + "\" font-size=\"" + Num(size) + "\" " +
-         std::string(attributes) + ">" + Escape(text) + "</text>\n";
+         std::string(attributes) + ">" + XmlEscaped(text) + "</text>\n";
 }
 
 // A filled triangle with its tip at `tip`, pointing away from `from`.
@@ -282,7 +242,7 @@ void DrawCourt(std::string& out) {
 void DrawMark(std::string& out, const CourtPlot& plot, const Frame& frame, const CourtMark& mark) {
   const std::vector<glm::vec2> p = Mapped(frame, mark.points);
   out += "<g class=\"mark mark-" + std::string(KindName(mark.kind)) + "\" data-player=\"" +
-         Escape(mark.player) + "\">\n";
+         XmlEscaped(mark.player) + "\">\n";
   const std::string stroke = "stroke=\"" + std::string(kMarkColour) + "\" stroke-width=\"0.05\"";
   switch (mark.kind) {
     case CourtMark::Kind::kCircle: {
@@ -350,8 +310,8 @@ void DrawMark(std::string& out, const CourtPlot& plot, const Frame& frame, const
 void DrawPlayer(std::string& out, const Frame& frame, const CourtPlayerPath& player,
                 size_t player_index, std::string_view colour,
                 const std::vector<CourtLabel>& labels) {
-  out += "<g class=\"player\" data-player=\"" + Escape(player.id) + "\" data-team=\"" +
-         Escape(player.team) + "\">\n";
+  out += "<g class=\"player\" data-player=\"" + XmlEscaped(player.id) + "\" data-team=\"" +
+         XmlEscaped(player.team) + "\">\n";
   const std::vector<glm::vec2> path = Mapped(frame, player.path);
   if (path.size() >= 2) {
     Polyline(out, path, "stroke=\"" + std::string(colour) + "\" stroke-width=\"0.07\"");
@@ -376,7 +336,7 @@ void DrawPlayer(std::string& out, const Frame& frame, const CourtPlayerPath& pla
            Num(label.hi.x) + " " + Num(label.hi.y) + "\" x=\"" + Num(label.lo.x) + "\" y=\"" +
            Num(label.lo.y + ascent) + "\" font-size=\"" + Num(label.size) +
            "\" font-family=\"sans-serif\"" + (label.bold ? " font-weight=\"bold\"" : "") +
-           " fill=\"" + std::string(colour) + "\">" + Escape(label.text) + "</text>\n";
+           " fill=\"" + std::string(colour) + "\">" + XmlEscaped(label.text) + "</text>\n";
   }
   out += "</g>\n";
 }
@@ -457,7 +417,7 @@ std::string CourtSvg(const CourtPlot& plot) {
          Num(lo.y) + " " + Num(size.x) + " " + Num(size.y) + "\" width=\"" +
          Num(std::round(size.x * kPixelsPerMetre)) + "\" height=\"" +
          Num(std::round(size.y * kPixelsPerMetre)) + "\">\n";
-  out += "<title>" + Escape(plot.title) + "</title>\n";
+  out += "<title>" + XmlEscaped(plot.title) + "</title>\n";
   out += "<rect x=\"" + Num(lo.x) + "\" y=\"" + Num(lo.y) + "\" width=\"" + Num(size.x) +
          "\" height=\"" + Num(size.y) + "\" fill=\"#ffffff\"/>\n";
   Text(out, {lo.x + kMargin, lo.y + kMargin + 0.2f}, 0.5f, plot.title,
