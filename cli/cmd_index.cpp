@@ -17,7 +17,7 @@ Error Usage(const std::string& message) {
 }
 
 struct IndexArgs {
-  bool rebuild = false, json = false;
+  bool rebuild = false, json = false, explain = false;
   std::string clip, symbol, output;
   uint32_t k = 10;
   bool prev = false, exact = false, flann = false, confirmed = false, matrix = false;
@@ -36,6 +36,22 @@ Result<EnsureResult> Ensure(Library& library, bool rebuild, bool quiet_rebuild) 
                  IndexStateName(result->previous), result->index.size());
   }
   return result;
+}
+
+// mogra index --explain: the search each candidate range gets, and why.
+void PrintSearchPlan(const TransitionIndex& index) {
+  const TransitionIndexOptions& o = index.options();
+  std::printf(
+      "\nsearch: a query scans every candidate exhaustively (exact) when its candidate rows "
+      "number at most %u, and asks FLANN beyond (candidates re-ranked by the exact cost).\n"
+      "threshold %u: %s\n",
+      o.exhaustive_threshold, o.exhaustive_threshold, o.threshold_source.c_str());
+  Table table({"CANDIDATES", "ROWS", "SEARCH", "WHY"});
+  for (const SearchChoice& c : index.SearchPlan()) {
+    table.AddRow({c.symbol < 0 ? "any symbol" : index.symbols()[size_t(c.symbol)],
+                  std::to_string(c.rows), c.flann ? "flann" : "exhaustive", c.reason});
+  }
+  std::printf("%s", table.Render({1}).c_str());
 }
 
 int RunIndex(const Context& context, const IndexArgs& args) {
@@ -62,6 +78,7 @@ int RunIndex(const Context& context, const IndexArgs& args) {
                                        {"clips", index.size()},
                                        {"symbols", symbols},
                                        {"skipped", skipped},
+                                       {"search", TransitionSearchJson(index)},
                                        {"seconds",
                                         {{"load", result->load_seconds},
                                          {"collect", result->collect_seconds},
@@ -93,6 +110,7 @@ int RunIndex(const Context& context, const IndexArgs& args) {
     table.AddRow({index.symbols()[s], std::to_string(last - first), std::to_string(confirmed)});
   }
   std::printf("%s", table.Render({1, 2}).c_str());
+  if (args.explain) PrintSearchPlan(index);
   if (!set.skipped.empty()) {
     std::printf("%zu labelled clip(s) left out, e.g. clip:%lld: %s\n", set.skipped.size(),
                 static_cast<long long>(set.skipped.front().first),
@@ -245,6 +263,9 @@ void RegisterIndexCommands(CLI::App& app, Context& context) {
       "index", "Build or refresh the boundary-pose transition index (<db>/index/)");
   index->add_flag("--rebuild", args->rebuild, "Build even when the saved index is fresh");
   index->add_flag("--json", args->json, "Print the summary as JSON");
+  index->add_flag("--explain", args->explain,
+                  "Say which search answers each symbol's queries (exhaustive scan or FLANN) and "
+                  "why: sizes, the threshold and where it came from");
   index->callback(
       [&context, args] { context.run = [&context, args] { return RunIndex(context, *args); }; });
 

@@ -3,6 +3,7 @@
 add_library(mogra_synth
   boundary_features.cpp
   transition_cost.cpp
+  exhaustive_search.cpp
   transition_index.cpp
   index_store.cpp
   cost_matrix.cpp

@@ -192,11 +192,23 @@ Result<Manifest> ReadManifest(const std::string& directory) {
     m.options.weights = {w.at("pose").get<float>(), w.at("joint_velocity").get<float>(),
                          w.at("root_velocity").get<float>(), w.at("turning").get<float>()};
     const auto& f = j.at("flann");
+    const std::string algorithm = f.at("algorithm").get<std::string>();
+    if (algorithm == FlannAlgorithmName(FlannAlgorithm::kKMeansTree)) {
+      m.options.algorithm = FlannAlgorithm::kKMeansTree;
+    } else if (algorithm == FlannAlgorithmName(FlannAlgorithm::kKdForest)) {
+      m.options.algorithm = FlannAlgorithm::kKdForest;
+    } else {
+      return Corrupt(directory, "manifest names an unknown FLANN algorithm '" + algorithm + "'");
+    }
     m.options.trees = f.at("trees").get<int>();
+    m.options.branching = f.at("branching").get<int>();
+    m.options.iterations = f.at("iterations").get<int>();
     m.options.checks = f.at("checks").get<int>();
     m.options.seed = f.at("seed").get<uint32_t>();
     m.options.exact = f.at("exact").get<bool>();
-    m.options.max_linear = f.at("max_linear").get<uint32_t>();
+    const auto& search = j.at("search");
+    m.options.exhaustive_threshold = search.at("exhaustive_threshold").get<uint32_t>();
+    m.options.threshold_source = search.at("threshold_source").get<std::string>();
     m.scales = j.at("scales").get<std::vector<float>>();
     const auto& files = j.at("files");
     m.boundaries_name = files.at("boundaries").at("name").get<std::string>();
@@ -252,6 +264,21 @@ class DirectoryLock {
 
 }  // namespace
 
+nlohmann::json TransitionSearchJson(const TransitionIndex& index) {
+  nlohmann::json ranges = nlohmann::json::array();
+  for (const SearchChoice& c : index.SearchPlan()) {
+    ranges.push_back(
+        {{"symbol", c.symbol < 0 ? std::string("*") : index.symbols()[size_t(c.symbol)]},
+         {"rows", c.rows},
+         {"search", c.flann ? "flann" : "exhaustive"},
+         {"checks", c.checks},
+         {"reason", c.reason}});
+  }
+  return {{"exhaustive_threshold", index.options().exhaustive_threshold},
+          {"threshold_source", index.options().threshold_source},
+          {"ranges", ranges}};
+}
+
 std::string IndexDirectory(const Library& library) {
   return library.path() + "/index";
 }
@@ -300,11 +327,14 @@ Status SaveTransitionIndex(const TransitionIndex& index, const std::string& dire
         {"root_velocity", w.root_velocity},
         {"turning", w.turning}}},
       {"flann",
-       {{"trees", o.trees},
+       {{"algorithm", FlannAlgorithmName(o.algorithm)},
+        {"trees", o.trees},
+        {"branching", o.branching},
+        {"iterations", o.iterations},
         {"checks", o.checks},
         {"seed", o.seed},
-        {"exact", o.exact},
-        {"max_linear", o.max_linear}}},
+        {"exact", o.exact}}},
+      {"search", TransitionSearchJson(index)},
       {"scales", std::vector<float>(scales.begin(), scales.end())},
       {"files",
        {{"boundaries", FileEntry(boundaries_name, boundaries)},

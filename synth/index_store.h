@@ -20,13 +20,16 @@
 #include <functional>
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "core/result.h"
 #include "db/library.h"
 #include "synth/transition_index.h"
 
 namespace mogra {
 
-inline constexpr int kIndexFormatVersion = 1;
+// 2: k-means trees, sub-indexes only above the exhaustive threshold, the "search" section.
+inline constexpr int kIndexFormatVersion = 2;
 
 std::string IndexDirectory(const Library& library);
 
@@ -36,6 +39,9 @@ Status SaveTransitionIndex(const TransitionIndex& index, const std::string& dire
 // Reads an index saved by SaveTransitionIndex. kNotFound when there is none; kCorrupt when a
 // file is missing, truncated, or does not match the manifest.
 Result<TransitionIndex> LoadTransitionIndex(const std::string& directory);
+// The "search" section of the manifest: threshold, where it came from, and per candidate range
+// (every symbol, "*" = all rows) the rows, the search chosen and why.
+nlohmann::json TransitionSearchJson(const TransitionIndex& index);
 
 enum class IndexState {
   kFresh,

@@ -30,35 +30,22 @@ Result<std::unique_ptr<Flann>> MakeFlann(const float* data, size_t rows,
     std::unique_ptr<Flann> index;
     if (options.exact) {
       index = std::make_unique<flann::LinearIndex<flann::L2<float>>>(points);
-    } else {
+    } else if (options.algorithm == FlannAlgorithm::kKdForest) {
       index = std::make_unique<flann::KDTreeIndex<flann::L2<float>>>(
           points, flann::KDTreeIndexParams(std::max(1, options.trees)));
+    } else {
+      index = std::make_unique<flann::KMeansIndex<flann::L2<float>>>(
+          points, flann::KMeansIndexParams(std::max(2, options.branching),
+                                           std::max(1, options.iterations)));
     }
     if (build) {
-      flann::seed_random(options.seed);  // FLANN draws its splits from the C rand() state
+      flann::seed_random(options.seed);  // FLANN draws centres and splits from the C rand() state
       index->buildIndex();
     }
     return index;
   } catch (const std::exception& e) {
     return MakeError(ErrorCode::kInternal, std::string("FLANN index build failed: ") + e.what());
   }
-}
-
-// Candidate insertion into a sorted top-k buffer: (cost, clip id) ascending.
-void Offer(std::span<Transition> out, size_t& n, const Transition& t) {
-  const auto worse = [](const Transition& a, const Transition& b) {
-    return a.cost > b.cost || (a.cost == b.cost && a.clip_id > b.clip_id);
-  };
-  if (n == out.size()) {
-    if (n == 0 || !worse(out[n - 1], t)) return;
-    --n;
-  }
-  size_t i = n++;
-  while (i > 0 && worse(out[i - 1], t)) {
-    out[i] = out[i - 1];
-    --i;
-  }
-  out[i] = t;
 }
 
 }  // namespace
@@ -122,16 +109,21 @@ struct TransitionIndex::Impl {
   BoundarySet set;
   TransitionNormaliser normaliser;
   TransitionIndexOptions options;
-  std::vector<float> starts, ends;                  // normalised, rows × kDim
-  std::vector<uint32_t> symbol_begin;               // symbols.size() + 1 row offsets
+  std::vector<float> starts, ends;     // normalised, rows × kDim, row-major (FLANN, Cost)
+  ScanRows scan_starts, scan_ends;     // the same, tiled for the exhaustive scan
+  std::vector<int64_t> clip_ids;       // per row
+  std::vector<uint8_t> confirmed;      // per row, 1 = status confirmed
+  std::vector<uint32_t> symbol_begin;  // symbols.size() + 1 row offsets
   std::vector<std::pair<int64_t, uint32_t>> by_id;  // (clip id, row), sorted
   // Sub-index s < symbols.size() covers that symbol's rows; s == symbols.size() covers all.
+  // Null where the range has at most exhaustive_threshold rows (the scan answers it).
   std::vector<std::unique_ptr<Flann>> start_index, end_index;
 
   std::pair<uint32_t, uint32_t> Range(int32_t symbol) const {
     if (symbol < 0) return {0, static_cast<uint32_t>(set.clips.size())};
     return {symbol_begin[size_t(symbol)], symbol_begin[size_t(symbol) + 1]};
   }
+  bool WantsFlann(uint32_t rows) const { return rows > options.exhaustive_threshold; }
   Status Prepare();
   Status MakeFlannIndexes(bool build);
   Result<size_t> Query(const float* q, uint32_t self, int32_t symbol, bool forward,
@@ -212,6 +204,14 @@ Status TransitionIndex::Impl::Prepare() {
   ends = set.ends;
   normaliser.ApplyRows(starts);
   normaliser.ApplyRows(ends);
+  scan_starts = ScanRows(starts);
+  scan_ends = ScanRows(ends);
+  clip_ids.resize(n);
+  confirmed.resize(n);
+  for (uint32_t r = 0; r < n; ++r) {
+    clip_ids[r] = set.clips[r].clip_id;
+    confirmed[r] = set.clips[r].confirmed ? 1 : 0;
+  }
   return Status::Ok();
 }
 
@@ -221,6 +221,10 @@ Status TransitionIndex::Impl::MakeFlannIndexes(bool build) {
   for (int32_t s = 0; s <= int32_t(set.symbols.size()); ++s) {
     const auto [first, last] = Range(s == int32_t(set.symbols.size()) ? kAnySymbol : s);
     for (auto* side : {&start_index, &end_index}) {
+      if (!WantsFlann(last - first)) {
+        side->push_back(nullptr);
+        continue;
+      }
       const std::vector<float>& data = side == &start_index ? starts : ends;
       auto index = MakeFlann(data.data() + size_t{first} * kDim, last - first, options, build);
       if (!index) return index.error();
@@ -238,30 +242,26 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
                                             const QueryOptions& query) const {
   const std::vector<float>& targets = forward ? starts : ends;
   const auto [first, last] = Range(symbol);
+  if (out.empty() || first == last) return size_t{0};
+  const bool global = query.filter == SymbolFilter::kGlobalPostFilter || symbol < 0;
+  const size_t sub = global ? set.symbols.size() : size_t(symbol);
+  const Flann* flann = (forward ? start_index : end_index)[sub].get();
+  const bool scan = query.mode == SearchMode::kBruteForce || flann == nullptr ||
+                    (query.mode == SearchMode::kAuto && !WantsFlann(last - first));
+  if (scan) {
+    ScanFilter filter;
+    filter.first = first;
+    filter.last = last;
+    if (query.exclude_self) filter.excluded_row = self;
+    if (query.confirmed_only) filter.allowed = confirmed.data();
+    return ScanNearest(forward ? scan_starts : scan_ends, q, clip_ids.data(), filter, out);
+  }
   // Bindings copied into the capture: clang 14 cannot capture structured bindings.
   const auto accept = [&, first = first, last = last](uint32_t row) {
     if (row < first || row >= last) return false;
     if (query.exclude_self && row == self) return false;
-    return !query.confirmed_only || set.clips[row].confirmed;
+    return !query.confirmed_only || confirmed[row] != 0;
   };
-  size_t n = 0;
-  const auto offer = [&](uint32_t row) {
-    const BoundaryClip& c = set.clips[row];
-    const float cost = forward ? TransitionCost(q, targets.data() + size_t{row} * kDim)
-                               : TransitionCost(targets.data() + size_t{row} * kDim, q);
-    Offer(out, n, {row, c.clip_id, cost});
-  };
-  if (out.empty() || first == last) return size_t{0};
-  if (query.mode == SearchMode::kBruteForce ||
-      (query.mode == SearchMode::kAuto && last - first <= options.max_linear)) {
-    for (uint32_t row = first; row < last; ++row) {
-      if (accept(row)) offer(row);
-    }
-    return n;
-  }
-  const bool global = query.filter == SymbolFilter::kGlobalPostFilter || symbol < 0;
-  const size_t sub = global ? set.symbols.size() : size_t(symbol);
-  const Flann& index = *(forward ? start_index : end_index)[sub];
   const uint32_t base = global ? 0 : first;
   const size_t count = global ? set.clips.size() : last - first;
   size_t want = out.size() + (query.exclude_self ? 1 : 0);
@@ -269,6 +269,7 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
     want = (want * count + (last - first) - 1) / (last - first) * 3 / 2 + 1;
   }
   want = std::min(want, count);
+  const int checks = options.checks > 0 ? options.checks : options.ChecksFor(count);
   for (;;) {
     if (scratch.indices.size() < want) {
       scratch.indices.resize(want);
@@ -278,19 +279,22 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
       const flann::Matrix<float> queries(const_cast<float*>(q), 1, kDim);
       flann::Matrix<size_t> indices(scratch.indices.data(), 1, want);
       flann::Matrix<float> distances(scratch.distances.data(), 1, want);
-      flann::SearchParams params(options.exact ? flann::FLANN_CHECKS_UNLIMITED : options.checks);
-      index.knnSearch(queries, indices, distances, want, params);
+      flann::SearchParams params(options.exact ? flann::FLANN_CHECKS_UNLIMITED
+                                               : std::max(checks, int(want)));
+      flann->knnSearch(queries, indices, distances, want, params);
     } catch (const std::exception& e) {
       return MakeError(ErrorCode::kInternal, std::string("FLANN search failed: ") + e.what());
     }
-    n = 0;
-    size_t accepted = 0;
+    // Re-rank by the exact cost: reported costs are TransitionCost, never FLANN's distances.
+    size_t n = 0, accepted = 0;
     for (size_t i = 0; i < want; ++i) {
       if (scratch.indices[i] >= count) continue;  // fewer neighbours than asked for
       const auto row = static_cast<uint32_t>(base + scratch.indices[i]);
       if (!accept(row)) continue;
       ++accepted;
-      offer(row);
+      const float* target = targets.data() + size_t{row} * kDim;
+      const float cost = forward ? TransitionCost(q, target) : TransitionCost(target, q);
+      OfferTransition(out, n, {row, clip_ids[row], cost});
     }
     if (accepted >= out.size() || want == count) return n;
     want = std::min(count, want * 2);
@@ -327,6 +331,10 @@ Result<std::string> TransitionIndex::SerialiseFlann() const {
   put64(impl_->start_index.size() * 2);
   for (size_t s = 0; s < impl_->start_index.size(); ++s) {
     for (const Flann* index : {impl_->start_index[s].get(), impl_->end_index[s].get()}) {
+      if (index == nullptr) {  // answered by the exhaustive scan
+        put64(0);
+        continue;
+      }
       char* buffer = nullptr;
       size_t length = 0;
       FILE* stream = open_memstream(&buffer, &length);
@@ -374,6 +382,8 @@ Result<TransitionIndex> TransitionIndex::Restore(BoundarySet set,
     for (Flann* index : {impl.start_index[s].get(), impl.end_index[s].get()}) {
       uint64_t length = 0;
       if (!get64(length) || length > flann_blob.size() - at) return corrupt("truncated");
+      if ((index == nullptr) != (length == 0)) return corrupt("sub-index layout mismatch");
+      if (index == nullptr) continue;
       FILE* stream = fmemopen(const_cast<char*>(flann_blob.data() + at), length, "rb");
       if (!stream) return MakeError(ErrorCode::kIo, "cannot open a memory stream for FLANN");
       const size_t rows = index->size();
@@ -498,6 +508,71 @@ const TransitionNormaliser& TransitionIndex::normaliser() const {
 }
 const TransitionIndexOptions& TransitionIndex::options() const {
   return impl_->options;
+}
+
+const char* FlannAlgorithmName(FlannAlgorithm algorithm) {
+  switch (algorithm) {
+    case FlannAlgorithm::kKMeansTree:
+      return "kmeans";
+    case FlannAlgorithm::kKdForest:
+      return "kdtree";
+  }
+  return "?";
+}
+
+// The per-size budget: the fewest checks that reach recall@10 >= 0.95 on the bench's jittered
+// corpus at 11,100, 111,000 and 1,110,000 rows (bench/transition_bench.cpp section 3), with a
+// margin, growing like sqrt(rows) between and beyond the measured sizes.
+int TransitionIndexOptions::ChecksFor(size_t rows) const {
+  const double budget = 2.0 * std::sqrt(static_cast<double>(rows));
+  return static_cast<int>(std::clamp(budget, 64.0, 4096.0));
+}
+
+std::vector<SearchChoice> TransitionIndex::SearchPlan() const {
+  const Impl& impl = *impl_;
+  const TransitionIndexOptions& o = impl.options;
+  std::vector<SearchChoice> plan;
+  for (int32_t s = 0; s <= int32_t(impl.set.symbols.size()); ++s) {
+    const bool all = s == int32_t(impl.set.symbols.size());
+    const auto [first, last] = impl.Range(all ? kAnySymbol : s);
+    SearchChoice c;
+    c.symbol = all ? kAnySymbol : s;
+    c.rows = last - first;
+    c.flann = impl.start_index[size_t(s)] != nullptr;
+    const std::string size = std::to_string(c.rows) + " rows " + (c.flann ? ">" : "<=") +
+                             " threshold " + std::to_string(o.exhaustive_threshold);
+    if (c.flann) {
+      c.checks = o.checks > 0 ? o.checks : o.ChecksFor(c.rows);
+      const std::string structure = o.exact ? std::string("linear (exact)")
+                                    : o.algorithm == FlannAlgorithm::kKMeansTree
+                                        ? "k-means tree, branching " + std::to_string(o.branching) +
+                                              ", " + std::to_string(o.iterations) + " iterations"
+                                        : "kd forest, " + std::to_string(o.trees) + " trees";
+      c.reason = size + ": FLANN " + structure + ", " + std::to_string(c.checks) + " checks (" +
+                 (o.checks > 0 ? "fixed" : "per-size budget") +
+                 "), candidates re-ranked by the exact cost";
+    } else {
+      c.reason = size + ": exhaustive scan (exact)";
+    }
+    plan.push_back(std::move(c));
+  }
+  return plan;
+}
+
+size_t TransitionIndex::MemoryBytes() const {
+  const Impl& impl = *impl_;
+  size_t bytes =
+      (impl.set.starts.size() + impl.set.ends.size() + impl.starts.size() + impl.ends.size()) *
+          sizeof(float) +
+      impl.scan_starts.bytes() + impl.scan_ends.bytes() +
+      impl.set.clips.size() * (sizeof(BoundaryClip) + sizeof(int64_t) + 1) +
+      impl.by_id.size() * sizeof(impl.by_id[0]);
+  for (const auto* side : {&impl.start_index, &impl.end_index}) {
+    for (const auto& index : *side) {
+      if (index) bytes += index->usedMemory();
+    }
+  }
+  return bytes;
 }
 
 }  // namespace mogra

@@ -1,8 +1,11 @@
 // The boundary-pose index: which clips of symbol S can follow (or precede) a clip smoothly?
 //
-// Synthesis asks this millions of times, so the index answers from memory with FLANN and
-// allocates nothing in mogra code per query once its caller-owned buffers have grown
-// (TransitionScratch; FLANN's own KD-tree search still allocates its branch heap inside).
+// Synthesis asks this millions of times, so the index answers from memory and allocates nothing
+// in mogra code per query once its caller-owned buffers have grown (TransitionScratch; FLANN's
+// own tree search still allocates its branch heap inside). A query over at most
+// exhaustive_threshold candidate rows (a size measured by the bench) is an exact, vectorised
+// scan (exhaustive_search.h); a larger one asks a FLANN hierarchical k-means tree and re-ranks
+// its candidates by the exact cost.
 //
 // Contents: every clip with a non-empty symbol (proposed and confirmed; the status is kept so
 // that a query can ask for confirmed clips only). Rows are sorted by (symbol, clip id), so the
@@ -36,6 +39,7 @@
 #include "core/result.h"
 #include "db/library.h"
 #include "synth/boundary_features.h"
+#include "synth/exhaustive_search.h"
 #include "synth/transition_cost.h"
 
 namespace mogra {
@@ -65,27 +69,47 @@ struct BoundarySet {
 Result<BoundarySet> CollectBoundaries(Library& library, const BoundaryFeatureOptions& options = {},
                                       const std::function<void(size_t, size_t)>& progress = {});
 
+// Which FLANN structure answers the sub-ranges above the exhaustive threshold.
+enum class FlannAlgorithm : uint8_t {
+  kKMeansTree,  // hierarchical k-means tree (the default: chosen by measurement, see below)
+  kKdForest,    // randomized kd-tree forest
+};
+const char* FlannAlgorithmName(FlannAlgorithm algorithm);
+
+// The measured crossover below which scanning every candidate beats the FLANN structure, with
+// where the figure came from; bench/transition_bench.cpp (section 4) measures it and prints the
+// value to put here. docs/benchmarks.md has the run.
+inline constexpr uint32_t kMeasuredExhaustiveThreshold = 4096;
+inline constexpr const char* kMeasuredThresholdSource =
+    "mogra_bench_transitions section 4, 2026-12-21, 2-core x86-64 (AVX-512 host, SSE2 build): "
+    "the exhaustive scan is faster than the k-means tree up to this many candidate rows";
+
 struct TransitionIndexOptions {
   TransitionWeights weights;
-  // FLANN randomized KD-tree forest. 4 trees and 256 checks give recall@10 >= 0.95 on the
-  // sample corpus (bench/transition_bench.cpp sweeps them).
-  int trees = 4;
-  int checks = 256;
-  uint32_t seed = 1;           // FLANN draws its random splits from rand(): reproducible forests
-  bool exact = false;          // FLANN linear (exact) indexes instead of KD-trees: for tests
-  uint32_t max_linear = 8192;  // SearchMode::kAuto's threshold, candidate rows
+  FlannAlgorithm algorithm = FlannAlgorithm::kKMeansTree;
+  int trees = 4;        // kd forest: trees
+  int branching = 32;   // k-means tree: branching factor
+  int iterations = 11;  // k-means tree: Lloyd iterations per node
+  // FLANN's search budget (points checked). 0: the per-size budget ChecksFor(rows), measured by
+  // the bench for recall@10 >= 0.95 with a margin.
+  int checks = 0;
+  uint32_t seed = 1;   // FLANN draws its random centres and splits from rand(): reproducible
+  bool exact = false;  // FLANN linear (exact) indexes instead of trees: for tests
+  // SearchMode::kAuto scans exhaustively when a query's candidate rows number at most this, and
+  // asks FLANN beyond; FLANN sub-indexes are only built for ranges above it.
+  uint32_t exhaustive_threshold = kMeasuredExhaustiveThreshold;
+  std::string threshold_source = kMeasuredThresholdSource;
+  int ChecksFor(size_t rows) const;
 };
 
 inline constexpr int32_t kAnySymbol = -1;
 
 enum class SearchMode : uint8_t {
-  // Brute force when the candidate rows number at most TransitionIndexOptions::max_linear, FLANN
-  // beyond: on the corpus FLANN only overtakes a linear scan of 34-float rows past ~10,000
-  // candidates (bench/transition_bench.cpp: 5.5 us brute force against 47 us FLANN at 1,110
-  // clips; 385 us against 133 us at 111,000).
+  // The exhaustive scan (exhaustive_search.h) when the candidate rows number at most
+  // TransitionIndexOptions::exhaustive_threshold, FLANN beyond.
   kAuto,
-  kIndex,       // FLANN
-  kBruteForce,  // every candidate row, exact: for tests and small databases
+  kIndex,       // FLANN where a sub-index is built (above the threshold), else the scan
+  kBruteForce,  // the exhaustive scan always: exact
 };
 enum class SymbolFilter : uint8_t {
   kPerSymbolIndex,    // the symbol's own FLANN index (the default)
@@ -99,10 +123,13 @@ struct QueryOptions {
   bool exclude_self = false;    // a clip may follow itself (a loop) unless this is set
 };
 
-struct Transition {
-  uint32_t row = 0;  // the candidate's row
-  int64_t clip_id = 0;
-  float cost = 0.0f;  // TransitionCost
+// How queries over one candidate range are answered, and why (mogra index --explain).
+struct SearchChoice {
+  int32_t symbol = kAnySymbol;  // or kAnySymbol: every row
+  uint32_t rows = 0;
+  bool flann = false;  // false: the exhaustive scan
+  int checks = 0;      // FLANN's budget when flann
+  std::string reason;
 };
 
 // Per-thread query buffers, grown on demand and never shrunk.
@@ -155,6 +182,10 @@ class TransitionIndex {
   const BoundarySet& boundaries() const;
   const TransitionNormaliser& normaliser() const;
   const TransitionIndexOptions& options() const;
+  // The search of every symbol's range and of all rows, with the reason.
+  std::vector<SearchChoice> SearchPlan() const;
+  // Bytes held: features (row-major and tiled), clip table, FLANN structures.
+  size_t MemoryBytes() const;
 
   // FLANN's saved form of every sub-index, for index_store.cpp; Restore is its inverse over the
   // same (already sorted) set and scales, and does not recompute any feature.

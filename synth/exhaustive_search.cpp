@@ -1,0 +1,72 @@
+#include "synth/exhaustive_search.h"
+
+#include <algorithm>
+
+namespace mogra {
+namespace {
+constexpr uint32_t kDim = kBoundaryDimension;
+}  // namespace
+
+void OfferTransition(std::span<Transition> out, size_t& n, const Transition& t) {
+  const auto worse = [](const Transition& a, const Transition& b) {
+    return a.cost > b.cost || (a.cost == b.cost && a.clip_id > b.clip_id);
+  };
+  if (n == out.size()) {
+    if (n == 0 || !worse(out[n - 1], t)) return;
+    --n;
+  }
+  size_t i = n++;
+  while (i > 0 && worse(out[i - 1], t)) {
+    out[i] = out[i - 1];
+    --i;
+  }
+  out[i] = t;
+}
+
+ScanRows::ScanRows(std::span<const float> row_major) : rows_(row_major.size() / kDim) {
+  const size_t tiles = (rows_ + kScanTile - 1) / kScanTile;
+  tiles_.assign(tiles * kScanTile * kDim, 0.0f);
+  for (size_t r = 0; r < rows_; ++r) {
+    float* tile = tiles_.data() + (r / kScanTile) * kScanTile * kDim;
+    const size_t lane = r % kScanTile;
+    for (uint32_t d = 0; d < kDim; ++d) tile[d * kScanTile + lane] = row_major[r * kDim + d];
+  }
+}
+
+size_t ScanNearest(const ScanRows& rows, const float* query, const int64_t* clip_ids,
+                   const ScanFilter& filter, std::span<Transition> out) {
+  const uint32_t last = std::min<uint32_t>(filter.last, static_cast<uint32_t>(rows.rows()));
+  if (out.empty() || filter.first >= last) return 0;
+  size_t n = 0;
+  // Cost of the k-th best so far; a row is offered only when it is not worse.
+  float bound = std::numeric_limits<float>::infinity();
+  const size_t tile_end = (last + kScanTile - 1) / kScanTile;
+  for (size_t t = filter.first / kScanTile; t < tile_end; ++t) {
+    const float* x = rows.tile(t);
+    float cost[kScanTile] = {};
+    for (uint32_t d = 0; d < kDim; ++d) {
+      const float q = query[d];
+      const float* column = x + size_t{d} * kScanTile;
+      for (uint32_t j = 0; j < kScanTile; ++j) {
+        const float diff = q - column[j];
+        cost[j] += diff * diff;
+      }
+    }
+    float best = cost[0];
+    for (uint32_t j = 1; j < kScanTile; ++j) best = std::min(best, cost[j]);
+    if (best > bound) continue;
+    const auto base = static_cast<uint32_t>(t * kScanTile);
+    for (uint32_t j = 0; j < kScanTile; ++j) {
+      const uint32_t row = base + j;
+      if (cost[j] > bound || row < filter.first || row >= last || row == filter.excluded_row) {
+        continue;
+      }
+      if (filter.allowed != nullptr && filter.allowed[row] == 0) continue;
+      OfferTransition(out, n, {row, clip_ids[row], cost[j]});
+      if (n == out.size()) bound = out[n - 1].cost;
+    }
+  }
+  return n;
+}
+
+}  // namespace mogra
