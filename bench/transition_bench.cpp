@@ -1,13 +1,14 @@
-// Transition index benchmark (issue 5): recall@10 of FLANN against exact search over every clip
-// boundary of the sample corpus, query latency and the speed-up over brute force, per-symbol
-// indexes against one global index with post-filtering, the consecutive-clip sanity check, and
-// a SYNTHETIC scale test (the corpus' boundaries duplicated 10× and 100× with jitter).
+// Transition search benchmark (issues 5 and 21): recall@10 and latency of the chosen search
+// (exhaustive scan below the threshold, FLANN k-means tree above) against brute force, on the
+// sample corpus and on SYNTHETIC jittered copies of it (10×, 100×, 1000× with --huge), per-symbol
+// and global+filter; the FLANN structures compared at 10× and 100×; the exhaustive threshold
+// measured; the consecutive-clip sanity check.
 //
-//   mogra_bench_transitions [--db lib.mogra] [--samples DIR] [--quick] [--json]
+//   mogra_bench_transitions [--db lib.mogra] [--samples DIR] [--quick] [--huge] [--json]
 //
 // Without --db it builds a database in a temporary directory with the mogra binary beside it
 // (init, import the corpus, segment --all --method contacts), as scripts/demo.sh does. Exit 77
-// when the corpus is missing (CTest: skipped).
+// when the corpus is missing (CTest: skipped). Every figure row carries the load average.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -38,11 +39,6 @@ double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-std::string SelfDirectory() {
-  std::error_code ec;
-  return fs::read_symlink("/proc/self/exe", ec).parent_path().string();
-}
-
 int Run(const std::string& command) {
   std::fprintf(stderr, "bench: %s\n", command.c_str());
   return std::system((command + " > /dev/null").c_str());
@@ -57,51 +53,70 @@ struct QueryStats {
 // Queries: every row's end (next) under `symbol_of_row` (own symbol) or any symbol.
 enum class Scope { kOwnSymbol, kAnySymbol };
 
-std::vector<std::vector<int64_t>> Exact(const TransitionIndex& index,
-                                        const std::vector<uint32_t>& rows, Scope scope,
-                                        double* micros) {
-  std::vector<std::vector<int64_t>> truth(rows.size());
+using Answers = std::vector<std::vector<int64_t>>;
+
+// Every query row's k best (own symbol or any symbol) with `mode` and `filter`; `micros` gets
+// the mean time per query.
+Answers Answer(const TransitionIndex& index, const std::vector<uint32_t>& rows, Scope scope,
+               SearchMode mode, SymbolFilter filter, double* micros, int checks = 0) {
+  Answers answers(rows.size());
   std::vector<Transition> out(kK);
   TransitionScratch scratch;
   QueryOptions query;
-  query.mode = SearchMode::kBruteForce;
+  query.mode = mode;
+  query.filter = filter;
+  query.checks = checks;
   const auto start = Clock::now();
   for (size_t i = 0; i < rows.size(); ++i) {
     const int32_t symbol =
         scope == Scope::kOwnSymbol ? int32_t(index.clip(rows[i]).symbol) : kAnySymbol;
     auto n = index.NextOfRow(rows[i], symbol, out, scratch, query);
-    for (size_t j = 0; j < *n; ++j) truth[i].push_back(out[j].clip_id);
+    for (size_t j = 0; j < *n; ++j) answers[i].push_back(out[j].clip_id);
   }
   if (micros) *micros = Since(start) * 1e6 / double(rows.size());
-  return truth;
+  return answers;
 }
 
-QueryStats Measure(const TransitionIndex& index, const std::vector<uint32_t>& rows, Scope scope,
-                   SymbolFilter filter, const std::vector<std::vector<int64_t>>& truth) {
+// The brute force the scan replaces: a row-major loop over the candidates, TransitionCost and a
+// sorted top-k; its answers equal the scan's (checked in the unit tests), only its time counts.
+double NaiveMicros(const TransitionIndex& index, const std::vector<uint32_t>& rows) {
   std::vector<Transition> out(kK);
-  TransitionScratch scratch;
-  QueryOptions query;
-  query.mode = SearchMode::kIndex;
-  query.filter = filter;
-  std::vector<std::vector<int64_t>> got(rows.size());
   const auto start = Clock::now();
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const int32_t symbol =
-        scope == Scope::kOwnSymbol ? int32_t(index.clip(rows[i]).symbol) : kAnySymbol;
-    auto n = index.NextOfRow(rows[i], symbol, out, scratch, query);
-    for (size_t j = 0; j < *n; ++j) got[i].push_back(out[j].clip_id);
+  size_t sink = 0;
+  for (uint32_t row : rows) {
+    const auto [first, last] = index.SymbolRows(index.clip(row).symbol);
+    const float* q = index.end(row).data();
+    size_t n = 0;
+    for (uint32_t r = first; r < last; ++r) {
+      OfferTransition(out, n, {r, index.clip(r).clip_id, TransitionCost(q, index.start(r).data())});
+    }
+    sink += n;
   }
-  QueryStats stats;
-  stats.micros = Since(start) * 1e6 / double(rows.size());
-  stats.queries = rows.size();
+  const double micros = Since(start) * 1e6 / double(rows.size());
+  return sink > 0 ? micros : 0.0;
+}
+
+double Recall(const Answers& got, const Answers& truth) {
   size_t hit = 0, total = 0;
-  for (size_t i = 0; i < rows.size(); ++i) {
+  for (size_t i = 0; i < truth.size(); ++i) {
     const std::set<int64_t> want(truth[i].begin(), truth[i].end());
     for (int64_t id : got[i]) hit += want.count(id);
     total += want.size();
   }
-  stats.recall = total ? double(hit) / double(total) : 1.0;
+  return total ? double(hit) / double(total) : 1.0;
+}
+
+QueryStats Measure(const TransitionIndex& index, const std::vector<uint32_t>& rows, Scope scope,
+                   SearchMode mode, SymbolFilter filter, const Answers& truth, int checks = 0) {
+  QueryStats stats;
+  const Answers got = Answer(index, rows, scope, mode, filter, &stats.micros, checks);
+  stats.queries = rows.size();
+  stats.recall = Recall(got, truth);
   return stats;
+}
+
+double Megabytes(size_t bytes) {
+  return double(bytes) / (1024.0 * 1024.0);
 }
 
 // The corpus' boundaries `copies` times, each copy jittered by 5% of each dimension's spread.
@@ -153,10 +168,16 @@ std::vector<uint32_t> SampleRows(size_t n, size_t count, uint32_t seed) {
 int Main(int argc, char** argv) {
   CLI::App app{"Transition index benchmark: recall@10, latency, speed-up, scaling"};
   std::string db, samples;
-  bool quick = false, json = false;
+  bool quick = false, json = false, huge = false, structures = true;
   app.add_option("--db", db, "An existing database with labelled clips");
   app.add_option("--samples", samples, "Sample corpus (default $MOGRA_SAMPLES or ../shared/mocap)");
-  app.add_flag("--quick", quick, "One FLANN setting, 10x scale only, fewer queries (smoke test)");
+  app.add_flag("--quick", quick, "10x scale only, fewer queries, no structure sweep (smoke test)");
+  app.add_flag("--huge", huge, "Also the 1000x scale (1.1 million clips; minutes, ~2 GB)");
+  app.add_flag("!--no-structures", structures, "Skip the FLANN structure comparison");
+  std::vector<uint32_t> only_copies;
+  app.add_option("--copies", only_copies, "Only these scales in the scaling table (e.g. 100)");
+  bool scaling_only = false;
+  app.add_flag("--scaling-only", scaling_only, "Only the scaling table (section 5)");
   app.add_flag("--json", json, "Also print the figures as JSON");
   CLI11_PARSE(app, argc, argv);
 
@@ -171,7 +192,7 @@ int Main(int argc, char** argv) {
     fs::remove_all(temp);
     fs::create_directories(temp);
     db = (temp / "bench.mogra").string();
-    const std::string mogra = SelfDirectory() + "/mogra";
+    const std::string mogra = bench::SelfDirectory() + "/mogra";
     if (Run(mogra + " init " + db) != 0 || Run(mogra + " --db " + db + " import " + samples) != 0 ||
         Run(mogra + " --db " + db + " segment --all --method contacts") != 0) {
       // segment exits 1 when some takes have no legs (the MocapBank sample has none): fine.
@@ -198,49 +219,34 @@ int Main(int argc, char** argv) {
   report["clips"] = base.clips.size();
   report["collect_seconds"] = collect_seconds;
 
-  // 1. Recall@10 and latency on every clip boundary, sweeping FLANN's parameters.
-  TransitionIndexOptions defaults;
-  std::vector<std::pair<int, int>> sweep = {{1, 64},  {4, 64},  {4, 128}, {4, 256},
-                                            {8, 256}, {4, 512}, {16, 512}};
-  if (quick) sweep = {{defaults.trees, defaults.checks}};
-  {
-    auto exact_index = TransitionIndex::Build(base, defaults);
-    const std::vector<uint32_t> rows = SampleRows(exact_index->size(), SIZE_MAX, 1);
+  const TransitionIndexOptions defaults;
+  const size_t queries = quick ? 100 : 1000;
+
+  // 1. The corpus: every clip end as a query.
+  if (!scaling_only) {
+    auto index = TransitionIndex::Build(base, defaults);
+    const std::vector<uint32_t> rows = SampleRows(index->size(), SIZE_MAX, 1);
     double brute_own = 0, brute_any = 0;
-    const auto truth_own = Exact(*exact_index, rows, Scope::kOwnSymbol, &brute_own);
-    const auto truth_any = Exact(*exact_index, rows, Scope::kAnySymbol, &brute_any);
+    const Answers truth_own = Answer(*index, rows, Scope::kOwnSymbol, SearchMode::kBruteForce,
+                                     SymbolFilter::kPerSymbolIndex, &brute_own);
+    const Answers truth_any = Answer(*index, rows, Scope::kAnySymbol, SearchMode::kBruteForce,
+                                     SymbolFilter::kPerSymbolIndex, &brute_any);
+    const double naive = NaiveMicros(*index, rows);
+    const QueryStats chosen = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
+                                      SymbolFilter::kPerSymbolIndex, truth_own);
     std::printf(
-        "\n1. every clip end as a query (%zu), k = %u; brute force: %.1f us (own symbol), "
-        "%.1f us (any symbol)\n",
-        rows.size(), kK, brute_own, brute_any);
-    std::printf("%6s %6s | %-28s | %-28s | %-20s\n", "trees", "checks", "per-symbol: recall  us  x",
-                "global+filter: recall  us  x", "any symbol: recall us");
-    report["brute_us"] = {{"own_symbol", brute_own}, {"any_symbol", brute_any}};
-    for (const auto& [trees, checks] : sweep) {
-      TransitionIndexOptions o;
-      o.trees = trees;
-      o.checks = checks;
-      auto index = TransitionIndex::Build(base, o);
-      const QueryStats per =
-          Measure(*index, rows, Scope::kOwnSymbol, SymbolFilter::kPerSymbolIndex, truth_own);
-      const QueryStats global =
-          Measure(*index, rows, Scope::kOwnSymbol, SymbolFilter::kGlobalPostFilter, truth_own);
-      const QueryStats any =
-          Measure(*index, rows, Scope::kAnySymbol, SymbolFilter::kPerSymbolIndex, truth_any);
-      std::printf("%6d %6d | %8.4f %8.1f %6.1fx | %8.4f %8.1f %6.1fx | %8.4f %8.1f\n", trees,
-                  checks, per.recall, per.micros, brute_own / per.micros, global.recall,
-                  global.micros, brute_own / global.micros, any.recall, any.micros);
-      report["sweep"].push_back(
-          {{"trees", trees},
-           {"checks", checks},
-           {"per_symbol", {{"recall", per.recall}, {"us", per.micros}}},
-           {"global_post_filter", {{"recall", global.recall}, {"us", global.micros}}},
-           {"any_symbol", {{"recall", any.recall}, {"us", any.micros}}}});
-    }
+        "\n1. every clip end as a query (%zu), k = %u, own symbol: row-major brute force %.2f us, "
+        "exhaustive scan %.2f us, chosen search %.2f us (recall %.4f); any symbol: scan %.2f us "
+        "[load %s]\n",
+        rows.size(), kK, naive, brute_own, chosen.micros, chosen.recall, brute_any,
+        bench::LoadAverage().c_str());
+    report["corpus"] = {{"naive_us", naive},          {"scan_us", brute_own},
+                        {"chosen_us", chosen.micros}, {"chosen_recall", chosen.recall},
+                        {"any_scan_us", brute_any},   {"load", bench::LoadAverage()}};
   }
 
   // 2. Sanity: consecutive clips of one take, A = [a, b) then B = [b, c).
-  {
+  if (!scaling_only) {
     auto index = TransitionIndex::Build(base, defaults);
     size_t pairs = 0, top1 = 0, first = 0;
     double worst = 0.0;
@@ -266,43 +272,156 @@ int Main(int argc, char** argv) {
         {"pairs", pairs}, {"first", first}, {"top1pct", top1}, {"worst_rank", worst}};
   }
 
-  // 3. SYNTHETIC scale test: jittered copies of the corpus' boundaries. For each size, the
-  // default FLANN setting and then the fewest checks (doubling) that reach recall@10 >= 0.95.
+  // 3. FLANN structures at 10x and 100x (every range on FLANN: threshold 0): for each, the
+  // fewest checks (doubling from 32) that reach per-symbol recall@10 >= 0.95.
+  if (structures && !quick && !scaling_only) {
+    struct Candidate {
+      const char* name;
+      FlannAlgorithm algorithm;
+      int trees, branching;
+    };
+    const std::vector<Candidate> candidates = {
+        {"kd forest, 4 trees", FlannAlgorithm::kKdForest, 4, 0},
+        {"kd forest, 8 trees", FlannAlgorithm::kKdForest, 8, 0},
+        {"kd forest, 16 trees", FlannAlgorithm::kKdForest, 16, 0},
+        {"k-means, branching 16", FlannAlgorithm::kKMeansTree, 0, 16},
+        {"k-means, branching 32", FlannAlgorithm::kKMeansTree, 0, 32},
+        {"k-means, branching 64", FlannAlgorithm::kKMeansTree, 0, 64}};
+    std::printf(
+        "\n3. FLANN structures on SYNTHETIC jittered copies, %zu sampled queries (own symbol), "
+        "k = %u: fewest checks reaching recall@10 >= 0.95\n",
+        queries, kK);
+    std::printf("%6s %8s | %-24s %8s %7s %8s %8s %9s | %s\n", "copies", "clips", "structure",
+                "build s", "checks", "recall", "us", "brute us", "load");
+    for (uint32_t copies : {10u, 100u}) {
+      const BoundarySet jittered = Jittered(base, copies, 7 + copies);
+      TransitionIndexOptions scan_options;
+      auto scan_index = TransitionIndex::Build(jittered, scan_options);
+      const std::vector<uint32_t> rows = SampleRows(scan_index->size(), queries, 3);
+      double brute = 0;
+      const Answers truth = Answer(*scan_index, rows, Scope::kOwnSymbol, SearchMode::kBruteForce,
+                                   SymbolFilter::kPerSymbolIndex, &brute);
+      for (const Candidate& c : candidates) {
+        TransitionIndexOptions o;
+        o.algorithm = c.algorithm;
+        o.trees = c.trees;
+        o.branching = c.branching;
+        o.exhaustive_threshold = 0;
+        start = Clock::now();
+        auto index = TransitionIndex::Build(jittered, o);
+        const double build = Since(start);
+        QueryStats per;
+        int checks = 32;
+        for (; checks <= 8192; checks *= 2) {
+          per = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kIndex,
+                        SymbolFilter::kPerSymbolIndex, truth, checks);
+          if (per.recall >= 0.95) break;
+        }
+        std::printf("%6u %8zu | %-24s %8.2f %7d %8.4f %8.1f %9.1f | %s\n", copies, index->size(),
+                    c.name, build, checks, per.recall, per.micros, brute,
+                    bench::LoadAverage().c_str());
+        report["structures"].push_back({{"copies", copies},
+                                        {"structure", c.name},
+                                        {"build_seconds", build},
+                                        {"checks", checks},
+                                        {"recall", per.recall},
+                                        {"us", per.micros},
+                                        {"brute_us", brute}});
+      }
+    }
+  }
+
+  // 4. The exhaustive threshold: one symbol of n rows (jittered copies), the scan against the
+  // FLANN k-means tree with its per-size budget. The threshold is the largest size at which the
+  // scan is still faster; TransitionIndexOptions' default (kMeasuredExhaustiveThreshold) is set
+  // from this line.
+  if (!scaling_only) {
+    std::printf(
+        "\n4. exhaustive threshold: one symbol of n rows, %zu sampled queries, k = %u; scan "
+        "against FLANN %s (per-size checks)\n",
+        queries, kK, FlannAlgorithmName(defaults.algorithm));
+    std::printf("%8s %7s %9s %9s %8s | %s\n", "rows", "checks", "scan us", "flann us", "recall",
+                "load");
+    uint32_t threshold = 0;
+    bool flann_won = false;
+    const std::vector<uint32_t> sizes =
+        quick ? std::vector<uint32_t>{1024, 8192}
+              : std::vector<uint32_t>{512, 1024, 2048, 4096, 8192, 16384, 32768, 65536};
+    for (uint32_t n : sizes) {
+      BoundarySet one =
+          Jittered(base, uint32_t((n + base.clips.size() - 1) / base.clips.size()), 11 + n);
+      one.symbols = {"all"};
+      one.clips.resize(n);
+      one.starts.resize(size_t{n} * kBoundaryDimension);
+      one.ends.resize(size_t{n} * kBoundaryDimension);
+      for (BoundaryClip& c : one.clips) c.symbol = 0;
+      TransitionIndexOptions o = defaults;
+      o.exhaustive_threshold = 0;
+      auto index = TransitionIndex::Build(one, o);
+      const std::vector<uint32_t> rows = SampleRows(index->size(), queries, 5);
+      double scan = 0;
+      const Answers truth = Answer(*index, rows, Scope::kOwnSymbol, SearchMode::kBruteForce,
+                                   SymbolFilter::kPerSymbolIndex, &scan);
+      const QueryStats flann = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kIndex,
+                                       SymbolFilter::kPerSymbolIndex, truth);
+      const bool scan_wins = scan <= flann.micros || flann.recall < 0.95;
+      if (scan_wins && !flann_won) threshold = n;
+      flann_won = flann_won || !scan_wins;
+      std::printf("%8u %7d %9.1f %9.1f %8.4f | %s\n", n, o.ChecksFor(n), scan, flann.micros,
+                  flann.recall, bench::LoadAverage().c_str());
+      report["threshold_sizes"].push_back({{"rows", n},
+                                           {"scan_us", scan},
+                                           {"flann_us", flann.micros},
+                                           {"flann_recall", flann.recall}});
+    }
+    std::printf(
+        "measured exhaustive threshold: %u rows (the largest size at which the scan is faster); "
+        "compiled default %u\n",
+        threshold, kMeasuredExhaustiveThreshold);
+    report["measured_threshold"] = threshold;
+  }
+
+  // 5. The scaling table with the default options (the chosen search).
   std::printf(
-      "\n3. SYNTHETIC scale test: the corpus' boundaries duplicated with 5%% jitter, "
-      "%s queries (own symbol), k = %u, trees %d\n",
-      quick ? "100 sampled" : "1000 sampled", kK, defaults.trees);
-  std::printf("%6s %8s %8s %10s | %7s %-28s | %-26s\n", "copies", "clips", "build s", "brute us",
-              "checks", "per-symbol: recall  us  x", "global+filter: recall  us");
+      "\n5. SYNTHETIC scaling: the corpus' boundaries duplicated with 5%% jitter, %zu sampled "
+      "queries (own symbol), k = %u, default options (threshold %u, FLANN %s)\n",
+      queries, kK, defaults.exhaustive_threshold, FlannAlgorithmName(defaults.algorithm));
+  std::printf("%6s %8s %8s %8s | %8s %8s | %-25s | %-25s | %s\n", "copies", "clips", "build s",
+              "MB", "naive us", "scan us", "per-symbol: us  x  recall",
+              "global+filter: us x recall", "load");
   std::vector<uint32_t> scales =
       quick ? std::vector<uint32_t>{10} : std::vector<uint32_t>{1, 10, 100};
+  if (huge) scales.push_back(1000);
+  if (!only_copies.empty()) scales = only_copies;
   for (uint32_t copies : scales) {
-    TransitionIndexOptions o = defaults;
-    for (;;) {
-      start = Clock::now();
-      auto index = TransitionIndex::Build(Jittered(base, copies, 7 + copies), o);
-      const double build = Since(start);
-      const std::vector<uint32_t> rows = SampleRows(index->size(), quick ? 100 : 1000, 3);
-      double brute = 0;
-      const auto truth = Exact(*index, rows, Scope::kOwnSymbol, &brute);
-      const QueryStats per =
-          Measure(*index, rows, Scope::kOwnSymbol, SymbolFilter::kPerSymbolIndex, truth);
-      const QueryStats global =
-          Measure(*index, rows, Scope::kOwnSymbol, SymbolFilter::kGlobalPostFilter, truth);
-      std::printf("%6u %8zu %8.3f %10.1f | %7d %8.4f %8.1f %7.1fx | %8.4f %8.1f\n", copies,
-                  index->size(), build, brute, o.checks, per.recall, per.micros, brute / per.micros,
-                  global.recall, global.micros);
-      report["scale"].push_back(
-          {{"copies", copies},
-           {"clips", index->size()},
-           {"checks", o.checks},
-           {"build_seconds", build},
-           {"brute_us", brute},
-           {"per_symbol", {{"recall", per.recall}, {"us", per.micros}}},
-           {"global_post_filter", {{"recall", global.recall}, {"us", global.micros}}}});
-      if (per.recall >= 0.95 || o.checks >= 16384 || quick) break;
-      o.checks *= 2;
-    }
+    const BoundarySet jittered = Jittered(base, copies, 7 + copies);
+    start = Clock::now();
+    auto index = TransitionIndex::Build(jittered, defaults);
+    const double build = Since(start);
+    const std::vector<uint32_t> rows = SampleRows(index->size(), queries, 3);
+    double brute = 0;
+    const Answers truth = Answer(*index, rows, Scope::kOwnSymbol, SearchMode::kBruteForce,
+                                 SymbolFilter::kPerSymbolIndex, &brute);
+    const double naive = NaiveMicros(*index, rows);
+    const QueryStats per = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
+                                   SymbolFilter::kPerSymbolIndex, truth);
+    const QueryStats global = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
+                                      SymbolFilter::kGlobalPostFilter, truth);
+    std::printf(
+        "%6u %8zu %8.2f %8.1f | %8.1f %8.1f | %7.1f %6.1fx %8.4f | %7.1f %6.1fx %8.4f | %s\n",
+        copies, index->size(), build, Megabytes(index->MemoryBytes()), naive, brute, per.micros,
+        brute / per.micros, per.recall, global.micros, brute / global.micros, global.recall,
+        bench::LoadAverage().c_str());
+    report["scale"].push_back(
+        {{"copies", copies},
+         {"clips", index->size()},
+         {"build_seconds", build},
+         {"memory_bytes", index->MemoryBytes()},
+         {"naive_us", naive},
+         {"scan_us", brute},
+         {"per_symbol", {{"recall", per.recall}, {"us", per.micros}}},
+         {"global_post_filter", {{"recall", global.recall}, {"us", global.micros}}},
+         {"load", bench::LoadAverage()}});
   }
   if (json) std::printf("%s\n", report.dump(2).c_str());
   if (!temp.empty()) fs::remove_all(temp);

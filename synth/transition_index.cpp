@@ -269,7 +269,9 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
     want = (want * count + (last - first) - 1) / (last - first) * 3 / 2 + 1;
   }
   want = std::min(want, count);
-  const int checks = options.checks > 0 ? options.checks : options.ChecksFor(count);
+  const int checks = query.checks > 0     ? query.checks
+                     : options.checks > 0 ? options.checks
+                                          : options.ChecksFor(count);
   for (;;) {
     if (scratch.indices.size() < want) {
       scratch.indices.resize(want);
@@ -520,12 +522,12 @@ const char* FlannAlgorithmName(FlannAlgorithm algorithm) {
   return "?";
 }
 
-// The per-size budget: the fewest checks that reach recall@10 >= 0.95 on the bench's jittered
-// corpus at 11,100, 111,000 and 1,110,000 rows (bench/transition_bench.cpp section 3), with a
-// margin, growing like sqrt(rows) between and beyond the measured sizes.
+// The per-size budget: the k-means tree (branching 16) reaches recall@10 >= 0.95 on the bench's
+// jittered corpus with 32 checks at 11,100 rows and 128 at 111,000 (bench/transition_bench.cpp
+// section 3); half the square root of the rows gives those figures and grows between and beyond.
 int TransitionIndexOptions::ChecksFor(size_t rows) const {
-  const double budget = 2.0 * std::sqrt(static_cast<double>(rows));
-  return static_cast<int>(std::clamp(budget, 64.0, 4096.0));
+  const double budget = 0.5 * std::sqrt(static_cast<double>(rows));
+  return static_cast<int>(std::clamp(budget, 32.0, 4096.0));
 }
 
 std::vector<SearchChoice> TransitionIndex::SearchPlan() const {

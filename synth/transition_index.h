@@ -87,8 +87,8 @@ inline constexpr const char* kMeasuredThresholdSource =
 struct TransitionIndexOptions {
   TransitionWeights weights;
   FlannAlgorithm algorithm = FlannAlgorithm::kKMeansTree;
-  int trees = 4;        // kd forest: trees
-  int branching = 32;   // k-means tree: branching factor
+  int trees = 4;       // kd forest: trees
+  int branching = 16;  // k-means tree: branching factor (16 builds faster than 32, queries as fast)
   int iterations = 11;  // k-means tree: Lloyd iterations per node
   // FLANN's search budget (points checked). 0: the per-size budget ChecksFor(rows), measured by
   // the bench for recall@10 >= 0.95 with a margin.
@@ -121,6 +121,7 @@ struct QueryOptions {
   SymbolFilter filter = SymbolFilter::kPerSymbolIndex;
   bool confirmed_only = false;  // candidates with status "confirmed" only
   bool exclude_self = false;    // a clip may follow itself (a loop) unless this is set
+  int checks = 0;               // FLANN's budget for this query; 0: the index's (ChecksFor)
 };
 
 // How queries over one candidate range are answered, and why (mogra index --explain).
