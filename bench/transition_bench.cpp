@@ -343,7 +343,6 @@ int Main(int argc, char** argv) {
     std::printf("%8s %7s %9s %9s %8s | %s\n", "rows", "checks", "scan us", "flann us", "recall",
                 "load");
     uint32_t threshold = 0;
-    bool flann_won = false;
     const std::vector<uint32_t> sizes =
         quick ? std::vector<uint32_t>{1024, 8192}
               : std::vector<uint32_t>{512, 1024, 2048, 4096, 8192, 16384, 32768, 65536};
@@ -365,8 +364,7 @@ int Main(int argc, char** argv) {
       const QueryStats flann = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kIndex,
                                        SymbolFilter::kPerSymbolIndex, truth);
       const bool scan_wins = scan <= flann.micros || flann.recall < 0.95;
-      if (scan_wins && !flann_won) threshold = n;
-      flann_won = flann_won || !scan_wins;
+      if (scan_wins) threshold = n;
       std::printf("%8u %7d %9.1f %9.1f %8.4f | %s\n", n, o.ChecksFor(n), scan, flann.micros,
                   flann.recall, bench::LoadAverage().c_str());
       report["threshold_sizes"].push_back({{"rows", n},
@@ -375,7 +373,8 @@ int Main(int argc, char** argv) {
                                            {"flann_recall", flann.recall}});
     }
     std::printf(
-        "measured exhaustive threshold: %u rows (the largest size at which the scan is faster); "
+        "measured exhaustive threshold: %u rows (the largest size at which the scan is faster, or "
+        "FLANN misses recall 0.95); "
         "compiled default %u\n",
         threshold, kMeasuredExhaustiveThreshold);
     report["measured_threshold"] = threshold;

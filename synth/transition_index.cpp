@@ -18,6 +18,9 @@ namespace {
 
 using Flann = flann::NNIndex<flann::L2<float>>;
 constexpr uint32_t kDim = kBoundaryDimension;
+// How many rows the exhaustive scan covers in the time of one FLANN k-means check (traversal
+// included): 128 checks take ~28 us at 111,000 rows, the scan ~2.6 ns a row (bench sections 3-4).
+constexpr size_t kScanRowsPerCheck = 64;
 
 Error Invalid(std::string message) {
   return MakeError(ErrorCode::kInvalidInput, std::move(message));
@@ -269,6 +272,20 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
     want = (want * count + (last - first) - 1) / (last - first) * 3 / 2 + 1;
   }
   want = std::min(want, count);
+  // kAuto never lets post-filtering cost more than scanning the symbol: when the over-fetch is
+  // so large that checking that many points costs more than the scan (one FLANN check costs about
+  // kScanRowsPerCheck scanned rows, bench section 3 and 4), or when a round leaves fewer than k
+  // accepted, the symbol's rows are scanned instead (exactly).
+  const auto scan_symbol = [&, first = first, last = last] {
+    ScanFilter filter;
+    filter.first = first;
+    filter.last = last;
+    if (query.exclude_self) filter.excluded_row = self;
+    if (query.confirmed_only) filter.allowed = confirmed.data();
+    return ScanNearest(forward ? scan_starts : scan_ends, q, clip_ids.data(), filter, out);
+  };
+  const bool bounded = query.mode == SearchMode::kAuto && global && symbol >= 0;
+  if (bounded && want * kScanRowsPerCheck > last - first) return scan_symbol();
   const int checks = query.checks > 0     ? query.checks
                      : options.checks > 0 ? options.checks
                                           : options.ChecksFor(count);
@@ -299,6 +316,7 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
       OfferTransition(out, n, {row, clip_ids[row], cost});
     }
     if (accepted >= out.size() || want == count) return n;
+    if (bounded) return scan_symbol();
     want = std::min(count, want * 2);
   }
 }
@@ -524,10 +542,10 @@ const char* FlannAlgorithmName(FlannAlgorithm algorithm) {
 
 // The per-size budget: the k-means tree (branching 16) reaches recall@10 >= 0.95 on the bench's
 // jittered corpus with 32 checks at 11,100 rows and 128 at 111,000 (bench/transition_bench.cpp
-// section 3); half the square root of the rows gives those figures and grows between and beyond.
+// section 3); 0.6·sqrt(rows), at least 64, keeps a margin over those and grows between and beyond.
 int TransitionIndexOptions::ChecksFor(size_t rows) const {
-  const double budget = 0.5 * std::sqrt(static_cast<double>(rows));
-  return static_cast<int>(std::clamp(budget, 32.0, 4096.0));
+  const double budget = 0.6 * std::sqrt(static_cast<double>(rows));
+  return static_cast<int>(std::clamp(budget, 64.0, 4096.0));
 }
 
 std::vector<SearchChoice> TransitionIndex::SearchPlan() const {

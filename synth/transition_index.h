@@ -79,10 +79,11 @@ const char* FlannAlgorithmName(FlannAlgorithm algorithm);
 // The measured crossover below which scanning every candidate beats the FLANN structure, with
 // where the figure came from; bench/transition_bench.cpp (section 4) measures it and prints the
 // value to put here. docs/benchmarks.md has the run.
-inline constexpr uint32_t kMeasuredExhaustiveThreshold = 4096;
+inline constexpr uint32_t kMeasuredExhaustiveThreshold = 8192;
 inline constexpr const char* kMeasuredThresholdSource =
-    "mogra_bench_transitions section 4, 2026-12-21, 2-core x86-64 (AVX-512 host, SSE2 build): "
-    "the exhaustive scan is faster than the k-means tree up to this many candidate rows";
+    "measured by mogra_bench_transitions (section 4) on 2026-12-21, 2-core x86-64 with AVX2, "
+    "load 4: the exhaustive scan answers 8,192 rows in 31 us, the k-means tree in 44 us; from "
+    "16,384 rows the tree is faster (53 against 69 us)";
 
 struct TransitionIndexOptions {
   TransitionWeights weights;

@@ -1,6 +1,6 @@
 # synth: boundary features, transition cost and index (issue 5).
 mogra_test(synth_features_test SOURCES boundary_features_test.cpp LIBS mogra_synth mogra_importers)
-mogra_test(synth_index_test SOURCES transition_index_test.cpp index_store_test.cpp
+mogra_test(synth_index_test SOURCES transition_index_test.cpp index_store_test.cpp exhaustive_search_test.cpp
            LIBS mogra_synth mogra_importers)
 # Builds a database of the whole corpus with the mogra binary: slow-ish, integration.
 mogra_test(synth_realdata_test SOURCES realdata_transitions_test.cpp LIBS mogra_synth

@@ -89,13 +89,15 @@ TEST_F(IndexStoreTest, MissingThenFreshThenStale) {
 
 TEST_F(IndexStoreTest, RoundTripLoadsNoTakeAndComputesNoFeature) {
   AddClips();
-  auto built = EnsureTransitionIndex(*library_);
+  EnsureOptions options;
+  options.index.exhaustive_threshold = 0;  // FLANN trees for every range, saved and loaded
+  auto built = EnsureTransitionIndex(*library_, options);
   ASSERT_TRUE(built.ok()) << built.error().message;
   // Without the take files, anything that loaded a take (to compute features) would fail.
   for (const auto& entry : fs::directory_iterator(library_->TakesDirectory())) {
     fs::rename(entry.path(), dir_ / entry.path().filename());
   }
-  auto loaded = EnsureTransitionIndex(*library_);
+  auto loaded = EnsureTransitionIndex(*library_, options);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   EXPECT_FALSE(loaded->built);
   const TransitionIndex &a = built->index, &b = loaded->index;
@@ -107,6 +109,11 @@ TEST_F(IndexStoreTest, RoundTripLoadsNoTakeAndComputesNoFeature) {
   EXPECT_TRUE(std::equal(a.normaliser().scales().begin(), a.normaliser().scales().end(),
                          b.normaliser().scales().begin()));
   EXPECT_EQ(a.options().checks, b.options().checks);
+  EXPECT_EQ(b.options().exhaustive_threshold, 0u);
+  EXPECT_EQ(a.options().threshold_source, b.options().threshold_source);
+  EXPECT_EQ(a.options().algorithm, b.options().algorithm);
+  EXPECT_EQ(a.options().branching, b.options().branching);
+  for (const SearchChoice& c : b.SearchPlan()) EXPECT_TRUE(c.flann) << c.reason;
   std::vector<Transition> x(4), y(4);
   TransitionScratch scratch;
   QueryOptions q;

@@ -44,6 +44,7 @@ std::vector<Transition> Query(const TransitionIndex& index, uint32_t row, int32_
 TEST(TransitionIndex, ExactParametersMatchBruteForce) {
   TransitionIndexOptions options;
   options.exact = true;
+  options.exhaustive_threshold = 0;  // FLANN for every range
   auto index = TransitionIndex::Build(RandomSet(300, 1), options);
   ASSERT_TRUE(index.ok()) << index.error().message;
   QueryOptions flann, brute;
@@ -75,22 +76,74 @@ TEST(TransitionIndex, ExactParametersMatchBruteForce) {
   }
 }
 
-TEST(TransitionIndex, KdTreeForestHasHighRecall) {
-  auto index = TransitionIndex::Build(RandomSet(2000, 2));
-  ASSERT_TRUE(index.ok());
-  QueryOptions flann, brute;
-  flann.mode = SearchMode::kIndex;
-  brute.mode = SearchMode::kBruteForce;
-  size_t hit = 0, total = 0;
-  for (uint32_t row = 0; row < index->size(); row += 13) {
-    const auto a = Query(*index, row, 0, true, flann);
-    const auto b = Query(*index, row, 0, true, brute);
-    std::set<int64_t> want;
-    for (const Transition& t : b) want.insert(t.clip_id);
-    for (const Transition& t : a) hit += want.count(t.clip_id);
-    total += want.size();
+// Both FLANN structures on every range (threshold 0), against the exhaustive scan: high recall,
+// and every reported cost is the exact cost (re-ranked), never FLANN's distance.
+TEST(TransitionIndex, FlannTreesHaveHighRecallAndExactCosts) {
+  for (FlannAlgorithm algorithm : {FlannAlgorithm::kKMeansTree, FlannAlgorithm::kKdForest}) {
+    TransitionIndexOptions options;
+    options.algorithm = algorithm;
+    options.exhaustive_threshold = 0;
+    options.checks = 512;
+    auto index = TransitionIndex::Build(RandomSet(2000, 2), options);
+    ASSERT_TRUE(index.ok());
+    QueryOptions flann, brute;
+    flann.mode = SearchMode::kIndex;
+    brute.mode = SearchMode::kBruteForce;
+    size_t hit = 0, total = 0;
+    for (uint32_t row = 0; row < index->size(); row += 13) {
+      const auto a = Query(*index, row, 0, true, flann);
+      const auto b = Query(*index, row, 0, true, brute);
+      std::set<int64_t> want;
+      for (const Transition& t : b) want.insert(t.clip_id);
+      for (const Transition& t : a) {
+        hit += want.count(t.clip_id);
+        EXPECT_EQ(t.cost, index->Cost(row, t.row));
+      }
+      total += want.size();
+    }
+    // Random 34-d data is the hard case (the bench measures the corpus-like one).
+    EXPECT_GE(double(hit) / double(total), 0.8) << FlannAlgorithmName(algorithm);
   }
-  EXPECT_GE(double(hit) / double(total), 0.8);  // random 34-d data is the hard case
+}
+
+// The search plan: FLANN exactly for the ranges above the threshold, and kAuto answers a range
+// at or below it exactly (the scan), above it with FLANN.
+TEST(TransitionIndex, ThresholdChoosesTheSearch) {
+  TransitionIndexOptions options;
+  options.exhaustive_threshold = 40;  // RandomSet(150): symbols of 50 rows, 150 rows in all
+  auto index = TransitionIndex::Build(RandomSet(150, 6), options);
+  ASSERT_TRUE(index.ok());
+  const auto plan = index->SearchPlan();
+  ASSERT_EQ(plan.size(), 4u);
+  for (const SearchChoice& c : plan) {
+    EXPECT_EQ(c.flann, c.rows > 40u) << c.reason;
+    EXPECT_NE(c.reason.find(c.flann ? "> threshold 40" : "<= threshold 40"), std::string::npos)
+        << c.reason;
+    if (c.flann) {
+      EXPECT_EQ(c.checks, options.ChecksFor(c.rows));
+    }
+  }
+  options.exhaustive_threshold = 50;  // a symbol of exactly the threshold is scanned
+  auto scanned = TransitionIndex::Build(RandomSet(150, 6), options);
+  ASSERT_TRUE(scanned.ok());
+  for (const SearchChoice& c : scanned->SearchPlan()) EXPECT_EQ(c.flann, c.symbol == kAnySymbol);
+  // The default is the bench's measurement, and says so.
+  const TransitionIndexOptions defaults;
+  EXPECT_EQ(defaults.exhaustive_threshold, kMeasuredExhaustiveThreshold);
+  EXPECT_NE(defaults.threshold_source.find("mogra_bench_transitions"), std::string::npos);
+  // The budget grows with the rows and stays within its clamp.
+  EXPECT_LE(defaults.ChecksFor(1000), defaults.ChecksFor(100000));
+  EXPECT_GE(defaults.ChecksFor(1), 64);
+  EXPECT_LE(defaults.ChecksFor(size_t{1} << 40), 4096);
+  // kAuto below the threshold is exact: the same answers as brute force.
+  QueryOptions autoq, brute;
+  brute.mode = SearchMode::kBruteForce;
+  for (uint32_t row = 0; row < scanned->size(); row += 11) {
+    const auto a = Query(*scanned, row, 1, true, autoq);
+    const auto b = Query(*scanned, row, 1, true, brute);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].clip_id, b[i].clip_id);
+  }
 }
 
 TEST(TransitionIndex, CostIsTheOneFunction) {
