@@ -35,7 +35,9 @@ TEST(RealDataTransitions, ConsecutiveClipsRankInTheTopPercent) {
   ASSERT_TRUE(index.ok()) << index.error().message;
   const size_t n = index->size();
   const size_t top = (n + 99) / 100;
-  size_t pairs = 0;
+  size_t pairs = 0, ranked_first = 0;
+  std::vector<Transition> first(1);
+  TransitionScratch scratch;
   for (uint32_t a = 0; a < n; ++a) {
     for (uint32_t b = 0; b < n; ++b) {
       const BoundaryClip &ca = index->clip(a), &cb = index->clip(b);
@@ -46,9 +48,16 @@ TEST(RealDataTransitions, ConsecutiveClipsRankInTheTopPercent) {
       for (uint32_t o = 0; o < n; ++o) better += index->Cost(a, o) < cost;
       EXPECT_LT(better, top) << "clip:" << ca.clip_id << " -> clip:" << cb.clip_id << " cost "
                              << cost;
+      // The query path (the chosen search, B's symbol) ranks the captured successor first: no
+      // candidate of that symbol costs less.
+      auto n_found = index->NextOfRow(a, int32_t(cb.symbol), first, scratch);
+      ASSERT_TRUE(n_found.ok() && *n_found == 1);
+      EXPECT_LE(cost, first[0].cost) << "clip:" << ca.clip_id << " -> clip:" << cb.clip_id;
+      ranked_first += better == 0;
     }
   }
   EXPECT_GE(pairs, 500u);
+  EXPECT_EQ(ranked_first, pairs);  // 962 of 962 on the corpus (docs/benchmarks.md)
 }
 
 }  // namespace
