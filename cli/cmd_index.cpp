@@ -91,7 +91,7 @@ int RunIndex(const Context& context, const IndexArgs& args) {
   if (result->built) {
     std::printf(
         "built the transition index (it was %s): %zu clip(s) of %zu symbol(s), catalog "
-        "revision %lld; features %.2f s, FLANN %.3f s, save %.3f s\n",
+        "revision %lld; features %.2f s, build %.3f s, save %.3f s\n",
         IndexStateName(result->previous), index.size(), index.symbols().size(),
         static_cast<long long>(set.catalog_revision), result->collect_seconds,
         result->build_seconds, result->save_seconds);
@@ -280,8 +280,11 @@ void RegisterIndexCommands(CLI::App& app, Context& context) {
   transitions->add_flag("--prev", args->prev, "Clips that precede the clip, not follow it");
   transitions->add_flag(
       "--exact", args->exact,
-      "Brute-force search (default: brute force up to 8192 candidates, FLANN beyond)");
-  transitions->add_flag("--flann", args->flann, "FLANN search, however few the candidates")
+      "Exhaustive (exact) search (default: exhaustive up to the index's threshold, FLANN "
+      "beyond; mogra index --explain)");
+  transitions->add_flag("--flann", args->flann,
+                        "FLANN search wherever the index built a FLANN tree (ranges above its "
+                        "threshold); exhaustive elsewhere")
       ->excludes("--exact");
   transitions->add_flag("--confirmed", args->confirmed, "Only confirmed candidates");
   transitions->add_flag("--matrix", args->matrix,
