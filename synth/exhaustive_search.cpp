@@ -33,7 +33,7 @@ template <class V>
       const float q = query[d];
       for (uint32_t v = 0; v < kVectors; ++v) {
         V column;
-        std::memcpy(&column, x + size_t{d} * kScanTile + v * kLanes, sizeof column);
+        std::memcpy(&column, x + (size_t{d} * kScanTile) + (size_t{v} * kLanes), sizeof column);
         const V diff = q - column;
         acc[v] += diff * diff;
       }
@@ -73,8 +73,8 @@ __attribute__((target("avx2"))) size_t ScanAvx2(const ScanRows& rows, const floa
 
 bool HasAvx2() {
 #if defined(__x86_64__)
-  static const bool has = __builtin_cpu_supports("avx2") != 0;
-  return has;
+  static const bool kHas = __builtin_cpu_supports("avx2") != 0;
+  return kHas;
 #else
   return false;
 #endif
@@ -104,7 +104,8 @@ ScanRows::ScanRows(std::span<const float> row_major) : rows_(row_major.size() / 
   for (size_t r = 0; r < rows_; ++r) {
     float* tile = tiles_.data() + (r / kScanTile) * kScanTile * kDim;
     const size_t lane = r % kScanTile;
-    for (uint32_t d = 0; d < kDim; ++d) tile[d * kScanTile + lane] = row_major[r * kDim + d];
+    for (uint32_t d = 0; d < kDim; ++d)
+      tile[(size_t{d} * kScanTile) + lane] = row_major[(r * kDim) + d];
   }
 }
 

@@ -544,10 +544,11 @@ const char* FlannAlgorithmName(FlannAlgorithm algorithm) {
 // jittered corpus with 32 checks at 11,100 rows and 128 at 111,000 (bench/transition_bench.cpp
 // section 3); 0.6·sqrt(rows), at least 64, keeps a margin over those. Past 65,536 rows that was
 // not enough (recall 0.933 at 1,110,000 clips with 471 checks on the 618,000 "walk" rows), so the
-// budget grows by a further (rows / 65,536)^0.35 there (0.25 gave 0.948).
+// budget grows by a further (rows / 65,536)^0.25 there (recall 0.948; ^0.35 gave 0.944, so the
+// shortfall is the tree's pruning, not the budget).
 int TransitionIndexOptions::ChecksFor(size_t rows) const {
   const double n = static_cast<double>(rows);
-  const double budget = 0.6 * std::sqrt(n) * std::max(1.0, std::pow(n / 65536.0, 0.35));
+  const double budget = 0.6 * std::sqrt(n) * std::max(1.0, std::pow(n / 65536.0, 0.25));
   return static_cast<int>(std::clamp(budget, 64.0, 4096.0));
 }
 
@@ -571,9 +572,12 @@ std::vector<SearchChoice> TransitionIndex::SearchPlan() const {
                                         ? "k-means tree, branching " + std::to_string(o.branching) +
                                               ", " + std::to_string(o.iterations) + " iterations"
                                         : "kd forest, " + std::to_string(o.trees) + " trees";
-      c.reason = size + ": FLANN " + structure + ", " + std::to_string(c.checks) + " checks (" +
-                 (o.checks > 0 ? "fixed" : "per-size budget") +
-                 "), candidates re-ranked by the exact cost";
+      c.reason = size;
+      c.reason += ": FLANN ";
+      c.reason += structure;
+      c.reason += ", " + std::to_string(c.checks) + " checks (";
+      c.reason += o.checks > 0 ? "fixed" : "per-size budget";
+      c.reason += "), candidates re-ranked by the exact cost";
     } else {
       c.reason = size + ": exhaustive scan (exact)";
     }
