@@ -249,17 +249,18 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
   const bool global = query.filter == SymbolFilter::kGlobalPostFilter || symbol < 0;
   const size_t sub = global ? set.symbols.size() : size_t(symbol);
   const Flann* flann = (forward ? start_index : end_index)[sub].get();
-  const bool scan = query.mode == SearchMode::kBruteForce || flann == nullptr ||
-                    (query.mode == SearchMode::kAuto && !WantsFlann(last - first));
-  if (scan) {
+  // Bindings copied into the captures: clang 14 cannot capture structured bindings.
+  const auto scan_symbol = [&, first = first, last = last] {
     ScanFilter filter;
     filter.first = first;
     filter.last = last;
     if (query.exclude_self) filter.excluded_row = self;
     if (query.confirmed_only) filter.allowed = confirmed.data();
     return ScanNearest(forward ? scan_starts : scan_ends, q, clip_ids.data(), filter, out);
-  }
-  // Bindings copied into the capture: clang 14 cannot capture structured bindings.
+  };
+  const bool scan = query.mode == SearchMode::kBruteForce || flann == nullptr ||
+                    (query.mode == SearchMode::kAuto && !WantsFlann(last - first));
+  if (scan) return scan_symbol();
   const auto accept = [&, first = first, last = last](uint32_t row) {
     if (row < first || row >= last) return false;
     if (query.exclude_self && row == self) return false;
@@ -276,14 +277,6 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
   // so large that checking that many points costs more than the scan (one FLANN check costs about
   // kScanRowsPerCheck scanned rows, bench section 3 and 4), or when a round leaves fewer than k
   // accepted, the symbol's rows are scanned instead (exactly).
-  const auto scan_symbol = [&, first = first, last = last] {
-    ScanFilter filter;
-    filter.first = first;
-    filter.last = last;
-    if (query.exclude_self) filter.excluded_row = self;
-    if (query.confirmed_only) filter.allowed = confirmed.data();
-    return ScanNearest(forward ? scan_starts : scan_ends, q, clip_ids.data(), filter, out);
-  };
   const bool bounded = query.mode == SearchMode::kAuto && global && symbol >= 0;
   if (bounded && want * kScanRowsPerCheck > last - first) return scan_symbol();
   const int checks = query.checks > 0     ? query.checks
