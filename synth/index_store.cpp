@@ -454,7 +454,11 @@ Result<EnsureResult> EnsureTransitionIndex(Library& library, const EnsureOptions
         loaded.error().code == ErrorCode::kNotFound ? IndexState::kMissing : IndexState::kCorrupt;
   }
   start = std::chrono::steady_clock::now();
-  auto set = CollectBoundaries(library, options.features, options.progress);
+  // A stale index's features are reused for the takes whose clips kept their frames (not with
+  // `rebuild`, which recomputes everything).
+  const BoundarySet* previous = loaded && !options.rebuild ? &loaded->boundaries() : nullptr;
+  auto set =
+      CollectBoundaries(library, options.features, options.progress, previous, &out.reused_takes);
   if (!set) return set.error();
   out.collect_seconds = Seconds(start);
   start = std::chrono::steady_clock::now();

@@ -72,10 +72,12 @@ struct EnsureResult {
   bool built = false;  // false: loaded from disk
   IndexState previous = IndexState::kMissing;
   double collect_seconds = 0.0, build_seconds = 0.0, save_seconds = 0.0, load_seconds = 0.0;
+  size_t reused_takes = 0;  // takes whose features came from the stale index, not loaded
 };
-// Loads the saved index when it is fresh (and `rebuild` is off), else collects the boundaries,
-// builds and saves a new one. A saved index built with other options than `options` is rebuilt
-// only with `rebuild`.
+// Loads the saved index when it is fresh (and `rebuild` is off), else collects the boundaries
+// (reusing a stale index's features for the takes whose clips kept their frames: no take is
+// loaded for those), builds and saves a new one. A saved index built with other options than
+// `options` is rebuilt only with `rebuild`.
 Result<EnsureResult> EnsureTransitionIndex(Library& library, const EnsureOptions& options = {});
 
 }  // namespace mogra

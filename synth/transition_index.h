@@ -66,8 +66,16 @@ struct BoundarySet {
 // Reads every clip with a symbol from `library` and computes its boundary features, loading each
 // take once. The catalog revision is read first, so a change made meanwhile makes the result
 // stale rather than silently newer. `progress(done, total)` counts takes.
+//
+// Incremental: with `previous` (the boundaries of an older index, same feature options), a take
+// whose labelled clips all appear there with the same take and frames is not loaded: their
+// features (or the reason they were skipped) are copied. A clip's features depend only on its
+// take and frames, never on its symbol, status or the other clips, so the result equals a full
+// collection. `reused_takes`, when given, counts the takes not loaded.
 Result<BoundarySet> CollectBoundaries(Library& library, const BoundaryFeatureOptions& options = {},
-                                      const std::function<void(size_t, size_t)>& progress = {});
+                                      const std::function<void(size_t, size_t)>& progress = {},
+                                      const BoundarySet* previous = nullptr,
+                                      size_t* reused_takes = nullptr);
 
 // Which FLANN structure answers the sub-ranges above the exhaustive threshold.
 enum class FlannAlgorithm : uint8_t {

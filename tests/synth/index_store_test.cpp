@@ -87,6 +87,58 @@ TEST_F(IndexStoreTest, MissingThenFreshThenStale) {
   EXPECT_EQ(rebuilt->index.symbols()[rebuilt->index.clip(*rebuilt->index.RowOf(2)).symbol], "run");
 }
 
+// Relabelling a clip makes the index stale (the rule stays); the rebuild reuses the stale index's
+// features without loading the take, and equals a full rebuild. Adding a clip to the take loads
+// it again.
+TEST_F(IndexStoreTest, StaleRebuildReusesFeaturesOfUnchangedTakes) {
+  AddClips();
+  auto built = EnsureTransitionIndex(*library_);
+  ASSERT_TRUE(built.ok()) << built.error().message;
+  EXPECT_EQ(built->reused_takes, 0u);
+  ASSERT_TRUE(ClipStore(*library_, "test").Label(2, "run", true).ok());
+  EXPECT_EQ(State(), IndexState::kStale);
+  // Without the take files, loading a take would fail: the rebuild must not need them.
+  for (const auto& entry : fs::directory_iterator(library_->TakesDirectory())) {
+    fs::rename(entry.path(), dir_ / entry.path().filename());
+  }
+  auto incremental = EnsureTransitionIndex(*library_);
+  ASSERT_TRUE(incremental.ok()) << incremental.error().message;
+  EXPECT_TRUE(incremental->built);
+  EXPECT_EQ(incremental->reused_takes, 1u);
+  EXPECT_EQ(State(), IndexState::kFresh);
+  for (const auto& entry : fs::directory_iterator(dir_.path())) {
+    if (entry.path().extension() == ".exr") {
+      fs::rename(entry.path(), fs::path(library_->TakesDirectory()) / entry.path().filename());
+    }
+  }
+  EnsureOptions full;
+  full.rebuild = true;  // recomputes every feature
+  auto rebuilt = EnsureTransitionIndex(*library_, full);
+  ASSERT_TRUE(rebuilt.ok()) << rebuilt.error().message;
+  EXPECT_EQ(rebuilt->reused_takes, 0u);
+  const TransitionIndex &a = incremental->index, &b = rebuilt->index;
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.boundaries().starts, b.boundaries().starts);
+  EXPECT_EQ(a.boundaries().ends, b.boundaries().ends);
+  EXPECT_EQ(a.symbols(), b.symbols());
+  for (uint32_t r = 0; r < a.size(); ++r) {
+    EXPECT_EQ(a.clip(r).clip_id, b.clip(r).clip_id);
+    EXPECT_EQ(a.clip(r).symbol, b.clip(r).symbol);
+    EXPECT_EQ(a.clip(r).confirmed, b.clip(r).confirmed);
+  }
+  // A new clip in the take: its features must be computed, so the take is loaded.
+  NewClip clip;
+  clip.take_id = 1;
+  clip.first = 10;
+  clip.end = 30;
+  clip.symbol = "walk";
+  ASSERT_TRUE(ClipStore(*library_, "test").Add(clip).ok());
+  auto added = EnsureTransitionIndex(*library_);
+  ASSERT_TRUE(added.ok()) << added.error().message;
+  EXPECT_EQ(added->reused_takes, 0u);
+  EXPECT_EQ(added->index.size(), 5u);
+}
+
 TEST_F(IndexStoreTest, RoundTripLoadsNoTakeAndComputesNoFeature) {
   AddClips();
   EnsureOptions options;
