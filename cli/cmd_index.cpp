@@ -79,6 +79,7 @@ int RunIndex(const Context& context, const IndexArgs& args) {
                                        {"symbols", symbols},
                                        {"skipped", skipped},
                                        {"search", TransitionSearchJson(index)},
+                                       {"reused_takes", result->reused_takes},
                                        {"seconds",
                                         {{"load", result->load_seconds},
                                          {"collect", result->collect_seconds},
@@ -91,9 +92,10 @@ int RunIndex(const Context& context, const IndexArgs& args) {
   if (result->built) {
     std::printf(
         "built the transition index (it was %s): %zu clip(s) of %zu symbol(s), catalog "
-        "revision %lld; features %.2f s, build %.3f s, save %.3f s\n",
+        "revision %lld; features %.2f s (%zu take(s) reused from the stale index), build %.3f s, "
+        "save %.3f s\n",
         IndexStateName(result->previous), index.size(), index.symbols().size(),
-        static_cast<long long>(set.catalog_revision), result->collect_seconds,
+        static_cast<long long>(set.catalog_revision), result->collect_seconds, result->reused_takes,
         result->build_seconds, result->save_seconds);
   } else {
     std::printf(
@@ -282,9 +284,10 @@ void RegisterIndexCommands(CLI::App& app, Context& context) {
       "--exact", args->exact,
       "Exhaustive (exact) search (default: exhaustive up to the index's threshold, FLANN "
       "beyond; mogra index --explain)");
-  transitions->add_flag("--flann", args->flann,
-                        "FLANN search wherever the index built a FLANN tree (ranges above its "
-                        "threshold); exhaustive elsewhere")
+  transitions
+      ->add_flag("--flann", args->flann,
+                 "FLANN search wherever the index built a FLANN tree (ranges above its "
+                 "threshold); exhaustive elsewhere")
       ->excludes("--exact");
   transitions->add_flag("--confirmed", args->confirmed, "Only confirmed candidates");
   transitions->add_flag("--matrix", args->matrix,
