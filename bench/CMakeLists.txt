@@ -27,7 +27,7 @@ if(_mogra_bench_smoke)
 endif()
 include(label_accuracy.cmake)
 
-# Transition index (issue 5): recall@10, latency and speed-up of FLANN against brute force,
+# Transition search (issues 5, 21): recall@10, latency and speed-up of the chosen search against brute force,
 # per-symbol against global indexes, consecutive-clip sanity, synthetic 10×/100× scaling.
 add_executable(mogra_bench_transitions transition_bench.cpp)
 target_link_libraries(mogra_bench_transitions PRIVATE mogra_synth CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -41,7 +41,7 @@ if(_mogra_bench_smoke)
     SKIP_RETURN_CODE 77
     TIMEOUT 600
     LABELS integration
-    PASS_REGULAR_EXPRESSION "SYNTHETIC scale test")
+    PASS_REGULAR_EXPRESSION "SYNTHETIC scaling")
   if(DEFINED MOGRA_SAMPLES)
     set_property(TEST bench_transitions_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
   endif()
