@@ -52,6 +52,7 @@ test: test-deps
 	@$(MAKE) --no-print-directory configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
+	@$(MAKE) --no-print-directory tidy
 	@$(MAKE) --no-print-directory test-asan
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(FUZZ_TEST_SECONDS)
 
@@ -100,8 +101,6 @@ bench: build
 	@$(BUILD_DIR)/bin/mogra_bench_import --samples $(MOGRA_SAMPLES)
 
 # Style and static analysis, both run by `make test`: .clang-format over every C++ file, and
-# (make tidy is not yet part of make test: a whole pass on the final tree of 2026-12-20 still
-# found performance and analyzer findings, docs/tooling.md.)
 # .clang-tidy (its checks and the reasons for the narrowed ones are in the file) over every
 # non-test source, on the Release build's compile_commands.json. Any finding fails.
 format:
@@ -110,10 +109,13 @@ format:
 format-check:
 	@git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror && echo "format-check: clean"
 
-# fuzz/libfuzzer_main.cpp is left out: only the clang fuzz build compiles it, once per target with
-# -DMOGRA_FUZZ_TARGET=<function>, and it is the three-line libFuzzer entry point.
+# Two files are left out. fuzz/libfuzzer_main.cpp: only the clang fuzz build compiles it, once per
+# target with -DMOGRA_FUZZ_TARGET=<function>, and it is the three-line libFuzzer entry point.
+# synth/png.cpp: it compiles Debian's stb_image_write (static functions, so that nothing clashes
+# with tinygltf's copy) around a ten-line wrapper; the analyzer reports malloc(0) inside stb on
+# every path where it cannot prove width * 3 != 0, which EncodePngRgb8 ensures before calling it.
 tidy:
-	@git ls-files '*.cpp' | grep -v -e '^tests/' -e '^fuzz/libfuzzer_main.cpp$$' | \
+	@git ls-files '*.cpp' | grep -v -e '^tests/' -e '^fuzz/libfuzzer_main.cpp$$' -e '^synth/png.cpp$$' | \
 	  xargs -P $(JOBS) -n 6 clang-tidy -p $(BUILD_DIR) --quiet \
 	  --extra-arg=-Wno-unknown-warning-option 2>/dev/null && echo "tidy: no findings"
 

@@ -7,27 +7,15 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "core/guarded_main.h"
+
 namespace mogra::bench {
 
-// Runs a bench's body (int(int, char**)) so that an exception it did not expect (a filesystem
-// error, bad_alloc, a JSON type error) ends the run with its message and exit code 1 rather than
-// std::terminate's abort.
-template <class Body>
-int GuardedMain(const char* name, int argc, char** argv, Body body) noexcept {
-  try {
-    return body(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", name, e.what());
-  } catch (...) {
-    std::fprintf(stderr, "%s: unknown exception\n", name);
-  }
-  return 1;
-}
+using mogra::GuardedMain;
 
 inline std::string SelfDirectory() {
   std::error_code ec;

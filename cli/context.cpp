@@ -18,12 +18,12 @@ std::string Context::DatabasePath() const {
 }
 
 std::string DefaultGrammarPath() {
-  const std::string local = "grammars/basketball.mg";
-  if (std::FILE* f = std::fopen(local.c_str(), "rb")) {
+  constexpr const char* kLocal = "grammars/basketball.mg";
+  if (std::FILE* f = std::fopen(kLocal, "rb")) {
     std::fclose(f);
-    return local;
+    return kLocal;
   }
-  return std::string(MOGRA_SOURCE_DIR) + "/" + local;
+  return std::string(MOGRA_SOURCE_DIR) + "/" + kLocal;
 }
 
 std::string DefaultGrammarHelp() {
@@ -67,7 +67,7 @@ Error UsageError(const std::string& message) {
 CLI::App* AddDatabaseCommand(CLI::App& parent, Context& context, const std::string& name,
                              const std::string& help, std::function<int(Library&)> body) {
   auto* command = parent.add_subcommand(name, help);
-  command->callback([&context, body] {
+  command->callback([&context, body = std::move(body)] {
     context.run = [&context, body] {
       auto library = context.OpenLibrary();
       if (!library) return ReportError(library.error());

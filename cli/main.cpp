@@ -9,6 +9,7 @@
 #include "cli/context.h"
 #include "cli/output.h"
 #include "cli/suggest.h"
+#include "core/guarded_main.h"
 
 namespace mogra::cli {
 namespace {
@@ -65,9 +66,14 @@ CLI::App* Innermost(CLI::App& app) {
 
 // "mogra clip add": the words that name a (sub)command.
 std::string CommandPath(const CLI::App* where) {
-  std::string path;
+  std::vector<const CLI::App*> chain;
   for (const CLI::App* command = where; command; command = command->get_parent()) {
-    path = path.empty() ? command->get_name() : command->get_name() + " " + path;
+    chain.push_back(command);
+  }
+  std::string path;
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    if (!path.empty()) path += ' ';
+    path += (*it)->get_name();
   }
   return path;
 }
@@ -99,7 +105,7 @@ int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
   CLI::App* where = Innermost(app);
   const std::vector<std::string> extras = where->remaining(false);
   const std::string word = extras.empty() ? std::string() : extras.front();
-  const bool option = word.rfind("-", 0) == 0;
+  const bool option = !word.empty() && word.front() == '-';
   const std::vector<std::string> known = option ? OptionNames(*where) : SubcommandNames(*where);
   const std::string path = CommandPath(where);
   if (auto guess = word.empty() ? std::nullopt : Nearest(word.substr(0, word.find('=')), known)) {
@@ -119,11 +125,7 @@ int ReportUnexpected(CLI::App& app, const CLI::ParseError& error) {
   return ReportParseError(app, error);
 }
 
-}  // namespace
-}  // namespace mogra::cli
-
-int main(int argc, char** argv) {
-  using namespace mogra::cli;
+int Main(int argc, char** argv) {
   CLI::App app{
       "mogra: motion-capture database, annotation and synthesis (Motion Grammars, EG 2016)",
       "mogra"};
@@ -169,8 +171,10 @@ int main(int argc, char** argv) {
     if (where != &app && !where->get_subcommands({}).empty() &&
         where->get_subcommands(parsed).empty()) {
       std::string names;
-      for (const std::string& name : SubcommandNames(*where, false))
-        names += (names.empty() ? "" : ", ") + name;
+      for (const std::string& name : SubcommandNames(*where, false)) {
+        if (!names.empty()) names += ", ";
+        names += name;
+      }
       const std::string path = CommandPath(where);
       std::fprintf(stderr, "mogra: error: %s needs one of: %s (%s --help)\n", path.c_str(),
                    names.c_str(), path.c_str());
@@ -182,4 +186,11 @@ int main(int argc, char** argv) {
   }
   if (!context.run) return ListCommands(app);
   return context.run();
+}
+
+}  // namespace
+}  // namespace mogra::cli
+
+int main(int argc, char** argv) {
+  return mogra::GuardedMain("mogra", argc, argv, mogra::cli::Main);
 }

@@ -105,7 +105,7 @@ std::string FormatBytes(uint64_t bytes) {
   char buffer[32];
   if (bytes < 1000) {
     std::snprintf(buffer, sizeof buffer, "%llu B", static_cast<unsigned long long>(bytes));
-  } else if (bytes < 1000 * 1000) {
+  } else if (bytes < uint64_t{1000} * 1000) {
     std::snprintf(buffer, sizeof buffer, "%.1f kB", bytes / 1e3);
   } else {
     std::snprintf(buffer, sizeof buffer, "%.1f MB", bytes / 1e6);

@@ -29,6 +29,7 @@ add_library(mogra_synth
   synthesis.cpp
   synthesis_output.cpp
   actions_json.cpp
+  png.cpp
   raster.cpp
   contact_sheet.cpp
   diagram_reader.cpp

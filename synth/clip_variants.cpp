@@ -108,10 +108,14 @@ void AddBorrowedClips(const ClipLibraryOptions& options, ClipLibrary& library,
       library.clips_of_symbol[to].push_back(static_cast<uint32_t>(library.clips.size()));
       library.clips.push_back(std::move(clip));
       if (!added.empty()) added += ", ";
-      added += "clip:" + std::to_string(library.clips.back().clip_id);
+      added += "clip:";
+      added += std::to_string(library.clips.back().clip_id);
     }
-    if (!added.empty())
-      library.notes.push_back(symbol + " also plays the " + other + " clips " + added);
+    if (!added.empty()) {
+      std::string note = symbol;
+      note.append(" also plays the ").append(other).append(" clips ").append(added);
+      library.notes.push_back(std::move(note));
+    }
   }
 }
 

@@ -12,12 +12,9 @@
 #include <cstring>
 #include <exception>
 
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_WRITE_NO_STDIO
-#include <stb/stb_image_write.h>
-
 #include "core/file_io.h"
 #include "db/exr_memory_stream.h"
+#include "synth/png.h"
 
 namespace mogra {
 namespace {
@@ -38,10 +35,6 @@ void Colour(float t, unsigned char* rgb) {
     const float v = kStops[i][c] + (kStops[i + 1][c] - kStops[i][c]) * f;
     rgb[c] = static_cast<unsigned char>(std::lround(v * 255.0f));
   }
-}
-
-void AppendToString(void* context, void* data, int size) {
-  static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
 }
 
 }  // namespace
@@ -106,11 +99,9 @@ Status WriteCostMatrixPng(const CostMatrix& matrix, const std::string& path, flo
   if (scale_max) *scale_max = top;
   std::vector<unsigned char> rgb(n * n * 3);
   for (size_t i = 0; i < n * n; ++i) Colour(matrix.costs[i] / top, rgb.data() + 3 * i);
-  std::string encoded;
-  const int ok =
-      stbi_write_png_to_func(AppendToString, &encoded, int(n), int(n), 3, rgb.data(), int(n * 3));
-  if (!ok) return MakeError(ErrorCode::kInternal, "PNG encoding failed");
-  return WriteFileAtomically(path, encoded);
+  auto encoded = EncodePngRgb8(int(n), int(n), rgb.data());
+  MOGRA_TRY(encoded);
+  return WriteFileAtomically(path, *encoded);
 }
 
 }  // namespace mogra

@@ -6,19 +6,15 @@
 
 #include <glm/geometric.hpp>
 
-// Debian's libstb-dev: static functions only (STB_IMAGE_WRITE_STATIC), so that nothing clashes
-// with another copy linked elsewhere (tinygltf carries one).
+// stb_easy_font: the preview's text (Debian's libstb-dev, header-only).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 #pragma GCC diagnostic ignored "-Wsign-compare"
 #pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_easy_font.h>
-#include <stb/stb_image_write.h>
 #pragma GCC diagnostic pop
+
+#include "synth/png.h"
 
 namespace mogra::raster {
 namespace {
@@ -267,19 +263,7 @@ void Image::Render(const Scene3d& scene, const Camera& camera, int px, int py, i
 }
 
 Result<std::string> Image::EncodePng() const {
-  std::string out;
-  auto append = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
-                                               static_cast<size_t>(size));
-  };
-  // stb would malloc(0) for a row of an empty image and write no valid PNG.
-  if (width_ <= 0 || height_ <= 0) {
-    return MakeError(ErrorCode::kInvalidInput, "cannot encode an empty image as PNG");
-  }
-  if (!stbi_write_png_to_func(append, &out, width_, height_, 3, rgb_.data(), width_ * 3)) {
-    return MakeError(ErrorCode::kInternal, "PNG encoding failed");
-  }
-  return out;
+  return EncodePngRgb8(width_, height_, rgb_.data());
 }
 
 }  // namespace mogra::raster
