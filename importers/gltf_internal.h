@@ -67,10 +67,15 @@ int AddMaterial(tinygltf::Model& model, const std::string& name, const std::vect
 // One mesh with one triangle primitive; returns the mesh index.
 int AddMesh(tinygltf::Model& model, const std::string& name, const MeshData& data, int material);
 
-// The materials of the body surfaces (body/body_mesh.h), created in a model on first use and
-// shared by its characters.
+// The materials of the body surfaces (body/body_mesh.h), created in a model on first use (named
+// `name`, or the surface's name when that is empty, in the colour of `rgb`, linear) and shared by
+// the characters that share this struct.
 struct BodyMaterials {
   std::array<int, kBodySurfaceCount> index{-1, -1, -1, -1};
+  // Matte stand-in colours: warm skin, a light grey jersey, dark shorts, near-black shoes.
+  std::array<std::array<double, 3>, kBodySurfaceCount> rgb{
+      {{0.78, 0.57, 0.44}, {0.72, 0.72, 0.75}, {0.22, 0.23, 0.27}, {0.08, 0.08, 0.09}}};
+  std::array<std::string, kBodySurfaceCount> name;
 };
 int BodyMaterial(tinygltf::Model& model, BodyMaterials& materials, BodySurface surface);
 

@@ -217,8 +217,24 @@ Result<std::string> BuildScene(std::span<const GltfCharacter> characters,
       Result<Json> extras = ParseExtras(c.extras_json, "character '" + c.name + "'");
       MOGRA_TRY(extras);
       const std::string name = ValidUtf8(c.name);
+      // A kit of its own: jersey and shorts materials named "<name>:jersey", "<name>:shorts";
+      // skin and shoes stay shared.
+      gltf::BodyMaterials own = materials;
+      if (c.kit) {
+        for (const auto& [surface, colour] : {std::pair{BodySurface::kJersey, c.kit->jersey},
+                                              std::pair{BodySurface::kShorts, c.kit->shorts}}) {
+          const auto k = static_cast<size_t>(surface);
+          own.index[k] = -1;
+          own.rgb[k] = {colour.r, colour.g, colour.b};
+          own.name[k] = name + ":" + std::string(BodySurfaceName(surface));
+        }
+      }
       const gltf::CharacterNodes nodes =
-          gltf::AddCharacter(model, *c.skeleton, *c.motion, name, name, materials);
+          gltf::AddCharacter(model, *c.skeleton, *c.motion, name, name, own);
+      for (BodySurface shared : {BodySurface::kSkin, BodySurface::kShoes}) {
+        materials.index[static_cast<size_t>(shared)] = own.index[static_cast<size_t>(shared)];
+      }
+      if (!c.kit) materials = own;
       if (!extras->is_null()) pending.nodes.emplace_back(nodes.root, std::move(*extras));
       scene.nodes.insert(scene.nodes.end(), {nodes.root, nodes.mesh_node});
       first_joints.push_back(nodes.first_joint);

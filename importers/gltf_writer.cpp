@@ -234,12 +234,10 @@ int AddMesh(tinygltf::Model& model, const std::string& name, const MeshData& dat
 int BodyMaterial(tinygltf::Model& model, BodyMaterials& materials, BodySurface surface) {
   int& index = materials.index[static_cast<size_t>(surface)];
   if (index >= 0) return index;
-  // Matte stand-in colours: warm skin, a light grey jersey, dark shorts, near-black shoes (the
-  // tactics board repaints jersey and shorts per player).
-  static constexpr double kColours[kBodySurfaceCount][3] = {
-      {0.78, 0.57, 0.44}, {0.72, 0.72, 0.75}, {0.22, 0.23, 0.27}, {0.08, 0.08, 0.09}};
-  const double* rgb = kColours[static_cast<size_t>(surface)];
-  index = AddMaterial(model, std::string(BodySurfaceName(surface)), {rgb[0], rgb[1], rgb[2], 1.0});
+  const auto& rgb = materials.rgb[static_cast<size_t>(surface)];
+  const std::string& name = materials.name[static_cast<size_t>(surface)];
+  index = AddMaterial(model, name.empty() ? std::string(BodySurfaceName(surface)) : name,
+                      {rgb[0], rgb[1], rgb[2], 1.0});
   return index;
 }
 

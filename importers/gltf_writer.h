@@ -27,6 +27,7 @@
 // Nothing recurses over the hierarchy; a 10,000-joint chain is fine.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -64,8 +65,10 @@ Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Mo
 // joint, a scene root, carrying the character's extras); then one node per prop (named as the
 // prop, a scene root, an unskinned UV-sphere mesh "<name>:sphere" with the orange "prop"
 // material, rest translation = positions[0], carrying the prop's extras). Materials: the body
-// surfaces the characters show, shared by all of them, in order of first use; then "prop" (when
-// there are props). Skin i and mesh i belong to
+// surfaces the characters show, in order of first use: "skin" and "shoes" shared by all of them,
+// "jersey" and "shorts" shared by the characters without a kit, "<name>:jersey" and
+// "<name>:shorts" for each character with one (GltfCharacter::kit); then "prop" (when there are
+// props). Skin i and mesh i belong to
 // character i; the prop meshes follow.
 //
 // One animation named GltfSceneOptions::name; every channel shares one time accessor of F keys,
@@ -78,11 +81,16 @@ Status WriteGltfFile(const std::string& path, const Skeleton& skeleton, const Mo
 //
 // Extras: JSON texts that must hold one object each (empty text = no extras); glTF has no
 // standard event channel, so symbols and events travel there.
+struct GltfKit {  // a character's own colours, linear RGB in [0, 1] (glTF's baseColorFactor)
+  glm::vec3 jersey{0.72f}, shorts{0.22f};
+};
+
 struct GltfCharacter {
   std::string name;                    // root-node name and prefix of its other nodes, e.g. "A1"
   const Skeleton* skeleton = nullptr;  // metres
   const Motion* motion = nullptr;      // its frame_time must equal the scene's (when > 1 frame)
   std::string extras_json;             // JSON object stored as the root node's extras; may be empty
+  std::optional<GltfKit> kit;          // none: the shared stand-in jersey and shorts
 };
 
 struct GltfProp {  // e.g. the ball: a sphere mesh node with a translation track

@@ -31,6 +31,7 @@ add_library(mogra_synth
   actions_json.cpp
   raster.cpp
   contact_sheet.cpp
+  player_colours.cpp
   diagram_reader.cpp
   diagram_compile.cpp
   diagram_roles.cpp

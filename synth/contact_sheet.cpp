@@ -6,6 +6,7 @@
 
 #include "core/file_io.h"
 #include "synth/court_dimensions.h"
+#include "synth/player_colours.h"
 #include "synth/raster.h"
 
 namespace mogra {
@@ -25,17 +26,6 @@ constexpr int kGap = 4;
 
 const glm::vec3 kWood(0.80f, 0.63f, 0.42f), kPaint(0.73f, 0.50f, 0.36f), kLine(0.97f);
 const glm::vec3 kSkin(0.86f, 0.68f, 0.54f), kShoe(0.18f), kBall(0.95f, 0.45f, 0.08f);
-const glm::vec3 kOffence[] = {{0.84f, 0.15f, 0.16f},
-                              {0.90f, 0.33f, 0.05f},
-                              {0.55f, 0.34f, 0.29f},
-                              {0.89f, 0.47f, 0.76f},
-                              {0.74f, 0.74f, 0.13f}};
-const glm::vec3 kDefence[] = {{0.12f, 0.47f, 0.71f},
-                              {0.09f, 0.75f, 0.81f},
-                              {0.58f, 0.40f, 0.74f},
-                              {0.17f, 0.63f, 0.17f},
-                              {0.50f, 0.50f, 0.50f}};
-
 float SegmentDistance2d(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
   const glm::vec2 ab = b - a;
   const float t = std::clamp(glm::dot(p - a, ab) / std::max(1e-9f, glm::dot(ab, ab)), 0.0f, 1.0f);
@@ -144,7 +134,7 @@ void AddBasket(Scene3d& scene, glm::vec2 rim) {
                             glm::vec3(0.95f, 0.35f, 0.05f)});
 }
 
-glm::vec3 PartColour(CapsulePart part, glm::vec3 jersey) {
+glm::vec3 PartColour(CapsulePart part, Srgb8 jersey) {
   switch (part) {
     case CapsulePart::kHead:
     case CapsulePart::kNeck:
@@ -156,16 +146,10 @@ glm::vec3 PartColour(CapsulePart part, glm::vec3 jersey) {
       return kShoe;
     case CapsulePart::kThigh:
     case CapsulePart::kPelvis:
-      return jersey * 0.72f;  // shorts
+      return DisplayColour(ShortsColour(jersey));
     default:
-      return jersey;
+      return DisplayColour(jersey);
   }
-}
-
-glm::vec3 PlayerColour(const SynthesisProblem& problem, uint32_t c) {
-  uint32_t rank = 0;
-  for (uint32_t k = 0; k < c; ++k) rank += problem.characters[k].team == problem.characters[c].team;
-  return problem.characters[c].team == "defense" ? kDefence[rank % 5] : kOffence[rank % 5];
 }
 
 Scene3d SceneAt(const SynthesisOutcome& o, uint32_t frame) {
@@ -176,7 +160,7 @@ Scene3d SceneAt(const SynthesisOutcome& o, uint32_t frame) {
   const SceneBodies& bodies = o.bodies;
   for (uint32_t c = 0; c < bodies.players; ++c) {
     const std::span<const glm::vec3> body = bodies.at(c, frame);
-    const glm::vec3 jersey = PlayerColour(o.problem, c);
+    const Srgb8 jersey = PlayerColour(o.problem, c);
     for (const BodyCapsule& k : bodies.model.capsules)
       scene.capsules.push_back({body[k.a], body[k.b], k.radius, PartColour(k.part, jersey)});
     scene.shadows.push_back({bodies.pelvis(c, frame), 0.45f, 0.35f});
@@ -296,7 +280,7 @@ Result<std::string> RenderContactSheet(const SynthesisOutcome& o,
         if (tx < x || ty < y + 18 || tx + Image::TextWidth(id, 2) > x + pw || ty + 14 > y + ph)
           continue;
         image.Text(tx + 1, ty + 1, id, glm::vec3(0.0f), 2);
-        image.Text(tx, ty, id, PlayerColour(o.problem, c) * 0.5f + glm::vec3(0.5f), 2);
+        image.Text(tx, ty, id, DisplayColour(PlayerColour(o.problem, c)) * 0.5f + glm::vec3(0.5f), 2);
       }
     }
   }

@@ -14,6 +14,7 @@
 #include "core/xml_text.h"
 #include "synth/court_dimensions.h"
 #include "synth/court_svg_internal.h"
+#include "synth/player_colours.h"
 
 namespace mogra {
 namespace court_svg {
@@ -58,15 +59,9 @@ constexpr float kZigzagStep = 0.22f;
 constexpr float kScreenHalfBar = 0.32f;
 constexpr float kArcLift = 0.22f;  // control point offset / flight length
 
-constexpr std::string_view kOffenceColour = "#d62728";
-constexpr std::string_view kDefenceColour = "#1f77b4";
 constexpr std::string_view kMarkColour = "#333333";
 constexpr std::string_view kPassArcColour = "#ff7f0e";
 constexpr std::string_view kShotArcColour = "#a63603";
-constexpr std::array<std::string_view, 5> kOffencePalette = {"#d62728", "#e6550d", "#8c564b",
-                                                             "#e377c2", "#bcbd22"};
-constexpr std::array<std::string_view, 5> kDefencePalette = {"#1f77b4", "#17becf", "#9467bd",
-                                                             "#2ca02c", "#7f7f7f"};
 
 // Millimetre precision, no trailing zeros, never "-0".
 std::string Num(float value) {
@@ -167,9 +162,7 @@ std::vector<glm::vec2> Zigzag(std::span<const glm::vec2> points) {
   return out;
 }
 
-std::string_view TeamColour(std::string_view team) {
-  return team == "defense" ? kDefenceColour : kOffenceColour;
-}
+std::string TeamHex(std::string_view team) { return HexColour(TeamColour(team)); }
 
 std::string MarkTeam(const CourtPlot& plot, const CourtMark& mark) {
   for (const CourtPlayerPath& player : plot.players) {
@@ -247,7 +240,7 @@ void DrawMark(std::string& out, const CourtPlot& plot, const Frame& frame, const
   switch (mark.kind) {
     case CourtMark::Kind::kCircle: {
       if (p.empty()) break;
-      const std::string_view colour = TeamColour(MarkTeam(plot, mark));
+      const std::string colour = TeamHex(MarkTeam(plot, mark));
       Circle(out, p[0], kCircleRadius,
              "fill=\"#ffffff\" fill-opacity=\"0.75\" stroke=\"" + std::string(colour) +
                  "\" stroke-width=\"0.06\"");
@@ -358,9 +351,9 @@ void DrawLegend(std::string& out, glm::vec2 at) {
   glm::vec2 row = at;
   out += "<g opacity=\"0.6\">\n";
   Circle(out, row + glm::vec2(0.3f, 0.0f), 0.2f,
-         "fill=\"#ffffff\" stroke=\"" + std::string(kOffenceColour) + "\" stroke-width=\"0.05\"");
+         "fill=\"#ffffff\" stroke=\"" + TeamHex("offense") + "\" stroke-width=\"0.05\"");
   Circle(out, row + glm::vec2(0.8f, 0.0f), 0.2f,
-         "fill=\"#ffffff\" stroke=\"" + std::string(kDefenceColour) + "\" stroke-width=\"0.05\"");
+         "fill=\"#ffffff\" stroke=\"" + TeamHex("defense") + "\" stroke-width=\"0.05\"");
   Line(out, row + glm::vec2(1.2f, 0.0f), row + glm::vec2(2.4f, 0.0f),
        "stroke=\"" + std::string(kMarkColour) +
            "\" stroke-width=\"0.05\" stroke-dasharray=\"0.18 0.12\"");
@@ -369,7 +362,7 @@ void DrawLegend(std::string& out, glm::vec2 at) {
        "diagram: offence / defence, pass (dashed), move, shot, screen, feint", font);
   row.y += 0.7f;
   Line(out, row + glm::vec2(0.1f, 0.0f), row + glm::vec2(1.1f, 0.0f),
-       "stroke=\"" + std::string(kOffencePalette[0]) + "\" stroke-width=\"0.07\"");
+       "stroke=\"" + TeamHex("offense") + "\" stroke-width=\"0.07\"");
   Line(out, row + glm::vec2(1.3f, 0.0f), row + glm::vec2(2.4f, 0.0f),
        "stroke=\"" + std::string(kPassArcColour) +
            "\" stroke-width=\"0.07\" stroke-dasharray=\"0.01 0.14\"");
@@ -431,12 +424,11 @@ std::string CourtSvg(const CourtPlot& plot) {
   out += "</g>\n";
 
   out += "<g id=\"synthesis\" fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
-  size_t offence = 0, defence = 0;
+  uint32_t offence = 0, defence = 0;
   for (size_t p = 0; p < plot.players.size(); ++p) {
     const CourtPlayerPath& player = plot.players[p];
-    const std::string_view colour = player.team == "defense"
-                                        ? kDefencePalette[defence++ % kDefencePalette.size()]
-                                        : kOffencePalette[offence++ % kOffencePalette.size()];
+    const std::string colour =
+        HexColour(PlayerColour(player.team, player.team == "defense" ? defence++ : offence++));
     DrawPlayer(out, frame, player, p, colour, labels);
   }
   for (const CourtArc& arc : plot.arcs) DrawArc(out, frame, arc);

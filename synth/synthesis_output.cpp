@@ -17,6 +17,7 @@
 #include "synth/actions_json.h"
 #include "synth/contact_sheet.h"
 #include "synth/court_svg.h"
+#include "synth/player_colours.h"
 #include "synth/synthesis.h"
 #include "synth/weights_json.h"
 
@@ -87,7 +88,12 @@ json MoveJson(const MoveStats& m) {
 std::string PlayerExtras(const Grammar& grammar, const SynthesisOutcome& outcome, uint32_t c) {
   const json actions = ActionsJson(grammar, outcome, c);
   const CharacterProblem& p = outcome.problem.characters[c];
-  return json{{"player", p.id}, {"team", p.team}, {"role", p.role}, {"actions", actions}}.dump();
+  return json{{"player", p.id},
+              {"team", p.team},
+              {"role", p.role},
+              {"colour", HexColour(PlayerColour(outcome.problem, c))},
+              {"actions", actions}}
+      .dump();
 }
 
 json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
@@ -122,6 +128,7 @@ json ReportJson(const Grammar& grammar, const SynthesisOutcome& o) {
         {{"id", p.id},
          {"team", p.team},
          {"role", p.role},
+         {"colour", HexColour(PlayerColour(o.problem, c))},
          {"actions", actions},
          {"parse_tree", s.tree.nodes.empty() ? json() : ParseTreeJson(grammar, s.tree)},
          {"frames", s.total_frames},
@@ -283,8 +290,11 @@ Result<std::string> SynthesisFileBytes(const std::string& name, const Grammar& g
   if (name == "scene.glb") {
     std::vector<GltfCharacter> characters;
     for (uint32_t c = 0; c < o.motions.size(); ++c) {
+      const Srgb8 jersey = PlayerColour(o.problem, c);
       characters.push_back(GltfCharacter{o.problem.characters[c].id, &o.library.character,
-                                         &o.motions[c], PlayerExtras(grammar, o, c)});
+                                         &o.motions[c], PlayerExtras(grammar, o, c),
+                                         GltfKit{LinearColour(jersey),
+                                                 LinearColour(ShortsColour(jersey))}});
     }
     std::vector<GltfProp> props;
     if (!o.ball.position.empty()) {

@@ -11,8 +11,6 @@ const kLabelAbove = 0.45;                 // metres above the head joint
 const kLabelSize = [0.7, 0.35];           // metres, the sprite's width and height
 const kLabelTop = 2.6;                    // metres: the highest a label goes (a jump shot's head + kLabelAbove)
 const kViewMargin = 0.97;                 // labels keep inside this part of the view (NDC)
-const OFFENCE = [0xd62728, 0xe6550d, 0xb5452b, 0xe377c2, 0xbcbd22];
-const DEFENCE = [0x1f77b4, 0x17becf, 0x9467bd, 0x2ca02c, 0x6b6ecf];
 
 // Lines split into pieces of at most 1 m: software rasterisers (headless Chromium) drop long
 // lines that cross the camera plane (the annotator's grid does the same).
@@ -175,33 +173,19 @@ export class View3D {
         this.clear();
         this.root = gltf.scene;
         this.scene.add(this.root);
-        const counts = { offense: 0, defense: 0 };
         this.root.traverse((o) => { o.frustumCulled = false; });
         for (const child of this.root.children) {
           const extras = child.userData || {};
           if (!extras.player) continue;
           const team = extras.team === 'defense' ? 'defense' : 'offense';
-          const palette = team === 'offense' ? OFFENCE : DEFENCE;
-          const color = palette[counts[team]++ % palette.length];
           // GLTFLoader names objects as three sanitises them ("A1:body" becomes "A1body").
           const named = (n) => this.root.getObjectByName(THREE.PropertyBinding.sanitizeNodeName(n));
           const mesh = named(`${extras.player}:body`);
-          // The body's surfaces (body/body_mesh.h): the jersey in the player's colour, the shorts
-          // a darker shade of it, skin and shoes as scene.glb has them.
-          const shorts = new THREE.Color(color).multiplyScalar(0.5);
-          if (mesh) {
-            mesh.traverse((o) => {
-              if (!o.isMesh) return;
-              const surface = o.material && o.material.name;
-              if (surface === 'jersey' || !['skin', 'shorts', 'shoes'].includes(surface)) {
-                o.material = new THREE.MeshStandardMaterial({ color, roughness: 0.6 });
-              } else if (surface === 'shorts') {
-                o.material = new THREE.MeshStandardMaterial({ color: shorts, roughness: 0.7 });
-              }
-            });
-          }
+          // scene.glb carries each player's kit (materials "<player>:jersey" and ":shorts") and
+          // its colour in the extras (synth/player_colours.h): the board shows them as they are.
+          const colour = typeof extras.colour === 'string' ? extras.colour : '#888888';
           const head = named(`${extras.player}:Head`) || child.children[0] || child;
-          const label = labelSprite(extras.player, `#${color.toString(16).padStart(6, '0')}`);
+          const label = labelSprite(extras.player, colour);
           this.scene.add(label);
           const skinned = [];
           if (mesh) mesh.traverse((o) => { if (o.isSkinnedMesh) skinned.push(o); });

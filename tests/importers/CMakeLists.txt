@@ -1,6 +1,6 @@
 mogra_test(gltf_writer_test SOURCES gltf_writer_test.cpp LIBS mogra_importers mogra_body TinyGLTF::TinyGLTF)
 mogra_test(csv_writer_test SOURCES csv_writer_test.cpp LIBS mogra_importers)
-mogra_test(gltf_scene_test SOURCES gltf_scene_test.cpp LIBS mogra_importers TinyGLTF::TinyGLTF
+mogra_test(gltf_scene_test SOURCES gltf_scene_test.cpp LIBS mogra_importers mogra_body_test_support TinyGLTF::TinyGLTF
            nlohmann_json::nlohmann_json)
 
 # Real captures the export checks run on: a CMU conversion (120 fps, 31 joints, a zero-length

@@ -4,15 +4,19 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "body/dialects.h"
 #include "core/fk.h"
 #include "core/take.h"
 #include "importers/gltf_writer.h"
+#include "tests/body/humanoid.h"
 #include "tests/importers/tiny_take.h"
 #include "tests/support/test_support.h"
 
@@ -404,6 +408,54 @@ TEST(GltfScene, SingleTakeLayoutIsUnchanged) {
   EXPECT_EQ(model.skins.at(0).name, "skeleton");
   EXPECT_EQ(model.scenes.at(0).nodes,
             (std::vector<int>{static_cast<int>(n + 1), static_cast<int>(n)}));
+}
+
+// A character with a kit gets jersey and shorts materials of its own ("<name>:jersey",
+// "<name>:shorts") in its colours; skin and shoes stay shared with everybody, and the characters
+// without a kit share the stand-in "jersey" and "shorts".
+TEST(GltfScene, KitsGiveEachCharacterItsOwnJerseyAndShorts) {
+  const Skeleton skeleton = test::Humanoid(*JointNaming::Builtin().Find("cmu"));
+  const Motion motion(2, skeleton.channel_count(), 1.0 / 30.0,
+                      std::vector<float>(2 * skeleton.channel_count(), 0.0f));
+  const GltfKit red{{0.672f, 0.020f, 0.022f}, {0.30f, 0.01f, 0.01f}};
+  const GltfKit blue{{0.013f, 0.184f, 0.456f}, {0.005f, 0.08f, 0.2f}};
+  const std::vector<GltfCharacter> characters = {
+      {"A1", &skeleton, &motion, "", red},
+      {"D1", &skeleton, &motion, "", blue},
+      {"X", &skeleton, &motion, "", std::nullopt},
+  };
+  auto glb = WriteSceneGlb(characters, {}, motion.frame_time());
+  ASSERT_TRUE(glb.ok()) << glb.error().message;
+  const tinygltf::Model model = Load(*glb);
+  ASSERT_EQ(model.meshes.size(), 3u);
+  const auto colour_of = [&](int mesh, const std::string& name) -> std::vector<double> {
+    for (const tinygltf::Primitive& primitive : model.meshes[mesh].primitives) {
+      const tinygltf::Material& material = model.materials.at(primitive.material);
+      if (material.name == name) return material.pbrMetallicRoughness.baseColorFactor;
+    }
+    ADD_FAILURE() << "mesh " << mesh << " has no material " << name;
+    return {};
+  };
+  const auto near = [](const std::vector<double>& rgba, glm::vec3 rgb) {
+    return rgba.size() == 4 && std::abs(rgba[0] - rgb.r) < 1e-6 &&
+           std::abs(rgba[1] - rgb.g) < 1e-6 && std::abs(rgba[2] - rgb.b) < 1e-6;
+  };
+  EXPECT_TRUE(near(colour_of(0, "A1:jersey"), red.jersey));
+  EXPECT_TRUE(near(colour_of(0, "A1:shorts"), red.shorts));
+  EXPECT_TRUE(near(colour_of(1, "D1:jersey"), blue.jersey));
+  EXPECT_TRUE(near(colour_of(1, "D1:shorts"), blue.shorts));
+  colour_of(2, "jersey");
+  colour_of(2, "shorts");
+  // skin, shoes (shared), then two kits of two, then the stand-in jersey and shorts: 8.
+  EXPECT_EQ(model.materials.size(), 8u);
+  std::set<int> skin;
+  for (int mesh = 0; mesh < 3; ++mesh) {
+    for (const tinygltf::Primitive& primitive : model.meshes[mesh].primitives) {
+      const std::string& name = model.materials.at(primitive.material).name;
+      if (name == "skin" || name == "shoes") skin.insert(primitive.material);
+    }
+  }
+  EXPECT_EQ(skin.size(), 2u);  // one skin and one shoes material for the three characters
 }
 
 }  // namespace
