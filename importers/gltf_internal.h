@@ -72,9 +72,10 @@ int AddMesh(tinygltf::Model& model, const std::string& name, const MeshData& dat
 // the characters that share this struct.
 struct BodyMaterials {
   std::array<int, kBodySurfaceCount> index{-1, -1, -1, -1};
-  // Matte stand-in colours: warm skin, a light grey jersey, dark shorts, near-black shoes.
+  // Matte stand-in colours, linear (glTF's baseColorFactor): warm skin (sRGB about #c6936f), a
+  // light grey jersey, dark shorts, near-black shoes.
   std::array<std::array<double, 3>, kBodySurfaceCount> rgb{
-      {{0.78, 0.57, 0.44}, {0.72, 0.72, 0.75}, {0.22, 0.23, 0.27}, {0.08, 0.08, 0.09}}};
+      {{0.57, 0.29, 0.16}, {0.72, 0.72, 0.75}, {0.22, 0.23, 0.27}, {0.08, 0.08, 0.09}}};
   std::array<std::string, kBodySurfaceCount> name;
 };
 int BodyMaterial(tinygltf::Model& model, BodyMaterials& materials, BodySurface surface);

@@ -280,7 +280,8 @@ Result<std::string> RenderContactSheet(const SynthesisOutcome& o,
         if (tx < x || ty < y + 18 || tx + Image::TextWidth(id, 2) > x + pw || ty + 14 > y + ph)
           continue;
         image.Text(tx + 1, ty + 1, id, glm::vec3(0.0f), 2);
-        image.Text(tx, ty, id, DisplayColour(PlayerColour(o.problem, c)) * 0.5f + glm::vec3(0.5f), 2);
+        image.Text(tx, ty, id, DisplayColour(PlayerColour(o.problem, c)) * 0.5f + glm::vec3(0.5f),
+                   2);
       }
     }
   }

@@ -162,7 +162,9 @@ std::vector<glm::vec2> Zigzag(std::span<const glm::vec2> points) {
   return out;
 }
 
-std::string TeamHex(std::string_view team) { return HexColour(TeamColour(team)); }
+std::string TeamHex(std::string_view team) {
+  return HexColour(TeamColour(team));
+}
 
 std::string MarkTeam(const CourtPlot& plot, const CourtMark& mark) {
   for (const CourtPlayerPath& player : plot.players) {

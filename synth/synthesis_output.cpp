@@ -291,10 +291,10 @@ Result<std::string> SynthesisFileBytes(const std::string& name, const Grammar& g
     std::vector<GltfCharacter> characters;
     for (uint32_t c = 0; c < o.motions.size(); ++c) {
       const Srgb8 jersey = PlayerColour(o.problem, c);
-      characters.push_back(GltfCharacter{o.problem.characters[c].id, &o.library.character,
-                                         &o.motions[c], PlayerExtras(grammar, o, c),
-                                         GltfKit{LinearColour(jersey),
-                                                 LinearColour(ShortsColour(jersey))}});
+      characters.push_back(
+          GltfCharacter{o.problem.characters[c].id, &o.library.character, &o.motions[c],
+                        PlayerExtras(grammar, o, c),
+                        GltfKit{LinearColour(jersey), LinearColour(ShortsColour(jersey))}});
     }
     std::vector<GltfProp> props;
     if (!o.ball.position.empty()) {

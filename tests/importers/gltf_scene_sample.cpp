@@ -3,6 +3,7 @@
 // test::TinyBvh takes; with them, the first take of each file (e.g. two CMU basketball takes).
 // The ball rides 1 m in front of player 1's root, flies a ballistic arc to player 2 and stays.
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,9 +97,10 @@ int main(int argc, char** argv) {
       std::to_string(release) + ", \"catch\": " + std::to_string(arrive) + "}]}";
   const std::vector<mogra::GltfCharacter> characters = {
       {"A1", &takes[0].skeleton, &takes[0].motion,
-       R"({"team": "offense", "symbols": [{"symbol": "pass", "start": 0}]})"},
+       R"({"team": "offense", "symbols": [{"symbol": "pass", "start": 0}]})",
+       mogra::GltfKit{{0.672f, 0.020f, 0.022f}, {0.178f, 0.007f, 0.008f}}},  // its own kit
       {"A2", &takes[1].skeleton, &takes[1].motion,
-       R"({"team": "offense", "symbols": [{"symbol": "catch", "start": 0}]})"}};
+       R"({"team": "offense", "symbols": [{"symbol": "catch", "start": 0}]})", std::nullopt}};
   const std::vector<mogra::GltfProp> props = {ball};
   mogra::Status status = mogra::WriteSceneGltfFile(argv[1], characters, props, dt,
                                                    {.name = "sample", .extras_json = "{}"});

@@ -98,10 +98,10 @@ struct Fixture {
       b.motion.frame(f)[0] += 3.0f;                          // Hips.Xposition, metres
       b.motion.frame(f)[4] = 10.0f * static_cast<float>(f);  // Hips.Xrotation, degrees
     }
-    characters.push_back(
-        {"A1", &a.skeleton, &a.motion,
-         R"({"team": "offense", "symbols": [{"symbol": "dribble", "start": 0}]})"});
-    characters.push_back({"D<1>", &b.skeleton, &b.motion, ""});
+    characters.push_back({"A1", &a.skeleton, &a.motion,
+                          R"({"team": "offense", "symbols": [{"symbol": "dribble", "start": 0}]})",
+                          std::nullopt});
+    characters.push_back({"D<1>", &b.skeleton, &b.motion, "", std::nullopt});
     GltfProp ball;
     ball.name = "ball";
     for (int f = 0; f < 8; ++f) {
