@@ -33,6 +33,7 @@ add_library(mogra_synth
   png.cpp
   raster.cpp
   contact_sheet.cpp
+  player_colours.cpp
   diagram_reader.cpp
   diagram_compile.cpp
   diagram_roles.cpp
