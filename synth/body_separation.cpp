@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <span>
+#include <vector>
 
 #include "synth/scene_bodies.h"
 
@@ -16,6 +19,58 @@ glm::vec3 ClosestOnSegment(const glm::vec3& p, const glm::vec3& a, const glm::ve
   return a + t * ab;
 }
 
+// Buffers reused across players and passes.
+struct SpreadScratch {
+  std::vector<float> window;
+  std::vector<glm::vec2> dilated, out;
+};
+
+// The displacement of one player: `push` spread as the header says (a view of scratch.out).
+std::span<const glm::vec2> SpreadPush(std::span<const glm::vec2> push, double frame_time,
+                                      const SeparationOptions& options, SpreadScratch& scratch) {
+  const int frames = static_cast<int>(push.size());
+  std::vector<glm::vec2>& out = scratch.out;
+  std::vector<glm::vec2>& dilated = scratch.dilated;
+  std::vector<float>& window = scratch.window;
+  out.assign(push.size(), glm::vec2(0.0f));
+  float largest = 0.0f;
+  for (const glm::vec2& v : push) largest = std::max(largest, glm::length(v));
+  if (largest == 0.0f) return out;
+  const double step = options.max_added_speed_mps * frame_time;  // metres per frame
+  const double needed = step > 0.0 ? std::ceil(2.0 * largest / step) - 1.0 : 1e9;
+  const int w = static_cast<int>(std::clamp<double>(
+      needed, options.min_half_window, std::max(options.min_half_window, options.max_half_window)));
+  // Dilation: each frame takes the largest push within ±w.
+  dilated.assign(push.size(), glm::vec2(0.0f));
+  for (int f = 0; f < frames; ++f) {
+    const glm::vec2& v = push[static_cast<size_t>(f)];
+    const float length = glm::length(v);
+    if (length == 0.0f) continue;
+    for (int g = std::max(0, f - w); g <= std::min(frames - 1, f + w); ++g) {
+      if (length > glm::length(dilated[static_cast<size_t>(g)]))
+        dilated[static_cast<size_t>(g)] = v;
+    }
+  }
+  // Smoothing by a raised cosine of half width w, normalised over the frames that exist.
+  window.resize(static_cast<size_t>(2 * w + 1));
+  for (int k = -w; k <= w; ++k) {
+    window[static_cast<size_t>(k + w)] =
+        0.5f * (1.0f + std::cos(std::numbers::pi_v<float> * static_cast<float>(k) /
+                                static_cast<float>(w + 1)));
+  }
+  for (int g = 0; g < frames; ++g) {
+    glm::vec2 sum(0.0f);
+    float weight = 0.0f;
+    for (int k = std::max(-w, -g); k <= std::min(w, frames - 1 - g); ++k) {
+      const float c = window[static_cast<size_t>(k + w)];
+      sum += c * dilated[static_cast<size_t>(g + k)];
+      weight += c;
+    }
+    out[static_cast<size_t>(g)] = sum / weight;
+  }
+  return out;
+}
+
 }  // namespace
 
 double SeparateBodies(const BodyModel& model, const Skeleton& skeleton,
@@ -23,6 +78,7 @@ double SeparateBodies(const BodyModel& model, const Skeleton& skeleton,
                       const SeparationOptions& options) {
   const uint32_t players = static_cast<uint32_t>(motions.size());
   double deepest = 0.0;
+  SpreadScratch scratch;
   for (uint32_t pass = 0; pass <= options.passes; ++pass) {
     const SceneBodies bodies = ComputeSceneBodies(model, skeleton, motions);
     const uint32_t frames = bodies.frames;
@@ -53,23 +109,10 @@ double SeparateBodies(const BodyModel& model, const Skeleton& skeleton,
       }
     }
     if (!any) break;
-    // Spread each frame's push over its neighbours (a raised cosine that is 1 at the frame):
-    // where pushes overlap, the largest wins, so that a long contact is not pushed twice.
-    const int w = static_cast<int>(options.half_window);
+    const double frame_time = motions.front().frame_time();
     for (uint32_t p = 0; p < players; ++p) {
-      std::vector<glm::vec2> d(frames, glm::vec2(0.0f));
-      for (uint32_t f = 0; f < frames; ++f) {
-        if (push[p][f] == glm::vec2(0.0f)) continue;
-        for (int k = -w; k <= w; ++k) {
-          const int g = static_cast<int>(f) + k;
-          if (g < 0 || g >= static_cast<int>(frames)) continue;
-          const float weight = 0.5f * (1.0f + std::cos(3.14159265f * k / (w + 1)));
-          const glm::vec2 v = weight * push[p][f];
-          if (glm::length(v) > glm::length(d[static_cast<size_t>(g)]))
-            d[static_cast<size_t>(g)] = v;
-        }
-      }
-      AddRootDisplacement(skeleton, d, motions[p], reports[p]);
+      AddRootDisplacement(skeleton, SpreadPush(push[p], frame_time, options, scratch), motions[p],
+                          reports[p]);
     }
   }
   return deepest;

@@ -2,8 +2,12 @@
 // apart on the clips' own poses; seam blending, the root-path correction and the settles move
 // limbs by a few centimetres, which can make two bodies overlap again. Each pass measures every
 // pair's deepest overlap at every frame (body_capsules.h) and moves both roots apart along the
-// ground by half of it plus a margin, spread over the neighbouring frames by a smooth window so
-// that the added speed stays small; a few passes settle it.
+// ground by half of it plus a margin. The push is spread over the neighbouring frames so that
+// the root speed it adds stays under SeparationOptions::max_added_speed_mps: each frame takes the
+// largest push within a half window w (so an overlapping frame is pushed in full), then a
+// normalised raised cosine of the same half width smooths that, which bounds the change from one
+// frame to the next by 2 × push / (w + 1); w is chosen from the player's largest push and the
+// frame time. A few passes settle it.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +24,11 @@ namespace mogra {
 struct SeparationOptions {
   float tolerance_m = 0.01f;  // overlaps up to this are left alone
   float margin_m = 0.01f;     // pushed this much farther than the overlap
-  uint32_t half_window = 8;   // frames either side the push is spread over
+  // The root speed one pass may add (m/s): issue 13 allows post-processing 1 m/s in all, and the
+  // sampler leaves at most 0.8 m/s to the root-path correction (SamplerOptions).
+  float max_added_speed_mps = 0.2f;
+  uint32_t min_half_window = 8;   // frames either side the push is spread over, at least...
+  uint32_t max_half_window = 90;  // ... and at most (then the speed bound gives way)
   uint32_t passes = 4;
 };
 

@@ -6,12 +6,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "core/euler.h"
 #include "core/fk.h"
 #include "importers/bvh_import.h"
 #include "importers/bvh_reader.h"
+#include "synth/body_separation.h"
+#include "synth/scene_bodies.h"
 
 namespace mogra {
 namespace {
@@ -303,6 +308,51 @@ TEST_F(BodyPoses, SpherePenetrationMatchesEveryCapsule) {
       brute = std::max(brute, c.radius + 0.12f - BrutePointDistance(ball, body[c.a], body[c.b]));
     }
     EXPECT_NEAR(SpherePenetration(model_, body, ball, 0.12f, skip), brute, 0.005f) << k;
+  }
+}
+
+// Two bodies one behind the other (arms out in a T, so only the trunks and legs can meet), the
+// second coming within 0.08 m of the first (pelvis to pelvis) and going back, either smoothly over
+// two seconds or for three frames only: SeparateBodies leaves them overlapping by no more than its
+// tolerance and, however sudden the overlap, adds no more root speed than its budget at any frame.
+TEST_F(BodyPoses, SeparationPushesApartWithinItsSpeedBudget) {
+  constexpr uint32_t kFrames = 150;
+  constexpr double kFrameTime = 1.0 / 30.0;
+  const uint32_t channels = skeleton_.channel_count();
+  const SeparationOptions options;
+  for (const bool sudden : {false, true}) {
+    std::vector<Motion> motions;
+    for (int p = 0; p < 2; ++p) {
+      Motion motion(kFrames, channels, kFrameTime, std::vector<float>(kFrames * channels, 0.0f));
+      for (uint32_t f = 0; f < kFrames; ++f) {
+        float z = 0.0f;
+        if (p == 1) {
+          const float bump =
+              sudden
+                  ? (f >= 74 && f <= 76 ? 1.0f : 0.0f)
+                  : std::max(0.0f, std::cos((static_cast<float>(f) - 75.0f) / 30.0f * 1.5707963f));
+          z = 1.5f - 1.42f * bump;
+        }
+        SetLocalTranslation(skeleton_, 0, {0.0f, 0.95f, z}, motion.frame(f));
+      }
+      motions.push_back(std::move(motion));
+    }
+    std::vector<PostProcessReport> reports(2);
+    SeparateBodies(model_, skeleton_, motions, reports, options);
+    const SceneBodies bodies = ComputeSceneBodies(model_, skeleton_, motions);
+    double deepest = 0.0;
+    for (uint32_t f = 0; f < kFrames; ++f) {
+      deepest = std::max<double>(deepest,
+                                 BodyPenetration(model_, bodies.at(0, f), bodies.at(1, f)).depth);
+    }
+    EXPECT_LE(deepest, options.tolerance_m + 1e-3) << (sudden ? "sudden" : "smooth");
+    for (const PostProcessReport& report : reports) {
+      EXPECT_GT(report.max_added_speed_mps, 0.0);
+      // Within the budget of one pass (the later passes add little), where spreading by a fixed
+      // window added 0.28 m/s (smooth) and 0.49 m/s (sudden) here.
+      EXPECT_LE(report.max_added_speed_mps, options.max_added_speed_mps)
+          << (sudden ? "sudden" : "smooth");
+    }
   }
 }
 
