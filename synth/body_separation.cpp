@@ -52,18 +52,20 @@ std::span<const glm::vec2> SpreadPush(std::span<const glm::vec2> push, double fr
     }
   }
   // Smoothing by a raised cosine of half width w, normalised over the frames that exist.
-  window.resize(static_cast<size_t>(2 * w + 1));
-  for (int k = -w; k <= w; ++k) {
-    window[static_cast<size_t>(k + w)] =
-        0.5f * (1.0f + std::cos(std::numbers::pi_v<float> * static_cast<float>(k) /
-                                static_cast<float>(w + 1)));
+  // window[w + k] is the weight of the frame k away, k in [-w, w].
+  const size_t width = 2 * static_cast<size_t>(w) + 1;
+  window.resize(width);
+  for (size_t i = 0; i < width; ++i) {
+    const float k = static_cast<float>(i) - static_cast<float>(w);
+    window[i] = 0.5f * (1.0f + std::cos(std::numbers::pi_v<float> * k / static_cast<float>(w + 1)));
   }
   for (int g = 0; g < frames; ++g) {
     glm::vec2 sum(0.0f);
     float weight = 0.0f;
     for (int k = std::max(-w, -g); k <= std::min(w, frames - 1 - g); ++k) {
-      const float c = window[static_cast<size_t>(k + w)];
-      sum += c * dilated[static_cast<size_t>(g + k)];
+      const int at = g + k, tap = k + w;
+      const float c = window[static_cast<size_t>(tap)];
+      sum += c * dilated[static_cast<size_t>(at)];
       weight += c;
     }
     out[static_cast<size_t>(g)] = sum / weight;

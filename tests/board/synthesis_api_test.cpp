@@ -195,8 +195,12 @@ TEST_F(BoardSynthesis, TwoBoardsRunWithoutInterfering) {
   json done_b = WaitForRun(b, run_b);
   ASSERT_EQ(done_b["run"]["state"], "done");
   EXPECT_EQ(done_b["result"]["players"].size(), 5u);
-  EXPECT_EQ(test::BoardServer::Parse(server_.Get("/api/board/boards/" + a))["run"]["state"],
-            "running");
+  // Board a's run is its own: still running (the unreachable play never becomes plausible), or,
+  // when b's run outlasted a's 10 s limit on a loaded machine, done by that limit; never
+  // cancelled or replaced by b's.
+  const json state_a = test::BoardServer::Parse(server_.Get("/api/board/boards/" + a))["run"];
+  EXPECT_EQ(state_a["run"], run_a);
+  EXPECT_TRUE(state_a["state"] == "running" || state_a["state"] == "done") << state_a.dump();
   server_.Post("/api/board/boards/" + a + "/cancel", json::object());
   EXPECT_EQ(WaitForRun(a, run_a)["result"]["players"].size(), 4u);
   EXPECT_EQ(test::BoardServer::Parse(server_.Get("/api/board/boards/" + b))["result"]["run"],

@@ -319,7 +319,8 @@ TEST_F(BodyPoses, SeparationPushesApartWithinItsSpeedBudget) {
   constexpr uint32_t kFrames = 150;
   constexpr double kFrameTime = 1.0 / 30.0;
   const uint32_t channels = skeleton_.channel_count();
-  const SeparationOptions options;
+  SeparationOptions options;
+  options.max_added_speed_mps = 0.2f;  // tighter than the default, to tell the spreads apart
   for (const bool sudden : {false, true}) {
     std::vector<Motion> motions;
     for (int p = 0; p < 2; ++p) {
