@@ -15,10 +15,19 @@ option(MOGRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(MOGRA_BUILD_TESTS "Build the test suite" ON)
 option(MOGRA_BUILD_BENCH "Build the benchmarks" ON)
 option(MOGRA_FUZZ "Build the libFuzzer targets (clang; everything with ASan + UBSan)" OFF)
+option(MOGRA_PYTHON "Build the Python module (python/, needs pybind11-dev)" ON)
+
+# The libraries are linked into the `mogra` executable and into the Python module (a shared
+# object), so they are compiled position-independent. -fno-semantic-interposition keeps GCC
+# inlining and devirtualising across the library's own functions as it does without -fPIC.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # One place for the project's warning and sanitizer flags; every module target links it.
 add_library(mogra_options INTERFACE)
 target_compile_options(mogra_options INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(mogra_options INTERFACE -fno-semantic-interposition)
+endif()
 if(MOGRA_WERROR)
   target_compile_options(mogra_options INTERFACE -Werror)
 endif()
@@ -74,6 +83,9 @@ add_subdirectory(synth)
 add_subdirectory(board)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
+if(MOGRA_PYTHON AND NOT MOGRA_FUZZ AND NOT MOGRA_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(MOGRA_BUILD_TESTS)
   enable_testing()

@@ -23,7 +23,7 @@ endif
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test test-asan fuzz-build fuzz soak bench format format-check tidy clean annotate board
+.PHONY: all deps test-deps configure build demo test python test-asan fuzz-build fuzz soak bench format format-check tidy clean annotate board
 
 all: build
 
@@ -42,6 +42,19 @@ build: deps
 	@mkdir -p $(dir $(BUILD_DIR))
 	@$(MAKE) --no-print-directory configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The Python module in a venv: `make python`, then `. .venv/bin/activate` and `import mogra`.
+# The venv sees Debian's numpy (--system-site-packages); a .pth file puts the module built in
+# $(BUILD_DIR)/python on its path, so a rebuild is what the venv imports.
+VENV ?= .venv
+python:
+	@scripts/install-deps.sh --python
+	@mkdir -p $(dir $(BUILD_DIR))
+	@$(MAKE) --no-print-directory configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target mogra_python mogra
+	@/usr/bin/python3 -m venv --system-site-packages $(VENV)
+	@$(VENV)/bin/python -c 'import site, sys; open(site.getsitepackages()[0] + "/mogra.pth", "w").write(sys.argv[1] + "\n")' $(abspath $(BUILD_DIR))/python
+	@$(VENV)/bin/python -c 'import mogra, sys; print("python: mogra importable in $(VENV) (Python %d.%d): . $(VENV)/bin/activate" % sys.version_info[:2])'
 
 demo: build
 	@MOGRA=$(BUILD_DIR)/bin/mogra scripts/demo.sh

@@ -3,6 +3,7 @@ add_library(mogra_annotate
   segment.cpp
   segment_take.cpp
   rules.cpp
+  session_gaits.cpp
   label_track.cpp
   label_track_csv.cpp
   label_track_json.cpp
@@ -10,6 +11,11 @@ add_library(mogra_annotate
   label_track_writers.cpp
   partner_pose.cpp
   knn_labels.cpp
+  label_loop.cpp
+  motion_features.cpp
+  subsequence_dtw.cpp
+  example_search.cpp
+  agreement.cpp
 )
 target_link_libraries(mogra_annotate PUBLIC mogra_body mogra_core)
 # label_track.cpp reads JSON label tracks; nlohmann stays out of the public headers.

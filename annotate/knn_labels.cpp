@@ -97,6 +97,14 @@ Error Invalid(std::string message) {
 
 }  // namespace
 
+KnnFeatureOptions GestureKnnFeatureOptions(KnnFeatureOptions options) {
+  options.duration_weight = 0.0f;
+  options.velocity_weight = 0.0f;
+  options.heading_weight = 0.0f;
+  options.pose_weight = 1.0f;
+  return options;
+}
+
 std::vector<FeatureBlock> KnnFeatureBlocks(const KnnFeatureOptions& options) {
   const uint32_t n = options.samples;
   std::vector<FeatureBlock> blocks = {
@@ -153,36 +161,18 @@ Result<std::vector<float>> ClipFeature(const Take& take, const FootJoints& feet,
 // ---------------------------------------------------------------------------------------------
 // LabelPropagator
 
-struct LabelPropagator::Impl {
-  uint32_t dim = 0;
-  std::vector<float> mean, scale;  // per dimension: normalised = (x - mean) * scale
-  std::vector<float> data;         // normalised features, rows × dim (FLANN points into it)
-  std::vector<uint32_t> labels;    // per row, an index into vocabulary
-  std::vector<std::string> vocabulary;
-  std::unique_ptr<flann::Index<flann::L2<float>>> index;
-  bool exact = true;
-  PropagatorOptions options;
-
-  void Normalise(const float* in, float* out) const {
-    for (uint32_t d = 0; d < dim; ++d) out[d] = (in[d] - mean[d]) * scale[d];
-  }
-  void FitScale(std::span<const float> features, const std::vector<FeatureBlock>& blocks);
-  Status BuildIndex(size_t rows);
-  void Vote(const size_t* neighbours, const float* squared, size_t k, std::vector<float>& votes,
-            std::vector<uint32_t>& order, LabelPrediction& out) const;
-};
-
-// Mean and standard deviation per dimension over the confirmed set, then the block weights. A
-// dimension that is constant over the set cannot tell its symbols apart, so it gets weight 0.
-void LabelPropagator::Impl::FitScale(std::span<const float> features,
-                                     const std::vector<FeatureBlock>& blocks) {
-  const size_t rows = features.size() / dim;
+// Mean and standard deviation per dimension over the set, then the block weights. A dimension
+// that is constant over the set cannot tell its clips apart, so it gets weight 0.
+void FeatureScale::Fit(std::span<const float> features, uint32_t dim,
+                       std::span<const FeatureBlock> blocks) {
+  const size_t rows = dim ? features.size() / dim : 0;
   std::vector<double> sum(dim, 0.0), sum2(dim, 0.0);
   for (size_t r = 0; r < rows; ++r) {
     for (uint32_t d = 0; d < dim; ++d) sum[d] += features[r * dim + d];
   }
   mean.assign(dim, 0.0f);
-  for (uint32_t d = 0; d < dim; ++d) mean[d] = static_cast<float>(sum[d] / rows);
+  for (uint32_t d = 0; d < dim && rows; ++d)
+    mean[d] = static_cast<float>(sum[d] / static_cast<double>(rows));
   for (size_t r = 0; r < rows; ++r) {
     for (uint32_t d = 0; d < dim; ++d) {
       const double x = features[r * dim + d] - mean[d];
@@ -192,34 +182,52 @@ void LabelPropagator::Impl::FitScale(std::span<const float> features,
   scale.assign(dim, 0.0f);
   for (const FeatureBlock& block : blocks) {
     const double block_scale = block.weight / std::sqrt(static_cast<double>(block.size));
-    for (uint32_t d = block.offset; d < block.offset + block.size; ++d) {
-      const double sd = std::sqrt(sum2[d] / rows);
+    for (uint32_t d = block.offset; d < block.offset + block.size && d < dim; ++d) {
+      const double sd = rows ? std::sqrt(sum2[d] / static_cast<double>(rows)) : 0.0;
       scale[d] = sd > 1e-9 ? static_cast<float>(block_scale / sd) : 0.0f;
     }
   }
 }
 
-void LabelPropagator::Impl::Vote(const size_t* neighbours, const float* squared, size_t k,
-                                 std::vector<float>& votes, std::vector<uint32_t>& order,
-                                 LabelPrediction& out) const {
+KnnVote VoteNeighbours(std::span<const uint32_t> labels, std::span<const float> squared,
+                       float distance_epsilon, std::vector<float>& votes,
+                       std::vector<uint32_t>& order) {
   order.clear();
   float total = 0.0f;
-  for (size_t i = 0; i < k; ++i) {
-    const uint32_t label = labels[neighbours[i]];
-    const float weight = 1.0f / (std::sqrt(std::max(squared[i], 0.0f)) + options.distance_epsilon);
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const uint32_t label = labels[i];
+    if (label >= votes.size()) votes.resize(label + 1, 0.0f);
+    const float weight = 1.0f / (std::sqrt(std::max(squared[i], 0.0f)) + distance_epsilon);
     if (votes[label] == 0.0f) order.push_back(label);
     votes[label] += weight;
     total += weight;
   }
+  KnnVote out;
+  if (order.empty()) return out;
   uint32_t best = order.front();
   for (uint32_t label : order) {
     if (votes[label] > votes[best]) best = label;
   }
-  out.symbol = vocabulary[best];
+  out.label = best;
   out.confidence = votes[best] / total;
   out.nearest_distance = std::sqrt(std::max(squared[0], 0.0f));
   for (uint32_t label : order) votes[label] = 0.0f;
+  return out;
 }
+
+struct LabelPropagator::Impl {
+  uint32_t dim = 0;
+  FeatureScale scale;            // normalised = (x - mean) * scale, fitted on the confirmed set
+  std::vector<float> data;       // normalised features, rows × dim (FLANN points into it)
+  std::vector<uint32_t> labels;  // per row, an index into vocabulary
+  std::vector<std::string> vocabulary;
+  std::unique_ptr<flann::Index<flann::L2<float>>> index;
+  bool exact = true;
+  PropagatorOptions options;
+
+  void Normalise(const float* in, float* out) const { scale.Apply(in, out); }
+  Status BuildIndex(size_t rows);
+};
 
 // Linear (exact) up to options.max_linear rows, else a randomized KD-tree forest. FLANN reports
 // errors as exceptions, which must not leave this module.
@@ -267,7 +275,7 @@ Status LabelPropagator::Build(std::span<const float> features, std::span<const s
     impl->labels.push_back(static_cast<uint32_t>(it - impl->vocabulary.begin()));
     if (it == impl->vocabulary.end()) impl->vocabulary.push_back(symbol);
   }
-  impl->FitScale(features, KnnFeatureBlocks(feature_options));
+  impl->scale.Fit(features, dim, KnnFeatureBlocks(feature_options));
   impl->data.resize(features.size());
   for (size_t r = 0; r < symbols.size(); ++r) {
     impl->Normalise(features.data() + r * dim, impl->data.data() + r * dim);
@@ -306,10 +314,15 @@ Result<std::vector<LabelPrediction>> LabelPropagator::PredictAll(std::span<const
     return MakeError(ErrorCode::kInternal, std::string("FLANN search failed: ") + e.what());
   }
   std::vector<float> votes(impl.vocabulary.size(), 0.0f);
-  std::vector<uint32_t> order;
+  std::vector<uint32_t> order, labels(knn);
   order.reserve(knn);
   for (size_t r = 0; r < rows; ++r) {
-    impl.Vote(&neighbours[r * knn], &squared[r * knn], knn, votes, order, predictions[r]);
+    for (size_t i = 0; i < knn; ++i) labels[i] = impl.labels[neighbours[r * knn + i]];
+    const KnnVote vote = VoteNeighbours(labels, std::span(&squared[r * knn], knn),
+                                        impl.options.distance_epsilon, votes, order);
+    predictions[r].symbol = impl.vocabulary[vote.label];
+    predictions[r].confidence = vote.confidence;
+    predictions[r].nearest_distance = vote.nearest_distance;
   }
   return predictions;
 }

@@ -61,6 +61,13 @@ struct KnnFeatureOptions {
   float heading_weight = 1.0f;  // used with kCaptureZ only
 };
 
+// The weights for clips that are not steps (a bow, a wave, a punch, a call): the pose profile
+// alone. A gesture's duration varies with the performer's style (Bandai Namco's bows last 1.2 s
+// to 6.1 s), its pelvis hardly moves, and the capture heading says where the performer stood, so
+// those blocks are noise between gestures (mogra_bench_effort: the non-locomotion sessions need
+// 29 confirmations instead of 34 with them; docs/benchmarks.md).
+KnnFeatureOptions GestureKnnFeatureOptions(KnnFeatureOptions options = {});
+
 struct FeatureBlock {
   std::string_view name;  // "duration", "velocity", "pose", "heading"
   uint32_t offset = 0;    // first dimension
@@ -82,6 +89,33 @@ Result<std::vector<float>> ClipFeature(const Take& take, const FootJoints& feet,
 Result<std::vector<float>> ClipFeatures(const Take& take, const FootJoints& feet,
                                         std::span<const ClipRange> ranges,
                                         const KnnFeatureOptions& options = {});
+
+// The distance every kNN of clips measures in: each dimension (x - mean) · scale, fitted over a
+// set of features (FeatureScale::Fit: per-dimension standard deviation, then each block scaled by
+// weight / sqrt(size), so every block adds about weight² to a squared distance; a dimension
+// constant over the set gets scale 0). LabelPropagator fits it on its confirmed clips, LabelLoop
+// (annotate/label_loop.h) on every clip it holds.
+struct FeatureScale {
+  std::vector<float> mean, scale;  // one per dimension
+  void Fit(std::span<const float> features, uint32_t dim, std::span<const FeatureBlock> blocks);
+  void Apply(const float* in, float* out) const {
+    for (size_t d = 0; d < mean.size(); ++d) out[d] = (in[d] - mean[d]) * scale[d];
+  }
+};
+
+// The one vote rule of kNN labels: neighbour i (labels[i], nearest first, squared distance
+// squared[i]) weighs 1 / (distance + distance_epsilon); the label with the largest total wins,
+// a tie to the one whose neighbour came first (the nearest). `votes` (one slot per label, all
+// zero; grown as needed and left zero) and `order` are the caller's scratch, so a loop over many
+// clips allocates nothing. No neighbours: label 0, confidence 0.
+struct KnnVote {
+  uint32_t label = 0;
+  float confidence = 0.0f;        // the winner's share of the vote weight, (0, 1]
+  float nearest_distance = 0.0f;  // sqrt(squared[0])
+};
+KnnVote VoteNeighbours(std::span<const uint32_t> labels, std::span<const float> squared,
+                       float distance_epsilon, std::vector<float>& votes,
+                       std::vector<uint32_t>& order);
 
 struct PropagatorOptions {
   // Exact linear search up to this many confirmed clips, a randomized KD-tree forest beyond.

@@ -9,89 +9,6 @@
 
 namespace mogra::label_track_internal {
 
-struct CsvField {
-  std::string value;
-  size_t at = 0;
-};
-
-// RFC 4180 records; skips blank lines and '#' comment lines between records.
-class CsvReader {
- public:
-  CsvReader(std::string_view text, const Problems& problems)
-      : t_(text), p_(SkipBom(text)), problems_(problems) {}
-
-  // The next record in `fields`, starting at `at`; false at the end of the text.
-  Result<bool> Next(std::vector<CsvField>& fields, size_t& at) {
-    if (!SkipIgnoredLines()) return false;
-    at = p_;
-    fields.clear();
-    for (;;) {
-      auto field = ReadField();
-      if (!field) return field.error();
-      fields.push_back(std::move(*field));
-      if (p_ < t_.size() && t_[p_] == ',') {
-        ++p_;
-        continue;
-      }
-      SkipLineEnd();
-      return true;
-    }
-  }
-
- private:
-  bool AtLineEnd() const { return p_ == t_.size() || IsLineEnd(t_[p_]); }
-  void SkipLineEnd() {
-    if (p_ < t_.size() && t_[p_] == '\r') ++p_;
-    if (p_ < t_.size() && t_[p_] == '\n') ++p_;
-  }
-  void SkipBlanks() {
-    while (p_ < t_.size() && IsBlank(t_[p_])) ++p_;
-  }
-  bool SkipIgnoredLines() {
-    for (;;) {
-      size_t q = p_;
-      while (q < t_.size() && IsBlank(t_[q])) ++q;
-      if (q == t_.size()) return false;
-      if (!IsLineEnd(t_[q]) && t_[q] != '#') return true;
-      p_ = q;
-      while (!AtLineEnd()) ++p_;
-      SkipLineEnd();
-    }
-  }
-  Result<CsvField> ReadField() {
-    SkipBlanks();
-    CsvField field{"", p_};
-    if (p_ == t_.size() || t_[p_] != '"') {
-      const size_t start = p_;
-      while (!AtLineEnd() && t_[p_] != ',') ++p_;
-      size_t stop = p_;
-      while (stop > start && IsBlank(t_[stop - 1])) --stop;
-      field.value = std::string(t_.substr(start, stop - start));
-      return field;
-    }
-    for (++p_;; ++p_) {
-      if (p_ == t_.size()) {
-        return problems_.Fatal(field.at,
-                               "expected '\"' to close the quoted field, found end of file");
-      }
-      if (t_[p_] == '"' && (p_ + 1 == t_.size() || t_[p_ + 1] != '"')) break;
-      if (t_[p_] == '"') ++p_;  // "" is one quote
-      field.value += t_[p_];
-    }
-    ++p_;
-    SkipBlanks();
-    if (!AtLineEnd() && t_[p_] != ',') {
-      return problems_.Fatal(p_, "expected ',' or end of line after a quoted field, found " +
-                                     Describe(t_.substr(p_, 1)));
-    }
-    return field;
-  }
-
-  std::string_view t_;
-  size_t p_;
-  const Problems& problems_;
-};
-
 struct CsvColumns {
   size_t take = 0, first = 0, end = 0, symbol = 0, count = 0;
   std::vector<std::pair<size_t, std::string>> extras;  // column, name
@@ -160,7 +77,9 @@ void ReadCsvRow(const Context& ctx, const CsvColumns& columns, const std::vector
 }
 
 Status ParseCsv(const Context& ctx, std::vector<Candidate>& rows) {
-  CsvReader reader(ctx.text, ctx.problems);
+  CsvReader reader(ctx.text, [&ctx](size_t at, const std::string& message) {
+    return ctx.problems.Fatal(at, message);
+  });
   std::vector<CsvField> fields;
   size_t at = SkipBom(ctx.text);
   auto more = reader.Next(fields, at);

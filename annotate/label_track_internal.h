@@ -18,47 +18,30 @@
 #include <vector>
 
 #include "annotate/label_track.h"
+#include "core/csv_reader.h"
 #include "core/result.h"
 
 namespace mogra::label_track_internal {
+
+using csv::CsvField;
+using csv::CsvReader;
+using csv::Describe;
+using csv::Escape;
+using csv::IsBlank;
+using csv::IsLineEnd;
+using csv::LineMap;
+using csv::SkipBom;
 
 // Keeps members in file order: the position map pairs values with their offsets in that order.
 using Json = nlohmann::ordered_json;
 
 inline constexpr double kFrameLimit = 4294967296.0;  // frames are uint32_t
 
-inline bool IsBlank(char c) {
-  return c == ' ' || c == '\t';
-}
 inline bool IsSpace(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
 }
-inline bool IsLineEnd(char c) {
-  return c == '\r' || c == '\n';
-}
 inline bool IsDigits(std::string_view s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-}
-inline size_t SkipBom(std::string_view t) {
-  return t.starts_with("\xEF\xBB\xBF") ? 3 : 0;
-}
-
-// Text for a message: printable ASCII as is, anything else as \xNN, at most `limit` bytes.
-inline std::string Escape(std::string_view text, size_t limit) {
-  std::string out;
-  for (size_t i = 0; i < std::min(text.size(), limit); ++i) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      static const char kHex[] = "0123456789abcdef";
-      out += {'\\', 'x', kHex[c >> 4], kHex[c & 15]};
-    }
-  }
-  return out + (text.size() > limit ? "..." : "");
-}
-inline std::string Describe(std::string_view token) {
-  return "'" + Escape(token, 40) + "'";
 }
 
 inline std::string Number(double v) {
@@ -66,25 +49,6 @@ inline std::string Number(double v) {
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
 }
-
-// Line starts, so that each of many rows finds its line by binary search.
-class LineMap {
- public:
-  explicit LineMap(std::string_view text) {
-    for (size_t i = 0; i < text.size(); ++i) {
-      const bool crlf = text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n';
-      if (IsLineEnd(text[i]) && !crlf) starts_.push_back(i + 1);
-    }
-  }
-  size_t Line(size_t offset) const {
-    return static_cast<size_t>(std::upper_bound(starts_.begin(), starts_.end(), offset) -
-                               starts_.begin());
-  }
-  size_t Column(size_t offset) const { return offset - starts_[Line(offset) - 1] + 1; }
-
- private:
-  std::vector<size_t> starts_{0};
-};
 
 // Row problems, collected so that one run reports every bad row, in file order.
 class Problems {

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include <glm/geometric.hpp>
 
+#include "annotate/session_gaits.h"
 #include "body/facing.h"
 #include "core/pose_stream.h"
 
@@ -12,13 +14,6 @@ namespace mogra {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-constexpr float kAngleMargin = 30.0f;  // degrees from a direction boundary for full confidence
-
-// 0.5 on the threshold, rising linearly to 1 at `scale` away from it.
-float Margin(float value, float threshold, float scale) {
-  if (!(scale > 0.0f)) return 1.0f;
-  return 0.5f + 0.5f * std::min(1.0f, std::abs(value - threshold) / scale);
-}
 
 float FlightFraction(const Contacts& contacts, ClipRange range) {
   if (range.frames() == 0) return 0.0f;
@@ -51,60 +46,39 @@ float TurnRate(const BodyTrack& track, ClipRange range) {
          static_cast<float>((b - a) * track.frame_time);
 }
 
-std::string WalkSymbol(float degrees, float forward) {
-  if (std::abs(degrees) <= forward) return "walk";
-  if (std::abs(degrees) >= 180.0f - forward) return "walk-back";
-  return degrees > 0 ? "walk-left" : "walk-right";
+// The clip with the clips that touch it on either side (a half cycle's neighbours in a walk):
+// one stride, over which a gait's flight is measured.
+ClipRange StrideAround(std::span<const ClipRange> ranges, size_t i) {
+  ClipRange stride = ranges[i];
+  if (i > 0 && ranges[i - 1].end == stride.first) stride.first = ranges[i - 1].first;
+  if (i + 1 < ranges.size() && ranges[i + 1].first == stride.end) stride.end = ranges[i + 1].end;
+  return stride;
 }
 
-float WalkConfidence(float degrees, float forward) {
-  const float a = std::abs(degrees);
-  // Distance to the nearest boundary between sectors (forward and 180 - forward).
-  const float d = std::min(std::abs(a - forward), std::abs(a - (180.0f - forward)));
-  return Margin(d, 0.0f, kAngleMargin);
-}
-
-LabelProposal Propose(const BodyTrack& track, const Contacts& contacts, ClipRange range,
-                      const RuleOptions& o) {
-  LabelProposal p;
-  p.range = range;
+ClipMeasures Measure(const BodyTrack& track, const Contacts& contacts,
+                     std::span<const ClipRange> ranges, size_t i) {
+  const ClipRange range = ranges[i];
+  ClipMeasures m;
+  m.range = range;
   const auto frames = static_cast<uint32_t>(track.pelvis.size());
   const uint32_t last = std::min(range.end, frames - 1);
   const double seconds = (last > range.first ? last - range.first : 0) * track.frame_time;
   const glm::vec2 travel = track.pelvis[last] - track.pelvis[range.first];
-  p.speed = seconds > 0.0 ? static_cast<float>(glm::length(travel) / seconds) : 0.0f;
-  p.flight_fraction = FlightFraction(contacts, range);
-  glm::vec2 facing(0.0f, 1.0f);  // DirectionReference::kCaptureZ
-  if (o.reference == DirectionReference::kFacing) {
-    facing = glm::vec2(0.0f);
-    for (uint32_t f = range.first; f <= last; ++f) facing += track.facing[f];
-    if (glm::length(facing) > 1e-6f) facing = glm::normalize(facing);
+  m.speed = seconds > 0.0 ? static_cast<float>(glm::length(travel) / seconds) : 0.0f;
+  m.leg_length = track.leg_length > 0.05f ? track.leg_length : kReferenceLegLength;
+  m.froude_speed = m.speed / std::sqrt(kGravity * m.leg_length);
+  const ClipRange stride = StrideAround(ranges, i);
+  m.flight_fraction = FlightFraction(contacts, range);
+  m.stride_flight_fraction = FlightFraction(contacts, stride);
+  glm::vec2 facing(0.0f);
+  for (uint32_t f = range.first; f <= last; ++f) facing += track.facing[f];
+  facing = glm::length(facing) > 1e-6f ? glm::normalize(facing) : glm::vec2(0.0f, 1.0f);
+  m.turn_degrees_per_second = TurnRate(track, range);
+  if (glm::length(travel) > 1e-6f) {
+    m.direction_degrees = DirectionDegrees(facing, travel);
+    m.heading_degrees = DirectionDegrees(glm::vec2(0.0f, 1.0f), travel);
   }
-  p.turn_degrees_per_second = TurnRate(track, range);
-  p.direction_degrees = glm::length(travel) > 1e-6f ? DirectionDegrees(facing, travel) : 0.0f;
-
-  const float idle_margin = Margin(p.speed, o.idle_speed, o.margin_fraction * o.idle_speed);
-  if (p.speed < o.idle_speed) {
-    p.symbol = "idle";
-    p.confidence = idle_margin;
-    return p;
-  }
-  const bool flight = p.flight_fraction >= o.min_flight_fraction;
-  if (flight || p.speed >= o.run_speed) {
-    p.symbol = p.speed >= o.dash_speed ? "dash" : "run";
-    p.confidence =
-        std::min(idle_margin, Margin(p.speed, o.dash_speed, o.margin_fraction * o.dash_speed));
-    if (!flight) {
-      p.confidence =
-          std::min(p.confidence, Margin(p.speed, o.run_speed, o.margin_fraction * o.run_speed));
-    }
-    return p;
-  }
-  p.symbol = WalkSymbol(p.direction_degrees, o.forward_degrees);
-  p.confidence =
-      std::min({idle_margin, Margin(p.speed, o.run_speed, o.margin_fraction * o.run_speed),
-                WalkConfidence(p.direction_degrees, o.forward_degrees)});
-  return p;
+  return m;
 }
 
 }  // namespace
@@ -119,6 +93,7 @@ Result<BodyTrack> ComputeBodyTrack(const Take& take, const FootJoints& feet) {
   const uint32_t frames = take.motion.frame_count();
   BodyTrack track;
   track.frame_time = take.motion.frame_time();
+  track.leg_length = MeanLegLength(take.skeleton, feet);
   track.pelvis.resize(frames);
   track.facing.resize(frames);
   PoseStream stream(take.skeleton, take.motion);
@@ -134,20 +109,25 @@ Result<BodyTrack> ComputeBodyTrack(const Take& take, const FootJoints& feet) {
   return track;
 }
 
+std::vector<ClipMeasures> MeasureClips(const BodyTrack& track, const Contacts& contacts,
+                                       std::span<const ClipRange> ranges) {
+  std::vector<ClipMeasures> measures;
+  measures.reserve(ranges.size());
+  const auto inside = [&](ClipRange range) {
+    return range.first < range.end && range.end <= track.pelvis.size() &&
+           range.end <= track.facing.size() && range.end <= contacts.left.in_contact.size() &&
+           range.end <= contacts.right.in_contact.size();
+  };
+  std::vector<ClipRange> kept;  // outside the take: nothing to measure
+  std::copy_if(ranges.begin(), ranges.end(), std::back_inserter(kept), inside);
+  for (size_t i = 0; i < kept.size(); ++i) measures.push_back(Measure(track, contacts, kept, i));
+  return measures;
+}
+
 std::vector<LabelProposal> ProposeLabels(const BodyTrack& track, const Contacts& contacts,
                                          std::span<const ClipRange> ranges,
                                          const RuleOptions& options) {
-  std::vector<LabelProposal> proposals;
-  proposals.reserve(ranges.size());
-  for (const ClipRange& range : ranges) {
-    if (range.first >= range.end || range.end > track.pelvis.size() ||
-        range.end > contacts.left.in_contact.size() ||
-        range.end > contacts.right.in_contact.size()) {
-      continue;  // outside the take: nothing to measure
-    }
-    proposals.push_back(Propose(track, contacts, range, options));
-  }
-  return proposals;
+  return LabelSession(MeasureClips(track, contacts, ranges), options);
 }
 
 }  // namespace mogra

@@ -162,6 +162,15 @@ Result<std::vector<ClipRange>> SegmentSpeedSignal(const std::vector<float>& spee
   return clips;
 }
 
+std::vector<uint32_t> SpeedValleys(const std::vector<float>& speed, double frame_time,
+                                   const SpeedSegmentOptions& options) {
+  if (!(frame_time > 0.0) || speed.empty()) return {};
+  const uint32_t reach = std::max<uint32_t>(1, SecondsToFrames(options.min_seconds, frame_time));
+  return ValleyCandidates(
+      Smooth(speed, SecondsToFrames(options.smoothing_seconds / 2.0, frame_time)), reach,
+      options.valley_ratio);
+}
+
 Result<std::vector<ClipRange>> SegmentBySpeed(const Take& take, const FootJoints& feet,
                                               const SpeedSegmentOptions& options) {
   return SegmentSpeedSignal(BodySpeed(take, feet), take.motion.frame_time(), options);

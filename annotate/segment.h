@@ -73,4 +73,11 @@ Result<std::vector<ClipRange>> SegmentSpeedSignal(const std::vector<float>& spee
                                                   double frame_time,
                                                   const SpeedSegmentOptions& options = {});
 
+// The speed segmenter's cut candidates, sorted: frames where the speed smoothed over
+// `smoothing_seconds` has a local minimum at most `valley_ratio` of its highest value within
+// `min_seconds` on both sides (a real pause, not a ripple). Segmentation by example refines its
+// boundaries to these (annotate/example_search.h). Empty for frame_time <= 0.
+std::vector<uint32_t> SpeedValleys(const std::vector<float>& speed, double frame_time,
+                                   const SpeedSegmentOptions& options = {});
+
 }  // namespace mogra

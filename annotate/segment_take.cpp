@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "annotate/session_gaits.h"
+
 namespace mogra {
 
 std::string_view SegmentMethodName(SegmentMethod method) {
@@ -32,10 +34,27 @@ Result<TakeSegmentation> SegmentTake(const Take& take, const SegmentTakeOptions&
   }
   auto track = ComputeBodyTrack(take, *feet);
   if (!track) return track.error();
-  out.proposals = ProposeLabels(*track, *contacts, out.ranges, options.rules);
+  out.measures = MeasureClips(*track, *contacts, out.ranges);
+  out.proposals = LabelSession(out.measures, options.rules);
   out.feet = *feet;
   out.contacts = std::move(*contacts);
   return out;
+}
+
+void LabelSessionTakes(std::span<TakeSegmentation* const> takes, const RuleOptions& options) {
+  std::vector<ClipMeasures> all;
+  for (const TakeSegmentation* take : takes) {
+    all.insert(all.end(), take->measures.begin(), take->measures.end());
+  }
+  std::vector<LabelProposal> labels = LabelSession(all, options);
+  size_t next = 0;
+  for (TakeSegmentation* take : takes) {
+    take->proposals.assign(
+        std::make_move_iterator(labels.begin() + static_cast<std::ptrdiff_t>(next)),
+        std::make_move_iterator(labels.begin() +
+                                static_cast<std::ptrdiff_t>(next + take->measures.size())));
+    next += take->measures.size();
+  }
 }
 
 }  // namespace mogra

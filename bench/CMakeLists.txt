@@ -26,6 +26,7 @@ if(_mogra_bench_smoke)
   endif()
 endif()
 include(label_accuracy.cmake)
+include(example_search.cmake)
 
 # Transition search (issues 5, 21): recall@10, latency and speed-up of the chosen search against brute force,
 # per-symbol against global indexes, consecutive-clip sanity, synthetic 10×/100× scaling.
@@ -97,3 +98,38 @@ if(_mogra_bench_smoke)
     set_property(TEST bench_board_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
   endif()
 endif()
+
+# The annotator's learning loop (issue 15, point 3): confirm / correction latency through the
+# server on a 10,000-clip database of the Bandai takes. Smoke test: 1,000 clips, 3 edits of each kind.
+add_executable(mogra_bench_learning learning_loop_bench.cpp)
+target_link_libraries(mogra_bench_learning PRIVATE mogra_annotate_server mogra_db CLI11::CLI11
+                                                   nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+target_compile_definitions(mogra_bench_learning PRIVATE MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(_mogra_bench_smoke)
+  add_test(NAME bench_learning_smoke COMMAND mogra_bench_learning --clips 1000 --confirmed 50 --edits 3)
+  set_tests_properties(bench_learning_smoke PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT 600
+    LABELS integration
+    PASS_REGULAR_EXPRESSION "check: consistent")
+  if(DEFINED MOGRA_SAMPLES)
+    set_property(TEST bench_learning_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
+  endif()
+endif()
+
+# Takes at scale (issue 15): a synthetic 10,000-take database (--make-db, which the page's bench
+# bench/take_browser.mjs and the e2e test of the take browser use) and the listing's query times.
+add_executable(mogra_bench_takes take_browser_bench.cpp)
+target_link_libraries(mogra_bench_takes PRIVATE mogra_db mogra_grammars CLI11::CLI11)
+target_compile_definitions(mogra_bench_takes PRIVATE MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(_mogra_bench_smoke)
+  add_test(NAME bench_takes_smoke COMMAND mogra_bench_takes --takes 400 --reps 1)
+  set_tests_properties(bench_takes_smoke PROPERTIES TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "next take to label \\+ its position +[0-9.]+")
+endif()
+
+# The take store's layouts (issue 18): size per corpus and layout, import rate, read latency.
+add_executable(mogra_bench_storage storage_bench.cpp)
+target_link_libraries(mogra_bench_storage PRIVATE mogra_db CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(mogra_bench_storage PRIVATE
+  MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,7 +13,15 @@
 
 #include "core/guarded_main.h"
 
+// The source tree (CMake defines it for every bench; "." when built otherwise).
+#ifndef MOGRA_BENCH_SOURCE_DIR
+#define MOGRA_BENCH_SOURCE_DIR "."
+#endif
+
 namespace mogra::bench {
+
+// Exit code of a bench whose corpus is missing: CTest reports it skipped.
+inline constexpr int kExitSkip = 77;
 
 using mogra::GuardedMain;
 

@@ -40,10 +40,6 @@
 #include "bench/bench_support.h"
 #include "core/file_io.h"
 
-#ifndef MOGRA_BENCH_SOURCE_DIR
-#define MOGRA_BENCH_SOURCE_DIR "."
-#endif
-
 namespace mogra {
 namespace {
 
@@ -75,7 +71,10 @@ Stats Summarise(std::vector<double> v) {
 }
 
 struct Client {
-  explicit Client(int port) : http("127.0.0.1", port) { http.set_read_timeout(120, 0); }
+  explicit Client(int port) : http("127.0.0.1", port) {
+    http.set_read_timeout(120, 0);
+    http.set_tcp_nodelay(true);  // as browsers do
+  }
   json Post(const std::string& path, const json& body) {
     auto res = http.Post(path.c_str(), body.dump(), "application/json");
     if (!res) return json{{"error", "no answer"}};

@@ -25,10 +25,6 @@
 #include "grammars/mg_reader.h"
 #include "grammars/parse_tree.h"
 
-#ifndef MOGRA_BENCH_SOURCE_DIR
-#define MOGRA_BENCH_SOURCE_DIR "."
-#endif
-
 namespace mogra::bench {
 namespace {
 

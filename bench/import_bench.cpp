@@ -27,6 +27,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -48,10 +49,6 @@
 #ifndef MOGRA_BENCH_BUILD_TYPE
 #define MOGRA_BENCH_BUILD_TYPE "unknown"
 #endif
-#ifndef MOGRA_BENCH_SOURCE_DIR
-#define MOGRA_BENCH_SOURCE_DIR "."
-#endif
-
 namespace mogra::bench {
 namespace {
 
@@ -59,7 +56,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kMega = 1e6;
-constexpr int kExitSkip = 77;
 #ifdef __clang__
 constexpr const char* kCompiler = "clang " __clang_version__;
 #else
@@ -380,13 +376,9 @@ class StageRunner {
     for (const Take& take : data_.takes) total += take.motion.values().size_bytes();
     return total;
   }
-  // EXR bytes produced at each zip level (for the size table).
-  std::vector<std::pair<int, uint64_t>> ExrSizes() const {
-    std::vector<std::pair<int, uint64_t>> sizes;
-    for (int level = 0; level < 10; ++level) {
-      if (exr_bytes_[level]) sizes.emplace_back(level, exr_bytes_[level]);
-    }
-    return sizes;
+  // EXR bytes produced by each encoding measured (for the size table).
+  std::vector<std::pair<std::string, uint64_t>> ExrSizes() const {
+    return {exr_bytes_.begin(), exr_bytes_.end()};
   }
 
  private:
@@ -422,14 +414,14 @@ class StageRunner {
   void BuildAll(bool keep);
   void DescribeAll(bool keep);
   void HashData(bool keep);
-  void EncodeAll(int level, bool keep);
+  void EncodeAll(TakeLayout layout, int level, bool keep);
   void WriteAll(Sync sync);
 
   const Corpus& corpus_;
   const Options& options_;
   StageData data_;
   std::vector<Measurement> results_;
-  uint64_t exr_bytes_[10] = {};
+  std::map<std::string, uint64_t> exr_bytes_;  // by EncodingName
   fs::path write_root_;
   int write_round_ = 0;
   uint64_t sink_ = 0;  // every dropped output leaves a trace here, so nothing is optimised away
@@ -447,18 +439,31 @@ void StageRunner::RunCpuStages() {
   Measure("sha256 data", {}, Call(&StageRunner::HashData));
 }
 
-// The default level feeds the write stages; 1, 4 and 6 are shown for comparison, and 0 (zlib's
-// stored mode: OpenEXR then keeps the data uncompressed) shows what the encoder costs without
-// deflate. A level the encoder refuses produces no output and no row.
+std::string EncodingName(TakeLayout layout, int level) {
+  return std::string(layout == TakeLayout::kChannelChunks ? "layout 2 (chunks)"
+                                                          : "layout 1 (zip)") +
+         " level " + std::to_string(level);
+}
+
+// The default encoding feeds the write stages; other levels, and layout 1 (one scanline per
+// frame, what databases before layout 2 hold) at its former default level 1, are shown for
+// comparison; level 0 shows what an encoder costs without deflate.
 void StageRunner::RunEncodeStages() {
+  const TakeLayout layout = kCurrentTakeLayout;
   const int level = ImportOptions{}.zip_level;
-  Measure("exr encode zip " + std::to_string(level) + " (default)", {},
-          [this, level](bool keep) { EncodeAll(level, keep); });
-  for (int other : {0, 1, 4, 6}) {
-    if (other == level) continue;
-    const std::string name = "exr encode zip " + std::to_string(other) + (other ? "" : " (stored)");
-    Compare(name, {}, [this, other](bool) { EncodeAll(other, false); });
-    if (exr_bytes_[other] == 0) results_.pop_back();
+  Measure("exr encode " + EncodingName(layout, level) + " (default)", {},
+          [this, layout, level](bool keep) { EncodeAll(layout, level, keep); });
+  const std::pair<TakeLayout, int> others[] = {{TakeLayout::kChannelChunks, 0},
+                                               {TakeLayout::kChannelChunks, 1},
+                                               {TakeLayout::kChannelChunks, 12},
+                                               {TakeLayout::kFrameScanlines, 1}};
+  for (const auto& [other_layout, other_level] : others) {
+    if (other_layout == layout && other_level == level) continue;
+    const std::string name = "exr encode " + EncodingName(other_layout, other_level);
+    Compare(name, {}, [this, other_layout, other_level](bool) {
+      EncodeAll(other_layout, other_level, false);
+    });
+    if (exr_bytes_[EncodingName(other_layout, other_level)] == 0) results_.pop_back();
   }
 }
 
@@ -533,16 +538,19 @@ void StageRunner::HashData(bool) {
   for (const Take& take : data_.takes) sink_ += Sha256Hex(take.motion.values())[0];
 }
 
-void StageRunner::EncodeAll(int level, bool keep) {
+void StageRunner::EncodeAll(TakeLayout layout, int level, bool keep) {
   uint64_t bytes = 0;
+  TakeEncoding encoding;
+  encoding.layout = layout;
+  encoding.level = level;
   for (size_t t = 0; t < data_.takes.size(); ++t) {
     const Take& take = data_.takes[t];
-    auto exr = EncodeTakeExr(take.skeleton, take.motion, data_.headers[t], level);
+    auto exr = EncodeTakeExr(take.skeleton, take.motion, data_.headers[t], encoding);
     if (!exr) continue;
     bytes += exr->size();
     if (keep) data_.exrs.push_back(std::move(*exr));
   }
-  exr_bytes_[level] = bytes;
+  exr_bytes_[EncodingName(layout, level)] = bytes;
 }
 
 bool WriteFile(const std::string& path, const std::string& bytes, bool sync) {
@@ -687,7 +695,7 @@ struct Report {
   std::vector<std::string> rejected;
   std::vector<Measurement> results;
   std::vector<DatabaseSize> databases;
-  std::vector<std::pair<int, uint64_t>> exr_sizes;
+  std::vector<std::pair<std::string, uint64_t>> exr_sizes;
   uint64_t float_bytes = 0;
 };
 
@@ -765,8 +773,8 @@ void PrintSizes(const Report& r) {
     std::printf("%-40s %7.2f MB %7.2f MB %7.2f MB %7.3fx\n", name.c_str(), Mb(d.catalog_bytes),
                 Mb(d.takes_bytes), Mb(total), static_cast<double>(total) / r.bytes);
   }
-  for (const auto& [level, bytes] : r.exr_sizes) {
-    const std::string name = "EXR files (encoded) at zip " + std::to_string(level);
+  for (const auto& [encoding, bytes] : r.exr_sizes) {
+    const std::string name = "EXR files, " + encoding;
     std::printf("%-40s %10s %7.2f MB %10s %7.3fx\n", name.c_str(), "", Mb(bytes), "",
                 static_cast<double>(bytes) / r.bytes);
   }
@@ -825,8 +833,8 @@ nlohmann::json ReportJson(const Report& r) {
                          {"motion_float_bytes", r.float_bytes}};
   for (const Measurement& m : r.results) json["results"].push_back(MeasurementJson(m));
   for (const DatabaseSize& d : r.databases) json["database"].push_back(DatabaseJson(d, r.bytes));
-  for (const auto& [level, bytes] : r.exr_sizes) {
-    json["exr_files"].push_back({{"zip_level", level}, {"bytes", bytes}});
+  for (const auto& [encoding, bytes] : r.exr_sizes) {
+    json["exr_files"].push_back({{"encoding", encoding}, {"bytes", bytes}});
   }
   return json;
 }

@@ -19,3 +19,21 @@ if(_mogra_bench_smoke)
     set_property(TEST bench_labels_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
   endif()
 endif()
+
+# mogra_bench_effort: labelling effort with the learning loop (issue 15, point 4): confirmations
+# to 90% / 95% right on a new session, tool order against random, and the learning curve (SVG).
+add_executable(mogra_bench_effort labelling_effort_bench.cpp)
+target_link_libraries(mogra_bench_effort PRIVATE mogra_annotate mogra_importers CLI11::CLI11)
+target_compile_definitions(mogra_bench_effort PRIVATE MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(_mogra_bench_smoke)
+  add_test(NAME bench_effort_smoke
+           COMMAND mogra_bench_effort --styles 2 --random-runs 2 --no-cold-start
+                   --svg ${CMAKE_CURRENT_BINARY_DIR}/effort_smoke.svg)
+  set_tests_properties(bench_effort_smoke PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "sessions at 95% right after confirming")
+  if(DEFINED MOGRA_SAMPLES)
+    set_property(TEST bench_effort_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
+  endif()
+endif()

@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
@@ -33,27 +34,22 @@
 #include "annotate/knn_labels.h"
 #include "annotate/rules.h"
 #include "annotate/segment_take.h"
+#include "bench/bandai_corpus.h"
 #include "bench/bench_support.h"
 #include "body/body_joints.h"
 #include "body/contacts.h"
+#include "core/label_choice.h"
 #include "importers/bvh_import.h"
 #include "importers/bvh_reader.h"
-
-#ifndef MOGRA_BENCH_SOURCE_DIR
-#define MOGRA_BENCH_SOURCE_DIR "."
-#endif
 
 namespace mogra::bench {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr int kExitSkip = 77;
 
-const std::vector<std::string> kContents = {"walk",       "walk-back", "walk-left",
-                                            "walk-right", "run",       "dash"};
 // Columns of the confusion matrices: the contents, then what else a policy may say.
 const std::vector<std::string> kColumns = {"walk", "walk-back", "walk-left", "walk-right",
-                                           "run",  "dash",      "idle"};
+                                           "run",  "dash",      "idle",      "run/dash?"};
 
 struct Options {
   std::string samples;  // corpus root (holds bandai1/) or bandai1 itself
@@ -62,6 +58,9 @@ struct Options {
   size_t styles = 0;               // 0: all; else the first N styles in name order (smoke test)
   uint32_t feature_samples = 8;
   std::string reference = "capture-z";
+  std::string rules_reference = "capture-z";
+  std::string rules_session = "style";
+  std::string clips_csv;
   bool json = false;
 };
 
@@ -83,6 +82,16 @@ int ParseOptions(int argc, char** argv, Options& options) {
   app.add_option("--reference", options.reference,
                  "kNN feature frame: facing (heading-invariant) or capture-z (adds the heading)")
       ->check(CLI::IsMember({"facing", "capture-z"}));
+  app.add_option("--rules-reference", options.rules_reference,
+                 "rules: name forward walks by the body's facing or by the capture's +Z (Bandai's "
+                 "walk-left/right are world directions)")
+      ->check(CLI::IsMember({"facing", "capture-z"}));
+  app.add_option("--rules-session", options.rules_session,
+                 "rules: the session whose speeds set the thresholds: the held-out style's takes "
+                 "together, or each take alone")
+      ->check(CLI::IsMember({"style", "take"}));
+  app.add_option("--clips-csv", options.clips_csv,
+                 "write every clip's measures, truth and labels to this CSV (for tuning)");
   app.add_flag("--json", options.json, "print JSON instead of the tables");
   try {
     app.parse(argc, argv);
@@ -100,30 +109,11 @@ struct TakeFile {
   Take take;
 };
 
-// "dataset-1_walk-back_happy_001" → {"walk-back", "happy"}; empty content for other names.
-std::pair<std::string, std::string> ContentAndStyle(const std::string& stem) {
-  const size_t a = stem.find('_'), b = stem.find('_', a + 1), c = stem.find('_', b + 1);
-  if (a == std::string::npos || b == std::string::npos || c == std::string::npos) return {};
-  return {stem.substr(a + 1, b - a - 1), stem.substr(b + 1, c - b - 1)};
-}
-
-fs::path BandaiDir(const std::string& samples) {
-  const fs::path root(samples);
-  return fs::is_directory(root / "bandai1") ? root / "bandai1" : root;
-}
-
 std::vector<fs::path> LocomotionFiles(const fs::path& dir) {
-  std::vector<fs::path> files;
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator(dir, error)) {
-    if (entry.path().extension() != ".bvh") continue;
-    const std::string content = ContentAndStyle(entry.path().stem().string()).first;
-    if (std::find(kContents.begin(), kContents.end(), content) != kContents.end()) {
-      files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
+  return BandaiFiles(dir, [](const std::string& content) {
+    return std::find(kBandaiLocomotion.begin(), kBandaiLocomotion.end(), content) !=
+           kBandaiLocomotion.end();
+  });
 }
 
 // Keeps the files of the first `limit` styles in name order (all when limit is 0).
@@ -145,14 +135,11 @@ Result<std::vector<TakeFile>> LoadCorpus(const Options& options) {
   LimitStyles(files, options.styles);
   std::vector<TakeFile> takes;
   for (const fs::path& file : files) {
-    auto raw = ReadBvhFile(file.string());
-    if (!raw) return raw.error();
+    auto take = ReadTakeFile(file);
+    if (!take) return take.error();
     const std::string stem = file.stem().string();
-    auto built = BuildTakes(std::move(*raw), stem);
-    if (!built) return built.error();
-    if (built->empty()) return MakeError(ErrorCode::kInvalidInput, file.string() + ": no take");
     auto [content, style] = ContentAndStyle(stem);
-    takes.push_back({stem, content, style, std::move(built->front())});
+    takes.push_back({stem, content, style, std::move(*take)});
   }
   return takes;
 }
@@ -173,39 +160,49 @@ struct ClipRecord {
 struct Dataset {
   std::string segmenter;
   std::vector<ClipRecord> clips;
-  std::vector<float> features;  // clips × dim
+  std::vector<float> features;         // clips × dim
+  std::vector<ClipMeasures> measures;  // the rules' measurements, one per clip
   uint32_t dim = 0;
 };
 
-Status AddTake(const std::vector<TakeFile>& corpus, size_t t, const KnnFeatureOptions& features,
-               Dataset& data) {
-  const Take& take = corpus[t].take;
-  SegmentTakeOptions options;
-  options.method = *SegmentMethodFromName(data.segmenter);
-  options.rules.reference = DirectionReference::kCaptureZ;
-  auto segmentation = SegmentTake(take, options);
-  if (!segmentation) return segmentation.error();
-  auto rows = ClipFeatures(take, segmentation->feet, segmentation->ranges, features);
-  if (!rows) return rows.error();
-  for (const LabelProposal& p : segmentation->proposals) {
-    data.clips.push_back({t, p.range, p.symbol, p.confidence, {}, 0.0f, {}});
-  }
-  if (data.clips.size() * data.dim != data.features.size() + rows->size()) {
-    return MakeError(ErrorCode::kInternal, corpus[t].stem + ": rules skipped a clip");
-  }
-  data.features.insert(data.features.end(), rows->begin(), rows->end());
-  return Status::Ok();
-}
-
-Result<Dataset> BuildDataset(const std::vector<TakeFile>& corpus, const std::string& segmenter,
-                             const KnnFeatureOptions& features) {
+// The held-out style's takes are a new session: the rules label them together
+// (LabelSessionTakes), from that session's own speeds, or each take alone (--rules-session take).
+Result<Dataset> BuildDataset(const std::vector<TakeFile>& corpus, const Options& options,
+                             const std::string& segmenter, const KnnFeatureOptions& features) {
   Dataset data;
   data.segmenter = segmenter;
   data.dim = KnnFeatureDimension(features);
-  for (size_t t = 0; t < corpus.size(); ++t) {
-    if (Status added = AddTake(corpus, t, features, data); !added) {
-      return MakeError(added.error().code, corpus[t].stem + ": " + added.error().message);
+  SegmentTakeOptions segment;
+  segment.method = *SegmentMethodFromName(segmenter);
+  segment.rules.reference = options.rules_reference == "capture-z" ? DirectionReference::kCaptureZ
+                                                                   : DirectionReference::kFacing;
+  std::vector<TakeSegmentation> segmentations;
+  segmentations.reserve(corpus.size());
+  for (const TakeFile& file : corpus) {
+    auto segmentation = SegmentTake(file.take, segment);
+    if (!segmentation) {
+      return MakeError(segmentation.error().code, file.stem + ": " + segmentation.error().message);
     }
+    segmentations.push_back(std::move(*segmentation));
+  }
+  if (options.rules_session == "style") {
+    std::map<std::string, std::vector<TakeSegmentation*>> sessions;
+    for (size_t t = 0; t < corpus.size(); ++t)
+      sessions[corpus[t].style].push_back(&segmentations[t]);
+    for (const auto& [style, takes] : sessions) LabelSessionTakes(takes, segment.rules);
+  }
+  for (size_t t = 0; t < corpus.size(); ++t) {
+    const TakeSegmentation& segmentation = segmentations[t];
+    auto rows = ClipFeatures(corpus[t].take, segmentation.feet, segmentation.ranges, features);
+    if (!rows) return MakeError(rows.error().code, corpus[t].stem + ": " + rows.error().message);
+    for (const LabelProposal& p : segmentation.proposals) {
+      data.clips.push_back({t, p.range, p.symbol, p.confidence, {}, 0.0f, {}});
+      data.measures.push_back(p.measures);
+    }
+    if (data.clips.size() * data.dim != data.features.size() + rows->size()) {
+      return MakeError(ErrorCode::kInternal, corpus[t].stem + ": rules skipped a clip");
+    }
+    data.features.insert(data.features.end(), rows->begin(), rows->end());
   }
   return data;
 }
@@ -258,9 +255,12 @@ struct Policy {
 const std::vector<Policy> kPolicies = {
     {"kNN", &ClipRecord::knn}, {"rules", &ClipRecord::rule}, {"combined", &ClipRecord::combined}};
 
+// An undecided label ("run/dash?") is never correct, even when the truth is a candidate; it is
+// counted apart too (undecided), and how often its candidates hold the truth (covered).
 struct Score {
-  int clips = 0, correct = 0;
+  int clips = 0, correct = 0, undecided = 0, covered = 0;
   double Rate() const { return clips ? static_cast<double>(correct) / clips : 0.0; }
+  double UndecidedRate() const { return clips ? static_cast<double>(undecided) / clips : 0.0; }
 };
 
 struct Scores {
@@ -277,10 +277,16 @@ Scores Evaluate(const std::vector<TakeFile>& corpus, const Dataset& data) {
     for (const Policy& p : kPolicies) {
       const std::string& label = clip.*p.label;
       const bool hit = label == file.content;
+      const bool undecided = IsUndecidedLabel(label);
+      const std::vector<std::string> candidates = LabelCandidates(label);
+      const bool covered = undecided && std::find(candidates.begin(), candidates.end(),
+                                                  file.content) != candidates.end();
       for (Score* score : {&s.by_symbol[p.name][file.content], &s.by_style[p.name][file.style],
                            &s.overall[p.name]}) {
         ++score->clips;
         score->correct += hit;
+        score->undecided += undecided;
+        score->covered += covered;
       }
       ++s.confusion[p.name][file.content][label];
     }
@@ -290,7 +296,7 @@ Scores Evaluate(const std::vector<TakeFile>& corpus, const Dataset& data) {
 
 void PrintSymbolTable(const Scores& s) {
   std::printf("%-12s %6s %9s %9s %9s\n", "content", "clips", "kNN", "rules", "combined");
-  for (const std::string& content : kContents) {
+  for (const std::string& content : kBandaiLocomotion) {
     const auto& knn = s.by_symbol.at("kNN");
     if (!knn.count(content)) continue;
     std::printf("%-12s %6d", content.c_str(), knn.at(content).clips);
@@ -302,6 +308,14 @@ void PrintSymbolTable(const Scores& s) {
   for (const Policy& p : kPolicies)
     std::printf(" %s %.3f", p.name.c_str(), s.overall.at(p.name).Rate());
   std::printf("\n");
+  const Score& rules = s.overall.at("rules");
+  std::printf(
+      "rules undecided %d / %d = %.3f (the truth among the candidates: %d); decided "
+      "clips right: %.3f\n",
+      rules.undecided, rules.clips, rules.UndecidedRate(), rules.covered,
+      rules.clips > rules.undecided
+          ? static_cast<double>(rules.correct) / (rules.clips - rules.undecided)
+          : 0.0);
 }
 
 void PrintStyleTable(const Scores& s) {
@@ -334,7 +348,9 @@ void PrintReport(const Options& options, size_t files, const Dataset& data, cons
   std::printf("\n== segmenter %s: %zu clips from %zu files, k = %u, feature %u dims (%s, N = %u)\n",
               data.segmenter.c_str(), data.clips.size(), files, options.k, data.dim,
               options.reference.c_str(), options.feature_samples);
-  std::printf("leave one style out; rules = ProposeLabels, capture-z reference\n\n");
+  std::printf("leave one style out; rules = LabelSession, %s reference, session = %s\n\n",
+              options.rules_reference.c_str(),
+              options.rules_session == "style" ? "the held-out style's takes" : "each take");
   PrintSymbolTable(s);
   PrintStyleTable(s);
   for (const Policy& p : kPolicies) PrintConfusion(p.name, s.confusion.at(p.name));
@@ -343,7 +359,11 @@ void PrintReport(const Options& options, size_t files, const Dataset& data, cons
 nlohmann::json ScoresJson(const std::map<std::string, Score>& scores) {
   nlohmann::json json = nlohmann::json::object();
   for (const auto& [name, score] : scores) {
-    json[name] = {{"clips", score.clips}, {"correct", score.correct}, {"accuracy", score.Rate()}};
+    json[name] = {{"clips", score.clips},
+                  {"correct", score.correct},
+                  {"accuracy", score.Rate()},
+                  {"undecided", score.undecided},
+                  {"undecided_covering_truth", score.covered}};
   }
   return json;
 }
@@ -362,6 +382,25 @@ nlohmann::json ReportJson(const Options& options, size_t files, const Dataset& d
     json["confusion"][p.name] = s.confusion.at(p.name);
   }
   return json;
+}
+
+// One row per clip: what the rules measured, the truth and each policy's label.
+void WriteClipsCsv(const std::string& path, const std::vector<TakeFile>& corpus,
+                   const Dataset& data) {
+  std::ofstream out(path + "." + data.segmenter + ".csv");
+  out << "file,style,truth,first,end,speed,leg_length,froude_speed,flight,stride_flight,direction,"
+         "heading,"
+         "turn,rule,rule_confidence,knn\n";
+  for (size_t c = 0; c < data.clips.size(); ++c) {
+    const ClipRecord& clip = data.clips[c];
+    const ClipMeasures& m = data.measures[c];
+    const TakeFile& file = corpus[clip.take];
+    out << file.stem << ',' << file.style << ',' << file.content << ',' << clip.range.first << ','
+        << clip.range.end << ',' << m.speed << ',' << m.leg_length << ',' << m.froude_speed << ','
+        << m.flight_fraction << ',' << m.stride_flight_fraction << ',' << m.direction_degrees << ','
+        << m.heading_degrees << ',' << m.turn_degrees_per_second << ',' << clip.rule << ','
+        << clip.rule_confidence << ',' << clip.knn << '\n';
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -388,7 +427,7 @@ int Run(const Options& options) {
   nlohmann::json json = nlohmann::json::array();
   for (const std::string& segmenter : segmenters) {
     std::cerr << "[bench] segmenter " << segmenter << "\n";
-    auto data = BuildDataset(*corpus, segmenter, features);
+    auto data = BuildDataset(*corpus, options, segmenter, features);
     Status predicted =
         data ? PredictLeaveOneStyleOut(*corpus, features, options.k, *data) : Status(data.error());
     if (!predicted) {
@@ -396,6 +435,7 @@ int Run(const Options& options) {
       return 1;
     }
     const Scores scores = Evaluate(*corpus, *data);
+    if (!options.clips_csv.empty()) WriteClipsCsv(options.clips_csv, *corpus, *data);
     if (options.json) {
       json.push_back(ReportJson(options, corpus->size(), *data, scores));
     } else {

@@ -41,10 +41,6 @@
 #include "synth/weights_json.h"
 #include "tests/support/allocation_counter.h"
 
-#ifndef MOGRA_BENCH_SOURCE_DIR
-#define MOGRA_BENCH_SOURCE_DIR "."
-#endif
-
 namespace mogra {
 namespace {
 

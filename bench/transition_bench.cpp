@@ -9,6 +9,7 @@
 // Without --db it builds a database in a temporary directory with the mogra binary beside it
 // (init, import the corpus, segment --all --method contacts), as scripts/demo.sh does. Exit 77
 // when the corpus is missing (CTest: skipped). Every figure row carries the load average.
+#include <time.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -55,25 +56,40 @@ enum class Scope { kOwnSymbol, kAnySymbol };
 
 using Answers = std::vector<std::vector<int64_t>>;
 
+// Per-query times are the bench thread's CPU time (CLOCK_THREAD_CPUTIME_ID), not wall time: the
+// team's 2-core machine runs builds beside the bench (load 2-8), and wall time then measures the
+// scheduler's share, not the search. The load average is printed beside every row all the same.
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
+}
+
 // Every query row's k best (own symbol or any symbol) with `mode` and `filter`; `micros` gets
-// the mean time per query.
+// the mean CPU time per query. The answers go to storage sized before the timed loop, so the
+// loop times the queries and a copy of k ids, nothing else.
 Answers Answer(const TransitionIndex& index, const std::vector<uint32_t>& rows, Scope scope,
                SearchMode mode, SymbolFilter filter, double* micros, int checks = 0) {
-  Answers answers(rows.size());
+  std::vector<int64_t> ids(rows.size() * kK, 0);
+  std::vector<uint32_t> counts(rows.size(), 0);
   std::vector<Transition> out(kK);
   TransitionScratch scratch;
   QueryOptions query;
   query.mode = mode;
   query.filter = filter;
   query.checks = checks;
-  const auto start = Clock::now();
+  const double start = ThreadSeconds();
   for (size_t i = 0; i < rows.size(); ++i) {
     const int32_t symbol =
         scope == Scope::kOwnSymbol ? int32_t(index.clip(rows[i]).symbol) : kAnySymbol;
     auto n = index.NextOfRow(rows[i], symbol, out, scratch, query);
-    for (size_t j = 0; j < *n; ++j) answers[i].push_back(out[j].clip_id);
+    counts[i] = uint32_t(*n);
+    for (size_t j = 0; j < *n; ++j) ids[i * kK + j] = out[j].clip_id;
   }
-  if (micros) *micros = Since(start) * 1e6 / double(rows.size());
+  if (micros) *micros = (ThreadSeconds() - start) * 1e6 / double(rows.size());
+  Answers answers(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i)
+    answers[i].assign(ids.begin() + long(i * kK), ids.begin() + long(i * kK + counts[i]));
   return answers;
 }
 
@@ -81,7 +97,7 @@ Answers Answer(const TransitionIndex& index, const std::vector<uint32_t>& rows, 
 // sorted top-k; its answers equal the scan's (checked in the unit tests), only its time counts.
 double NaiveMicros(const TransitionIndex& index, const std::vector<uint32_t>& rows) {
   std::vector<Transition> out(kK);
-  const auto start = Clock::now();
+  const double start = ThreadSeconds();
   size_t sink = 0;
   for (uint32_t row : rows) {
     const auto [first, last] = index.SymbolRows(index.clip(row).symbol);
@@ -92,7 +108,7 @@ double NaiveMicros(const TransitionIndex& index, const std::vector<uint32_t>& ro
     }
     sink += n;
   }
-  const double micros = Since(start) * 1e6 / double(rows.size());
+  const double micros = (ThreadSeconds() - start) * 1e6 / double(rows.size());
   return sink > 0 ? micros : 0.0;
 }
 

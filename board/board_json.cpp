@@ -6,6 +6,7 @@
 #include "board/board_files.h"
 #include "synth/actions_json.h"
 #include "synth/court_svg.h"
+#include "synth/player_colours.h"
 
 namespace mogra {
 
@@ -25,8 +26,14 @@ json DiagramCheckJson(const DiagramCheck& check) {
                  {"players", check.fault.players}};
   json players = json::array();
   std::string holder;
-  for (const CharacterProblem& c : check.problem.characters) {
-    players.push_back({{"id", c.id}, {"team", c.team}, {"role", c.role}, {"has_ball", c.has_ball}});
+  for (uint32_t i = 0; i < check.problem.characters.size(); ++i) {
+    const CharacterProblem& c = check.problem.characters[i];
+    // The kit scene.glb, court.svg and the contact sheet give this player (player_colours.h).
+    players.push_back({{"id", c.id},
+                       {"team", c.team},
+                       {"role", c.role},
+                       {"has_ball", c.has_ball},
+                       {"colour", HexColour(PlayerColour(check.problem, i))}});
     if (c.has_ball) holder = c.id;
   }
   out["players"] = players;

@@ -223,8 +223,7 @@ struct BoardService::Impl {
       run.sampler.outer_iterations = 20000;
       run.sampler.inner_iterations = 40;
       run.sampler.time_limit_s = options.time_limit_s;
-      run.sampler.plausible_position_m = 0.3;
-      run.sampler.plausible_synch_frames = 2.0;
+      run.sampler.StopWhenPlausible();
       run.sampler.cancel = &job.cancel;
       run.from_state = job.from_state;
       run.sampler.progress = [this, &job](const SamplerProgress& p) {

@@ -32,7 +32,7 @@ struct BoardOptions {
   // (the identity of the downloads with that command depends on it).
   uint32_t chains = 2;
   double time_limit_s = 10.0;
-  std::string character_take = "06_14";
+  std::string character_take = kDefaultCharacterTake;
   uint32_t workers = 2;            // runs at once (each on `chains` threads)
   uint32_t max_boards = 16;        // least recently used idle boards are forgotten beyond this
   int worker_nice = 5;             // the runs' threads yield to the HTTP threads (nice value)

@@ -322,4 +322,19 @@ Result<BodyJoints> FindBodyJoints(const Skeleton& skeleton, const JointNaming& n
   return BodyJoints{*feet, *key};
 }
 
+float LegLength(const Skeleton& skeleton, const LegJoints& leg) {
+  const auto n = static_cast<int32_t>(skeleton.joint_count());
+  if (leg.hip < 0 || leg.foot < 0 || leg.hip >= n || leg.foot >= n) return 0.0f;
+  float length = 0.0f;
+  int32_t j = leg.foot;
+  for (; j >= 0 && j != leg.hip; j = skeleton.parent(static_cast<uint32_t>(j))) {
+    length += glm::length(skeleton.offset(static_cast<uint32_t>(j)));
+  }
+  return j == leg.hip ? length : 0.0f;
+}
+
+float MeanLegLength(const Skeleton& skeleton, const FootJoints& feet) {
+  return 0.5f * (LegLength(skeleton, feet.left) + LegLength(skeleton, feet.right));
+}
+
 }  // namespace mogra

@@ -85,4 +85,11 @@ struct BodyJoints {
 Result<BodyJoints> FindBodyJoints(const Skeleton& skeleton,
                                   const JointNaming& naming = JointNaming::Builtin());
 
+// Length of a leg in the skeleton's units (metres for a built take): the sum of the bone offsets
+// from the hip down to the ankle, thigh plus shin. Bones are rigid, so it does not depend on the
+// pose. 0 when the leg's joints are missing or the ankle is not below the hip in the hierarchy.
+float LegLength(const Skeleton& skeleton, const LegJoints& leg);
+// The mean of both legs' LegLength: the body size that label rules normalise speeds by.
+float MeanLegLength(const Skeleton& skeleton, const FootJoints& feet);
+
 }  // namespace mogra

@@ -103,15 +103,6 @@ Pose FramePose(const Skeleton& skeleton, const Motion& motion, uint32_t f) {
   return pose;
 }
 
-float LegLength(const Skeleton& skeleton, const LegJoints& leg) {
-  float length = 0.0f;  // bones are rigid: the sum of the chain's offsets is pose-independent
-  for (int32_t j = leg.foot; j >= 0 && j != leg.hip;
-       j = skeleton.parent(static_cast<uint32_t>(j))) {
-    length += glm::length(skeleton.offset(static_cast<uint32_t>(j)));
-  }
-  return length;
-}
-
 bool Finite(const Pose& pose) {
   for (const glm::vec3& p : pose.positions) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
@@ -505,8 +496,7 @@ BodyMesh BuildBodyMesh(const Skeleton& skeleton, const Motion& motion, const Joi
   std::optional<Pose> bind;
   float leg_length = 0.0f;
   if (body.ok() && HasArms(skeleton, *body)) {
-    leg_length =
-        0.5f * (LegLength(skeleton, body->feet.left) + LegLength(skeleton, body->feet.right));
+    leg_length = MeanLegLength(skeleton, body->feet);
     Pose rest = RestPose(skeleton);
     if (leg_length > 0.05f && Stands(rest, *body, leg_length)) {
       bind = std::move(rest);

@@ -9,6 +9,7 @@ add_executable(mogra
   cmd_import.cpp
   cmd_export.cpp
   cmd_check.cpp
+  cmd_migrate.cpp
   cmd_clips.cpp
   cmd_segment.cpp
   cmd_relate.cpp
@@ -18,6 +19,7 @@ add_executable(mogra
   cmd_diagram.cpp
   cmd_index.cpp
   cmd_annotate.cpp
+  cmd_agreement.cpp
 )
 target_link_libraries(mogra PRIVATE mogra_grammars mogra_db mogra_importers mogra_annotate mogra_synth mogra_annotate_server CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The default grammar (DefaultGrammarPath) falls back to the source tree's grammars/.

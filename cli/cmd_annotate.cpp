@@ -57,6 +57,7 @@ int RunAnnotate(const Context& context, const AnnotateArgs& args) {
   options.port = args.port;
   options.token = args.token;
   options.who = context.Author();
+  options.track = context.track;
   options.max_body_bytes = args.max_body;
 
   // SIGINT/SIGTERM go to one thread that stops the server: requests in flight finish, and every

@@ -55,7 +55,12 @@ int RunCheck(const Context& context, bool repair, bool json) {
                         {"message", issue.message},
                         {"repaired", issue.repaired}});
     }
+    nlohmann::json layouts = nlohmann::json::object();
+    for (const auto& [layout, count] : report->takes_by_layout) {
+      layouts[std::to_string(layout)] = count;
+    }
     std::printf("%s\n", nlohmann::json{{"takes_checked", report->takes_checked},
+                                       {"takes_by_layout", layouts},
                                        {"consistent", report->consistent()},
                                        {"index",
                                         {{"state", IndexStateName(index->state)},
@@ -92,6 +97,12 @@ int RunCheck(const Context& context, bool repair, bool json) {
                     : "PROBLEMS FOUND");
     if (index_note)
       std::printf("index-%s: %s\n", IndexStateName(index->state), index->message.c_str());
+    if (auto old = report->takes_by_layout.find(1); old != report->takes_by_layout.end()) {
+      std::printf(
+          "layout-1: %zu take file(s) in the older, larger layout (readable; 'mogra "
+          "migrate' rewrites them)\n",
+          old->second);
+    }
   }
   return report->consistent() ? kExitOk : kExitFailure;
 }

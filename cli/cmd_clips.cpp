@@ -36,8 +36,8 @@ Error Usage(const std::string& message) {
 
 }  // namespace
 
-int RunPropagate(Library& library, const std::string& who, uint32_t k,
-                 const std::string& reference);
+int RunPropagate(Library& library, const std::string& who, const std::optional<std::string>& track,
+                 uint32_t k, const std::string& reference);
 
 namespace {
 
@@ -103,7 +103,7 @@ int RunAdd(Library& library, const Context& context, const ClipArgs& args) {
   clip.tags = args.tags;
   clip.origin = "manual";
   if (!args.performer.empty()) clip.performer = args.performer;
-  ClipStore store(library, context.Author());
+  ClipStore store(library, context.Author(), context.track);
   WarnUnknownSymbol(store, args.symbol, args.grammar);
   return Report(store.Add(clip), "added");
 }
@@ -111,7 +111,8 @@ int RunAdd(Library& library, const Context& context, const ClipArgs& args) {
 int RunSplit(Library& library, const Context& context, const ClipArgs& args) {
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
-  auto halves = ClipStore(library, context.Author()).Split(*id, args.frame, Expected(args));
+  auto halves =
+      ClipStore(library, context.Author(), context.track).Split(*id, args.frame, Expected(args));
   if (!halves) return ReportError(halves.error());
   Report(halves->first, "kept");
   return Report(halves->second, "added");
@@ -122,21 +123,23 @@ int RunMerge(Library& library, const Context& context, const ClipArgs& args) {
   auto b = ClipId(args.clip_b);
   if (!a) return ReportError(a.error());
   if (!b) return ReportError(b.error());
-  return Report(ClipStore(library, context.Author()).Merge(*a, *b), "merged into");
+  return Report(ClipStore(library, context.Author(), context.track).Merge(*a, *b), "merged into");
 }
 
 int RunTrim(Library& library, const Context& context, const ClipArgs& args) {
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
-  return Report(
-      ClipStore(library, context.Author()).Trim(*id, args.first, args.end, Expected(args)),
-      "trimmed");
+  return Report(ClipStore(library, context.Author(), context.track)
+                    .Trim(*id, args.first, args.end, Expected(args)),
+                "trimmed");
 }
 
 int RunRemove(Library& library, const Context& context, const ClipArgs& args) {
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
-  if (Status removed = ClipStore(library, context.Author()).Remove(*id, Expected(args)); !removed) {
+  if (Status removed =
+          ClipStore(library, context.Author(), context.track).Remove(*id, Expected(args));
+      !removed) {
     return ReportError(removed.error());
   }
   std::printf("removed clip:%lld (mogra undo brings it back)\n", static_cast<long long>(*id));
@@ -150,7 +153,7 @@ std::string OrDash(const std::optional<std::string>& text) {
 int RunShow(Library& library, const Context& context, const ClipArgs& args) {
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
-  ClipStore store(library, context.Author());
+  ClipStore store(library, context.Author(), context.track);
   auto clip = store.Get(*id);
   if (!clip) return ReportError(clip.error());
   auto take = library.GetTake(clip->take_id);
@@ -181,6 +184,7 @@ int RunShow(Library& library, const Context& context, const ClipArgs& args) {
   for (const std::string& tag : clip->tags) tags += (tags.empty() ? "" : ", ") + tag;
   std::printf("  tags       %s\n", tags.empty() ? "-" : tags.c_str());
   std::printf("  origin     %s\n", OrDash(clip->origin).c_str());
+  std::printf("  track      %s\n", TrackName(clip->annotator).c_str());
   std::printf("  version    %lld (created %s, updated %s)\n",
               static_cast<long long>(clip->row_version), clip->created_at.c_str(),
               clip->updated_at.c_str());
@@ -198,13 +202,13 @@ int RunLabel(Library& library, const Context& context, const ClipArgs& args) {
   if (args.propagate) {
     if (!args.clip.empty())
       return ReportError(Usage("give clip:<id> SYMBOL or --propagate, not both"));
-    return RunPropagate(library, context.Author(), args.k, args.reference);
+    return RunPropagate(library, context.Author(), context.track, args.k, args.reference);
   }
   if (args.clip.empty() || args.symbol.empty())
     return ReportError(Usage("label expects clip:<id> SYMBOL, or --propagate"));
   auto id = ClipId(args.clip);
   if (!id) return ReportError(id.error());
-  ClipStore store(library, context.Author());
+  ClipStore store(library, context.Author(), context.track);
   auto before = store.Get(*id);
   if (!before) return ReportError(before.error());
   WarnUnknownSymbol(store, args.symbol, args.grammar);
@@ -215,7 +219,7 @@ int RunLabel(Library& library, const Context& context, const ClipArgs& args) {
 }
 
 int RunConfirm(Library& library, const Context& context, const ClipArgs& args) {
-  ClipStore store(library, context.Author());
+  ClipStore store(library, context.Author(), context.track);
   Result<ConfirmResult> confirmed = ConfirmResult{};
   if (args.above >= 0.0) {
     if (!args.clips.empty()) return ReportError(Usage("give clip:<id>… or --above, not both"));
@@ -303,7 +307,7 @@ int RunQuery(Library& library, const Context& context, const ClipArgs& args) {
     if (auto record = library.GetTake(*take); !record) return ReportError(record.error());
     query.take_id = *take;
   }
-  ClipStore store(library, context.Author());
+  ClipStore store(library, context.Author(), context.track);
   auto clips = store.Find(query);
   if (!clips) return ReportError(clips.error());
   PrintClips(*clips, args.json);
@@ -312,7 +316,7 @@ int RunQuery(Library& library, const Context& context, const ClipArgs& args) {
 }
 
 int RunStats(Library& library, const Context& context, bool json) {
-  auto clips = ClipStore(library, context.Author()).Find({});
+  auto clips = ClipStore(library, context.Author(), context.track).Find({});
   if (!clips) return ReportError(clips.error());
   auto takes = library.ListTakes();
   if (!takes) return ReportError(takes.error());

@@ -33,17 +33,7 @@ Result<Grammar> LoadGrammarForCli(const std::string& path) {
 }
 
 Result<SymbolId> ResolveStart(const Grammar& grammar, const std::string& start) {
-  if (start.empty()) return kNoSymbol;
-  const SymbolId s = grammar.find_symbol(start);
-  if (s == kNoSymbol || grammar.augmented_start(s) == kNoSymbol) {
-    std::string starts;
-    for (SymbolId t : grammar.starts())
-      starts += (starts.empty() ? "" : ", ") + grammar.symbol_name(t);
-    return MakeError(
-        ErrorCode::kInvalidInput,
-        "--start '" + start + "' is not a start symbol of the grammar (" + starts + ")");
-  }
-  return s;
+  return grammar.ResolveStart(start, "--start");
 }
 
 // Actions may come as separate arguments or as one quoted, space- or comma-separated string.
@@ -279,7 +269,7 @@ int ValidateTakes(const Context& context, const Grammar& g, SymbolId start,
     if (!take) return ReportError(take.error());
     takes.push_back(std::move(take.value()));
   }
-  ClipStore store(library.value(), context.Author());
+  ClipStore store(library.value(), context.Author(), context.track);
   EarleyParser parser(g);
   size_t valid = 0, invalid = 0, empty = 0;
   json results = json::array();
@@ -358,7 +348,7 @@ Result<std::vector<std::string>> SuggestActions(const Context& context,
   if (!library) return library.error();
   auto take = library->GetTake(*id);
   if (!take) return take.error();
-  ClipStore store(*library, context.Author());
+  ClipStore store(*library, context.Author(), context.track);
   auto clips = TakeActions(store, *id);
   if (!clips) return clips.error();
   std::vector<std::string> actions;

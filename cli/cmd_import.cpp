@@ -14,6 +14,7 @@
 #include "core/units.h"
 #include "db/import.h"
 #include "db/records_json.h"
+#include "db/take_precision.h"
 
 namespace mogra::cli {
 namespace {
@@ -22,55 +23,18 @@ struct ImportArgs {
   std::vector<std::string> inputs;
   std::string scale, performer, session;
   unsigned jobs = 0;
-  int zip_level = 1;
+  int zip_level = ImportOptions{}.zip_level;
+  std::string precision = "lossless";
   bool all_or_nothing = false;
   bool lenient = false;
   bool json = false;
 };
 
-const char* OutcomeName(ImportOutcome outcome) {
-  switch (outcome) {
-    case ImportOutcome::kImported:
-      return "imported";
-    case ImportOutcome::kUnchanged:
-      return "unchanged";
-    case ImportOutcome::kFailed:
-      return "failed";
-    case ImportOutcome::kSkipped:
-      return "skipped";
-  }
-  return "?";
-}
-
 void PrintJson(const ImportReport& report) {
-  nlohmann::json files = nlohmann::json::array();
-  for (const ImportedFile& file : report.files) {
-    nlohmann::json takes = nlohmann::json::array();
-    for (int64_t id : file.take_ids) takes.push_back(RecordRef("take", id));
-    nlohmann::json entry = {{"path", file.path},
-                            {"outcome", OutcomeName(file.outcome)},
-                            {"takes", takes},
-                            {"bytes", file.bytes},
-                            {"frames", file.frames}};
-    if (!file.message.empty()) entry["error"] = file.message;
-    if (!file.warnings.empty()) entry["warnings"] = file.warnings;
-    files.push_back(std::move(entry));
-  }
-  const nlohmann::json out = {{"imported", report.imported},
-                              {"unchanged", report.unchanged},
-                              {"failed", report.failed},
-                              {"skipped", report.skipped},
-                              {"bytes", report.bytes},
-                              {"frames", report.frames},
-                              {"exr_bytes", report.exr_bytes},
-                              {"seconds", report.seconds},
-                              {"interrupted", report.interrupted},
-                              {"debris_removed", report.debris_removed},
-                              {"files", files}};
-  std::printf("%s\n", out.dump(2).c_str());
+  std::printf("%s\n", ImportReportJson(report).dump(2).c_str());
 }
 
-void PrintSummary(const ImportReport& report) {
+void PrintSummary(const ImportReport& report, double precision) {
   size_t takes = 0;
   for (const ImportedFile& file : report.files) {
     if (file.outcome == ImportOutcome::kImported) takes += file.take_ids.size();
@@ -102,6 +66,12 @@ void PrintSummary(const ImportReport& report) {
                 FormatBytes(report.exr_bytes).c_str());
   }
   std::printf("\n");
+  if (precision > 0.0 && takes > 0) {
+    std::printf(
+        "precision: %zu of %zu take(s) stored lossily within %.4g mm (largest FK error "
+        "%.4g mm); the others bit-exact (bound not met, or not smaller)\n",
+        report.lossy_takes, takes, precision * 1e3, report.max_fk_error * 1e3);
+  }
 }
 
 // Ctrl-C (SIGINT) and SIGTERM during an import: ask it to stop at the next batch boundary. A
@@ -150,6 +120,9 @@ int RunImport(const Context& context, const ImportArgs& args) {
   if (!args.session.empty()) options.session = args.session;
   options.jobs = args.jobs;
   options.zip_level = args.zip_level;
+  auto precision = ParsePrecision(args.precision);
+  if (!precision) return ReportError(UsageError(precision.error().message));
+  options.precision = *precision;
   options.all_or_nothing = args.all_or_nothing;
   options.lenient = args.lenient;
   auto library = context.OpenLibrary();
@@ -175,7 +148,7 @@ int RunImport(const Context& context, const ImportArgs& args) {
   if (args.json) {
     PrintJson(*report);
   } else {
-    PrintSummary(*report);
+    PrintSummary(*report, options.precision);
   }
   if (report->interrupted) return kExitInterrupted;
   return report->failed > 0 ? kExitFailure : kExitOk;
@@ -200,9 +173,16 @@ void RegisterImportCommand(CLI::App& app, Context& context) {
   import->add_option("--jobs,-j", args->jobs, "Parallel workers (default: all cores)");
   import
       ->add_option("--zip-level", args->zip_level,
-                   "ZIP (deflate) level of the take files: 0 (stored), 1 (fast, the default) to 12 "
-                   "(smallest)")
+                   "Deflate level of the take files' chunks: 0 (stored), 1 (fastest) to 12 "
+                   "(smallest); default 6")
       ->check(CLI::Range(0, 12));
+  import
+      ->add_option("--precision", args->precision,
+                   "How new takes are stored: lossless (bit-exact, the default), lossy (FK error "
+                   "of every joint within 0.1 mm), or an FK error bound such as 0.05mm, 0.1cm; "
+                   "checked per take, which is stored bit-exactly if it cannot meet it. Takes "
+                   "already imported are never changed")
+      ->capture_default_str();
   import->add_flag("--all-or-nothing", args->all_or_nothing, "Import nothing if any file fails");
   import->add_flag("--lenient", args->lenient,
                    "Accept near-miss BVH files: a frame count that disagrees with 'Frames:', "

@@ -121,26 +121,6 @@ int RunIndex(const Context& context, const IndexArgs& args) {
   return kExitOk;
 }
 
-// Why a clip is not in the index, as the error to report.
-Error NotIndexed(Library& library, const TransitionIndex& index, int64_t clip_id) {
-  auto clip = ClipStore(library, "").Get(clip_id);
-  if (!clip) return clip.error();
-  if (clip->symbol.empty()) {
-    return MakeError(ErrorCode::kInvalidInput, "clip:" + std::to_string(clip_id) +
-                                                   " has no symbol; label it first (mogra label "
-                                                   "clip:" +
-                                                   std::to_string(clip_id) + " SYMBOL)");
-  }
-  for (const auto& [id, reason] : index.boundaries().skipped) {
-    if (id == clip_id) {
-      return MakeError(ErrorCode::kUnsupported,
-                       "clip:" + std::to_string(clip_id) + " has no boundary features: " + reason);
-    }
-  }
-  return MakeError(ErrorCode::kNotFound,
-                   "clip:" + std::to_string(clip_id) + " is not in the transition index");
-}
-
 int RunMatrix(Library& library, const TransitionIndex& index, const IndexArgs& args) {
   int32_t symbol = kAnySymbol;
   if (!args.symbol.empty()) {
@@ -201,7 +181,7 @@ int RunTransitions(const Context& context, const IndexArgs& args) {
   if (args.matrix) return RunMatrix(*library, index, args);
 
   const auto row = index.RowOf(*clip_id);
-  if (!row) return ReportError(NotIndexed(*library, index, *clip_id));
+  if (!row) return ReportError(WhyNotIndexed(*library, index, *clip_id));
   std::vector<Transition> out(args.k);
   TransitionScratch scratch;
   QueryOptions query;

@@ -21,7 +21,7 @@ int RunRelate(Library& library, const Context& context, const RelateArgs& args) 
   if (!a) return ReportError(a.error());
   auto b = ClipArg(args.clip_b);
   if (!b) return ReportError(b.error());
-  ClipStore store(library, context.Author());
+  ClipStore store(library, context.Author(), context.track);
   RelateRequest request{*a, *b, args.kind, std::nullopt, std::nullopt};
   if (args.frame_a >= 0) request.frame_a = static_cast<uint32_t>(args.frame_a);
   if (args.frame_b >= 0) request.frame_b = static_cast<uint32_t>(args.frame_b);

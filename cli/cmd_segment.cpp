@@ -1,7 +1,9 @@
-// segment take:<id>…|--all --method contacts|speed|labels, labels export.
+// segment take:<id>…|--all --method contacts|speed|labels|examples, labels export.
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "annotate/label_track.h"
 #include "annotate/rules.h"
@@ -10,7 +12,9 @@
 #include "cli/output.h"
 #include "core/file_io.h"
 #include "db/clips.h"
+#include "db/example_segmentation.h"
 #include "db/label_tracks.h"
+#include "db/records_json.h"
 #include "db/segmentation.h"
 
 namespace mogra::cli {
@@ -22,6 +26,10 @@ struct SegmentArgs {
   std::string method = "contacts", file, reference = "facing", format, status;
   double min_seconds = 0.5, max_seconds = 4.0;
   RuleOptions rules;  // thresholds of the rule labels, overridable from the command line
+  // --method examples
+  std::vector<std::string> symbols, examples;
+  size_t max_examples = 8;
+  ExampleSearchOptions search;
 };
 
 Result<std::vector<TakeRecord>> SelectTakes(Library& library, const SegmentArgs& args) {
@@ -89,6 +97,8 @@ std::string CommandLine(const SegmentArgs& args) {
   for (const std::string& take : args.takes) line += " " + take;
   line += " --method " + args.method;
   if (!args.file.empty()) line += " --file " + args.file;
+  for (const std::string& symbol : args.symbols) line += " --symbol " + symbol;
+  for (const std::string& example : args.examples) line += " --example " + example;
   if (args.replace) line += " --replace";
   return line;
 }
@@ -103,7 +113,8 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
   // Compute every take first, then write them all as one command (one batch: one undo reverts
   // it), so the write lock is held for the writes only, not for the motion analysis.
   Progress progress("segmenting");
-  std::vector<SegmentedTake> done;
+  std::vector<std::pair<int64_t, TakeSegmentation>> segmented;
+  std::map<std::string, std::vector<size_t>> sessions;  // SessionKey → indices into segmented
   const SegmentTakeOptions options = SegmentOptions(args);
   size_t failed = 0, seen = 0;
   for (const TakeRecord& record : *takes) {
@@ -118,16 +129,28 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
       ++failed;
       continue;
     }
-    done.push_back(ToSegmentedTake(record.id, *segmentation, options.method));
+    sessions[RuleSessionKey(record)].push_back(segmented.size());
+    segmented.emplace_back(record.id, std::move(*segmentation));
   }
   progress.Finish();
-  ClipStore store(library, context.Author());
+  // The rule labels of a session's takes come from the session's speeds together.
+  for (const auto& [key, members] : sessions) {
+    std::vector<TakeSegmentation*> group;
+    for (size_t i : members) group.push_back(&segmented[i].second);
+    LabelSessionTakes(group, options.rules);
+  }
+  std::vector<SegmentedTake> done;
+  done.reserve(segmented.size());
+  for (const auto& [id, segmentation] : segmented) {
+    done.push_back(ToSegmentedTake(id, segmentation, options.method));
+  }
+  ClipStore store(library, context.Author(), context.track);
   const std::string command = CommandLine(args);
   auto open = store.BeginCommand(command);
   if (!open) return ReportError(open.error());
   SegmentResult total;
-  for (const SegmentedTake& segmented : done) {
-    auto result = StoreSegmentation(store, segmented, command, Mode(args));
+  for (const SegmentedTake& take : done) {
+    auto result = StoreSegmentation(store, take, command, Mode(args));
     if (!result) return ReportError(result.error());
     total += *result;
   }
@@ -136,6 +159,115 @@ int RunMotionSegmenter(Library& library, const Context& context, const SegmentAr
               Summary(total).c_str(),
               failed ? (", " + std::to_string(failed) + " take(s) failed").c_str() : "");
   return failed ? kExitFailure : kExitOk;
+}
+
+// "clip:N" (the clip's frames and symbol) or "take:N:FIRST-END" (with the one --symbol).
+Result<ExampleSpec> ParseExample(ClipStore& store, Library& library, const std::string& text,
+                                 const std::vector<std::string>& symbols) {
+  if (auto clip_id = ParseClipRef(text); clip_id && text.rfind("clip:", 0) == 0) {
+    auto clip = store.Get(*clip_id);
+    if (!clip) return clip.error();
+    return ExampleSpec{clip->take_id, {clip->first, clip->end}, clip->symbol, clip->id};
+  }
+  const size_t colon = text.rfind(':'), dash = text.rfind('-');
+  const auto usage = [&](const std::string& what) {
+    return UsageError("--example '" + text + "': expected clip:N or take:N:FIRST-END, " + what);
+  };
+  if (text.rfind("take:", 0) != 0 || colon == std::string::npos || colon < 5 ||
+      dash == std::string::npos || dash < colon)
+    return usage("found neither");
+  auto take_id = ParseTakeRef(text.substr(0, colon));
+  if (!take_id) return usage("found the take '" + text.substr(0, colon) + "'");
+  uint32_t first = 0, end = 0;
+  try {
+    size_t used = 0;
+    const std::string a = text.substr(colon + 1, dash - colon - 1), b = text.substr(dash + 1);
+    const unsigned long fa = std::stoul(a, &used);
+    if (used != a.size() || a.empty() || a[0] == '-') throw std::invalid_argument(a);
+    const unsigned long fb = std::stoul(b, &used);
+    if (used != b.size() || b.empty() || b[0] == '-') throw std::invalid_argument(b);
+    if (fa > UINT32_MAX || fb > UINT32_MAX) throw std::out_of_range(b);
+    first = static_cast<uint32_t>(fa);
+    end = static_cast<uint32_t>(fb);
+  } catch (const std::exception&) {
+    return usage("found frames that are not whole numbers");
+  }
+  if (symbols.size() != 1) {
+    return UsageError("--example " + text +
+                      " names frames, not a clip: give exactly one --symbol for it (found " +
+                      std::to_string(symbols.size()) + ")");
+  }
+  auto take = library.GetTake(*take_id);
+  if (!take) return take.error();
+  if (!(first < end && end <= take->frames)) {
+    return MakeError(ErrorCode::kInvalidInput,
+                     "--example " + text +
+                         ": expected FIRST < END <= " + std::to_string(take->frames) +
+                         " (the frames of take:" + std::to_string(*take_id) + "), found " +
+                         std::to_string(first) + "-" + std::to_string(end));
+  }
+  return ExampleSpec{*take_id, {first, end}, symbols.front(), std::nullopt};
+}
+
+int RunExampleSegmenter(Library& library, const Context& context, const SegmentArgs& args) {
+  if (args.symbols.empty() && args.examples.empty()) {
+    return ReportError(
+        UsageError("--method examples needs --symbol S (its confirmed clips are "
+                   "the examples) or --example clip:N|take:N:FIRST-END"));
+  }
+  auto takes = SelectTakes(library, args);
+  if (!takes) return ReportError(takes.error());
+  ClipStore store(library, context.Author(), context.track);
+  std::vector<ExampleSpec> examples;
+  if (args.examples.empty()) {
+    auto confirmed = ConfirmedExamples(store, args.symbols, args.max_examples);
+    if (!confirmed) return ReportError(confirmed.error());
+    examples = std::move(*confirmed);
+  }
+  for (const std::string& text : args.examples) {
+    auto example = ParseExample(store, library, text, args.symbols);
+    if (!example) return ReportError(example.error());
+    examples.push_back(std::move(*example));
+  }
+  std::vector<int64_t> targets;
+  for (const TakeRecord& record : *takes) targets.push_back(record.id);
+  // Search every take first, then write them all as one command (one batch, one undo).
+  Progress progress("searching");
+  auto found = SegmentByExamples(library, store, examples, targets, args.search,
+                                 [&progress](size_t done, size_t total, const std::string& name) {
+                                   progress.Update(done, total, name);
+                                 });
+  progress.Finish();
+  if (!found) return ReportError(found.error());
+  for (const auto& [take_id, message] : found->failed) {
+    std::fprintf(stderr, "mogra: error: take:%lld: %s\n", static_cast<long long>(take_id),
+                 message.c_str());
+  }
+  auto stored = StoreExampleSegmentation(store, *found, CommandLine(args), Mode(args));
+  if (!stored) return ReportError(stored.error());
+  const SegmentResult& total = *stored;
+
+  std::map<std::string, size_t> per_symbol;
+  for (const ExampleProposalRecord& p : found->proposals) ++per_symbol[p.proposal.symbol];
+  if (args.json) {
+    std::printf("%s\n", ExampleSegmentationJson(examples, *found, total).dump(2).c_str());
+  } else {
+    for (size_t s = 0; s < found->symbols.size(); ++s) {
+      size_t count = 0;
+      for (const ExampleSpec& e : examples) count += e.symbol == found->symbols[s];
+      std::printf("%s: %zu example(s), reference cost %.3f (%s), %zu proposal(s)\n",
+                  found->symbols[s].c_str(), count, found->references[s],
+                  found->references_measured[s] ? "measured between the examples"
+                                                : "default: a single example",
+                  per_symbol[found->symbols[s]]);
+    }
+    std::printf("searched %zu take(s) by example: %s%s\n", found->takes.size(),
+                Summary(total).c_str(),
+                found->failed.empty()
+                    ? ""
+                    : (", " + std::to_string(found->failed.size()) + " take(s) failed").c_str());
+  }
+  return found->failed.empty() ? kExitOk : kExitFailure;
 }
 
 std::vector<TakeInfo> TakeInfos(const std::vector<TakeRecord>& takes) {
@@ -158,7 +290,7 @@ int RunLabelTrack(Library& library, const Context& context, const SegmentArgs& a
   const std::vector<TakeInfo> infos = TakeInfos(*takes);
   auto rows = ParseLabelTrack(*text, args.file, *format, infos, options);
   if (!rows) return ReportError(rows.error());  // nothing applied
-  ClipStore store(library, context.Author());
+  ClipStore store(library, context.Author(), context.track);
   auto report = ApplyLabelRows(store, *rows, args.file, Mode(args), CommandLine(args));
   if (!report) return ReportError(report.error());  // nothing applied
   std::printf("applied %zu label row(s) from %s (%s) to %zu take(s): %s\n", rows->size(),
@@ -182,6 +314,9 @@ int RunSegment(Library& library, const Context& context, const SegmentArgs& args
     return RunLabelTrack(library, context, args);
   }
   if (!args.file.empty()) return ReportError(UsageError("--file is for --method labels"));
+  if (args.method == "examples") return RunExampleSegmenter(library, context, args);
+  if (!args.symbols.empty() || !args.examples.empty())
+    return ReportError(UsageError("--symbol and --example are for --method examples"));
   return RunMotionSegmenter(library, context, args);
 }
 
@@ -217,7 +352,7 @@ int RunLabelsExport(Library& library, const Context& context, const SegmentArgs&
   if (!format) return ReportError(format.error());
   ClipQuery query;
   if (!args.status.empty()) query.status = args.status;
-  ClipStore store(library, context.Author());
+  ClipStore store(library, context.Author(), context.track);
   auto exported = ExportLabelRows(store, query);
   if (!exported) return ReportError(exported.error());
   auto text = WriteLabelTrack(exported->rows, *format, TakeInfos(*takes));
@@ -256,8 +391,9 @@ void RegisterSegmentCommands(CLI::App& app, Context& context) {
       ->add_option("--method", args->method,
                    "contacts (locomotion half cycles at foot contacts), speed (cuts at minima of "
                    "body speed), "
-                   "labels (a label track FILE: CSV, JSON rows or BABEL JSON)")
-      ->check(CLI::IsMember({"contacts", "speed", "labels"}))
+                   "labels (a label track FILE: CSV, JSON rows or BABEL JSON), examples (segments "
+                   "like example clips, any symbol: --symbol, --example)")
+      ->check(CLI::IsMember({"contacts", "speed", "labels", "examples"}))
       ->capture_default_str();
   segment->add_option("--file,--labels", args->file, "Label track for --method labels");
   segment
@@ -270,23 +406,56 @@ void RegisterSegmentCommands(CLI::App& app, Context& context) {
       ->capture_default_str();
   segment->add_option("--max-seconds", args->max_seconds, "speed: longest clip")
       ->capture_default_str();
+  segment
+      ->add_option("--symbol", args->symbols,
+                   "examples: search for this symbol (repeatable); its confirmed clips are the "
+                   "examples unless --example names them")
+      ->allow_extra_args(false);
+  segment
+      ->add_option("--example", args->examples,
+                   "examples: an example clip, clip:N or take:N:FIRST-END (with one --symbol); "
+                   "repeatable")
+      ->allow_extra_args(false);
+  segment
+      ->add_option("--max-examples", args->max_examples,
+                   "examples: at most this many confirmed clips per symbol (the first confirmed)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  segment
+      ->add_option("--min-confidence", args->search.min_confidence,
+                   "examples: drop proposals below this confidence (1 = as close as two examples "
+                   "can be, 0.61 = as close as they are on average)")
+      ->check(CLI::Range(0.0, 0.999))
+      ->capture_default_str();
+  segment->add_flag("--json", args->json,
+                    "examples: print the examples, symbols and proposals as JSON");
   segment->add_flag("--allow-overlaps", args->allow_overlaps,
                     "labels: rows of one take may overlap");
   segment->add_flag(
       "--replace", args->replace,
       "Remove every earlier proposal of the takes, even where the new clips leave frames uncovered "
       "(default: an earlier proposal goes only where the new clips cover all of it)");
+  // Rule-label speeds are froude_speed = v / sqrt(g · leg length): 1.0 is 2.9 m/s for 0.86 m legs.
   segment
-      ->add_option("--idle-speed", args->rules.idle_speed,
-                   "Rule labels: idle below this pelvis speed, m/s")
+      ->add_option("--idle-froude", args->rules.idle_froude_speed,
+                   "Rule labels: idle below this speed, in v / sqrt(g · leg length)")
       ->capture_default_str();
   segment
-      ->add_option("--run-speed", args->rules.run_speed,
-                   "Rule labels: a run at this speed even without flight, m/s")
+      ->add_option("--run-froude", args->rules.run_froude_speed,
+                   "Rule labels: a run from this speed even without flight, v / sqrt(g L)")
       ->capture_default_str();
   segment
-      ->add_option("--dash-speed", args->rules.dash_speed,
-                   "Rule labels: dash instead of run from this speed, m/s")
+      ->add_option("--clear-run-froude", args->rules.clear_run_froude_speed,
+                   "Rule labels: a session whose runs cannot be split runs below this speed")
+      ->capture_default_str();
+  segment
+      ->add_option("--clear-dash-froude", args->rules.clear_dash_froude_speed,
+                   "Rule labels: ... and dashes above it; between the two: run/dash?")
+      ->capture_default_str();
+  segment
+      ->add_option("--min-speed-ratio", args->rules.min_speed_ratio,
+                   "Rule labels: a session's dashes are at least this many times as fast as its "
+                   "runs")
       ->capture_default_str();
   segment
       ->add_option("--min-flight", args->rules.min_flight_fraction,

@@ -20,7 +20,7 @@ namespace {
 
 struct SynthArgs {
   std::string grammar = DefaultGrammarPath(), diagram, output, from, weights,
-              character_take = "06_14";
+              character_take = kDefaultCharacterTake;
   uint64_t seed = 1;
   uint32_t chains = 2, iterations = 20000, inner = 40,
            restart_after = SamplerOptions{}.restart_after;
@@ -73,8 +73,7 @@ int RunSynth(const Context& context, const SynthArgs& args) {
   options.sampler.inner_iterations = args.inner;
   options.sampler.time_limit_s = args.time_limit;
   if (args.until_plausible) {
-    options.sampler.plausible_position_m = 0.3;
-    options.sampler.plausible_synch_frames = 2.0;
+    options.sampler.StopWhenPlausible();
   }
   options.library.character_take = args.character_take;
   options.from_directory = args.from;

@@ -1,13 +1,18 @@
-// init, takes, info.
+// init, takes (the listing, and `takes meta`: a session's metadata from a CSV), info.
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 
 #include "cli/context.h"
 #include "cli/json_output.h"
 #include "cli/output.h"
+#include "core/file_io.h"
 #include "db/records_json.h"
 #include "db/schema.h"
+#include "db/take_listing.h"
+#include "db/take_metadata.h"
+#include "grammars/mg_reader.h"
 
 namespace mogra::cli {
 
@@ -39,26 +44,132 @@ int RunInit(const Context& context, const std::string& positional) {
   return kExitOk;
 }
 
-int RunTakes(const Context& context, bool json) {
+struct TakesArgs {
+  std::string search, session, performer, status, sort = "id", grammar;
+  bool has_session = false, has_performer = false, groups = false, json = false;
+  size_t offset = 0, limit = 0;
+};
+
+std::string CountsText(const TakeStatusCounts& c, bool with_grammar) {
+  std::string text = std::to_string(c.unlabelled) + " unlabelled, " + std::to_string(c.proposed) +
+                     " proposed, " + std::to_string(c.confirmed) + " confirmed";
+  if (with_grammar) text += " (" + std::to_string(c.invalid) + " invalid by the grammar)";
+  return text;
+}
+
+int RunTakes(const Context& context, const TakesArgs& args) {
+  TakeListQuery query;
+  query.search = args.search;
+  if (args.has_session) query.session = args.session;
+  if (args.has_performer) query.performer = args.performer;
+  auto status = ParseTakeStatusFilter(args.status);
+  if (!status) return ReportError(UsageError(status.error().message));
+  query.status = *status;
+  auto order = ParseTakeOrder(args.sort);
+  if (!order) {
+    return ReportError(
+        UsageError("unknown --sort '" + args.sort +
+                   "': expected id, name, session, frames or date (-KEY: descending)"));
+  }
+  query.order = *order;
+  query.offset = args.offset;
+  query.limit = args.limit;
+  // The grammar decides "parses" only when asked for (--grammar, or --status invalid): every
+  // take of a locomotion database would be "invalid" by the basketball grammar.
+  std::optional<Grammar> grammar;
+  std::unique_ptr<EarleyParser> parser;
+  if (!args.grammar.empty() || query.status.invalid) {
+    auto loaded = LoadGrammar(args.grammar.empty() ? DefaultGrammarPath() : args.grammar);
+    if (!loaded) return ReportError(loaded.error());
+    grammar.emplace(std::move(*loaded));
+    parser = std::make_unique<EarleyParser>(*grammar);
+  }
   auto library = context.OpenLibrary();
   if (!library) return ReportError(library.error());
-  auto takes = library->ListTakes();
-  if (!takes) return ReportError(takes.error());
-  if (json) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const TakeRecord& take : *takes) out.push_back(TakeJson(take));
+  auto page = ListTakePage(*library, query, parser.get());
+  if (!page) return ReportError(page.error());
+  if (args.json) {
+    nlohmann::json out;
+    if (args.groups) {
+      out = TakeListPageJson(*page, args.offset, args.limit);
+    } else {
+      out = nlohmann::json::array();
+      for (const TakeListRow& row : page->rows) out.push_back(TakeListRowJson(row));
+    }
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
   }
-  Table table({"ID", "NAME", "FRAMES", "FPS", "SECONDS", "JOINTS", "UNIT", "PERFORMER", "SESSION"});
-  for (const TakeRecord& take : *takes) {
+  if (args.groups) {
+    Table table(
+        {"SESSION", "PERFORMER", "TAKES", "UNLABELLED", "PROPOSED", "CONFIRMED", "INVALID"});
+    for (const TakeGroup& g : page->groups) {
+      table.AddRow({g.session.value_or("-"), g.performer.value_or("-"),
+                    std::to_string(g.counts.total()), std::to_string(g.counts.unlabelled),
+                    std::to_string(g.counts.proposed), std::to_string(g.counts.confirmed),
+                    parser ? std::to_string(g.counts.invalid) : "-"});
+    }
+    std::fputs(table.Render({2, 3, 4, 5, 6}).c_str(), stdout);
+    std::printf("%zu group(s)\n", page->groups.size());
+    return kExitOk;
+  }
+  Table table({"ID", "NAME", "FRAMES", "FPS", "SECONDS", "JOINTS", "UNIT", "PERFORMER", "SESSION",
+               "DATE", "STATUS", "CLIPS"});
+  for (const TakeListRow& row : page->rows) {
+    const TakeRecord& take = row.take;
+    std::string labelling = TakeStatusName(row.status);
+    if (row.status == TakeStatus::kAllConfirmed && row.parses == false) labelling += ", invalid";
     table.AddRow({"take:" + std::to_string(take.id), take.name, std::to_string(take.frames),
                   FormatFixed(1.0 / take.frame_time, 1),
                   FormatFixed(take.frames * take.frame_time, 2), std::to_string(take.joint_count),
-                  take.unit, take.performer.value_or("-"), take.session.value_or("-")});
+                  take.unit, take.performer.value_or("-"), take.session.value_or("-"),
+                  take.date.value_or("-"), labelling,
+                  std::to_string(row.confirmed) + "/" + std::to_string(row.clips)});
   }
-  std::fputs(table.Render({2, 3, 4, 5}).c_str(), stdout);
-  std::printf("%zu take(s)\n", takes->size());
+  std::fputs(table.Render({2, 3, 4, 5, 11}).c_str(), stdout);
+  if (page->rows.size() == page->total) {
+    std::printf("%zu take(s)", page->total);
+  } else {
+    std::printf("%zu of %zu take(s) (from %zu)", page->rows.size(), page->total, args.offset);
+  }
+  std::printf("; of those searched: %s\n", CountsText(page->counts, parser != nullptr).c_str());
+  return kExitOk;
+}
+
+int RunTakesMeta(const Context& context, const std::string& file, bool dry_run, bool json) {
+  auto text = ReadWholeFile(file);
+  if (!text) return ReportError(text.error());
+  auto library = context.OpenLibrary();
+  if (!library) return ReportError(library.error());
+  auto edits = ReadTakeMetadataCsv(*library, *text, file);
+  if (!edits) return ReportError(edits.error());
+  auto report = ApplyTakeMetadata(*library, *edits, dry_run);
+  if (!report) return ReportError(report.error());
+  if (json) {
+    nlohmann::json changes = nlohmann::json::array();
+    for (const TakeMetadataChange& c : report->changes) {
+      changes.push_back({{"take", RecordRef("take", c.take_id)},
+                         {"name", c.take_name},
+                         {"field", TakeFieldName(c.field)},
+                         {"before", c.before ? nlohmann::json(*c.before) : nlohmann::json()},
+                         {"after", c.after}});
+    }
+    nlohmann::json out = {{"file", file},
+                          {"takes", report->takes_named},
+                          {"takes_changed", report->takes_changed},
+                          {"changes", changes},
+                          {"dry_run", dry_run},
+                          {"written", report->written}};
+    std::printf("%s\n", out.dump(2).c_str());
+    return kExitOk;
+  }
+  for (const TakeMetadataChange& c : report->changes) {
+    std::printf("take:%lld %s  %s: %s -> %s\n", static_cast<long long>(c.take_id),
+                c.take_name.c_str(), TakeFieldName(c.field), c.before.value_or("-").c_str(),
+                c.after.c_str());
+  }
+  std::printf("%s: %zu take(s) named, %zu changed (%zu field(s))%s\n", file.c_str(),
+              report->takes_named, report->takes_changed, report->changes.size(),
+              dry_run ? "; dry run, nothing written" : "");
   return kExitOk;
 }
 
@@ -117,8 +228,9 @@ int RunInfo(const Context& context, const std::string& ref, bool json) {
 
 void RegisterTakeCommands(CLI::App& app, Context& context) {
   struct Options {
-    std::string init_path, info_ref;
-    bool takes_json = false, info_json = false;
+    std::string init_path, info_ref, meta_file;
+    bool info_json = false, meta_dry_run = false, meta_json = false;
+    TakesArgs takes;
   };
   auto options =
       std::make_shared<Options>();  // shared with the callbacks, lives as long as they do
@@ -130,10 +242,49 @@ void RegisterTakeCommands(CLI::App& app, Context& context) {
     context.run = [&context, options] { return RunInit(context, options->init_path); };
   });
 
-  auto* takes = app.add_subcommand("takes", "List the takes in the database");
-  takes->add_flag("--json", options->takes_json, "Print JSON instead of a table");
-  takes->callback([&context, options] {
-    context.run = [&context, options] { return RunTakes(context, options->takes_json); };
+  auto* takes = app.add_subcommand(
+      "takes",
+      "List the takes in the database, with their labelling status (takes meta: set "
+      "performer, session and date from a CSV)");
+  TakesArgs& t = options->takes;
+  takes->add_option("--search,-q", t.search,
+                    "Only takes whose name, source path, session or performer holds every word "
+                    "(case-insensitive), or take:N");
+  takes->add_option("--session", t.session, "Only this session ('' : takes with none)");
+  takes->add_option("--performer", t.performer, "Only this performer ('' : takes with none)");
+  takes->add_option("--status", t.status,
+                    "unlabelled (no clip), proposed (a clip to review), confirmed (every clip), "
+                    "invalid (a confirmed take the grammar rejects), todo (unlabelled,proposed); "
+                    "comma-separated");
+  takes->add_option("--sort", t.sort, "id, name, session, frames or date; -KEY descending")
+      ->capture_default_str();
+  takes->add_option("--offset", t.offset, "Skip this many takes (paging)");
+  takes->add_option("--limit", t.limit, "At most this many takes (0: all)");
+  takes->add_option("--grammar", t.grammar,
+                    "Check each take's confirmed clips against this grammar (parses / invalid; "
+                    "--status invalid uses " +
+                        DefaultGrammarHelp() + ")");
+  takes->add_flag("--groups", t.groups,
+                  "Counts per session and performer instead of the takes (--json: the whole "
+                  "page, as GET /api/takes/browse)");
+  takes->add_flag("--json", t.json, "Print JSON instead of a table");
+  auto* meta = takes->add_subcommand(
+      "meta",
+      "Set the performer, session and capture date of takes from a CSV (header: take or "
+      "file, then performer, session, date); all rows or none");
+  meta->add_option("file", options->meta_file, "CSV file")->required();
+  meta->add_flag("--dry-run", options->meta_dry_run, "Check and show the changes; write nothing");
+  meta->add_flag("--json", options->meta_json, "Print JSON");
+  meta->callback([&context, options] {
+    context.run = [&context, options] {
+      return RunTakesMeta(context, options->meta_file, options->meta_dry_run, options->meta_json);
+    };
+  });
+  takes->callback([&context, options, takes, meta] {
+    if (meta->parsed()) return;  // `takes meta` runs instead
+    options->takes.has_session = takes->count("--session") > 0;
+    options->takes.has_performer = takes->count("--performer") > 0;
+    context.run = [&context, options] { return RunTakes(context, options->takes); };
   });
 
   auto* info = app.add_subcommand("info", "Show one take: source, units, storage and skeleton");

@@ -1,12 +1,10 @@
 #include "cli/context.h"
 
-#include <pwd.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 
 #include "cli/output.h"
+#include "db/annotation_log.h"
 #include "db/clips.h"
 
 namespace mogra::cli {
@@ -37,17 +35,19 @@ Result<Library> Context::OpenLibrary() const {
   return Library::Open(DatabasePath());
 }
 
+Status Context::ResolveTrack() {
+  std::string name = track_option;
+  if (name.empty()) {
+    if (const char* env = std::getenv("MOGRA_TRACK")) name = env;
+  }
+  auto parsed = ParseTrack(name);
+  if (!parsed) return parsed.error();
+  track = *parsed;
+  return Status::Ok();
+}
+
 std::string Context::Author() const {
-  if (!who_option.empty()) return who_option;
-  for (const char* name : {"MOGRA_USER", "USER"}) {
-    if (const char* env = std::getenv(name); env && *env) return env;
-  }
-  // Cron jobs, containers and `env -i` have no $USER: the account's login name still says who.
-  if (const passwd* account = ::getpwuid(::geteuid());
-      account && account->pw_name && *account->pw_name) {
-    return account->pw_name;
-  }
-  return "uid " + std::to_string(::geteuid());
+  return who_option.empty() ? DefaultAuthor() : who_option;
 }
 
 Result<int64_t> TakeArg(const std::string& text) {

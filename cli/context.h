@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "core/result.h"
@@ -14,7 +15,13 @@ struct Context {
   std::string db_option;     // --db; empty means $MOGRA_DB or ./motion.mogra
   std::function<int()> run;  // the chosen subcommand's body
 
-  std::string who_option;  // --who; empty means $MOGRA_USER, $USER, then the login name
+  std::string who_option;    // --who; empty means $MOGRA_USER, $USER, then the login name
+  std::string track_option;  // --track; empty means $MOGRA_TRACK, then the default track
+  // The label track clip commands read and write (nullopt: the default track), from
+  // track_option once the command line is parsed (ResolveTrack).
+  std::optional<std::string> track;
+  // Sets `track` from --track or $MOGRA_TRACK; kInvalidInput for a name that is not one word.
+  Status ResolveTrack();
 
   std::string DatabasePath() const;
   Result<Library> OpenLibrary() const;
@@ -42,10 +49,11 @@ std::string DefaultGrammarPath();
 std::string DefaultGrammarHelp();
 
 // Each file registers its subcommands; the callback stores what to run in `context.run`.
-void RegisterTakeCommands(CLI::App& app, Context& context);   // init, takes, info
-void RegisterImportCommand(CLI::App& app, Context& context);  // import
-void RegisterExportCommand(CLI::App& app, Context& context);  // export
-void RegisterCheckCommand(CLI::App& app, Context& context);   // check
+void RegisterTakeCommands(CLI::App& app, Context& context);    // init, takes, info
+void RegisterImportCommand(CLI::App& app, Context& context);   // import
+void RegisterExportCommand(CLI::App& app, Context& context);   // export
+void RegisterCheckCommand(CLI::App& app, Context& context);    // check
+void RegisterMigrateCommand(CLI::App& app, Context& context);  // migrate
 void RegisterClipCommands(CLI::App& app,
                           Context& context);  // clip, label, confirm, undo, query, stats, log
 void RegisterEventCommands(CLI::App& app, Context& context);    // event add|list|edit|rm
@@ -56,5 +64,6 @@ void RegisterDiagramCommands(CLI::App& app, Context& context);  // diagram check
 void RegisterIndexCommands(CLI::App& app, Context& context);    // index, transitions
 void RegisterSynthCommand(CLI::App& app, Context& context);     // synth
 void RegisterAnnotateCommand(CLI::App& app, Context& context);  // annotate (web app)
+void RegisterAgreementCommands(CLI::App& app, Context& context);  // agreement, tracks
 
 }  // namespace mogra::cli

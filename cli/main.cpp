@@ -14,7 +14,12 @@
 namespace mogra::cli {
 namespace {
 
-// --db and --who belong to the whole command line, as in git: `mogra takes --db x` and
+constexpr const char* kTrackHelp =
+    "Label track that clip commands read and write: an annotator's own (a second person labels "
+    "the same takes without editing the first's clips), or 'default' (default: $MOGRA_TRACK, then "
+    "the default track)";
+
+// --db, --who and --track belong to the whole command line, as in git: `mogra takes --db x` and
 // `mogra --db x label clip:5 run --who a1` both work. Every subcommand gets them, bound to the same
 // settings, so its --help lists them too.
 void AddGlobalOptions(CLI::App& app, Context& context) {
@@ -32,6 +37,9 @@ void AddGlobalOptions(CLI::App& app, Context& context) {
                        "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the "
                        "login name)")
           ->group("Global options");
+    }
+    if (!command->get_option_no_throw("--track")) {
+      command->add_option("--track", context.track_option, kTrackHelp)->group("Global options");
     }
     AddGlobalOptions(*command, context);
   }
@@ -139,10 +147,13 @@ int Main(int argc, char** argv) {
          "--who", context.who_option,
          "Author of edits, for the annotation log (default: $MOGRA_USER, $USER, the login name)")
       ->group("Global options");
+  app.add_option("--track", context.track_option, kTrackHelp)->group("Global options");
   RegisterTakeCommands(app, context);
+  RegisterAgreementCommands(app, context);
   RegisterImportCommand(app, context);
   RegisterExportCommand(app, context);
   RegisterCheckCommand(app, context);
+  RegisterMigrateCommand(app, context);
   RegisterClipCommands(app, context);
   RegisterEventCommands(app, context);
   RegisterSegmentCommands(app, context);
@@ -185,6 +196,10 @@ int Main(int argc, char** argv) {
     return ReportParseError(app, e);
   }
   if (!context.run) return ListCommands(app);
+  if (Status track = context.ResolveTrack(); !track) {
+    std::fprintf(stderr, "mogra: error: --track: %s\n", track.error().message.c_str());
+    return kExitUsage;
+  }
   return context.run();
 }
 

@@ -7,5 +7,7 @@ add_library(mogra_core
   file_io.cpp
   json_nesting.cpp
   euler.cpp
+  label_choice.cpp
+  symmetric_eigen.cpp
 )
 target_link_libraries(mogra_core PUBLIC mogra_options glm::glm)

@@ -5,6 +5,11 @@ add_library(mogra_db
   skeleton_json.cpp
   take_store.cpp
   take_exr_encode.cpp
+  take_exr_core.cpp
+  take_exr_chunked.cpp
+  take_chunk_codec.cpp
+  take_precision.cpp
+  take_migration.cpp
   library.cpp
   import.cpp
   check.cpp
@@ -17,8 +22,13 @@ add_library(mogra_db
   relate.cpp
   label_tracks.cpp
   take_actions.cpp
+  take_listing.cpp
+  take_metadata.cpp
   segmentation.cpp
+  example_segmentation.cpp
+  label_propagation.cpp
   records_json.cpp
+  track_agreement.cpp
 )
 target_link_libraries(mogra_db
   PUBLIC mogra_core mogra_importers mogra_annotate mogra_grammars nlohmann_json::nlohmann_json

@@ -1,12 +1,27 @@
 #include "db/annotation_log.h"
 
+#include <pwd.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <vector>
 
 #include "db/library.h"
 
 namespace mogra {
+
+std::string DefaultAuthor() {
+  for (const char* name : {"MOGRA_USER", "USER"}) {
+    if (const char* env = std::getenv(name); env && *env) return env;
+  }
+  if (const passwd* account = ::getpwuid(::geteuid());
+      account && account->pw_name && *account->pw_name) {
+    return account->pw_name;
+  }
+  return "uid " + std::to_string(::geteuid());
+}
 namespace {
 
 struct TableInfo {
@@ -18,7 +33,7 @@ const TableInfo& Info(Entity entity) {
   static const TableInfo kClips{
       "clips",
       {"id", "take_id", "first_frame", "end_frame", "symbol", "status", "confidence", "performer",
-       "tags", "origin", "row_version", "created_at", "updated_at"}};
+       "tags", "origin", "row_version", "created_at", "updated_at", "annotator"}};
   static const TableInfo kEvents{
       "events", {"id", "take_id", "frame", "kind", "origin", "row_version", "created_at"}};
   static const TableInfo kRelations{
@@ -138,22 +153,6 @@ Result<std::vector<Change>> ChangesOf(sql::Connection& db, int64_t batch) {
   }
 }
 
-// Equal rows. Rows logged before a migration added a column lack it: a missing member reads as
-// null, as the column does for rows that existed then.
-bool SameRow(const std::string& a, const std::string& b) {
-  if (a == b) return true;
-  const auto x = nlohmann::json::parse(a, nullptr, false),
-             y = nlohmann::json::parse(b, nullptr, false);
-  if (!x.is_object() || !y.is_object()) return false;
-  for (const auto* one : {&x, &y}) {
-    const auto& other = one == &x ? y : x;
-    for (const auto& [key, value] : one->items()) {
-      if (other.value(key, nlohmann::json()) != value) return false;
-    }
-  }
-  return true;
-}
-
 // "by bob ('label clip:5 run', 2026-01-02T10:00:00.000Z)": the last logged change of a row after
 // batch `since`, or "outside the annotation log" when none was logged.
 Result<std::string> ChangedBy(sql::Connection& db, const std::string& entity, int64_t id,
@@ -176,7 +175,8 @@ Status CheckUnchanged(EditBatch& batch, sql::Connection& db, int64_t undone, con
   const std::string subject =
       std::string(EntityName(change.entity)) + ":" + std::to_string(change.id);
   const bool gone = !now.ok(), expected_gone = !change.new_value;
-  if (gone == expected_gone && (gone || SameRow(*now, *change.new_value))) return Status::Ok();
+  if (gone == expected_gone && (gone || SameLoggedRow(*now, *change.new_value)))
+    return Status::Ok();
   auto by = ChangedBy(db, EntityName(change.entity), change.id, undone);
   if (!by) return by.error();
   const char* what = expected_gone ? "was re-created" : gone ? "was deleted" : "was changed";
@@ -241,6 +241,20 @@ const char* EntityName(Entity entity) {
       return "relation";
   }
   return "?";
+}
+
+bool SameLoggedRow(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  const auto x = nlohmann::json::parse(a, nullptr, false),
+             y = nlohmann::json::parse(b, nullptr, false);
+  if (!x.is_object() || !y.is_object()) return false;
+  for (const auto* one : {&x, &y}) {
+    const auto& other = one == &x ? y : x;
+    for (const auto& [key, value] : one->items()) {
+      if (other.value(key, nlohmann::json()) != value) return false;
+    }
+  }
+  return true;
 }
 
 Result<EditBatch> EditBatch::Begin(sql::Connection& db, const std::string& who,

@@ -19,6 +19,11 @@ namespace mogra {
 
 class Library;
 
+// Who edits when nobody says: $MOGRA_USER, else $USER, else the account's login name (cron jobs,
+// containers and `env -i` have no $USER), else "uid N". The CLI's --who and the Python module's
+// `who=` override it.
+std::string DefaultAuthor();
+
 enum class Entity { kClip, kEvent, kRelation };
 const char* EntityName(Entity entity);  // "clip", "event", "relation"
 
@@ -51,6 +56,11 @@ class EditBatch {
 
 // A row as the log records it (JSON of every column), or kNotFound.
 Result<std::string> SnapshotRow(sql::Connection& db, Entity entity, int64_t row_id);
+
+// Whether two logged states of a row (SnapshotRow's JSON) are the same row. Rows logged before a
+// migration added a column lack it: a missing member reads as null, as the column does for the
+// rows that existed then (clips' `annotator`, relations' `frame_a`/`frame_b`).
+bool SameLoggedRow(const std::string& a, const std::string& b);
 
 // Deletes a row with its log entry (the snapshot is taken first).
 Status LoggedDelete(EditBatch& batch, sql::Connection& db, Entity entity, int64_t row_id);

@@ -75,6 +75,18 @@ void CheckTakeFile(Library& library, const TakeRecord& take, CheckReport& report
             " channels that differ from its skeleton's " + std::to_string(expected.size()));
     return;
   }
+  ++report.takes_by_layout[static_cast<int>(info->layout)];
+  if (static_cast<int>(info->layout) != take.layout) {
+    Add(report, CheckIssue::Kind::kMismatch, subject,
+        path + " is in layout " + std::to_string(static_cast<int>(info->layout)) +
+            ", the catalog says " + std::to_string(take.layout) +
+            " (an interrupted 'mogra migrate': run it again to finish)");
+  }
+  if ((info->precision > 0.0) != (take.precision_m > 0.0)) {
+    Add(report, CheckIssue::Kind::kMismatch, subject,
+        path + (info->precision > 0.0 ? " is lossy but the catalog says bit-exact"
+                                      : " is bit-exact but the catalog says lossy"));
+  }
   if (info->header.source_sha256 != take.sha256) {
     Add(report, CheckIssue::Kind::kMismatch, subject,
         path + " was written for another source file");

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct CheckIssue {
 
 struct CheckReport {
   size_t takes_checked = 0;
+  // Take files by the layout their header declares (db/take_store.h); layout 1 files are
+  // consistent, `mogra migrate` rewrites them.
+  std::map<int, size_t> takes_by_layout;
   std::vector<CheckIssue> issues;
   // Consistent: no issue other than in-progress files, import debris, and repaired orphans.
   bool consistent() const;
@@ -28,7 +32,7 @@ struct CheckReport {
 
 // Checks SQLite integrity and foreign keys, replays the annotation log against the clips, events
 // and relations (db/log_replay.h), then reads every take file in full and compares its
-// channels, frame count and data hash with the catalog, then looks for orphan files. With
+// layout, channels, frame count and data hash with the catalog, then looks for orphan files. With
 // `repair`, orphan files are deleted (nothing else is ever changed).
 Result<CheckReport> CheckLibrary(Library& library, bool repair,
                                  const std::function<void(size_t, size_t)>& progress = {});

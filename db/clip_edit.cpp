@@ -1,15 +1,18 @@
 #include "db/clip_edit.h"
 
+#include "core/label_choice.h"
+
 #include <nlohmann/json.hpp>
 
 namespace mogra {
 namespace {
 
-Result<int64_t> InsertClip(sql::Connection& db, const NewClip& clip) {
+Result<int64_t> InsertClip(sql::Connection& db, const NewClip& clip,
+                           const std::optional<std::string>& track) {
   auto insert = db.Prepare(
       "INSERT INTO clips (take_id, first_frame, end_frame, symbol, status, confidence, performer, "
-      "tags, origin) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "tags, origin, annotator) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert) return insert.error();
   insert->Bind(1, clip.take_id)
       .Bind(2, static_cast<int64_t>(clip.first))
@@ -21,13 +24,15 @@ Result<int64_t> InsertClip(sql::Connection& db, const NewClip& clip) {
     insert->BindNull(6);
   }
   insert->Bind(7, clip.performer).Bind(8, nlohmann::json(clip.tags).dump()).Bind(9, clip.origin);
+  insert->Bind(10, track);
   MOGRA_TRY(insert->Run());
   return db.LastInsertId();
 }
 
 }  // namespace
 
-ClipStore::ClipStore(Library& library, std::string who) : library_(library), who_(std::move(who)) {}
+ClipStore::ClipStore(Library& library, std::string who, std::optional<std::string> track)
+    : library_(library), who_(std::move(who)), track_(std::move(track)) {}
 ClipStore::~ClipStore() = default;
 ClipStore::ClipStore(ClipStore&&) noexcept = default;
 
@@ -106,6 +111,14 @@ std::string ClipEdit::UpdateSql(Entity entity, const std::string& assignments) {
 Result<Clip> ClipEdit::Current(int64_t clip_id, std::optional<int64_t> expected_version) {
   auto clip = store_->Get(clip_id);
   if (!clip) return clip.error();
+  if (clip->annotator != store_->track_) {
+    // Another annotator's clip: editing it would overwrite their labels.
+    return MakeError(ErrorCode::kInvalidInput,
+                     "clip:" + std::to_string(clip_id) + " is on the " +
+                         TrackName(clip->annotator) + " track, not on the " +
+                         TrackName(store_->track_) + " track you edit (--track " +
+                         TrackName(clip->annotator) + " edits it)");
+  }
   if (expected_version && *expected_version != clip->row_version) {
     return MakeError(ErrorCode::kConflict,
                      "clip:" + std::to_string(clip_id) +
@@ -117,7 +130,7 @@ Result<Clip> ClipEdit::Current(int64_t clip_id, std::optional<int64_t> expected_
 }
 
 Result<int64_t> ClipEdit::Insert(const NewClip& clip) {
-  auto id = InsertClip(db(), clip);
+  auto id = InsertClip(db(), clip, store_->track_);
   if (!id) return id.error();
   MOGRA_TRY(batch().LogInsert(Entity::kClip, *id));
   return id;
@@ -129,6 +142,19 @@ Status ValidateWord(const std::string& word, const char* what) {
                      std::string(what) + " is one word, found '" + word + "'");
   }
   return Status::Ok();
+}
+
+Status CheckConfirmable(const std::string& symbol, const std::string& who) {
+  if (!IsUndecidedLabel(symbol)) return Status::Ok();
+  std::string choices;
+  const std::vector<std::string> candidates = LabelCandidates(symbol);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    choices += (i == 0 ? "" : i + 1 == candidates.size() ? " or " : ", ") + candidates[i];
+  }
+  return MakeError(ErrorCode::kInvalidInput, who + " has the undecided label '" + symbol +
+                                                 "': label it " + choices +
+                                                 " to confirm it (an undecided label stays "
+                                                 "proposed)");
 }
 
 Status ValidateRange(Library& library, int64_t take_id, uint32_t first, uint32_t end) {

@@ -95,5 +95,8 @@ Status ValidateRange(Library& library, int64_t take_id, uint32_t first, uint32_t
 Status ValidateFrame(Library& library, int64_t take_id, uint32_t frame);
 // A symbol or an event or relation kind: one word.
 Status ValidateWord(const std::string& word, const char* what);
+// An undecided label ("run/dash?", core/label_choice.h) stays proposed: kInvalidInput naming
+// `who` (a clip ref or "the new clip") and the candidates to choose from.
+Status CheckConfirmable(const std::string& symbol, const std::string& who);
 
 }  // namespace mogra

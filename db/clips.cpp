@@ -1,5 +1,7 @@
 #include "db/clips.h"
 
+#include "core/label_choice.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -16,7 +18,7 @@ constexpr const char* kClipColumns =
     "c.id, c.take_id, c.first_frame, c.end_frame, c.symbol, c.status, c.confidence, c.performer, "
     "c.tags, "
     "c.origin, c.row_version, c.created_at, c.updated_at, "
-    "(SELECT t.performer FROM takes t WHERE t.id = c.take_id)";
+    "(SELECT t.performer FROM takes t WHERE t.id = c.take_id), c.annotator";
 
 std::string Ref(int64_t id) {
   return "clip:" + std::to_string(id);
@@ -46,6 +48,7 @@ Clip ReadClip(const sql::Statement& row) {
   clip.created_at = row.Text(11);
   clip.updated_at = row.Text(12);
   clip.take_performer = row.OptionalText(13);
+  clip.annotator = row.OptionalText(14);
   return clip;
 }
 
@@ -68,6 +71,7 @@ Status ValidateNew(Library& library, const NewClip& clip) {
   if (clip.confidence && !(*clip.confidence >= 0.0 && *clip.confidence <= 1.0)) {
     return MakeError(ErrorCode::kInvalidInput, "confidence must be within [0, 1]");
   }
+  if (clip.status == kConfirmed) MOGRA_TRY(CheckConfirmable(clip.symbol, "the new clip"));
   return ValidateRange(library, clip.take_id, clip.first, clip.end);
 }
 
@@ -87,9 +91,36 @@ NewClip CopyLabels(const Clip& clip, uint32_t first, uint32_t end) {
 
 }  // namespace
 
+Result<std::optional<std::string>> ParseTrack(const std::string& name) {
+  if (name.empty() || name == kDefaultTrack) return std::optional<std::string>();
+  MOGRA_TRY(ValidateWord(name, "a track (an annotator's name)"));
+  return std::optional<std::string>(name);
+}
+
+std::string TrackName(const std::optional<std::string>& track) {
+  return track ? *track : std::string(kDefaultTrack);
+}
+
+Result<std::vector<TrackUse>> ListTracks(Library& library) {
+  auto query = library.connection().Prepare(
+      "SELECT annotator, count(*), sum(status = 'confirmed'), count(DISTINCT take_id) FROM clips "
+      "GROUP BY annotator ORDER BY annotator IS NOT NULL, annotator");
+  if (!query) return query.error();
+  std::vector<TrackUse> tracks;
+  for (;;) {
+    auto row = query->Step();
+    if (!row) return row.error();
+    if (!*row) break;
+    tracks.push_back({query->OptionalText(0), static_cast<size_t>(query->Int(1)),
+                      static_cast<size_t>(query->Int(2)), static_cast<size_t>(query->Int(3))});
+  }
+  if (tracks.empty() || tracks.front().annotator) tracks.insert(tracks.begin(), TrackUse{});
+  return tracks;
+}
+
 Result<bool> HasLabelledClips(Library& library) {
-  auto query =
-      library.connection().Prepare("SELECT EXISTS (SELECT 1 FROM clips WHERE symbol <> '')");
+  auto query = library.connection().Prepare(
+      "SELECT EXISTS (SELECT 1 FROM clips WHERE symbol <> '' AND annotator IS NULL)");
   if (!query) return query.error();
   auto row = query->Step();
   if (!row) return row.error();
@@ -118,7 +149,8 @@ Result<Clip> ClipStore::Get(int64_t clip_id) {
 }
 
 Result<std::vector<Clip>> ClipStore::Find(const ClipQuery& q) {
-  std::string sql = std::string("SELECT ") + kClipColumns + " FROM clips c WHERE 1";
+  std::string sql =
+      std::string("SELECT ") + kClipColumns + " FROM clips c WHERE c.annotator IS :track";
   if (q.symbol) sql += " AND c.symbol = :symbol";
   if (q.status) sql += " AND c.status = :status";
   if (q.performer) {
@@ -143,6 +175,7 @@ Result<std::vector<Clip>> ClipStore::Find(const ClipQuery& q) {
   auto query = library_.connection().Prepare(sql);
   if (!query) return query.error();
   int index = 1;  // parameters in the order they were added
+  query->Bind(index++, track_);
   if (q.symbol) query->Bind(index++, *q.symbol);
   if (q.status) query->Bind(index++, *q.status);
   if (q.performer) query->Bind(index++, *q.performer);
@@ -184,6 +217,7 @@ Result<Clip> ClipStore::Add(const NewClip& clip) {
 Result<Clip> ClipStore::Label(int64_t clip_id, const std::string& symbol, bool confirm,
                               std::optional<int64_t> expected_version) {
   MOGRA_TRY(ValidateWord(symbol, "a symbol"));
+  if (confirm) MOGRA_TRY(CheckConfirmable(symbol, Ref(clip_id)));
   auto edit = ClipEdit::Begin(
       *this, "label " + Ref(clip_id) + " " + symbol + (confirm ? " --confirm" : ""));
   if (!edit) return edit.error();
@@ -208,6 +242,7 @@ Result<ConfirmResult> ClipStore::Confirm(const std::vector<ClipAtVersion>& clips
     auto clip = edit->Current(wanted.id, wanted.version);
     if (!clip) return clip.error();
     if (clip->status == kConfirmed) continue;
+    MOGRA_TRY(CheckConfirmable(clip->symbol, Ref(wanted.id)));
     MOGRA_TRY(edit->Update(wanted.id, "status = 'confirmed'", [](sql::Statement&) {}));
     ++result.newly_confirmed;
   }
@@ -244,15 +279,17 @@ Result<size_t> ClipStore::ApplyProposals(const std::vector<Proposal>& proposals,
 
 Result<ConfirmResult> ClipStore::ConfirmAbove(double confidence) {
   auto query = library_.connection().Prepare(
-      "SELECT id FROM clips WHERE status = 'proposed' AND confidence IS NOT NULL AND confidence >= "
-      "? ORDER BY id");
+      "SELECT id, symbol FROM clips WHERE status = 'proposed' AND confidence IS NOT NULL AND "
+      "confidence >= ? AND annotator IS ? ORDER BY id");
   if (!query) return query.error();
-  query->Bind(1, confidence);
+  query->Bind(1, confidence).Bind(2, track_);
   std::vector<ClipAtVersion> ids;
   for (;;) {
     auto row = query->Step();
     if (!row) return row.error();
     if (!*row) break;
+    // An undecided label stays proposed whatever its confidence (CheckConfirmable).
+    if (IsUndecidedLabel(query->Text(1))) continue;
     ids.push_back({query->Int(0), std::nullopt});
   }
   return Confirm(ids);

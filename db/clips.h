@@ -5,6 +5,13 @@
 // take's data. Events belong to a take frame ((take, frame, kind)), so they survive splits,
 // merges and trims; a clip's events are those inside its range.
 //
+// Clips live on label tracks: the default track (what every command uses unless told otherwise) or
+// an annotator's own track (`--track bob`), so two people label the same takes without editing
+// each other's clips. A ClipStore works on one track: Find and ConfirmAbove see only its clips, new
+// clips go on it, and an edit of a clip of another track is refused. Symbols is the vocabulary of
+// every track (a second annotator's palette offers the symbols the first one used). Events belong
+// to the take and are shared by every track; a relation links two clips of one track.
+//
 // Every mutating call is one transaction and one batch of the annotation log (who = the
 // ClipStore's author), or part of an open Command. A call that changes nothing writes nothing:
 // no batch, no row version bump. Edits of an existing clip take the row_version the caller last saw
@@ -38,7 +45,8 @@ struct Clip {
   std::optional<std::string> performer;       // the clip's own, when it has one
   std::optional<std::string> take_performer;  // its take's (`import --performer`)
   std::vector<std::string> tags;
-  std::optional<std::string> origin;  // segmenter or person that made it
+  std::optional<std::string> origin;     // segmenter or person that made it
+  std::optional<std::string> annotator;  // its label track's owner; nullopt: the default track
   int64_t row_version = 1;
   std::string created_at, updated_at;
   uint32_t frames() const { return end - first; }
@@ -144,9 +152,17 @@ struct SegmentResult {
   }
 };
 
+// The name people use for the default track ("default"), and the track a name means: "" and
+// "default" are the default track (nullopt), any other one word is that annotator's track.
+inline constexpr const char* kDefaultTrack = "default";
+Result<std::optional<std::string>> ParseTrack(const std::string& name);
+// "default" or the annotator's name.
+std::string TrackName(const std::optional<std::string>& track);
+
 class ClipStore {
  public:
-  ClipStore(Library& library, std::string who);
+  // `track`: the label track this store reads and writes (nullopt: the default track).
+  ClipStore(Library& library, std::string who, std::optional<std::string> track = std::nullopt);
   ~ClipStore();
   ClipStore(ClipStore&&) noexcept;
   ClipStore(const ClipStore&) = delete;
@@ -155,6 +171,7 @@ class ClipStore {
 
   Library& library() { return library_; }
   const std::string& who() const { return who_; }
+  const std::optional<std::string>& track() const { return track_; }
 
   // One user command made of several calls (`segment --all` over many takes): until Commit, the
   // mutating calls of this store join one transaction and one batch of the annotation log, so one
@@ -180,7 +197,8 @@ class ClipStore {
 
   Result<Clip> Get(int64_t clip_id);
   Result<std::vector<Clip>> Find(const ClipQuery& query);
-  // Every symbol used by a clip, with how many clips carry it (all / confirmed), by symbol.
+  // Every symbol used by a clip of any track, with how many clips carry it (all / confirmed), by
+  // symbol.
   struct SymbolUse {
     std::string symbol;
     size_t clips = 0, confirmed = 0;
@@ -259,6 +277,7 @@ class ClipStore {
   struct OpenCommand;
   Library& library_;
   std::string who_;
+  std::optional<std::string> track_;
   std::unique_ptr<OpenCommand> command_;  // while a Command is open
 };
 
@@ -277,7 +296,16 @@ Result<std::pair<uint32_t, std::optional<int64_t>>> RelationEventFrame(ClipStore
 // applies it; RelateClips checks it before it loads any motion.
 Status CheckRelationTakes(Library& library, const Clip& a, const Clip& b);
 
-// Whether any clip of the library has a symbol (the transition index is then expected to exist).
+// Label tracks in use: each with its clips, confirmed clips and takes (the default track first,
+// then by name). The default track is listed even when it has no clip.
+struct TrackUse {
+  std::optional<std::string> annotator;
+  size_t clips = 0, confirmed = 0, takes = 0;
+};
+Result<std::vector<TrackUse>> ListTracks(Library& library);
+
+// Whether any clip of the library's default track has a symbol (the transition index is then
+// expected to exist).
 Result<bool> HasLabelledClips(Library& library);
 
 // "clip:12" or "12" → 12.

@@ -22,6 +22,7 @@
 #include "core/text.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
+#include "db/take_precision.h"
 #include "db/take_store.h"
 #include "importers/bvh_import.h"
 #include "importers/bvh_reader.h"
@@ -50,6 +51,9 @@ struct PreparedTake {
   std::string temp_path;
   int fd = -1;  // open and flock'ed until the batch is committed or abandoned
   int64_t exr_bytes = 0;
+  TakeLayout layout = kCurrentTakeLayout;
+  double precision = 0.0;  // lossy: the FK bound (m) it was stored under; 0 = bit-exact
+  double fk_error = 0.0;   // lossy: the largest FK error measured on the stored file (m)
 };
 
 struct PreparedFile {
@@ -79,24 +83,47 @@ std::string RandomName() {
   return name;
 }
 
-Status WriteLockedTemp(const std::string& directory, const std::string& bytes, PreparedTake& take) {
-  take.temp_path =
-      directory + "/.import-" + std::to_string(::getpid()) + "-" + RandomName() + ".exr";
-  take.fd = ::open(take.temp_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (take.fd < 0)
-    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot create", take.temp_path));
-  if (::flock(take.fd, LOCK_EX) != 0)
-    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot lock", take.temp_path));
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t put = ::write(take.fd, bytes.data() + done, bytes.size() - done);
-    if (put < 0 && errno == EINTR) continue;
-    if (put < 0)
-      return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot write", take.temp_path));
-    done += static_cast<size_t>(put);
-  }
+// Replaces the temp file's contents with `bytes` (the lossy mode may write it more than once).
+Status WriteTempContents(const std::string& bytes, PreparedTake& take) {
+  MOGRA_TRY(ReplaceTempFileContents(take.fd, take.temp_path, bytes));
   // Made durable by the batch's syncfs, before any rename (see CommitBatch).
   take.exr_bytes = static_cast<int64_t>(bytes.size());
+  return Status::Ok();
+}
+
+Status WriteLockedTemp(const std::string& directory, const std::string& bytes, PreparedTake& take) {
+  MOGRA_TRY(CreateLockedTempFile(directory, take.temp_path, take.fd));
+  return WriteTempContents(bytes, take);
+}
+
+// The lossy mode: the coarsest quantization (kPrecisionStepFactors) whose FK error, measured on
+// the temp file read back through the store's one reader, is within the bound and whose file is
+// smaller than the lossless one already in the temp file. Otherwise the lossless file stays.
+Status TryLossy(const Take& take, const TakeFileHeader& header, const ImportOptions& options,
+                size_t lossless_bytes, PreparedTake& out) {
+  TakeEncoding encoding;
+  encoding.layout = TakeLayout::kChannelChunks;
+  encoding.level = options.zip_level;
+  encoding.precision = options.precision;
+  std::vector<float> stored;
+  for (double factor : kPrecisionStepFactors) {
+    encoding.steps = PrecisionSteps(take.skeleton, options.precision, factor);
+    auto encoded = EncodeTakeExr(take.skeleton, take.motion, header, encoding);
+    if (!encoded) return encoded.error();
+    if (encoded->size() >= lossless_bytes) return Status::Ok();  // finer steps only grow
+    MOGRA_TRY(WriteTempContents(*encoded, out));
+    MOGRA_TRY(
+        ReadTakeExrFrames(out.temp_path, take.skeleton, 0, take.motion.frame_count(), stored));
+    const Motion back(take.motion.frame_count(), take.motion.channel_count(),
+                      take.motion.frame_time(), stored);
+    const double error = MaxFkError(take.skeleton, take.motion, back);
+    if (error <= options.precision) {
+      out.precision = options.precision;
+      out.fk_error = error;
+      out.data_sha256 = Sha256Hex(stored);
+      return Status::Ok();
+    }
+  }
   return Status::Ok();
 }
 
@@ -120,9 +147,20 @@ Status PrepareTake(const Take& take, const std::string& source_sha, const std::s
   out.data_sha256 = Sha256Hex(take.motion.values());
   const TakeFileHeader header{take.motion.frame_time(), take.units.metres_per_unit, source_sha,
                               out.skeleton_json};
-  auto encoded = EncodeTakeExr(take.skeleton, take.motion, header, options.zip_level);
+  TakeEncoding encoding;
+  encoding.layout = options.layout;
+  encoding.level = options.zip_level;
+  out.layout = options.layout;
+  auto encoded = EncodeTakeExr(take.skeleton, take.motion, header, encoding);
   if (!encoded) return encoded.error();
   MOGRA_TRY(WriteLockedTemp(directory, *encoded, out));
+  if (options.precision > 0.0 && options.layout == TakeLayout::kChannelChunks) {
+    MOGRA_TRY(TryLossy(take, header, options, encoded->size(), out));
+    // Not lossy after all (bound not met, or no smaller): the lossless file goes back.
+    if (out.precision == 0.0 && static_cast<size_t>(out.exr_bytes) != encoded->size()) {
+      MOGRA_TRY(WriteTempContents(*encoded, out));
+    }
+  }
   ReachedStep(options, "exr-written");
   return Status::Ok();
 }
@@ -275,8 +313,10 @@ Result<int64_t> InsertTake(sql::Connection& db, const PreparedFile& file, const 
   auto insert = db.Prepare(
       "INSERT INTO takes (name, source_path, source_root, sha256, source_bytes, skeleton_id, "
       "frames, "
-      "frame_time, unit, unit_scale, unit_method, performer, session, data_sha256, exr_bytes) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "frame_time, unit, unit_scale, unit_method, performer, session, data_sha256, exr_bytes, "
+      "layout, precision_m, fk_error_m) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NULLIF(?, 0.0), "
+      "CASE WHEN ? > 0.0 THEN ? END)");
   if (!insert) return insert.error();
   insert->Bind(1, take.name).Bind(2, fs::absolute(file.path).lexically_normal().string());
   insert->Bind(3, static_cast<int64_t>(take.source_root)).Bind(4, file.sha256);
@@ -285,6 +325,8 @@ Result<int64_t> InsertTake(sql::Connection& db, const PreparedFile& file, const 
   insert->Bind(9, take.units.unit).Bind(10, take.units.metres_per_unit).Bind(11, take.units.method);
   insert->Bind(12, options.performer).Bind(13, options.session);
   insert->Bind(14, take.data_sha256).Bind(15, take.exr_bytes);
+  insert->Bind(16, static_cast<int64_t>(take.layout)).Bind(17, take.precision);
+  insert->Bind(18, take.precision).Bind(19, take.fk_error);
   MOGRA_TRY(insert->Run());
   const int64_t take_id = db.LastInsertId();
   for (const BvhWarning& warning : take.warnings) {
@@ -322,6 +364,10 @@ Status StageFile(Library& library, PreparedFile& file, const ImportOptions& opti
     ReachedStep(options, "renamed");
     report.take_ids.push_back(*take_id);
     report.frames += take.frames;
+    if (take.precision > 0.0) {
+      ++report.lossy_takes;
+      report.max_fk_error = std::max(report.max_fk_error, take.fk_error);
+    }
     if (report.warnings.empty()) {  // one file's takes share its warnings
       for (const BvhWarning& w : take.warnings) report.warnings.push_back(w.message);
     }
@@ -341,6 +387,8 @@ Status CommitBatch(Library& library, std::vector<PreparedFile*>& files,
       reports[i]->outcome = ImportOutcome::kFailed;
       reports[i]->take_ids.clear();
       reports[i]->warnings.clear();
+      reports[i]->lossy_takes = 0;
+      reports[i]->max_fk_error = 0.0;
       reports[i]->message = files[i]->path + ": not imported: " + error.message;
     }
     return Status(error);
@@ -369,6 +417,8 @@ void Tally(ImportReport& report) {
       case ImportOutcome::kImported:
         ++report.imported;
         report.frames += file.frames;
+        report.lossy_takes += file.lossy_takes;
+        report.max_fk_error = std::max(report.max_fk_error, file.max_fk_error);
         break;
       case ImportOutcome::kUnchanged:
         ++report.unchanged;
@@ -385,6 +435,30 @@ void Tally(ImportReport& report) {
 }
 
 }  // namespace
+
+Status CreateLockedTempFile(const std::string& takes_directory, std::string& path, int& fd) {
+  path = takes_directory + "/.import-" + std::to_string(::getpid()) + "-" + RandomName() + ".exr";
+  fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot create", path));
+  if (::flock(fd, LOCK_EX) != 0) {
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot lock", path));
+  }
+  return Status::Ok();
+}
+
+Status ReplaceTempFileContents(int fd, const std::string& path, const std::string& bytes) {
+  if (::ftruncate(fd, 0) != 0 || ::lseek(fd, 0, SEEK_SET) != 0) {
+    return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot rewrite", path));
+  }
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t put = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (put < 0 && errno == EINTR) continue;
+    if (put < 0) return MakeError(ErrorCode::kIo, SystemErrorMessage("cannot write", path));
+    done += static_cast<size_t>(put);
+  }
+  return Status::Ok();
+}
 
 std::vector<std::string> FindImportDebris(const std::string& takes_directory) {
   std::vector<std::string> debris;

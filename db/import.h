@@ -26,6 +26,7 @@
 
 #include "core/result.h"
 #include "db/library.h"
+#include "db/take_store.h"
 
 namespace mogra {
 
@@ -46,9 +47,16 @@ struct ImportOptions {
   // Accept near-miss BVH files (importers/bvh_reader.h): each acceptance is a warning, in the
   // report and in the catalog's take_warnings.
   bool lenient = false;
-  // EXR ZIP level (zlib 1–9). Level 1: with one scanline per frame, neighbouring values belong to
-  // different channels, so higher levels shrink the corpus by 0.2% at 1.3× the time.
-  int zip_level = 1;
+  // libdeflate level of the take files' chunks (0-12; db/take_store.h TakeEncoding::level).
+  int zip_level = TakeEncoding{}.level;
+  // The take files' layout. Imports write the current one; layout 1 is for the tests and benches
+  // that need a database as older mogras wrote it (the migration tests, the before/after bench).
+  TakeLayout layout = kCurrentTakeLayout;
+  // `--precision`: 0 stores every take bit-exactly; > 0 is an FK error bound in metres under
+  // which takes are stored lossily (db/take_precision.h), each checked on its stored file; a take
+  // that cannot meet it, or would not get smaller, is stored bit-exactly. Takes already in the
+  // catalog are never touched.
+  double precision = 0.0;
   std::function<void(const ImportProgress&)> progress;  // called on the calling thread
   // When it becomes true (a Ctrl-C), the import stops at the next batch boundary: the batch
   // already prepared is committed, nothing after it is, the workers' temp files are removed, and
@@ -71,6 +79,8 @@ struct ImportedFile {
   std::vector<std::string> warnings;  // what --lenient accepted ("file:line:column: …")
   uint64_t bytes = 0;
   uint64_t frames = 0;
+  size_t lossy_takes = 0;     // with --precision: takes stored lossily (the others are exact)
+  double max_fk_error = 0.0;  // the largest FK error of those (metres)
 };
 
 struct ImportReport {
@@ -79,6 +89,8 @@ struct ImportReport {
   uint64_t bytes = 0;      // BVH bytes read
   uint64_t frames = 0;     // frames imported
   uint64_t exr_bytes = 0;  // bytes written to the take store
+  size_t lossy_takes = 0;  // with --precision, over all files
+  double max_fk_error = 0.0;
   double seconds = 0.0;
   bool interrupted = false;   // options.stop was set before the last file
   size_t debris_removed = 0;  // temp files of earlier imports that died, removed first
@@ -89,6 +101,14 @@ struct ImportReport {
 // a catalog row; deleting them loses nothing. Files of a running import (locked, or whose process
 // is alive) are not listed.
 std::vector<std::string> FindImportDebris(const std::string& takes_directory);
+
+// A temp file of the take store, takes/.import-<pid>-<random>.exr, created (O_EXCL) and held
+// under an exclusive flock until `fd` is closed: what imports and migrations write before the
+// rename, and what FindImportDebris and `mogra check` recognise. On error `fd` may be open
+// (the caller closes it and unlinks `path`).
+Status CreateLockedTempFile(const std::string& takes_directory, std::string& path, int& fd);
+// Truncates the file and writes `bytes` (durability is the caller's: syncfs or fsync).
+Status ReplaceTempFileContents(int fd, const std::string& path, const std::string& bytes);
 
 // Expands directories (recursively, *.bvh in any case, sorted) and keeps files as given.
 Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::string>& inputs);

@@ -17,31 +17,44 @@ namespace fs = std::filesystem;
 constexpr const char* kTakeColumns =
     "t.id, t.name, t.source_path, t.source_root, t.sha256, t.source_bytes, t.skeleton_id, "
     "s.joint_count, s.channel_count, t.frames, t.frame_time, t.unit, t.unit_scale, t.unit_method, "
-    "t.performer, t.session, t.data_sha256, t.exr_bytes, t.imported_at";
+    "t.performer, t.session, t.data_sha256, t.exr_bytes, t.imported_at, t.date, "
+    "t.layout, coalesce(t.precision_m, 0), coalesce(t.fk_error_m, 0)";
 
-TakeRecord ReadTakeRow(const sql::Statement& row) {
+}  // namespace
+
+const char* TakeRecordColumns() {
+  return kTakeColumns;
+}
+
+TakeRecord ReadTakeRecord(const sql::Statement& row, int first) {
   TakeRecord take;
-  take.id = row.Int(0);
-  take.name = row.Text(1);
-  take.source_path = row.Text(2);
-  take.source_root = static_cast<uint32_t>(row.Int(3));
-  take.sha256 = row.Text(4);
-  take.source_bytes = row.Int(5);
-  take.skeleton_id = row.Int(6);
-  take.joint_count = static_cast<uint32_t>(row.Int(7));
-  take.channel_count = static_cast<uint32_t>(row.Int(8));
-  take.frames = static_cast<uint32_t>(row.Int(9));
-  take.frame_time = row.Real(10);
-  take.unit = row.Text(11);
-  take.unit_scale = row.Real(12);
-  take.unit_method = row.Text(13);
-  take.performer = row.OptionalText(14);
-  take.session = row.OptionalText(15);
-  take.data_sha256 = row.Text(16);
-  take.exr_bytes = row.Int(17);
-  take.imported_at = row.Text(18);
+  take.id = row.Int(first + 0);
+  take.name = row.Text(first + 1);
+  take.source_path = row.Text(first + 2);
+  take.source_root = static_cast<uint32_t>(row.Int(first + 3));
+  take.sha256 = row.Text(first + 4);
+  take.source_bytes = row.Int(first + 5);
+  take.skeleton_id = row.Int(first + 6);
+  take.joint_count = static_cast<uint32_t>(row.Int(first + 7));
+  take.channel_count = static_cast<uint32_t>(row.Int(first + 8));
+  take.frames = static_cast<uint32_t>(row.Int(first + 9));
+  take.frame_time = row.Real(first + 10);
+  take.unit = row.Text(first + 11);
+  take.unit_scale = row.Real(first + 12);
+  take.unit_method = row.Text(first + 13);
+  take.performer = row.OptionalText(first + 14);
+  take.session = row.OptionalText(first + 15);
+  take.data_sha256 = row.Text(first + 16);
+  take.exr_bytes = row.Int(first + 17);
+  take.imported_at = row.Text(first + 18);
+  take.date = row.OptionalText(first + 19);
+  take.layout = static_cast<int>(row.Int(first + 20));
+  take.precision_m = row.Real(first + 21);
+  take.fk_error_m = row.Real(first + 22);
   return take;
 }
+
+namespace {
 
 std::string RandomSuffix() {
   std::random_device device;
@@ -123,7 +136,7 @@ std::string Library::TakeFilePath(int64_t take_id) const {
 
 Result<std::vector<TakeRecord>> Library::ListTakes() {
   auto query =
-      connection_.Prepare(std::string("SELECT ") + kTakeColumns +
+      connection_.Prepare(std::string("SELECT ") + TakeRecordColumns() +
                           " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id ORDER BY t.id");
   if (!query) return query.error();
   std::vector<TakeRecord> takes;
@@ -131,14 +144,14 @@ Result<std::vector<TakeRecord>> Library::ListTakes() {
     auto row = query->Step();
     if (!row) return row.error();
     if (!*row) break;
-    takes.push_back(ReadTakeRow(*query));
+    takes.push_back(ReadTakeRecord(*query));
   }
   return takes;
 }
 
 Result<TakeRecord> Library::GetTake(int64_t take_id) {
   auto query =
-      connection_.Prepare(std::string("SELECT ") + kTakeColumns +
+      connection_.Prepare(std::string("SELECT ") + TakeRecordColumns() +
                           " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id WHERE t.id = ?");
   if (!query) return query.error();
   query->Bind(1, take_id);
@@ -148,7 +161,7 @@ Result<TakeRecord> Library::GetTake(int64_t take_id) {
     return MakeError(ErrorCode::kNotFound,
                      "no take:" + std::to_string(take_id) + " in '" + path_ + "'");
   }
-  return ReadTakeRow(*query);
+  return ReadTakeRecord(*query);
 }
 
 Result<Skeleton> Library::LoadSkeleton(int64_t skeleton_id) {

@@ -2,7 +2,8 @@
 //
 //   lib.mogra/
 //     catalog.sqlite      SQLite catalog (WAL, foreign keys on, schema_version + migrations)
-//     takes/<id>.exr      one OpenEXR file per take, never modified after import
+//     takes/<id>.exr      one OpenEXR file per take; rewritten only by `mogra migrate`, which
+//                         replaces it atomically with the same channels in a newer layout
 //
 // A Library owns one SQLite connection and is used from one thread at a time; open one per
 // thread (or per process) for concurrency. Every write is a transaction.
@@ -38,9 +39,15 @@ struct TakeRecord {
   std::string unit_method;
   std::optional<std::string> performer;
   std::optional<std::string> session;
+  std::optional<std::string> date;  // capture day, "YYYY-MM-DD"
   std::string data_sha256;
   int64_t exr_bytes = 0;
   std::string imported_at;
+  int layout = 1;  // of the take file (db/take_store.h TakeLayout), per the catalog
+  // A lossy take's FK error bound and the largest FK error measured at import (metres); 0 for a
+  // bit-exact take.
+  double precision_m = 0.0;
+  double fk_error_m = 0.0;
 };
 
 class Library {
@@ -72,6 +79,12 @@ class Library {
   std::string path_;
   sql::Connection connection_;
 };
+
+// The columns of a TakeRecord in a SELECT over `takes t JOIN skeletons s ON s.id = t.skeleton_id`,
+// and the record read back from a row whose first of them is column `first` (for db/'s other
+// take queries: the take listing).
+const char* TakeRecordColumns();
+TakeRecord ReadTakeRecord(const sql::Statement& row, int first = 0);
 
 // "take:12" or "12" → 12.
 std::optional<int64_t> ParseTakeRef(const std::string& text);

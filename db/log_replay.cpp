@@ -53,7 +53,7 @@ Result<LogReplayResult> ReplayAnnotationLog(sql::Connection& db, size_t max_list
       continue;
     }
     const std::optional<std::string> logged = latest->OptionalText(3);
-    if (!logged || *logged != *now) {
+    if (!logged || !SameLoggedRow(*logged, *now)) {
       std::string text = subject;
       text.append(": the catalog row ")
           .append(*now)

@@ -1,5 +1,7 @@
 #include "db/records_json.h"
 
+#include "core/label_choice.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -54,6 +56,49 @@ std::optional<int64_t> RefFromJson(const nlohmann::json& value, std::string_view
   return id;
 }
 
+const char* ImportOutcomeName(ImportOutcome outcome) {
+  switch (outcome) {
+    case ImportOutcome::kImported:
+      return "imported";
+    case ImportOutcome::kUnchanged:
+      return "unchanged";
+    case ImportOutcome::kFailed:
+      return "failed";
+    case ImportOutcome::kSkipped:
+      return "skipped";
+  }
+  return "?";
+}
+
+json ImportReportJson(const ImportReport& report) {
+  json files = json::array();
+  for (const ImportedFile& file : report.files) {
+    json takes = json::array();
+    for (int64_t id : file.take_ids) takes.push_back(RecordRef("take", id));
+    json entry = {{"path", file.path},
+                  {"outcome", ImportOutcomeName(file.outcome)},
+                  {"takes", takes},
+                  {"bytes", file.bytes},
+                  {"frames", file.frames}};
+    if (!file.message.empty()) entry["error"] = file.message;
+    if (!file.warnings.empty()) entry["warnings"] = file.warnings;
+    files.push_back(std::move(entry));
+  }
+  return {{"imported", report.imported},
+          {"unchanged", report.unchanged},
+          {"failed", report.failed},
+          {"skipped", report.skipped},
+          {"bytes", report.bytes},
+          {"frames", report.frames},
+          {"exr_bytes", report.exr_bytes},
+          {"lossy_takes", report.lossy_takes},
+          {"max_fk_error_m", report.max_fk_error},
+          {"seconds", report.seconds},
+          {"interrupted", report.interrupted},
+          {"debris_removed", report.debris_removed},
+          {"files", files}};
+}
+
 json TakeJson(const TakeRecord& take) {
   return {{"id", take.id},
           {"ref", RecordRef("take", take.id)},
@@ -74,30 +119,73 @@ json TakeJson(const TakeRecord& take) {
           {"unit_method", take.unit_method},
           {"performer", Nullable(take.performer)},
           {"session", Nullable(take.session)},
+          {"date", Nullable(take.date)},
           {"data_sha256", take.data_sha256},
           {"exr_bytes", take.exr_bytes},
+          {"layout", take.layout},
+          // A lossy take's FK error bound and measured largest error, in metres; null if exact.
+          {"precision_m", take.precision_m > 0.0 ? json(take.precision_m) : json(nullptr)},
+          {"fk_error_m", take.precision_m > 0.0 ? json(take.fk_error_m) : json(nullptr)},
           {"imported_at", take.imported_at}};
 }
 
+json TakeListRowJson(const TakeListRow& row) {
+  json out = TakeJson(row.take);
+  out["status"] = TakeStatusName(row.status);
+  out["clips"] = row.clips;
+  out["confirmed_clips"] = row.confirmed;
+  out["parses"] = row.parses ? json(*row.parses) : json();
+  return out;
+}
+
+json TakeStatusCountsJson(const TakeStatusCounts& counts) {
+  return {{"unlabelled", counts.unlabelled},
+          {"proposed", counts.proposed},
+          {"confirmed", counts.confirmed},
+          {"invalid", counts.invalid},
+          {"total", counts.total()}};
+}
+
+json TakeListPageJson(const TakeListPage& page, size_t offset, size_t limit) {
+  json takes = json::array();
+  for (const TakeListRow& row : page.rows) takes.push_back(TakeListRowJson(row));
+  json groups = json::array();
+  for (const TakeGroup& g : page.groups) {
+    groups.push_back({{"session", Nullable(g.session)},
+                      {"performer", Nullable(g.performer)},
+                      {"counts", TakeStatusCountsJson(g.counts)}});
+  }
+  return {{"total", page.total},
+          {"offset", offset},
+          {"limit", limit == 0 ? json() : json(limit)},
+          {"takes", takes},
+          {"counts", TakeStatusCountsJson(page.counts)},
+          {"groups", groups}};
+}
+
 json ClipJson(const Clip& clip) {
-  return {{"id", clip.id},
-          {"ref", RecordRef("clip", clip.id)},
-          {"take", RecordRef("take", clip.take_id)},
-          {"first", clip.first},
-          {"end", clip.end},
-          {"frames", clip.frames()},
-          {"symbol", clip.symbol},
-          {"status", clip.status},
-          {"confidence", NullableNumber(clip.confidence)},
-          {"performer", Nullable(clip.Performer())},
-          {"performer_from", clip.performer        ? json("clip")
-                             : clip.take_performer ? json("take")
-                                                   : json()},
-          {"tags", clip.tags},
-          {"origin", Nullable(clip.origin)},
-          {"row_version", clip.row_version},
-          {"created_at", clip.created_at},
-          {"updated_at", clip.updated_at}};
+  json out = {{"id", clip.id},
+              {"ref", RecordRef("clip", clip.id)},
+              {"take", RecordRef("take", clip.take_id)},
+              {"first", clip.first},
+              {"end", clip.end},
+              {"frames", clip.frames()},
+              {"symbol", clip.symbol},
+              {"status", clip.status},
+              {"confidence", NullableNumber(clip.confidence)},
+              {"performer", Nullable(clip.Performer())},
+              {"performer_from", clip.performer        ? json("clip")
+                                 : clip.take_performer ? json("take")
+                                                       : json()},
+              {"tags", clip.tags},
+              {"origin", Nullable(clip.origin)},
+              {"track", TrackName(clip.annotator)},
+              {"row_version", clip.row_version},
+              {"created_at", clip.created_at},
+              {"updated_at", clip.updated_at}};
+  // An undecided label ("run/dash?", core/label_choice.h): the symbols it is undecided between.
+  if (IsUndecidedLabel(clip.symbol)) out["candidates"] = LabelCandidates(clip.symbol);
+  return out;
 }
 
 json EventJson(const Event& event) {

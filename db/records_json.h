@@ -12,7 +12,9 @@
 #include <string_view>
 
 #include "db/clips.h"
+#include "db/import.h"
 #include "db/library.h"
+#include "db/take_listing.h"
 
 namespace mogra {
 
@@ -28,6 +30,19 @@ std::optional<int64_t> RefFromJson(const nlohmann::json& value, std::string_view
 double RoundedFps(double frame_time);
 
 nlohmann::json TakeJson(const TakeRecord& take);
+// `mogra import --json` and Python's import report: counts, then one entry per file (path,
+// outcome imported/unchanged/failed/skipped, takes, bytes, frames, error and warnings when any).
+const char* ImportOutcomeName(ImportOutcome outcome);
+nlohmann::json ImportReportJson(const ImportReport& report);
+// A take of the take browser (db/take_listing.h): TakeJson and its labelling, "status"
+// ("unlabelled", "proposed", "confirmed"), "clips", "confirmed_clips", "parses" (true, false, or
+// null: no grammar, or nothing confirmed).
+nlohmann::json TakeListRowJson(const TakeListRow& row);
+// {"unlabelled", "proposed", "confirmed", "invalid", "total"}.
+nlohmann::json TakeStatusCountsJson(const TakeStatusCounts& counts);
+// {"total", "offset", "limit", "takes": [rows], "counts", "groups": [{"session", "performer",
+// "counts"}]}.
+nlohmann::json TakeListPageJson(const TakeListPage& page, size_t offset, size_t limit);
 // "performer" is the clip's own or its take's; "performer_from" says which ("clip", "take", null).
 nlohmann::json ClipJson(const Clip& clip);
 nlohmann::json EventJson(const Event& event);

@@ -65,9 +65,10 @@ Result<Relation> ClipStore::AddRelation(const Relation& relation) {
   auto edit = ClipEdit::Begin(
       *this, "relate " + a_ref + " clip:" + std::to_string(relation.clip_b) + " " + relation.kind);
   if (!edit) return edit.error();
-  auto a = Get(relation.clip_a);
+  // Both on this store's track: a relation links clips of one annotator.
+  auto a = edit->Current(relation.clip_a, std::nullopt);
   if (!a) return a.error();
-  auto b = Get(relation.clip_b);
+  auto b = edit->Current(relation.clip_b, std::nullopt);
   if (!b) return b.error();
   MOGRA_TRY(CheckRelationTakes(library_, *a, *b));
   Relation out = relation;

@@ -192,6 +192,38 @@ const std::vector<const char*>& Migrations() {
       );
       CREATE INDEX take_warnings_by_take ON take_warnings(take_id);
       )sql",
+
+      // 7: the day a take was captured (ISO 8601 "YYYY-MM-DD"), set with the session's other
+      // metadata (`mogra takes meta`); NULL until then. Clips are listed per take by status, so
+      // the take browser's status counts read the clips_by_take index.
+      R"sql(
+      ALTER TABLE takes ADD COLUMN date TEXT CHECK (date IS NULL OR (length(date) = 10 AND
+        date(date) IS date));
+      CREATE INDEX takes_by_performer ON takes(performer, session);
+      CREATE INDEX clips_by_take_status ON clips(take_id, status, first_frame);
+      )sql",
+
+      // 8: label tracks per annotator. A clip belongs to one track: NULL is the default track
+      // (every clip before this version, and every command that names no track), a name is that
+      // annotator's own track, so a second person labels the same takes without editing the
+      // first person's clips. NULL rather than a name keeps the rows logged before this version
+      // equal to the rows now (a missing column reads as null, db/annotation_log.h).
+      R"sql(
+      ALTER TABLE clips ADD COLUMN annotator TEXT CHECK (annotator IS NULL OR length(annotator) > 0);
+      CREATE INDEX clips_by_annotator ON clips(annotator, take_id, first_frame);
+      )sql",
+
+      // 9: the take file's layout (db/take_store.h): 1 = one scanline per frame, what every take
+      // before this version is; 2 = channel chunks. `mogra migrate` rewrites layout 1 files and
+      // updates the column; `mogra check` compares it with the file's mogra.layout. A lossy take
+      // (`import --precision`) records its FK error bound and the largest FK error measured on
+      // the stored file, in metres; both NULL for a bit-exact take.
+      R"sql(
+      ALTER TABLE takes ADD COLUMN layout INTEGER NOT NULL DEFAULT 1 CHECK (layout IN (1, 2));
+      ALTER TABLE takes ADD COLUMN precision_m REAL CHECK (precision_m IS NULL OR precision_m > 0);
+      ALTER TABLE takes ADD COLUMN fk_error_m REAL CHECK (fk_error_m IS NULL OR fk_error_m >= 0);
+      CREATE INDEX takes_by_layout ON takes(layout);
+      )sql",
   };
   return kMigrations;
 }

@@ -4,6 +4,18 @@
 
 namespace mogra {
 
+NewClip ProposedClip(int64_t take_id, ClipRange range, const std::string& symbol, double confidence,
+                     const std::string& origin) {
+  NewClip clip;
+  clip.take_id = take_id;
+  clip.first = range.first;
+  clip.end = range.end;
+  clip.symbol = symbol;
+  clip.confidence = confidence;
+  clip.origin = origin;
+  return clip;
+}
+
 SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentation,
                               SegmentMethod method) {
   SegmentedTake out;
@@ -11,14 +23,8 @@ SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentat
   const std::string origin = "segment:" + std::string(SegmentMethodName(method));
   for (const LabelProposal& proposal : segmentation.proposals) {
     if (proposal.range.end <= proposal.range.first) continue;
-    NewClip clip;
-    clip.take_id = take_id;
-    clip.first = proposal.range.first;
-    clip.end = proposal.range.end;
-    clip.symbol = proposal.symbol;
-    clip.confidence = proposal.confidence;
-    clip.origin = origin;
-    out.clips.push_back(std::move(clip));
+    out.clips.push_back(
+        ProposedClip(take_id, proposal.range, proposal.symbol, proposal.confidence, origin));
   }
   const Contacts& contacts = segmentation.contacts;
   for (const auto& [foot, side] :
@@ -32,6 +38,12 @@ SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentat
     }
   }
   return out;
+}
+
+std::string RuleSessionKey(const TakeRecord& take) {
+  if (take.session) return "session:" + *take.session;
+  if (take.performer) return "performer:" + *take.performer;
+  return "";
 }
 
 const std::vector<std::string>& ContactEventKinds() {

@@ -10,6 +10,7 @@
 #include "annotate/segment_take.h"
 #include "core/result.h"
 #include "db/clips.h"
+#include "db/library.h"
 
 namespace mogra {
 
@@ -22,8 +23,18 @@ struct SegmentedTake {
       events;  // contact_left/right at each contact start, lift_left/right at its end
 };
 
+// A segmenter's proposed clip of a take: [range.first, range.end) with a symbol, the
+// segmenter's confidence and its origin ("segment:contacts", "segment:examples", …).
+NewClip ProposedClip(int64_t take_id, ClipRange range, const std::string& symbol, double confidence,
+                     const std::string& origin);
+
 SegmentedTake ToSegmentedTake(int64_t take_id, const TakeSegmentation& segmentation,
                               SegmentMethod method);
+
+// Which takes the rule labels treat as one capture session (LabelSessionTakes): the take's
+// session, else its performer, else one group of every take with neither. Speeds are
+// normalised by each body's leg length, so a group of several performers still labels sanely.
+std::string RuleSessionKey(const TakeRecord& take);
 
 // The kinds of the events a segmentation owns (ReplaceEvents replaces exactly these).
 const std::vector<std::string>& ContactEventKinds();

@@ -206,6 +206,59 @@ std::string Connection::ErrorMessage() const {
   return sqlite3_errmsg(db_);
 }
 
+namespace {
+
+void CallScalarFunction(sqlite3_context* context, int argc, sqlite3_value** argv) {
+  if (argc != 1 || sqlite3_value_type(argv[0]) == SQLITE_NULL) {
+    sqlite3_result_null(context);
+    return;
+  }
+  const auto* text = reinterpret_cast<const char*>(sqlite3_value_text(argv[0]));
+  const auto bytes = static_cast<size_t>(sqlite3_value_bytes(argv[0]));
+  const auto& fn = *static_cast<const ScalarFunction::Fn*>(sqlite3_user_data(context));
+  try {
+    sqlite3_result_int64(context, fn(std::string_view(text ? text : "", bytes)));
+  } catch (const std::exception& e) {  // never through SQLite's C frames
+    sqlite3_result_error(context, e.what(), -1);
+  }
+}
+
+}  // namespace
+
+Result<ScalarFunction> ScalarFunction::Register(Connection& connection, const char* name, Fn fn) {
+  ScalarFunction function;
+  function.fn_ = std::make_unique<Fn>(std::move(fn));
+  if (sqlite3_create_function_v2(connection.handle(), name, 1, SQLITE_UTF8, function.fn_.get(),
+                                 CallScalarFunction, nullptr, nullptr, nullptr) != SQLITE_OK) {
+    return SqlError(connection.handle(), std::string("cannot register SQL function ") + name);
+  }
+  function.db_ = connection.handle();
+  function.name_ = name;
+  return function;
+}
+
+void ScalarFunction::Unregister() {
+  if (db_) {
+    sqlite3_create_function_v2(db_, name_.c_str(), 1, SQLITE_UTF8, nullptr, nullptr, nullptr,
+                               nullptr, nullptr);
+  }
+  db_ = nullptr;
+}
+
+ScalarFunction& ScalarFunction::operator=(ScalarFunction&& other) noexcept {
+  if (this != &other) {
+    Unregister();
+    db_ = std::exchange(other.db_, nullptr);
+    name_ = std::move(other.name_);
+    fn_ = std::move(other.fn_);
+  }
+  return *this;
+}
+
+ScalarFunction::~ScalarFunction() {
+  Unregister();
+}
+
 Result<Transaction> Transaction::Begin(Connection& connection) {
   MOGRA_TRY(connection.Exec("BEGIN IMMEDIATE"));
   return Transaction(&connection);

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -77,6 +79,31 @@ class Connection {
 
  private:
   sqlite3* db_ = nullptr;
+};
+
+// A scalar SQL function of one text argument with an integer result, registered on a connection
+// for as long as this object lives (and unregistered when it goes out of scope): queries reach a
+// rule that lives in C++ (a grammar's verdict on an action string) without leaving SQL. SQLite
+// calls it on the thread that steps the statement; a NULL argument gives NULL without a call.
+class ScalarFunction {
+ public:
+  using Fn = std::function<int64_t(std::string_view)>;
+  static Result<ScalarFunction> Register(Connection& connection, const char* name, Fn fn);
+  ScalarFunction() = default;
+  ScalarFunction(ScalarFunction&& other) noexcept
+      : db_(other.db_), name_(std::move(other.name_)), fn_(std::move(other.fn_)) {
+    other.db_ = nullptr;
+  }
+  ScalarFunction& operator=(ScalarFunction&& other) noexcept;
+  ScalarFunction(const ScalarFunction&) = delete;
+  ScalarFunction& operator=(const ScalarFunction&) = delete;
+  ~ScalarFunction();
+
+ private:
+  void Unregister();
+  sqlite3* db_ = nullptr;
+  std::string name_;
+  std::unique_ptr<Fn> fn_;  // its address is SQLite's user data
 };
 
 // BEGIN IMMEDIATE … COMMIT, rolled back when it goes out of scope uncommitted. IMMEDIATE takes

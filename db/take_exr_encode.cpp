@@ -1,4 +1,6 @@
-// EncodeTakeExr: the take's motion as a ZIP-compressed OpenEXR scanline file, in memory.
+// Layout 1 (frame scanlines): the take's motion as a ZIP-compressed OpenEXR scanline file, in
+// memory. Imports write layout 2 (db/take_exr_chunked.cpp); this stays for comparison (the
+// benches, the migration tests) and as the documented format of older databases.
 //
 // Why not Imf::OutputFile: OpenEXR 3.1 (Debian 12) compresses ZIP chunks with zlib, and at
 // level 1 that was two thirds of an import's CPU time (docs/benchmarks.md). OpenEXR 3.2 moved
@@ -9,6 +11,7 @@
 // OpenEXR reader decodes it (the tests read it back through Imf::InputFile). A chunk that
 // would not shrink is stored raw, which readers recognise by its size, as OpenEXR itself does.
 #include "db/take_exr_attributes.h"
+#include "db/take_exr_core.h"
 #include "db/take_store.h"
 
 #include <OpenEXR/openexr.h>
@@ -23,23 +26,6 @@ namespace mogra {
 namespace {
 
 constexpr uint32_t kLinesPerZipChunk = 16;  // EXR_COMPRESSION_ZIP; ZIPS would be 1
-
-int64_t WriteAtOffset(exr_const_context_t, void* user, const void* buffer, uint64_t size,
-                      uint64_t offset, exr_stream_error_func_ptr_t) {
-  std::string& out = *static_cast<std::string*>(user);
-  if (offset + size > out.size()) out.resize(offset + size);
-  std::memcpy(out.data() + offset, buffer, size);
-  return static_cast<int64_t>(size);
-}
-
-// OpenEXR's default handler prints to stderr; a library reports through its Status instead.
-// The handler runs with the context locked (exr_get_user_data would deadlock), and a take is
-// encoded on one thread, so the message goes to a thread-local slot.
-thread_local std::string last_exr_error;
-
-void KeepLastError(exr_const_context_t, exr_result_t, const char* message) {
-  last_exr_error = message ? message : "";
-}
 
 struct DeflateDeleter {
   void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
@@ -104,45 +90,7 @@ class ZipChunkBuilder {
   std::vector<uint8_t> deflated_;
 };
 
-class ExrWriter {
- public:
-  explicit ExrWriter(std::string& out) : out_(&out) { last_exr_error.clear(); }
-  ~ExrWriter() {
-    if (context_) exr_finish(&context_);
-  }
-
-  Status Start() {
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.user_data = out_;
-    init.write_fn = &WriteAtOffset;
-    init.error_handler_fn = &KeepLastError;
-    return Check(exr_start_write(&context_, "take.exr", EXR_WRITE_FILE_DIRECTLY, &init),
-                 "start the file");
-  }
-
-  Status Check(exr_result_t result, const char* what) const {
-    if (result == EXR_ERR_SUCCESS) return Status::Ok();
-    std::string message = std::string("cannot encode the take as OpenEXR: ") + what + ": " +
-                          exr_get_error_code_as_string(result);
-    if (!last_exr_error.empty()) message += " (" + last_exr_error + ")";
-    return MakeError(ErrorCode::kIo, message);
-  }
-
-  // Flushes the chunk offset table; the file is complete only after this.
-  Status Finish() {
-    const exr_result_t result = exr_finish(&context_);
-    context_ = nullptr;
-    return Check(result, "finish the file");
-  }
-
-  exr_context_t context() const { return context_; }
-
- private:
-  std::string* out_;
-  exr_context_t context_ = nullptr;
-};
-
-Status WriteHeader(ExrWriter& writer, int& part, const Skeleton& skeleton, const Motion& motion,
+Status WriteHeader(ExrCoreWriter& writer, int& part, const Skeleton& skeleton, const Motion& motion,
                    const TakeFileHeader& info) {
   exr_context_t context = writer.context();
   const int height = static_cast<int>(motion.frame_count());
@@ -178,20 +126,12 @@ Status WriteHeader(ExrWriter& writer, int& part, const Skeleton& skeleton, const
       return s;
     }
   }
-  const exr_result_t attributes[] = {
-      exr_attr_set_double(context, part, kTakeFrameTimeAttribute, info.frame_time),
-      exr_attr_set_double(context, part, kTakeUnitScaleAttribute, info.unit_scale),
-      exr_attr_set_string(context, part, kTakeSourceShaAttribute, info.source_sha256.c_str()),
-      exr_attr_set_string(context, part, kTakeSkeletonAttribute, info.skeleton_json.c_str()),
-  };
-  for (exr_result_t result : attributes) {
-    if (Status s = writer.Check(result, "set the mogra attributes"); !s) return s;
-  }
+  if (Status s = WriteTakeAttributes(writer, part, info); !s) return s;
   return writer.Check(exr_write_header(context), "write the header");
 }
 
 // The column of each channel in the file's order (OpenEXR sorts channels by name).
-Result<std::vector<uint32_t>> FileChannelOrder(ExrWriter& writer, int part,
+Result<std::vector<uint32_t>> FileChannelOrder(ExrCoreWriter& writer, int part,
                                                const Skeleton& skeleton) {
   const exr_attr_chlist_t* channels = nullptr;
   if (Status s =
@@ -213,7 +153,7 @@ Result<std::vector<uint32_t>> FileChannelOrder(ExrWriter& writer, int part,
   return order;
 }
 
-Status WriteChunks(ExrWriter& writer, int part, const Motion& motion,
+Status WriteChunks(ExrCoreWriter& writer, int part, const Motion& motion,
                    const std::vector<uint32_t>& file_order, int zip_level) {
   ZipChunkBuilder builder(zip_level, file_order.size() * sizeof(float));
   if (!builder.valid()) {
@@ -238,15 +178,12 @@ Status WriteChunks(ExrWriter& writer, int part, const Motion& motion,
 
 }  // namespace
 
-Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion,
-                                  const TakeFileHeader& header, int zip_level) {
-  if (motion.channel_count() != skeleton.channel_count() || motion.frame_count() == 0) {
-    return MakeError(ErrorCode::kInternal, "motion does not match its skeleton");
-  }
+Result<std::string> EncodeFrameScanlinesExr(const Skeleton& skeleton, const Motion& motion,
+                                            const TakeFileHeader& header, int zip_level) {
   std::string encoded;
   // Float data barely compresses in this layout: the raw size plus the header is a tight bound.
   encoded.reserve(motion.values().size_bytes() + header.skeleton_json.size() + size_t{64} * 1024);
-  ExrWriter writer(encoded);
+  ExrCoreWriter writer(encoded);
   int part = 0;
   if (Status s = writer.Start(); !s) return s.error();
   if (Status s = WriteHeader(writer, part, skeleton, motion, header); !s) return s.error();
@@ -255,6 +192,20 @@ Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion
   if (Status s = WriteChunks(writer, part, motion, *order, zip_level); !s) return s.error();
   if (Status s = writer.Finish(); !s) return s.error();
   return encoded;
+}
+
+Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion,
+                                  const TakeFileHeader& header, const TakeEncoding& encoding) {
+  if (motion.channel_count() != skeleton.channel_count() || motion.frame_count() == 0) {
+    return MakeError(ErrorCode::kInternal, "motion does not match its skeleton");
+  }
+  if (encoding.layout == TakeLayout::kChannelChunks) {
+    return EncodeChannelChunksExr(skeleton, motion, header, encoding);
+  }
+  if (!encoding.steps.empty()) {
+    return MakeError(ErrorCode::kInvalidInput, "the lossy mode needs layout 2 (channel chunks)");
+  }
+  return EncodeFrameScanlinesExr(skeleton, motion, header, encoding.level);
 }
 
 }  // namespace mogra

@@ -1,12 +1,24 @@
-// Take store: one OpenEXR scanline image per take.
+// Take store: one OpenEXR file per take, in one of two layouts (mogra.layout in the header).
 //
-// Layout: one FLOAT channel per BVH channel, named "Joint.Xrotation" (so EXR tools show joints as
-// layers), one scanline per frame (the image is 1 pixel wide), ZIP compression (16 scanlines
-// per block, so a frame range decompresses only the blocks it touches). Header attributes:
-// mogra.frameTime (double, s), mogra.sourceSha256 (string), mogra.skeleton (JSON string,
-// metres), mogra.unitScale (double, metres per file unit).
+// Layout 1, frame scanlines (every take imported before layout 2; still read): one FLOAT
+// channel per BVH channel, named "Joint.Xrotation" (EXR tools show joints as layers), one
+// scanline per frame (the image is 1 pixel wide), ZIP compression (16 scanlines per block).
+// No mogra.layout attribute.
 //
-// Values are exactly the take's Motion: positions in metres, rotations in BVH degrees.
+// Layout 2, channel chunks (what imports write): a deep scanline image one pixel wide, one
+// scanline per chunk of kChunkFrames frames, no EXR compression; the pixel's UINT samples of
+// channel "mogra.chunk" hold a u32 byte count and the chunk's bytes (db/take_chunk_codec.h:
+// each channel over the chunk's frames, predicted and deflated). Extra attributes:
+// mogra.layout (int, 2), mogra.frames (int), mogra.chunkFrames (int), mogra.channelCount (int)
+// and mogra.channelsHash (int: FNV-1a of the column names in skeleton order, '\n'-separated; the
+// names themselves are the skeleton's, in mogra.skeleton) and, for a lossy take only,
+// mogra.precision (double, metres: the FK error bound it was stored under).
+//
+// Both: mogra.frameTime (double, s), mogra.sourceSha256 (string), mogra.skeleton (JSON string,
+// metres), mogra.unitScale (double, metres per file unit). Values are exactly the take's
+// Motion (positions in metres, rotations in BVH degrees), bit for bit, unless lossy.
+//
+// Reading frames [first, end) reads and decodes only the chunks (or ZIP blocks) covering them.
 #pragma once
 
 #include <cstdint>
@@ -26,22 +38,47 @@ struct TakeFileHeader {
   std::string skeleton_json;
 };
 
+enum class TakeLayout : int { kFrameScanlines = 1, kChannelChunks = 2 };
+// What imports and `mogra migrate` write.
+inline constexpr TakeLayout kCurrentTakeLayout = TakeLayout::kChannelChunks;
+// Frames per chunk of layout 2: a 1,000-frame read decodes at most 5 chunks; 128 or 512 change
+// the corpus size by under 1% (docs/benchmarks.md).
+inline constexpr uint32_t kChunkFrames = 256;
+
 struct TakeFileInfo {
   TakeFileHeader header;
+  TakeLayout layout = TakeLayout::kFrameScanlines;
   uint32_t frames = 0;
-  std::vector<std::string> channel_names;  // in the file's (sorted) order
+  uint32_t chunk_frames = 0;  // layout 2; 16 (one ZIP block) for layout 1
+  double precision = 0.0;     // metres; 0 = lossless (bit-exact)
+  // Layout 1: the file's channels in its (sorted) order; layout 2: the column names of the
+  // skeleton in mogra.skeleton (empty if it does not parse).
+  std::vector<std::string> channel_names;
+  uint32_t channel_count = 0;  // layout 2: mogra.channelCount
+  int32_t channels_hash = 0;   // layout 2: mogra.channelsHash
+};
+
+struct TakeEncoding {
+  TakeLayout layout = kCurrentTakeLayout;
+  // libdeflate's level: 0 stores, 1 is fastest, 12 smallest; outside 0-12 is an error.
+  int level = 6;
+  // Lossy (layout 2 only): one quantization step per column (degrees for rotations, metres for
+  // positions; 0 keeps that column exact), and the FK error bound they were chosen for
+  // (db/take_precision.h), recorded as mogra.precision. Empty: lossless.
+  std::vector<double> steps;
+  double precision = 0.0;
 };
 
 // Encodes the whole motion as an EXR file in memory (callers decide where and how it is written).
-// `zip_level` is libdeflate's: 0 stores, 1 is fastest, 12 smallest; outside 0-12 is an error.
 Result<std::string> EncodeTakeExr(const Skeleton& skeleton, const Motion& motion,
-                                  const TakeFileHeader& header, int zip_level = 1);
+                                  const TakeFileHeader& header, const TakeEncoding& encoding = {});
 
 // Reads the header and channel list only.
 Result<TakeFileInfo> ReadTakeExrInfo(const std::string& path);
 
 // Reads frames [first, end) into `out` (frames × skeleton.channel_count(), skeleton column
-// order). Only the scanline blocks covering the range are decompressed.
+// order), from either layout. Only the chunks covering the range are read and decoded. The one
+// function every reader of channels goes through (Library::LoadTake, check, migrate).
 Status ReadTakeExrFrames(const std::string& path, const Skeleton& skeleton, uint32_t first,
                          uint32_t end, std::vector<float>& out);
 

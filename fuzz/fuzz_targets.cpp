@@ -7,8 +7,13 @@ namespace mogra::fuzz {
 
 std::span<const Target> Targets() {
   static constexpr Target kTargets[] = {
-      {"bvh", Bvh},         {"grammar", Grammar}, {"diagram", Diagram}, {"label_track", LabelTrack},
-      {"weights", Weights}, {"api", Api},
+      {"bvh", Bvh},
+      {"grammar", Grammar},
+      {"diagram", Diagram},
+      {"label_track", LabelTrack},
+      {"weights", Weights},
+      {"api", Api},
+      {"take_file", TakeFile},
   };
   return kTargets;
 }

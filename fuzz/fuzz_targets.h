@@ -25,6 +25,8 @@ int LabelTrack(const uint8_t* data,
 int Weights(const uint8_t* data,
             size_t size);  // ParseSynthesisWeights; SynthesisWeightsJson round trip
 int Api(const uint8_t* data, size_t size);  // the annotator's write routes on loopback
+int TakeFile(const uint8_t* data,
+             size_t size);  // a take file (either layout): info, frame reads, re-encode
 
 struct Target {
   std::string_view name;  // also the folder of its regression inputs and seeds

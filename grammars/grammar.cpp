@@ -15,6 +15,17 @@ std::string FormatLocation(const std::string& file, SourceLocation location) {
   return file + ":" + std::to_string(location.line) + ":" + std::to_string(location.column);
 }
 
+Result<SymbolId> Grammar::ResolveStart(const std::string& name, const char* what) const {
+  if (name.empty()) return kNoSymbol;
+  const SymbolId s = find_symbol(name);
+  if (s != kNoSymbol && augmented_start(s) != kNoSymbol) return s;
+  std::string list;
+  for (SymbolId t : starts()) list += (list.empty() ? "" : ", ") + symbol_name(t);
+  return MakeError(
+      ErrorCode::kInvalidInput,
+      std::string(what) + " '" + name + "' is not a start symbol of the grammar (" + list + ")");
+}
+
 SymbolId Grammar::find_symbol(std::string_view name) const {
   for (SymbolId s = 0; s < user_symbol_count_; ++s) {
     if (names_[s] == name) return s;

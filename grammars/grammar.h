@@ -134,6 +134,10 @@ class Grammar {
   // The augmented symbol S' with the single production S' -> start (or, for kNoSymbol, one
   // production per start symbol: "any start").
   SymbolId augmented_start(SymbolId start) const;
+  // The start symbol named `name` ("": kNoSymbol, any start symbol); kInvalidInput naming the
+  // grammar's start symbols when `name` is not one. `what` names the argument in the message
+  // ("--start" for the CLI, "start" for Python).
+  Result<SymbolId> ResolveStart(const std::string& name, const char* what = "start") const;
 
   bool nullable(SymbolId s) const { return nullable_[s] != 0; }
   // FIRST(s) as a bit set over terminals: terminal t is bit t % 64 of word t / 64.

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages mogra needs, only those that are missing.
 #   scripts/install-deps.sh          build and run (make demo)
-#   scripts/install-deps.sh --test   also what the test suite uses (make test)
+#   scripts/install-deps.sh --python also what the Python module needs (make python)
+#   scripts/install-deps.sh --test   also what the test suite uses (make test), the Python module's
+#                                    packages included
 set -euo pipefail
 
 build_packages=(
@@ -22,10 +24,17 @@ test_packages=(
   clang libclang-rt-14-dev  # the libFuzzer targets (fuzz/, make fuzz): clang's fuzzer and sanitizer runtimes
   llvm-14       # llvm-symbolizer: fuzz findings with file:line stacks
   clang-format clang-tidy  # make format-check and make tidy (both part of make test)
+  python3-matplotlib  # examples/python/synthesize_play.py plots the root paths
+)
+python_packages=(
+  pybind11-dev python3-dev  # the Python module (python/)
+  python3-pytest    # its tests (tests/python/)
+  python3-venv      # make python: the module in a venv
 )
 
 packages=("${build_packages[@]}")
-if [[ "${1:-}" == "--test" ]]; then packages+=("${test_packages[@]}"); fi
+if [[ "${1:-}" == "--test" ]]; then packages+=("${test_packages[@]}" "${python_packages[@]}"); fi
+if [[ "${1:-}" == "--python" ]]; then packages+=("${python_packages[@]}"); fi
 command -v npm >/dev/null 2>&1 || { [[ "${1:-}" == "--test" ]] && packages+=(npm); }
 
 missing=()

@@ -5,6 +5,7 @@ add_library(mogra_synth
   transition_cost.cpp
   exhaustive_search.cpp
   transition_index.cpp
+  boundary_collection.cpp
   index_store.cpp
   cost_matrix.cpp
   clip_library.cpp

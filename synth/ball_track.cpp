@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+#include <utility>
 
 namespace mogra {
 namespace {
@@ -19,7 +21,6 @@ constexpr float kRestitution = 0.6f;         // the ball under the basket after 
 constexpr float kNetSpeed = 1.5f;            // m/s down out of the net
 constexpr float kRollSpeed = 0.4f;           // m/s away from the basket after the net
 constexpr uint32_t kContactFrames = 2;       // arms touch the ball this close to an event
-constexpr uint32_t kFlightEndFrames = 4;     // a flight's frames kept clear of its two players
 
 // One hand: 11 cm beyond the palm, along the arm (shoulder → palm) turned away from the body
 // (the horizontal direction from the pelvis to the palm), so that the ball lies in front of an
@@ -103,29 +104,88 @@ float BallPenetration(const SceneBodies& bodies, const glm::vec3& ball, uint32_t
   return best;
 }
 
-// A ball held in one hand of a clip captured without a ball (a pivot, a hold with the hands
-// hanging) can lie in the holder's hip or thigh: push it out of the holder's own body, the
-// hands and forearms excepted, along the deepest capsule's normal (a few passes: clearing one
-// capsule can enter its neighbour).
-void KeepClearOfHolder(const SceneBodies& bodies, uint32_t p, uint32_t f, glm::vec3& ball) {
-  const uint64_t arms = ArmCapsules(bodies.model, -1) | ArmCapsules(bodies.model, 1);
+// Pushes the ball out of capsule `which` of `body` (by `depth`, plus 5 mm) along the normal
+// from the capsule's axis; a ball centred on the axis goes out horizontally from the pelvis.
+void PushOut(const SceneBodies& bodies, uint32_t p, uint32_t f, uint16_t which, float depth,
+             glm::vec3& ball) {
   const std::span<const glm::vec3> body = bodies.at(p, f);
-  for (int pass = 0; pass < 4; ++pass) {
-    uint16_t which = 0;
-    const float depth = SpherePenetration(bodies.model, body, ball, kBallRadius, arms, &which);
-    if (depth <= 0.0f) return;
-    const BodyCapsule& c = bodies.model.capsules[which];
-    const glm::vec3 a = body[c.a], axis = body[c.b] - a;
-    const float length2 = glm::dot(axis, axis);
-    const float t =
-        length2 > 1e-8f ? std::clamp(glm::dot(ball - a, axis) / length2, 0.0f, 1.0f) : 0.0f;
-    glm::vec3 normal = ball - (a + t * axis);
-    if (glm::length(normal) < 1e-4f) {  // on the axis: out horizontally from the pelvis
-      const glm::vec2 pelvis = bodies.pelvis(p, f);
-      normal = glm::vec3(ball.x - pelvis.x, 0.0f, ball.z - pelvis.y);
-      if (glm::length(normal) < 1e-4f) normal = glm::vec3(1.0f, 0.0f, 0.0f);
+  const BodyCapsule& c = bodies.model.capsules[which];
+  const glm::vec3 a = body[c.a], axis = body[c.b] - a;
+  const float length2 = glm::dot(axis, axis);
+  const float t =
+      length2 > 1e-8f ? std::clamp(glm::dot(ball - a, axis) / length2, 0.0f, 1.0f) : 0.0f;
+  glm::vec3 normal = ball - (a + t * axis);
+  if (glm::length(normal) < 1e-4f) {
+    const glm::vec2 pelvis = bodies.pelvis(p, f);
+    normal = glm::vec3(ball.x - pelvis.x, 0.0f, ball.z - pelvis.y);
+    if (glm::length(normal) < 1e-4f) normal = glm::vec3(1.0f, 0.0f, 0.0f);
+  }
+  ball += glm::normalize(normal) * (depth + 0.005f);
+}
+
+// The players whose arms touch the ball at frame g besides its holder: those at one of its
+// events (a release, a catch, a dribble's) within kContactFrames.
+std::pair<uint32_t, uint32_t> TouchingAt(const SynthesisProblem& problem,
+                                         std::span<const BallEvent> events, uint32_t g) {
+  uint32_t touching_a = kNoCharacter, touching_b = kNoCharacter;
+  for (const BallEvent& e : events) {
+    if (e.player.empty() || e.frame + kContactFrames < g || e.frame > g + kContactFrames) continue;
+    for (uint32_t c = 0; c < problem.characters.size(); ++c) {
+      if (problem.characters[c].id != e.player) continue;
+      (touching_a == kNoCharacter ? touching_a : touching_b) = c;
     }
-    ball += glm::normalize(normal) * (depth + 0.005f);
+  }
+  return {touching_a, touching_b};
+}
+
+// Every frame, the ball out of every body it does not touch (the defender leaning on a holder's
+// hand, the passer's trunk behind a release, a cutter crossing a pass): a projection onto the
+// space outside the bodies, so that the track stays continuous as the bodies move (the push
+// grows from 0 as a body enters the ball's path). A few passes, since leaving one capsule can
+// enter another; the floor bounds the ball from below.
+void KeepClearOfEveryBody(const SynthesisProblem& problem, const SceneBodies& bodies,
+                          BallTrack& out) {
+  for (uint32_t g = 0; g < out.position.size(); ++g) {
+    // Named copies, not structured bindings: a lambda below captures them (clang 14 cannot).
+    const std::pair<uint32_t, uint32_t> touching = TouchingAt(problem, out.events, g);
+    const uint32_t touching_a = touching.first, touching_b = touching.second;
+    glm::vec3& ball = out.position[g];
+    const glm::vec3 before = ball;
+    auto depth_at = [&](const glm::vec3& at, uint32_t* player, uint16_t* capsule) {
+      return BallPenetration(bodies, at, g, out.holder[g], touching_a, touching_b, player, capsule);
+    };
+    float depth = 0.0f;
+    for (int pass = 0; pass < 6; ++pass) {
+      uint32_t player = 0;
+      uint16_t capsule = 0;
+      depth = depth_at(ball, &player, &capsule);
+      if (depth <= 0.0f) break;
+      PushOut(bodies, player, g, capsule, depth, ball);
+      ball.y = std::max(ball.y, kBallRadius);
+    }
+    if (depth <= 0.0f || depth_at(ball, nullptr, nullptr) <= 0.0f) continue;
+    // Pinned between two bodies (a defender's chest against the holder's): the nearest clear
+    // place among 26 directions, 1 cm steps up to 30 cm; else the normals' result stays.
+    for (int step = 1; step <= 30; ++step) {
+      float clear_at = -1.0f;
+      glm::vec3 best = ball;
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            if (dx == 0 && dy == 0 && dz == 0) continue;
+            glm::vec3 at = before + glm::normalize(glm::vec3(dx, dy, dz)) * (0.01f * step);
+            at.y = std::max(at.y, kBallRadius);
+            if (depth_at(at, nullptr, nullptr) > 0.0f) continue;
+            const float moved = glm::length(at - before);
+            if (clear_at < 0.0f || moved < clear_at) clear_at = moved, best = at;
+          }
+        }
+      }
+      if (clear_at >= 0.0f) {
+        ball = best;
+        break;
+      }
+    }
   }
 }
 
@@ -376,32 +436,9 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
       a = b + 1;
     }
   }
-  for (uint32_t g = 0; g < frames; ++g) {
-    if (out.holder[g] >= 0)
-      KeepClearOfHolder(bodies, static_cast<uint32_t>(out.holder[g]), g, out.position[g]);
-  }
-  // A flight's first and last frames: a release or catch across the body (the hand beside the
-  // hip, the target on the other side) would start or end the arc through the thrower's or the
-  // catcher's own trunk; the ball goes round it instead.
-  auto index_of = [&](const std::string& id) {
-    for (uint32_t c = 0; c < problem.characters.size(); ++c) {
-      if (problem.characters[c].id == id) return c;
-    }
-    return kNoCharacter;
-  };
-  for (const BallFlight& flight : out.flights) {
-    const uint32_t from = index_of(flight.from), to = index_of(flight.to);
-    for (uint32_t k = 1; k <= kFlightEndFrames; ++k) {
-      const uint32_t leave = flight.release_frame + k, arrive = flight.catch_frame - k;
-      if (from != kNoCharacter && leave < flight.catch_frame && leave < frames)
-        KeepClearOfHolder(bodies, from, leave, out.position[leave]);
-      if (to != kNoCharacter && flight.catch_frame >= k && arrive > flight.release_frame &&
-          arrive < frames)
-        KeepClearOfHolder(bodies, to, arrive, out.position[arrive]);
-    }
-  }
   std::sort(out.events.begin(), out.events.end(),
             [](const BallEvent& x, const BallEvent& y) { return x.frame < y.frame; });
+  KeepClearOfEveryBody(problem, bodies, out);
   // The hand at each release and catch, measured on the final track.
   for (BallEvent& e : out.events) {
     if (e.kind != "release" && e.kind != "catch") continue;
@@ -415,15 +452,7 @@ BallTrack ComputeBallTrack(const SynthesisProblem& problem, const Grammar& gramm
   // The ball against every body: the holder's arms, and those of a player at one of its events,
   // touch it.
   for (uint32_t g = 0; g < frames; ++g) {
-    uint32_t touching_a = kNoCharacter, touching_b = kNoCharacter;
-    for (const BallEvent& e : out.events) {
-      if (e.player.empty() || e.frame + kContactFrames < g || e.frame > g + kContactFrames)
-        continue;
-      for (uint32_t c = 0; c < problem.characters.size(); ++c) {
-        if (problem.characters[c].id != e.player) continue;
-        (touching_a == kNoCharacter ? touching_a : touching_b) = c;
-      }
-    }
+    const auto [touching_a, touching_b] = TouchingAt(problem, out.events, g);
     uint32_t player = 0;
     uint16_t capsule = 0;
     const float depth = BallPenetration(bodies, out.position[g], g, out.holder[g], touching_a,

@@ -14,9 +14,13 @@
 //             one is clear;
 //   shot      from the release to the rim's centre (3.05 m up) in ShotFlightSeconds, then
 //             through the net and bouncing under the basket.
+// At every frame the ball is then pushed out of every body it does not touch (all but the
+// holder's hands and forearms, and those of a player within 2 frames of one of its events):
+// a held ball out of its holder's hip and of a defender's torso against the holder's hand, a
+// flight round the passer's trunk and round a player crossing its path.
 // Every event (release, catch, bounce, rim) records the distance from the ball's centre to the
-// nearest palm of the player involved, and every frame the deepest overlap of the ball with a
-// body (the holder's hand and forearm excepted while it holds the ball).
+// nearest palm of the player involved (after that push), and every frame the deepest overlap of
+// the ball with a body it does not touch (0 unless a push could not clear it).
 #pragma once
 
 #include <cstdint>

@@ -64,6 +64,11 @@ struct ClipLibrary {
   }
 };
 
+// The character of `mogra synth`, the tactics board and Python's synthesize unless told: CMU
+// subject 6's basketball take, whose skeleton carries most of the curated library's terminals
+// (scripts/build-library.sh).
+inline constexpr const char* kDefaultCharacterTake = "06_14";
+
 struct ClipLibraryOptions {
   // The take ("take:12" or a name) whose skeleton becomes the character; empty = the skeleton
   // whose confirmed clips cover the most terminals (ties: the most clips), so that most actions

@@ -288,8 +288,8 @@ Result<std::string> RenderContactSheet(const SynthesisOutcome& o,
   const int legend_y = kTitleHeight + 2 * groups * (ph + kGap) + kGap + 4;
   image.Text(kGap + 2, legend_y,
              "Each moment from half court (above) and from the sideline (below). Bodies: the "
-             "collision capsules of the motions in scene.glb; red: offence, blue: defence; orange: "
-             "the ball.",
+             "collision capsules of the motions in scene.glb, in each player's kit (warm: offence, "
+             "cool: defence); orange: the ball.",
              glm::vec3(0.75f), 1);
   return image.EncodePng();
 }

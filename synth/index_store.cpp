@@ -473,4 +473,23 @@ Result<EnsureResult> EnsureTransitionIndex(Library& library, const EnsureOptions
   return out;
 }
 
+Error WhyNotIndexed(Library& library, const TransitionIndex& index, int64_t clip_id) {
+  auto clip = ClipStore(library, "").Get(clip_id);
+  if (!clip) return clip.error();
+  if (clip->symbol.empty()) {
+    return MakeError(ErrorCode::kInvalidInput, "clip:" + std::to_string(clip_id) +
+                                                   " has no symbol; label it first (mogra label "
+                                                   "clip:" +
+                                                   std::to_string(clip_id) + " SYMBOL)");
+  }
+  for (const auto& [id, reason] : index.boundaries().skipped) {
+    if (id == clip_id) {
+      return MakeError(ErrorCode::kUnsupported,
+                       "clip:" + std::to_string(clip_id) + " has no boundary features: " + reason);
+    }
+  }
+  return MakeError(ErrorCode::kNotFound,
+                   "clip:" + std::to_string(clip_id) + " is not in the transition index");
+}
+
 }  // namespace mogra

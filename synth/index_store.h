@@ -80,4 +80,9 @@ struct EnsureResult {
 // `options` is rebuilt only with `rebuild`.
 Result<EnsureResult> EnsureTransitionIndex(Library& library, const EnsureOptions& options = {});
 
+// Why `clip_id` has no row in `index`, as the error to report: no such clip (kNotFound), no
+// symbol yet (kInvalidInput: label it first), no boundary features (kUnsupported, with the
+// reason), else not indexed (kNotFound).
+Error WhyNotIndexed(Library& library, const TransitionIndex& index, int64_t clip_id);
+
 }  // namespace mogra

@@ -99,6 +99,12 @@ struct SamplerOptions {
   // no missing role symbol, no player who could go on stopping more than kTailToleranceFrames
   // before the end, and no two bodies overlapping by more than plausible_penetration_m.
   double plausible_position_m = 0.0, plausible_synch_frames = 0.0;
+  // The benchmark's thresholds (`mogra synth --until-plausible`, the tactics board, Python's
+  // until_plausible): path ends within 0.3 m, synchs within 2 frames.
+  void StopWhenPlausible() {
+    plausible_position_m = 0.3;
+    plausible_synch_frames = 2.0;
+  }
   double plausible_penetration_m = 0.02;
   // ... and no player needing post-processing to add more root speed than this (issue 13: at
   // most 1 m/s, less a margin for SeparateBodies).

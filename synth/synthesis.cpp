@@ -136,13 +136,23 @@ Result<SynthesisOutcome> RunSynthesis(const SynthesisResources& resources, const
     out.motions.push_back(std::move(motion));
   }
   // Bodies that the blends and corrections made overlap are pushed apart, then the feet are
-  // planted on the final root paths.
-  SeparateBodies(tracks.body, out.library.character, out.motions, out.post);
-  for (uint32_t c = 0; c < out.motions.size(); ++c) {
-    if (Status s = LockFeet(out.library.character, out.motions[c], options.lock_feet, out.post[c]);
-        !s.ok())
-      return s.error();
+  // planted on the final root paths. Twice: planting a foot moves it by a few centimetres, into
+  // a neighbour's shin (Screen seed 4: A2's foot in D2's shin by 4.8 cm after one round, 0.0
+  // after two); the second round's pushes are small, so the feet it shifts are re-planted.
+  // The report keeps the first round's sliding before locking: the clips' own.
+  std::vector<double> sliding_before(out.motions.size(), 0.0);
+  for (int round = 0; round < 2; ++round) {
+    SeparateBodies(tracks.body, out.library.character, out.motions, out.post);
+    for (uint32_t c = 0; c < out.motions.size(); ++c) {
+      if (Status s =
+              LockFeet(out.library.character, out.motions[c], options.lock_feet, out.post[c]);
+          !s.ok())
+        return s.error();
+      if (round == 0) sliding_before[c] = out.post[c].sliding_before_cm;
+    }
   }
+  for (uint32_t c = 0; c < out.motions.size(); ++c)
+    out.post[c].sliding_before_cm = sliding_before[c];
   out.seconds_post = Seconds(t0);
   t0 = Clock::now();
   out.bodies = ComputeSceneBodies(tracks.body, out.library.character, out.motions);

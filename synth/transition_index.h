@@ -87,11 +87,13 @@ const char* FlannAlgorithmName(FlannAlgorithm algorithm);
 // The measured crossover below which scanning every candidate beats the FLANN structure, with
 // where the figure came from; bench/transition_bench.cpp (section 4) measures it and prints the
 // value to put here. docs/benchmarks.md has the run.
-inline constexpr uint32_t kMeasuredExhaustiveThreshold = 8192;
+inline constexpr uint32_t kMeasuredExhaustiveThreshold = 16384;
 inline constexpr const char* kMeasuredThresholdSource =
-    "measured by mogra_bench_transitions (section 4) on 2026-12-21, 2-core x86-64 with AVX2, "
-    "load 4: the exhaustive scan answers 8,192 rows in 31 us, the k-means tree in 44 us; from "
-    "16,384 rows the tree is faster (53 against 69 us)";
+    "measured by mogra_bench_transitions (sections 4 and 5) on 2026-12-21, 2-core x86-64 with "
+    "AVX2, thread CPU time at load 9-12: the exhaustive scan (projected first pass) answers "
+    "16,384 rows in 20.7 us, the k-means tree in 36.6 us; at 32,768 rows they are within noise "
+    "(39.0 against 43.4 us), and a 32,768 threshold made the 111,000-clip table slower (46.6 "
+    "against 34.1 us per query)";
 
 struct TransitionIndexOptions {
   TransitionWeights weights;
@@ -146,6 +148,7 @@ struct SearchChoice {
 struct TransitionScratch {
   std::vector<size_t> indices;
   std::vector<float> distances;
+  ScanScratch scan;
 };
 
 class TransitionIndex {

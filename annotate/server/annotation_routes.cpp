@@ -17,8 +17,9 @@ namespace mogra {
 
 using namespace annotate_http;
 
-AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(int64_t take_id) {
-  ClipStore store(library, options.who);
+AnnotateServer::Impl::Reply AnnotateServer::Impl::Validation(
+    int64_t take_id, const std::optional<std::string>& track) {
+  ClipStore store(library, options.who, track);
   auto listed = TakeActions(store, take_id);
   if (!listed) return FromError(listed.error());
   const std::vector<ActionClip>& actions = *listed;
@@ -90,7 +91,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
                auto id = PathId(req);
                if (!id) return HttpError{404, "no such take"};
                if (auto take = library.GetTake(*id); !take) return FromError(take.error());
-               auto events = ClipStore(library, options.who).EventsOf(*id);
+               auto events = ClipStore(library, options.who, Track(req)).EventsOf(*id);
                if (!events) return FromError(events.error());
                json out = json::array();
                for (const Event& e : *events) out.push_back(EventJson(e));
@@ -102,7 +103,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
              Handle(res, [&]() -> Reply {
                auto id = PathId(req);
                if (!id) return HttpError{404, "no such take"};
-               return Validation(*id);
+               return Validation(*id, Track(req));
              });
            });
   // Events of a take (or of every take) by kind and frame range: ?take=&kind=&first=&end=.
@@ -141,7 +142,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
         if (auto record = library.GetTake(*query.take_id); !record)
           return FromError(record.error());
       }
-      auto events = ClipStore(library, options.who).FindEvents(query);
+      auto events = ClipStore(library, options.who, Track(req)).FindEvents(query);
       if (!events) return FromError(events.error());
       json out = json::array();
       for (const Event& e : *events) out.push_back(EventJson(e));
@@ -152,7 +153,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
     Handle(res, [&]() -> Reply {
       auto id = PathId(req);
       if (!id) return HttpError{404, "no such event"};
-      auto event = ClipStore(library, options.who).GetEvent(*id);
+      auto event = ClipStore(library, options.who, Track(req)).GetEvent(*id);
       if (!event) return FromError(event.error());
       return EventJson(*event);
     });
@@ -167,7 +168,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
           if (auto e = body.Ref("take", "take", take, true)) return *e;
           if (auto e = body.Int("frame", frame, 0, kMaxFrame, true)) return *e;
           if (auto e = body.String("kind", kind, true)) return *e;
-          auto event = ClipStore(library, Who(req))
+          auto event = ClipStore(library, Who(req), Track(req))
                            .AddEvent(take, static_cast<uint32_t>(frame), kind, "annotator");
           if (!event) return FromError(event.error());
           return EventJson(*event);
@@ -184,7 +185,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       if (auto e = body.Int("frame", frame, 0, kMaxFrame, false)) return *e;
       if (body.has("kind") && kind.empty()) return HttpError{400, "field 'kind' must not be empty"};
       if (kind.empty() && frame < 0) return HttpError{400, "nothing to change: give kind or frame"};
-      ClipStore store(library, Who(req));
+      ClipStore store(library, Who(req), Track(req));
       if (auto event = store.GetEvent(id); !event) return FromError(event.error());
       EventEdit edit;
       if (!kind.empty()) edit.kind = kind;
@@ -200,7 +201,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       if (!id) return HttpError{404, "no such event"};
       int64_t version = 0;
       if (auto e = EventVersion(req, nullptr, version)) return *e;
-      ClipStore store(library, Who(req));
+      ClipStore store(library, Who(req), Track(req));
       if (auto event = store.GetEvent(*id); !event) return FromError(event.error());
       if (Status removed = store.RemoveEvent(*id, version); !removed)
         return EventConflict(store, *id, removed.error());
@@ -223,7 +224,7 @@ void AnnotateServer::Impl::AnnotationRoutes() {
           request.clip_b = b_id;
           if (frame_a >= 0) request.frame_a = static_cast<uint32_t>(frame_a);
           if (frame_b >= 0) request.frame_b = static_cast<uint32_t>(frame_b);
-          ClipStore store(library, Who(req));
+          ClipStore store(library, Who(req), Track(req));
           auto stored = RelateClips(store, request);
           if (!stored) return FromError(stored.error());
           return RelationJson(*stored);
@@ -242,6 +243,9 @@ void AnnotateServer::Impl::AnnotationRoutes() {
       }
       auto undone = UndoLastBatch(library, Who(req), anyone ? UndoScope::kAnyone : UndoScope::kOwn);
       if (!undone) return FromError(undone.error());
+      // The undo restored the proposals the batch changed: the loop follows, writing nothing.
+      ClipStore follow(library, Who(req), live_labels_track);
+      if (live_labels) Propagate(follow, "annotator: undo", false);
       return json{{"undone_batch", undone->undone_batch},
                   {"command", undone->command},
                   {"who", undone->who},
@@ -251,9 +255,9 @@ void AnnotateServer::Impl::AnnotationRoutes() {
   });
   // Every symbol clips use, with its counts and whether the grammar has it: the page offers
   // them beside the grammar's terminals.
-  http.Get("/api/symbols", [this](const httplib::Request&, httplib::Response& res) {
+  http.Get("/api/symbols", [this](const httplib::Request& req, httplib::Response& res) {
     Handle(res, [&]() -> Reply {
-      auto used = ClipStore(library, options.who).Symbols();
+      auto used = ClipStore(library, options.who, Track(req)).Symbols();
       if (!used) return FromError(used.error());
       json out = json::array();
       for (const ClipStore::SymbolUse& s : *used) {

@@ -55,6 +55,8 @@ class Body {
     return Body(std::move(value));
   }
   bool has(const char* key) const { return value_.contains(key) && !value_[key].is_null(); }
+  // The raw value of a field that has() says is there, for shapes no helper below reads.
+  const json& field(const char* key) const { return value_.at(key); }
   std::optional<HttpError> Int(const char* key, int64_t& out, int64_t min, int64_t max,
                                bool required) const {
     if (!has(key)) {

@@ -1,5 +1,7 @@
 #include "annotate/server/server.h"
 
+#include <sys/socket.h>
+
 #include <algorithm>
 #include <cctype>
 #include <string>
@@ -41,6 +43,12 @@ std::string AnnotateServer::Impl::Who(const httplib::Request& req) const {
     }
   }
   return who;
+}
+
+std::optional<std::string> AnnotateServer::Impl::Track(const httplib::Request& req) const {
+  if (!req.has_header("X-Mogra-Track")) return options.track;
+  auto track = ParseTrack(req.get_header_value("X-Mogra-Track"));
+  return track ? *track : options.track;  // (an invalid name got its 400 before routing)
 }
 
 std::optional<int64_t> AnnotateServer::Impl::PathId(const httplib::Request& req, size_t index) {
@@ -107,6 +115,7 @@ json AnnotateServer::Impl::Info() {
           {"requirements", requirements},
           {"starts", starts},
           {"who", options.who},
+          {"track", TrackName(options.track)},
           {"max_body_bytes", options.max_body_bytes}};
 }
 
@@ -116,8 +125,15 @@ void AnnotateServer::Impl::Routes() {
   http.set_write_timeout(30, 0);
   // Token check for the API; static files carry no data.
   http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    if (options.token.empty() || req.path.rfind("/api/", 0) != 0)
-      return httplib::Server::HandlerResponse::Unhandled;
+    if (req.path.rfind("/api/", 0) != 0) return httplib::Server::HandlerResponse::Unhandled;
+    // A track the request names but that is no name: refused, never written to another track.
+    if (req.has_header("X-Mogra-Track")) {
+      if (auto track = ParseTrack(req.get_header_value("X-Mogra-Track")); !track) {
+        SendError(res, {400, "X-Mogra-Track: " + track.error().message});
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    if (options.token.empty()) return httplib::Server::HandlerResponse::Unhandled;
     const std::string auth = req.get_header_value("Authorization");
     if (auth == "Bearer " + options.token) return httplib::Server::HandlerResponse::Unhandled;
     if (req.has_param("token") && req.get_param_value("token") == options.token) {
@@ -175,15 +191,7 @@ void AnnotateServer::Impl::Routes() {
   http.Get("/api/info", [this](const httplib::Request&, httplib::Response& res) {
     Handle(res, [&]() -> Reply { return Info(); });
   });
-  http.Get("/api/takes", [this](const httplib::Request&, httplib::Response& res) {
-    Handle(res, [&]() -> Reply {
-      auto takes = library.ListTakes();
-      if (!takes) return FromError(takes.error());
-      json out = json::array();
-      for (const TakeRecord& t : *takes) out.push_back(TakeJson(t));
-      return out;
-    });
-  });
+  TakeListRoutes();
   http.Get(R"(/api/takes/(\d+))", [this](const httplib::Request& req, httplib::Response& res) {
     Handle(res, [&]() -> Reply {
       auto id = PathId(req);
@@ -224,7 +232,31 @@ void AnnotateServer::Impl::Routes() {
            [this](const httplib::Request& req, httplib::Response& res) { Frames(req, res); });
   ClipRoutes();
   AnnotationRoutes();
+  AgreementRoutes();
 }
+
+namespace {
+
+// Connections for a team of annotators and their scripts. httplib's defaults refuse neither a
+// second server on the port in use (SO_REUSEPORT: the kernel would split the connections between
+// the two servers) nor keep a connection for more than 5 requests, and its backlog of 5 overflows
+// when more clients than that reconnect at once: the kernel drops their handshake, and the request
+// waits a second for the retransmission or fails (the load test saw both, with 16 clients).
+// These are the server's rules whatever front end starts it.
+void ListenForATeam(httplib::Server& http, int& listening_socket) {
+  http.set_socket_options([&listening_socket](socket_t sock) {
+    int yes = 1;  // a restart may bind while the old server's connections are in TIME_WAIT
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    listening_socket = sock;
+  });
+  http.set_keep_alive_max_count(1000);  // a browser or a script keeps its connection…
+  http.set_keep_alive_timeout(1);       // …while it is busy: a stop waits out idle connections
+  // Without it Nagle holds each answer's body until the client's delayed ACK of its headers:
+  // 40 ms per request (the load test's p50 went from 88 ms to 9 ms).
+  http.set_tcp_nodelay(true);
+}
+
+}  // namespace
 
 AnnotateServer::AnnotateServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 AnnotateServer::~AnnotateServer() = default;
@@ -247,6 +279,7 @@ Result<std::unique_ptr<AnnotateServer>> AnnotateServer::Create(const AnnotateOpt
     impl->board = std::move(*board);
   }
   impl->Routes();
+  ListenForATeam(impl->http, impl->listening_socket);
   if (options.port == 0) {
     impl->port = impl->http.bind_to_any_port(options.bind);
   } else if (impl->http.bind_to_port(options.bind, options.port)) {
@@ -259,6 +292,9 @@ Result<std::unique_ptr<AnnotateServer>> AnnotateServer::Create(const AnnotateOpt
                                          std::to_string(options.port) +
                                          " (in use, or not an address of this machine)");
   }
+  // httplib listens with a backlog of 5, compiled into Debian's library. Linux lets a listening
+  // socket be given a new backlog by calling listen() again.
+  if (impl->listening_socket >= 0) ::listen(impl->listening_socket, SOMAXCONN);
   return std::unique_ptr<AnnotateServer>(new AnnotateServer(std::move(impl)));
 }
 

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct AnnotateOptions {
   int port = 8080;    // 0: any free port (see AnnotateServer::port)
   std::string token;  // non-empty: every /api request needs it (Bearer or ?token=)
   std::string who = "annotator";
+  // The label track a request reads and writes when it sends no X-Mogra-Track (nullopt: the
+  // default track; `mogra annotate --track NAME`).
+  std::optional<std::string> track;
   size_t max_body_bytes = 1 << 20;
 };
 

@@ -1,8 +1,8 @@
 // mogra annotator: loads a take, keeps the page's state in step with the database and runs the
 // render loop. The modules: http (API client), state, viewer (three.js), timeline (canvas),
 // navigate (seek, play, select), edits (API writes), panels (side panel, palette), picker
-// (type-ahead), keys (shortcuts).
-import { api, author, token, fetchPositions } from './http.js';
+// (type-ahead), keys (shortcuts), browser (the take browser).
+import { api, author, token, track, fetchPositions } from './http.js';
 import { S, $, hooks, setStatus, currentFrame } from './state.js';
 import { buildSkeleton, frameCamera, renderViewer, resizeViewer } from './viewer.js';
 import { drawTimeline, initTimeline, resizeTimeline } from './timeline.js';
@@ -10,10 +10,14 @@ import { advance, seek, select, togglePlay, toggleLoop, stepProposal } from './n
 import { renderPanels, refreshRelationTargets } from './panels.js';
 import * as edits from './edits.js';
 import { initKeys, openSymbolPicker, openEventPicker } from './keys.js';
+import { compare, loadAgreement, refreshCompared } from './agreement.js';
+import { initBrowser, reloadTakes, showCurrent } from './browser.js';
 
 hooks.render = renderPanels;
 hooks.selectionChanged = () => refreshRelationTargets();
-hooks.refresh = refreshAnnotations;
+// After an edit: the take's annotations, and the browser's rows (the take's status may change).
+hooks.refresh = async () => { await refreshAnnotations(); reloadTakes(); };
+hooks.openTake = (id) => openTake(id);
 
 function resize() { resizeViewer(); resizeTimeline(); }
 window.addEventListener('resize', resize);
@@ -44,9 +48,10 @@ async function loadFrames(take) {
   }
 }
 
-async function openTake(id) {
-  const take = S.takes.find((t) => t.id === id);
-  if (!take) return;
+// Opens a take: a row of the take browser, or a take's number (fetched).
+async function openTake(row) {
+  const take = typeof row === 'number' ? await api('GET', `/api/takes/${row}`) : row;
+  const id = take.id;
   S.playing = false;
   S.take = take;
   S.frame = 0; S.markIn = S.markOut = null; S.selected = null; S.selectedEvent = null; S.proposalIndex = 0;
@@ -58,7 +63,13 @@ async function openTake(id) {
   buildSkeleton();
   $('scrub').max = String(take.frames - 1);
   $('frame-count').textContent = String(take.frames);
-  $('take-info').textContent = `${take.name} · ${take.frames} frames · ${take.fps.toFixed(1)} fps · ${take.session || 'no session'}`;
+  $('take-info').textContent = `${take.ref} ${take.name} · ${take.frames} frames · ${take.fps.toFixed(1)} fps · ${take.session || 'no session'}${take.performer ? ` · ${take.performer}` : ''}${take.date ? ` · ${take.date}` : ''}`;
+  document.body.dataset.take = String(id);
+  const url = new URL(location.href);
+  url.searchParams.set('take', take.ref);
+  url.searchParams.delete('clip'); url.searchParams.delete('frame');
+  history.replaceState(null, '', url);
+  showCurrent();
   S.view0 = 0; S.view1 = take.frames;
   await refreshAnnotations();
   await loadFrames(take);
@@ -71,7 +82,8 @@ async function refreshAnnotations() {
   const id = S.take.id;
   const [clips, events, validation, proposals] = await Promise.all([
     api('GET', `/api/takes/${id}/clips`), api('GET', `/api/takes/${id}/events`),
-    api('GET', `/api/takes/${id}/validation`), api('GET', `/api/proposals?take=${id}`), refreshSymbols()]);
+    api('GET', `/api/takes/${id}/validation`), api('GET', `/api/proposals?take=${id}`), refreshSymbols(),
+    compare ? refreshCompared(id) : null]);
   S.clips = clips.sort((a, b) => a.first - b.first);
   S.events = events.sort((a, b) => a.frame - b.frame || a.id - b.id);
   S.validation = validation;
@@ -112,12 +124,12 @@ $('label-button').onclick = blurAfter(() => openSymbolPicker());
 $('confirm-button').onclick = blurAfter(() => edits.confirmSelected());
 $('event-button').onclick = blurAfter(() => openEventPicker());
 $('relate-button').onclick = blurAfter(() => edits.relate());
+$('similar-button').onclick = blurAfter(() => edits.findSimilar());
 $('accept-button').onclick = blurAfter(() => edits.acceptProposal());
 $('accept-visible-button').onclick = blurAfter(() => edits.acceptVisible());
 $('correct-button').onclick = blurAfter(() => { stepProposal(0); openSymbolPicker(); });
 $('skip-button').onclick = blurAfter(() => stepProposal(1));
 $('toast-undo').onclick = blurAfter(() => edits.undo());
-$('take-select').onchange = (e) => { e.target.blur(); openTake(Number(e.target.value)); };
 
 initTimeline((frame) => {
   const hit = S.clips.find((c) => frame >= c.first && frame < c.end);
@@ -125,6 +137,7 @@ initTimeline((frame) => {
   select(hit ? hit.id : null, { seekTo: false, reveal: false });
 });
 initKeys();
+initBrowser((row) => openTake(row).catch((err) => setStatus(err.message, 'error')));
 
 async function main() {
   if (token) $('board-link').href = `/board.html?token=${encodeURIComponent(token)}`;
@@ -132,29 +145,25 @@ async function main() {
   requestAnimationFrame(tick);
   try {
     S.info = await api('GET', '/api/info');
-    $('who').textContent = `as ${author || S.info.who}`;
+    $('who').textContent = `as ${author || S.info.who} · track ${track || S.info.track}`;
     $('grammar-name').textContent = S.info.grammar ? S.info.grammar_name || S.info.grammar : 'none';
     // Relation kinds: the grammar's required ones first, then the paper's.
     const kinds = [...new Set([...Object.values(S.info.requirements).flatMap((r) => r.relations), 'pass->catch', 'shoot->block', 'screen->push'])];
     $('rel-kind').replaceChildren(...kinds.map((k) => Object.assign(document.createElement('option'), { textContent: k })));
-    S.takes = await api('GET', '/api/takes');
-    const sel = $('take-select');
-    for (const t of S.takes) {
-      const o = document.createElement('option');
-      o.value = t.id; o.textContent = `take:${t.id} ${t.name}`;
-      sel.appendChild(o);
-    }
-    if (!S.takes.length) { setStatus('the database has no takes; mogra import some first'); return; }
     const params = new URLSearchParams(location.search);
     // ?take= and ?clip= take a reference ("take:3") or its number, as the API does.
     const idParam = (name) => Number(String(params.get(name) ?? '').replace(/^[a-z]+:/, ''));
-    const wanted = idParam('take') || S.takes[0].id;
-    sel.value = String(wanted);
+    // The list opens where the wanted take is (?around=), else at the top.
+    await reloadTakes({ keepScroll: false, around: idParam('take') || null });
+    const B = window.__browser;
+    if (!B.total) { setStatus('the database has no takes; mogra import some first'); return; }
+    const wanted = idParam('take') || B.pages.get(0)[0].id;
     await openTake(wanted);
     // A link from the tactics board names the clip an action came from: select it and go there.
     const clip = idParam('clip'), frame = Number(params.get('frame'));
     if (clip && S.clips.some((c) => c.id === clip)) select(clip, { zoom: true });
     if (params.has('frame') && frame >= 0) seek(frame);
+    await loadAgreement();
   } catch (err) {
     setStatus(err.message, 'error');
   }

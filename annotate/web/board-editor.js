@@ -278,10 +278,20 @@ export class BoardEditor {
     this.onHint(TOOLS[tool].hint);
     this.render();
   }
-  setFault(fault, ballHolder) {
+  // The last check's fault, ball holder and players' kits (id → '#rrggbb': the server's one
+  // palette, as in scene.glb; until a check answers, the team colours of board.css).
+  setFault(fault, ballHolder, colours) {
     this.fault = fault;
     this.ballHolder = ballHolder;
+    if (colours) this.colours = colours;
     this.render();
+  }
+
+  // The circle's attributes: a player's kit colour when the check gave one.
+  kit(id, attrs) {
+    const colour = this.colours && this.colours.get(id);
+    if (colour && /^#[0-9a-f]{6}$/i.test(colour)) attrs.style = `fill: ${colour}`;
+    return attrs;
   }
 
   // ---------- hit testing ----------
@@ -595,7 +605,7 @@ export class BoardEditor {
     for (const p of d.players) {
       const selected = this.selection && this.selection.kind === 'player' && this.selection.id === p.id;
       const g = svg('g', { class: `player ${p.team}${selected ? ' selected' : ''}${faultPlayers.has(p.id) ? ' fault' : ''}`, 'data-id': p.id }, L.players);
-      svg('circle', { cx: p.start[0], cy: p.start[1], r: kPlayerRadius }, g);
+      svg('circle', this.kit(p.id, { cx: p.start[0], cy: p.start[1], r: kPlayerRadius }), g);
       svg('text', { x: p.start[0], y: p.start[1] + 0.14 }, g).textContent = p.id;
       if (p.id === this.ballHolder) svg('circle', { cx: p.start[0] + 0.3, cy: p.start[1] - 0.3, r: 0.13, class: 'ball' }, g);
     }
@@ -605,7 +615,7 @@ export class BoardEditor {
         const end = at.get(p.id);
         if (!end || dist(end, p.start) <= 1e-6) continue;
         const g = svg('g', { class: `player ghost ${p.team}`, 'data-id': p.id }, L.players);
-        svg('circle', { cx: end[0], cy: end[1], r: kPlayerRadius }, g);
+        svg('circle', this.kit(p.id, { cx: end[0], cy: end[1], r: kPlayerRadius }), g);
         svg('text', { x: end[0], y: end[1] + 0.14 }, g).textContent = p.id;
       }
     }

@@ -43,9 +43,10 @@ function showCheck(check) {
   const el = $('check');
   if (check.feasible) { el.className = 'check ok'; el.textContent = 'feasible'; }
   else { el.className = 'check bad'; el.textContent = check.message || check.reason || check.error; }
-  B.editor.setFault(check.feasible ? null : check.fault, check.ball_holder || null);
+  const colours = new Map((check.players || []).filter((p) => p.colour).map((p) => [p.id, p.colour]));
+  B.editor.setFault(check.feasible ? null : check.fault, check.ball_holder || null, colours);
   $('roles').innerHTML = (check.players || []).map((p) =>
-    `<div><b>${esc(p.id)}</b> ${esc(p.role.join(' '))}${p.has_ball ? ' <span class="dim">(ball)</span>' : ''}</div>`).join('');
+    `<div><b${/^#[0-9a-f]{6}$/i.test(p.colour || '') ? ` style="color: ${p.colour}"` : ''}>${esc(p.id)}</b> ${esc(p.role.join(' '))}${p.has_ball ? ' <span class="dim">(ball)</span>' : ''}</div>`).join('');
   document.body.dataset.feasible = check.feasible ? '1' : '0';
   renderElements();
 }

@@ -25,6 +25,7 @@ async function edit(fn, said = () => {}) {
     $('conflict').classList.add('hidden');
     const out = await fn();
     said(out);
+    if (out && out.propagation) showPropagation(out.propagation);
     await hooks.refresh();
     return out;
   } catch (err) {
@@ -40,6 +41,22 @@ async function edit(fn, said = () => {}) {
   } finally {
     document.body.dataset.busy = String(--busy);
   }
+}
+
+// What the learning loop did after an edit: how many proposals it changed in all takes.
+// body[data-propagated] is that count (for the tests).
+function showPropagation(p) {
+  const el = $('learned');
+  if (p.error) {
+    el.textContent = `learning loop: ${p.error}`;
+    return;
+  }
+  const relabelled = p.relabelled ? `, ${p.relabelled} relabelled` : '';
+  el.textContent = `${p.changed} proposal(s) changed in all takes${relabelled} · ${p.confirmed} of ${p.clips} clips confirmed · ${Math.round(p.ms)} ms`;
+  el.classList.toggle('changed', p.changed > 0);
+  document.body.dataset.propagated = String(p.changed);
+  const status = $('status');
+  if (p.changed) status.textContent += ` · ${p.changed} proposal(s) changed${relabelled}`;
 }
 
 // An undo hint after edits that lose something (removals, bulk accepts).
@@ -62,9 +79,13 @@ export async function assignSymbol(symbol) {
       (out) => { S.markIn = S.markOut = null; S.selected = out.id; setStatus(`created clip:${out.id} ${symbol} [${out.first}, ${out.end})${note}`); });
     if (created) select(created.id, { seekTo: false });
   } else if (c) {
-    if (c.symbol === symbol) { setStatus(`clip:${c.id} is already ${symbol}`); return; }
-    await edit(() => api('PATCH', `/api/clips/${c.id}`, { row_version: c.row_version, symbol }),
-      () => setStatus(`labelled clip:${c.id} ${symbol}${note}`));
+    // The proposal under review (C) corrected is confirmed too: a correction teaches the
+    // learning loop as a confirm does.
+    const review = S.proposals[S.proposalIndex];
+    const correcting = c.status === 'proposed' && review && review.id === c.id;
+    if (c.symbol === symbol && !correcting) { setStatus(`clip:${c.id} is already ${symbol}`); return; }
+    await edit(() => api('PATCH', `/api/clips/${c.id}`, { row_version: c.row_version, symbol, confirm: correcting }),
+      () => setStatus(correcting ? `corrected clip:${c.id} to ${symbol} (confirmed)${note}` : `labelled clip:${c.id} ${symbol}${note}`));
   } else {
     setStatus('select a clip, or set in and out with [ and ] first', 'error');
   }
@@ -175,4 +196,20 @@ export async function acceptVisible() {
     setStatus(`accepted ${out.confirmed.length} proposal(s) with confidence ≥ ${threshold.toFixed(2)}`);
     toast(`Accepted ${out.confirmed.length} proposal(s) on screen with confidence ≥ ${threshold.toFixed(2)}.`);
   });
+}
+
+// Label by example (issue 15): the selected clip, with the confirmed clips of its symbol, finds
+// segments like it in every take; they arrive as proposals (one batch: Ctrl+Z takes them back).
+// body[data-similar] is the number of proposals the last search made (for the tests).
+export async function findSimilar() {
+  const c = selectedClip();
+  if (!c) { setStatus('select a clip first: its symbol is searched for in every take', 'error'); return; }
+  setStatus(`searching every take for segments like clip:${c.id} ${c.symbol}…`);
+  const out = await edit(() => api('POST', `/api/clips/${c.id}/similar`, {}), (found) => {
+    const takes = new Set(found.proposals.map((p) => p.take)).size;
+    const failed = found.failed.length ? `; ${found.failed.length} take(s) could not be searched` : '';
+    setStatus(`${found.proposals.length} segment(s) like clip:${c.id} ${c.symbol} in ${takes} take(s): ${found.result.added} new proposal(s)${failed}`);
+    if (found.result.added) toast(`Proposed ${found.result.added} clip(s) like clip:${c.id} ${c.symbol}.`);
+  });
+  if (out) document.body.dataset.similar = String(out.proposals.length);
 }

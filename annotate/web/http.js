@@ -1,24 +1,28 @@
-// The annotator's JSON API client: forwards the page's ?token= and ?who= (as X-Mogra-User, the
-// author the server logs edits under and whose batches Ctrl+Z undoes); errors are ApiError.
+// The annotator's JSON API client: forwards the page's ?token=, ?who= (as X-Mogra-User, the
+// author the server logs edits under and whose batches Ctrl+Z undoes) and ?track= (as
+// X-Mogra-Track, the label track the page reads and edits); errors are ApiError.
 const params = new URLSearchParams(location.search);
 export const token = params.get('token');
 export const author = params.get('who');
+export const track = params.get('track');
 
 export class ApiError extends Error {
   constructor(status, body) { super(body.error || `HTTP ${status}`); this.status = status; this.body = body; }
 }
 
-function headers(extra = {}) {
+function headers(extra = {}, trackName = track) {
   const h = { ...extra };
   if (token) h.Authorization = `Bearer ${token}`;
   if (author) h['X-Mogra-User'] = author;
+  if (trackName) h['X-Mogra-Track'] = trackName;
   return h;
 }
 
-export async function api(method, path, body) {
+// `options.track`: read another label track than the page's (the compared annotator's clips).
+export async function api(method, path, body, options = {}) {
   const res = await fetch(path, {
     method,
-    headers: headers(body === undefined ? {} : { 'Content-Type': 'application/json' }),
+    headers: headers(body === undefined ? {} : { 'Content-Type': 'application/json' }, options.track ?? track),
     body: body === undefined ? undefined : JSON.stringify(body),
   });
   const text = await res.text();

@@ -7,6 +7,8 @@ import { showAll, zoomAround } from './timeline.js';
 import { seek, togglePlay, toggleLoop, stepClip, stepProposal, reviewProposal } from './navigate.js';
 import { paletteIndex, renderPanels } from './panels.js';
 import * as edits from './edits.js';
+import { stepDisagreement } from './agreement.js';
+import { stepTake, focusSearch } from './browser.js';
 
 export const symbolPicker = new Picker($('symbol-input'), $('symbol-menu'), {
   noun: 'symbol',
@@ -115,10 +117,18 @@ async function onKey(e) {
     case 'Tab': e.preventDefault(); stepClip(e.shiftKey ? -1 : 1); break;
     case 'a': await edits.acceptProposal(); break;
     case 'A': await edits.acceptVisible(); break;
-    case 'c': case 'C': reviewProposal(); openSymbolPicker(); break;
+    case 'c': case 'C': e.preventDefault(); reviewProposal(); openSymbolPicker(); break;  // no 'c' typed into the field
     case 'n': stepProposal(1); break;
+    case 'd': await stepDisagreement(1); break;
+    case 'D': await stepDisagreement(-1); break;
     case 'N': case 'p': case 'P': stepProposal(-1); break;
     case 'r': case 'R': await edits.relate(); break;
+    case 'g': case 'G': await edits.findSimilar(); break;
+    case 'u': await stepTake(1, 'todo'); break;
+    case 'U': await stepTake(-1, 'todo'); break;
+    case 'j': case 'J': await stepTake(1); break;
+    case 'k': case 'K': await stepTake(-1); break;
+    case 't': case 'T': e.preventDefault(); focusSearch(); break;
     case 'f': case 'F': S.follow = !S.follow; $('follow').checked = S.follow; break;
     case 'l': case 'L': {
       const r = toggleLoop();

@@ -1,7 +1,7 @@
 // The timeline canvas: the take's clips as blocks coloured by symbol (runs of one symbol labelled
 // once, abbreviated to fit), the event ticks above the playhead, the in/out range; wheel zoom,
 // drag pan, click select. The view follows the playhead and the selection.
-import { S, $, symbolColor, abbreviations, isContact, symbolNames } from './state.js';
+import { S, $, hooks, symbolColor, abbreviations, isContact, symbolNames } from './state.js';
 
 const tl = $('timeline');
 const ctx = tl.getContext('2d');
@@ -117,6 +117,20 @@ function drawLabels(dpr) {
   }
 }
 
+// A clip's block at rows [y, y + h) of the canvas: its symbol's colour, hatched and dim while
+// proposed. Returns its width, or null when it is off screen.
+export function drawClipBlock(c, y, h) {
+  const a = fx(c.first), b = fx(c.end);
+  if (b < 0 || a > tl.width) return null;
+  const w = Math.max(b - a - 1, 1);
+  ctx.globalAlpha = c.status === 'confirmed' ? 1 : 0.55;
+  ctx.fillStyle = symbolColor(c.symbol);
+  ctx.fillRect(a, y, w, h);
+  if (c.status !== 'confirmed') { ctx.fillStyle = hatch; ctx.fillRect(a, y, w, h); }
+  ctx.globalAlpha = 1;
+  return w;
+}
+
 export function drawTimeline() {
   const W = tl.width, H = tl.height, dpr = window.devicePixelRatio;
   ctx.clearRect(0, 0, W, H);
@@ -142,14 +156,8 @@ export function drawTimeline() {
   const y0 = lane.clipTop * dpr, h = lane.clipHeight * dpr;
   const bad = S.validation && S.validation.violation ? S.validation.violation.clip : null;  // "clip:N" (docs/json.md)
   for (const c of S.clips) {
-    const a = fx(c.first), b = fx(c.end);
-    if (b < 0 || a > W) continue;
-    const w = Math.max(b - a - 1, 1);
-    ctx.globalAlpha = c.status === 'confirmed' ? 1 : 0.55;
-    ctx.fillStyle = symbolColor(c.symbol);
-    ctx.fillRect(a, y0, w, h);
-    if (c.status !== 'confirmed') { ctx.fillStyle = hatch; ctx.fillRect(a, y0, w, h); }
-    ctx.globalAlpha = 1;
+    const a = fx(c.first), w = drawClipBlock(c, y0, h);
+    if (w == null) continue;
     if (c.ref === bad) { ctx.strokeStyle = '#ff3030'; ctx.lineWidth = 3 * dpr; ctx.strokeRect(a + 2, y0 + 2, w - 4, h - 4); }
   }
   const sel = S.clips.find((c) => c.id === S.selected);
@@ -159,6 +167,7 @@ export function drawTimeline() {
     ctx.strokeRect(a + 1, y0 + 1, Math.max(b - a - 3, 1), h - 2);
   }
   drawLabels(dpr);
+  if (hooks.drawOverlay) hooks.drawOverlay(ctx, { W, dpr, y0, h });  // a compared track (agreement.js)
   // loop range
   if (S.loop && S.loopRange) {
     const a = fx(S.loopRange.first), b = fx(S.loopRange.end);

@@ -1,1 +1,2 @@
 mogra_test(annotate_knn_labels_test SOURCES knn_labels_test.cpp LIBS mogra_annotate)
+mogra_test(annotate_label_loop_test SOURCES label_loop_test.cpp LIBS mogra_annotate)

@@ -15,6 +15,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "annotate/label_loop.h"
 #include "annotate/segment.h"
 #include "body/contacts.h"
 #include "tests/support/sample_takes.h"
@@ -153,6 +154,38 @@ struct Set {
     return q;
   }
 };
+
+// Gesture weights: the same feature, only the pose profile counts. A clip as long as the
+// confirmed wave but posed like the confirmed bow is proposed "bow".
+TEST(KnnFeatures, GestureOptionsWeighThePoseAlone) {
+  const KnnFeatureOptions gesture = GestureKnnFeatureOptions();
+  EXPECT_EQ(KnnFeatureDimension(gesture), KnnFeatureDimension(KnnFeatureOptions{}));
+  for (const FeatureBlock& block : KnnFeatureBlocks(gesture))
+    EXPECT_EQ(block.weight, block.name == "pose" ? 1.0f : 0.0f) << block.name;
+  const KnnFeatureOptions capture =
+      GestureKnnFeatureOptions({.reference = DirectionReference::kCaptureZ});
+  EXPECT_EQ(capture.reference, DirectionReference::kCaptureZ);  // the rest of the options stay
+  const uint32_t dim = KnnFeatureDimension(gesture);
+  const auto row = [&](float duration, float pose) {
+    std::vector<float> r(dim, 0.0f);
+    r[0] = duration;
+    for (const FeatureBlock& block : KnnFeatureBlocks(gesture)) {
+      if (block.name == "pose") std::fill_n(r.begin() + block.offset, block.size, pose);
+    }
+    return r;
+  };
+  std::vector<float> features;
+  for (const auto& r : {row(1.0f, 0.0f), row(6.0f, 1.0f), row(6.0f, 0.1f), row(1.0f, 0.9f)})
+    features.insert(features.end(), r.begin(), r.end());
+  auto loop = LabelLoop::Build(features, gesture, {.k = 1});
+  ASSERT_TRUE(loop.ok()) << loop.error().message;
+  std::vector<size_t> changed;
+  ASSERT_TRUE(loop->Confirm(0, "bow", changed).ok());
+  ASSERT_TRUE(loop->Confirm(1, "wave", changed).ok());
+  ASSERT_TRUE(loop->prediction(2).known);
+  EXPECT_EQ(loop->vocabulary()[loop->prediction(2).label], "bow");
+  EXPECT_EQ(loop->vocabulary()[loop->prediction(3).label], "wave");
+}
 
 TEST(LabelPropagator, MajorityAndConfidence) {
   Set set;

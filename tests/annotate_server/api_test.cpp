@@ -108,6 +108,60 @@ TEST_F(ApiTest, InfoListsTheGrammarsTerminals) {
   EXPECT_TRUE(info["requirements"].contains("pass"));
 }
 
+// The take browser's routes: statuses from the clips, counts, groups, paging, `around`, the next
+// take to label, and 400s naming the bad parameter.
+TEST_F(ApiTest, TakeBrowserListsPagesAndFindsTheNextTakeToLabel) {
+  json all = Get("/api/takes");
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0]["status"], "unlabelled");
+  EXPECT_EQ(all[0]["clips"], 0);
+  EXPECT_TRUE(all[0]["parses"].is_null());
+  EXPECT_TRUE(all[0].contains("date"));
+  NewClip(0, 50, "catch");
+  json page = Get("/api/takes/browse?limit=1");
+  EXPECT_EQ(page["total"], 2);
+  EXPECT_EQ(page["limit"], 1);
+  ASSERT_EQ(page["takes"].size(), 1u);
+  EXPECT_EQ(page["takes"][0]["ref"], "take:1");
+  EXPECT_EQ(page["takes"][0]["status"], "proposed");
+  EXPECT_EQ(page["counts"]["proposed"], 1);
+  EXPECT_EQ(page["counts"]["unlabelled"], 1);
+  ASSERT_EQ(page["groups"].size(), 1u);
+  EXPECT_EQ(page["groups"][0]["session"], "s1");
+  EXPECT_EQ(page["groups"][0]["performer"], "Ana");
+  EXPECT_EQ(page["groups"][0]["counts"]["total"], 2);
+  // The page around take:2, and its place in the list.
+  json around = Get("/api/takes/browse?limit=1&around=take:2");
+  EXPECT_EQ(around["offset"], 1);
+  EXPECT_EQ(around["index"], 1);
+  EXPECT_EQ(around["takes"][0]["ref"], "take:2");
+  json filtered = Get("/api/takes?status=unlabelled");
+  ASSERT_EQ(filtered.size(), 1u);
+  EXPECT_EQ(filtered[0]["ref"], "take:2");
+  EXPECT_EQ(Get("/api/takes?q=nothing-matches").size(), 0u);
+  // Confirmed `catch` alone is no sentence of the basketball grammar: take:1 turns invalid.
+  ASSERT_EQ(Post("/api/clips/1/confirm", {{"row_version", 1}})->status, 200);
+  json invalid = Get("/api/takes/browse?status=invalid");
+  ASSERT_EQ(invalid["takes"].size(), 1u);
+  EXPECT_EQ(invalid["takes"][0]["parses"], false);
+  EXPECT_EQ(invalid["counts"]["invalid"], 1);
+  json next = Get("/api/takes/next?from=take:2&direction=1");
+  EXPECT_EQ(next["take"]["ref"], "take:2");  // the only take left to label: itself
+  next = Get("/api/takes/next?from=take:2&direction=-1&want=confirmed");
+  EXPECT_EQ(next["take"]["ref"], "take:1");
+  EXPECT_EQ(next["index"], 0);
+  EXPECT_TRUE(Get("/api/takes/next?from=take:1&q=zzz")["take"].is_null());
+  for (const char* bad : {"/api/takes/browse?limit=0", "/api/takes/browse?limit=5000",
+                          "/api/takes?status=done", "/api/takes/browse?sort=colour",
+                          "/api/takes/browse?offset=-1", "/api/takes/browse?around=clip:1",
+                          "/api/takes/next?direction=2", "/api/takes/next?from=x"}) {
+    auto res = client_->Get(bad);
+    ASSERT_TRUE(res) << bad;
+    EXPECT_EQ(res->status, 400) << bad << ": " << res->body;
+    EXPECT_TRUE(Json(res).contains("error")) << bad;
+  }
+}
+
 TEST_F(ApiTest, TakesAndSkeleton) {
   auto res = client_->Get("/api/takes");
   ASSERT_TRUE(res);
@@ -353,9 +407,17 @@ TEST_F(ApiTest, EventsRelationsValidationProposals) {
                  {{"take", 1}, {"first", 160}, {"end", 170}, {"symbol", "run"}, {"confidence", 2}})
                 ->status,
             400);
-  json proposals = Json(client_->Get("/api/proposals?take=1"));
+  // (creating them re-proposed them: the learning loop has the confirmed pass to learn from)
+  json proposals = Json(client_->Get("/api/proposals?take=1&order=confidence"));
   ASSERT_GE(proposals.size(), 2u);
-  EXPECT_EQ(proposals[0]["confidence"], 0.9);
+  for (size_t i = 1; i < proposals.size(); ++i)
+    EXPECT_GE(proposals[i - 1]["confidence"], proposals[i]["confidence"]) << proposals.dump();
+  // The default queue is the learning loop's: expected gain, highest first.
+  json queue = Json(client_->Get("/api/proposals?take=1"));
+  ASSERT_EQ(queue.size(), proposals.size());
+  for (size_t i = 1; i < queue.size(); ++i)
+    EXPECT_GE(queue[i - 1]["gain"], queue[i]["gain"]) << queue.dump();
+  EXPECT_EQ(client_->Get("/api/proposals?order=best")->status, 400);
 }
 
 TEST_F(ApiTest, StaticFilesOnlyFromTheEmbeddedSet) {
@@ -707,6 +769,154 @@ TEST_F(ApiTest, StopKeepsCommittedEdits) {
   auto stored = ClipStore(*library, "x").Get(clip["id"]);
   ASSERT_TRUE(stored.ok());
   EXPECT_EQ(stored->first, 10u);
+}
+
+}  // namespace
+}  // namespace mogra
+
+namespace mogra {
+namespace {
+
+// Issue 15: label by example. walker.bvh (tests/cli/data) walks three identical 30-frame
+// cycles; one marked cycle finds the other two (and nothing in the two still tiny takes), and
+// one undo takes the proposals back.
+TEST_F(ApiTest, SimilarClipsAreProposedFromOneExample) {
+  {
+    auto library = Library::Open(db_);
+    ASSERT_TRUE(library.ok()) << library.error().message;
+    ImportOptions options;
+    options.inputs = {std::string(MOGRA_SOURCE_DIR) + "/tests/cli/data/walker.bvh"};
+    options.session = "s1";
+    auto report = ImportFiles(*library, options);
+    ASSERT_TRUE(report.ok() && report->imported == 1u);
+  }
+  json example = NewClip(0, 30, "walk", 3);
+  const std::string path = "/api/clips/" + std::to_string(example["id"].get<int64_t>());
+  auto found = Post(path + "/similar", json::object());
+  ASSERT_TRUE(found);
+  ASSERT_EQ(found->status, 200) << found->body;
+  json out = Json(found);
+  ASSERT_EQ(out["proposals"].size(), 2u) << out.dump();
+  EXPECT_EQ(out["proposals"][0]["take"], "take:3");
+  EXPECT_EQ(out["proposals"][0]["first"], 30);
+  EXPECT_EQ(out["proposals"][0]["end"], 60);
+  EXPECT_EQ(out["proposals"][1]["first"], 60);
+  EXPECT_EQ(out["proposals"][0]["example"], "clip:" + std::to_string(example["id"].get<int>()));
+  EXPECT_GT(out["proposals"][0]["confidence"].get<double>(), 0.9);
+  EXPECT_EQ(out["result"]["added"], 2);
+  EXPECT_TRUE(out["failed"].is_array());
+  // The marked clip (proposed, as a person drew it) stays; two proposals join it.
+  json clips = Get("/api/clips?take=3&status=proposed");
+  ASSERT_EQ(clips.size(), 3u) << clips.dump();
+  EXPECT_EQ(clips[0]["origin"], "annotator");
+  EXPECT_EQ(clips[1]["origin"], "segment:examples");
+  EXPECT_EQ(clips[2]["origin"], "segment:examples");
+  // Fewer takes; bad bodies.
+  auto only = Post(path + "/similar", {{"takes", {"take:1"}}});
+  ASSERT_EQ(only->status, 200) << only->body;
+  EXPECT_TRUE(Json(only)["proposals"].empty());
+  EXPECT_EQ(Post(path + "/similar", {{"takes", {"clip:1"}}})->status, 400);
+  EXPECT_EQ(Post(path + "/similar", {{"takes", {"take:99"}}})->status, 404);
+  EXPECT_EQ(Post(path + "/similar", {{"min_confidence", 2}})->status, 400);
+  EXPECT_EQ(Post("/api/clips/999/similar", json::object())->status, 404);
+  // One undo removes both proposals.
+  auto undo = client_->Post("/api/undo", "", "application/json");
+  ASSERT_EQ(undo->status, 200) << undo->body;
+  EXPECT_EQ(Get("/api/clips?take=3&status=proposed").size(), 1u);
+}
+
+// A second server on the port in use is refused (never split the connections with the first), and
+// a client that keeps its connection is served on it for more than httplib's default 5 requests.
+TEST_F(ApiTest, ThePortInUseIsRefusedAndConnectionsAreKept) {
+  AnnotateOptions options;
+  options.db_path = db_;
+  options.grammar_path = "";
+  options.port = server_->port();
+  auto second = AnnotateServer::Create(options);
+  ASSERT_FALSE(second.ok());
+  EXPECT_NE(second.error().message.find("in use"), std::string::npos) << second.error().message;
+
+  int connections = 0;
+  client_->set_keep_alive(true);
+  client_->set_socket_options([&connections](socket_t) { ++connections; });
+  for (int i = 0; i < 50; ++i) ASSERT_EQ(client_->Get("/api/info")->status, 200);
+  EXPECT_EQ(connections, 1);
+  client_->stop();  // else the server's stop waits for this idle connection's keep-alive timeout
+}
+
+// Two annotators through the API: X-Mogra-Track scopes reads and writes, an edit of the other
+// track's clip is refused, and GET /api/agreement reports on the two (kappa by hand: 240 frames,
+// default walk [0,120) run [120,240), bob walk [0,100) run [100,240): agreed 220,
+// sum n_k m_k = 120·100 + 120·140 = 28800, kappa = (240·220 − 28800) / (240² − 28800) =
+// 24000/28800).
+TEST_F(ApiTest, TracksAndAgreement) {
+  NewClip(0, 120, "walk");
+  NewClip(120, 240, "run");
+  const httplib::Headers bob = {{"X-Mogra-Track", "bob"}, {"X-Mogra-User", "bob"}};
+  auto post_bob = [&](int first, int end, const char* symbol) {
+    return client_->Post(
+        "/api/clips", bob,
+        json{{"take", 1}, {"first", first}, {"end", end}, {"symbol", symbol}}.dump(),
+        "application/json");
+  };
+  auto walk = post_bob(0, 100, "walk");
+  ASSERT_TRUE(walk);
+  ASSERT_EQ(walk->status, 201) << walk->body;
+  EXPECT_EQ(Json(walk)["track"], "bob");
+  ASSERT_EQ(post_bob(100, 240, "run")->status, 201);
+  EXPECT_EQ(Get("/api/takes/1/clips").size(), 2u);
+  EXPECT_EQ(Get("/api/takes/1/clips")[0]["track"], "default");
+  json bobs = Get("/api/takes/1/clips", bob);
+  ASSERT_EQ(bobs.size(), 2u);
+  EXPECT_EQ(bobs[0]["end"], 100);
+  // Bob cannot relabel the default track's clip; "default" names it explicitly.
+  const int64_t first_default = Get("/api/takes/1/clips")[0]["id"];
+  auto relabel =
+      client_->Patch("/api/clips/" + std::to_string(first_default), bob,
+                     json{{"symbol", "jog"}, {"row_version", 1}}.dump(), "application/json");
+  ASSERT_TRUE(relabel);
+  EXPECT_EQ(relabel->status, 400) << relabel->body;
+  EXPECT_NE(relabel->body.find("on the default track"), std::string::npos) << relabel->body;
+  EXPECT_EQ(Get("/api/takes/1/clips", {{"X-Mogra-Track", "default"}})[0]["symbol"], "walk");
+  auto bad_track = client_->Get("/api/takes/1/clips", {{"X-Mogra-Track", "two words"}});
+  ASSERT_TRUE(bad_track);
+  EXPECT_EQ(bad_track->status, 400);
+
+  json tracks = Get("/api/tracks");
+  ASSERT_EQ(tracks.size(), 2u);
+  EXPECT_EQ(tracks[0]["track"], "default");
+  EXPECT_EQ(tracks[1]["track"], "bob");
+  EXPECT_EQ(tracks[1]["clips"], 2);
+
+  json report = Get("/api/agreement?who=default&who=bob");
+  ASSERT_TRUE(report["overall"]["kappa"].is_number()) << report.dump();
+  EXPECT_NEAR(report["overall"]["kappa"].get<double>(), 24000.0 / 28800.0, 1e-12);
+  EXPECT_EQ(report["overall"]["frames"], 240);
+  EXPECT_EQ(report["takes"], json::array({"take:1"}));
+  ASSERT_EQ(report["disagreements"].size(), 1u);
+  EXPECT_EQ(report["disagreements"][0], (json{{"take", "take:1"},
+                                              {"first", 100},
+                                              {"end", 120},
+                                              {"frames", 20},
+                                              {"a", "walk"},
+                                              {"b", "run"}}));
+  EXPECT_EQ(report["boundaries"]["matched"], 0);  // 120 and 100: past the 10-frame tolerance
+  json loose = Get("/api/agreement?who=default&who=bob&tolerance=20");
+  EXPECT_EQ(loose["boundaries"]["matched"], 1);
+  EXPECT_EQ(loose["boundaries"]["mean_frames"], 20.0);
+  EXPECT_EQ(Get("/api/agreement?who=default&who=bob&min_frames=21")["disagreements"].size(), 0u);
+  EXPECT_EQ(client_->Get("/api/agreement?who=bob")->status, 400);
+  EXPECT_EQ(client_->Get("/api/agreement?who=bob&who=bob")->status, 400);
+  EXPECT_EQ(client_->Get("/api/agreement?who=bob&who=default&take=99")->status, 404);
+  EXPECT_EQ(client_->Get("/api/agreement?who=bob&who=default&tolerance=x")->status, 400);
+  EXPECT_EQ(client_->Get("/api/agreement?who=bob&who=default&min_frames=0")->status, 400);
+  // Undo is the author's: bob's Ctrl+Z takes back his run, not the default track's.
+  auto undo = client_->Post("/api/undo", bob, "{}", "application/json");
+  ASSERT_TRUE(undo);
+  EXPECT_EQ(undo->status, 200) << undo->body;
+  EXPECT_EQ(Get("/api/takes/1/clips", bob).size(), 1u);
+  EXPECT_EQ(Get("/api/takes/1/clips").size(), 2u);
+  client_->stop();
 }
 
 }  // namespace

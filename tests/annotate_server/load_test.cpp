@@ -109,7 +109,8 @@ struct Ledger {
   std::map<int64_t, Acknowledged> clips;
   std::vector<double> latencies_ms;
   size_t writes = 0, conflicts = 0, transport_failures = 0;
-  std::vector<std::string> failures;  // wrong answers (kept short)
+  std::vector<std::string> failures;          // wrong answers (kept short)
+  std::vector<std::string> transport_errors;  // requests with no answer, and why (kept short)
 
   void Ack(const json& clip) {
     std::lock_guard lock(mutex);
@@ -133,6 +134,7 @@ void RunClient(int index, int port, int64_t shared_take, int64_t own_take,
                const std::atomic<bool>& killed, Ledger& ledger) {
   httplib::Client client("127.0.0.1", port);
   client.set_keep_alive(true);
+  client.set_tcp_nodelay(true);  // as browsers do: else Nagle holds the body for a delayed ACK
   client.set_read_timeout(30, 0);
   const httplib::Headers who = {{"X-Mogra-User", "client" + std::to_string(index)}};
   std::mt19937 rng(1000 + index);
@@ -184,6 +186,10 @@ void RunClient(int index, int port, int64_t shared_take, int64_t own_take,
       if (killed) break;  // the server died under this request: not acknowledged
       std::lock_guard lock(ledger.mutex);
       ++ledger.transport_failures;
+      if (ledger.transport_errors.size() < 8) {
+        ledger.transport_errors.push_back(method + " " + path + " after " + std::to_string(ms) +
+                                          " ms: " + httplib::to_string(res.error()));
+      }
       continue;
     }
     latencies.push_back(ms);
@@ -292,6 +298,7 @@ class AnnotatorLoad : public ::testing::Test {
   void ExpectNoWrongAnswers() {
     for (const std::string& f : ledger_.failures) ADD_FAILURE() << f;
     EXPECT_EQ(ledger_.transport_failures, 0u);
+    for (const std::string& e : ledger_.transport_errors) ADD_FAILURE() << "no answer: " << e;
   }
 
   test::TempDir dir_;

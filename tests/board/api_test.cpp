@@ -8,6 +8,7 @@
 
 #include "db/import.h"
 #include "db/library.h"
+#include "synth/player_colours.h"
 #include "tests/board/board_api_fixture.h"
 #include "tests/support/test_support.h"
 
@@ -99,6 +100,10 @@ TEST_F(BoardApi, CheckGivesTheCliReasonAndWhere) {
   EXPECT_EQ(ok["feasible"], true);
   EXPECT_EQ(ok["ball_holder"], "A1");
   EXPECT_EQ(ok["players"][1]["role"], json({"run", "catch", "shoot"}));
+  // Each player's kit, from the palette scene.glb and court.svg use: A1 and A2 differ.
+  EXPECT_EQ(ok["players"][0]["colour"], HexColour(PlayerColour("offense", 0)));
+  EXPECT_EQ(ok["players"][1]["colour"], HexColour(PlayerColour("offense", 1)));
+  EXPECT_NE(ok["players"][0]["colour"], ok["players"][1]["colour"]);
   const fs::path infeasible = fs::path(MOGRA_SOURCE_DIR) / "examples/diagrams/infeasible";
   size_t checked = 0;
   for (const auto& entry : fs::directory_iterator(infeasible)) {

@@ -88,6 +88,17 @@ mogra_cli_test(export_bad_units CODE 2 MATCH "--units expects original" ARGS --d
 mogra_cli_test(export_unwritable CODE 1 MATCH "cannot write '/proc/x.bvh'" ARGS --db ${cli_db} export take:1 -f bvh -o /proc/x.bvh)
 mogra_cli_test(check CODE 0 MATCH "checked 1 take\\(s\\): consistent" ARGS --db ${cli_db} check)
 mogra_cli_test(check_json CODE 0 MATCH "\"consistent\": true" ARGS --db ${cli_db} check --json)
+# Issue 18: the take store's layouts, mogra migrate, import --precision.
+mogra_cli_test(check_json_layouts CODE 0 MATCH "\"takes_by_layout\": {[^}]*\"2\": 1"
+               ARGS --db ${cli_db} check --json)
+mogra_cli_test(migrate_nothing CODE 0 MATCH "every take file is in layout 2 already, nothing to do"
+               ARGS --db ${cli_db} migrate)
+mogra_cli_test(migrate_dry_run_json CODE 0 MATCH "\"pending\": 0" ARGS --db ${cli_db} migrate --dry-run --json)
+mogra_cli_test(help_migrate STANDALONE CODE 0 MATCH "Usage:.*migrate.*--dry-run" ARGS migrate --help)
+mogra_cli_test(import_precision_bad CODE 2
+               MATCH "--precision: expected 'lossless', 'lossy' \\(0.1 mm\\) or a positive FK error bound.*found '1parsec'"
+               ARGS --db ${cli_db} import ${cli_data}/walker.bvh --precision 1parsec)
+mogra_cli_test(takes_json_layout CODE 0 MATCH "\"layout\": 2" ARGS --db ${cli_db} takes --json)
 set_tests_properties(cli_reimport cli_import_bad_value cli_import_missing cli_takes_table cli_takes_json cli_info
                      cli_export_bvh cli_check PROPERTIES DEPENDS cli_import_setup)
 # tiny.bvh is written in mogra's own layout, so its export is byte-identical: same SHA-256.
@@ -184,7 +195,7 @@ mogra_index_step(check_missing CODE 0 MATCH "consistent.*index-missing: no trans
 mogra_index_step(build CODE 0 MATCH "built the transition index \\(it was missing\\): 3 clip\\(s\\) of 2 symbol\\(s\\).*run +1 +0.*walk +2 +0" ARGS index)
 mogra_index_step(fresh CODE 0 MATCH "the transition index is fresh: 3 clip\\(s\\)" ARGS index)
 # Issue 21: which search each range gets, and why (the threshold and where it came from).
-mogra_index_step(explain CODE 0 MATCH "threshold 8192: measured by mogra_bench_transitions.*walk +2 +exhaustive +2 rows <= threshold 8192: exhaustive scan" ARGS index --explain)
+mogra_index_step(explain CODE 0 MATCH "threshold 16384: measured by mogra_bench_transitions.*walk +2 +exhaustive +2 rows <= threshold 16384: exhaustive scan" ARGS index --explain)
 mogra_index_step(check_fresh CODE 0 MATCH "consistent" NO_MATCH "index-" ARGS check)
 mogra_index_step(json CODE 0 MATCH "\"built\": true.*\"clips\": 3" ARGS index --rebuild --json)
 mogra_index_step(next CODE 0 MATCH "clip:1 \\(walk, take:1 frames .0, 30\\)\\): the 2 best clips to follow it.*RANK +CLIP.* 1 +clip:2 +walk +proposed +take:1 +.30, 60\\) +0\\.0000"
@@ -202,7 +213,10 @@ mogra_index_step(relabel CODE 0 MATCH "labelled clip:3" ARGS label clip:3 walk)
 mogra_index_step(check_stale CODE 0 MATCH "index-stale: transition index is stale: built from catalog revision" ARGS check)
 mogra_index_step(auto_rebuild CODE 0 MATCH "the transition index was stale; built it \\(3 clips\\).*clip:3 +walk" ARGS transitions clip:2 --symbol walk)
 include(issue22.cmake)
+include(takes.cmake)
 include(grammar.cmake)
 include(diagram.cmake)
 include(synth.cmake)
 include(hostile.cmake)
+include(examples.cmake)
+include(agreement.cmake)

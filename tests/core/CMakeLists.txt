@@ -5,3 +5,5 @@ mogra_test(core_units_test SOURCES units_test.cpp LIBS mogra_core mogra_importer
 mogra_test(core_euler_test SOURCES euler_test.cpp LIBS mogra_core)
 mogra_test(core_file_io_test SOURCES file_io_test.cpp LIBS mogra_core)
 mogra_test(core_json_nesting_test SOURCES json_nesting_test.cpp LIBS mogra_core)
+mogra_test(core_label_choice_test SOURCES label_choice_test.cpp LIBS mogra_core)
+mogra_test(core_symmetric_eigen_test SOURCES symmetric_eigen_test.cpp LIBS mogra_core)

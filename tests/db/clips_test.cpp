@@ -268,6 +268,37 @@ TEST_F(ClipsTest, ConfirmAboveAConfidence) {
   EXPECT_EQ(confirmed->clips.front().status, "confirmed");
 }
 
+// An undecided rule label ("run/dash?", core/label_choice.h) stays proposed: confirming it is
+// refused with the candidates named, --above passes it by, labelling it one of them confirms.
+TEST_F(ClipsTest, AnUndecidedLabelStaysProposed) {
+  NewClip undecided = Walk(0, 10);
+  undecided.symbol = "run/dash?";
+  undecided.confidence = 0.25;
+  auto added = store_->Add(undecided);
+  ASSERT_TRUE(added.ok()) << added.error().message;
+  NewClip confirmed = undecided;
+  confirmed.first = 20, confirmed.end = 30, confirmed.status = kConfirmed;
+  auto refused_new = store_->Add(confirmed);
+  ASSERT_FALSE(refused_new.ok());
+  EXPECT_NE(refused_new.error().message.find("label it run or dash"), std::string::npos)
+      << refused_new.error().message;
+  auto refused = store_->Confirm({ClipAtVersion{added->id, std::nullopt}});
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("clip:" + std::to_string(added->id) +
+                                         " has the undecided label 'run/dash?'"),
+            std::string::npos)
+      << refused.error().message;
+  EXPECT_EQ(store_->Get(added->id)->status, kProposed);
+  auto above = store_->ConfirmAbove(0.1);
+  ASSERT_TRUE(above.ok()) << above.error().message;
+  EXPECT_EQ(above->newly_confirmed, 0u);
+  EXPECT_FALSE(store_->Label(added->id, "run/dash?", true, std::nullopt).ok());
+  auto labelled = store_->Label(added->id, "dash", true, std::nullopt);
+  ASSERT_TRUE(labelled.ok()) << labelled.error().message;
+  EXPECT_EQ(labelled->status, kConfirmed);
+  EXPECT_EQ(labelled->symbol, "dash");
+}
+
 TEST_F(ClipsTest, ContactEventsAreReplacedPerKind) {
   ASSERT_TRUE(store_->AddEvent(take_, 5, "release").ok());
   std::vector<Event> contacts = {{0, take_, 3, "contact_left", "contacts"},

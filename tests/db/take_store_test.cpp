@@ -24,6 +24,13 @@ Take TinyTake(int frames) {
   return std::move(takes->front());
 }
 
+TakeEncoding FrameScanlines(int level = 1) {
+  TakeEncoding encoding;
+  encoding.layout = TakeLayout::kFrameScanlines;
+  encoding.level = level;
+  return encoding;
+}
+
 std::string WriteExr(const test::TempDir& dir, const Take& take, const TakeFileHeader& header) {
   auto encoded = EncodeTakeExr(take.skeleton, take.motion, header);
   EXPECT_TRUE(encoded.ok()) << encoded.error().message;
@@ -128,14 +135,15 @@ TEST(TakeStore, CorruptFileIsAnErrorNotACrash) {
   EXPECT_FALSE(ReadTakeExrInfo(path).ok());
 }
 
-// The chunks are built by hand (db/take_exr_encode.cpp); Imf::InputFile must decode them
+// Layout 1's chunks are built by hand (db/take_exr_encode.cpp); Imf::InputFile must decode them
 // bit-exactly at every level, including a last chunk shorter than 16 scanlines.
 TEST(TakeStore, EveryZipLevelDecodesThroughImf) {
   test::TempDir dir;
   const Take take = TinyTake(37);
   for (int level : {0, 1, 6, 12}) {
-    auto encoded = EncodeTakeExr(take.skeleton, take.motion,
-                                 {take.motion.frame_time(), 0.01, "x", "{}"}, level);
+    auto encoded =
+        EncodeTakeExr(take.skeleton, take.motion, {take.motion.frame_time(), 0.01, "x", "{}"},
+                      FrameScanlines(level));
     ASSERT_TRUE(encoded.ok()) << encoded.error().message;
     const std::string path = (dir / ("level" + std::to_string(level) + ".exr")).string();
     ASSERT_TRUE(WriteFileAtomically(path, *encoded).ok());
@@ -145,7 +153,8 @@ TEST(TakeStore, EveryZipLevelDecodesThroughImf) {
   }
 }
 
-// Random bit patterns do not deflate: those chunks are stored raw, which readers tell by size.
+// Random bit patterns do not deflate: layout 1 stores those chunks raw, which readers tell by
+// size.
 TEST(TakeStore, IncompressibleChunksAreStoredRaw) {
   RawSkeleton raw;
   raw.joints.push_back({"Hips",
@@ -166,7 +175,7 @@ TEST(TakeStore, IncompressibleChunksAreStoredRaw) {
     } while (!std::isfinite(v));
   }
   const Motion motion(frames, 6, 0.01, values);
-  auto encoded = EncodeTakeExr(*skeleton, motion, {0.01, 1.0, "x", "{}"});
+  auto encoded = EncodeTakeExr(*skeleton, motion, {0.01, 1.0, "x", "{}"}, FrameScanlines());
   ASSERT_TRUE(encoded.ok()) << encoded.error().message;
   EXPECT_GT(encoded->size(), values.size() * sizeof(float));  // nothing was compressed
   test::TempDir dir;
@@ -180,13 +189,17 @@ TEST(TakeStore, IncompressibleChunksAreStoredRaw) {
 TEST(TakeStore, ZipLevelOutsideTheRangeIsAnError) {
   const Take take = TinyTake(5);
   for (int level : {-1, 13}) {
-    auto encoded = EncodeTakeExr(take.skeleton, take.motion,
-                                 {take.motion.frame_time(), 0.01, "x", "{}"}, level);
-    ASSERT_FALSE(encoded.ok());
-    EXPECT_NE(
-        encoded.error().message.find("ZIP level " + std::to_string(level) + " is outside 0-12"),
-        std::string::npos)
-        << encoded.error().message;
+    for (TakeLayout layout : {TakeLayout::kFrameScanlines, TakeLayout::kChannelChunks}) {
+      TakeEncoding encoding;
+      encoding.layout = layout;
+      encoding.level = level;
+      auto encoded = EncodeTakeExr(take.skeleton, take.motion,
+                                   {take.motion.frame_time(), 0.01, "x", "{}"}, encoding);
+      ASSERT_FALSE(encoded.ok());
+      EXPECT_NE(encoded.error().message.find("level " + std::to_string(level) + " is outside 0-12"),
+                std::string::npos)
+          << encoded.error().message;
+    }
   }
 }
 

@@ -23,6 +23,10 @@ const inView = (s, first, end) => first >= s.view0 && end <= s.view1;
 
 await finish(env, async () => {
   const page = await openPage(await browserContext(env), url);
+  // A long take is labelled with the take browser hidden (☰ takes): the timeline gets the
+  // window's width, which is what the label and colour checks below are about.
+  await page.click('#browser-toggle');
+  await page.waitForTimeout(300);
   const s0 = await annotator(page);
   check(s0.clips.length > 40 && s0.view1 - s0.view0 === 1901, `take:1 shows all 1901 frames with ${s0.clips.length} clips`);
   await page.waitForTimeout(200);

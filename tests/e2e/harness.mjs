@@ -164,3 +164,11 @@ export async function finish(env, body) {
   console.log(failures.length ? `${failures.length} failure(s)` : 'all end-to-end checks passed');
   process.exit(failures.length ? 1 : 0);
 }
+
+// A database made by a command of the test's (no corpus): Chromium and playwright-core, or exit 77.
+export async function setUpGenerated(name) {
+  const chromium = await loadChromium();
+  fs.mkdirSync(out, { recursive: true });
+  const work = fs.mkdtempSync(path.join(os.tmpdir(), 'mogra-e2e-'));
+  return { chromium, work, db: path.join(work, name), servers: [], contexts: [] };
+}

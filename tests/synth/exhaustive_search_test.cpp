@@ -43,7 +43,8 @@ std::vector<Transition> Naive(const std::vector<float>& rows, const float* query
 std::vector<Transition> Scan(const ScanRows& scan, const float* query,
                              const std::vector<int64_t>& ids, const ScanFilter& filter, size_t k) {
   std::vector<Transition> out(k);
-  out.resize(ScanNearest(scan, query, ids.data(), filter, out));
+  ScanScratch scratch;
+  out.resize(ScanNearest(scan, query, ids.data(), filter, out, scratch));
   return out;
 }
 
@@ -125,19 +126,21 @@ TEST(ExhaustiveSearch, EmptyRangeSpanOrRowsReturnNothing) {
   const ScanRows scan(rows);
   ScanFilter filter;  // [0, 0): an empty symbol
   std::vector<Transition> out(10);
-  EXPECT_EQ(ScanNearest(scan, rows.data(), ids.data(), filter, out), 0u);
+  ScanScratch scratch;
+  EXPECT_EQ(ScanNearest(scan, rows.data(), ids.data(), filter, out, scratch), 0u);
   filter.first = 9;
   filter.last = 4;
-  EXPECT_EQ(ScanNearest(scan, rows.data(), ids.data(), filter, out), 0u);
+  EXPECT_EQ(ScanNearest(scan, rows.data(), ids.data(), filter, out, scratch), 0u);
   filter.first = 0;
   filter.last = 16;
-  EXPECT_EQ(ScanNearest(scan, rows.data(), ids.data(), filter, std::span<Transition>{}), 0u);
+  EXPECT_EQ(ScanNearest(scan, rows.data(), ids.data(), filter, std::span<Transition>{}, scratch),
+            0u);
   const ScanRows none;
-  EXPECT_EQ(ScanNearest(none, rows.data(), ids.data(), filter, out), 0u);
+  EXPECT_EQ(ScanNearest(none, rows.data(), ids.data(), filter, out, scratch), 0u);
   // Every row filtered out.
   const std::vector<uint8_t> allowed(16, 0);
   filter.allowed = allowed.data();
-  EXPECT_EQ(ScanNearest(scan, rows.data(), ids.data(), filter, out), 0u);
+  EXPECT_EQ(ScanNearest(scan, rows.data(), ids.data(), filter, out, scratch), 0u);
 }
 
 TEST(ExhaustiveSearch, OfferKeepsTheKBestSorted) {

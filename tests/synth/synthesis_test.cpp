@@ -141,7 +141,8 @@ TEST_F(Synthesis, NoPlayerFreezesBeforeTheEnd) {
 }
 
 // The ball leaves from and arrives at a hand (its centre within 15 cm of the palm at every
-// release and catch), a shot reaches the rim, and a dribble bounces it on the floor.
+// release and catch), a shot reaches the rim, a dribble bounces it on the floor, and it never
+// passes through a body.
 TEST_F(Synthesis, TheBallIsPlayed) {
   auto outcome = Run("double_team.json", 2);
   ASSERT_TRUE(outcome.ok()) << outcome.error().message;
@@ -171,6 +172,8 @@ TEST_F(Synthesis, TheBallIsPlayed) {
   for (const glm::vec3& p : ball.position) lowest = std::min(lowest, p.y);
   EXPECT_LT(lowest, kBallRadius + 0.02f);
   EXPECT_LE(ball.max_hand_distance_m, 0.15);
+  // Never inside a body it does not touch: held, dribbled or in flight.
+  EXPECT_LE(ball.max_body_penetration_m, 0.001) << ball.penetration_where;
 }
 
 // A defender who marks an attacker and has no other instruction stays between it and the rim,
