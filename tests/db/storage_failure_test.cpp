@@ -9,6 +9,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -104,13 +105,37 @@ TEST_F(StorageFailure, ImportOnAFullDisk) {
 // Without root: RLIMIT_FSIZE makes every write past the limit fail (EFBIG), like a full disk
 // for files that grow past it.
 TEST_F(StorageFailure, ImportPastTheFileSizeLimit) {
+  const std::vector<std::string> files = SomeSampleFiles(6);
+  // The limit sits between the catalog's files and the largest take file, measured on an import
+  // without a limit: take files shrink whenever the storage layout improves (layout 2 stores
+  // these six takes in 183 kB), so a fixed number stops reaching them.
+  uintmax_t largest_take = 0;
+  uintmax_t largest_other = 0;
+  {
+    test::TempDir probe;
+    const std::string probe_db = (probe.path() / "lib.mogra").string();
+    ASSERT_EQ(test::RunProcess({test::MograBinary(), "init", probe_db}).exit_code, 0);
+    std::vector<std::string> probe_import{"import"};
+    probe_import.insert(probe_import.end(), files.begin(), files.end());
+    ASSERT_EQ(Mogra(probe_db, probe_import).exit_code, 0);
+    for (const auto& entry : fs::recursive_directory_iterator(probe_db)) {
+      if (!entry.is_regular_file()) continue;
+      const bool take = entry.path().parent_path().filename() == "takes";
+      uintmax_t& largest = take ? largest_take : largest_other;
+      largest = std::max(largest, entry.file_size());
+    }
+  }
+  const uintmax_t limit = std::max(largest_other * 2, largest_take / 2);
+  ASSERT_LT(limit, largest_take) << "the catalog (" << largest_other
+                                 << " bytes) is too large beside the takes to test this";
+
   test::TempDir dir;
   const std::string db = (dir.path() / "lib.mogra").string();
   ASSERT_EQ(test::RunProcess({test::MograBinary(), "init", db}).exit_code, 0);
   std::vector<std::string> args{test::MograBinary(), "--db", db, "import", "--jobs", "2"};
-  for (const std::string& file : SomeSampleFiles(6)) args.push_back(file);
+  args.insert(args.end(), files.begin(), files.end());
   test::ProcessOptions limited;
-  limited.file_size_limit = 96 << 10;
+  limited.file_size_limit = static_cast<long>(limit);
   const test::Outcome outcome = test::RunProcess(args, limited);
   EXPECT_EQ(outcome.exit_code, 1) << outcome.out;
   EXPECT_NE(outcome.out.find("File too large"), std::string::npos) << outcome.out;
