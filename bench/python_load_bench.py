@@ -35,12 +35,16 @@ def load_bvh_channels(path):
 
 
 def best(fn, repeat):
-    times = []
+    """Best wall time and best CPU time (process_time) of `repeat` runs, and the last output.
+    Both sides are single-threaded, so on an idle machine the two agree; on a loaded one the
+    CPU time is the figure that does not measure the scheduler."""
+    times, cpu_times = [], []
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, cpu_start = time.perf_counter(), time.process_time()
         out = fn()
         times.append(time.perf_counter() - start)
-    return min(times), out
+        cpu_times.append(time.process_time() - cpu_start)
+    return min(times), min(cpu_times), out
 
 
 def main():
@@ -71,23 +75,28 @@ def main():
     def from_text():
         return [load_bvh_channels(sources[c.id])[c.first:c.end] for c in clips]
 
-    t_mogra, ours = best(with_mogra, args.repeat)
-    t_positions, _ = best(positions_with_mogra, args.repeat)
-    t_text, theirs = best(from_text, args.repeat)
+    t_mogra, cpu_mogra, ours = best(with_mogra, args.repeat)
+    t_positions, cpu_positions, _ = best(positions_with_mogra, args.repeat)
+    t_text, cpu_text, theirs = best(from_text, args.repeat)
     frames = sum(len(a) for a in ours)
     # Both must be the same frames: the database keeps the file's values (positions in metres).
     same_shape = all(a.shape == b.shape for a, b in zip(ours, theirs))
     figures = {
         "symbol": args.symbol, "clips": len(clips), "frames": frames,
         "mogra_channels_s": t_mogra, "mogra_positions_s": t_positions, "bvh_text_s": t_text,
-        "speedup": t_text / t_mogra, "same_shapes": same_shape, "load": os.getloadavg(),
+        "speedup": t_text / t_mogra, "mogra_channels_cpu_s": cpu_mogra,
+        "mogra_positions_cpu_s": cpu_positions, "bvh_text_cpu_s": cpu_text,
+        "cpu_speedup": cpu_text / cpu_mogra, "same_shapes": same_shape, "load": os.getloadavg(),
     }
     print(f"{len(clips)} '{args.symbol}' clip(s), {frames} frames; best of {args.repeat}, "
           f"load {os.getloadavg()[0]:.2f}")
-    print(f"  mogra channels()      {t_mogra * 1e3:9.2f} ms")
-    print(f"  mogra positions()     {t_positions * 1e3:9.2f} ms  (forward kinematics included)")
-    print(f"  BVH text with numpy   {t_text * 1e3:9.2f} ms  ({t_text / t_mogra:.1f}x mogra's "
-          f"channels(); shapes {'agree' if same_shape else 'DIFFER'})")
+    print("                          wall       CPU")
+    print(f"  mogra channels()      {t_mogra * 1e3:7.2f} ms {cpu_mogra * 1e3:7.2f} ms")
+    print(f"  mogra positions()     {t_positions * 1e3:7.2f} ms {cpu_positions * 1e3:7.2f} ms"
+          "  (forward kinematics included)")
+    print(f"  BVH text with numpy   {t_text * 1e3:7.2f} ms {cpu_text * 1e3:7.2f} ms")
+    print(f"  ratio to channels()   {t_text / t_mogra:7.1f}x   {cpu_text / cpu_mogra:7.1f}x"
+          f"  (shapes {'agree' if same_shape else 'DIFFER'})")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(figures, f, indent=2)

@@ -149,30 +149,58 @@ Result<std::vector<TakeRecord>> Library::ListTakes() {
   return takes;
 }
 
+namespace {
+
+// Prepares `sql` into `statement` the first time; afterwards the statement is reused.
+Status PrepareOnce(sql::Connection& connection, sql::Statement& statement, std::string_view sql) {
+  if (statement.prepared()) return Status::Ok();
+  auto prepared = connection.Prepare(sql);
+  if (!prepared) return prepared.error();
+  statement = std::move(*prepared);
+  return Status::Ok();
+}
+
+// Resets a reused statement when the read is over, whichever way it ends.
+struct ResetOnExit {
+  sql::Statement& statement;
+  ~ResetOnExit() { statement.Reset(); }
+};
+
+}  // namespace
+
 Result<TakeRecord> Library::GetTake(int64_t take_id) {
-  auto query =
-      connection_.Prepare(std::string("SELECT ") + TakeRecordColumns() +
-                          " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id WHERE t.id = ?");
-  if (!query) return query.error();
-  query->Bind(1, take_id);
-  auto row = query->Step();
+  MOGRA_TRY(
+      PrepareOnce(connection_, take_query_,
+                  std::string("SELECT ") + TakeRecordColumns() +
+                      " FROM takes t JOIN skeletons s ON s.id = t.skeleton_id WHERE t.id = ?"));
+  const ResetOnExit reset{take_query_};
+  take_query_.Bind(1, take_id);
+  auto row = take_query_.Step();
   if (!row) return row.error();
   if (!*row) {
     return MakeError(ErrorCode::kNotFound,
                      "no take:" + std::to_string(take_id) + " in '" + path_ + "'");
   }
-  return ReadTakeRecord(*query);
+  return ReadTakeRecord(take_query_);
 }
 
 Result<Skeleton> Library::LoadSkeleton(int64_t skeleton_id) {
-  auto query = connection_.Prepare("SELECT definition FROM skeletons WHERE id = ?");
-  if (!query) return query.error();
-  query->Bind(1, skeleton_id);
-  auto row = query->Step();
+  if (auto cached = skeletons_.find(skeleton_id); cached != skeletons_.end()) {
+    return cached->second;
+  }
+  MOGRA_TRY(
+      PrepareOnce(connection_, skeleton_query_, "SELECT definition FROM skeletons WHERE id = ?"));
+  const ResetOnExit reset{skeleton_query_};
+  skeleton_query_.Bind(1, skeleton_id);
+  auto row = skeleton_query_.Step();
   if (!row) return row.error();
   if (!*row)
     return MakeError(ErrorCode::kCorrupt, "missing skeleton " + std::to_string(skeleton_id));
-  return SkeletonFromJson(query->Text(0));
+  auto skeleton = SkeletonFromJson(skeleton_query_.Text(0));
+  if (!skeleton) return skeleton;
+  if (skeletons_.size() >= kMaxCachedSkeletons) skeletons_.clear();
+  skeletons_.emplace(skeleton_id, *skeleton);
+  return skeleton;
 }
 
 Result<Take> Library::LoadTake(int64_t take_id, uint32_t first, uint32_t end) {

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/motion.h"
@@ -65,6 +66,7 @@ class Library {
 
   Result<std::vector<TakeRecord>> ListTakes();
   Result<TakeRecord> GetTake(int64_t take_id);
+  // Parsed once per connection (skeleton rows never change); the result is the caller's copy.
   Result<Skeleton> LoadSkeleton(int64_t skeleton_id);
   // The whole take, or frames [first, end) of it (end = 0 means the last frame).
   Result<Take> LoadTake(int64_t take_id, uint32_t first = 0, uint32_t end = 0);
@@ -78,6 +80,16 @@ class Library {
       : path_(std::move(path)), connection_(std::move(connection)) {}
   std::string path_;
   sql::Connection connection_;
+  // Skeleton rows are content-addressed and never change once inserted (db/import.cpp), so a
+  // parsed skeleton stays right for the connection's life. Parsing its JSON was most of the cost
+  // of reading a short clip (issue 17), so LoadSkeleton parses each one once. Bounded: a library
+  // has a handful of skeletons; past kMaxCachedSkeletons the cache starts again.
+  static constexpr size_t kMaxCachedSkeletons = 256;
+  std::unordered_map<int64_t, Skeleton> skeletons_;
+  // GetTake's and LoadSkeleton's queries, prepared once and reset after each use (an unreset
+  // statement would hold its read snapshot). Declared after connection_, so finalized before it.
+  sql::Statement take_query_;
+  sql::Statement skeleton_query_;
 };
 
 // The columns of a TakeRecord in a SELECT over `takes t JOIN skeletons s ON s.id = t.skeleton_id`,

@@ -45,6 +45,7 @@ class Statement {
   // Steps to completion, collecting the first column of every row as an integer (a list of ids).
   Result<std::vector<int64_t>> IntColumn();
   void Reset();
+  bool prepared() const { return stmt_ != nullptr; }
 
   int64_t Int(int column) const;
   double Real(int column) const;

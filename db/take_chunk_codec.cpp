@@ -194,7 +194,6 @@ Status ChunkCoder::Encode(const float* values, size_t stride, size_t columns, ui
       }
       if (IntegerCost(k, frames, true, cost) &&
           (cost < best || (quantized && mode != first_mode))) {
-        best = cost;
         mode = first_mode + 1;
       }
     }
@@ -233,10 +232,12 @@ Status ChunkCoder::Encode(const float* values, size_t stride, size_t columns, ui
 }
 
 Status ChunkCoder::Decode(const char* data, size_t size, size_t columns, uint32_t frames,
-                          const ChannelCoding* coding, float* values, size_t stride) {
+                          const ChannelCoding* coding, float* values, size_t stride,
+                          uint32_t prefix) {
   if (frames == 0 || columns == 0 || size_t{frames} * columns > kMaxChunkValues) {
     return Corrupt("size out of range");
   }
+  if (prefix == 0 || prefix > frames) prefix = frames;
   raw_.resize(columns * kMaxColumnHeader + 4 * columns * size_t{frames});
   size_t inflated = 0;
   if (libdeflate_deflate_decompress(decompressor_.get(), data, size, raw_.data(), raw_.size(),
@@ -260,7 +261,8 @@ Status ChunkCoder::Decode(const char* data, size_t size, size_t columns, uint32_
   const size_t count = moving * (frames - 1);
   if (static_cast<size_t>(end - p) != 4 * count) return Corrupt("residual size mismatch");
   const uint8_t* planes = p;
-  size_t next = 0;  // index of the next residual
+  size_t next = 0;          // index of the next residual
+  size_t column_start = 0;  // index of the current column's first residual
   auto residual = [&](size_t i) {
     return static_cast<uint32_t>(planes[i]) | static_cast<uint32_t>(planes[count + i]) << 8 |
            static_cast<uint32_t>(planes[2 * count + i]) << 16 |
@@ -273,15 +275,18 @@ Status ChunkCoder::Decode(const char* data, size_t size, size_t columns, uint32_
     if (mode == kConstant) {
       const float value = FloatOf(Load<uint32_t>(p));
       p += 4;
-      for (uint32_t i = 0; i < frames; ++i) column[i * stride] = value;
+      for (uint32_t i = 0; i < prefix; ++i) column[i * stride] = value;
       continue;
     }
+    // Each moving column owns frames - 1 residuals; a prefix stops early, so start from there.
+    next = column_start;
+    column_start += frames - 1;
     const bool order_two = IsOrderTwo(mode);
     if (mode == kBits1 || mode == kBits2) {
       uint32_t previous = Load<uint32_t>(p), before = previous;
       p += 4;
       column[0] = FloatOf(previous);
-      for (uint32_t i = 1; i < frames; ++i) {
+      for (uint32_t i = 1; i < prefix; ++i) {
         const uint32_t prediction = order_two && i >= 2 ? 2u * previous - before : previous;
         const uint32_t current = prediction + static_cast<uint32_t>(UnZigZag(residual(next++)));
         column[i * stride] = FloatOf(current);
@@ -308,7 +313,7 @@ Status ChunkCoder::Decode(const char* data, size_t size, size_t columns, uint32_
       return decimal ? DecimalValue(k, decimals, scale) : QuantizedValue(k, step);
     };
     column[0] = value_of(previous);
-    for (uint32_t i = 1; i < frames; ++i) {
+    for (uint32_t i = 1; i < prefix; ++i) {
       const int64_t prediction = order_two && i >= 2 ? 2 * previous - before : previous;
       const int64_t current = prediction + UnZigZag(residual(next++));
       if (current <= -kIntegerLimit || current >= kIntegerLimit) return Corrupt("value overflow");

@@ -74,8 +74,11 @@ class ChunkCoder {
   // Decodes a chunk of exactly `frames` × `columns` into `values` (row-major, `stride` floats
   // per frame). `coding[c].scale` must be what the encoder was given. Corrupt input is an
   // error (kCorrupt), never a crash; `values` may then be partly written.
+  // `prefix` in [1, frames]: only frames [0, prefix) are reconstructed and written (`values`
+  // holds prefix rows); 0 means all. The whole stream is still inflated and checked, but a read
+  // that ends early in a chunk skips the predictor's work on the frames after it.
   Status Decode(const char* data, size_t size, size_t columns, uint32_t frames,
-                const ChannelCoding* coding, float* values, size_t stride);
+                const ChannelCoding* coding, float* values, size_t stride, uint32_t prefix = 0);
 
  private:
   struct Deleters {

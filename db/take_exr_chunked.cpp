@@ -32,9 +32,13 @@ std::vector<ChannelCoding> CodingFor(const Skeleton& skeleton, double unit_scale
 int32_t ChannelsHash(const Skeleton& skeleton) {
   uint32_t hash = 2166136261u;
   auto add = [&hash](char ch) { hash = (hash ^ static_cast<uint8_t>(ch)) * 16777619u; };
+  // The bytes of Skeleton::ChannelName ("Hips.Xrotation"), without building the strings: every
+  // read computes this.
   for (uint32_t c = 0; c < skeleton.channel_count(); ++c) {
     if (c) add('\n');
-    for (char ch : skeleton.ChannelName(c)) add(ch);
+    for (char ch : skeleton.name(skeleton.ChannelJoint(c))) add(ch);
+    add('.');
+    for (char ch : ChannelTypeName(skeleton.ChannelTypeAt(c))) add(ch);
   }
   return static_cast<int32_t>(hash);
 }
@@ -98,7 +102,8 @@ Result<std::string> EncodeChannelChunksExr(const Skeleton& skeleton, const Motio
   }
   const std::vector<ChannelCoding> coding = CodingFor(skeleton, header.unit_scale, encoding.steps);
   std::string encoded;
-  encoded.reserve(motion.values().size_bytes() / 4 + header.skeleton_json.size() + 64 * 1024);
+  encoded.reserve(motion.values().size_bytes() / 4 + header.skeleton_json.size() +
+                  size_t{64} * 1024);
   ExrCoreWriter writer(encoded);
   int part = 0;
   MOGRA_TRY(writer.Start());
@@ -206,9 +211,11 @@ Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
       return MakeError(ErrorCode::kCorrupt,
                        "'" + reader.path() + "' chunk " + std::to_string(y) + " is truncated");
     }
-    decoded.resize(size_t{count} * columns);
+    // Frames after the range's end in this chunk are not reconstructed.
+    const uint32_t prefix = std::min(end, chunk_first + count) - chunk_first;
+    decoded.resize(size_t{prefix} * columns);
     if (Status s = coder.Decode(reinterpret_cast<const char*>(packed.data()) + 4, bytes, columns,
-                                count, coding.data(), decoded.data(), columns);
+                                count, coding.data(), decoded.data(), columns, prefix);
         !s) {
       return MakeError(ErrorCode::kCorrupt, "'" + reader.path() + "' chunk " + std::to_string(y) +
                                                 ": " + s.error().message);

@@ -105,17 +105,24 @@ TEST_F(StorageFailure, ImportOnAFullDisk) {
 // Without root: RLIMIT_FSIZE makes every write past the limit fail (EFBIG), like a full disk
 // for files that grow past it.
 TEST_F(StorageFailure, ImportPastTheFileSizeLimit) {
-  const std::vector<std::string> files = SomeSampleFiles(6);
-  // The limit sits between the catalog's files and the largest take file, measured on an import
-  // without a limit: take files shrink whenever the storage layout improves (layout 2 stores
-  // these six takes in 183 kB), so a fixed number stops reaching them.
+  // The limit must pass the catalog's files (about 150 kB of SQLite pages and WAL) and stop a take
+  // file. Layout 2 stores a short take in less than that, so the test imports the corpus's three
+  // largest files without deflate (--zip-level 0), and sets the limit halfway between the two
+  // kinds of file as measured by the same import without a limit.
+  std::vector<std::string> files;
+  for (const fs::path& file : test::SampleBvhFiles()) files.push_back(file.string());
+  std::sort(files.begin(), files.end(), [](const std::string& a, const std::string& b) {
+    return fs::file_size(a) > fs::file_size(b);
+  });
+  files.resize(std::min<size_t>(files.size(), 3));
+  const std::vector<std::string> import_options{"import", "--jobs", "2", "--zip-level", "0"};
   uintmax_t largest_take = 0;
   uintmax_t largest_other = 0;
   {
     test::TempDir probe;
     const std::string probe_db = (probe.path() / "lib.mogra").string();
     ASSERT_EQ(test::RunProcess({test::MograBinary(), "init", probe_db}).exit_code, 0);
-    std::vector<std::string> probe_import{"import"};
+    std::vector<std::string> probe_import = import_options;
     probe_import.insert(probe_import.end(), files.begin(), files.end());
     ASSERT_EQ(Mogra(probe_db, probe_import).exit_code, 0);
     for (const auto& entry : fs::recursive_directory_iterator(probe_db)) {
@@ -125,14 +132,16 @@ TEST_F(StorageFailure, ImportPastTheFileSizeLimit) {
       largest = std::max(largest, entry.file_size());
     }
   }
-  const uintmax_t limit = std::max(largest_other * 2, largest_take / 2);
-  ASSERT_LT(limit, largest_take) << "the catalog (" << largest_other
-                                 << " bytes) is too large beside the takes to test this";
+  ASSERT_GT(largest_take, largest_other * 3 / 2)
+      << "the catalog (" << largest_other << " bytes) is too large beside the largest take ("
+      << largest_take << " bytes) to test this";
+  const uintmax_t limit = largest_other + (largest_take - largest_other) / 2;
 
   test::TempDir dir;
   const std::string db = (dir.path() / "lib.mogra").string();
   ASSERT_EQ(test::RunProcess({test::MograBinary(), "init", db}).exit_code, 0);
-  std::vector<std::string> args{test::MograBinary(), "--db", db, "import", "--jobs", "2"};
+  std::vector<std::string> args{test::MograBinary(), "--db", db};
+  args.insert(args.end(), import_options.begin(), import_options.end());
   args.insert(args.end(), files.begin(), files.end());
   test::ProcessOptions limited;
   limited.file_size_limit = static_cast<long>(limit);

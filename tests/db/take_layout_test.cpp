@@ -81,6 +81,15 @@ TEST(ChunkCodec, EveryBitPatternRoundTrips) {
       coder.Decode(chunk.data(), chunk.size(), columns, frames, coding.data(), back.data(), columns)
           .ok());
   EXPECT_TRUE(SameBits(back, values));
+  // A prefix of the chunk: exactly its first rows, in every mode above.
+  for (uint32_t prefix : {1u, 2u, 3u, 150u, frames - 1}) {
+    std::vector<float> head(size_t{prefix} * columns);
+    ASSERT_TRUE(coder
+                    .Decode(chunk.data(), chunk.size(), columns, frames, coding.data(), head.data(),
+                            columns, prefix)
+                    .ok());
+    EXPECT_TRUE(SameBits(head, std::span<const float>(values).first(head.size()))) << prefix;
+  }
   // One frame, and a single column inside a wider row (the stride).
   ASSERT_TRUE(coder.Encode(values.data(), columns, 1, 1, coding.data(), chunk).ok());
   float one = 0;
