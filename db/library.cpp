@@ -210,7 +210,8 @@ Result<Take> Library::LoadTake(int64_t take_id, uint32_t first, uint32_t end) {
   if (!skeleton) return skeleton.error();
   if (end == 0) end = record->frames;
   std::vector<float> values;
-  MOGRA_TRY(ReadTakeExrFrames(TakeFilePath(take_id), *skeleton, first, end, values));
+  MOGRA_TRY(
+      ReadTakeExrFrames(TakeFilePath(take_id), *skeleton, first, end, values, record->data_sha256));
   Take take;
   take.name = record->name;
   take.source_root = record->source_root;

@@ -7,7 +7,10 @@
 #include <OpenEXR/openexr.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
+#include <string>
+#include <string_view>
 
 #include "db/take_chunk_codec.h"
 #include "db/take_exr_attributes.h"
@@ -166,9 +169,55 @@ Status ReadChannelChunksInfo(const ExrCoreReader& reader, TakeFileInfo& info) {
   return Status::Ok();
 }
 
+namespace {
+
+// The last few chunks decoded under a content key (ReadTakeExrFrames), per thread. A short clip
+// inflates a whole chunk; the clips of one take that follow it often lie in the same chunk.
+class DecodedChunkCache {
+ public:
+  struct Entry {
+    std::string key;
+    uint32_t first_frame = 0;  // of the chunk: whatever the chunk size, the rows are these frames
+    uint32_t rows = 0;         // decoded rows: a prefix of the chunk
+    size_t columns = 0;
+    uint64_t used = 0;
+    std::vector<float> values;
+  };
+  // Chunks larger than this are decoded but not kept (bounds the cache at 8 MB per thread).
+  static constexpr size_t kMaxValues = size_t{1} << 18;
+
+  const Entry* Find(std::string_view key, uint32_t first_frame, size_t columns, uint32_t rows) {
+    for (Entry& e : entries_) {
+      if (e.rows >= rows && e.first_frame == first_frame && e.columns == columns && e.key == key) {
+        e.used = ++clock_;
+        return &e;
+      }
+    }
+    return nullptr;
+  }
+  // The least recently used entry, emptied and labelled for `key`/`first_frame`; its values are
+  // the caller's to fill (rows × columns), and count only once the caller sets `rows`.
+  Entry& Claim(std::string_view key, uint32_t first_frame, size_t columns) {
+    Entry* oldest = &entries_[0];
+    for (Entry& e : entries_) oldest = e.used < oldest->used ? &e : oldest;
+    oldest->key.assign(key);
+    oldest->first_frame = first_frame;
+    oldest->columns = columns;
+    oldest->rows = 0;
+    oldest->used = ++clock_;
+    return *oldest;
+  }
+
+ private:
+  std::array<Entry, 8> entries_;
+  uint64_t clock_ = 0;
+};
+
+}  // namespace
+
 Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
                          const Skeleton& skeleton, uint32_t first, uint32_t end,
-                         std::vector<float>& out) {
+                         std::vector<float>& out, std::string_view content_key) {
   const size_t columns = skeleton.channel_count();
   if (info.channel_count != columns || info.channels_hash != ChannelsHash(skeleton)) {
     return MakeError(ErrorCode::kCorrupt,
@@ -179,7 +228,8 @@ Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
   const std::vector<ChannelCoding> coding = CodingFor(skeleton, info.header.unit_scale, {});
   thread_local ChunkCoder coder;
   thread_local std::vector<uint8_t> packed;
-  thread_local std::vector<float> decoded;
+  thread_local std::vector<float> scratch;
+  thread_local DecodedChunkCache cache;
   out.resize(size_t{end - first} * columns);
   const uint32_t chunk_frames = info.chunk_frames;
   if (size_t{chunk_frames} * columns > kMaxChunkValues) {
@@ -193,6 +243,23 @@ Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
   for (uint32_t y = first / chunk_frames; y * chunk_frames < end; ++y) {
     const uint32_t chunk_first = y * chunk_frames;
     const uint32_t count = std::min(chunk_frames, info.frames - chunk_first);
+    // Frames after the range's end in this chunk are not reconstructed.
+    const uint32_t prefix = std::min(end, chunk_first + count) - chunk_first;
+    const uint32_t from = std::max(first, chunk_first);
+    const uint32_t to = chunk_first + prefix;
+    auto copy_out = [&](const float* decoded) {
+      std::memcpy(out.data() + size_t{from - first} * columns,
+                  decoded + size_t{from - chunk_first} * columns,
+                  size_t{to - from} * columns * sizeof(float));
+    };
+    const bool cacheable =
+        !content_key.empty() && size_t{count} * columns <= DecodedChunkCache::kMaxValues;
+    if (cacheable) {
+      if (const auto* hit = cache.Find(content_key, chunk_first, columns, prefix)) {
+        copy_out(hit->values.data());
+        continue;
+      }
+    }
     exr_chunk_info_t chunk{};
     MOGRA_TRY(reader.Check(exr_read_scanline_chunk_info(context, 0, static_cast<int>(y), &chunk),
                            "locate a chunk"));
@@ -211,8 +278,9 @@ Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
       return MakeError(ErrorCode::kCorrupt,
                        "'" + reader.path() + "' chunk " + std::to_string(y) + " is truncated");
     }
-    // Frames after the range's end in this chunk are not reconstructed.
-    const uint32_t prefix = std::min(end, chunk_first + count) - chunk_first;
+    DecodedChunkCache::Entry* entry =
+        cacheable ? &cache.Claim(content_key, chunk_first, columns) : nullptr;
+    std::vector<float>& decoded = entry ? entry->values : scratch;
     decoded.resize(size_t{prefix} * columns);
     if (Status s = coder.Decode(reinterpret_cast<const char*>(packed.data()) + 4, bytes, columns,
                                 count, coding.data(), decoded.data(), columns, prefix);
@@ -220,11 +288,8 @@ Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
       return MakeError(ErrorCode::kCorrupt, "'" + reader.path() + "' chunk " + std::to_string(y) +
                                                 ": " + s.error().message);
     }
-    const uint32_t from = std::max(first, chunk_first);
-    const uint32_t to = std::min(end, chunk_first + count);
-    std::memcpy(out.data() + size_t{from - first} * columns,
-                decoded.data() + size_t{from - chunk_first} * columns,
-                size_t{to - from} * columns * sizeof(float));
+    if (entry) entry->rows = prefix;  // complete: only now can a later read use it
+    copy_out(decoded.data());
   }
   return Status::Ok();
 }

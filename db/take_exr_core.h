@@ -68,6 +68,6 @@ Result<std::string> EncodeChannelChunksExr(const Skeleton& skeleton, const Motio
 Status ReadChannelChunksInfo(const ExrCoreReader& reader, TakeFileInfo& info);
 Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
                          const Skeleton& skeleton, uint32_t first, uint32_t end,
-                         std::vector<float>& out);
+                         std::vector<float>& out, std::string_view content_key = {});
 
 }  // namespace mogra

@@ -106,7 +106,7 @@ Result<TakeFileInfo> ReadTakeExrInfo(const std::string& path) {
 }
 
 Status ReadTakeExrFrames(const std::string& path, const Skeleton& skeleton, uint32_t first,
-                         uint32_t end, std::vector<float>& out) {
+                         uint32_t end, std::vector<float>& out, std::string_view content_key) {
   ExrCoreReader reader;
   MOGRA_TRY(reader.Open(path));
   auto info = ReadInfo(reader);
@@ -117,7 +117,7 @@ Status ReadTakeExrFrames(const std::string& path, const Skeleton& skeleton, uint
                          ") is outside the take's " + std::to_string(info->frames) + " frames");
   }
   if (info->layout == TakeLayout::kChannelChunks) {
-    return ReadChannelChunks(reader, *info, skeleton, first, end, out);
+    return ReadChannelChunks(reader, *info, skeleton, first, end, out, content_key);
   }
   return ReadFrameScanlines(path, skeleton, first, end, out);
 }

@@ -79,7 +79,11 @@ Result<TakeFileInfo> ReadTakeExrInfo(const std::string& path);
 // Reads frames [first, end) into `out` (frames × skeleton.channel_count(), skeleton column
 // order), from either layout. Only the chunks covering the range are read and decoded. The one
 // function every reader of channels goes through (Library::LoadTake, check, migrate).
+// `content_key`: when not empty, what identifies the take's decoded values, whatever file holds
+// them (the catalog's data_sha256). Layout 2 chunks decoded under a key are kept in a small
+// per-thread cache, so consecutive clips of one take inflate their shared chunk once. Readers
+// that must see the file itself (check, migrate) pass none.
 Status ReadTakeExrFrames(const std::string& path, const Skeleton& skeleton, uint32_t first,
-                         uint32_t end, std::vector<float>& out);
+                         uint32_t end, std::vector<float>& out, std::string_view content_key = {});
 
 }  // namespace mogra

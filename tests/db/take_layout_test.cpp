@@ -176,6 +176,38 @@ TEST(TakeLayout, PartialReadsAtChunkBoundaries) {
   }
 }
 
+// Reads under a content key reuse decoded chunks (ReadTakeExrFrames): a key never returns
+// another take's values, nor other frames of its own take, and a longer read after a shorter one
+// decodes the rest.
+TEST(TakeLayout, ChunksDecodedUnderAKeyAreReusedOnlyForTheirTake) {
+  test::TempDir dir;
+  const uint32_t frames = 2 * kChunkFrames + 40;
+  const Take a = SmoothTake(static_cast<int>(frames));
+  Take b = a;
+  std::vector<float> shifted(a.motion.values().begin(), a.motion.values().end());
+  for (float& v : shifted) v += 1.0f;
+  b.motion = Motion(frames, a.motion.channel_count(), a.motion.frame_time(), std::move(shifted));
+  const std::string path_a = Write(dir, "a.exr", a);
+  const std::string path_b = Write(dir, "b.exr", b);
+  const size_t columns = a.skeleton.channel_count();
+  auto expect_range = [&](const std::string& path, const Take& take, std::string_view key,
+                          uint32_t first, uint32_t end) {
+    std::vector<float> values;
+    ASSERT_TRUE(ReadTakeExrFrames(path, take.skeleton, first, end, values, key).ok());
+    EXPECT_TRUE(
+        SameBits(values, take.motion.values().subspan(size_t{first} * columns, values.size())))
+        << key << " [" << first << ", " << end << ")";
+  };
+  expect_range(path_a, a, "a", 0, 30);
+  expect_range(path_b, b, "b", 0, 30);                               // same chunk, other key
+  expect_range(path_a, a, "a", 10, 20);                              // inside what is cached
+  expect_range(path_a, a, "a", 25, 200);                             // past the cached prefix
+  expect_range(path_a, a, "a", kChunkFrames + 3, kChunkFrames + 9);  // another chunk
+  expect_range(path_b, b, "b", 0, frames);
+  expect_range(path_a, a, "a", 0, frames);
+  expect_range(path_a, a, {}, 0, frames);  // no key: the file itself
+}
+
 // A read touches only the chunks covering its range: with the last chunk's bytes destroyed, every
 // range before it still reads, and a range reaching into it fails.
 TEST(TakeLayout, ReadsTouchOnlyTheirChunks) {
