@@ -63,6 +63,8 @@ find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)
+# FBX import (importers/fbx_import.cpp): Debian's libassimp-dev.
+find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)

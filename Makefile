@@ -88,7 +88,8 @@ fuzz-build: test-deps
 	  -DMOGRA_WERROR=$(WERROR) -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) $(CMAKE_FLAGS) > $(FUZZ_DIR).configure.log 2>&1 || \
 	  { cat $(FUZZ_DIR).configure.log; exit 1; }
 	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target mogra_fuzz_bvh mogra_fuzz_grammar \
-	  mogra_fuzz_diagram mogra_fuzz_label_track mogra_fuzz_weights mogra_fuzz_api mogra
+	  mogra_fuzz_diagram mogra_fuzz_label_track mogra_fuzz_weights mogra_fuzz_api \
+	  mogra_fuzz_take_file mogra_fuzz_gltf mogra_fuzz_fbx mogra
 
 fuzz: fuzz-build
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(FUZZ_DIR)

@@ -133,3 +133,8 @@ add_executable(mogra_bench_storage storage_bench.cpp)
 target_link_libraries(mogra_bench_storage PRIVATE mogra_db CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(mogra_bench_storage PRIVATE
   MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Import MB/s per capture format on Blender's glTF and FBX files (issue 20; docs/benchmarks.md).
+add_executable(mogra_bench_formats formats_bench.cpp)
+target_link_libraries(mogra_bench_formats PRIVATE mogra_importers CLI11::CLI11)
+target_compile_definitions(mogra_bench_formats PRIVATE MOGRA_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

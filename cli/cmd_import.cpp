@@ -15,6 +15,7 @@
 #include "db/import.h"
 #include "db/records_json.h"
 #include "db/take_precision.h"
+#include "importers/capture_import.h"
 
 namespace mogra::cli {
 namespace {
@@ -22,6 +23,7 @@ namespace {
 struct ImportArgs {
   std::vector<std::string> inputs;
   std::string scale, performer, session;
+  double fps = 0.0;
   unsigned jobs = 0;
   int zip_level = ImportOptions{}.zip_level;
   std::string precision = "lossless";
@@ -116,6 +118,13 @@ int RunImport(const Context& context, const ImportArgs& args) {
           "--scale expects m, cm, mm, in, ft, cmu or metres per unit, found '" + args.scale + "'"));
     }
   }
+  if (args.fps != 0.0) {
+    if (!(args.fps > 0.0 && args.fps <= 10000.0)) {
+      return ReportError(UsageError("--fps expects frames per second in (0, 10000], found " +
+                                    std::to_string(args.fps)));
+    }
+    options.fps = args.fps;
+  }
   if (!args.performer.empty()) options.performer = args.performer;
   if (!args.session.empty()) options.session = args.session;
   options.jobs = args.jobs;
@@ -140,9 +149,11 @@ int RunImport(const Context& context, const ImportArgs& args) {
   for (const ImportedFile& file : report->files) {
     if (file.outcome == ImportOutcome::kFailed)
       std::fprintf(stderr, "mogra: error: %s\n", file.message.c_str());
+    const bool bvh = DetectCaptureFormat({}, file.path).value_or(CaptureFormat::kBvh) ==
+                     CaptureFormat::kBvh;
     for (const std::string& warning : file.warnings) {
-      std::fprintf(stderr, "mogra: warning: %s (accepted by --lenient, recorded on the take)\n",
-                   warning.c_str());
+      std::fprintf(stderr, "mogra: warning: %s (%s, recorded on the take)\n", warning.c_str(),
+                   bvh ? "accepted by --lenient" : "approximated");
     }
   }
   if (args.json) {
@@ -159,10 +170,13 @@ int RunImport(const Context& context, const ImportArgs& args) {
 void RegisterImportCommand(CLI::App& app, Context& context) {
   auto args = std::make_shared<ImportArgs>();
   auto* import =
-      app.add_subcommand("import", "Import BVH files (or directories of them) into the database");
+      app.add_subcommand("import",
+                         "Import capture files (BVH, glTF .glb/.gltf, FBX; or directories of "
+                         "them) into the database");
   import
       ->add_option("inputs", args->inputs,
-                   "BVH files, or directories searched recursively for *.bvh")
+                   "Capture files (.bvh, .glb, .gltf, .fbx), or directories searched "
+                   "recursively for them")
       ->required();
   import->add_option("--performer", args->performer, "Performer recorded with every imported take");
   import->add_option("--session", args->session,
@@ -171,6 +185,9 @@ void RegisterImportCommand(CLI::App& app, Context& context) {
       "--scale", args->scale,
       "File unit: m, cm, mm, in, ft, cmu (CMU ASF unit) or metres per unit; detected when absent");
   import->add_option("--jobs,-j", args->jobs, "Parallel workers (default: all cores)");
+  import->add_option("--fps", args->fps,
+                     "Frame rate glTF and FBX animations are sampled at (default: the file's own "
+                     "key rate when its keys are evenly spaced, else 30); BVH keeps its frames");
   import
       ->add_option("--zip-level", args->zip_level,
                    "Deflate level of the take files' chunks: 0 (stored), 1 (fastest) to 12 "

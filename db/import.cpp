@@ -24,8 +24,7 @@
 #include "db/skeleton_json.h"
 #include "db/take_precision.h"
 #include "db/take_store.h"
-#include "importers/bvh_import.h"
-#include "importers/bvh_reader.h"
+#include "importers/capture_import.h"
 
 namespace mogra {
 namespace {
@@ -46,7 +45,7 @@ struct PreparedTake {
   uint32_t joints = 0, channels = 0, frames = 0;
   double frame_time = 0.0;
   UnitDetection units;
-  std::vector<BvhWarning> warnings;  // lenient reading, recorded with the take
+  std::vector<BvhWarning> warnings;  // lenient reading, approximations; recorded with the take
   std::string skeleton_json, skeleton_hash, data_sha256;
   std::string temp_path;
   int fd = -1;  // open and flock'ed until the batch is committed or abandoned
@@ -59,6 +58,7 @@ struct PreparedTake {
 struct PreparedFile {
   std::string path;
   std::string sha256;
+  std::string format;  // "bvh", "gltf", "glb", "fbx" (takes.format)
   uint64_t bytes = 0;
   bool known = false;  // SHA-256 already in the catalog when the worker looked
   std::string error;   // non-empty: the file failed
@@ -181,24 +181,20 @@ void PrepareFile(const std::string& path, const ImportOptions& options,
     out.known = true;
     return;
   }
-  auto raw = ParseBvh(*text, path, BvhReadOptions{options.lenient});
-  if (!raw) {
-    out.error = raw.error().message;
+  CaptureImportOptions capture;
+  capture.bvh.lenient = options.lenient;
+  capture.metres_per_unit = options.metres_per_unit;
+  capture.fps = options.fps;
+  auto file = ImportCapture(std::move(*text), path, capture);
+  if (!file) {
+    out.error = file.error().message;
     return;
   }
-  const std::vector<BvhWarning> warnings = raw->warnings;
-  text->clear();
-  text->shrink_to_fit();
-  BvhImportOptions build_options;
-  build_options.metres_per_unit = options.metres_per_unit;
-  auto takes = BuildTakes(std::move(*raw), fs::path(path).stem().string(), build_options);
-  if (!takes) {
-    out.error = path + ": " + takes.error().message;
-    return;
-  }
+  out.format = std::string(CaptureFormatName(file->format));
+  const std::vector<Take>* takes = &file->takes;
   out.takes.resize(takes->size());
   for (size_t i = 0; i < takes->size(); ++i) {
-    out.takes[i].warnings = warnings;
+    out.takes[i].warnings = file->warnings;
     if (Status status = PrepareTake((*takes)[i], out.sha256, directory, options, out.takes[i]);
         !status) {
       out.error = path + ": not imported: " + status.error().message;
@@ -314,9 +310,9 @@ Result<int64_t> InsertTake(sql::Connection& db, const PreparedFile& file, const 
       "INSERT INTO takes (name, source_path, source_root, sha256, source_bytes, skeleton_id, "
       "frames, "
       "frame_time, unit, unit_scale, unit_method, performer, session, data_sha256, exr_bytes, "
-      "layout, precision_m, fk_error_m) "
+      "layout, precision_m, fk_error_m, format) "
       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NULLIF(?, 0.0), "
-      "CASE WHEN ? > 0.0 THEN ? END)");
+      "CASE WHEN ? > 0.0 THEN ? END, ?)");
   if (!insert) return insert.error();
   insert->Bind(1, take.name).Bind(2, fs::absolute(file.path).lexically_normal().string());
   insert->Bind(3, static_cast<int64_t>(take.source_root)).Bind(4, file.sha256);
@@ -326,7 +322,7 @@ Result<int64_t> InsertTake(sql::Connection& db, const PreparedFile& file, const 
   insert->Bind(12, options.performer).Bind(13, options.session);
   insert->Bind(14, take.data_sha256).Bind(15, take.exr_bytes);
   insert->Bind(16, static_cast<int64_t>(take.layout)).Bind(17, take.precision);
-  insert->Bind(18, take.precision).Bind(19, take.fk_error);
+  insert->Bind(18, take.precision).Bind(19, take.fk_error).Bind(20, file.format);
   MOGRA_TRY(insert->Run());
   const int64_t take_id = db.LastInsertId();
   for (const BvhWarning& warning : take.warnings) {
@@ -497,8 +493,7 @@ Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::strin
     for (auto it = fs::recursive_directory_iterator(
              input, fs::directory_options::skip_permission_denied, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-      const std::string extension = it->path().extension().string();
-      if (EqualsIgnoreCase(extension, ".bvh") && it->is_regular_file(ec))
+      if (IsCapturePath(it->path().string()) && it->is_regular_file(ec))
         found.push_back(it->path().string());
     }
     if (ec) return MakeError(ErrorCode::kIo, "cannot list '" + input + "': " + ec.message());

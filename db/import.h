@@ -1,4 +1,4 @@
-// Importing BVH files into a Library.
+// Importing capture files (BVH, glTF, FBX: importers/capture_import.h) into a Library.
 //
 // Files are read, hashed, parsed and encoded to EXR by a pool of worker threads; the calling
 // thread commits them to the catalog in input order (so take ids do not depend on thread
@@ -38,8 +38,9 @@ struct ImportProgress {
 };
 
 struct ImportOptions {
-  std::vector<std::string> inputs;        // files, or directories searched for *.bvh
+  std::vector<std::string> inputs;  // files, or directories searched for *.bvh, *.gltf, *.glb, *.fbx
   std::optional<double> metres_per_unit;  // --scale; detected per take otherwise
+  std::optional<double> fps;  // --fps: the frame rate glTF and FBX animations are sampled at
   std::optional<std::string> performer;
   std::optional<std::string> session;
   unsigned jobs = 0;            // worker threads; 0 = all cores
@@ -76,7 +77,8 @@ struct ImportedFile {
   ImportOutcome outcome = ImportOutcome::kFailed;
   std::vector<int64_t> take_ids;      // new takes, or the existing ones for kUnchanged
   std::string message;                // the error for kFailed
-  std::vector<std::string> warnings;  // what --lenient accepted ("file:line:column: …")
+  // What --lenient accepted ("file:line:column: …"), what a glTF or FBX import approximated.
+  std::vector<std::string> warnings;
   uint64_t bytes = 0;
   uint64_t frames = 0;
   size_t lossy_takes = 0;     // with --precision: takes stored lossily (the others are exact)
@@ -86,7 +88,7 @@ struct ImportedFile {
 struct ImportReport {
   std::vector<ImportedFile> files;
   size_t imported = 0, unchanged = 0, failed = 0, skipped = 0;
-  uint64_t bytes = 0;      // BVH bytes read
+  uint64_t bytes = 0;      // source file bytes read
   uint64_t frames = 0;     // frames imported
   uint64_t exr_bytes = 0;  // bytes written to the take store
   size_t lossy_takes = 0;  // with --precision, over all files
@@ -110,7 +112,8 @@ Status CreateLockedTempFile(const std::string& takes_directory, std::string& pat
 // Truncates the file and writes `bytes` (durability is the caller's: syncfs or fsync).
 Status ReplaceTempFileContents(int fd, const std::string& path, const std::string& bytes);
 
-// Expands directories (recursively, *.bvh in any case, sorted) and keeps files as given.
+// Expands directories (recursively, *.bvh, *.gltf, *.glb and *.fbx in any case, sorted) and
+// keeps files as given.
 Result<std::vector<std::string>> ExpandImportInputs(const std::vector<std::string>& inputs);
 
 // Fails as a whole only when the database cannot be used; per-file failures are in the report.

@@ -18,7 +18,7 @@ constexpr const char* kTakeColumns =
     "t.id, t.name, t.source_path, t.source_root, t.sha256, t.source_bytes, t.skeleton_id, "
     "s.joint_count, s.channel_count, t.frames, t.frame_time, t.unit, t.unit_scale, t.unit_method, "
     "t.performer, t.session, t.data_sha256, t.exr_bytes, t.imported_at, t.date, "
-    "t.layout, coalesce(t.precision_m, 0), coalesce(t.fk_error_m, 0)";
+    "t.layout, coalesce(t.precision_m, 0), coalesce(t.fk_error_m, 0), t.format";
 
 }  // namespace
 
@@ -51,6 +51,7 @@ TakeRecord ReadTakeRecord(const sql::Statement& row, int first) {
   take.layout = static_cast<int>(row.Int(first + 20));
   take.precision_m = row.Real(first + 21);
   take.fk_error_m = row.Real(first + 22);
+  take.format = row.Text(first + 23);
   return take;
 }
 

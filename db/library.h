@@ -48,6 +48,7 @@ struct TakeRecord {
   // bit-exact take.
   double precision_m = 0.0;
   double fk_error_m = 0.0;
+  std::string format = "bvh";  // of the source file: "bvh", "gltf", "glb" or "fbx"
 };
 
 class Library {

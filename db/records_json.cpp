@@ -106,6 +106,7 @@ json TakeJson(const TakeRecord& take) {
           {"source_path", take.source_path},
           {"source_root", take.source_root},
           {"sha256", take.sha256},
+          {"format", take.format},
           {"source_bytes", take.source_bytes},
           {"skeleton_id", take.skeleton_id},
           {"joints", take.joint_count},

@@ -224,6 +224,13 @@ const std::vector<const char*>& Migrations() {
       ALTER TABLE takes ADD COLUMN fk_error_m REAL CHECK (fk_error_m IS NULL OR fk_error_m >= 0);
       CREATE INDEX takes_by_layout ON takes(layout);
       )sql",
+
+      // 10: the source file's format (issue 20): 'bvh', 'gltf', 'glb' or 'fbx'. Every take before
+      // this version came from a BVH file, which is what the default says.
+      R"sql(
+      ALTER TABLE takes ADD COLUMN format TEXT NOT NULL DEFAULT 'bvh'
+        CHECK (format IN ('bvh', 'gltf', 'glb', 'fbx'));
+      )sql",
   };
   return kMigrations;
 }

@@ -185,7 +185,7 @@ const char* AndWord(const Where& where) {
   return where.conditions.empty() ? " WHERE " : " AND ";
 }
 
-constexpr int kRowColumns = 23;  // TakeRecordColumns()
+constexpr int kRowColumns = 24;  // TakeRecordColumns()
 
 TakeListRow ReadListRow(const sql::Statement& row) {
   TakeListRow out;

@@ -10,6 +10,8 @@ add_library(mogra_fuzz_targets STATIC
   weights_fuzz.cpp
   api_fuzz.cpp
   take_file_fuzz.cpp
+  gltf_fuzz.cpp
+  fbx_fuzz.cpp
 )
 target_link_libraries(mogra_fuzz_targets PUBLIC mogra_options mogra_core mogra_importers
                       mogra_grammars mogra_annotate mogra_annotate_server mogra_synth mogra_db
@@ -17,7 +19,7 @@ target_link_libraries(mogra_fuzz_targets PUBLIC mogra_options mogra_core mogra_i
 target_compile_definitions(mogra_fuzz_targets PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(MOGRA_FUZZ)
-  foreach(target Bvh Grammar Diagram LabelTrack Weights Api TakeFile)
+  foreach(target Bvh Grammar Diagram LabelTrack Weights Api TakeFile Gltf Fbx)
     string(REGEX REPLACE "([a-z])([A-Z])" "\\1_\\2" name "${target}")
     string(TOLOWER "${name}" name)
     add_executable(mogra_fuzz_${name} libfuzzer_main.cpp)

@@ -14,6 +14,8 @@ std::span<const Target> Targets() {
       {"weights", Weights},
       {"api", Api},
       {"take_file", TakeFile},
+      {"gltf", Gltf},
+      {"fbx", Fbx},
   };
   return kTargets;
 }

@@ -14,6 +14,10 @@
 #include <span>
 #include <string_view>
 
+namespace mogra {
+struct Take;
+}
+
 namespace mogra::fuzz {
 
 int Bvh(const uint8_t* data, size_t size);  // ParseBvh strict and lenient, BuildTakes, WriteBvh
@@ -27,12 +31,19 @@ int Weights(const uint8_t* data,
 int Api(const uint8_t* data, size_t size);  // the annotator's write routes on loopback
 int TakeFile(const uint8_t* data,
              size_t size);  // a take file (either layout): info, frame reads, re-encode
+int Gltf(const uint8_t* data, size_t size);  // ImportGltf (.glb or .gltf); the takes as BVH
+int Fbx(const uint8_t* data, size_t size);   // ImportFbx through assimp; the takes as BVH
+
+// The checks every imported take passes (gltf_fuzz.cpp): motion and skeleton agree, and the
+// take written as BVH reads back with the same frames and channels.
 
 struct Target {
   std::string_view name;  // also the folder of its regression inputs and seeds
   int (*run)(const uint8_t* data, size_t size);
 };
 std::span<const Target> Targets();
+
+void CheckImportedTake(const Take& take);
 
 // Aborts with a message (a finding) when `condition` does not hold.
 void Check(bool condition, const char* what);

@@ -5,5 +5,11 @@ add_library(mogra_importers
   gltf_writer.cpp
   gltf_scene_writer.cpp
   csv_writer.cpp
+  take_builder.cpp
+  node_animation.cpp
+  gltf_import.cpp
+  fbx_import.cpp
+  capture_import.cpp
 )
-target_link_libraries(mogra_importers PUBLIC mogra_core PRIVATE mogra_body TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+target_link_libraries(mogra_importers PUBLIC mogra_core PRIVATE mogra_body TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+  assimp::assimp)

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The main flow on the sample corpus: create demo.mogra, import every BVH, list the takes,
-# export one take to BVH and glTF, segment the takes and propose labels, print the clip
-# statistics, check the basketball grammar and validate the takes against it, build the
-# transition index and print one clip's best successors, verify the database; then build the
-# curated basketball library and synthesise the Pass and Shoot diagram.
+# export one take to BVH and glTF, import that glTF file back beside the BVHs, segment the takes
+# and propose labels, print the clip statistics, check the basketball grammar and validate the
+# takes against it, build the transition index and print one clip's best successors, verify the
+# database; then build the curated basketball library and synthesise the Pass and Shoot diagram.
 set -euo pipefail
 
 mogra=${MOGRA:-build/release/bin/mogra}
@@ -45,6 +45,18 @@ step "mogra --db $db export $take --format bvh --units original -o $out/take.bvh
 
 step "mogra --db $db export $take --format gltf -o $out/take.glb"
 "$mogra" --db "$db" export "$take" --format gltf -o "$out/take.glb"
+
+# glTF (and FBX) import beside the BVHs (docs/import.md): the take just exported comes back as a
+# take of its own, format glb, its joints where the BVH take has them.
+step "mogra --db $db import $out/take.glb   (a glTF capture beside the BVHs)"
+"$mogra" --db "$db" import "$out/take.glb"
+"$mogra" --db "$db" takes --json | python3 -c '
+import json, sys
+takes = json.load(sys.stdin)
+formats = {}
+for t in takes:
+    formats[t["format"]] = formats.get(t["format"], 0) + 1
+print("takes by source format: " + ", ".join("%s %d" % kv for kv in sorted(formats.items())))'
 
 step "mogra --db $db segment --all --method contacts   (locomotion half cycles, rule labels)"
 "$mogra" --db "$db" segment --all --method contacts || true   # takes without legs are reported, not fatal

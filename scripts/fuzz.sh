@@ -19,7 +19,7 @@ build=$(cd "$build" && pwd)
 seconds=${FUZZ_SECONDS:-60}
 samples=${MOGRA_SAMPLES:-$root/../shared/mocap}
 work=$build/work
-all_targets=(bvh grammar diagram label_track weights api take_file)
+all_targets=(bvh grammar diagram label_track weights api take_file gltf fbx)
 targets=("$@")
 [[ $# -gt 0 ]] || targets=("${all_targets[@]}")
 nice_prefix=()
@@ -33,7 +33,7 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # exercises the hierarchy, the frames and the lenient paths.
 max_len() {
   case "$1" in
-    bvh) echo 32768 ;;
+    bvh | fbx) echo 32768 ;;
     grammar) echo 8192 ;;
     *) echo 16384 ;;
   esac

@@ -13,6 +13,7 @@ build_packages=(
   libdeflate-dev  # ZIP chunks of the take files, 2-3x faster than OpenEXR 3.1's zlib path
   libssl-dev   # SHA-256 of source files and stored data (OpenSSL's libcrypto)
   libcpp-httplib-dev  # the annotator's HTTP server (mogra annotate)
+  libassimp-dev  # FBX import (importers/fbx_import.cpp)
   libzip-dev   # the tactics board's download of every player's BVH in one ZIP (board/zip_archive.cpp)
 )
 test_packages=(

@@ -44,3 +44,26 @@ add_test(NAME gltf_scene_validator
     -DVALIDATOR=${PROJECT_SOURCE_DIR}/tools/validate_gltf.mjs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/gltf_scene_validate.cmake)
 set_tests_properties(gltf_scene_validator PROPERTIES LABELS "node" TIMEOUT 600)
+
+# glTF and FBX import (issue 20).
+mogra_test(gltf_import_test SOURCES gltf_import_test.cpp LIBS mogra_importers)
+mogra_test(fbx_import_test SOURCES fbx_import_test.cpp LIBS mogra_importers assimp::assimp)
+
+# Issue 20's real files from a real tool: Blender (headless) reads the shared BVH captures and
+# writes glTF and FBX files into the build tree (scripts/make-blender-fixtures.py, about 10 s of
+# CPU: ~50 s of wall time on two loaded cores); mogra imports them and every frame's global
+# joint positions must match mogra's import of the BVH, and Blender's own, within 1 mm
+# (blender_fixture_compare.py, a few seconds). Missing samples skip.
+set(MOGRA_BLENDER_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/blender_fixtures)
+add_test(NAME blender_fixtures_make
+  COMMAND ${CMAKE_COMMAND} -DSAMPLES=${MOGRA_SAMPLES} -DOUT_DIR=${MOGRA_BLENDER_FIXTURES}
+    -DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/make-blender-fixtures.py
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/blender_fixtures.cmake)
+set_tests_properties(blender_fixtures_make PROPERTIES FIXTURES_SETUP blender_fixtures
+  LABELS "blender" TIMEOUT 900 SKIP_REGULAR_EXPRESSION "SKIPPED:")
+add_test(NAME blender_fixture_compare
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender_fixture_compare.py
+    $<TARGET_FILE:mogra> ${MOGRA_BLENDER_FIXTURES} ${MOGRA_SAMPLES}
+    ${CMAKE_CURRENT_BINARY_DIR}/blender_fixture_compare)
+set_tests_properties(blender_fixture_compare PROPERTIES FIXTURES_REQUIRED blender_fixtures
+  LABELS "blender" TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED:")

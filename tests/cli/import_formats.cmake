@@ -1,0 +1,60 @@
+# glTF and FBX import (issue 20): a folder mixing BVH, .glb and .gltf in one import, the format in
+# the catalog, export from a glTF take to every format, and bad files: file:location errors,
+# exit 1, nothing written. One step after another on its own databases.
+set(if_db "${CMAKE_CURRENT_BINARY_DIR}/formats.mogra")
+set(if_db2 "${CMAKE_CURRENT_BINARY_DIR}/formats2.mogra")
+set(if_mix "${CMAKE_CURRENT_BINARY_DIR}/formats_mix")
+set(if_out "${CMAKE_CURRENT_BINARY_DIR}/formats_out")
+set(previous "")
+function(mogra_formats_step name)
+  cmake_parse_arguments(ARG "" "CODE;MATCH;NO_MATCH" "ARGS" ${ARGN})
+  set(extra)
+  if(DEFINED ARG_NO_MATCH)
+    set(extra NO_MATCH "${ARG_NO_MATCH}")
+  endif()
+  mogra_cli_test(if_${name} STANDALONE CODE ${ARG_CODE} MATCH "${ARG_MATCH}" ${extra} ARGS ${ARG_ARGS})
+  set_tests_properties(cli_if_${name} PROPERTIES FIXTURES_REQUIRED cli_if RESOURCE_LOCK cli_if)
+  if(previous)
+    set_tests_properties(cli_if_${name} PROPERTIES DEPENDS ${previous})
+  endif()
+  set(previous cli_if_${name} PARENT_SCOPE)
+endfunction()
+add_test(NAME cli_if_setup COMMAND ${CMAKE_COMMAND} -E rm -rf ${if_db} ${if_db2} ${if_mix} ${if_out})
+set_tests_properties(cli_if_setup PROPERTIES FIXTURES_SETUP cli_if LABELS "unit;cli")
+add_test(NAME cli_if_mkdir COMMAND ${CMAKE_COMMAND} -E make_directory ${if_mix}/deeper ${if_out})
+set_tests_properties(cli_if_mkdir PROPERTIES FIXTURES_REQUIRED cli_if RESOURCE_LOCK cli_if
+  DEPENDS cli_if_setup LABELS "unit;cli")
+add_test(NAME cli_if_copy COMMAND ${CMAKE_COMMAND} -E copy ${cli_data}/walker.bvh ${if_mix}/walker.bvh)
+set_tests_properties(cli_if_copy PROPERTIES FIXTURES_REQUIRED cli_if RESOURCE_LOCK cli_if
+  DEPENDS cli_if_mkdir LABELS "unit;cli")
+set(previous cli_if_copy)
+
+# Our own exports of a BVH take are the glTF files.
+mogra_formats_step(init CODE 0 MATCH "created" ARGS init ${if_db})
+mogra_formats_step(import_bvh CODE 0 MATCH "imported 1 file\\(s\\) as 1 take\\(s\\), 3 frames"
+  ARGS --db ${if_db} import ${cli_data}/tiny.bvh)
+mogra_formats_step(export_glb CODE 0 MATCH "" ARGS --db ${if_db} export take:1 -o ${if_mix}/tiny.glb)
+mogra_formats_step(export_gltf CODE 0 MATCH "" ARGS --db ${if_db} export take:1 -o ${if_mix}/deeper/tiny_text.gltf)
+# One folder: a BVH, a .glb and (one level down) a .gltf.
+mogra_formats_step(init2 CODE 0 MATCH "created" ARGS init ${if_db2})
+mogra_formats_step(import_mix CODE 0 MATCH "imported 3 file\\(s\\) as 3 take\\(s\\)"
+  ARGS --db ${if_db2} import ${if_mix} --jobs 2)
+mogra_formats_step(formats CODE 0
+  MATCH "\"format\": \"glb\",.*\"name\": \"tiny\",.*\"format\": \"bvh\",.*\"format\": \"gltf\",.*\"name\": \"tiny\""
+  ARGS --db ${if_db2} takes --json)
+mogra_formats_step(again CODE 0 MATCH "already imported as take:1 \\(same SHA-256\\)"
+  ARGS --db ${if_db2} import ${if_mix}/tiny.glb)
+mogra_formats_step(export_bvh CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_glb.bvh)
+mogra_formats_step(export_glb2 CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_glb.glb)
+mogra_formats_step(export_csv CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_glb.csv)
+mogra_formats_step(reimport_export CODE 0 MATCH "imported 1 file\\(s\\) as 1 take\\(s\\), 3 frames"
+  ARGS --db ${if_db2} import ${if_out}/from_glb.bvh)
+mogra_formats_step(check CODE 0 MATCH "" NO_MATCH "problem" ARGS --db ${if_db2} check)
+# Resampling: --fps 60 gives 5 frames for the 3 frames of 1/30 s... of the tiny take's span.
+mogra_formats_step(fps CODE 0 MATCH "\"fps\": 60" ARGS --db ${if_db} import ${if_mix}/deeper/tiny_text.gltf --fps 60 --json)
+mogra_formats_step(fps_bad CODE 2 MATCH "--fps expects frames per second" ARGS --db ${if_db} import ${if_mix}/tiny.glb --fps -3)
+# Bad files: the location, exit 1, nothing written.
+mogra_formats_step(bad CODE 1
+  MATCH "bad_accessor.gltf:/accessors/0: 200 elements from byte 0 run past the end of buffer view 0.*garbage.fbx: not an FBX file assimp can read.*imported 0 file\\(s\\) as 0 take\\(s\\), 0 frames; 0 unchanged, 2 failed"
+  ARGS --db ${if_db2} import ${cli_data}/formats/bad_accessor.gltf ${cli_data}/formats/garbage.fbx)
+mogra_formats_step(bad_wrote_nothing CODE 0 MATCH "4 take\\(s\\)" ARGS --db ${if_db2} takes)
