@@ -56,8 +56,8 @@ int Run(int argc, char** argv) {
     if (mogra::IsCapturePath(entry.path().string())) files.push_back(entry.path().string());
   }
   const std::string samples = mogra::bench::SampleCorpus(MOGRA_BENCH_SOURCE_DIR);
-  for (const char* capture : {"cmu/06_03.bvh", "bandai1/dataset-1_walk_normal_001.bvh",
-                              "cmu-3dsmax/131_01.bvh"}) {
+  for (const char* capture :
+       {"cmu/06_03.bvh", "bandai1/dataset-1_walk_normal_001.bvh", "cmu-3dsmax/131_01.bvh"}) {
     files.push_back((fs::path(samples) / capture).string());
   }
   std::sort(files.begin(), files.end());
@@ -91,9 +91,10 @@ int Run(int argc, char** argv) {
     row.frames += frames;
     row.seconds += best;
   }
-  std::printf("import throughput per format (parse + build, no storage), best of %d, CPU time, "
-              "load %s\n",
-              reps, mogra::bench::LoadAverage().c_str());
+  std::printf(
+      "import throughput per format (parse + build, no storage), best of %d, CPU time, "
+      "load %s\n",
+      reps, mogra::bench::LoadAverage().c_str());
   std::printf("%-6s %6s %10s %8s %10s %10s\n", "format", "files", "MB", "frames", "MB/s",
               "frames/s");
   for (const auto& [format, row] : rows) {

@@ -149,8 +149,8 @@ int RunImport(const Context& context, const ImportArgs& args) {
   for (const ImportedFile& file : report->files) {
     if (file.outcome == ImportOutcome::kFailed)
       std::fprintf(stderr, "mogra: error: %s\n", file.message.c_str());
-    const bool bvh = DetectCaptureFormat({}, file.path).value_or(CaptureFormat::kBvh) ==
-                     CaptureFormat::kBvh;
+    const bool bvh =
+        DetectCaptureFormat({}, file.path).value_or(CaptureFormat::kBvh) == CaptureFormat::kBvh;
     for (const std::string& warning : file.warnings) {
       std::fprintf(stderr, "mogra: warning: %s (%s, recorded on the take)\n", warning.c_str(),
                    bvh ? "accepted by --lenient" : "approximated");

@@ -38,7 +38,8 @@ struct ImportProgress {
 };
 
 struct ImportOptions {
-  std::vector<std::string> inputs;  // files, or directories searched for *.bvh, *.gltf, *.glb, *.fbx
+  std::vector<std::string>
+      inputs;  // files, or directories searched for *.bvh, *.gltf, *.glb, *.fbx
   std::optional<double> metres_per_unit;  // --scale; detected per take otherwise
   std::optional<double> fps;  // --fps: the frame rate glTF and FBX animations are sampled at
   std::optional<std::string> performer;
@@ -75,8 +76,8 @@ enum class ImportOutcome { kImported, kUnchanged, kFailed, kSkipped };
 struct ImportedFile {
   std::string path;
   ImportOutcome outcome = ImportOutcome::kFailed;
-  std::vector<int64_t> take_ids;      // new takes, or the existing ones for kUnchanged
-  std::string message;                // the error for kFailed
+  std::vector<int64_t> take_ids;  // new takes, or the existing ones for kUnchanged
+  std::string message;            // the error for kFailed
   // What --lenient accepted ("file:line:column: …"), what a glTF or FBX import approximated.
   std::vector<std::string> warnings;
   uint64_t bytes = 0;

@@ -26,8 +26,8 @@ void CheckImportedTake(const Take& take) {
 int Gltf(const uint8_t* data, size_t size) {
   GltfImportOptions options;
   options.read_external_files = false;  // a fuzz input names no file to read
-  auto takes = ImportGltf({data, size}, LooksLikeGlb({data, size}) ? "fuzz.glb" : "fuzz.gltf",
-                          options);
+  auto takes =
+      ImportGltf({data, size}, LooksLikeGlb({data, size}) ? "fuzz.glb" : "fuzz.gltf", options);
   if (!takes.ok()) return 0;
   Check(!takes->empty(), "an imported glTF has a take");
   for (const Take& take : *takes) CheckImportedTake(take);

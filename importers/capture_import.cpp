@@ -52,7 +52,8 @@ std::optional<CaptureFormat> DetectCaptureFormat(std::string_view bytes, const s
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t' || text.front() == '\r' ||
                            text.front() == '\n'))
     text.remove_prefix(1);
-  if (text.size() >= 9 && EqualsIgnoreCase(text.substr(0, 9), "HIERARCHY")) return CaptureFormat::kBvh;
+  if (text.size() >= 9 && EqualsIgnoreCase(text.substr(0, 9), "HIERARCHY"))
+    return CaptureFormat::kBvh;
   return FormatOfExtension(path);
 }
 
@@ -98,7 +99,8 @@ Result<CaptureFile> ImportCapture(std::string&& bytes, const std::string& path,
   if (!takes) return takes.error();
   out.takes = std::move(*takes);
   if (!out.takes.empty()) {
-    for (const std::string& warning : out.takes.front().warnings) out.warnings.push_back({0, warning});
+    for (const std::string& warning : out.takes.front().warnings)
+      out.warnings.push_back({0, warning});
   }
   return out;
 }

@@ -120,9 +120,10 @@ Result<glm::dquat> FbxReader::AxisRotation() {
   m[up][1] = up_sign < 0 ? -1.0 : 1.0;
   m[front][2] = front_sign < 0 ? -1.0 : 1.0;
   if (glm::determinant(m) < 0.0) {
-    return Fail("GlobalSettings", "a left-handed axis system (UpAxis " + std::to_string(up) +
-                                      ", FrontAxis " + std::to_string(front) + ", CoordAxis " +
-                                      std::to_string(coord) + " with their signs) is not supported",
+    return Fail("GlobalSettings",
+                "a left-handed axis system (UpAxis " + std::to_string(up) + ", FrontAxis " +
+                    std::to_string(front) + ", CoordAxis " + std::to_string(coord) +
+                    " with their signs) is not supported",
                 ErrorCode::kUnsupported);
   }
   return glm::normalize(glm::quat_cast(m));
@@ -214,12 +215,16 @@ Status FbxReader::ReadAnimation(unsigned index, NodeAnimation& out) {
       }
       return !times.empty();
     };
-    auto vec3 = [&](const aiVectorKey* keys, unsigned count, const char* what) -> Result<const Vec3Track*> {
+    auto vec3 = [&](const aiVectorKey* keys, unsigned count,
+                    const char* what) -> Result<const Vec3Track*> {
       if (!keys || count == 0) return static_cast<const Vec3Track*>(nullptr);
       Vec3Track& track = out.vec3_tracks.emplace_back();
       if (!times_ok(keys, count, track.times, [&](unsigned k, bool replace) {
             const glm::dvec3 v(keys[k].mValue.x, keys[k].mValue.y, keys[k].mValue.z);
-            if (replace) track.values.back() = v; else track.values.push_back(v);
+            if (replace)
+              track.values.back() = v;
+            else
+              track.values.push_back(v);
           })) {
         return Fail(where, std::string(what) + " keys of '" + name + "' go back in time");
       }
@@ -237,7 +242,10 @@ Status FbxReader::ReadAnimation(unsigned index, NodeAnimation& out) {
       if (!times_ok(keys, channel->mNumRotationKeys, track.times, [&](unsigned k, bool replace) {
             const glm::dquat q(keys[k].mValue.w, keys[k].mValue.x, keys[k].mValue.y,
                                keys[k].mValue.z);
-            if (replace) track.values.back() = q; else track.values.push_back(q);
+            if (replace)
+              track.values.back() = q;
+            else
+              track.values.push_back(q);
           })) {
         return Fail(where, "rotation keys of '" + name + "' go back in time");
       }
@@ -308,8 +316,16 @@ Result<std::vector<Take>> FbxReader::Run() {
     if (found == by_name_.end()) {
       return Fail(by, "binds bone '" + name + "', which is not in the file (a missing bone)");
     }
-    if (std::find(shared_names_.begin(), shared_names_.end(), found->first) != shared_names_.end()) {
+    if (std::find(shared_names_.begin(), shared_names_.end(), found->first) !=
+        shared_names_.end()) {
       return Fail(by, "names bone '" + found->first + "', a name several nodes share");
+    }
+    // A moving null (Blender's armature object, a MotionBuilder reference) is above the bones:
+    // folded into them, not a joint.
+    const aiNode* ai = ai_nodes_[static_cast<size_t>(found->second)];
+    bool is_null = false;
+    if (ai && ai->mMetaData && ai->mMetaData->Get("IsNull", is_null) && is_null) {
+      return Status::Ok();
     }
     is_bone[static_cast<size_t>(found->second)] = 1;
     return Status::Ok();
@@ -317,7 +333,8 @@ Result<std::vector<Take>> FbxReader::Run() {
   for (const NodeAnimation& animation : animations) {
     for (const auto& [node, tracks] : animation.nodes) {
       if (node == 1) continue;  // assimp's root node moved: a transform above the skeleton
-      MOGRA_TRY(mark(nodes_[static_cast<size_t>(node)].name, "animation stack '" + animation.name + "'"));
+      MOGRA_TRY(
+          mark(nodes_[static_cast<size_t>(node)].name, "animation stack '" + animation.name + "'"));
     }
   }
   for (unsigned m = 0; m < scene_.mNumMeshes; ++m) {
@@ -325,7 +342,8 @@ Result<std::vector<Take>> FbxReader::Run() {
     if (!mesh) continue;
     for (unsigned b = 0; b < mesh->mNumBones; ++b) {
       if (mesh->mBones && mesh->mBones[b]) {
-        MOGRA_TRY(mark(mesh->mBones[b]->mName.C_Str(), "mesh '" + std::string(mesh->mName.C_Str()) + "'"));
+        MOGRA_TRY(mark(mesh->mBones[b]->mName.C_Str(),
+                       "mesh '" + std::string(mesh->mName.C_Str()) + "'"));
       }
     }
   }
@@ -389,17 +407,18 @@ Result<std::vector<Take>> FbxReader::Run() {
     if (!AnimationMoves(animation, *skeleton, key_times)) continue;
     const std::string where = "animation stack '" + animation.name + "'";
     std::string rate_note;
-    const uint32_t max_frames = static_cast<uint32_t>(
-        std::min<size_t>(kMaxFrames, kMaxSamples / skeleton->joints.size()));
+    const uint32_t max_frames =
+        static_cast<uint32_t>(std::min<size_t>(kMaxFrames, kMaxSamples / skeleton->joints.size()));
     auto frame_times = ChooseFrameTimes(key_times, options_.fps, max_frames, rate_note);
     if (!frame_times) return Fail(where, frame_times.error().message, frame_times.error().code);
     issues.clear();
     const NodePoses poses =
         SampleSkeleton(*hierarchy, *skeleton, &animation, *frame_times, metres, issues);
     MOGRA_TRY(CheckChain(*skeleton, issues, where + ", "));
-    std::string name = animations.size() > 1
-                           ? stem + "#" + (animation.name.empty() ? std::to_string(a) : animation.name)
-                           : stem;
+    std::string name =
+        animations.size() > 1
+            ? stem + "#" + (animation.name.empty() ? std::to_string(a) : animation.name)
+            : stem;
     auto take = BuildTake(skeleton->joints, poses, source_for(std::move(name), rate_note));
     if (!take) return Fail(where, take.error().message, take.error().code);
     take->source_root = static_cast<uint32_t>(takes.size());
@@ -408,7 +427,8 @@ Result<std::vector<Take>> FbxReader::Run() {
   if (takes.empty()) {
     NodePoses rest;
     rest.frame_time = 1.0 / 30.0;
-    auto take = BuildTake(skeleton->joints, rest, source_for(stem, "the rest pose (no animation stack)"));
+    auto take =
+        BuildTake(skeleton->joints, rest, source_for(stem, "the rest pose (no animation stack)"));
     if (!take) return Fail("RootNode", take.error().message, take.error().code);
     takes.push_back(std::move(*take));
   }
@@ -440,8 +460,7 @@ Result<std::vector<Take>> ImportFbx(std::span<const unsigned char> bytes, const 
     importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_TEXTURES, false);
     importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_CAMERAS, false);
     importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_LIGHTS, false);
-    const aiScene* scene =
-        importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, "fbx");
+    const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, "fbx");
     if (!scene) {
       const char* why = importer.GetErrorString();
       return MakeError(ErrorCode::kInvalidInput,
@@ -450,7 +469,8 @@ Result<std::vector<Take>> ImportFbx(std::span<const unsigned char> bytes, const 
     }
     return TakesFromAssimpScene(*scene, path, options);
   } catch (const std::exception& e) {
-    return MakeError(ErrorCode::kInvalidInput, path + ": not an FBX file assimp can read: " + e.what());
+    return MakeError(ErrorCode::kInvalidInput,
+                     path + ": not an FBX file assimp can read: " + e.what());
   }
 }
 

@@ -182,9 +182,9 @@ Result<std::vector<double>> GltfReader::ReadAccessor(int index, int type, bool n
   const uint64_t view_offset = view.byteOffset, view_length = view.byteLength;
   if (view_offset > data.size() || view_length > data.size() - view_offset) {
     return Fail(view_where, "bytes [" + std::to_string(view_offset) + ", " +
-                                std::to_string(view_offset + view_length) + ") are outside buffer " +
-                                std::to_string(view.buffer) + " (" + std::to_string(data.size()) +
-                                " bytes)");
+                                std::to_string(view_offset + view_length) +
+                                ") are outside buffer " + std::to_string(view.buffer) + " (" +
+                                std::to_string(data.size()) + " bytes)");
   }
   const uint64_t element = ComponentSize(component) * components;
   const uint64_t stride = view.byteStride ? view.byteStride : element;
@@ -193,7 +193,8 @@ Result<std::vector<double>> GltfReader::ReadAccessor(int index, int type, bool n
                                 std::to_string(element) + " bytes");
   }
   const uint64_t offset = accessor.byteOffset;
-  if (count > 0 && (offset > view_length || (count - 1) * stride + element > view_length - offset)) {
+  if (count > 0 &&
+      (offset > view_length || (count - 1) * stride + element > view_length - offset)) {
     return Fail(where, std::to_string(count) + " elements from byte " + std::to_string(offset) +
                            " run past the end of buffer view " +
                            std::to_string(accessor.bufferView) + " (" +
@@ -204,7 +205,8 @@ Result<std::vector<double>> GltfReader::ReadAccessor(int index, int type, bool n
   const size_t size = ComponentSize(component);
   for (size_t i = 0; i < count; ++i) {
     const unsigned char* p = base + i * stride;
-    for (size_t c = 0; c < components; ++c) out[i * components + c] = Component(p + c * size, component);
+    for (size_t c = 0; c < components; ++c)
+      out[i * components + c] = Component(p + c * size, component);
   }
   for (double v : out) {
     if (!std::isfinite(v)) return Fail(where, "holds a value that is not finite");
@@ -414,8 +416,8 @@ Result<std::vector<Take>> GltfReader::SkinTakes(size_t skin_index, const NodeHie
     if (!AnimationMoves(animation, *skeleton, key_times)) continue;
     const std::string anim_where = Pointer("animations", a);
     std::string rate_note;
-    const uint32_t max_frames = static_cast<uint32_t>(
-        std::min<size_t>(kMaxFrames, kMaxSamples / skeleton->joints.size()));
+    const uint32_t max_frames =
+        static_cast<uint32_t>(std::min<size_t>(kMaxFrames, kMaxSamples / skeleton->joints.size()));
     auto frame_times = ChooseFrameTimes(key_times, options_.fps, max_frames, rate_note);
     if (!frame_times) {
       return Fail(anim_where, frame_times.error().message, frame_times.error().code);
@@ -542,11 +544,14 @@ uint32_t ReadU32(const unsigned char* p) {
 }
 
 // The GLB container checked before tinygltf sees it; `json` is the JSON chunk.
-Status CheckGlb(std::span<const unsigned char> bytes, const std::string& path, std::string_view& json) {
+Status CheckGlb(std::span<const unsigned char> bytes, const std::string& path,
+                std::string_view& json) {
   auto fail = [&](const std::string& what) {
     return MakeError(ErrorCode::kInvalidInput, path + ": GLB " + what);
   };
-  if (bytes.size() < 20) return fail("header: the file is " + std::to_string(bytes.size()) + " bytes, too short for a header");
+  if (bytes.size() < 20)
+    return fail("header: the file is " + std::to_string(bytes.size()) +
+                " bytes, too short for a header");
   if (ReadU32(bytes.data() + 4) != 2) {
     return fail("header: version " + std::to_string(ReadU32(bytes.data() + 4)) + ", expected 2");
   }
@@ -556,19 +561,23 @@ Status CheckGlb(std::span<const unsigned char> bytes, const std::string& path, s
                 std::to_string(bytes.size()) + " (truncated?)");
   }
   const uint32_t json_length = ReadU32(bytes.data() + 12);
-  if (ReadU32(bytes.data() + 16) != 0x4E4F534Au) return fail("byte 16: the first chunk is not JSON");
+  if (ReadU32(bytes.data() + 16) != 0x4E4F534Au)
+    return fail("byte 16: the first chunk is not JSON");
   if (json_length > bytes.size() - 20) {
-    return fail("byte 12: the JSON chunk (" + std::to_string(json_length) + " bytes) runs past the end of the file");
+    return fail("byte 12: the JSON chunk (" + std::to_string(json_length) +
+                " bytes) runs past the end of the file");
   }
   json = std::string_view(reinterpret_cast<const char*>(bytes.data()) + 20, json_length);
   size_t offset = 20 + static_cast<size_t>(json_length);
   offset = (offset + 3) & ~size_t{3};
   if (offset < bytes.size()) {
-    if (bytes.size() - offset < 8) return fail("byte " + std::to_string(offset) + ": a chunk header is cut off");
+    if (bytes.size() - offset < 8)
+      return fail("byte " + std::to_string(offset) + ": a chunk header is cut off");
     const uint32_t bin_length = ReadU32(bytes.data() + offset);
-    if (ReadU32(bytes.data() + offset + 4) == 0x004E4942u && bin_length > bytes.size() - offset - 8) {
-      return fail("byte " + std::to_string(offset) + ": the BIN chunk (" + std::to_string(bin_length) +
-                  " bytes) runs past the end of the file");
+    if (ReadU32(bytes.data() + offset + 4) == 0x004E4942u &&
+        bin_length > bytes.size() - offset - 8) {
+      return fail("byte " + std::to_string(offset) + ": the BIN chunk (" +
+                  std::to_string(bin_length) + " bytes) runs past the end of the file");
     }
   }
   return Status::Ok();
@@ -608,11 +617,11 @@ Result<std::vector<Take>> ImportGltf(std::span<const unsigned char> bytes, const
     loader.SetFsCallbacks(callbacks);
     tinygltf::Model model;
     std::string error, warning;
-    const bool loaded =
-        binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, bytes.data(),
-                                             static_cast<unsigned>(bytes.size()), "")
-               : loader.LoadASCIIFromString(&model, &error, &warning, json.data(),
-                                            static_cast<unsigned>(json.size()), "");
+    const bool loaded = binary
+                            ? loader.LoadBinaryFromMemory(&model, &error, &warning, bytes.data(),
+                                                          static_cast<unsigned>(bytes.size()), "")
+                            : loader.LoadASCIIFromString(&model, &error, &warning, json.data(),
+                                                         static_cast<unsigned>(json.size()), "");
     if (!loaded) {
       return MakeError(ErrorCode::kInvalidInput,
                        path + ": not a valid glTF 2.0 file: " +

@@ -11,9 +11,9 @@ namespace {
 constexpr double kSnap = 1e-4;
 
 struct Segment {
-  size_t key = 0;   // the segment [key, key + 1]
-  double u = 0.0;   // position in it, [0, 1]
-  double dt = 0.0;  // its length
+  size_t key = 0;       // the segment [key, key + 1]
+  double u = 0.0;       // position in it, [0, 1]
+  double dt = 0.0;      // its length
   bool at_key = false;  // t is at (or outside) key `key`: its value, no interpolation
 };
 
@@ -66,7 +66,8 @@ std::string CheckTrack(std::span<const double> times, size_t values, Interpolati
            (per_key == 3 ? " (cubic spline: expected 3 per key)" : "");
   }
   for (size_t k = 0; k < times.size(); ++k) {
-    if (!std::isfinite(times[k])) return "key " + std::to_string(k) + " has a time that is not finite";
+    if (!std::isfinite(times[k]))
+      return "key " + std::to_string(k) + " has a time that is not finite";
     if (k > 0 && !(times[k] > times[k - 1])) {
       return "key times are not increasing at key " + std::to_string(k);
     }
@@ -101,13 +102,11 @@ Result<FrameTimes> ChooseFrameTimes(std::span<const std::span<const double>> key
                                     std::string& rate_note) {
   double first = 0.0, last = 0.0;
   bool any = false;
-  std::span<const double> longest;
   for (std::span<const double> times : key_times) {
     if (times.empty()) continue;
     first = any ? std::min(first, times.front()) : times.front();
     last = any ? std::max(last, times.back()) : times.back();
     any = true;
-    if (times.size() > longest.size()) longest = times;
   }
   FrameTimes out;
   char note[96];
@@ -115,19 +114,34 @@ Result<FrameTimes> ChooseFrameTimes(std::span<const std::span<const double>> key
     out.frame_time = 1.0 / *fps;
     std::snprintf(note, sizeof note, "%.6g fps, set by --fps", *fps);
   } else {
-    bool even = longest.size() >= 2;
-    const double step =
-        even ? (longest.back() - longest.front()) / static_cast<double>(longest.size() - 1) : 0.0;
-    even = even && step > 0.0 && std::isfinite(step);
-    for (size_t k = 1; even && k < longest.size(); ++k) {
-      const double expected = longest.front() + static_cast<double>(k) * step;
-      if (std::fabs(longest[k] - expected) > kSnap * step) even = false;
+    // The longest track whose keys are evenly spaced gives the rate (assimp may add a stray key
+    // to one track where an FBX curve had one off the frame grid).
+    std::vector<std::span<const double>> tracks(key_times.begin(), key_times.end());
+    std::stable_sort(tracks.begin(), tracks.end(),
+                     [](auto a, auto b) { return a.size() > b.size(); });
+    double step = 0.0;
+    std::span<const double> reference;
+    for (std::span<const double> times : tracks) {
+      if (times.size() < 2) break;
+      const double candidate =
+          (times.back() - times.front()) / static_cast<double>(times.size() - 1);
+      bool even = candidate > 0.0 && std::isfinite(candidate);
+      for (size_t k = 1; even && k < times.size(); ++k) {
+        const double expected = times.front() + static_cast<double>(k) * candidate;
+        if (std::fabs(times[k] - expected) > kSnap * candidate) even = false;
+      }
+      if (even) {
+        step = candidate;
+        reference = times;
+        break;
+      }
     }
-    if (even) {
+    if (step > 0.0) {
       const double rate = 1.0 / step;
       const double whole = std::round(rate);
       out.frame_time = whole > 0.0 && std::fabs(rate - whole) <= 1e-6 * whole ? 1.0 / whole : step;
       std::snprintf(note, sizeof note, "%.6g fps, the file's own key rate", 1.0 / out.frame_time);
+      if (reference.front() == first) out.keys.assign(reference.begin(), reference.end());
     } else {
       out.frame_time = 1.0 / 30.0;
       std::snprintf(note, sizeof note, "30 fps (the keys are not evenly spaced: the default)");
@@ -136,13 +150,15 @@ Result<FrameTimes> ChooseFrameTimes(std::span<const std::span<const double>> key
   rate_note = note;
   out.start = any ? first : 0.0;
   const double span = any ? last - first : 0.0;
-  const double count = std::floor(span / out.frame_time + 1e-4) + 1.0;
+  const double count = std::max(std::floor(span / out.frame_time + 1e-4) + 1.0,
+                                 static_cast<double>(out.keys.size()));
   if (!(count >= 1.0) || count > static_cast<double>(max_frames)) {
-    return MakeError(ErrorCode::kUnsupported,
-                     "the animation lasts " + std::to_string(span) + " s: more than " +
-                         std::to_string(max_frames) + " frames at " + rate_note);
+    return MakeError(ErrorCode::kUnsupported, "the animation lasts " + std::to_string(span) +
+                                                  " s: more than " + std::to_string(max_frames) +
+                                                  " frames at " + rate_note);
   }
   out.count = static_cast<uint32_t>(count);
+  if (out.keys.size() > out.count) out.keys.resize(out.count);
   return out;
 }
 
@@ -165,8 +181,8 @@ Similarity Compose(const Similarity& a, const Similarity& b) {
 
 double MeanScale(const glm::dvec3& scale, bool& uniform) {
   const double mean = (scale.x + scale.y + scale.z) / 3.0;
-  const double spread = std::max(
-      {std::fabs(scale.x - mean), std::fabs(scale.y - mean), std::fabs(scale.z - mean)});
+  const double spread =
+      std::max({std::fabs(scale.x - mean), std::fabs(scale.y - mean), std::fabs(scale.z - mean)});
   uniform = spread <= kUniformScaleTolerance * std::max(std::fabs(mean), 1e-12);
   return mean;
 }
@@ -325,20 +341,21 @@ Result<NodeSkeleton> SelectSkeleton(const NodeHierarchy& hierarchy,
   }
   std::vector<int32_t> take_index(n, -1);
   for (size_t k = 0; k < s.joint_nodes.size(); ++k) {
-    if (s.joint_nodes[k] >= 0) take_index[static_cast<size_t>(s.joint_nodes[k])] = static_cast<int32_t>(k);
+    if (s.joint_nodes[k] >= 0)
+      take_index[static_cast<size_t>(s.joint_nodes[k])] = static_cast<int32_t>(k);
   }
   s.placed_mask.assign(n, 0);
   for (int32_t node : s.joint_nodes) {
-    for (int32_t p = node; p >= 0 && !s.placed_mask[static_cast<size_t>(p)]; p = hierarchy.parent(p)) {
+    for (int32_t p = node; p >= 0 && !s.placed_mask[static_cast<size_t>(p)];
+         p = hierarchy.parent(p)) {
       s.placed_mask[static_cast<size_t>(p)] = 1;
     }
   }
   for (size_t i = 0; i < n; ++i) {
     if (s.placed_mask[i]) s.placed.push_back(static_cast<int32_t>(i));
   }
-  std::stable_sort(s.placed.begin(), s.placed.end(), [&](int32_t a, int32_t b) {
-    return hierarchy.depth(a) < hierarchy.depth(b);
-  });
+  std::stable_sort(s.placed.begin(), s.placed.end(),
+                   [&](int32_t a, int32_t b) { return hierarchy.depth(a) < hierarchy.depth(b); });
   std::vector<std::string> names;
   s.joints.resize(s.joint_nodes.size());
   s.joint_above.assign(s.joint_nodes.size(), -1);
@@ -381,7 +398,7 @@ NodePoses SampleSkeleton(const NodeHierarchy& hierarchy, const NodeSkeleton& ske
   poses.rotations.resize(poses.translations.size());
   std::vector<Similarity> global(hierarchy.nodes().size());
   for (uint32_t f = 0; f < times.count; ++f) {
-    const double t = times.start + f * times.frame_time;
+    const double t = times.At(f);
     Pose(hierarchy, skeleton, animation, t, metres, global, poses.translations.data() + f * joints,
          poses.rotations.data() + f * joints, scale_issues);
   }

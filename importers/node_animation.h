@@ -49,11 +49,17 @@ std::string CheckTrack(std::span<const double> times, size_t values, Interpolati
 glm::dvec3 SampleTrack(const Vec3Track& track, double t);
 glm::dquat SampleTrack(const QuatTrack& track, double t);
 
-// The frames at which a set of tracks is sampled: t = start + k * frame_time, k in [0, count).
+// The frames at which a set of tracks is sampled: t = start + k * frame_time, k in [0, count),
+// unless `keys` holds the times of the first frames (the file's own keys, when it is sampled at
+// its own rate: frame k is then key k exactly, however the float key times drift from k × rate).
 struct FrameTimes {
   double start = 0.0;
   double frame_time = 0.0;
   uint32_t count = 0;
+  std::vector<double> keys;
+  double At(uint32_t frame) const {
+    return frame < keys.size() ? keys[frame] : start + frame * frame_time;
+  }
 };
 
 // Frame times covering [first, last] key of `key_times` (every track's times): at `fps` when
@@ -136,9 +142,9 @@ struct ScaleIssue {
 // member above it, else the lowest common ancestor of those (which joins the joints), else a
 // synthetic root at the origin named `root_name`. Names: the nodes' (MakeJointNames; renames
 // are appended to `warnings`). `metres` scales translations.
-Result<NodeSkeleton> SelectSkeleton(const NodeHierarchy& hierarchy, std::span<const int32_t> members,
-                                    const std::string& root_name, double metres,
-                                    std::vector<std::string>& warnings,
+Result<NodeSkeleton> SelectSkeleton(const NodeHierarchy& hierarchy,
+                                    std::span<const int32_t> members, const std::string& root_name,
+                                    double metres, std::vector<std::string>& warnings,
                                     std::vector<ScaleIssue>& scale_issues);
 
 // The joints' local transforms at each frame of `times` under `animation` (null: the rest pose

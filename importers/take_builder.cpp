@@ -88,7 +88,8 @@ Result<Take> BuildTake(const std::vector<NodeJoint>& joints, const NodePoses& po
     const NodeJoint& joint = joints[j];
     if (j == 0 ? joint.parent != -1 : (joint.parent < 0 || static_cast<size_t>(joint.parent) >= j))
       return JointError(joints, j, "joints are not in parents-first order");
-    if (!FitsFloat(joint.rest_translation)) return JointError(joints, j, "translation out of range");
+    if (!FitsFloat(joint.rest_translation))
+      return JointError(joints, j, "translation out of range");
     animated[j] = j == 0;
     for (uint32_t f = 0; f < frames; ++f) {
       const glm::dvec3 t = translation(f, j);
@@ -126,7 +127,8 @@ Result<Take> BuildTake(const std::vector<NodeJoint>& joints, const NodePoses& po
       const JointChannels& c = skeleton->channels(static_cast<uint32_t>(j));
       if (animated[j]) {
         const glm::dvec3 t = translation(f, j);
-        for (int axis = 0; axis < 3; ++axis) row[c.first + c.position[axis]] = static_cast<float>(t[axis]);
+        for (int axis = 0; axis < 3; ++axis)
+          row[c.first + c.position[axis]] = static_cast<float>(t[axis]);
       }
       double degrees[3];
       EulerDegreesFromQuat(glm::normalize(rotation(f, j)), kZyx, degrees);

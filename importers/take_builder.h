@@ -33,9 +33,9 @@ inline constexpr double kTranslationTolerance = 1e-7;
 
 struct NodeJoint {
   std::string name;
-  int32_t parent = -1;                  // index of an earlier joint, -1 for the root
-  glm::dvec3 rest_translation{0.0};     // metres, from the parent
-  glm::dquat rest_rotation{1, 0, 0, 0}; // used only by a take without frames
+  int32_t parent = -1;                   // index of an earlier joint, -1 for the root
+  glm::dvec3 rest_translation{0.0};      // metres, from the parent
+  glm::dquat rest_rotation{1, 0, 0, 0};  // used only by a take without frames
 };
 
 struct NodePoses {
@@ -47,9 +47,9 @@ struct NodePoses {
 };
 
 struct TakeSource {
-  std::string name;       // the take's name
+  std::string name;          // the take's name
   uint32_t source_root = 0;  // which take of the source file (its index)
-  UnitDetection units;    // how lengths became metres
+  UnitDetection units;       // how lengths became metres
   std::vector<std::string> warnings;
 };
 

@@ -50,11 +50,11 @@ struct Scene {
     hips = AddChild(armature, "Hips", {0.01f, 0.9f, 0});
     knee = AddChild(hips, "Knee", {0, -0.45f, 0});
     foot = AddChild(knee, "Foot", {0, -0.4f, 0});  // still: a bone because it is no null
-    foot->mMetaData = aiMetadata::Alloc(0);
+    foot->mMetaData = new aiMetadata();
     foot->mMetaData->Add("IsNull", false);
-    armature->mMetaData = aiMetadata::Alloc(0);
+    armature->mMetaData = new aiMetadata();
     armature->mMetaData->Add("IsNull", true);
-    scene->mMetaData = aiMetadata::Alloc(0);
+    scene->mMetaData = new aiMetadata();
     scene->mMetaData->Add("UnitScaleFactor", 1.0);
     scene->mMetaData->Add("UpAxis", int32_t{1});
     scene->mMetaData->Add("UpAxisSign", int32_t{1});
@@ -155,8 +155,8 @@ TEST(FbxImport, AnimatedNonUniformScaleIsRefused) {
   Scene s;
   aiNodeAnim* knee = s.scene->mAnimations[0]->mChannels[1];
   knee->mNumScalingKeys = 2;
-  knee->mScalingKeys = new aiVectorKey[2]{aiVectorKey(0, aiVector3D(1, 1, 1)),
-                                          aiVectorKey(10, aiVector3D(1, 3, 1))};
+  knee->mScalingKeys =
+      new aiVectorKey[2]{aiVectorKey(0, aiVector3D(1, 1, 1)), aiVectorKey(10, aiVector3D(1, 3, 1))};
   ExpectRefused(s, "animation stack 'Walk', node 'Knee': non-uniform scale");
 }
 
@@ -180,7 +180,7 @@ TEST(FbxImport, SharedNamesAreRefused) {
 
 TEST(FbxImport, InheritTypeUnderAScaledParentIsRefused) {
   Scene s;
-  s.hips->mMetaData = aiMetadata::Alloc(0);
+  s.hips->mMetaData = new aiMetadata();
   s.hips->mMetaData->Add("InheritType", int32_t{2});
   ExpectRefused(s, "node 'Hips': inherit type Rrs (2) under the scaled node 'Armature'");
 }
@@ -192,7 +192,8 @@ TEST(FbxImport, GeometricTransformAboveABoneIsRefused) {
   AddChild(helper, "Toe", {0, -0.1f, 0});
   auto* channel = Scene::Channel("Toe", false);
   aiAnimation* animation = s.scene->mAnimations[0];
-  auto** channels = new aiNodeAnim*[3]{animation->mChannels[0], animation->mChannels[1], channel};
+  auto** channels =
+      new aiNodeAnim* [3] { animation->mChannels[0], animation->mChannels[1], channel };
   delete[] animation->mChannels;
   animation->mChannels = channels;
   animation->mNumChannels = 3;

@@ -67,8 +67,8 @@ TEST(GltfImport, OwnExportReadsBackExactly) {
 }
 
 TEST(GltfImport, OwnExportOfRealCapturesReadsBackWithin10Micrometres) {
-  for (const char* sample : {"cmu/06_03.bvh", "bandai1/dataset-1_walk_normal_001.bvh",
-                             "cmu-3dsmax/131_01.bvh"}) {
+  for (const char* sample :
+       {"cmu/06_03.bvh", "bandai1/dataset-1_walk_normal_001.bvh", "cmu-3dsmax/131_01.bvh"}) {
     MOGRA_LOAD_SAMPLE_OR_SKIP(take, sample);
     SCOPED_TRACE(sample);
     ExpectRoundTrip(*take, "sample.glb");
@@ -123,20 +123,23 @@ std::string ChainGltf(const std::string& interpolation, const std::vector<float>
   data.insert(data.end(), values.begin(), values.end());
   const size_t time_bytes = times.size() * 4, value_bytes = values.size() * 4;
   return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
-  "nodes":[{"name":"root","children":[1])" + extra_node + R"(},{"name":"child","translation":[0,1,0]}],
+  "nodes":[{"name":"root","children":[1])" +
+         extra_node + R"(},{"name":"child","translation":[0,1,0]}],
   "skins":[{"joints":[0,1]}],
-  "buffers":[{"byteLength":)" + std::to_string(data.size() * 4) +
-         R"(,"uri":"data:application/octet-stream;base64,)" + Base64(data) + R"("}],
-  "bufferViews":[{"buffer":0,"byteLength":)" + std::to_string(time_bytes) +
-         R"(},{"buffer":0,"byteOffset":)" + std::to_string(time_bytes) +
-         R"(,"byteLength":)" + std::to_string(value_bytes) + R"(}],
-  "accessors":[{"bufferView":0,"componentType":5126,"count":)" + std::to_string(times.size()) +
+  "buffers":[{"byteLength":)" +
+         std::to_string(data.size() * 4) + R"(,"uri":"data:application/octet-stream;base64,)" +
+         Base64(data) + R"("}],
+  "bufferViews":[{"buffer":0,"byteLength":)" +
+         std::to_string(time_bytes) + R"(},{"buffer":0,"byteOffset":)" +
+         std::to_string(time_bytes) + R"(,"byteLength":)" + std::to_string(value_bytes) + R"(}],
+  "accessors":[{"bufferView":0,"componentType":5126,"count":)" +
+         std::to_string(times.size()) +
          R"(,"type":"SCALAR","min":[0],"max":[1]},
                {"bufferView":1,"componentType":5126,"count":)" +
          std::to_string(values.size() / 3) + R"(,"type":"VEC3"}],
   "animations":[{"name":"move","channels":[{"sampler":0,"target":{"node":0,"path":"translation"}}],
-                 "samplers":[{"input":0,"output":1,"interpolation":")" + interpolation +
-         R"("}]}]})";
+                 "samplers":[{"input":0,"output":1,"interpolation":")" +
+         interpolation + R"("}]}]})";
 }
 
 glm::vec3 RootAt(const Take& take, uint32_t frame) {
@@ -251,7 +254,7 @@ TEST(GltfImport, ErrorsNameTheFileAndAJsonPointer) {
   ExpectError(replace(R"("count":2,"type":"SCALAR")", R"("count":4000000000,"type":"SCALAR")"),
               "h.gltf", "h.gltf:/accessors/0: count 4000000000 is more than mogra reads");
   ExpectError(replace(R"("name":"child",)", R"("name":"child","children":[0],)"), "i.gltf",
-              "has more than one parent");
+              "i.gltf:/nodes: node 0 is its own ancestor (a cycle)");
   ExpectError("{\"asset\":", "j.gltf", "j.gltf: not a valid glTF 2.0 file");
   ExpectError(std::string(100000, '['), "k.gltf", "k.gltf:1:65: JSON nested deeper than 64");
   ExpectError(replace(R"("skins":[{"joints":[0,1]}],)", ""), "l.gltf",
@@ -262,8 +265,8 @@ TEST(GltfImport, TruncatedAndDamagedGlbAreRefused) {
   const Take take = test::TinyTake(4);
   auto glb = WriteGlb(take.skeleton, take.motion);
   ASSERT_TRUE(glb.ok());
-  for (size_t size : {size_t{3}, size_t{12}, size_t{19}, size_t{40}, glb->size() / 2,
-                      glb->size() - 1}) {
+  for (size_t size :
+       {size_t{3}, size_t{12}, size_t{19}, size_t{40}, glb->size() / 2, glb->size() - 1}) {
     std::vector<unsigned char> cut(glb->begin(), glb->begin() + static_cast<long>(size));
     auto result = ImportGltf(cut, "cut.glb");
     ASSERT_FALSE(result.ok()) << size;
