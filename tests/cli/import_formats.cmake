@@ -40,21 +40,21 @@ mogra_formats_step(init2 CODE 0 MATCH "created" ARGS init ${if_db2})
 mogra_formats_step(import_mix CODE 0 MATCH "imported 3 file\\(s\\) as 3 take\\(s\\)"
   ARGS --db ${if_db2} import ${if_mix} --jobs 2)
 mogra_formats_step(formats CODE 0
-  MATCH "\"format\": \"glb\",.*\"name\": \"tiny\",.*\"format\": \"bvh\",.*\"format\": \"gltf\",.*\"name\": \"tiny\""
+  MATCH "\"format\": \"gltf\",.*\"name\": \"tiny\",.*\"format\": \"glb\",.*\"name\": \"tiny\",.*\"format\": \"bvh\",.*\"name\": \"walker\""
   ARGS --db ${if_db2} takes --json)
-mogra_formats_step(again CODE 0 MATCH "already imported as take:1 \\(same SHA-256\\)"
+mogra_formats_step(again CODE 0 MATCH "already imported as take:2 \\(same SHA-256\\)"
   ARGS --db ${if_db2} import ${if_mix}/tiny.glb)
-mogra_formats_step(export_bvh CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_glb.bvh)
-mogra_formats_step(export_glb2 CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_glb.glb)
-mogra_formats_step(export_csv CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_glb.csv)
+mogra_formats_step(export_bvh CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_gltf.bvh)
+mogra_formats_step(export_glb2 CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_gltf.glb)
+mogra_formats_step(export_csv CODE 0 MATCH "" ARGS --db ${if_db2} export take:1 -o ${if_out}/from_gltf.csv)
 mogra_formats_step(reimport_export CODE 0 MATCH "imported 1 file\\(s\\) as 1 take\\(s\\), 3 frames"
-  ARGS --db ${if_db2} import ${if_out}/from_glb.bvh)
+  ARGS --db ${if_db2} import ${if_out}/from_gltf.bvh)
 mogra_formats_step(check CODE 0 MATCH "" NO_MATCH "problem" ARGS --db ${if_db2} check)
-# Resampling: --fps 60 gives 5 frames for the 3 frames of 1/30 s... of the tiny take's span.
-mogra_formats_step(fps CODE 0 MATCH "\"fps\": 60" ARGS --db ${if_db} import ${if_mix}/deeper/tiny_text.gltf --fps 60 --json)
+# Resampling: the tiny take's 3 frames at 30 fps span 1/15 s, which is 5 frames at 60 fps.
+mogra_formats_step(fps CODE 0 MATCH "\"frames\": 5," ARGS --db ${if_db} import ${if_mix}/deeper/tiny_text.gltf --fps 60 --json)
 mogra_formats_step(fps_bad CODE 2 MATCH "--fps expects frames per second" ARGS --db ${if_db} import ${if_mix}/tiny.glb --fps -3)
 # Bad files: the location, exit 1, nothing written.
 mogra_formats_step(bad CODE 1
-  MATCH "bad_accessor.gltf:/accessors/0: 200 elements from byte 0 run past the end of buffer view 0.*garbage.fbx: not an FBX file assimp can read.*imported 0 file\\(s\\) as 0 take\\(s\\), 0 frames; 0 unchanged, 2 failed"
+  MATCH "imported 0 file\\(s\\) as 0 take\\(s\\), 0 frames; 0 unchanged, 2 failed.*bad_accessor.gltf:/accessors/0: 200 elements from byte 0 run past the end of buffer view 0.*garbage.fbx: not an FBX file assimp can read"
   ARGS --db ${if_db2} import ${cli_data}/formats/bad_accessor.gltf ${cli_data}/formats/garbage.fbx)
 mogra_formats_step(bad_wrote_nothing CODE 0 MATCH "4 take\\(s\\)" ARGS --db ${if_db2} takes)

@@ -146,6 +146,27 @@ TEST(Schema, VersionFourAndFiveCatalogsGainRelationFramesAndTakeWarnings) {
   }
 }
 
+// Issue 20: every take before version 10 came from a BVH file; new takes say their format.
+TEST(Schema, VersionNineCatalogsGainTheSourceFormat) {
+  test::TempDir dir;
+  const std::string db = CatalogAtVersion(dir, 9);
+  {
+    auto connection = sql::Connection::Open(db + "/catalog.sqlite", false);
+    ASSERT_TRUE(connection.ok());
+    ASSERT_TRUE(connection->Exec(kOldTake).ok());
+    EXPECT_FALSE(connection->Exec("SELECT format FROM takes").ok());
+  }
+  auto library = Library::Open(db);
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  auto takes = library->ListTakes();
+  ASSERT_TRUE(takes.ok()) << takes.error().message;
+  ASSERT_EQ(takes->size(), 1u);
+  EXPECT_EQ(takes->front().format, "bvh");
+  auto& connection = library->connection();
+  EXPECT_FALSE(connection.Exec("UPDATE takes SET format = 'obj'").ok());  // CHECK constraint
+  EXPECT_TRUE(connection.Exec("UPDATE takes SET format = 'fbx'").ok());
+}
+
 TEST(Schema, NewerCatalogIsRefused) {
   test::TempDir dir;
   const std::string db = CatalogAtVersion(dir, LatestSchemaVersion());
