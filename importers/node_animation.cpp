@@ -151,7 +151,7 @@ Result<FrameTimes> ChooseFrameTimes(std::span<const std::span<const double>> key
   out.start = any ? first : 0.0;
   const double span = any ? last - first : 0.0;
   const double count = std::max(std::floor(span / out.frame_time + 1e-4) + 1.0,
-                                 static_cast<double>(out.keys.size()));
+                                static_cast<double>(out.keys.size()));
   if (!(count >= 1.0) || count > static_cast<double>(max_frames)) {
     return MakeError(ErrorCode::kUnsupported, "the animation lasts " + std::to_string(span) +
                                                   " s: more than " + std::to_string(max_frames) +
