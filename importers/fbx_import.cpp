@@ -221,10 +221,11 @@ Status FbxReader::ReadAnimation(unsigned index, NodeAnimation& out) {
       Vec3Track& track = out.vec3_tracks.emplace_back();
       if (!times_ok(keys, count, track.times, [&](unsigned k, bool replace) {
             const glm::dvec3 v(keys[k].mValue.x, keys[k].mValue.y, keys[k].mValue.z);
-            if (replace)
+            if (replace) {
               track.values.back() = v;
-            else
+            } else {
               track.values.push_back(v);
+            }
           })) {
         return Fail(where, std::string(what) + " keys of '" + name + "' go back in time");
       }
@@ -242,10 +243,11 @@ Status FbxReader::ReadAnimation(unsigned index, NodeAnimation& out) {
       if (!times_ok(keys, channel->mNumRotationKeys, track.times, [&](unsigned k, bool replace) {
             const glm::dquat q(keys[k].mValue.w, keys[k].mValue.x, keys[k].mValue.y,
                                keys[k].mValue.z);
-            if (replace)
+            if (replace) {
               track.values.back() = q;
-            else
+            } else {
               track.values.push_back(q);
+            }
           })) {
         return Fail(where, "rotation keys of '" + name + "' go back in time");
       }
@@ -259,13 +261,16 @@ Status FbxReader::ReadAnimation(unsigned index, NodeAnimation& out) {
 Status FbxReader::CheckChain(const NodeSkeleton& skeleton, const std::vector<ScaleIssue>& issues,
                              const std::string& where) {
   for (const ScaleIssue& issue : issues) {
-    const std::string& name = nodes_[static_cast<size_t>(issue.node)].name;
+    std::string node = where;
+    node += "node '";
+    node += nodes_[static_cast<size_t>(issue.node)].name;
+    node += "'";
     if (std::isnan(issue.scale.x)) {
-      return Fail(where + "node '" + name + "'",
+      return Fail(node,
                   "its transform shears: refused, mogra's joints are rotations and translations",
                   ErrorCode::kUnsupported);
     }
-    return Fail(where + "node '" + name + "'",
+    return Fail(node,
                 "non-uniform scale " + FormatVec(issue.scale) +
                     " in the bone chain: refused (mogra stores no scale, and assimp composes it "
                     "without FBX's inherit types, so the bones below would be misplaced)",

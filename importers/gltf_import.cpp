@@ -8,6 +8,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <string_view>
 
@@ -257,7 +258,9 @@ Result<NodeHierarchy> GltfReader::ReadNodes() {
       if (node.matrix.size() != 16) return Fail(where + "/matrix", "expected 16 numbers");
       glm::dmat3 linear;
       for (int c = 0; c < 3; ++c) {
-        for (int r = 0; r < 3; ++r) linear[c][r] = node.matrix[static_cast<size_t>(c * 4 + r)];
+        for (int r = 0; r < 3; ++r) {
+          linear[c][r] = node.matrix[static_cast<size_t>(c) * 4 + static_cast<size_t>(r)];
+        }
       }
       rest.translation = {node.matrix[12], node.matrix[13], node.matrix[14]};
       if (!Decompose(linear, rest.rotation, rest.scale)) {
@@ -397,14 +400,17 @@ Result<std::vector<Take>> GltfReader::SkinTakes(size_t skin_index, const NodeHie
   WarnScales(issues, "");
   const std::string unit_method =
       options_.metres_per_unit ? "set by --scale" : "glTF: metres by specification";
-  auto source_for = [&](std::string name, std::string note) {
+  auto source_for = [&](std::string name, const std::string& note) {
     TakeSource source;
     source.name = std::move(name);
     source.units.metres_per_unit = metres;
     source.units.unit = std::string(LengthUnitName(metres));
-    source.units.method = unit_method + "; " + note;
+    source.units.method = unit_method;
+    source.units.method += "; ";
+    source.units.method += note;
     source.warnings = warnings_;
-    for (const std::string& w : renamed) source.warnings.push_back(path_ + ":" + where + ": " + w);
+    const std::string prefix = path_ + ":" + where + ": ";
+    for (const std::string& w : renamed) source.warnings.push_back(prefix + w);
     return source;
   };
 
@@ -549,9 +555,10 @@ Status CheckGlb(std::span<const unsigned char> bytes, const std::string& path,
   auto fail = [&](const std::string& what) {
     return MakeError(ErrorCode::kInvalidInput, path + ": GLB " + what);
   };
-  if (bytes.size() < 20)
+  if (bytes.size() < 20) {
     return fail("header: the file is " + std::to_string(bytes.size()) +
                 " bytes, too short for a header");
+  }
   if (ReadU32(bytes.data() + 4) != 2) {
     return fail("header: version " + std::to_string(ReadU32(bytes.data() + 4)) + ", expected 2");
   }
@@ -599,6 +606,9 @@ Result<std::vector<Take>> ImportGltf(std::span<const unsigned char> bytes, const
                                      const GltfImportOptions& options) {
   if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
     return MakeError(ErrorCode::kInvalidInput, "--fps must be a positive number");
+  }
+  if (bytes.size() > std::numeric_limits<uint32_t>::max()) {
+    return MakeError(ErrorCode::kUnsupported, path + ": a glTF file over 4 GiB (glTF's own limit)");
   }
   const bool binary = LooksLikeGlb(bytes);
   std::string_view json;
