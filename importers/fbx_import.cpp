@@ -17,6 +17,22 @@
 #include "importers/node_animation.h"
 #include "importers/take_builder.h"
 
+// assimp 5.2's FBX parser leaks a few tokens when it gives up on a malformed file (found by
+// mogra_fuzz_fbx: 360 bytes in 9 objects, all allocated inside libassimp). Under AddressSanitizer
+// (make test-asan, the fuzz build) LeakSanitizer would fail every run that meets such a file;
+// these leaks are assimp's, so they are suppressed there, and only there.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MOGRA_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(MOGRA_ASAN)
+extern "C" const char* __lsan_default_suppressions();  // NOLINT(bugprone-reserved-identifier)
+extern "C" const char* __lsan_default_suppressions() {  // NOLINT(bugprone-reserved-identifier)
+  return "leak:libassimp.so\n";
+}
+#endif
+
 namespace mogra {
 namespace {
 
@@ -353,7 +369,9 @@ Result<std::vector<Take>> FbxReader::Run() {
     }
   }
   // Bones that neither move nor bind (a still finger, a leaf): FBX skeleton nodes (not null,
-  // no mesh) below a bone, helpers skipped. Parents come before children in nodes_.
+  // no mesh) below a bone, helpers skipped; every skeleton node when nothing moves or binds (a
+  // rig in its rest pose). Parents come before children in nodes_.
+  const bool still = std::find(is_bone.begin(), is_bone.end(), 1) == is_bone.end();
   for (size_t i = 2; i < nodes_.size(); ++i) {
     const aiNode* ai = ai_nodes_[i];
     if (is_bone[i] || !ai || ai->mNumMeshes > 0 || !HelperKind(nodes_[i].name).empty()) continue;
@@ -363,7 +381,7 @@ Result<std::vector<Take>> FbxReader::Run() {
     while (p > 1 && !HelperKind(nodes_[static_cast<size_t>(p)].name).empty()) {
       p = nodes_[static_cast<size_t>(p)].parent;
     }
-    if (p > 1 && is_bone[static_cast<size_t>(p)]) is_bone[i] = 1;
+    if (still || (p > 1 && is_bone[static_cast<size_t>(p)])) is_bone[i] = 1;
   }
   std::vector<int32_t> members;
   for (size_t i = 2; i < nodes_.size(); ++i) {
@@ -371,7 +389,9 @@ Result<std::vector<Take>> FbxReader::Run() {
   }
   if (members.empty()) {
     return MakeError(ErrorCode::kInvalidInput,
-                     path_ + ": no bones: no animation stack moves a node and no mesh binds one");
+                     path_ +
+                         ": no bones: no animation stack moves a node, no mesh binds one, and "
+                         "no node is a skeleton node");
   }
   auto hierarchy = NodeHierarchy::Build(nodes_);
   if (!hierarchy) return Fail("RootNode", hierarchy.error().message);
