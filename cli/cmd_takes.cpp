@@ -205,9 +205,13 @@ int RunInfo(const Context& context, const std::string& ref, bool json) {
   std::printf("  stored       %s (%s), data sha256 %s\n", library->TakeFilePath(*id).c_str(),
               FormatBytes(static_cast<uint64_t>(take->exr_bytes)).c_str(),
               take->data_sha256.c_str());
-  std::printf("  imported     %s\n", take->imported_at.c_str());
-  if (!warnings->empty()) {
+  std::printf("  imported     %s from a %s file\n", take->imported_at.c_str(),
+              take->format.c_str());
+  if (!warnings->empty() && take->format == "bvh") {
     std::printf("  lenient      %zu warning(s) accepted by import --lenient:\n", warnings->size());
+    for (const std::string& w : *warnings) std::printf("               %s\n", w.c_str());
+  } else if (!warnings->empty()) {  // glTF, FBX: what the import approximated (docs/import.md)
+    std::printf("  warnings     %zu approximation(s) at import:\n", warnings->size());
     for (const std::string& w : *warnings) std::printf("               %s\n", w.c_str());
   }
   std::printf("  skeleton     %u joints, %u channels, %zu end sites\n", skeleton->joint_count(),

@@ -85,13 +85,18 @@ DatabaseClass BindDatabase(py::module_& m) {
   database.def(
       "import_files",
       [](PyDatabase& d, const std::vector<std::string>& inputs, std::optional<std::string> session,
-         std::optional<std::string> performer, std::optional<double> scale, unsigned jobs,
-         bool lenient, bool all_or_nothing, std::optional<std::function<void(py::dict)>> progress) {
+         std::optional<std::string> performer, std::optional<double> scale,
+         std::optional<double> fps, unsigned jobs, bool lenient, bool all_or_nothing,
+         std::optional<std::function<void(py::dict)>> progress) {
         ImportOptions options;
         options.inputs = inputs;
         options.session = std::move(session);
         options.performer = std::move(performer);
         options.metres_per_unit = scale;
+        if (fps && !(*fps > 0.0 && *fps <= 10000.0)) {
+          throw py::value_error("fps must be in (0, 10000]");
+        }
+        options.fps = fps;
         options.jobs = jobs;
         options.lenient = lenient;
         options.all_or_nothing = all_or_nothing;
@@ -132,10 +137,11 @@ DatabaseClass BindDatabase(py::module_& m) {
         return ToPython(ImportReportJson(report));
       },
       py::arg("inputs"), py::kw_only(), py::arg("session") = py::none(),
-      py::arg("performer") = py::none(), py::arg("scale") = py::none(), py::arg("jobs") = 0,
-      py::arg("lenient") = false, py::arg("all_or_nothing") = false,
+      py::arg("performer") = py::none(), py::arg("scale") = py::none(), py::arg("fps") = py::none(),
+      py::arg("jobs") = 0, py::arg("lenient") = false, py::arg("all_or_nothing") = false,
       py::arg("progress") = py::none(),
-      "Imports BVH files and folders (searched for *.bvh), as `mogra import`. Returns the "
+      "Imports capture files (BVH, glTF .glb/.gltf, FBX) and folders (searched for them), as "
+      "`mogra import`; `fps` resamples glTF and FBX animations (docs/import.md). Returns the "
       "report: counts and one entry per file (outcome imported/unchanged/failed/skipped, its "
       "takes, the error). `progress(state)` gets files_done/files_total/bytes_done/bytes_total. "
       "Ctrl-C stops at the next batch, keeping what was committed. The GIL is released.");
