@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -280,6 +281,36 @@ TEST(GltfImport, TruncatedAndDamagedGlbAreRefused) {
     (void)ImportGltf(damaged, "damaged.glb");
     damaged[i] = saved;
   }
+}
+
+// A .gltf's buffer in a file of its own folder is read; one outside it is not.
+TEST(GltfImport, ExternalBuffersOnlyFromTheFilesFolder) {
+  const std::string embedded = ChainGltf("LINEAR", {0.0f, 1.0f}, {0, 0, 0, 1, 0, 0});
+  const size_t start = embedded.find("data:application");
+  const size_t end = embedded.find('"', start);
+  ASSERT_NE(start, std::string::npos);
+  const std::vector<float> data{0.0f, 1.0f, 0, 0, 0, 1, 0, 0};
+  const std::string folder = ::testing::TempDir() + "/gltf_external";
+  std::filesystem::create_directories(folder + "/inner");
+  {
+    FILE* f = std::fopen((folder + "/chain.bin").c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fwrite(data.data(), sizeof(float), data.size(), f);
+    std::fclose(f);
+  }
+  auto with_uri = [&](const std::string& uri) {
+    std::string s = embedded;
+    s.replace(start, end - start, uri);
+    return s;
+  };
+  auto good = ImportGltf(Bytes(with_uri("chain.bin")), folder + "/chain.gltf");
+  ASSERT_TRUE(good.ok()) << good.error().message;
+  EXPECT_NEAR(RootAt(good->front(), good->front().motion.frame_count() - 1).x, 1.0, 1e-6);
+  auto outside = ImportGltf(Bytes(with_uri("../chain.bin")), folder + "/inner/chain.gltf");
+  EXPECT_FALSE(outside.ok());
+  GltfImportOptions no_files;
+  no_files.read_external_files = false;
+  EXPECT_FALSE(ImportGltf(Bytes(with_uri("chain.bin")), folder + "/chain.gltf", no_files).ok());
 }
 
 TEST(NodeAnimation, SlerpTakesTheShorterArc) {
