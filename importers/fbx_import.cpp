@@ -27,7 +27,7 @@
 #endif
 #endif
 #if defined(__SANITIZE_ADDRESS__) || defined(MOGRA_ASAN)
-extern "C" const char* __lsan_default_suppressions();  // NOLINT(bugprone-reserved-identifier)
+extern "C" const char* __lsan_default_suppressions();   // NOLINT(bugprone-reserved-identifier)
 extern "C" const char* __lsan_default_suppressions() {  // NOLINT(bugprone-reserved-identifier)
   return "leak:libassimp.so\n";
 }

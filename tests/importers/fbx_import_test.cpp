@@ -136,6 +136,33 @@ TEST(FbxImport, ZUpFilesTurnToYUp) {
   EXPECT_NEAR(hips.y, 0.0f, 1e-5);
 }
 
+// assimp keeps an FBX pre-rotation (and pivots, offsets, post-rotations) as helper nodes between
+// a bone and its parent; they are folded into the bone, not joints of their own.
+TEST(FbxImport, PreRotationHelpersAreFoldedIn) {
+  Scene s;
+  // Hips → Knee_$AssimpFbx$_PreRotation (90° about z) → Knee.
+  auto* helper = new aiNode("Knee_$AssimpFbx$_PreRotation");
+  helper->mTransformation =
+      aiMatrix4x4(aiMatrix3x3(aiQuaternion(aiVector3D(0, 0, 1), 1.5707963f).GetMatrix()));
+  helper->mParent = s.hips;
+  helper->mNumChildren = 1;
+  helper->mChildren = new aiNode* [1] { s.knee };
+  s.knee->mParent = helper;
+  s.hips->mChildren[0] = helper;
+  auto takes = TakesFromAssimpScene(*s.scene, "pre.fbx");
+  ASSERT_TRUE(takes.ok()) << takes.error().message;
+  const Take& take = takes->front();
+  EXPECT_EQ(take.skeleton.joint_count(), 3u);
+  EXPECT_EQ(take.skeleton.FindJoint("Knee_$AssimpFbx$_PreRotation"), -1);
+  // The knee's (0, -45 cm, 0) turned 90° about z: 45 cm along +x from the hips.
+  const glm::vec3 hips = Position(take, "Hips", 0), knee = Position(take, "Knee", 0);
+  EXPECT_NEAR(knee.x - hips.x, 0.45, 1e-5);
+  EXPECT_NEAR(knee.y - hips.y, 0.0, 1e-5);
+  // The foot follows the knee's pre-rotated frame too.
+  const glm::vec3 foot = Position(take, "Foot", 0);
+  EXPECT_NEAR(foot.x - knee.x, 0.4, 1e-5);
+}
+
 void ExpectRefused(const Scene& s, const std::string& expected) {
   auto takes = TakesFromAssimpScene(*s.scene, "bad.fbx");
   ASSERT_FALSE(takes.ok()) << "expected: " << expected;
