@@ -42,11 +42,7 @@ void AppendJointHeader(std::string& out, const Skeleton& skeleton, uint32_t join
                        double inverse) {
   Indent(out, depth);
   out += joint == 0 ? "ROOT " : "JOINT ";
-  // A BVH name is one token; names from glTF and FBX files may hold spaces. A name read from a
-  // BVH file has none, so BVH takes are written back unchanged.
-  for (const char c : skeleton.name(joint)) {
-    out += c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f' ? '_' : c;
-  }
+  out += skeleton.name(joint);
   out += '\n';
   Indent(out, depth);
   out += "{\n";

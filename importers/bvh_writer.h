@@ -2,8 +2,7 @@
 //
 // The hierarchy, joint order and channel order are those of the skeleton, so a take imported
 // from a file is written back with the same layout. `metres_per_unit` chooses the output unit:
-// 1 writes metres; the take's recorded factor writes the file's original units. Whitespace in a
-// joint name (a glTF or FBX node's) is written as '_'.
+// 1 writes metres; the take's recorded factor writes the file's original units.
 #pragma once
 
 #include <string>

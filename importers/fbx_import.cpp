@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <stdexcept>
 #include <string_view>
 #include <unordered_map>
 
@@ -32,6 +33,23 @@ extern "C" const char* __lsan_default_suppressions() {  // NOLINT(bugprone-reser
   return "leak:libassimp.so\n";
 }
 #endif
+
+// Debian builds assimp with its assertions on, and a malformed FBX can fail one inside assimp's
+// FBX converter (found by mogra_fuzz_fbx: "!keys.empty()", FBXConverter.cpp:3456), which calls
+// Assimp::aiAssertViolation and aborts the process. This definition takes its place (the
+// executable's, or the Python module's, exported: it preempts libassimp's own) and throws
+// instead: assimp's importer catches the exception and fails that file with the message, so
+// `mogra import` reports "not an FBX file assimp can read: assimp assertion failed: …".
+namespace Assimp {
+// NOLINTNEXTLINE(readability-identifier-naming): assimp's name
+[[gnu::visibility("default")]] void aiAssertViolation(const char* expression, const char* file,
+                                                      int line);
+// NOLINTNEXTLINE(readability-identifier-naming)
+void aiAssertViolation(const char* expression, const char* file, int line) {
+  throw std::runtime_error(std::string("assimp assertion failed: ") + expression + " (" + file +
+                           ":" + std::to_string(line) + ")");
+}
+}  // namespace Assimp
 
 namespace mogra {
 namespace {

@@ -40,7 +40,17 @@ std::vector<std::string> MakeJointNames(const std::vector<std::string>& names,
   std::unordered_set<std::string> taken(names.begin(), names.end());
   std::unordered_set<std::string> used;
   for (size_t i = 0; i < names.size(); ++i) {
+    // What a BVH name cannot hold: braces and control characters (a line break would end it),
+    // and blanks at either end (the BVH reader trims them).
     std::string name = names[i];
+    for (char& c : name) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (c == '{' || c == '}' || byte < 0x20 || byte == 0x7f) c = '_';
+    }
+    const size_t first = name.find_first_not_of(' ');
+    name = first == std::string::npos ? std::string() : name.substr(first);
+    while (!name.empty() && name.back() == ' ') name.pop_back();
+    const bool cleaned = name != names[i];
     if (name.empty()) name = "joint" + std::to_string(i);
     if (used.count(name)) {
       for (int k = 2;; ++k) {
@@ -52,8 +62,12 @@ std::vector<std::string> MakeJointNames(const std::vector<std::string>& names,
       }
     }
     if (name != names[i]) {
+      const char* why = names[i].empty() ? "no name"
+                        : cleaned ? "braces, control characters or blanks at an end, which a BVH "
+                                    "name cannot hold"
+                                  : "the name is repeated";
       warnings.push_back("joint " + std::to_string(i) + ": '" + names[i] + "' renamed '" + name +
-                         "' (" + (names[i].empty() ? "no name" : "the name is repeated") + ")");
+                         "' (" + why + ")");
     }
     used.insert(name);
     out.push_back(std::move(name));

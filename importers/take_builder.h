@@ -58,8 +58,10 @@ struct TakeSource {
 Result<Take> BuildTake(const std::vector<NodeJoint>& joints, const NodePoses& poses,
                        TakeSource source);
 
-// Names made valid for a take, otherwise kept as they are: an empty name becomes "joint<i>" and
-// a repeated one gets "~2", "~3"…; each change is a warning ("joint 12: '' renamed 'joint12'").
+// Names made valid for a take (and for a BVH export of it), otherwise kept as they are: braces
+// and control characters become '_', blanks at either end go, an empty name becomes
+// "joint<i>" and a repeated one gets "~2", "~3"…; each change is a warning ("joint 12: ''
+// renamed 'joint12' (no name)").
 std::vector<std::string> MakeJointNames(const std::vector<std::string>& names,
                                         std::vector<std::string>& warnings);
 
