@@ -34,15 +34,14 @@ int TakeFile(const uint8_t* data,
 int Gltf(const uint8_t* data, size_t size);  // ImportGltf (.glb or .gltf); the takes as BVH
 int Fbx(const uint8_t* data, size_t size);   // ImportFbx through assimp; the takes as BVH
 
-// The checks every imported take passes (gltf_fuzz.cpp): motion and skeleton agree, and the
-// take written as BVH reads back with the same frames and channels.
-
 struct Target {
   std::string_view name;  // also the folder of its regression inputs and seeds
   int (*run)(const uint8_t* data, size_t size);
 };
 std::span<const Target> Targets();
 
+// The checks every imported take passes (gltf_fuzz.cpp): motion and skeleton agree, and the
+// take written as BVH reads back with the same frames and channels.
 void CheckImportedTake(const Take& take);
 
 // Aborts with a message (a finding) when `condition` does not hold.
