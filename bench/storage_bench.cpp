@@ -14,6 +14,7 @@
 //   * 1,000-frame ranges at fixed-seed random starts in every take of at least 1,000 frames:
 //     median and 95th percentile latency (file open + header + the chunks covering the range).
 // The page cache is warm (each read runs once untimed first): these are CPU costs, not the disk.
+// The decoded-chunk cache (db/take_store.h) is emptied before every timed read.
 // No timing is asserted. Exit codes: 0 measured, 1 error, 2 usage, 77 corpus missing.
 #include <algorithm>
 #include <chrono>
@@ -135,6 +136,7 @@ Result<ReadRow> MeasureReads(const fs::path& db, const std::string& mode, int re
     MOGRA_TRY(library->LoadTake(take.id));  // warm the page cache and the catalog
     std::vector<double> times;
     for (int r = 0; r < reps; ++r) {
+      ForgetDecodedChunks();  // each read decodes its chunks from the file
       const double start = WallSeconds();
       auto loaded = library->LoadTake(take.id);
       times.push_back(WallSeconds() - start);
@@ -152,6 +154,7 @@ Result<ReadRow> MeasureReads(const fs::path& db, const std::string& mode, int re
     if (take.frames < 1000) continue;
     for (int i = 0; i < 20 * reps; ++i) {
       const uint32_t first = std::uniform_int_distribution<uint32_t>(0, take.frames - 1000)(random);
+      ForgetDecodedChunks();
       const double start = WallSeconds();
       auto loaded = library->LoadTake(take.id, first, first + 1000);
       ranges.push_back((WallSeconds() - start) * 1e3);

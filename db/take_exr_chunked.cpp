@@ -213,7 +213,14 @@ class DecodedChunkCache {
   uint64_t clock_ = 0;
 };
 
+// Per thread, like the coder and its buffers.
+thread_local DecodedChunkCache decoded_chunks;
+
 }  // namespace
+
+void ForgetDecodedChunks() {
+  decoded_chunks = DecodedChunkCache();
+}
 
 Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
                          const Skeleton& skeleton, uint32_t first, uint32_t end,
@@ -229,7 +236,7 @@ Status ReadChannelChunks(const ExrCoreReader& reader, const TakeFileInfo& info,
   thread_local ChunkCoder coder;
   thread_local std::vector<uint8_t> packed;
   thread_local std::vector<float> scratch;
-  thread_local DecodedChunkCache cache;
+  DecodedChunkCache& cache = decoded_chunks;
   out.resize(size_t{end - first} * columns);
   const uint32_t chunk_frames = info.chunk_frames;
   if (size_t{chunk_frames} * columns > kMaxChunkValues) {

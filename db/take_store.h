@@ -85,5 +85,8 @@ Result<TakeFileInfo> ReadTakeExrInfo(const std::string& path);
 // that must see the file itself (check, migrate) pass none.
 Status ReadTakeExrFrames(const std::string& path, const Skeleton& skeleton, uint32_t first,
                          uint32_t end, std::vector<float>& out, std::string_view content_key = {});
+// Empties the calling thread's cache of decoded chunks and frees it: benchmarks that time the
+// store's reads call it before each one, so they measure the file and not the cache.
+void ForgetDecodedChunks();
 
 }  // namespace mogra
