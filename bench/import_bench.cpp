@@ -457,7 +457,10 @@ void StageRunner::RunEncodeStages() {
                                                {TakeLayout::kChannelChunks, 1},
                                                {TakeLayout::kChannelChunks, 12},
                                                {TakeLayout::kFrameScanlines, 1}};
-  for (const auto& [other_layout, other_level] : others) {
+  for (const auto& other : others) {
+    // Named copies, not structured bindings: clang 14 cannot capture those in a lambda.
+    const TakeLayout other_layout = other.first;
+    const int other_level = other.second;
     if (other_layout == layout && other_level == level) continue;
     const std::string name = "exr encode " + EncodingName(other_layout, other_level);
     Compare(name, {}, [this, other_layout, other_level](bool) {
