@@ -18,6 +18,7 @@
 // No timing is asserted. Exit codes: 0 measured, 1 error, 2 usage, 77 corpus missing.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -122,7 +123,7 @@ struct ReadRow {
 double Percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
-  return values[static_cast<size_t>(p * static_cast<double>(values.size() - 1) + 0.5)];
+  return values[static_cast<size_t>(std::lround(p * static_cast<double>(values.size() - 1)))];
 }
 
 Result<ReadRow> MeasureReads(const fs::path& db, const std::string& mode, int reps) {
