@@ -22,8 +22,8 @@ namespace {
 constexpr uint32_t kFramesRead = 600;
 
 const std::string& ScratchPath() {
-  static const std::string path = "/tmp/mogra-fuzz-take-" + std::to_string(::getpid()) + ".exr";
-  return path;
+  static const std::string kPath = "/tmp/mogra-fuzz-take-" + std::to_string(::getpid()) + ".exr";
+  return kPath;
 }
 
 }  // namespace
