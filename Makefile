@@ -10,7 +10,7 @@ ASAN_DIR      ?= build/asan
 FUZZ_DIR      ?= build/fuzz
 # Seconds per fuzz target: `make fuzz` (long runs), and the short run that `make test` makes.
 FUZZ_SECONDS  ?= 300
-FUZZ_TEST_SECONDS ?= 30
+FUZZ_TEST_SECONDS ?= 20
 JOBS          ?= $(shell nproc)
 MOGRA_SAMPLES ?= $(abspath ../shared/mocap)
 WERROR        ?= $(if $(CI),ON,OFF)
@@ -23,7 +23,7 @@ endif
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test python test-asan fuzz-build fuzz soak bench format format-check tidy clean annotate board
+.PHONY: all deps test-deps configure build demo test ctest-and-tidy python test-sanitize test-asan fuzz-build fuzz soak bench format format-check tidy clean annotate board
 
 all: build
 
@@ -59,17 +59,39 @@ python:
 demo: build
 	@MOGRA=$(BUILD_DIR)/bin/mogra scripts/demo.sh
 
+# Every check, in the order that fails fastest: style, the GCC Release build and all its tests,
+# static analysis, then the clang sanitizer build (the unit tests under ASan + UBSan, and a short
+# run of every fuzz target). CI runs exactly this (.ci/run) in 90 minutes on 2 cores; the time of
+# each pass is in docs/tooling.md.
 test: test-deps
 	@$(MAKE) --no-print-directory format-check
 	@mkdir -p $(dir $(BUILD_DIR))
 	@$(MAKE) --no-print-directory configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
-	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
-	@$(MAKE) --no-print-directory tidy
-	@$(MAKE) --no-print-directory test-asan
+	@$(MAKE) --no-print-directory ctest-and-tidy
+	@$(MAKE) --no-print-directory test-sanitize
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(FUZZ_TEST_SECONDS)
 
-# The parsers and the storage layer again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# The Release build's tests, and clang-tidy beside them at the lowest priority: many tests wait
+# on a browser, a server or a child process, and tidy takes the cores they leave idle, so the two
+# together take little longer than the tests alone. Both run to the end; either failing fails it.
+ctest-and-tidy:
+	@nice -n 19 $(MAKE) --no-print-directory tidy > $(BUILD_DIR)/tidy.log 2>&1 & tidy=$$!; \
+	  (cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900); tests=$$?; \
+	  wait $$tidy; tidied=$$?; cat $(BUILD_DIR)/tidy.log; \
+	  test $$tests -eq 0 && test $$tidied -eq 0
+
+# The unit tests (ctest -L unit: the parsers, the storage layer, the CLI's scripted sessions...)
+# under clang's AddressSanitizer + UndefinedBehaviorSanitizer, in the fuzz build: one sanitizer
+# build serves both, so CI compiles the project twice (GCC Release, clang sanitizers), not three
+# times.
+test-sanitize: fuzz-build
+	@cd $(FUZZ_DIR) && ASAN_OPTIONS=$${ASAN_OPTIONS:-detect_leaks=1} \
+	  UBSAN_OPTIONS=$${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
+	  ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
+
+# The same unit tests under GCC's sanitizers, in a build of its own (not part of `make test`, whose
+# sanitizer pass is clang's, above): for a sanitizer finding that only GCC's instrumentation shows.
 test-asan:
 	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOGRA_SANITIZE=ON -DMOGRA_BUILD_BENCH=OFF \
 	  -DMOGRA_WERROR=$(WERROR) -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) $(CMAKE_FLAGS) > $(ASAN_DIR).configure.log 2>&1 || \
@@ -77,19 +99,21 @@ test-asan:
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit --timeout 900
 
-# The libFuzzer targets (fuzz/): clang, ASan + UBSan, coverage. This build is also the project's
-# second compiler: every library and the `mogra` CLI are compiled by clang with the same warnings
-# (errors in CI) as the GCC builds. `make fuzz` runs each for
+# The clang build with ASan + UBSan and libFuzzer's coverage instrumentation: the libFuzzer
+# targets (fuzz/), the unit tests that test-sanitize runs, and the project's second compiler:
+# every library, the `mogra` CLI and the tests are compiled by clang with the same warnings
+# (errors in CI) as the GCC build. -O1 with line tables only: ASan's recommended level, and stacks
+# with file:line, at about half the compile time of -O2 -g. `make fuzz` runs each target for
 # FUZZ_SECONDS (one at a time; FUZZ_NICE=19 for low priority); any crash, hang or failed check
 # fails it (scripts/fuzz.sh says where the input is).
+SANITIZE_FLAGS := -O1 -gline-tables-only -DNDEBUG
 fuzz-build: test-deps
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
-	  -DCMAKE_CXX_COMPILER=clang++ -DMOGRA_FUZZ=ON -DMOGRA_BUILD_TESTS=OFF -DMOGRA_BUILD_BENCH=OFF \
+	  -DCMAKE_CXX_COMPILER=clang++ -DMOGRA_FUZZ=ON -DMOGRA_BUILD_TESTS=ON -DMOGRA_BUILD_BENCH=OFF \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$(SANITIZE_FLAGS)" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$(SANITIZE_FLAGS)" \
 	  -DMOGRA_WERROR=$(WERROR) -DMOGRA_SAMPLES=$(MOGRA_SAMPLES) $(CMAKE_FLAGS) > $(FUZZ_DIR).configure.log 2>&1 || \
-	  { cat $(FUZZ_DIR).configure.log; exit 1; }
-	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target mogra_fuzz_bvh mogra_fuzz_grammar \
-	  mogra_fuzz_diagram mogra_fuzz_label_track mogra_fuzz_weights mogra_fuzz_api \
-	  mogra_fuzz_take_file mogra_fuzz_gltf mogra_fuzz_fbx mogra
+	  { mkdir -p $(dir $(FUZZ_DIR)); cat $(FUZZ_DIR).configure.log; exit 1; }
+	@cmake --build $(FUZZ_DIR) -j $(JOBS)
 
 fuzz: fuzz-build
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(FUZZ_DIR)

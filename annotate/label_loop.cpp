@@ -21,7 +21,8 @@ Error Invalid(std::string message) {
 // clips are far from most others, which is what makes a confirm at 10,000 clips cheap.
 using Lanes = float __attribute__((vector_size(32)));
 
-float Total(Lanes acc) {
+// By reference: a 32-byte vector passed by value has an ABI that depends on -mavx (-Wpsabi).
+float Total(const Lanes& acc) {
   return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
 }
 

@@ -51,8 +51,9 @@ std::string SmallBvh() {
 }
 
 void ExpectRejected(std::string_view text, int line, int column,
-                    std::initializer_list<std::string_view> words, std::source_location where) {
-  testing::ScopedTrace trace(where.file_name(), static_cast<int>(where.line()), "ExpectRejected");
+                    std::initializer_list<std::string_view> words, const char* caller_file,
+                    int caller_line) {
+  testing::ScopedTrace trace(caller_file, caller_line, "ExpectRejected");
   test::TempDir dir;
   const std::string path = (dir / "case.bvh").string();
   test::WriteTextFile(path, std::string(text));

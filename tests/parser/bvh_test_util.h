@@ -2,7 +2,6 @@
 #pragma once
 
 #include <initializer_list>
-#include <source_location>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,9 +24,12 @@ std::string SmallBvh();            // all 20 lines
 // message starting "<path>:<line>:<column>: " that contains every one of `words`. Then imports
 // that file into a new library and expects the import to fail with the same message and to
 // write nothing: no take rows, the catalog revision unchanged, no file at all under takes/.
+// A failure names the caller's line: __builtin_FILE and __builtin_LINE, as default arguments, are
+// the call site's (std::source_location would do the same, but clang 14 cannot compile
+// libstdc++'s).
 void ExpectRejected(std::string_view text, int line, int column,
                     std::initializer_list<std::string_view> words,
-                    std::source_location where = std::source_location::current());
+                    const char* caller_file = __builtin_FILE(), int caller_line = __builtin_LINE());
 
 // A chain of `depth` joints J0 (ROOT) … J(depth-1), one Zrotation channel each, offsets (0,1,0),
 // an End Site on the last, one frame of zeros. Joint j opens on line 2 + 4j; the End Site on
