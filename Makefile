@@ -23,7 +23,7 @@ endif
 
 export MOGRA_SAMPLES
 
-.PHONY: all deps test-deps configure build demo test ctest-and-tidy python test-sanitize test-asan fuzz-build fuzz soak bench format format-check tidy clean annotate board
+.PHONY: all deps test-deps configure build demo test ctest-and-tidy python test-sanitize test-asan fuzz-build fuzz soak bench format format-check tidy analyze clean annotate board
 
 all: build
 
@@ -152,10 +152,23 @@ format-check:
 # synth/png.cpp: it compiles Debian's stb_image_write (static functions, so that nothing clashes
 # with tinygltf's copy) around a ten-line wrapper; the analyzer reports malloc(0) inside stb on
 # every path where it cannot prove width * 3 != 0, which EncodePngRgb8 ensures before calling it.
+#
+# `make tidy` runs every check of .clang-tidy on every file, except clang's static analyzer
+# (clang-analyzer-*), which it runs on the folders of ANALYZE_DIRS only: the parsers and the
+# storage layer, which read untrusted bytes. The analyzer is two thirds of tidy's CPU (about 14 s
+# of a file's 19 s), so on every file it alone would take CI half an hour of its two cores.
+# `make analyze` runs it on every file (docs/tooling.md).
+TIDY_FILES   = git ls-files '*.cpp' | grep -v -e '^tests/' -e '^fuzz/libfuzzer_main.cpp$$' -e '^synth/png.cpp$$'
+ANALYZE_DIRS ?= core body importers db
+ANALYZED     = grep $(foreach dir,$(ANALYZE_DIRS),-e '^$(dir)/')
+CLANG_TIDY   = xargs -r -P $(JOBS) -n 6 clang-tidy -p $(BUILD_DIR) --quiet --extra-arg=-Wno-unknown-warning-option
 tidy:
-	@git ls-files '*.cpp' | grep -v -e '^tests/' -e '^fuzz/libfuzzer_main.cpp$$' -e '^synth/png.cpp$$' | \
-	  xargs -P $(JOBS) -n 6 clang-tidy -p $(BUILD_DIR) --quiet \
-	  --extra-arg=-Wno-unknown-warning-option 2>/dev/null && echo "tidy: no findings"
+	@$(TIDY_FILES) | $(ANALYZED) | $(CLANG_TIDY) 2>/dev/null && \
+	  $(TIDY_FILES) | $(ANALYZED) -v | $(CLANG_TIDY) '--checks=-clang-analyzer-*' 2>/dev/null && \
+	  echo "tidy: no findings (clang-analyzer on $(ANALYZE_DIRS))"
+
+analyze:
+	@$(TIDY_FILES) | $(CLANG_TIDY) '--checks=-*,clang-analyzer-*' 2>/dev/null && echo "analyze: no findings"
 
 clean:
 	rm -rf build demo.mogra demo-out
