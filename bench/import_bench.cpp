@@ -449,10 +449,9 @@ std::string EncodingName(TakeLayout layout, int level) {
 // frame, what databases before layout 2 hold) at its former default level 1, are shown for
 // comparison; level 0 shows what an encoder costs without deflate.
 void StageRunner::RunEncodeStages() {
-  const TakeLayout layout = kCurrentTakeLayout;
   const int level = ImportOptions{}.zip_level;
-  Measure("exr encode " + EncodingName(layout, level) + " (default)", {},
-          [this, layout, level](bool keep) { EncodeAll(layout, level, keep); });
+  Measure("exr encode " + EncodingName(kCurrentTakeLayout, level) + " (default)", {},
+          [this, level](bool keep) { EncodeAll(kCurrentTakeLayout, level, keep); });
   const std::pair<TakeLayout, int> others[] = {{TakeLayout::kChannelChunks, 0},
                                                {TakeLayout::kChannelChunks, 1},
                                                {TakeLayout::kChannelChunks, 12},
@@ -461,7 +460,7 @@ void StageRunner::RunEncodeStages() {
     // Named copies, not structured bindings: clang 14 cannot capture those in a lambda.
     const TakeLayout other_layout = other.first;
     const int other_level = other.second;
-    if (other_layout == layout && other_level == level) continue;
+    if (other_layout == kCurrentTakeLayout && other_level == level) continue;
     const std::string name = "exr encode " + EncodingName(other_layout, other_level);
     Compare(name, {}, [this, other_layout, other_level](bool) {
       EncodeAll(other_layout, other_level, false);
