@@ -26,6 +26,43 @@ function(mogra_cli_test name)
   endif()
 endfunction()
 
+# mogra_cli_step(CHAIN NAME CODE n [MATCH regex] [NO_MATCH regex] [LOCK lock] [FIXTURE fixture]
+#                [DB path] [WHO name] ARGS args...): test cli_<CHAIN>_<NAME>, one step of a scripted
+# session. It runs after the chain's previous step (DEPENDS) and under the chain's lock (LOCK,
+# default cli_<CHAIN>), requires FIXTURE when given, and gets `--db DB` and `--who WHO` before its
+# ARGS when given. The chain's last step is a global property, so that a chain can span files.
+function(mogra_cli_step chain name)
+  cmake_parse_arguments(ARG "" "CODE;MATCH;NO_MATCH;LOCK;FIXTURE;DB;WHO" "ARGS" ${ARGN})
+  set(test cli_${chain}_${name})
+  set(options)
+  if(DEFINED ARG_MATCH)
+    list(APPEND options MATCH "${ARG_MATCH}")
+  endif()
+  if(DEFINED ARG_NO_MATCH)
+    list(APPEND options NO_MATCH "${ARG_NO_MATCH}")
+  endif()
+  set(prefix)
+  if(DEFINED ARG_DB)
+    list(APPEND prefix --db ${ARG_DB})
+  endif()
+  if(DEFINED ARG_WHO)
+    list(APPEND prefix --who ${ARG_WHO})
+  endif()
+  mogra_cli_test(${chain}_${name} STANDALONE CODE ${ARG_CODE} ${options} ARGS ${prefix} ${ARG_ARGS})
+  if(NOT DEFINED ARG_LOCK)
+    set(ARG_LOCK cli_${chain})
+  endif()
+  set_tests_properties(${test} PROPERTIES RESOURCE_LOCK ${ARG_LOCK})
+  if(DEFINED ARG_FIXTURE)
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED ${ARG_FIXTURE})
+  endif()
+  get_property(previous GLOBAL PROPERTY MOGRA_CLI_CHAIN_${chain})
+  if(previous)
+    set_tests_properties(${test} PROPERTIES DEPENDS ${previous})
+  endif()
+  set_property(GLOBAL PROPERTY MOGRA_CLI_CHAIN_${chain} ${test})
+endfunction()
+
 add_test(NAME cli_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${cli_db} ${cli_out})
 set_tests_properties(cli_clean PROPERTIES FIXTURES_SETUP cli_clean LABELS "unit;cli")
 
@@ -109,17 +146,10 @@ set_tests_properties(cli_import_exported PROPERTIES FIXTURES_REQUIRED "cli_db;cl
 
 # Labelling commands, one step after another on their own database.
 set(clips_db "${CMAKE_CURRENT_BINARY_DIR}/clips.mogra")
-set(previous "")
 # mogra_clip_step(NAME CODE n MATCH regex ARGS ...): runs after the previous step. Regexes avoid
 # '[': CMake treats an unbalanced bracket in a list element as the start of a bracket argument.
 function(mogra_clip_step name)
-  cmake_parse_arguments(ARG "" "CODE;MATCH" "ARGS" ${ARGN})
-  mogra_cli_test(clips_${name} STANDALONE CODE ${ARG_CODE} MATCH "${ARG_MATCH}" ARGS --db ${clips_db} --who ana ${ARG_ARGS})
-  set_tests_properties(cli_clips_${name} PROPERTIES FIXTURES_REQUIRED cli_clips RESOURCE_LOCK cli_clips)
-  if(previous)
-    set_tests_properties(cli_clips_${name} PROPERTIES DEPENDS ${previous})
-  endif()
-  set(previous cli_clips_${name} PARENT_SCOPE)
+  mogra_cli_step(clips ${name} FIXTURE cli_clips DB ${clips_db} WHO ana ${ARGN})
 endfunction()
 add_test(NAME cli_clips_setup COMMAND ${CMAKE_COMMAND} -E rm -rf ${clips_db})
 set_tests_properties(cli_clips_setup PROPERTIES FIXTURES_SETUP cli_clips LABELS "unit;cli")
@@ -168,19 +198,8 @@ mogra_clip_step(propagate_needs_confirmed CODE 1 MATCH "no confirmed clips to le
 # Transition index (issue 5), one step after another on its own database. walker.bvh is a
 # synthetic 90-frame walk on the TinyBvh skeleton (legs with feet), so clips get boundary features.
 set(index_db "${CMAKE_CURRENT_BINARY_DIR}/index.mogra")
-set(previous "")
 function(mogra_index_step name)
-  cmake_parse_arguments(ARG "" "CODE;MATCH;NO_MATCH" "ARGS" ${ARGN})
-  set(extra)
-  if(DEFINED ARG_NO_MATCH)
-    set(extra NO_MATCH "${ARG_NO_MATCH}")
-  endif()
-  mogra_cli_test(index_${name} STANDALONE CODE ${ARG_CODE} MATCH "${ARG_MATCH}" ${extra} ARGS --db ${index_db} ${ARG_ARGS})
-  set_tests_properties(cli_index_${name} PROPERTIES FIXTURES_REQUIRED cli_index RESOURCE_LOCK cli_index)
-  if(previous)
-    set_tests_properties(cli_index_${name} PROPERTIES DEPENDS ${previous})
-  endif()
-  set(previous cli_index_${name} PARENT_SCOPE)
+  mogra_cli_step(index ${name} FIXTURE cli_index DB ${index_db} ${ARGN})
 endfunction()
 add_test(NAME cli_index_setup COMMAND ${CMAKE_COMMAND} -E rm -rf ${index_db} ${CMAKE_CURRENT_BINARY_DIR}/index-costs.exr ${CMAKE_CURRENT_BINARY_DIR}/index-costs.png)
 set_tests_properties(cli_index_setup PROPERTIES FIXTURES_SETUP cli_index LABELS "unit;cli")

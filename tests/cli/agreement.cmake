@@ -4,20 +4,8 @@
 # 40·30 + 50·60 = 4200, kappa = (90·80 − 4200) / (8100 − 4200) = 0.769; p_o 0.889, p_e 0.519;
 # one boundary each, 40 and 30: matched within 10 frames, not within 9.
 set(agreement_db "${CMAKE_CURRENT_BINARY_DIR}/agreement.mogra")
-set(previous "")
 function(mogra_agreement_step name)
-  cmake_parse_arguments(ARG "" "CODE;MATCH;NO_MATCH" "ARGS" ${ARGN})
-  set(no_match "")
-  if(DEFINED ARG_NO_MATCH)
-    set(no_match NO_MATCH "${ARG_NO_MATCH}")
-  endif()
-  mogra_cli_test(agreement_${name} STANDALONE CODE ${ARG_CODE} MATCH "${ARG_MATCH}" ${no_match}
-                 ARGS --db ${agreement_db} ${ARG_ARGS})
-  set_tests_properties(cli_agreement_${name} PROPERTIES FIXTURES_REQUIRED cli_agreement RESOURCE_LOCK cli_agreement)
-  if(previous)
-    set_tests_properties(cli_agreement_${name} PROPERTIES DEPENDS ${previous})
-  endif()
-  set(previous cli_agreement_${name} PARENT_SCOPE)
+  mogra_cli_step(agreement ${name} FIXTURE cli_agreement DB ${agreement_db} ${ARGN})
 endfunction()
 add_test(NAME cli_agreement_setup COMMAND ${CMAKE_COMMAND} -E rm -rf ${agreement_db})
 set_tests_properties(cli_agreement_setup PROPERTIES FIXTURES_SETUP cli_agreement LABELS "unit;cli")

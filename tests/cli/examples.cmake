@@ -2,15 +2,8 @@
 # walker.bvh is a synthetic 90-frame walk of three identical 30-frame cycles, so one confirmed
 # cycle finds the other two.
 set(examples_db "${CMAKE_CURRENT_BINARY_DIR}/examples.mogra")
-set(previous "")
 function(mogra_examples_step name)
-  cmake_parse_arguments(ARG "" "CODE;MATCH" "ARGS" ${ARGN})
-  mogra_cli_test(examples_${name} STANDALONE CODE ${ARG_CODE} MATCH "${ARG_MATCH}" ARGS --db ${examples_db} --who ana ${ARG_ARGS})
-  set_tests_properties(cli_examples_${name} PROPERTIES FIXTURES_REQUIRED cli_examples RESOURCE_LOCK cli_examples)
-  if(previous)
-    set_tests_properties(cli_examples_${name} PROPERTIES DEPENDS ${previous})
-  endif()
-  set(previous cli_examples_${name} PARENT_SCOPE)
+  mogra_cli_step(examples ${name} FIXTURE cli_examples DB ${examples_db} WHO ana ${ARGN})
 endfunction()
 add_test(NAME cli_examples_setup COMMAND ${CMAKE_COMMAND} -E rm -rf ${examples_db})
 set_tests_properties(cli_examples_setup PROPERTIES FIXTURES_SETUP cli_examples LABELS "unit;cli")

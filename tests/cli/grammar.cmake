@@ -56,15 +56,8 @@ mogra_cli_test(suggest_bad_prefix STANDALONE CODE 1 MATCH "invalid prefix: actio
 
 # Takes: the confirmed clips of a take, in time order, and the grammar's clip requirements.
 set(grammar_db "${CMAKE_CURRENT_BINARY_DIR}/grammar.mogra")
-set(previous "")
 function(mogra_grammar_step name)
-  cmake_parse_arguments(ARG "" "CODE;MATCH" "ARGS" ${ARGN})
-  mogra_cli_test(grammar_db_${name} STANDALONE CODE ${ARG_CODE} MATCH "${ARG_MATCH}" ARGS --db ${grammar_db} ${ARG_ARGS})
-  set_tests_properties(cli_grammar_db_${name} PROPERTIES FIXTURES_REQUIRED cli_grammar_db RESOURCE_LOCK cli_grammar_db)
-  if(previous)
-    set_tests_properties(cli_grammar_db_${name} PROPERTIES DEPENDS ${previous})
-  endif()
-  set(previous cli_grammar_db_${name} PARENT_SCOPE)
+  mogra_cli_step(grammar_db ${name} FIXTURE cli_grammar_db DB ${grammar_db} ${ARGN})
 endfunction()
 add_test(NAME cli_grammar_db_setup COMMAND ${CMAKE_COMMAND} -E rm -rf ${grammar_db})
 set_tests_properties(cli_grammar_db_setup PROPERTIES FIXTURES_SETUP cli_grammar_db LABELS "unit;cli")
