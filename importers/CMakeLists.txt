@@ -8,8 +8,9 @@ add_library(mogra_importers
   take_builder.cpp
   node_animation.cpp
   gltf_import.cpp
+  fbx_preflight.cpp
   fbx_import.cpp
   capture_import.cpp
 )
 target_link_libraries(mogra_importers PUBLIC mogra_core PRIVATE mogra_body TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-  assimp::assimp)
+  assimp::assimp PkgConfig::Deflate)

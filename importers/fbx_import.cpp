@@ -15,6 +15,7 @@
 
 #include <glm/mat3x3.hpp>
 
+#include "importers/fbx_preflight.h"
 #include "importers/node_animation.h"
 #include "importers/take_builder.h"
 
@@ -496,6 +497,7 @@ Result<std::vector<Take>> TakesFromAssimpScene(const aiScene& scene, const std::
 Result<std::vector<Take>> ImportFbx(std::span<const unsigned char> bytes, const std::string& path,
                                     const FbxImportOptions& options) {
   if (bytes.empty()) return MakeError(ErrorCode::kInvalidInput, path + ": an empty file");
+  MOGRA_TRY(PreflightFbx(bytes, path));
   try {
     Assimp::Importer importer;
     importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, true);

@@ -44,6 +44,6 @@ mogra_formats_step(fps CODE 0 MATCH "\"frames\": 5," ARGS --db ${if_db} import $
 mogra_formats_step(fps_bad CODE 2 MATCH "--fps expects frames per second" ARGS --db ${if_db} import ${if_mix}/tiny.glb --fps -3)
 # Bad files: the location, exit 1, nothing written.
 mogra_formats_step(bad CODE 1
-  MATCH "imported 0 file\\(s\\) as 0 take\\(s\\), 0 frames; 0 unchanged, 2 failed.*bad_accessor.gltf:/accessors/0: 200 elements from byte 0 run past the end of buffer view 0.*garbage.fbx: not an FBX file assimp can read"
+  MATCH "imported 0 file\\(s\\) as 0 take\\(s\\), 0 frames; 0 unchanged, 2 failed.*bad_accessor.gltf:/accessors/0: 200 elements from byte 0 run past the end of buffer view 0.*garbage.fbx: byte 27: the record ends at byte [0-9]+, outside its parent"
   ARGS --db ${if_db2} import ${cli_data}/formats/bad_accessor.gltf ${cli_data}/formats/garbage.fbx)
 mogra_formats_step(bad_wrote_nothing CODE 0 MATCH "4 take\\(s\\)" ARGS --db ${if_db2} takes)

@@ -48,6 +48,8 @@ set_tests_properties(gltf_scene_validator PROPERTIES LABELS "node" TIMEOUT 600)
 # glTF and FBX import (issue 20).
 mogra_test(gltf_import_test SOURCES gltf_import_test.cpp LIBS mogra_importers)
 mogra_test(fbx_import_test SOURCES fbx_import_test.cpp LIBS mogra_importers assimp::assimp)
+mogra_test(fbx_preflight_test SOURCES fbx_preflight_test.cpp LIBS mogra_importers PkgConfig::Deflate)
+target_compile_definitions(fbx_preflight_test PRIVATE MOGRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Issue 20's real files from a real tool: Blender (headless) reads the shared BVH captures and
 # writes glTF and FBX files into the build tree (scripts/make-blender-fixtures.py, about 10 s of

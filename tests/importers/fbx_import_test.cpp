@@ -233,10 +233,19 @@ TEST(FbxImport, LeftHandedAxesAreRefused) {
   ExpectRefused(s, "GlobalSettings: a left-handed axis system");
 }
 
-TEST(FbxImport, GarbageIsRefusedWithAssimpsReason) {
-  const std::string garbage = "Kaydara FBX Binary  \x00\x1a\x00 this is not really an FBX file";
-  auto takes = ImportFbx({reinterpret_cast<const unsigned char*>(garbage.data()), garbage.size()},
+// Damaged binary records are refused by the preflight (importers/fbx_preflight.h), with the byte;
+// what passes it and still is not FBX gets assimp's own reason.
+TEST(FbxImport, GarbageIsRefusedWithAReason) {
+  constexpr char kGarbage[] = "Kaydara FBX Binary  \x00\x1a\x00 this is not really an FBX file";
+  const std::string binary(kGarbage, sizeof kGarbage - 1);
+  auto takes = ImportFbx({reinterpret_cast<const unsigned char*>(binary.data()), binary.size()},
                          "garbage.fbx");
+  ASSERT_FALSE(takes.ok());
+  EXPECT_EQ(takes.error().message.rfind("garbage.fbx: byte 27: the record ends at byte", 0), 0u)
+      << takes.error().message;
+  const std::string text = "this is not an FBX file either";
+  takes =
+      ImportFbx({reinterpret_cast<const unsigned char*>(text.data()), text.size()}, "garbage.fbx");
   ASSERT_FALSE(takes.ok());
   EXPECT_EQ(takes.error().message.rfind("garbage.fbx: not an FBX file assimp can read", 0), 0u)
       << takes.error().message;
