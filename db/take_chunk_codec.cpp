@@ -84,26 +84,31 @@ bool IntegerCost(const int64_t* k, uint32_t n, bool order_two, uint64_t& cost) {
 }
 
 // The decimals d such that every value is DecimalValue(k, d, scale) for an integer k (which go to
-// `k`), or -1.
+// `k`), or -1. One pass: d only grows, and when it does the k found so far are recomputed at the
+// new d (a value exact at fewer decimals is exact at more, but its k must be recomputed and
+// checked: the rounding of value / scale can land on a neighbour).
 int FindDecimals(const uint32_t* bits, uint32_t n, double scale, int64_t* k) {
   if (!(scale > 0.0) || !std::isfinite(scale)) return -1;
   int decimals = 0;
   for (uint32_t i = 0; i < n; ++i) {
     const double value = FloatOf(bits[i]);
     if (!std::isfinite(value)) return -1;
-    for (;; ++decimals) {
+    for (const int before = decimals;; ++decimals) {
       if (decimals > kMaxDecimals) return -1;
       const double scaled = value / scale * kPowersOfTen[decimals];
       if (std::fabs(scaled) >= static_cast<double>(kIntegerLimit)) return -1;
       const int64_t candidate = std::llround(scaled);
-      if (BitsOf(DecimalValue(candidate, decimals, scale)) == bits[i]) break;
+      if (BitsOf(DecimalValue(candidate, decimals, scale)) != bits[i]) continue;
+      k[i] = candidate;
+      if (decimals == before) break;
+      for (uint32_t j = 0; j < i; ++j) {
+        const double earlier =
+            static_cast<double>(FloatOf(bits[j])) / scale * kPowersOfTen[decimals];
+        k[j] = std::llround(earlier);
+        if (BitsOf(DecimalValue(k[j], decimals, scale)) != bits[j]) return -1;
+      }
+      break;
     }
-  }
-  // A value exact at fewer decimals is exact at more, but its k must be recomputed (and checked:
-  // the rounding of value / scale can land on a neighbour).
-  for (uint32_t i = 0; i < n; ++i) {
-    k[i] = std::llround(static_cast<double>(FloatOf(bits[i])) / scale * kPowersOfTen[decimals]);
-    if (BitsOf(DecimalValue(k[i], decimals, scale)) != bits[i]) return -1;
   }
   return decimals;
 }

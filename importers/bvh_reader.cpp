@@ -24,6 +24,41 @@ bool IsNewline(char c) {
   return c == '\n' || c == '\r';
 }
 
+// The common case of a motion value, "[-]digits[.digits]" ending at a space or the end, read
+// without std::from_chars (a fifth of an import's CPU). When its digits, without the point, form
+// an integer m <= 2^24 with d <= 10 of them after the point, m and 10^d are exact floats and one
+// IEEE division rounds m / 10^d correctly: the float from_chars returns (Clinger's fast path).
+// Returns where the value ends, or nullptr for every other word (exponents, long mantissas,
+// junk), which from_chars then reads and judges.
+const char* ScanShortDecimal(const char* p, const char* end, float* out) {
+  static constexpr float kPowersOfTen[11] = {1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f,
+                                             1e6f, 1e7f, 1e8f, 1e9f, 1e10f};
+  constexpr uint32_t kExactLimit = uint32_t{1} << 24;
+  const bool negative = p < end && *p == '-';
+  if (negative) ++p;
+  uint32_t m = 0;
+  int digits = 0;
+  int after_point = -1;  // -1 until the point
+  for (; p < end; ++p) {
+    const uint32_t digit = static_cast<uint32_t>(static_cast<unsigned char>(*p)) - '0';
+    if (digit < 10) {
+      m = m * 10 + digit;
+      if (m > kExactLimit) return nullptr;
+      ++digits;
+      if (after_point >= 0) ++after_point;
+    } else if (*p == '.' && after_point < 0) {
+      after_point = 0;
+    } else {
+      break;
+    }
+  }
+  if (digits == 0 || after_point > 10 || (p < end && !IsSpace(*p))) return nullptr;
+  float value = static_cast<float>(m);
+  if (after_point > 0) value /= kPowersOfTen[after_point];
+  *out = negative ? -value : value;
+  return p;
+}
+
 // A token quoted for a message: printable ASCII as is, anything else as \xNN, at most 32 bytes.
 std::string Describe(std::string_view token) {
   if (token.empty()) return "end of file";
@@ -551,6 +586,10 @@ class BvhParser {
     if (*first == '+') {
       ++first;
       if (first < end_ && (*first == '-' || *first == '+')) return Value::kNotANumber;
+    }
+    if (const char* stop = ScanShortDecimal(first, end_, out)) {
+      p_ = stop;
+      return Value::kOk;
     }
     const auto [stop, ec] = std::from_chars(first, end_, *out);
     const bool delimited = stop == end_ || IsSpace(*stop);

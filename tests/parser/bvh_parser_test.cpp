@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <charconv>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -154,6 +157,44 @@ TEST(BvhAccept, NumberForms) {
   EXPECT_EQ(o->skeletons[0].joints[0].offset, glm::dvec3(1.0, 0.0, 1e-05));
   EXPECT_EQ(o->skeletons[0].joints[0].end_sites[0], glm::dvec3(0.5, 5.1e-06, -25.0));
   EXPECT_DOUBLE_EQ(o->frame_time, 0.01);
+}
+
+// Motion values of the common form ("[-]digits[.digits]") take a fast path in the reader; every
+// float it gives must be the one std::from_chars gives. 60,000 values (fixed seed) of 1 to 12
+// digits, 0 to 12 of them after the point, with leading and trailing zeros, "12." and ".5", and
+// every power of ten at the fast path's edges (2^24, ten decimals).
+TEST(BvhAccept, ShortDecimalsReadAsFromChars) {
+  std::mt19937 random(20261221);
+  std::vector<std::string> words = {
+      "16777216",   "16777217",   "1677721.6", "0.0000000001", "0.00000000001",
+      "9999999999", "-0",         "0.",        ".0",           "12.",
+      "-.5",        "00012.5000", "8388607.5", "0.1",          "3.14159265"};
+  for (int i = 0; i < 60000; ++i) {
+    const int digits = 1 + static_cast<int>(random() % 12);
+    const int point = static_cast<int>(random() % (digits + 1));
+    std::string word = random() % 2 ? "-" : "";
+    for (int d = 0; d < digits; ++d) {
+      if (d == point) word += '.';
+      word += static_cast<char>('0' + random() % 10);
+    }
+    words.push_back(word);
+  }
+  while (words.size() % 6 != 0) words.push_back("1");
+  // One joint of six channels, a frame per six words.
+  std::string frames;
+  for (size_t i = 0; i < words.size(); ++i) frames += words[i] + (i % 6 == 5 ? "\n" : " ");
+  std::string text = OneJoint("6 Xposition Yposition Zposition Zrotation Xrotation Yrotation", "");
+  text = ReplaceAll(text, "Frames: 1", "Frames: " + std::to_string(words.size() / 6));
+  const auto raw = ParseBvh(text.substr(0, text.size() - 1) + frames, "decimals.bvh");
+  ASSERT_TRUE(raw.ok()) << raw.error().message;
+  ASSERT_EQ(raw->values.size(), words.size());
+  for (size_t i = 0; i < words.size(); ++i) {
+    const std::string& word = words[i];
+    float expected = 0;
+    std::from_chars(word.data(), word.data() + word.size(), expected);
+    ASSERT_EQ(std::bit_cast<uint32_t>(raw->values[i]), std::bit_cast<uint32_t>(expected))
+        << "'" << word << "': " << raw->values[i] << " against " << expected;
+  }
 }
 
 TEST(BvhAccept, MotionLabelsWithTabsAndSpaces) {
