@@ -452,10 +452,12 @@ void StageRunner::RunEncodeStages() {
   const int level = ImportOptions{}.zip_level;
   Measure("exr encode " + EncodingName(kCurrentTakeLayout, level) + " (default)", {},
           [this, level](bool keep) { EncodeAll(kCurrentTakeLayout, level, keep); });
-  const std::pair<TakeLayout, int> others[] = {{TakeLayout::kChannelChunks, 0},
-                                               {TakeLayout::kChannelChunks, 1},
-                                               {TakeLayout::kChannelChunks, 12},
-                                               {TakeLayout::kFrameScanlines, 1}};
+  const std::pair<TakeLayout, int> others[] = {
+      {TakeLayout::kChannelChunks, 0}, {TakeLayout::kChannelChunks, 1},
+      {TakeLayout::kChannelChunks, 2}, {TakeLayout::kChannelChunks, 3},
+      {TakeLayout::kChannelChunks, 4}, {TakeLayout::kChannelChunks, 5},
+      {TakeLayout::kChannelChunks, 6}, {TakeLayout::kChannelChunks, 12},
+      {TakeLayout::kFrameScanlines, 1}};
   for (const auto& other : others) {
     // Named copies, not structured bindings: clang 14 cannot capture those in a lambda.
     const TakeLayout other_layout = other.first;

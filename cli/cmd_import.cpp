@@ -191,7 +191,8 @@ void RegisterImportCommand(CLI::App& app, Context& context) {
   import
       ->add_option("--zip-level", args->zip_level,
                    "Deflate level of the take files' chunks: 0 (stored), 1 (fastest) to 12 "
-                   "(smallest); default 6")
+                   "(smallest); default 2 (the measured knee: within 1% of level 6's size, a fifth "
+                   "less CPU)")
       ->check(CLI::Range(0, 12));
   import
       ->add_option("--precision", args->precision,

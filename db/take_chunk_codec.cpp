@@ -44,6 +44,16 @@ uint32_t BitLength(uint32_t z) {
   return static_cast<uint32_t>(std::bit_width(z));
 }
 
+// std::llround (half away from zero) for |x| < 2^31, inline: libm's is a call per value, and
+// the decimal search makes two per float. Truncation and the subtraction are exact here.
+int64_t RoundHalfAway(double x) {
+  int64_t r = static_cast<int64_t>(x);
+  const double fraction = x - static_cast<double>(r);
+  if (fraction >= 0.5) ++r;
+  if (fraction <= -0.5) --r;
+  return r;
+}
+
 float DecimalValue(int64_t k, int decimals, double scale) {
   return static_cast<float>(
       static_cast<double>(static_cast<float>(static_cast<double>(k) / kPowersOfTen[decimals])) *
@@ -97,14 +107,14 @@ int FindDecimals(const uint32_t* bits, uint32_t n, double scale, int64_t* k) {
       if (decimals > kMaxDecimals) return -1;
       const double scaled = value / scale * kPowersOfTen[decimals];
       if (std::fabs(scaled) >= static_cast<double>(kIntegerLimit)) return -1;
-      const int64_t candidate = std::llround(scaled);
+      const int64_t candidate = RoundHalfAway(scaled);
       if (BitsOf(DecimalValue(candidate, decimals, scale)) != bits[i]) continue;
       k[i] = candidate;
       if (decimals == before) break;
       for (uint32_t j = 0; j < i; ++j) {
         const double earlier =
             static_cast<double>(FloatOf(bits[j])) / scale * kPowersOfTen[decimals];
-        k[j] = std::llround(earlier);
+        k[j] = RoundHalfAway(earlier);
         if (BitsOf(DecimalValue(k[j], decimals, scale)) != bits[j]) return -1;
       }
       break;

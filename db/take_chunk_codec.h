@@ -60,7 +60,7 @@ inline constexpr size_t kMaxChunkValues = size_t{1} << 26;
 class ChunkCoder {
  public:
   // `level`: libdeflate's, 0-12 (outside: valid() is false).
-  explicit ChunkCoder(int level = 6);
+  explicit ChunkCoder(int level = 2);
   ~ChunkCoder();
   ChunkCoder(const ChunkCoder&) = delete;
   ChunkCoder& operator=(const ChunkCoder&) = delete;

@@ -60,8 +60,11 @@ struct TakeFileInfo {
 
 struct TakeEncoding {
   TakeLayout layout = kCurrentTakeLayout;
-  // libdeflate's level: 0 stores, 1 is fastest, 12 smallest; outside 0-12 is an error.
-  int level = 6;
+  // libdeflate's level: 0 stores, 1 is fastest, 12 smallest; outside 0-12 is an error. The
+  // default is the knee measured on the sample corpus (docs/benchmarks.md, mogra_bench_import):
+  // level 2 stores within 0.7% of level 6's bytes (0.156x against 0.155x the BVH text) for 21%
+  // less encode CPU; level 1 is 1.8% larger again.
+  int level = 2;
   // Lossy (layout 2 only): one quantization step per column (degrees for rotations, metres for
   // positions; 0 keeps that column exact), and the FK error bound they were chosen for
   // (db/take_precision.h), recorded as mogra.precision. Empty: lossless.
