@@ -71,26 +71,38 @@ bool IsOrderTwo(uint8_t mode) {
 uint32_t BitsPrediction(const uint32_t* x, uint32_t i, bool order_two) {
   return order_two && i >= 2 ? 2u * x[i - 1] - x[i - 2] : x[i - 1];
 }
-uint64_t BitsCost(const uint32_t* x, uint32_t n, bool order_two) {
-  uint64_t cost = 0;
+// The residuals' bit lengths under both orders, in one pass: [0] order one, [1] order two.
+struct Costs {
+  uint64_t order[2] = {0, 0};
+};
+Costs BitsCosts(const uint32_t* x, uint32_t n) {
+  Costs costs;
   for (uint32_t i = 1; i < n; ++i) {
-    cost += BitLength(ZigZag(static_cast<int32_t>(x[i] - BitsPrediction(x, i, order_two))));
+    costs.order[0] += BitLength(ZigZag(static_cast<int32_t>(x[i] - BitsPrediction(x, i, false))));
+    costs.order[1] += BitLength(ZigZag(static_cast<int32_t>(x[i] - BitsPrediction(x, i, true))));
   }
-  return cost;
+  return costs;
 }
 
 int64_t IntegerPrediction(const int64_t* k, uint32_t i, bool order_two) {
   return order_two && i >= 2 ? 2 * k[i - 1] - k[i - 2] : k[i - 1];
 }
-// False when a residual does not fit 32 bits (the mode is then not available).
-bool IntegerCost(const int64_t* k, uint32_t n, bool order_two, uint64_t& cost) {
-  cost = 0;
+// Both orders' costs in one pass; an order whose residual does not fit 32 bits is not available
+// (`fits[order]` false, its cost meaningless).
+Costs IntegerCosts(const int64_t* k, uint32_t n, bool (&fits)[2]) {
+  Costs costs;
+  fits[0] = fits[1] = true;
   for (uint32_t i = 1; i < n; ++i) {
-    const int64_t r = k[i] - IntegerPrediction(k, i, order_two);
-    if (r <= -kIntegerLimit || r >= kIntegerLimit) return false;
-    cost += BitLength(ZigZag(static_cast<int32_t>(r)));
+    for (int order = 0; order < 2; ++order) {
+      const int64_t r = k[i] - IntegerPrediction(k, i, order == 1);
+      if (r <= -kIntegerLimit || r >= kIntegerLimit) {
+        fits[order] = false;
+        continue;
+      }
+      costs.order[order] += BitLength(ZigZag(static_cast<int32_t>(r)));
+    }
   }
-  return true;
+  return costs;
 }
 
 // The decimals d such that every value is DecimalValue(k, d, scale) for an integer k (which go to
@@ -190,9 +202,10 @@ Status ChunkCoder::Encode(const float* values, size_t stride, size_t columns, ui
     }
     // Integer modes (quantized, or decimal) are tried first; the bit-pattern modes always work.
     uint8_t mode = kBits1;
-    uint64_t best = BitsCost(x, frames, false);
-    if (const uint64_t cost = BitsCost(x, frames, true); cost < best) {
-      best = cost;
+    const Costs bits = BitsCosts(x, frames);
+    uint64_t best = bits.order[0];
+    if (bits.order[1] < best) {
+      best = bits.order[1];
       mode = kBits2;
     }
     int decimals = -1;
@@ -201,14 +214,14 @@ Status ChunkCoder::Encode(const float* values, size_t stride, size_t columns, ui
     if (!quantized) decimals = FindDecimals(x, frames, coding[c].scale, k);
     if (quantized || decimals >= 0) {
       const uint8_t first_mode = quantized ? kQuantized1 : kDecimal1;
-      uint64_t cost = 0;
+      bool fits[2];
+      const Costs integers = IntegerCosts(k, frames, fits);
       // Quantized: always chosen (the caller asked for it), order 1 or 2 whichever is cheaper.
-      if (IntegerCost(k, frames, false, cost) && (quantized || cost < best)) {
-        best = cost;
+      if (fits[0] && (quantized || integers.order[0] < best)) {
+        best = integers.order[0];
         mode = first_mode;
       }
-      if (IntegerCost(k, frames, true, cost) &&
-          (cost < best || (quantized && mode != first_mode))) {
+      if (fits[1] && (integers.order[1] < best || (quantized && mode != first_mode))) {
         mode = first_mode + 1;
       }
     }
