@@ -100,7 +100,7 @@ int MakeDatabase(const std::string& db, int takes) {
   }
   auto edits = ReadTakeMetadataCsv(*library, csv, "sessions.csv");
   if (!edits) return std::fprintf(stderr, "%s\n", edits.error().message.c_str()), 1;
-  auto applied = ApplyTakeMetadata(*library, *edits, false);
+  auto applied = ApplyTakeMetadata(*library, *edits, false, "bench", "takes meta sessions.csv");
   if (!applied) return std::fprintf(stderr, "%s\n", applied.error().message.c_str()), 1;
   const double meta_s = Seconds(start) - write_s - import_s;
 

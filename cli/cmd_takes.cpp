@@ -142,7 +142,8 @@ int RunTakesMeta(const Context& context, const std::string& file, bool dry_run, 
   if (!library) return ReportError(library.error());
   auto edits = ReadTakeMetadataCsv(*library, *text, file);
   if (!edits) return ReportError(edits.error());
-  auto report = ApplyTakeMetadata(*library, *edits, dry_run);
+  auto report =
+      ApplyTakeMetadata(*library, *edits, dry_run, context.Author(), "takes meta " + file);
   if (!report) return ReportError(report.error());
   if (json) {
     nlohmann::json changes = nlohmann::json::array();

@@ -40,6 +40,7 @@ const TableInfo& Info(Entity entity) {
       "relations",
       {"id", "kind", "clip_a", "clip_b", "event_a", "event_b", "frame_a", "frame_b", "dt", "rel_x",
        "rel_z", "rel_heading", "row_version", "created_at"}};
+  static const TableInfo kTakes{"takes", {"id", "performer", "session", "date"}};
   switch (entity) {
     case Entity::kClip:
       return kClips;
@@ -47,14 +48,10 @@ const TableInfo& Info(Entity entity) {
       return kEvents;
     case Entity::kRelation:
       return kRelations;
+    case Entity::kTake:
+      return kTakes;
   }
   return kClips;
-}
-
-Entity ParseEntity(const std::string& name) {
-  if (name == "event") return Entity::kEvent;
-  if (name == "relation") return Entity::kRelation;
-  return Entity::kClip;
 }
 
 // SELECT json_object('id', id, …) FROM table WHERE id = ?
@@ -148,8 +145,14 @@ Result<std::vector<Change>> ChangesOf(sql::Connection& db, int64_t batch) {
     auto row = query->Step();
     if (!row) return row.error();
     if (!*row) return changes;
-    changes.push_back({ParseEntity(query->Text(0)), query->Int(1), query->Text(2),
-                       query->OptionalText(3), query->OptionalText(4)});
+    const std::string name = query->Text(0);
+    const std::optional<Entity> entity = EntityFromName(name);
+    if (!entity) {
+      return MakeError(ErrorCode::kCorrupt, "annotation log batch " + std::to_string(batch) +
+                                                ": unknown entity '" + name + "'");
+    }
+    changes.push_back(
+        {*entity, query->Int(1), query->Text(2), query->OptionalText(3), query->OptionalText(4)});
   }
 }
 
@@ -239,8 +242,17 @@ const char* EntityName(Entity entity) {
       return "event";
     case Entity::kRelation:
       return "relation";
+    case Entity::kTake:
+      return "take";
   }
   return "?";
+}
+
+std::optional<Entity> EntityFromName(const std::string& name) {
+  for (Entity entity : {Entity::kClip, Entity::kEvent, Entity::kRelation, Entity::kTake}) {
+    if (name == EntityName(entity)) return entity;
+  }
+  return std::nullopt;
 }
 
 bool SameLoggedRow(const std::string& a, const std::string& b) {

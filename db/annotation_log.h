@@ -1,4 +1,5 @@
-// The annotation log: every change to clips, events and relations, append-only, with undo.
+// The annotation log: every change to clips, events, relations and take metadata, append-only,
+// with undo.
 //
 // One labeller command is one batch (annotation_batches: who, when, which command). Each row
 // it touches is logged with its full state before and after, as JSON (annotation_log). The log
@@ -24,8 +25,12 @@ class Library;
 // `who=` override it.
 std::string DefaultAuthor();
 
-enum class Entity { kClip, kEvent, kRelation };
-const char* EntityName(Entity entity);  // "clip", "event", "relation"
+// What the log records. A take's entry holds only its metadata (id, performer, session, date):
+// takes are imported, never created or deleted by an annotation command.
+enum class Entity { kClip, kEvent, kRelation, kTake };
+const char* EntityName(Entity entity);  // "clip", "event", "relation", "take"
+// The entity of a logged name (EntityName's inverse), or nullopt.
+std::optional<Entity> EntityFromName(const std::string& name);
 
 // Records the changes of one command. Use inside an open sql::Transaction.
 class EditBatch {

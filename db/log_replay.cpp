@@ -5,12 +5,6 @@
 namespace mogra {
 namespace {
 
-Entity EntityFromName(const std::string& name) {
-  if (name == "event") return Entity::kEvent;
-  if (name == "relation") return Entity::kRelation;
-  return Entity::kClip;
-}
-
 void Mismatch(LogReplayResult& result, size_t max_listed, std::string text) {
   ++result.mismatches;
   if (result.listed.size() < max_listed) result.listed.push_back(std::move(text));
@@ -37,7 +31,12 @@ Result<LogReplayResult> ReplayAnnotationLog(sql::Connection& db, size_t max_list
     const std::string entity = latest->Text(0), action = latest->Text(2);
     const int64_t id = latest->Int(1);
     const std::string subject = entity + ":" + std::to_string(id);
-    auto now = SnapshotRow(db, EntityFromName(entity), id);
+    const std::optional<Entity> kind = EntityFromName(entity);
+    if (!kind) {
+      Mismatch(result, max_listed, subject + ": an entity the log should not hold");
+      continue;
+    }
+    auto now = SnapshotRow(db, *kind, id);
     if (!now && now.error().code != ErrorCode::kNotFound) return now.error();
     if (action == "delete") {
       if (now)
@@ -63,7 +62,7 @@ Result<LogReplayResult> ReplayAnnotationLog(sql::Connection& db, size_t max_list
       Mismatch(result, max_listed, std::move(text));
     }
   }
-  // Rows the log never saw.
+  // Rows the log never saw (takes are imported, not logged, until their metadata is edited).
   for (const auto& [table, entity] : {std::pair{"clips", "clip"}, std::pair{"events", "event"},
                                       std::pair{"relations", "relation"}}) {
     auto unlogged = db.Prepare(

@@ -1,6 +1,7 @@
 // Replaying the annotation log against the catalog: the log is the history of every clip, event
-// and relation, so the latest state it records for each of them must be that row now (or its
-// absence, after a delete), and no row may exist that the log never saw. `mogra check` runs it;
+// and relation, and of every take's metadata once it has been edited, so the latest state it
+// records for each of them must be that row now (or its absence, after a delete), and no clip,
+// event or relation may exist that the log never saw. `mogra check` runs it;
 // a crash or a lost write that left the tables and the log disagreeing shows up here.
 #pragma once
 

@@ -231,6 +231,36 @@ const std::vector<const char*>& Migrations() {
       ALTER TABLE takes ADD COLUMN format TEXT NOT NULL DEFAULT 'bvh'
         CHECK (format IN ('bvh', 'gltf', 'glb', 'fbx'));
       )sql",
+
+      // 11: the annotation log records a take's metadata (performer, session, date: `mogra takes
+      // meta`), so that it can be undone and replayed like clips, events and relations. SQLite
+      // cannot change a CHECK in place: the log is copied, row for row and id for id, into a
+      // table whose CHECK admits 'take' (the append-only triggers are dropped for the copy and
+      // created again; AUTOINCREMENT's counter moves with the rename).
+      R"sql(
+      DROP TRIGGER annotation_log_append_only_update;
+      DROP TRIGGER annotation_log_append_only_delete;
+      CREATE TABLE annotation_log_v11 (
+        id            INTEGER PRIMARY KEY AUTOINCREMENT,
+        batch         INTEGER NOT NULL REFERENCES annotation_batches(id),
+        entity        TEXT NOT NULL CHECK (entity IN ('clip', 'event', 'relation', 'take')),
+        entity_id     INTEGER NOT NULL,
+        action        TEXT NOT NULL CHECK (action IN ('insert', 'update', 'delete')),
+        old_value     TEXT,   -- the row as JSON before (NULL for insert)
+        new_value     TEXT    -- the row as JSON after (NULL for delete)
+      );
+      INSERT INTO annotation_log_v11 (id, batch, entity, entity_id, action, old_value, new_value)
+        SELECT id, batch, entity, entity_id, action, old_value, new_value FROM annotation_log
+        ORDER BY id;
+      DROP TABLE annotation_log;
+      ALTER TABLE annotation_log_v11 RENAME TO annotation_log;
+      CREATE INDEX annotation_log_by_batch ON annotation_log(batch);
+      CREATE INDEX annotation_log_by_entity ON annotation_log(entity, entity_id);
+      CREATE TRIGGER annotation_log_append_only_update BEFORE UPDATE ON annotation_log
+        BEGIN SELECT RAISE(ABORT, 'annotation_log is append-only'); END;
+      CREATE TRIGGER annotation_log_append_only_delete BEFORE DELETE ON annotation_log
+        BEGIN SELECT RAISE(ABORT, 'annotation_log is append-only'); END;
+      )sql",
   };
   return kMigrations;
 }

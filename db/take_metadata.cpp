@@ -7,6 +7,7 @@
 #include "core/csv_reader.h"
 #include "core/text.h"
 #include "core/utf8.h"
+#include "db/annotation_log.h"
 
 namespace mogra {
 namespace {
@@ -267,13 +268,20 @@ Result<std::vector<TakeMetadataEdit>> ReadTakeMetadataCsv(Library& library, std:
 
 Result<TakeMetadataReport> ApplyTakeMetadata(Library& library,
                                              const std::vector<TakeMetadataEdit>& edits,
-                                             bool dry_run) {
+                                             bool dry_run, const std::string& who,
+                                             const std::string& command) {
   TakeMetadataReport report;
   report.edits = edits.size();
   sql::Connection& db = library.connection();
   // Read and write in one transaction, so that what is reported as "before" is what was replaced.
   auto transaction = sql::Transaction::Begin(db);
   if (!transaction) return transaction.error();
+  std::optional<EditBatch> batch;
+  if (!dry_run) {
+    auto begun = EditBatch::Begin(db, who, command);
+    if (!begun) return begun.error();
+    batch = *begun;
+  }
   std::vector<TakeMetadataEdit> sorted = edits;
   std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
     return a.take_id != b.take_id ? a.take_id < b.take_id : a.field < b.field;
@@ -282,9 +290,18 @@ Result<TakeMetadataReport> ApplyTakeMetadata(Library& library,
                                              "UPDATE takes SET session = ? WHERE id = ?",
                                              "UPDATE takes SET date = ? WHERE id = ?"};
   std::optional<TakeRecord> take;
+  std::optional<std::string> logged_before;  // the current take's row before its first change
+  // Logs the current take once all of its fields are written.
+  auto log_take = [&]() -> Status {
+    if (!batch || !logged_before) return Status::Ok();
+    MOGRA_TRY(batch->LogUpdate(Entity::kTake, take->id, *logged_before));
+    logged_before.reset();
+    return Status::Ok();
+  };
   int64_t last_changed = 0;
   for (const TakeMetadataEdit& edit : sorted) {
     if (!take || take->id != edit.take_id) {
+      MOGRA_TRY(log_take());
       auto record = library.GetTake(edit.take_id);
       if (!record) return record.error();
       take = std::move(*record);
@@ -299,10 +316,16 @@ Result<TakeMetadataReport> ApplyTakeMetadata(Library& library,
     last_changed = take->id;
     current = edit.value;
     if (dry_run) continue;
+    if (!logged_before) {
+      auto before = batch->Snapshot(Entity::kTake, take->id);
+      if (!before) return before.error();
+      logged_before = std::move(*before);
+    }
     auto update = db.Prepare(kUpdates[static_cast<int>(edit.field)]);
     if (!update) return update.error();
     MOGRA_TRY(update->Bind(1, edit.value).Bind(2, edit.take_id).Run());
   }
+  MOGRA_TRY(log_take());
   if (dry_run || report.changes.empty()) return report;  // the transaction rolls back
   MOGRA_TRY(transaction->Commit());
   report.written = true;

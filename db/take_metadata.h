@@ -57,8 +57,12 @@ struct TakeMetadataReport {
 };
 
 // Applies the edits in one transaction (nothing when `dry_run`): what changed, before → after.
+// The change is one batch of the annotation log (db/annotation_log.h), by `who`, named
+// `command`: one entry per take it changed, so `mogra undo` reverts the whole file and `mogra
+// check` replays it.
 Result<TakeMetadataReport> ApplyTakeMetadata(Library& library,
                                              const std::vector<TakeMetadataEdit>& edits,
-                                             bool dry_run);
+                                             bool dry_run, const std::string& who,
+                                             const std::string& command);
 
 }  // namespace mogra

@@ -3,9 +3,11 @@
 // metadata rows by take and by file, their errors (file:line:column), all or nothing.
 #include <gtest/gtest.h>
 
+#include "db/annotation_log.h"
 #include "db/clips.h"
 #include "db/import.h"
 #include "db/library.h"
+#include "db/log_replay.h"
 #include "db/schema.h"
 #include "db/take_listing.h"
 #include "db/take_metadata.h"
@@ -44,7 +46,7 @@ class TakeListingTest : public ::testing::Test {
     }
     auto edits = ReadTakeMetadataCsv(*library_, csv, "s.csv");
     ASSERT_TRUE(edits.ok()) << edits.error().message;
-    ASSERT_TRUE(ApplyTakeMetadata(*library_, *edits, false).ok());
+    ASSERT_TRUE(ApplyTakeMetadata(*library_, *edits, false, "tester", "takes meta").ok());
     ClipStore store(*library_, "test");
     auto add = [&](int64_t take, uint32_t first, const char* symbol, bool confirmed) {
       NewClip clip;
@@ -208,12 +210,12 @@ TEST_F(TakeListingTest, MetadataByFileWithDatesAndADryRun) {
                                    "\"walk_2.bvh\",,\"Ana, Jr.\"\n",
                                    "s.csv");
   ASSERT_TRUE(edits.ok()) << edits.error().message;
-  auto dry = ApplyTakeMetadata(*library_, *edits, true);
+  auto dry = ApplyTakeMetadata(*library_, *edits, true, "tester", "takes meta");
   ASSERT_TRUE(dry.ok());
   EXPECT_FALSE(dry->written);
   ASSERT_EQ(dry->changes.size(), 2u);
   EXPECT_FALSE(library_->GetTake(1)->date.has_value());
-  auto applied = ApplyTakeMetadata(*library_, *edits, false);
+  auto applied = ApplyTakeMetadata(*library_, *edits, false, "tester", "takes meta");
   ASSERT_TRUE(applied.ok());
   EXPECT_TRUE(applied->written);
   EXPECT_EQ(library_->GetTake(1)->date, "2028-02-29");
@@ -222,13 +224,104 @@ TEST_F(TakeListingTest, MetadataByFileWithDatesAndADryRun) {
   ASSERT_EQ(applied->changes.size(), 2u);
   EXPECT_EQ(applied->changes[1].before, "Ana");
   // Again: nothing changes, nothing is written.
-  auto again = ApplyTakeMetadata(*library_, *edits, false);
+  auto again = ApplyTakeMetadata(*library_, *edits, false, "tester", "takes meta");
   EXPECT_TRUE(again->changes.empty());
   EXPECT_FALSE(again->written);
   // The date sorts and searches.
   TakeListQuery by_date;
   by_date.order = *ParseTakeOrder("date");
   EXPECT_EQ(List(by_date).rows.front().take.id, 1);
+}
+
+// `takes meta` is one batch of the annotation log: undo restores every field it set (a field
+// that was empty becomes empty again), the replay matches the catalog before and after, and an
+// undo is refused, with nothing reverted, when someone changed one of those takes since.
+TEST_F(TakeListingTest, MetadataIsLoggedAndUndone) {
+  auto first =
+      ReadTakeMetadataCsv(*library_, "take,session,date\n1,S1,2026-03-01\n2,S1,\n", "a.csv");
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  const std::optional<std::string> session_before = library_->GetTake(2)->session;
+  auto applied = ApplyTakeMetadata(*library_, *first, false, "ana", "takes meta a.csv");
+  ASSERT_TRUE(applied.ok()) << applied.error().message;
+  ASSERT_EQ(applied->takes_changed, 2u);
+  auto log = ReadAnnotationLog(*library_, 2);  // the fixture logged its own edits before
+  ASSERT_TRUE(log.ok());
+  ASSERT_EQ(log->size(), 2u);
+  EXPECT_EQ((*log)[0].batch, (*log)[1].batch);
+  for (const LogEntry& entry : *log) {
+    EXPECT_EQ(entry.entity, "take");
+    EXPECT_EQ(entry.action, "update");
+    EXPECT_EQ(entry.who, "ana");
+    EXPECT_EQ(entry.command, "takes meta a.csv");
+  }
+  auto replay = ReplayAnnotationLog(library_->connection());
+  ASSERT_TRUE(replay.ok());
+  EXPECT_EQ(replay->mismatches, 0u) << (replay->listed.empty() ? "" : replay->listed[0]);
+
+  auto undone = UndoLastBatch(*library_, "ana");
+  ASSERT_TRUE(undone.ok()) << undone.error().message;
+  EXPECT_EQ(undone->command, "takes meta a.csv");
+  EXPECT_FALSE(library_->GetTake(1)->date.has_value());
+  EXPECT_EQ(library_->GetTake(2)->session, session_before);
+  replay = ReplayAnnotationLog(library_->connection());
+  ASSERT_TRUE(replay.ok());
+  EXPECT_EQ(replay->mismatches, 0u) << (replay->listed.empty() ? "" : replay->listed[0]);
+
+  // ana sets it again; bob changes take 1 after her; ana's undo is refused, nothing reverted.
+  ASSERT_TRUE(ApplyTakeMetadata(*library_, *first, false, "ana", "takes meta a.csv").ok());
+  auto second = ReadTakeMetadataCsv(*library_, "take,performer\n1,Bob\n", "b.csv");
+  ASSERT_TRUE(second.ok());
+  ASSERT_TRUE(ApplyTakeMetadata(*library_, *second, false, "bob", "takes meta b.csv").ok());
+  auto refused = UndoLastBatch(*library_, "ana");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().code, ErrorCode::kConflict);
+  EXPECT_NE(refused.error().message.find("take:1 was changed since, by bob ('takes meta b.csv'"),
+            std::string::npos)
+      << refused.error().message;
+  EXPECT_EQ(library_->GetTake(2)->session, "S1");
+  EXPECT_EQ(library_->GetTake(1)->performer, "Bob");
+}
+
+// A version-10 catalog's log (whose CHECK allowed no 'take') is copied into version 11's row for
+// row: the same ids, and the next entry numbered after them.
+TEST(TakeMetadataMigration, VersionTenLogIsKept) {
+  test::TempDir dir;
+  const std::string db = (dir / "old.mogra").string();
+  std::filesystem::create_directories(db + "/takes");
+  {
+    auto connection = sql::Connection::Open(db + "/catalog.sqlite", true);
+    ASSERT_TRUE(connection.ok());
+    ASSERT_TRUE(Migrate(*connection, 10).ok());
+    ASSERT_TRUE(connection
+                    ->Exec("INSERT INTO skeletons (id, hash, root_name, joint_count, "
+                           "channel_count, definition) VALUES (1, 'h', 'Hips', 1, 6, '{}');"
+                           "INSERT INTO takes (name, source_path, sha256, source_bytes, "
+                           "skeleton_id, frames, frame_time, unit, unit_scale, unit_method, "
+                           "data_sha256, exr_bytes) VALUES ('old', '/x.bvh', 's', 10, 1, 120, "
+                           "0.01, 'cm', 0.01, 'test', 'd', 0);"
+                           "INSERT INTO annotation_batches (id, who, command) VALUES "
+                           "(1, 'ana', 'clip add');"
+                           "INSERT INTO annotation_log (id, batch, entity, entity_id, action, "
+                           "new_value) VALUES (41, 1, 'event', 7, 'insert', '{}');")
+                    .ok());
+  }
+  auto library = Library::Open(db);
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  EXPECT_EQ(*ReadSchemaVersion(library->connection()), LatestSchemaVersion());
+  auto edits = ReadTakeMetadataCsv(*library, "take,session\n1,S\n", "m.csv");
+  ASSERT_TRUE(edits.ok());
+  ASSERT_TRUE(ApplyTakeMetadata(*library, *edits, false, "ana", "takes meta m.csv").ok());
+  auto log = ReadAnnotationLog(*library, 10);
+  ASSERT_TRUE(log.ok());
+  ASSERT_EQ(log->size(), 2u);
+  EXPECT_EQ((*log)[1].entity, "event");  // newest first
+  EXPECT_EQ((*log)[1].entity_id, 7);
+  EXPECT_EQ((*log)[0].entity, "take");
+  auto ids = library->connection().Prepare("SELECT id FROM annotation_log ORDER BY id");
+  ASSERT_TRUE(ids.ok());
+  EXPECT_EQ(*ids->IntColumn(), (std::vector<int64_t>{41, 42}));
+  // Still append-only.
+  EXPECT_FALSE(library->connection().Exec("DELETE FROM annotation_log").ok());
 }
 
 TEST_F(TakeListingTest, MetadataErrorsNameEveryRowAndWriteNothing) {
