@@ -458,8 +458,13 @@ class AsciiWalker {
       uint64_t count = 0;
       const auto [end, ec] =
           std::from_chars(token.text.data() + 1, token.text.data() + token.text.size(), count);
-      if (ec != std::errc() || count > text_.size() - pos_) {
-        return Fail(token.at, "an array claims " + std::string(token.text.substr(1)) +
+      const std::string_view digits = token.text.substr(1, 32);
+      if (ec != std::errc() || end != token.text.data() + token.text.size()) {
+        return Fail(token.at, "expected an array's element count after '*', found '" +
+                                  std::string(digits) + "'");
+      }
+      if (count > text_.size() - pos_) {
+        return Fail(token.at, "an array claims " + std::string(digits) +
                                   " elements, more than the rest of the file holds");
       }
       return Status::Ok();

@@ -245,6 +245,15 @@ TEST(FbxPreflight, AsciiCurvesAndArrayCounts) {
             std::string::npos)
       << status.error().message;
 
+  std::string junk = good;
+  junk.replace(junk.find("*2"), 2, "*x2");
+  status = PreflightFbx(Bytes(junk), "junk.fbx");
+  ASSERT_FALSE(status.ok());
+  EXPECT_NE(status.error().message.find(
+                "junk.fbx: line 4: expected an array's element count after '*', found 'x2'"),
+            std::string::npos)
+      << status.error().message;
+
   status = PreflightFbx(Bytes(std::string("Objects: {\n")), "open.fbx");
   ASSERT_FALSE(status.ok());
   EXPECT_NE(status.error().message.find("open.fbx: line 1: this '{' is never closed"),
