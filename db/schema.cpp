@@ -236,7 +236,9 @@ const std::vector<const char*>& Migrations() {
       // meta`), so that it can be undone and replayed like clips, events and relations. SQLite
       // cannot change a CHECK in place: the log is copied, row for row and id for id, into a
       // table whose CHECK admits 'take' (the append-only triggers are dropped for the copy and
-      // created again; AUTOINCREMENT's counter moves with the rename).
+      // created again; AUTOINCREMENT's counter moves with the rename). The index and trigger
+      // statements repeat version 4's on purpose: a migration is frozen SQL, never shared text
+      // that a later edit could change under a catalog it already upgraded.
       R"sql(
       DROP TRIGGER annotation_log_append_only_update;
       DROP TRIGGER annotation_log_append_only_delete;

@@ -12,6 +12,7 @@
 #include "db/take_listing.h"
 #include "db/take_metadata.h"
 #include "grammars/mg_reader.h"
+#include "tests/db/old_catalog.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
@@ -287,18 +288,11 @@ TEST_F(TakeListingTest, MetadataIsLoggedAndUndone) {
 TEST(TakeMetadataMigration, VersionTenLogIsKept) {
   test::TempDir dir;
   const std::string db = (dir / "old.mogra").string();
-  std::filesystem::create_directories(db + "/takes");
   {
-    auto connection = sql::Connection::Open(db + "/catalog.sqlite", true);
-    ASSERT_TRUE(connection.ok());
-    ASSERT_TRUE(Migrate(*connection, 10).ok());
+    auto connection = test::CreateCatalogAtVersion(db, 10);
+    ASSERT_TRUE(connection.ok()) << connection.error().message;
     ASSERT_TRUE(connection
-                    ->Exec("INSERT INTO skeletons (id, hash, root_name, joint_count, "
-                           "channel_count, definition) VALUES (1, 'h', 'Hips', 1, 6, '{}');"
-                           "INSERT INTO takes (name, source_path, sha256, source_bytes, "
-                           "skeleton_id, frames, frame_time, unit, unit_scale, unit_method, "
-                           "data_sha256, exr_bytes) VALUES ('old', '/x.bvh', 's', 10, 1, 120, "
-                           "0.01, 'cm', 0.01, 'test', 'd', 0);"
+                    ->Exec(std::string(test::kOneTakeSql) +
                            "INSERT INTO annotation_batches (id, who, command) VALUES "
                            "(1, 'ana', 'clip add');"
                            "INSERT INTO annotation_log (id, batch, entity, entity_id, action, "
@@ -365,11 +359,9 @@ TEST_F(TakeListingTest, MetadataErrorsNameEveryRowAndWriteNothing) {
 TEST_F(TakeListingTest, SchemaSevenAddsTheDateToAnOlderCatalog) {
   // A version-6 catalog (before the date column) keeps its takes and gains the column.
   const std::string path = (dir_ / "old.mogra").string();
-  std::filesystem::create_directories(path);
   {
-    auto connection = sql::Connection::Open(path + "/catalog.sqlite", true);
-    ASSERT_TRUE(connection.ok());
-    ASSERT_TRUE(Migrate(*connection, 6).ok());
+    auto connection = test::CreateCatalogAtVersion(path, 6);
+    ASSERT_TRUE(connection.ok()) << connection.error().message;
     ASSERT_EQ(*ReadSchemaVersion(*connection), 6);
   }
   auto library = Library::Open(path);

@@ -9,6 +9,7 @@
 #include "db/log_replay.h"
 #include "db/schema.h"
 #include "db/track_agreement.h"
+#include "tests/db/old_catalog.h"
 #include "tests/support/test_support.h"
 
 namespace mogra {
@@ -182,19 +183,13 @@ TEST_F(TracksTest, CompareTracksReadsTheTwoTracks) {
 TEST(TrackMigration, VersionSevenClipsAreOnTheDefaultTrack) {
   test::TempDir dir;
   const std::string db = (dir / "old.mogra").string();
-  std::filesystem::create_directories(db + "/takes");
   {
-    auto connection = sql::Connection::Open(db + "/catalog.sqlite", true);
-    ASSERT_TRUE(connection.ok());
-    ASSERT_TRUE(Migrate(*connection, 7).ok());
+    auto connection = test::CreateCatalogAtVersion(db, 7);
+    ASSERT_TRUE(connection.ok()) << connection.error().message;
     ASSERT_TRUE(
         connection
             ->Exec(
-                "INSERT INTO skeletons (id, hash, root_name, joint_count, channel_count, "
-                "definition) VALUES (1, 'h', 'Hips', 1, 6, '{}');"
-                "INSERT INTO takes (name, source_path, sha256, source_bytes, skeleton_id, "
-                "frames, frame_time, unit, unit_scale, unit_method, data_sha256, exr_bytes) "
-                "VALUES ('old', '/x.bvh', 's', 10, 1, 120, 0.01, 'cm', 0.01, 'test', 'd', 0);"
+                std::string(test::kOneTakeSql) +
                 "INSERT INTO clips (id, take_id, first_frame, end_frame, symbol) VALUES (1, 1, "
                 "0, 60, 'walk');"
                 "INSERT INTO annotation_batches (id, who, command) VALUES (1, 'ana', 'clip add');"
