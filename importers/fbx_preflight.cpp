@@ -319,7 +319,8 @@ class BinaryWalker {
       return Fail(at, "an array's encoding is " + std::to_string(encoding) + ", not 0 or 1");
     const unsigned char* data = bytes_.data() + cursor;
     cursor += stored;
-    if (use == Collector::Array::kNone) return Status::Ok();
+    // An empty array leaves the curve's keys empty (and a null buffer must not reach memcpy).
+    if (use == Collector::Array::kNone || count == 0) return Status::Ok();
     std::vector<unsigned char> inflated;
     if (encoding == 1) {
       inflated.resize(size);

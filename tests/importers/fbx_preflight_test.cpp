@@ -149,6 +149,9 @@ TEST(FbxPreflight, AnOrdinaryCurvePasses) {
   const std::string packed =
       CurveFile({0, kTicksPerSecond / 30, kTicksPerSecond / 15}, {0, 90, 400}, true);
   EXPECT_TRUE(PreflightFbx(Bytes(packed), "walk.fbx").ok());
+  // A curve without keys (mogra_fuzz_fbx, under UBSan: an empty array's buffer reached memcpy).
+  EXPECT_TRUE(PreflightFbx(Bytes(CurveFile({}, {})), "empty.fbx").ok());
+  EXPECT_TRUE(PreflightFbx(Bytes(CurveFile({}, {}, true)), "empty.fbx").ok());
 }
 
 TEST(FbxPreflight, ACurveWithoutEndIsRefusedWithItsOffset) {
