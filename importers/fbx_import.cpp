@@ -22,7 +22,11 @@
 // assimp 5.2's FBX parser leaks a few tokens when it gives up on a malformed file (found by
 // mogra_fuzz_fbx: 360 bytes in 9 objects, all allocated inside libassimp). Under AddressSanitizer
 // (make test-asan, the fuzz build) LeakSanitizer would fail every run that meets such a file;
-// these leaks are assimp's, so they are suppressed there, and only there.
+// these leaks are assimp's, so they are suppressed there, and only there. One of them is the
+// zlib stream assimp opens for a compressed array that then fails to inflate (7,160 bytes from
+// inflateInit2_): its stack, unwound fast, stops inside libz before reaching libassimp (with
+// fast_unwind_on_malloc=0 the libassimp rule alone suppresses it), hence the libz rule; mogra
+// itself inflates with libdeflate, never zlib.
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
 #define MOGRA_ASAN 1
@@ -31,7 +35,7 @@
 #if defined(__SANITIZE_ADDRESS__) || defined(MOGRA_ASAN)
 extern "C" const char* __lsan_default_suppressions();   // NOLINT(bugprone-reserved-identifier)
 extern "C" const char* __lsan_default_suppressions() {  // NOLINT(bugprone-reserved-identifier)
-  return "leak:libassimp.so\n";
+  return "leak:libassimp.so\nleak:libz.so\n";
 }
 #endif
 
