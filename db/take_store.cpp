@@ -3,37 +3,12 @@
 #include "db/skeleton_json.h"
 #include "db/take_exr_core.h"
 
-#include <OpenEXR/ImfChannelList.h>
-#include <OpenEXR/ImfFrameBuffer.h>
-#include <OpenEXR/ImfHeader.h>
-#include <OpenEXR/ImfIO.h>
-#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/openexr.h>
 
 #include <algorithm>
 #include <cstring>
-#include <exception>
 
 namespace mogra {
-namespace {
-
-// Slices of `base` for every channel: pixel (0, y) of column c lives at base + y * stride + c.
-// `base` may point before the caller's buffer (OpenEXR addresses by absolute scanline).
-Imf::FrameBuffer MakeFrameBuffer(const Skeleton& skeleton, char* base) {
-  Imf::FrameBuffer frame_buffer;
-  const size_t stride = sizeof(float) * skeleton.channel_count();
-  for (uint32_t c = 0; c < skeleton.channel_count(); ++c) {
-    frame_buffer.insert(skeleton.ChannelName(c),
-                        Imf::Slice(Imf::FLOAT, base + c * sizeof(float), stride, stride));
-  }
-  return frame_buffer;
-}
-
-Error ExrError(const std::string& what, const std::exception& e) {
-  return MakeError(ErrorCode::kIo, what + ": " + e.what());
-}
-
-}  // namespace
-
 namespace {
 
 // Layout 1's channel list (the EXR's own channels, in its sorted order).
@@ -64,29 +39,77 @@ Result<TakeFileInfo> ReadInfo(const ExrCoreReader& reader) {
   return info;
 }
 
-// Layout 1 through Imf (any ZIP-compressed scanline file OpenEXR writes).
-Status ReadFrameScanlines(const std::string& path, const Skeleton& skeleton, uint32_t first,
+// Layout 1 through OpenEXR's Core decoder (any ZIP-compressed scanline file OpenEXR writes): one
+// pixel per scanline, a scanline per frame, a channel per column. Not through Imf::InputFile:
+// OpenEXR 3.1's Imf crashed on damaged headers that Core reads as errors (mogra_fuzz_take_file:
+// a bad delete[] in ~OpaqueAttribute inside InputFile's constructor).
+Status ReadFrameScanlines(const ExrCoreReader& reader, const Skeleton& skeleton, uint32_t first,
                           uint32_t end, std::vector<float>& out) {
-  try {
-    Imf::InputFile file(path.c_str());
-    const Imath::Box2i window = file.header().dataWindow();
-    for (uint32_t c = 0; c < skeleton.channel_count(); ++c) {
-      if (!file.header().channels().findChannel(skeleton.ChannelName(c))) {
-        return MakeError(ErrorCode::kCorrupt,
-                         "'" + path + "' has no channel '" + skeleton.ChannelName(c) + "'");
+  exr_const_context_t context = reader.context();
+  exr_attr_box2i_t window{};
+  MOGRA_TRY(reader.Check(exr_get_data_window(context, 0, &window), "read the data window"));
+  if (window.max.x != window.min.x) {
+    return MakeError(ErrorCode::kCorrupt,
+                     "'" + reader.path() + "' is not one pixel wide: not a take file");
+  }
+  const size_t columns = skeleton.channel_count();
+  const size_t row_bytes = sizeof(float) * columns;
+  int32_t lines_per_chunk = 0;
+  MOGRA_TRY(reader.Check(exr_get_scanlines_per_chunk(context, 0, &lines_per_chunk),
+                         "read the lines per chunk"));
+  if (lines_per_chunk <= 0 || lines_per_chunk > 256) {
+    return MakeError(ErrorCode::kCorrupt, "'" + reader.path() +
+                                              "': " + std::to_string(lines_per_chunk) +
+                                              " lines per chunk: not a ZIP scanline take file");
+  }
+  out.resize(static_cast<size_t>(end - first) * columns);
+  std::vector<float> lines(static_cast<size_t>(lines_per_chunk) * columns);
+  const int64_t wanted_first = int64_t{window.min.y} + first;
+  const int64_t wanted_end = int64_t{window.min.y} + end;
+  for (int64_t y = wanted_first; y < wanted_end;) {
+    exr_chunk_info_t chunk{};
+    MOGRA_TRY(reader.Check(exr_read_scanline_chunk_info(context, 0, static_cast<int>(y), &chunk),
+                           "read a chunk's table entry"));
+    if (chunk.height <= 0 || chunk.height > lines_per_chunk || chunk.start_y > y ||
+        int64_t{chunk.start_y} + chunk.height <= y) {
+      return MakeError(ErrorCode::kCorrupt, "'" + reader.path() + "': the chunk of line " +
+                                                std::to_string(y) + " does not hold it");
+    }
+    exr_decode_pipeline_t decoder{};  // EXR_DECODE_PIPELINE_INITIALIZER, without clang's warning
+    MOGRA_TRY(reader.Check(exr_decoding_initialize(context, 0, &chunk, &decoder),
+                           "start decoding a chunk"));
+    size_t found = 0;
+    for (int16_t i = 0; i < decoder.channel_count; ++i) {
+      exr_coding_channel_info_t& channel = decoder.channels[i];
+      channel.decode_to_ptr = nullptr;  // a channel the skeleton does not name is skipped
+      for (size_t c = 0; c < columns; ++c) {
+        if (skeleton.ChannelName(static_cast<uint32_t>(c)) != channel.channel_name) continue;
+        channel.decode_to_ptr = reinterpret_cast<uint8_t*>(lines.data() + c);
+        channel.user_bytes_per_element = sizeof(float);
+        channel.user_data_type = EXR_PIXEL_FLOAT;
+        channel.user_pixel_stride = static_cast<int32_t>(row_bytes);
+        channel.user_line_stride = static_cast<int32_t>(row_bytes);
+        ++found;
+        break;
       }
     }
-    const size_t stride = sizeof(float) * skeleton.channel_count();
-    out.resize(static_cast<size_t>(end - first) * skeleton.channel_count());
-    char* base = reinterpret_cast<char*>(out.data()) -
-                 (window.min.y + static_cast<ptrdiff_t>(first)) * stride;
-    file.setFrameBuffer(MakeFrameBuffer(skeleton, base));
-    file.readPixels(window.min.y + static_cast<int>(first),
-                    window.min.y + static_cast<int>(end) - 1);
-    return Status::Ok();
-  } catch (const std::exception& e) {
-    return ExrError("cannot read '" + path + "'", e);
+    Status decoded =
+        found == columns
+            ? reader.Check(exr_decoding_choose_default_routines(context, 0, &decoder),
+                           "choose how to decode a chunk")
+            : Status(MakeError(ErrorCode::kCorrupt,
+                               "'" + reader.path() + "' lacks a channel of the take's skeleton"));
+    if (decoded) decoded = reader.Check(exr_decoding_run(context, 0, &decoder), "decode a chunk");
+    exr_decoding_destroy(context, &decoder);
+    MOGRA_TRY(decoded);
+    const int64_t from = std::max<int64_t>(y, chunk.start_y);
+    const int64_t to = std::min<int64_t>(wanted_end, int64_t{chunk.start_y} + chunk.height);
+    std::memcpy(out.data() + static_cast<size_t>(from - wanted_first) * columns,
+                lines.data() + static_cast<size_t>(from - chunk.start_y) * columns,
+                static_cast<size_t>(to - from) * row_bytes);
+    y = to;
   }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -119,7 +142,7 @@ Status ReadTakeExrFrames(const std::string& path, const Skeleton& skeleton, uint
   if (info->layout == TakeLayout::kChannelChunks) {
     return ReadChannelChunks(reader, *info, skeleton, first, end, out, content_key);
   }
-  return ReadFrameScanlines(path, skeleton, first, end, out);
+  return ReadFrameScanlines(reader, skeleton, first, end, out);
 }
 
 }  // namespace mogra
