@@ -64,6 +64,9 @@ Status ReadFrameScanlines(const ExrCoreReader& reader, const Skeleton& skeleton,
   }
   out.resize(static_cast<size_t>(end - first) * columns);
   std::vector<float> lines(static_cast<size_t>(lines_per_chunk) * columns);
+  // The skeleton's column of each of the file's channels (-1: not the skeleton's), found once:
+  // every chunk lists the channels in the file's order.
+  std::vector<int32_t> column_of;
   const int64_t wanted_first = int64_t{window.min.y} + first;
   const int64_t wanted_end = int64_t{window.min.y} + end;
   for (int64_t y = wanted_first; y < wanted_end;) {
@@ -78,20 +81,30 @@ Status ReadFrameScanlines(const ExrCoreReader& reader, const Skeleton& skeleton,
     exr_decode_pipeline_t decoder{};  // EXR_DECODE_PIPELINE_INITIALIZER, without clang's warning
     MOGRA_TRY(reader.Check(exr_decoding_initialize(context, 0, &chunk, &decoder),
                            "start decoding a chunk"));
-    size_t found = 0;
-    for (int16_t i = 0; i < decoder.channel_count; ++i) {
-      exr_coding_channel_info_t& channel = decoder.channels[i];
-      channel.decode_to_ptr = nullptr;  // a channel the skeleton does not name is skipped
-      for (size_t c = 0; c < columns; ++c) {
-        if (skeleton.ChannelName(static_cast<uint32_t>(c)) != channel.channel_name) continue;
-        channel.decode_to_ptr = reinterpret_cast<uint8_t*>(lines.data() + c);
-        channel.user_bytes_per_element = sizeof(float);
-        channel.user_data_type = EXR_PIXEL_FLOAT;
-        channel.user_pixel_stride = static_cast<int32_t>(row_bytes);
-        channel.user_line_stride = static_cast<int32_t>(row_bytes);
-        ++found;
-        break;
+    if (column_of.empty()) {
+      column_of.assign(static_cast<size_t>(decoder.channel_count), -1);
+      for (int16_t i = 0; i < decoder.channel_count; ++i) {
+        for (size_t c = 0; c < columns; ++c) {
+          if (skeleton.ChannelName(static_cast<uint32_t>(c)) == decoder.channels[i].channel_name) {
+            column_of[static_cast<size_t>(i)] = static_cast<int32_t>(c);
+            break;
+          }
+        }
       }
+    }
+    size_t found = 0;
+    for (int16_t i = 0; i < decoder.channel_count && static_cast<size_t>(i) < column_of.size();
+         ++i) {
+      exr_coding_channel_info_t& channel = decoder.channels[i];
+      const int32_t c = column_of[static_cast<size_t>(i)];
+      channel.decode_to_ptr = nullptr;  // a channel the skeleton does not name is skipped
+      if (c < 0) continue;
+      channel.decode_to_ptr = reinterpret_cast<uint8_t*>(lines.data() + c);
+      channel.user_bytes_per_element = sizeof(float);
+      channel.user_data_type = EXR_PIXEL_FLOAT;
+      channel.user_pixel_stride = static_cast<int32_t>(row_bytes);
+      channel.user_line_stride = static_cast<int32_t>(row_bytes);
+      ++found;
     }
     Status decoded =
         found == columns

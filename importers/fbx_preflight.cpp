@@ -321,20 +321,18 @@ class BinaryWalker {
     cursor += stored;
     // An empty array leaves the curve's keys empty (and a null buffer must not reach memcpy).
     if (use == Collector::Array::kNone || count == 0) return Status::Ok();
-    std::vector<unsigned char> inflated;
     if (encoding == 1) {
-      inflated.resize(size);
-      std::unique_ptr<libdeflate_decompressor, decltype(&libdeflate_free_decompressor)> d(
-          libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
+      inflated_.resize(size);
+      if (!decompressor_) decompressor_.reset(libdeflate_alloc_decompressor());
       size_t actual = 0;
-      if (!d ||
-          libdeflate_zlib_decompress(d.get(), data, stored, inflated.data(), size, &actual) !=
-              LIBDEFLATE_SUCCESS ||
+      if (!decompressor_ ||
+          libdeflate_zlib_decompress(decompressor_.get(), data, stored, inflated_.data(), size,
+                                     &actual) != LIBDEFLATE_SUCCESS ||
           actual != size) {
         return Fail(at, "a compressed array does not inflate to its " + std::to_string(count) +
                             " elements");
       }
-      data = inflated.data();
+      data = inflated_.data();
     }
     Curve& curve = out_.curve();
     if (use == Collector::Array::kKeyTimes) {
@@ -355,11 +353,18 @@ class BinaryWalker {
     return Status::Ok();
   }
 
+  struct FreeDecompressor {
+    void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+  };
+
   std::span<const unsigned char> bytes_;
   const std::string& path_;
   Collector& out_;
   size_t word_ = 4;
   KeyPath keys_;
+  // One per file, made at the first compressed key array, with its output buffer.
+  std::unique_ptr<libdeflate_decompressor, FreeDecompressor> decompressor_;
+  std::vector<unsigned char> inflated_;
 };
 
 // ---------------------------------------------------------------------------------------------
