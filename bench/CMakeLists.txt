@@ -42,7 +42,7 @@ if(_mogra_bench_smoke)
     SKIP_RETURN_CODE 77
     TIMEOUT 600
     LABELS integration
-    PASS_REGULAR_EXPRESSION "SYNTHETIC scaling")
+    PASS_REGULAR_EXPRESSION "5. scaling")
   if(DEFINED MOGRA_SAMPLES)
     set_property(TEST bench_transitions_smoke PROPERTY ENVIRONMENT "MOGRA_SAMPLES=${MOGRA_SAMPLES}")
   endif()

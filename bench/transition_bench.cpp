@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "bench/bench_support.h"
+#include "body/body_joints.h"
 #include "db/library.h"
 #include "synth/transition_index.h"
 
@@ -171,6 +173,57 @@ BoundarySet Jittered(const BoundarySet& base, uint32_t copies, uint32_t seed) {
   return out;
 }
 
+// REAL motion, re-cut: every labelled clip of the corpus `copies` times, its start and its end
+// each moved by a uniform draw of up to a quarter of its length (at least 2 frames remain, inside
+// the take), and the boundary features computed from the take's own frames at the new cuts. This
+// is how the synthesiser splices: it cuts clips from takes at frames near their labels, and its
+// trimmed variants share a start and end earlier. Copy 0 is the clip itself. Unlike jittered
+// copies, neighbours are real poses of the same take a few frames apart, and a take of F frames
+// has at most F distinct starts: at 1000 copies most starts repeat (ties, broken by clip id).
+Result<BoundarySet> Respliced(Library& library, const BoundarySet& base, uint32_t copies,
+                              uint32_t seed) {
+  BoundarySet out;
+  out.feature_options = base.feature_options;
+  out.symbols = base.symbols;
+  std::map<int64_t, std::vector<const BoundaryClip*>> per_take;
+  for (const BoundaryClip& clip : base.clips) per_take[clip.take_id].push_back(&clip);
+  std::mt19937 rng(seed);
+  int64_t next_id = 1;
+  std::vector<ClipRange> ranges;
+  for (const auto& [take_id, clips] : per_take) {
+    auto take = library.LoadTake(take_id);
+    if (!take) return take.error();
+    auto joints = FindBodyJoints(take->skeleton);
+    if (!joints) return joints.error();
+    const auto frames = static_cast<int64_t>(take->motion.frame_count());
+    ranges.clear();
+    for (const BoundaryClip* clip : clips) {
+      const int64_t length = int64_t{clip->end} - clip->first;
+      std::uniform_int_distribution<int64_t> shift(-length / 4, length / 4);
+      for (uint32_t c = 0; c < copies; ++c) {
+        int64_t first = clip->first, end = clip->end;
+        if (c > 0) {
+          first = std::clamp<int64_t>(first + shift(rng), 0, frames - 2);
+          end = std::clamp<int64_t>(end + shift(rng), first + 2, frames);
+        }
+        ranges.push_back({uint32_t(first), uint32_t(end)});
+        BoundaryClip copy = *clip;
+        copy.clip_id = next_id++;
+        copy.first = uint32_t(first);
+        copy.end = uint32_t(end);
+        out.clips.push_back(copy);
+      }
+    }
+    const size_t at = out.starts.size();
+    out.starts.resize(at + ranges.size() * kBoundaryDimension);
+    out.ends.resize(at + ranges.size() * kBoundaryDimension);
+    MOGRA_TRY(ComputeBoundaryFeatures(*take, *joints, ranges, base.feature_options,
+                                      std::span(out.starts).subspan(at),
+                                      std::span(out.ends).subspan(at)));
+  }
+  return out;
+}
+
 std::vector<uint32_t> SampleRows(size_t n, size_t count, uint32_t seed) {
   std::vector<uint32_t> rows(n);
   for (size_t i = 0; i < n; ++i) rows[i] = uint32_t(i);
@@ -193,7 +246,8 @@ int Main(int argc, char** argv) {
   std::vector<uint32_t> only_copies;
   app.add_option("--copies", only_copies, "Only these scales in the scaling table (e.g. 100)");
   bool scaling_only = false;
-  app.add_flag("--scaling-only", scaling_only, "Only the scaling table (section 5)");
+  app.add_flag("--scaling-only", scaling_only,
+               "Only the scaling table (section 5: jittered copies and re-cut clips)");
   app.add_flag("--json", json, "Also print the figures as JSON");
   CLI11_PARSE(app, argc, argv);
 
@@ -302,20 +356,21 @@ int Main(int argc, char** argv) {
         {"kd forest, 16 trees", FlannAlgorithm::kKdForest, 16, 0},
         {"k-means, branching 16", FlannAlgorithm::kKMeansTree, 0, 16},
         {"k-means, branching 32", FlannAlgorithm::kKMeansTree, 0, 32},
-        {"k-means, branching 64", FlannAlgorithm::kKMeansTree, 0, 64}};
+        {"k-means, branching 64", FlannAlgorithm::kKMeansTree, 0, 64},
+        {"autotuned, precision 0.95", FlannAlgorithm::kAutotuned, 0, 0}};
     std::printf(
         "\n3. FLANN structures on SYNTHETIC jittered copies, %zu sampled queries (own symbol), "
         "k = %u: fewest checks reaching recall@10 >= 0.95\n",
         queries, kK);
     std::printf("%6s %8s | %-24s %8s %7s %8s %8s %9s | %s\n", "copies", "clips", "structure",
-                "build s", "checks", "recall", "us", "brute us", "load");
+                "build s", "checks", "recall", "us", "exact us", "load");
     for (uint32_t copies : {10u, 100u}) {
       const BoundarySet jittered = Jittered(base, copies, 7 + copies);
       TransitionIndexOptions scan_options;
       auto scan_index = TransitionIndex::Build(jittered, scan_options);
       const std::vector<uint32_t> rows = SampleRows(scan_index->size(), queries, 3);
       double brute = 0;
-      const Answers truth = Answer(*scan_index, rows, Scope::kOwnSymbol, SearchMode::kBruteForce,
+      const Answers truth = Answer(*scan_index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
                                    SymbolFilter::kPerSymbolIndex, &brute);
       for (const Candidate& c : candidates) {
         TransitionIndexOptions o;
@@ -328,7 +383,12 @@ int Main(int argc, char** argv) {
         const double build = Since(start);
         QueryStats per;
         int checks = 32;
-        for (; checks <= 8192; checks *= 2) {
+        if (c.algorithm == FlannAlgorithm::kAutotuned) {  // its own tuned checks
+          per = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kIndex,
+                        SymbolFilter::kPerSymbolIndex, truth);
+          checks = -2;  // FLANN_CHECKS_AUTOTUNED
+        }
+        for (; c.algorithm != FlannAlgorithm::kAutotuned && checks <= 8192; checks *= 2) {
           per = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kIndex,
                         SymbolFilter::kPerSymbolIndex, truth, checks);
           if (per.recall >= 0.95) break;
@@ -347,21 +407,23 @@ int Main(int argc, char** argv) {
     }
   }
 
-  // 4. The exhaustive threshold: one symbol of n rows (jittered copies), the scan against the
-  // FLANN k-means tree with its per-size budget. The threshold is the largest size at which the
-  // scan is still faster; TransitionIndexOptions' default (kMeasuredExhaustiveThreshold) is set
-  // from this line.
+  // 4. The exhaustive threshold: one symbol of n rows (jittered copies), the exact search against
+  // the FLANN k-means tree with its per-size budget. The threshold is the largest size at which
+  // the exact search is still faster (or FLANN misses recall 0.95), and "no limit" when it wins at
+  // every size; TransitionIndexOptions' default (kMeasuredExhaustiveThreshold) is set from it.
   if (!scaling_only) {
     std::printf(
-        "\n4. exhaustive threshold: one symbol of n rows, %zu sampled queries, k = %u; scan "
-        "against FLANN %s (per-size checks)\n",
+        "\n4. exhaustive threshold: one symbol of n rows, %zu sampled queries, k = %u; the exact "
+        "search (and every row's cost) against FLANN %s (per-size checks)\n",
         queries, kK, FlannAlgorithmName(defaults.algorithm));
-    std::printf("%8s %7s %9s %9s %8s | %s\n", "rows", "checks", "scan us", "flann us", "recall",
-                "load");
+    std::printf("%8s %7s %9s %9s %9s %8s | %s\n", "rows", "checks", "exact us", "scan us",
+                "flann us", "recall", "load");
     uint32_t threshold = 0;
+    bool exact_always = true;
     const std::vector<uint32_t> sizes =
         quick ? std::vector<uint32_t>{1024, 8192}
-              : std::vector<uint32_t>{512, 1024, 2048, 4096, 8192, 16384, 32768, 65536};
+              : std::vector<uint32_t>{512,   1024,  2048,  4096,   8192,
+                                      16384, 32768, 65536, 131072, 262144};
     for (uint32_t n : sizes) {
       BoundarySet one =
           Jittered(base, uint32_t((n + base.clips.size() - 1) / base.clips.size()), 11 + n);
@@ -374,69 +436,97 @@ int Main(int argc, char** argv) {
       o.exhaustive_threshold = 0;
       auto index = TransitionIndex::Build(one, o);
       const std::vector<uint32_t> rows = SampleRows(index->size(), queries, 5);
-      double scan = 0;
+      double scan = 0, exact = 0;
       const Answers truth = Answer(*index, rows, Scope::kOwnSymbol, SearchMode::kBruteForce,
                                    SymbolFilter::kPerSymbolIndex, &scan);
+      // kAuto with threshold 0 would ask FLANN: the exact search is what an index of threshold
+      // "no limit" answers with, over the same rows.
+      TransitionIndexOptions exact_options = defaults;
+      exact_options.exhaustive_threshold = std::numeric_limits<uint32_t>::max();
+      auto exact_index = TransitionIndex::Build(one, exact_options);
+      Answer(*exact_index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
+             SymbolFilter::kPerSymbolIndex, &exact);
       const QueryStats flann = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kIndex,
                                        SymbolFilter::kPerSymbolIndex, truth);
-      const bool scan_wins = scan <= flann.micros || flann.recall < 0.95;
-      if (scan_wins) threshold = n;
-      std::printf("%8u %7d %9.1f %9.1f %8.4f | %s\n", n, o.ChecksFor(n), scan, flann.micros,
-                  flann.recall, bench::LoadAverage().c_str());
+      const bool exact_wins = exact <= flann.micros || flann.recall < 0.95;
+      if (exact_wins && exact_always) threshold = n;
+      exact_always = exact_always && exact_wins;
+      std::printf("%8u %7d %9.1f %9.1f %9.1f %8.4f | %s\n", n, o.ChecksFor(n), exact, scan,
+                  flann.micros, flann.recall, bench::LoadAverage().c_str());
       report["threshold_sizes"].push_back({{"rows", n},
+                                           {"exact_us", exact},
                                            {"scan_us", scan},
                                            {"flann_us", flann.micros},
                                            {"flann_recall", flann.recall}});
     }
-    std::printf(
-        "measured exhaustive threshold: %u rows (the largest size at which the scan is faster, or "
-        "FLANN misses recall 0.95); "
-        "compiled default %u\n",
-        threshold, kMeasuredExhaustiveThreshold);
-    report["measured_threshold"] = threshold;
+    if (exact_always) {
+      std::printf(
+          "measured exhaustive threshold: no limit (the exact search is faster than FLANN at "
+          "every size measured, up to %u rows); compiled default %u\n",
+          sizes.back(), kMeasuredExhaustiveThreshold);
+    } else {
+      std::printf(
+          "measured exhaustive threshold: %u rows (the largest size up to which the exact search "
+          "is faster, or FLANN misses recall 0.95); compiled default %u\n",
+          threshold, kMeasuredExhaustiveThreshold);
+    }
+    report["measured_threshold"] = exact_always ? std::numeric_limits<uint32_t>::max() : threshold;
   }
 
-  // 5. The scaling table with the default options (the chosen search).
+  // 5. The scaling table with the default options (the chosen search), on jittered copies and
+  // on re-cut real motion (Respliced).
   std::printf(
-      "\n5. SYNTHETIC scaling: the corpus' boundaries duplicated with 5%% jitter, %zu sampled "
-      "queries (own symbol), k = %u, default options (threshold %u, FLANN %s)\n",
+      "\n5. scaling, %zu sampled queries (own symbol), k = %u, default options (threshold %u, "
+      "FLANN %s). SYNTHETIC jitter: the corpus' boundaries copied with 5%% jitter; RECUT: every "
+      "labelled clip cut again at moved frames of its take\n",
       queries, kK, defaults.exhaustive_threshold, FlannAlgorithmName(defaults.algorithm));
-  std::printf("%6s %8s %8s %8s | %8s %8s | %-25s | %-25s | %s\n", "copies", "clips", "build s",
-              "MB", "naive us", "scan us", "per-symbol: us  x  recall",
+  std::printf("%-7s %6s %8s %8s %8s | %8s %8s | %-34s | %-25s | %s\n", "set", "copies", "clips",
+              "build s", "MB", "naive us", "scan us", "per-symbol: us  x scan  x naive  recall",
               "global+filter: us x recall", "load");
   std::vector<uint32_t> scales =
       quick ? std::vector<uint32_t>{10} : std::vector<uint32_t>{1, 10, 100};
   if (huge) scales.push_back(1000);
   if (!only_copies.empty()) scales = only_copies;
-  for (uint32_t copies : scales) {
-    const BoundarySet jittered = Jittered(base, copies, 7 + copies);
-    start = Clock::now();
-    auto index = TransitionIndex::Build(jittered, defaults);
-    const double build = Since(start);
-    const std::vector<uint32_t> rows = SampleRows(index->size(), queries, 3);
-    double brute = 0;
-    const Answers truth = Answer(*index, rows, Scope::kOwnSymbol, SearchMode::kBruteForce,
-                                 SymbolFilter::kPerSymbolIndex, &brute);
-    const double naive = NaiveMicros(*index, rows);
-    const QueryStats per = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
-                                   SymbolFilter::kPerSymbolIndex, truth);
-    const QueryStats global = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
-                                      SymbolFilter::kGlobalPostFilter, truth);
-    std::printf(
-        "%6u %8zu %8.2f %8.1f | %8.1f %8.1f | %7.1f %6.1fx %8.4f | %7.1f %6.1fx %8.4f | %s\n",
-        copies, index->size(), build, Megabytes(index->MemoryBytes()), naive, brute, per.micros,
-        brute / per.micros, per.recall, global.micros, brute / global.micros, global.recall,
-        bench::LoadAverage().c_str());
-    report["scale"].push_back(
-        {{"copies", copies},
-         {"clips", index->size()},
-         {"build_seconds", build},
-         {"memory_bytes", index->MemoryBytes()},
-         {"naive_us", naive},
-         {"scan_us", brute},
-         {"per_symbol", {{"recall", per.recall}, {"us", per.micros}}},
-         {"global_post_filter", {{"recall", global.recall}, {"us", global.micros}}},
-         {"load", bench::LoadAverage()}});
+  for (const bool recut : {false, true}) {
+    if (recut && quick) break;
+    for (uint32_t copies : scales) {
+      Result<BoundarySet> made = recut ? Respliced(*library, base, copies, 13 + copies)
+                                       : Result<BoundarySet>(Jittered(base, copies, 7 + copies));
+      if (!made) {
+        std::fprintf(stderr, "bench: %s\n", made.error().message.c_str());
+        return 1;
+      }
+      start = Clock::now();
+      auto index = TransitionIndex::Build(std::move(*made), defaults);
+      const double build = Since(start);
+      const std::vector<uint32_t> rows = SampleRows(index->size(), queries, 3);
+      double brute = 0;
+      const Answers truth = Answer(*index, rows, Scope::kOwnSymbol, SearchMode::kBruteForce,
+                                   SymbolFilter::kPerSymbolIndex, &brute);
+      const double naive = NaiveMicros(*index, rows);
+      const QueryStats per = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
+                                     SymbolFilter::kPerSymbolIndex, truth);
+      const QueryStats global = Measure(*index, rows, Scope::kOwnSymbol, SearchMode::kAuto,
+                                        SymbolFilter::kGlobalPostFilter, truth);
+      const char* set_name = recut ? "recut" : "jitter";
+      std::printf(
+          "%-7s %6u %8zu %8.2f %8.1f | %8.1f %8.1f | %7.1f %6.1fx %7.1fx %8.4f | %7.1f %6.1fx "
+          "%8.4f | %s\n",
+          set_name, copies, index->size(), build, Megabytes(index->MemoryBytes()), naive, brute,
+          per.micros, brute / per.micros, naive / per.micros, per.recall, global.micros,
+          brute / global.micros, global.recall, bench::LoadAverage().c_str());
+      report["scale"].push_back(
+          {{"set", set_name},
+           {"copies", copies},
+           {"clips", index->size()},
+           {"build_seconds", build},
+           {"memory_bytes", index->MemoryBytes()},
+           {"naive_us", naive},
+           {"scan_us", brute},
+           {"per_symbol", {{"recall", per.recall}, {"us", per.micros}}},
+           {"global_post_filter", {{"recall", global.recall}, {"us", global.micros}}},
+           {"load", bench::LoadAverage()}});
+    }
   }
   if (json) std::printf("%s\n", report.dump(2).c_str());
   if (!temp.empty()) fs::remove_all(temp);

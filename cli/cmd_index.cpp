@@ -41,15 +41,17 @@ Result<EnsureResult> Ensure(Library& library, bool rebuild, bool quiet_rebuild) 
 // mogra index --explain: the search each candidate range gets, and why.
 void PrintSearchPlan(const TransitionIndex& index) {
   const TransitionIndexOptions& o = index.options();
+  const std::string threshold = ExhaustiveThresholdText(o.exhaustive_threshold);
   std::printf(
-      "\nsearch: a query scans every candidate exhaustively (exact) when its candidate rows "
-      "number at most %u, and asks FLANN beyond (candidates re-ranked by the exact cost).\n"
-      "threshold %u: %s\n",
-      o.exhaustive_threshold, o.exhaustive_threshold, o.threshold_source.c_str());
+      "\nsearch: a query is answered by the exact search (a box tree over the features' "
+      "principal axes, then the full cost: exact, every one of the k best) when its candidate "
+      "rows number at most %s, and asks FLANN beyond (candidates re-ranked by the exact cost).\n"
+      "threshold %s: %s\n",
+      threshold.c_str(), threshold.c_str(), o.threshold_source.c_str());
   Table table({"CANDIDATES", "ROWS", "SEARCH", "WHY"});
   for (const SearchChoice& c : index.SearchPlan()) {
     table.AddRow({c.symbol < 0 ? "any symbol" : index.symbols()[size_t(c.symbol)],
-                  std::to_string(c.rows), c.flann ? "flann" : "exhaustive", c.reason});
+                  std::to_string(c.rows), c.flann ? "flann" : "exact", c.reason});
   }
   std::printf("%s", table.Render({1}).c_str());
 }

@@ -197,6 +197,8 @@ Result<Manifest> ReadManifest(const std::string& directory) {
       m.options.algorithm = FlannAlgorithm::kKMeansTree;
     } else if (algorithm == FlannAlgorithmName(FlannAlgorithm::kKdForest)) {
       m.options.algorithm = FlannAlgorithm::kKdForest;
+    } else if (algorithm == FlannAlgorithmName(FlannAlgorithm::kAutotuned)) {
+      m.options.algorithm = FlannAlgorithm::kAutotuned;
     } else {
       return Corrupt(directory, "manifest names an unknown FLANN algorithm '" + algorithm + "'");
     }
@@ -270,7 +272,7 @@ nlohmann::json TransitionSearchJson(const TransitionIndex& index) {
     ranges.push_back(
         {{"symbol", c.symbol < 0 ? std::string("*") : index.symbols()[size_t(c.symbol)]},
          {"rows", c.rows},
-         {"search", c.flann ? "flann" : "exhaustive"},
+         {"search", c.flann ? "flann" : "exact"},
          {"checks", c.checks},
          {"reason", c.reason}});
   }

@@ -33,6 +33,11 @@ Result<std::unique_ptr<Flann>> MakeFlann(const float* data, size_t rows,
     } else if (options.algorithm == FlannAlgorithm::kKdForest) {
       index = std::make_unique<flann::KDTreeIndex<flann::L2<float>>>(
           points, flann::KDTreeIndexParams(std::max(1, options.trees)));
+    } else if (options.algorithm == FlannAlgorithm::kAutotuned) {
+      // FLANN tries kd forests and k-means trees on a tenth of the rows for precision 0.95,
+      // build time weighed lightly, memory not at all; queries use the checks it found.
+      index = std::make_unique<flann::AutotunedIndex<flann::L2<float>>>(
+          points, flann::AutotunedIndexParams(0.95f, 0.01f, 0.0f, 0.1f));
     } else {
       index = std::make_unique<flann::KMeansIndex<flann::L2<float>>>(
           points, flann::KMeansIndexParams(std::max(2, options.branching),
@@ -152,8 +157,11 @@ Status TransitionIndex::Impl::Prepare() {
   ends = set.ends;
   normaliser.ApplyRows(starts);
   normaliser.ApplyRows(ends);
-  scan_starts = ScanRows(starts);
-  scan_ends = ScanRows(ends);
+  // One segment per symbol: a query asks one symbol's rows, or all of them.
+  const std::span<const uint32_t> symbol_starts(
+      symbol_begin.data() + 1, symbol_begin.size() > 2 ? symbol_begin.size() - 2 : 0);
+  scan_starts = ScanRows(starts, symbol_starts);
+  scan_ends = ScanRows(ends, symbol_starts);
   clip_ids.resize(n);
   confirmed.resize(n);
   for (uint32_t r = 0; r < n; ++r) {
@@ -201,8 +209,9 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
     filter.last = last;
     if (query.exclude_self) filter.excluded_row = self;
     if (query.confirmed_only) filter.allowed = confirmed.data();
-    return ScanNearest(forward ? scan_starts : scan_ends, q, clip_ids.data(), filter, out,
-                       scratch.scan);
+    return ScanNearest(
+        forward ? scan_starts : scan_ends, q, clip_ids.data(), filter, out,
+        query.mode == SearchMode::kBruteForce ? LeafPruning::kEveryLeaf : LeafPruning::kUseLeaves);
   };
   const bool scan = query.mode == SearchMode::kBruteForce || flann == nullptr ||
                     (query.mode == SearchMode::kAuto && !WantsFlann(last - first));
@@ -238,7 +247,9 @@ Result<size_t> TransitionIndex::Impl::Query(const float* q, uint32_t self, int32
       flann::Matrix<size_t> indices(scratch.indices.data(), 1, want);
       flann::Matrix<float> distances(scratch.distances.data(), 1, want);
       flann::SearchParams params(options.exact ? flann::FLANN_CHECKS_UNLIMITED
-                                               : std::max(checks, int(want)));
+                                 : options.algorithm == FlannAlgorithm::kAutotuned
+                                     ? flann::FLANN_CHECKS_AUTOTUNED
+                                     : std::max(checks, int(want)));
       flann->knnSearch(queries, indices, distances, want, params);
     } catch (const std::exception& e) {
       return MakeError(ErrorCode::kInternal, std::string("FLANN search failed: ") + e.what());
@@ -475,6 +486,8 @@ const char* FlannAlgorithmName(FlannAlgorithm algorithm) {
       return "kmeans";
     case FlannAlgorithm::kKdForest:
       return "kdtree";
+    case FlannAlgorithm::kAutotuned:
+      return "autotuned";
   }
   return "?";
 }
@@ -491,6 +504,11 @@ int TransitionIndexOptions::ChecksFor(size_t rows) const {
   return static_cast<int>(std::clamp(budget, 64.0, 4096.0));
 }
 
+std::string ExhaustiveThresholdText(uint32_t threshold) {
+  return threshold == std::numeric_limits<uint32_t>::max() ? std::string("no limit")
+                                                           : std::to_string(threshold);
+}
+
 std::vector<SearchChoice> TransitionIndex::SearchPlan() const {
   const Impl& impl = *impl_;
   const TransitionIndexOptions& o = impl.options;
@@ -503,13 +521,15 @@ std::vector<SearchChoice> TransitionIndex::SearchPlan() const {
     c.rows = last - first;
     c.flann = impl.start_index[size_t(s)] != nullptr;
     const std::string size = std::to_string(c.rows) + " rows " + (c.flann ? ">" : "<=") +
-                             " threshold " + std::to_string(o.exhaustive_threshold);
+                             " threshold " + ExhaustiveThresholdText(o.exhaustive_threshold);
     if (c.flann) {
       c.checks = o.checks > 0 ? o.checks : o.ChecksFor(c.rows);
       const std::string structure = o.exact ? std::string("linear (exact)")
                                     : o.algorithm == FlannAlgorithm::kKMeansTree
                                         ? "k-means tree, branching " + std::to_string(o.branching) +
                                               ", " + std::to_string(o.iterations) + " iterations"
+                                    : o.algorithm == FlannAlgorithm::kAutotuned
+                                        ? std::string("autotuned (precision 0.95)")
                                         : "kd forest, " + std::to_string(o.trees) + " trees";
       c.reason = size;
       c.reason += ": FLANN ";
@@ -518,7 +538,7 @@ std::vector<SearchChoice> TransitionIndex::SearchPlan() const {
       c.reason += o.checks > 0 ? "fixed" : "per-size budget";
       c.reason += "), candidates re-ranked by the exact cost";
     } else {
-      c.reason = size + ": exhaustive scan (exact)";
+      c.reason = size + ": exact search (box tree over the projected features, then the full cost)";
     }
     plan.push_back(std::move(c));
   }

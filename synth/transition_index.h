@@ -28,6 +28,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -81,19 +82,23 @@ Result<BoundarySet> CollectBoundaries(Library& library, const BoundaryFeatureOpt
 enum class FlannAlgorithm : uint8_t {
   kKMeansTree,  // hierarchical k-means tree (the default: chosen by measurement, see below)
   kKdForest,    // randomized kd-tree forest
+  kAutotuned,   // FLANN's autotuned index (measured in the bench; not a default)
 };
 const char* FlannAlgorithmName(FlannAlgorithm algorithm);
 
-// The measured crossover below which scanning every candidate beats the FLANN structure, with
-// where the figure came from; bench/transition_bench.cpp (section 4) measures it and prints the
-// value to put here. docs/benchmarks.md has the run.
-inline constexpr uint32_t kMeasuredExhaustiveThreshold = 16384;
+// The measured crossover below which the exact search beats the FLANN structure, with where the
+// figure came from; bench/transition_bench.cpp (section 4) measures it and prints the value to put
+// here. docs/benchmarks.md has the run. "No limit" (the largest uint32_t): the exact search
+// answers every size measured faster than FLANN, so no FLANN structure is built by default.
+inline constexpr uint32_t kMeasuredExhaustiveThreshold = std::numeric_limits<uint32_t>::max();
 inline constexpr const char* kMeasuredThresholdSource =
-    "measured by mogra_bench_transitions (sections 4 and 5) on 2026-12-21, 2-core x86-64 with "
-    "AVX2, thread CPU time at load 9-12: the exhaustive scan (projected first pass) answers "
-    "16,384 rows in 20.7 us, the k-means tree in 36.6 us; at 32,768 rows they are within noise "
-    "(39.0 against 43.4 us), and a 32,768 threshold made the 111,000-clip table slower (46.6 "
-    "against 34.1 us per query)";
+    "measured by mogra_bench_transitions (sections 4 and 5) on 2026-12-22, 2-core x86-64 with "
+    "AVX2, thread CPU time: the exact search (box tree, 16 projected axes) is faster than the "
+    "FLANN k-means tree at every size measured, one symbol of 512 to 262,144 rows, and at "
+    "1,110,000 clips; so FLANN is never chosen by default";
+
+// "no limit" for kMeasuredExhaustiveThreshold's largest value, else the number.
+std::string ExhaustiveThresholdText(uint32_t threshold);
 
 struct TransitionIndexOptions {
   TransitionWeights weights;
@@ -116,11 +121,11 @@ struct TransitionIndexOptions {
 inline constexpr int32_t kAnySymbol = -1;
 
 enum class SearchMode : uint8_t {
-  // The exhaustive scan (exhaustive_search.h) when the candidate rows number at most
-  // TransitionIndexOptions::exhaustive_threshold, FLANN beyond.
+  // The exact search (exhaustive_search.h: box tree, projected bounds, full cost) when the
+  // candidate rows number at most TransitionIndexOptions::exhaustive_threshold, FLANN beyond.
   kAuto,
-  kIndex,       // FLANN where a sub-index is built (above the threshold), else the scan
-  kBruteForce,  // the exhaustive scan always: exact
+  kIndex,       // FLANN where a sub-index is built (above the threshold), else the exact search
+  kBruteForce,  // every row's full cost (the exact search without its leaf bounds): the baseline
 };
 enum class SymbolFilter : uint8_t {
   kPerSymbolIndex,    // the symbol's own FLANN index (the default)
@@ -148,7 +153,6 @@ struct SearchChoice {
 struct TransitionScratch {
   std::vector<size_t> indices;
   std::vector<float> distances;
-  ScanScratch scan;
 };
 
 class TransitionIndex {
