@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "bench/bench_support.h"
+#include "bench/synth_library_scale.h"
 #include "core/file_io.h"
 #include "core/xml_text.h"
 #include "db/library.h"
@@ -324,6 +325,82 @@ std::string Cell(double v, const char* format) {
   return std::isinf(v) || std::isnan(v) ? std::string("\xe2\x80\x94") : Fmt(format, v);
 }
 
+// Issue 21, point 5: the sampler's inner-loop time (Q_I steps: the index queries and the
+// candidate lists) per outer iteration, with the curated library and with copies of it
+// (synth_library_scale.h). A fixed number of outer iterations, no time limit and no plausibility
+// stop, so that every scale runs the same steps' count; seconds are the sampler's own split.
+int LibraryScale(Library& library, const Grammar& grammar,
+                 const std::vector<DiagramEntry>& diagrams, const std::vector<uint32_t>& scales,
+                 uint32_t seeds, uint32_t chains, uint32_t iterations,
+                 const SynthesisWeights& weights, uint32_t restart_after, bool json) {
+  SynthesisRunOptions base_options = MakeOptions(1, chains, 0, false, weights, restart_after);
+  auto base = LoadSynthesisResources(library, grammar, base_options.library);
+  if (!base) {
+    std::fprintf(stderr, "bench: %s\n", base.error().message.c_str());
+    return 1;
+  }
+  std::printf(
+      "library scale: %zu diagram(s) x %u seed(s), %u chain(s), %u outer iterations each (%u Q_I "
+      "steps per chain per iteration), load %s\n",
+      diagrams.size(), seeds, chains, iterations, SamplerOptions{}.inner_iterations,
+      LoadAverage().c_str());
+  std::printf("%6s %8s %8s %9s | %12s %12s %12s | %s\n", "copies", "clips", "indexed", "build s",
+              "inner ms/it", "outer ms/it", "total s", "per diagram: inner ms/it");
+  nlohmann::json report;
+  for (uint32_t copies : scales) {
+    const auto start = std::chrono::steady_clock::now();
+    auto scaled = bench::ScaleResources(*base, copies, 17);
+    if (!scaled) {
+      std::fprintf(stderr, "bench: %s\n", scaled.error().message.c_str());
+      return 1;
+    }
+    const double build =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double inner = 0, outer = 0, total = 0;
+    uint64_t done = 0;
+    std::string per;
+    nlohmann::json row;
+    for (const DiagramEntry& d : diagrams) {
+      double d_inner = 0;
+      uint64_t d_done = 0;
+      for (uint32_t s = 1; s <= seeds; ++s) {
+        SynthesisRunOptions options = MakeOptions(s, chains, 0, false, weights, restart_after);
+        options.sampler.outer_iterations = iterations;
+        options.sampler.time_limit_s = 0;
+        auto outcome = RunSynthesis(*scaled, grammar, d.problem, options);
+        if (!outcome) {
+          std::fprintf(stderr, "bench: %s seed %u: %s\n", d.name.c_str(), s,
+                       outcome.error().message.c_str());
+          return 1;
+        }
+        const SamplerResult& r = outcome->result;
+        d_inner += r.inner_seconds;
+        d_done += r.iterations;
+        outer += r.outer_seconds;
+        total += r.total_seconds;
+      }
+      inner += d_inner;
+      done += d_done;
+      const double ms = d_done ? 1e3 * d_inner / double(d_done) : 0.0;
+      per += " " + d.name + " " + Fmt("%.2f", ms);
+      row["diagrams"][d.name] = ms;
+    }
+    const double inner_ms = done ? 1e3 * inner / double(done) : 0.0;
+    const double outer_ms = done ? 1e3 * outer / double(done) : 0.0;
+    std::printf("%6u %8zu %8zu %9.2f | %12.2f %12.2f %12.1f |%s | %s\n", copies,
+                scaled->library.clips.size(), scaled->index.size(), build, inner_ms, outer_ms,
+                total, per.c_str(), LoadAverage().c_str());
+    row["copies"] = copies;
+    row["clips"] = scaled->library.clips.size();
+    row["indexed"] = scaled->index.size();
+    row["inner_ms_per_iteration"] = inner_ms;
+    row["outer_ms_per_iteration"] = outer_ms;
+    report["library_scale"].push_back(row);
+  }
+  if (json) std::printf("%s\n", report.dump(2).c_str());
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"Synthesis benchmark (issue 6): time to a plausible scene beside Table 2"};
   std::string db, diagrams_dir = std::string(MOGRA_BENCH_SOURCE_DIR) + "/examples/diagrams";
@@ -353,6 +430,15 @@ int Main(int argc, char** argv) {
                  "Outer iterations without progress before a restart (0: never; as mogra synth)");
   app.add_flag("--skip-convergence", skip_convergence,
                "Leave out the 1/2/4-chain convergence runs");
+  std::vector<uint32_t> library_scales;
+  uint32_t scale_iterations = 60;
+  app.add_option("--library-scale", library_scales,
+                 "Only the sampler's inner-loop time with the library copied N times (e.g. 1 "
+                 "100; copies jittered as mogra_bench_transitions'), a fixed iteration count")
+      ->check(CLI::Range(1u, 1000u));
+  app.add_option("--scale-iterations", scale_iterations,
+                 "Outer iterations per run in --library-scale (default 60)")
+      ->check(CLI::Range(1u, 100000u));
   CLI11_PARSE(app, argc, argv);
   SynthesisWeights weights;
   if (!weights_path.empty()) {
@@ -418,6 +504,10 @@ int Main(int argc, char** argv) {
     return 1;
   }
 
+  if (!library_scales.empty()) {
+    return LibraryScale(*library, grammar.value(), diagrams, library_scales, seeds, chains,
+                        scale_iterations, weights, restart_after, json);
+  }
   std::printf(
       "synthesis benchmark: %zu diagram(s) x %u seed(s), %u chain(s), time limit %.1f s, restart "
       "after %u, %u hardware thread(s), load %s\n",

@@ -384,9 +384,10 @@ ScanRows::ScanRows(std::span<const float> row_major, std::span<const uint32_t> s
     level_boxes.assign(leaf_boxes.begin() + (ptrdiff_t{segment_leaves_[s]} * 2 * kF),
                        leaf_boxes.begin() + (ptrdiff_t{segment_leaves_[s + 1]} * 2 * kF));
     while (true) {
-      const auto count = static_cast<uint32_t>(level_boxes.size() / (2 * kF));
+      const auto count = static_cast<uint32_t>(level_boxes.size() / (size_t{2} * kF));
       const uint32_t groups = (count + kScanTile - 1) / kScanTile;
-      levels_.push_back({static_cast<uint32_t>(boxes_.size() / (2 * kScanTile * kF)), count});
+      levels_.push_back(
+          {static_cast<uint32_t>(boxes_.size() / (size_t{2} * kScanTile * kF)), count});
       boxes_.resize(boxes_.size() + (size_t{groups} * 2 * kScanTile * kF), kFar);
       float* stored = boxes_.data() + (size_t{levels_.back().first_group} * 2 * kScanTile * kF);
       for (uint32_t b = 0; b < count; ++b) {

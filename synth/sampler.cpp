@@ -38,6 +38,19 @@ Chain::Chain(const SynthesisProblem& problem, const Grammar& grammar, const Clip
       index_symbol_[t] = static_cast<int32_t>(*id);
   }
   transitions_.resize(options.candidates);
+  row_clip_begin_.assign(index ? index->size() + 1 : 1, 0);
+  for (uint32_t clip = 0; clip < library.clips.size(); ++clip) {
+    const int32_t row = evaluator_.Row(clip);
+    if (row >= 0 && size_t(row) + 1 < row_clip_begin_.size()) ++row_clip_begin_[size_t(row) + 1];
+  }
+  for (size_t r = 1; r < row_clip_begin_.size(); ++r) row_clip_begin_[r] += row_clip_begin_[r - 1];
+  row_clips_.resize(row_clip_begin_.back());
+  std::vector<uint32_t> filled(row_clip_begin_.begin(), row_clip_begin_.end() - 1);
+  for (uint32_t clip = 0; clip < library.clips.size(); ++clip) {
+    const int32_t row = evaluator_.Row(clip);
+    if (row >= 0 && size_t(row) + 1 < row_clip_begin_.size())
+      row_clips_[filled[size_t(row)]++] = clip;
+  }
   mean_frames_.assign(grammar.terminal_count(), 0.0);
   for (SymbolId t = 0; t < grammar.terminal_count(); ++t) {
     const std::vector<uint32_t>& pool = library.clips_of_symbol[t];
@@ -74,9 +87,12 @@ void Chain::CandidatesFor(uint32_t c, uint32_t a, std::vector<uint32_t>& out) {
         next ? index_->NextOfRow(static_cast<uint32_t>(row), symbol, transitions_, scratch_, query)
              : index_->PrevOfRow(static_cast<uint32_t>(row), symbol, transitions_, scratch_, query);
     if (!n.ok()) return;
+    // The pool's clips of each candidate row, in pool order (both ascending by library index).
     for (size_t i = 0; i < n.value(); ++i) {
-      for (uint32_t clip : library_.clips_of_symbol[s.actions[a]]) {
-        if (evaluator_.Row(clip) == static_cast<int32_t>(transitions_[i].row) &&
+      const uint32_t candidate = transitions_[i].row;
+      for (uint32_t k = row_clip_begin_[candidate]; k < row_clip_begin_[candidate + 1]; ++k) {
+        const uint32_t clip = row_clips_[k];
+        if (library_.clips[clip].symbol == s.actions[a] &&
             std::find(out.begin(), out.end(), clip) == out.end()) {
           out.push_back(clip);
         }

@@ -220,6 +220,10 @@ class Chain {
   std::vector<uint16_t> lcs_table_;
   std::vector<uint32_t> candidates_;
   std::vector<Transition> transitions_;
+  // The library clips of each index row (CSR: row r's are row_clips_[row_clip_begin_[r] ..
+  // row_clip_begin_[r + 1]), ascending): a candidate row becomes its clips without scanning the
+  // terminal's pool, which grows with the library (issue 21).
+  std::vector<uint32_t> row_clip_begin_, row_clips_;
   TransitionScratch scratch_;
   RandomDeriver::Scratch derivation_;
   std::vector<std::vector<double>> node_weights_, proposal_weights_;

@@ -1,11 +1,12 @@
 // The boundary-pose index: which clips of symbol S can follow (or precede) a clip smoothly?
 //
 // Synthesis asks this millions of times, so the index answers from memory and allocates nothing
-// in mogra code per query once its caller-owned buffers have grown (TransitionScratch; FLANN's
-// own tree search still allocates its branch heap inside). A query over at most
-// exhaustive_threshold candidate rows (a size measured by the bench) is an exact, vectorised
-// scan (exhaustive_search.h); a larger one asks a FLANN hierarchical k-means tree and re-ranks
-// its candidates by the exact cost.
+// per query (FLANN's tree search, when asked for, allocates its branch heap inside). A query over
+// at most exhaustive_threshold candidate rows is answered by the exact search (exhaustive_search.h:
+// a box tree over the features' principal axes, then the full cost), which the bench measured
+// faster than every FLANN structure at every size, so the default threshold has no limit; above
+// a threshold set lower, a FLANN hierarchical k-means tree proposes candidates, re-ranked by the
+// exact cost.
 //
 // Contents: every clip with a non-empty symbol (proposed and confirmed; the status is kept so
 // that a query can ask for confirmed clips only). Rows are sorted by (symbol, clip id), so the

@@ -121,7 +121,7 @@ TEST(ExhaustiveSearch, BoxTreeMatchesTheNaiveReferenceAcrossSegments) {
   std::vector<float> queries = ClusteredRows(12, 300, 0.05f, 21);
   const std::vector<float> far = RandomRows(4, 22);
   queries.insert(queries.end(), far.begin(), far.end());
-  queries.insert(queries.end(), rows.begin() + 5000 * kDim, rows.begin() + 5004 * kDim);
+  queries.insert(queries.end(), rows.begin() + (5000L * kDim), rows.begin() + (5004L * kDim));
   const size_t query_count = queries.size() / kDim;
   for (size_t q = 0; q < query_count; ++q) {
     const float* query = queries.data() + q * kDim;
