@@ -1,8 +1,10 @@
 // Transition search benchmark (issues 5 and 21): recall@10 and latency of the chosen search
-// (exhaustive scan below the threshold, FLANN k-means tree above) against brute force, on the
-// sample corpus and on SYNTHETIC jittered copies of it (10×, 100×, 1000× with --huge), per-symbol
-// and global+filter; the FLANN structures compared at 10× and 100×; the exhaustive threshold
-// measured; the consecutive-clip sanity check.
+// (the exact box-tree search below the threshold, FLANN k-means tree above; the threshold has no
+// limit by default) against brute force (the naive row-major loop, and the flat scan of every
+// leaf), on the sample corpus, on SYNTHETIC jittered copies of it and on re-cut real clips (10×,
+// 100×, 1000× with --huge), per-symbol and global+filter; every FLANN structure, the autotuned
+// index included, compared at 10× and 100×; the exhaustive threshold measured; the
+// consecutive-clip sanity check.
 //
 //   mogra_bench_transitions [--db lib.mogra] [--samples DIR] [--quick] [--huge] [--json]
 //
@@ -306,7 +308,7 @@ int Main(int argc, char** argv) {
                                       SymbolFilter::kPerSymbolIndex, truth_own);
     std::printf(
         "\n1. every clip end as a query (%zu), k = %u, own symbol: row-major brute force %.2f us, "
-        "exhaustive scan %.2f us, chosen search %.2f us (recall %.4f); any symbol: scan %.2f us "
+        "flat scan %.2f us, chosen search %.2f us (recall %.4f); any symbol: flat scan %.2f us "
         "[load %s]\n",
         rows.size(), kK, naive, brute_own, chosen.micros, chosen.recall, brute_any,
         bench::LoadAverage().c_str());
