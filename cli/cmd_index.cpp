@@ -1,5 +1,6 @@
 // index [--rebuild], transitions clip:<id> [--symbol S] [--k N] [--prev], transitions --matrix.
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -42,12 +43,18 @@ Result<EnsureResult> Ensure(Library& library, bool rebuild, bool quiet_rebuild) 
 void PrintSearchPlan(const TransitionIndex& index) {
   const TransitionIndexOptions& o = index.options();
   const std::string threshold = ExhaustiveThresholdText(o.exhaustive_threshold);
-  std::printf(
-      "\nsearch: a query is answered by the exact search (a box tree over the features' "
-      "principal axes, then the full cost: exact, every one of the k best) when its candidate "
-      "rows number at most %s, and asks FLANN beyond (candidates re-ranked by the exact cost).\n"
-      "threshold %s: %s\n",
-      threshold.c_str(), threshold.c_str(), o.threshold_source.c_str());
+  const char* what =
+      "the exact search (a box tree over the features' principal axes, then the full cost: "
+      "exact, every one of the k best)";
+  if (o.exhaustive_threshold == std::numeric_limits<uint32_t>::max()) {
+    std::printf("\nsearch: every query is answered by %s; no FLANN structure is built.\n", what);
+  } else {
+    std::printf(
+        "\nsearch: a query is answered by %s when its candidate rows number at most %s, and asks "
+        "FLANN beyond (candidates re-ranked by the exact cost).\n",
+        what, threshold.c_str());
+  }
+  std::printf("threshold %s: %s\n", threshold.c_str(), o.threshold_source.c_str());
   Table table({"CANDIDATES", "ROWS", "SEARCH", "WHY"});
   for (const SearchChoice& c : index.SearchPlan()) {
     table.AddRow({c.symbol < 0 ? "any symbol" : index.symbols()[size_t(c.symbol)],
@@ -264,12 +271,12 @@ void RegisterIndexCommands(CLI::App& app, Context& context) {
   transitions->add_flag("--prev", args->prev, "Clips that precede the clip, not follow it");
   transitions->add_flag(
       "--exact", args->exact,
-      "Exhaustive (exact) search (default: exhaustive up to the index's threshold, FLANN "
-      "beyond; mogra index --explain)");
+      "Scan every candidate, no tree (the flat scan: the same answers as the default, which is "
+      "exact too up to the index's threshold; for checking; mogra index --explain)");
   transitions
       ->add_flag("--flann", args->flann,
                  "FLANN search wherever the index built a FLANN tree (ranges above its "
-                 "threshold); exhaustive elsewhere")
+                 "threshold: none at the default, which has no limit); exact elsewhere")
       ->excludes("--exact");
   transitions->add_flag("--confirmed", args->confirmed, "Only confirmed candidates");
   transitions->add_flag("--matrix", args->matrix,

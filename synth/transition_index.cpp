@@ -520,8 +520,11 @@ std::vector<SearchChoice> TransitionIndex::SearchPlan() const {
     c.symbol = all ? kAnySymbol : s;
     c.rows = last - first;
     c.flann = impl.start_index[size_t(s)] != nullptr;
-    const std::string size = std::to_string(c.rows) + " rows " + (c.flann ? ">" : "<=") +
-                             " threshold " + ExhaustiveThresholdText(o.exhaustive_threshold);
+    const bool no_limit = o.exhaustive_threshold == std::numeric_limits<uint32_t>::max();
+    const std::string size = std::to_string(c.rows) + " rows" +
+                             (no_limit ? std::string(", no FLANN threshold")
+                                       : std::string(c.flann ? " > " : " <= ") + "threshold " +
+                                             ExhaustiveThresholdText(o.exhaustive_threshold));
     if (c.flann) {
       c.checks = o.checks > 0 ? o.checks : o.ChecksFor(c.rows);
       const std::string structure = o.exact ? std::string("linear (exact)")

@@ -214,7 +214,7 @@ mogra_index_step(check_missing CODE 0 MATCH "consistent.*index-missing: no trans
 mogra_index_step(build CODE 0 MATCH "built the transition index \\(it was missing\\): 3 clip\\(s\\) of 2 symbol\\(s\\).*run +1 +0.*walk +2 +0" ARGS index)
 mogra_index_step(fresh CODE 0 MATCH "the transition index is fresh: 3 clip\\(s\\)" ARGS index)
 # Issue 21: which search each range gets, and why (the threshold and where it came from).
-mogra_index_step(explain CODE 0 MATCH "threshold no limit: measured by mogra_bench_transitions.*walk +2 +exact +2 rows <= threshold no limit: exact search" ARGS index --explain)
+mogra_index_step(explain CODE 0 MATCH "every query is answered by the exact search.*threshold no limit: measured by mogra_bench_transitions.*walk +2 +exact +2 rows, no FLANN threshold: exact search" ARGS index --explain)
 mogra_index_step(check_fresh CODE 0 MATCH "consistent" NO_MATCH "index-" ARGS check)
 mogra_index_step(json CODE 0 MATCH "\"built\": true.*\"clips\": 3" ARGS index --rebuild --json)
 mogra_index_step(next CODE 0 MATCH "clip:1 \\(walk, take:1 frames .0, 30\\)\\): the 2 best clips to follow it.*RANK +CLIP.* 1 +clip:2 +walk +proposed +take:1 +.30, 60\\) +0\\.0000"
