@@ -30,7 +30,7 @@ include(example_search.cmake)
 
 # Transition search (issues 5, 21): recall@10, latency and speed-up of the chosen search against brute force,
 # per-symbol against global indexes, consecutive-clip sanity, synthetic 10×/100× scaling.
-add_executable(mogra_bench_transitions transition_bench.cpp)
+add_executable(mogra_bench_transitions transition_bench.cpp jittered_boundaries.cpp)
 target_link_libraries(mogra_bench_transitions PRIVATE mogra_synth CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(mogra_bench_transitions mogra)
 target_compile_definitions(mogra_bench_transitions PRIVATE
@@ -62,7 +62,7 @@ endif()
 # and a convergence plot (SVG) for 1, 2 and 4 chains. Builds the curated database with
 # scripts/build-library.sh and the mogra binary beside it unless --db names one.
 # The counting operator new (allocations per outer iteration) is compiled into the executable.
-add_executable(mogra_bench_synth synth_bench.cpp synth_library_scale.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
+add_executable(mogra_bench_synth synth_bench.cpp synth_library_scale.cpp jittered_boundaries.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
 target_link_libraries(mogra_bench_synth PRIVATE mogra_synth mogra_grammars CLI11::CLI11
                                                 nlohmann_json::nlohmann_json)
 add_dependencies(mogra_bench_synth mogra)

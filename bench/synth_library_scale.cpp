@@ -1,9 +1,8 @@
 #include "bench/synth_library_scale.h"
 
-#include <algorithm>
-#include <cmath>
-#include <random>
-#include <vector>
+#include <utility>
+
+#include "bench/jittered_boundaries.h"
 
 namespace mogra::bench {
 
@@ -28,40 +27,10 @@ Result<SynthesisResources> ScaleResources(const SynthesisResources& base, uint32
   }
   for (LibraryClip& clip : out.library.clips) clip.index_row = -1;
 
-  const BoundarySet& raw = base.index.boundaries();
-  constexpr uint32_t kDim = kBoundaryDimension;
-  const size_t rows = raw.clips.size();
-  std::vector<double> spread(kDim, 0.0);
-  for (const std::vector<float>* m : {&raw.starts, &raw.ends}) {
-    for (uint32_t d = 0; d < kDim; ++d) {
-      double sum = 0, squares = 0;
-      for (size_t r = 0; r < rows; ++r) sum += (*m)[(r * kDim) + d];
-      const double mean = rows ? sum / double(rows) : 0.0;
-      for (size_t r = 0; r < rows; ++r) {
-        const double x = (*m)[(r * kDim) + d] - mean;
-        squares += x * x;
-      }
-      spread[d] = std::max(spread[d], rows ? std::sqrt(squares / double(rows)) : 0.0);
-    }
-  }
-  BoundarySet set;
-  set.feature_options = raw.feature_options;
-  set.symbols = raw.symbols;
-  set.catalog_revision = raw.catalog_revision;
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> noise(0.0f, 1.0f);
-  for (uint32_t c = 0; c < copies; ++c) {
-    for (size_t r = 0; r < rows; ++r) {
-      BoundaryClip clip = raw.clips[r];
-      clip.clip_id += int64_t{c} * kCopyStride;
-      set.clips.push_back(clip);
-      for (uint32_t d = 0; d < kDim; ++d) {
-        const float jitter = c == 0 ? 0.0f : 0.05f * static_cast<float>(spread[d]);
-        set.starts.push_back(raw.starts[(r * kDim) + d] + (jitter * noise(rng)));
-        set.ends.push_back(raw.ends[(r * kDim) + d] + (jitter * noise(rng)));
-      }
-    }
-  }
+  BoundarySet set = JitteredBoundaries(base.index.boundaries(), copies, seed,
+                                       [](uint32_t copy, const BoundaryClip& clip) {
+                                         return clip.clip_id + (int64_t{copy} * kCopyStride);
+                                       });
   auto index = TransitionIndex::Build(std::move(set), base.index.options());
   if (!index) return index.error();
   out.index = std::move(*index);

@@ -2,8 +2,8 @@
 //
 // ScaleResources copies every clip of the clip library N times (copy c of clip id X gets id
 // X + c · kCopyStride and plays the same poses) and builds the transition index over every
-// indexed clip's copies, each copy's boundary features jittered by 5% of each dimension's spread
-// (as mogra_bench_transitions' SYNTHETIC rows, fixed seed), so that the index's queries and the
+// indexed clip's copies, each copy's boundary features jittered (bench/jittered_boundaries.h, as
+// mogra_bench_transitions' SYNTHETIC rows), so that the index's queries and the
 // sampler's candidate lists grow as a studio library's would. Only for the bench: the copies are
 // not real captures.
 #pragma once

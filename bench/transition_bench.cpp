@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "bench/bench_support.h"
+#include "bench/jittered_boundaries.h"
 #include "body/body_joints.h"
 #include "db/library.h"
 #include "synth/transition_index.h"
@@ -139,40 +140,11 @@ double Megabytes(size_t bytes) {
   return double(bytes) / (1024.0 * 1024.0);
 }
 
-// The corpus' boundaries `copies` times, each copy jittered by 5% of each dimension's spread.
+// The corpus' boundaries `copies` times, each copy jittered (jittered_boundaries.h); ids 1, 2, ….
 BoundarySet Jittered(const BoundarySet& base, uint32_t copies, uint32_t seed) {
-  BoundarySet out;
-  out.feature_options = base.feature_options;
-  out.symbols = base.symbols;
-  const size_t n = base.clips.size();
-  std::vector<double> sd(kBoundaryDimension, 0.0);
-  for (const std::vector<float>* m : {&base.starts, &base.ends}) {
-    for (uint32_t d = 0; d < kBoundaryDimension; ++d) {
-      double s = 0, s2 = 0;
-      for (size_t r = 0; r < n; ++r) s += (*m)[r * kBoundaryDimension + d];
-      for (size_t r = 0; r < n; ++r) {
-        const double x = (*m)[r * kBoundaryDimension + d] - s / double(n);
-        s2 += x * x;
-      }
-      sd[d] = std::max(sd[d], std::sqrt(s2 / double(n)));
-    }
-  }
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> noise(0.0f, 1.0f);
   int64_t next_id = 1;
-  for (uint32_t c = 0; c < copies; ++c) {
-    for (size_t r = 0; r < n; ++r) {
-      BoundaryClip clip = base.clips[r];
-      clip.clip_id = next_id++;
-      out.clips.push_back(clip);
-      for (uint32_t d = 0; d < kBoundaryDimension; ++d) {
-        const float j = c == 0 ? 0.0f : 0.05f * float(sd[d]);
-        out.starts.push_back(base.starts[r * kBoundaryDimension + d] + j * noise(rng));
-        out.ends.push_back(base.ends[r * kBoundaryDimension + d] + j * noise(rng));
-      }
-    }
-  }
-  return out;
+  return bench::JitteredBoundaries(base, copies, seed,
+                                   [&](uint32_t, const BoundaryClip&) { return next_id++; });
 }
 
 // REAL motion, re-cut: every labelled clip of the corpus `copies` times, its start and its end

@@ -103,8 +103,6 @@ class ScanRows {
   explicit ScanRows(std::span<const float> row_major,
                     std::span<const uint32_t> segment_starts = {});
   size_t rows() const { return rows_; }
-  size_t tiles() const { return lane_rows_.size() / kScanTile; }
-  size_t leaves() const { return leaf_tiles_.empty() ? 0 : leaf_tiles_.size() - 1; }
   const float* tile(size_t t) const { return tiles_.data() + t * kScanTile * kBoundaryDimension; }
   const float* filter_tile(size_t t) const {
     return filter_tiles_.data() + t * kScanTile * kScanFilterDimensions;
